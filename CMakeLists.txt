@@ -1,0 +1,77 @@
+# trav_costmap: learning-based off-road traversability costmaps.
+#
+# One CMakeLists for two worlds:
+#  - plain CMake builds the ROS-free core (library, tools, gtest suite) and installs it with exported
+#    targets, so another project can `find_package(trav_costmap)` and link `trav_costmap::core`;
+#  - where catkin and the ROS packages are found (and TRAV_COSTMAP_WITH_ROS is ON) it is also a
+#    catkin package, and the ROS glue under src/ros is built. The core targets never see ROS include
+#    paths: only targets under src/ros link ROS.
+cmake_minimum_required(VERSION 3.16)
+project(trav_costmap VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+option(TRAV_COSTMAP_WITH_ROS "Build the ROS targets when catkin and the ROS packages are found" ON)
+option(TRAV_COSTMAP_BUILD_TESTS "Build the gtest suite" ON)
+
+include(GNUInstallDirs)
+
+# Warnings for our own targets only (never leaked to consumers).
+set(TRAV_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+
+# --- Dependencies of the ROS-free core -------------------------------------------------------------
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(PCL 1.10 REQUIRED COMPONENTS common octree)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+
+# --- ROS (optional) --------------------------------------------------------------------------------
+set(TRAV_ROS_COMPONENTS roscpp sensor_msgs)
+set(TRAV_HAVE_ROS OFF)
+if(TRAV_COSTMAP_WITH_ROS)
+  find_package(catkin QUIET COMPONENTS ${TRAV_ROS_COMPONENTS})
+  if(catkin_FOUND)
+    set(TRAV_HAVE_ROS ON)
+    catkin_package(
+      INCLUDE_DIRS include
+      LIBRARIES trav_costmap_core trav_costmap_ros
+      CATKIN_DEPENDS ${TRAV_ROS_COMPONENTS}
+      DEPENDS EIGEN3 PCL OpenCV)
+  else()
+    message(STATUS "trav_costmap: catkin/ROS not found, building the ROS-free core only")
+  endif()
+endif()
+message(STATUS "trav_costmap: ROS targets ${TRAV_HAVE_ROS}")
+
+# --- Parts: one CMakeLists per part under src/, then the programs ------------------------------------
+add_subdirectory(src/core)
+if(TRAV_HAVE_ROS)
+  add_subdirectory(src/ros)
+endif()
+add_subdirectory(tools)
+
+# --- Tests -----------------------------------------------------------------------------------------
+if(TRAV_COSTMAP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(test)
+endif()
+
+# --- Install and export ----------------------------------------------------------------------------
+set(TRAV_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/trav_costmap)
+# Each part's CMakeLists installs its targets into the trav_costmapTargets export set.
+install(DIRECTORY include/trav_costmap DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES package.xml plugins.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/trav_costmap)
+install(DIRECTORY launch_docs weights cfg DESTINATION ${CMAKE_INSTALL_DATADIR}/trav_costmap)
+install(EXPORT trav_costmapTargets NAMESPACE trav_costmap:: DESTINATION ${TRAV_CMAKE_DIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/trav_costmapConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/trav_costmapConfig.cmake INSTALL_DESTINATION ${TRAV_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/trav_costmapConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/trav_costmapConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/trav_costmapConfigVersion.cmake DESTINATION ${TRAV_CMAKE_DIR})

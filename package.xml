@@ -1,0 +1,24 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>trav_costmap</name>
+  <version>0.1.0</version>
+  <description>
+    Learning-based off-road traversability costmaps: a semantic/geometric grid from a semantic point
+    cloud, a CNN-LSTM traversability network run by an Eigen inference engine, and a costmap_2d layer.
+  </description>
+  <maintainer email="maintainers@trav-costmap.dev">trav_costmap maintainers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+
+  <depend>eigen</depend>
+  <depend>libpcl-all-dev</depend>
+  <depend>libopencv-dev</depend>
+  <depend>roscpp</depend>
+  <depend>sensor_msgs</depend>
+
+  <test_depend>gtest</test_depend>
+
+  <export>
+  </export>
+</package>
