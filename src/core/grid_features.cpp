@@ -14,7 +14,8 @@
 namespace trav_costmap {
 
 int GridFeatureConfig::halfWindowCells(double resolution) const {
-  return static_cast<int>(std::lround(window_size / (2.0 * resolution)));
+  // The odd cell count nearest to window_size / resolution (ties round up): 0.5 m at 0.1 m is 5.
+  return static_cast<int>(std::lround(window_size / resolution)) / 2;
 }
 
 void GridFeatureConfig::validate(double resolution) const {

@@ -84,8 +84,8 @@ GridStats computeGridFeaturesReference(const SemanticCloud& cloud, const GridGeo
 
       Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
       if (static_cast<int>(window_idx.size()) >= config.min_normal_points) {
-        Eigen::Matrix3d cov;
-        Eigen::Vector4d centroid;
+        Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+        Eigen::Vector4d centroid = Eigen::Vector4d::Zero();
         pcl::computeMeanAndCovarianceMatrix(*kept, window_idx, cov, centroid);
         eig.compute(cov);
         if (!detail::degenerateSpread(eig.eigenvalues())) n = detail::orientUp(eig.eigenvectors().col(0));

@@ -14,9 +14,10 @@
 //  - Points are dropped, and counted, when not finite, when z > max_height (no contact possible),
 //    or when outside the grid. Dropped points contribute to nothing, also not to the windows of the
 //    border cells: a border cell's window is clipped to the grid.
-//  - The window of a cell is the square of (2k+1) × (2k+1) cells centred on it, with
-//    k = round(window_size / (2 · resolution)) (0.5 m at 0.1 m gives 5 × 5 cells, exactly the
-//    paper's 0.5 m square). A point belongs to the cell its (x, y) falls in.
+//  - The window of a cell is the square of (2k+1) × (2k+1) cells centred on it, 2k+1 being the odd
+//    count nearest to window_size / resolution, k = floor(round(window_size / resolution) / 2)
+//    (0.5 m at 0.1 m gives 5 × 5 cells, exactly the paper's 0.5 m square; an even ratio such as
+//    0.4 m rounds up to 5 cells). A point belongs to the cell its (x, y) falls in.
 //  - The normal is the eigenvector of the smallest eigenvalue of the window's covariance, flipped so
 //    that n_z ≥ 0. With fewer than min_normal_points points in the window, or a covariance whose two
 //    smallest eigenvalues cannot be told apart (a line or a single point), the normal is e_z (slope 0).
@@ -39,7 +40,7 @@ struct GridFeatureConfig {
   double max_height = 2.0;   ///< points with z above this [m, robot frame] are dropped
   int min_normal_points = 3;  ///< fewer points in a window give the default normal e_z
 
-  /// Half window in cells, k = round(window_size / (2 · resolution)).
+  /// Half window in cells, k = floor(round(window_size / resolution) / 2).
   int halfWindowCells(double resolution) const;
 
   /// @throw std::invalid_argument naming the parameter: window_size smaller than one cell of
