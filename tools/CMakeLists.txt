@@ -1,5 +1,17 @@
-# Command-line programs. Binaries land in <build>/bin in every build (also under catkin, where
-# catkin would otherwise put them in devel/lib/trav_costmap), so scripts and docs have one path.
+# Command-line programs. They are always reachable as <build>/bin/<program>, so scripts and docs
+# have one path: in a plain build that is where they land; under catkin they land where rosrun finds
+# them (devel/lib/trav_costmap) and <build>/bin is a link to that folder.
+if(TRAV_HAVE_ROS)
+  set(TRAV_TOOLS_OUTPUT_DIR ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+  set(TRAV_TOOLS_INSTALL_DIR ${CATKIN_PACKAGE_BIN_DESTINATION})
+  file(MAKE_DIRECTORY ${TRAV_TOOLS_OUTPUT_DIR})
+  if(NOT EXISTS ${PROJECT_BINARY_DIR}/bin)
+    file(CREATE_LINK ${TRAV_TOOLS_OUTPUT_DIR} ${PROJECT_BINARY_DIR}/bin SYMBOLIC)
+  endif()
+else()
+  set(TRAV_TOOLS_OUTPUT_DIR ${PROJECT_BINARY_DIR}/bin)
+  set(TRAV_TOOLS_INSTALL_DIR ${CMAKE_INSTALL_BINDIR})
+endif()
 add_executable(trav_demo trav_demo.cpp)
 target_link_libraries(trav_demo PRIVATE trav_costmap_core)
 
@@ -12,6 +24,6 @@ target_link_libraries(trav_bench PRIVATE trav_costmap_core)
 set(TRAV_TOOLS trav_demo trav_bench)
 foreach(tool ${TRAV_TOOLS})
   target_compile_options(${tool} PRIVATE ${TRAV_WARNINGS})
-  set_target_properties(${tool} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+  set_target_properties(${tool} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${TRAV_TOOLS_OUTPUT_DIR})
 endforeach()
-install(TARGETS ${TRAV_TOOLS} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS ${TRAV_TOOLS} RUNTIME DESTINATION ${TRAV_TOOLS_INSTALL_DIR})
