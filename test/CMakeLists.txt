@@ -19,7 +19,8 @@ trav_add_gtest(test_core
   core/test_local_grid.cpp
   core/test_grid_features.cpp
   core/test_global_map.cpp
-  core/test_synthetic_scene.cpp)
+  core/test_synthetic_scene.cpp
+  core/test_labels.cpp)
 
 if(TRAV_HAVE_ROS)
   trav_add_gtest(test_ros_conversion ros/test_cloud_conversion.cpp)

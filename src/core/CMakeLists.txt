@@ -6,7 +6,8 @@ add_library(trav_costmap_core
   grid_features_reference.cpp
   global_map.cpp
   synthetic_scene.cpp
-  grid_image.cpp)
+  grid_image.cpp
+  labels.cpp)
 add_library(trav_costmap::core ALIAS trav_costmap_core)
 set_target_properties(trav_costmap_core PROPERTIES EXPORT_NAME core)
 target_include_directories(trav_costmap_core PUBLIC

@@ -1,0 +1,96 @@
+// Traversability labels from the IMU (DESIGN.md 2.1, paper "Traversability Labels Generation").
+//
+// Ours (risk-aware): the body-z specific force a_z is N(μ, σ²) on steady motion. Each sample's
+// |a_z − μ| / σ is taken as a value at risk of the half-normal distribution, and its risk level
+//   α = P[Z > z] = erfc(|a_z − μ| / (σ √2))  ∈ (0, 1],  1 = smooth (lowest cost), → 0 = rough,
+// is the label. A trajectory sample's label is the mean α of five consecutive IMU samples there.
+//
+// HDIF baseline: the 1–30 Hz band power of a_z over a 1 s window (Welch's method), min–max
+// normalised over the data set and clipped to [0, 1]; that is HDIF's cost, its traversability 1 − cost.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+namespace trav_costmap {
+
+// --- Risk-aware labels -----------------------------------------------------------------------------
+
+/// μ and σ of a_z on steady motion [m/s²].
+struct RiskCalibration {
+  double mu = 9.81;
+  double sigma = 0.05;
+  std::size_t samples = 0;  ///< how many samples the calibration used
+};
+
+/// One odometry sample, for choosing the steady segments.
+struct MotionSample {
+  double t;         ///< [s]
+  double speed;     ///< ‖(v_x, v_y)‖ [m/s]
+  double yaw_rate;  ///< ω [rad/s]
+  double roll;      ///< [rad]
+  double pitch;     ///< [rad]
+};
+
+/// Steady motion: driving straight at a constant speed on level ground. A motion sample is steady
+/// when, over the whole window centred on it, the speed stays within max_speed_change of its own
+/// speed and above min_speed, |ω| stays below max_yaw_rate, and roll and pitch stay below max_tilt.
+/// Level ground matters: on a slope a_z = g·cos(slope) shifts μ.
+struct SteadyMotionCriteria {
+  double window = 1.0;            ///< [s]
+  double min_speed = 0.2;         ///< [m/s]
+  double max_speed_change = 0.05; ///< [m/s]
+  double max_yaw_rate = 0.05;     ///< [rad/s]
+  double max_tilt = 0.05;         ///< [rad] (about 3°)
+};
+
+/// Which motion samples are steady (same order as `motion`, which must be sorted by time).
+/// @throw std::invalid_argument when the times are not sorted or a criterion is negative/NaN.
+std::vector<bool> steadyMotionMask(const std::vector<MotionSample>& motion,
+                                   const SteadyMotionCriteria& criteria = {});
+
+/// Fits μ and σ (sample standard deviation) to a_z samples recorded on steady motion.
+/// @throw std::invalid_argument for fewer than 2 finite samples or σ = 0.
+RiskCalibration calibrateRisk(const std::vector<double>& a_z_steady);
+
+/// α = erfc(|a_z − μ| / (σ √2)). Non-finite a_z gives NaN.
+double riskLevel(double a_z, const RiskCalibration& calibration);
+
+/// Risk levels of a sequence of samples.
+std::vector<double> riskLevels(const std::vector<double>& a_z, const RiskCalibration& calibration);
+
+/// The label at time t: the mean α of `count` consecutive IMU samples centred on the sample nearest
+/// to t (shifted inwards at the ends of the recording; NaN samples are skipped). `imu_t` sorted.
+/// Returns NaN when t lies more than max_gap [s] from every IMU sample (a gap in the recording).
+double riskLabelAt(const std::vector<double>& imu_t, const std::vector<double>& alpha, double t,
+                   std::size_t count = 5, double max_gap = 0.05);
+
+// --- HDIF labels -----------------------------------------------------------------------------------
+
+struct BandpowerConfig {
+  double f_min = 1.0;             ///< [Hz]
+  double f_max = 30.0;            ///< [Hz]
+  double segment_seconds = 0.5;   ///< Welch segment length [s]; 50 % overlap, Hann window
+};
+
+/// Band power of `signal` sampled at `rate` [Hz] between f_min and f_max, by Welch's method:
+/// Hann-windowed segments with 50 % overlap, each with its mean removed, one-sided power spectral
+/// density averaged over segments, summed over the frequency bins inside [f_min, f_max] times the
+/// bin width. Units: signal² (for a_z, (m/s²)²). A sinusoid of amplitude A inside the band gives A²/2.
+/// @throw std::invalid_argument when the signal is shorter than one segment, the rate is not
+///        positive, the band is empty or above Nyquist, or a sample is not finite.
+double welchBandpower(const std::vector<double>& signal, double rate, const BandpowerConfig& config = {});
+
+/// Min–max normalisation of HDIF band powers, fitted on a data set.
+struct HdifNormalization {
+  double min = 0.0;
+  double max = 1.0;
+  /// @throw std::invalid_argument for an empty set or non-finite values.
+  static HdifNormalization fit(const std::vector<double>& bandpowers);
+  /// HDIF's cost, clip((b − min) / (max − min), 0, 1); 0 when max == min.
+  double cost(double bandpower) const;
+  /// Its traversability, 1 − cost.
+  double traversability(double bandpower) const { return 1.0 - cost(bandpower); }
+};
+
+}  // namespace trav_costmap

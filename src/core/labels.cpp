@@ -1,0 +1,177 @@
+#include "trav_costmap/core/labels.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+namespace trav_costmap {
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+void requireNonNegative(double v, const char* name) {
+  if (!(v >= 0.0)) throw std::invalid_argument(std::string("SteadyMotionCriteria: ") + name + " must be ≥ 0");
+}
+}  // namespace
+
+std::vector<bool> steadyMotionMask(const std::vector<MotionSample>& motion, const SteadyMotionCriteria& c) {
+  requireNonNegative(c.window, "window");
+  requireNonNegative(c.min_speed, "min_speed");
+  requireNonNegative(c.max_speed_change, "max_speed_change");
+  requireNonNegative(c.max_yaw_rate, "max_yaw_rate");
+  requireNonNegative(c.max_tilt, "max_tilt");
+  for (std::size_t i = 1; i < motion.size(); ++i) {
+    if (!(motion[i].t >= motion[i - 1].t)) {
+      throw std::invalid_argument("steadyMotionMask: motion samples are not sorted by time at index " +
+                                  std::to_string(i) + " (t = " + std::to_string(motion[i].t) + " s)");
+    }
+  }
+  std::vector<bool> steady(motion.size(), false);
+  const double half = 0.5 * c.window;
+  std::size_t lo = 0, hi = 0;  // window [lo, hi) around sample i
+  for (std::size_t i = 0; i < motion.size(); ++i) {
+    while (motion[lo].t < motion[i].t - half) ++lo;
+    while (hi < motion.size() && motion[hi].t <= motion[i].t + half) ++hi;
+    // The window must be covered by the recording, otherwise "steady" is not established.
+    if (motion[i].t - half < motion.front().t || motion[i].t + half > motion.back().t) continue;
+    bool ok = true;
+    for (std::size_t j = lo; j < hi && ok; ++j) {
+      const MotionSample& m = motion[j];
+      ok = m.speed >= c.min_speed && std::abs(m.speed - motion[i].speed) <= c.max_speed_change &&
+           std::abs(m.yaw_rate) <= c.max_yaw_rate && std::abs(m.roll) <= c.max_tilt &&
+           std::abs(m.pitch) <= c.max_tilt;
+    }
+    steady[i] = ok;
+  }
+  return steady;
+}
+
+RiskCalibration calibrateRisk(const std::vector<double>& a_z) {
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (double v : a_z) {
+    if (std::isfinite(v)) {
+      sum += v;
+      ++n;
+    }
+  }
+  if (n < 2) {
+    throw std::invalid_argument("calibrateRisk: needs at least 2 finite a_z samples of steady motion, got " +
+                                std::to_string(n));
+  }
+  const double mu = sum / n;
+  double ss = 0.0;
+  for (double v : a_z)
+    if (std::isfinite(v)) ss += (v - mu) * (v - mu);
+  const double sigma = std::sqrt(ss / (n - 1));
+  if (!(sigma > 0.0)) throw std::invalid_argument("calibrateRisk: a_z is constant (σ = 0); is the IMU noise-free?");
+  return {mu, sigma, n};
+}
+
+double riskLevel(double a_z, const RiskCalibration& cal) {
+  if (!std::isfinite(a_z)) return kNaN;
+  return std::erfc(std::abs(a_z - cal.mu) / (cal.sigma * std::sqrt(2.0)));
+}
+
+std::vector<double> riskLevels(const std::vector<double>& a_z, const RiskCalibration& cal) {
+  std::vector<double> out(a_z.size());
+  std::transform(a_z.begin(), a_z.end(), out.begin(), [&](double v) { return riskLevel(v, cal); });
+  return out;
+}
+
+double riskLabelAt(const std::vector<double>& imu_t, const std::vector<double>& alpha, double t,
+                   std::size_t count, double max_gap) {
+  if (imu_t.size() != alpha.size()) {
+    throw std::invalid_argument("riskLabelAt: " + std::to_string(imu_t.size()) + " times but " +
+                                std::to_string(alpha.size()) + " risk levels");
+  }
+  if (imu_t.empty() || count == 0 || !std::isfinite(t)) return kNaN;
+  const auto it = std::lower_bound(imu_t.begin(), imu_t.end(), t);
+  std::size_t nearest = static_cast<std::size_t>(it - imu_t.begin());
+  if (nearest == imu_t.size() || (nearest > 0 && t - imu_t[nearest - 1] < imu_t[nearest] - t)) --nearest;
+  if (std::abs(imu_t[nearest] - t) > max_gap) return kNaN;
+  const std::size_t n = std::min(count, imu_t.size());
+  std::size_t first = nearest >= n / 2 ? nearest - n / 2 : 0;
+  first = std::min(first, imu_t.size() - n);
+  double sum = 0.0;
+  std::size_t used = 0;
+  for (std::size_t i = first; i < first + n; ++i) {
+    if (std::isfinite(alpha[i])) {
+      sum += alpha[i];
+      ++used;
+    }
+  }
+  return used ? sum / used : kNaN;
+}
+
+double welchBandpower(const std::vector<double>& signal, double rate, const BandpowerConfig& c) {
+  if (!(rate > 0.0) || !std::isfinite(rate)) throw std::invalid_argument("welchBandpower: rate must be > 0 [Hz]");
+  if (!(c.f_min >= 0.0 && c.f_max > c.f_min)) {
+    throw std::invalid_argument("welchBandpower: the band [f_min, f_max] must be non-empty and f_min ≥ 0");
+  }
+  if (c.f_min > 0.5 * rate) throw std::invalid_argument("welchBandpower: f_min is above the Nyquist frequency");
+  const int nseg = static_cast<int>(std::lround(c.segment_seconds * rate));
+  if (nseg < 4) throw std::invalid_argument("welchBandpower: segment_seconds × rate gives fewer than 4 samples");
+  if (static_cast<int>(signal.size()) < nseg) {
+    throw std::invalid_argument("welchBandpower: " + std::to_string(signal.size()) +
+                                " samples are shorter than one segment of " + std::to_string(nseg));
+  }
+  for (double v : signal)
+    if (!std::isfinite(v)) throw std::invalid_argument("welchBandpower: the signal holds a non-finite sample");
+
+  // Periodic Hann window, as scipy.signal.welch uses.
+  std::vector<double> w(nseg);
+  double w2 = 0.0;
+  for (int i = 0; i < nseg; ++i) {
+    w[i] = 0.5 - 0.5 * std::cos(2.0 * kPi * i / nseg);
+    w2 += w[i] * w[i];
+  }
+  const int step = nseg / 2;
+  const int bins = nseg / 2 + 1;
+  std::vector<double> psd(bins, 0.0);
+  cv::Mat seg(1, nseg, CV_64F), spec;
+  int segments = 0;
+  for (std::size_t start = 0; start + nseg <= signal.size(); start += step, ++segments) {
+    double mean = 0.0;
+    for (int i = 0; i < nseg; ++i) mean += signal[start + i];
+    mean /= nseg;
+    for (int i = 0; i < nseg; ++i) seg.at<double>(0, i) = (signal[start + i] - mean) * w[i];
+    cv::dft(seg, spec, cv::DFT_COMPLEX_OUTPUT);
+    for (int k = 0; k < bins; ++k) {
+      const cv::Vec2d z = spec.at<cv::Vec2d>(0, k);
+      double p = (z[0] * z[0] + z[1] * z[1]) / (rate * w2);
+      // One-sided: every bin but DC and (for even lengths) Nyquist carries its mirror image too.
+      if (k != 0 && !(nseg % 2 == 0 && k == nseg / 2)) p *= 2.0;
+      psd[k] += p;
+    }
+  }
+  const double df = rate / nseg;
+  double power = 0.0;
+  for (int k = 0; k < bins; ++k) {
+    const double f = k * df;
+    if (f >= c.f_min - 1e-9 && f <= c.f_max + 1e-9) power += psd[k] / segments * df;
+  }
+  return power;
+}
+
+HdifNormalization HdifNormalization::fit(const std::vector<double>& b) {
+  if (b.empty()) throw std::invalid_argument("HdifNormalization::fit: no band powers");
+  HdifNormalization n{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  for (double v : b) {
+    if (!std::isfinite(v)) throw std::invalid_argument("HdifNormalization::fit: a band power is not finite");
+    n.min = std::min(n.min, v);
+    n.max = std::max(n.max, v);
+  }
+  return n;
+}
+
+double HdifNormalization::cost(double b) const {
+  if (!(max > min)) return 0.0;
+  return std::clamp((b - min) / (max - min), 0.0, 1.0);
+}
+
+}  // namespace trav_costmap
