@@ -53,3 +53,6 @@ add_test(NAME install_consumer
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer.cmake)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "consumer: ok")
+
+trav_add_gtest(test_costmap costmap/test_costmap.cpp)
+target_link_libraries(test_costmap PRIVATE trav_costmap_costmap)

@@ -1,0 +1,217 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <random>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "trav_costmap/core/grid_features.hpp"
+#include "trav_costmap/core/semantic_classes.hpp"
+#include "trav_costmap/costmap/cost_conversion.hpp"
+#include "trav_costmap/costmap/patches.hpp"
+#include "trav_costmap/costmap/tns.hpp"
+#include "trav_costmap/costmap/traversability_grid.hpp"
+
+using namespace trav_costmap;
+using cost::CellState;
+
+namespace {
+SemanticPoint point(double x, double y, double z, std::uint8_t cls) {
+  SemanticPoint p;
+  p.x = static_cast<float>(x);
+  p.y = static_cast<float>(y);
+  p.z = static_cast<float>(z);
+  p.rgba = packedColor(cls);
+  p.label = cls;
+  return p;
+}
+
+// Flat ground with a rock (a 0.4 m hemisphere), a high-grass patch, a 20° ramp and a hole with no points.
+LocalGrid scene() {
+  SemanticCloud cloud;
+  for (double x = -4.975; x < 5.0; x += 0.05) {
+    for (double y = -4.975; y < 5.0; y += 0.05) {
+      if (std::abs(x + 3.0) < 0.5 && std::abs(y + 3.0) < 0.5) continue;  // the hole
+      if (std::hypot(x - 2.0, y - 2.0) < 0.4) {
+        cloud.push_back(point(x, y, std::sqrt(0.16 - std::pow(std::hypot(x - 2.0, y - 2.0), 2)), semantic::kRock));
+      } else if (x > -2.0 && x < -1.0 && y > 1.0 && y < 2.0) {
+        for (int k = 0; k < 8; ++k) cloud.push_back(point(x, y, 0.1 * k, semantic::kHighGrass));
+      } else if (x > 3.0 && y < -2.0) {
+        cloud.push_back(point(x, y, std::tan(20.0 * M_PI / 180) * (x - 3.0), semantic::kGround));
+      } else {
+        cloud.push_back(point(x, y, 0.0, semantic::kGround));
+      }
+    }
+  }
+  GridFeatureExtractor ex(GridGeometry::centered(10.0, 10.0, 0.1));
+  LocalGrid grid;
+  ex.compute(cloud, grid);
+  return grid;
+}
+}  // namespace
+
+TEST(CostConversion, Table) {
+  EXPECT_EQ(cost::toCostmapCost(CellState::kTraversable, 1.0f), 0);
+  EXPECT_EQ(cost::toCostmapCost(CellState::kTraversable, 0.0f), 252);
+  EXPECT_EQ(cost::toCostmapCost(CellState::kTraversable, 0.3f), 176);  // round(0.7·252) = 176.4 → 176
+  EXPECT_EQ(cost::toCostmapCost(CellState::kTraversable, NAN), cost::kNoInformation);
+  EXPECT_EQ(cost::toCostmapCost(CellState::kLethal, 0.9f), cost::kLethal);
+  EXPECT_EQ(cost::toCostmapCost(CellState::kTraversable, 0.19f, 0.2f), cost::kLethal);
+  EXPECT_EQ(cost::toCostmapCost(CellState::kTraversable, 0.2f, 0.2f), 202);
+  for (int c = 0; c <= 252; ++c) {
+    // The inverse is exact on every non-lethal cost.
+    EXPECT_EQ(cost::toCostmapCost(CellState::kTraversable, cost::fromCostmapCost(static_cast<std::uint8_t>(c))), c);
+  }
+  EXPECT_TRUE(std::isnan(cost::fromCostmapCost(255)));
+  EXPECT_EQ(cost::fromCostmapCost(254), 0.0f);
+  // Monotone: more traversable never costs more.
+  for (int i = 1; i <= 1000; ++i)
+    EXPECT_LE(cost::toCostmapCost(CellState::kTraversable, i / 1000.0f),
+              cost::toCostmapCost(CellState::kTraversable, (i - 1) / 1000.0f));
+  EXPECT_EQ(cost::toOccupancy(CellState::kTraversable, 1.0f), 0);
+  EXPECT_EQ(cost::toOccupancy(CellState::kLethal, 1.0f), 100);
+  EXPECT_EQ(cost::toOccupancy(CellState::kUnknown, 1.0f), -1);
+}
+
+TEST(Patches, DefaultLayoutIs46By46) {
+  PatchLayout layout(GridGeometry::centered(10.0, 10.0, 0.1));
+  EXPECT_EQ(layout.patchCells(), 10);
+  EXPECT_EQ(layout.strideCells(), 2);
+  EXPECT_EQ(layout.patchesX(), 46);
+  EXPECT_EQ(layout.size(), 2116u);
+  EXPECT_EQ(layout.patchFloats(), 700u);
+  EXPECT_NEAR(layout.center(0).x(), -4.5, 1e-12);
+  EXPECT_NEAR(layout.center(2115).y(), 4.5, 1e-12);
+}
+
+TEST(Patches, BadConfigNamesTheParameter) {
+  const GridGeometry g = GridGeometry::centered(10.0, 10.0, 0.1);
+  auto message = [&](PatchConfig c) {
+    try {
+      PatchLayout l(g, c);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("none");
+  };
+  EXPECT_NE(message({1.05, 0.2}).find("patch_size"), std::string::npos);
+  EXPECT_NE(message({1.0, 0.0}).find("stride"), std::string::npos);
+  EXPECT_NE(message({1.0, -0.2}).find("stride"), std::string::npos);
+  EXPECT_NE(message({20.0, 0.2}).find("larger"), std::string::npos);
+}
+
+TEST(Patches, ExtractionCopiesTheLayersAndMasksUnknown) {
+  const LocalGrid grid = scene();
+  PatchLayout layout(grid.geometry());
+  std::vector<float> patches;
+  extractPatches(grid, layout, patches);
+  ASSERT_EQ(patches.size(), 2116u * 700u);
+  const std::size_t p = 23 * 46 + 17;
+  const int x0 = layout.firstCellX(p), y0 = layout.firstCellY(p);
+  for (int y = 0; y < 10; ++y) {
+    for (int x = 0; x < 10; ++x) {
+      const float* base = patches.data() + p * 700 + y * 10 + x;
+      EXPECT_FLOAT_EQ(base[3 * 100], grid.at(GridLayer::kSlope, x0 + x, y0 + y));
+      EXPECT_FLOAT_EQ(base[0], grid.at(GridLayer::kRed, x0 + x, y0 + y) / 255.0f);
+      EXPECT_FLOAT_EQ(base[6 * 100], 1.0f);
+    }
+  }
+  // The patch over the hole: unknown cells are zero in every channel, mask 0.
+  int ix, iy;
+  ASSERT_TRUE(grid.cellOf(-3.0, -3.0, ix, iy));
+  const std::size_t hole = static_cast<std::size_t>((iy - 4) / 2) * 46 + (ix - 4) / 2;
+  const int hx = ix - layout.firstCellX(hole), hy = iy - layout.firstCellY(hole);
+  for (int c = 0; c < kPatchChannels; ++c) EXPECT_EQ(patches[hole * 700 + c * 100 + hy * 10 + hx], 0.0f);
+  EXPECT_THROW(extractPatches(LocalGrid(GridGeometry::centered(5, 5, 0.1)), layout, patches), std::invalid_argument);
+}
+
+TEST(Patches, AveragingAtOverlapsIsTheMeanOfTheCoveringPatches) {
+  const LocalGrid grid = scene();
+  PatchLayout layout(grid.geometry());
+  std::vector<float> pred(layout.size());
+  for (std::size_t p = 0; p < pred.size(); ++p) pred[p] = static_cast<float>(p % 46) / 45.0f;  // by column
+  TraversabilityGrid out;
+  averagePatchPredictions(grid, layout, pred, ClassMask{}, out);
+  // Cell ix = 20 is covered by patch columns px with 2·px ≤ 20 < 2·px + 10: px = 6..10.
+  int ix, iy;
+  ASSERT_TRUE(grid.cellOf(-2.95, 0.05, ix, iy));
+  ASSERT_EQ(ix, 20);
+  EXPECT_NEAR(out.value(out.index(ix, iy)), (6 + 7 + 8 + 9 + 10) / 5.0f / 45.0f, 1e-6);
+  // A corner cell is covered by one patch only.
+  EXPECT_NEAR(out.value(out.index(0, 50)), 0.0f, 1e-6);
+  EXPECT_NEAR(out.value(out.index(99, 50)), 1.0f, 1e-6);
+  // No points → unknown, whatever the patches say.
+  ASSERT_TRUE(grid.cellOf(-3.0, -3.0, ix, iy));
+  EXPECT_EQ(out.state(out.index(ix, iy)), CellState::kUnknown);
+  EXPECT_THROW(averagePatchPredictions(grid, layout, std::vector<float>(5), ClassMask{}, out), std::invalid_argument);
+}
+
+TEST(Patches, LethalClassesOverridePredictions) {
+  const LocalGrid grid = scene();
+  PatchLayout layout(grid.geometry());
+  TraversabilityGrid out;
+  averagePatchPredictions(grid, layout, std::vector<float>(layout.size(), 0.9f), impassableClassesFromTable(), out);
+  int ix, iy;
+  ASSERT_TRUE(grid.cellOf(2.0, 2.0, ix, iy));
+  EXPECT_EQ(out.state(out.index(ix, iy)), CellState::kLethal);
+  EXPECT_EQ(out.toCostmapCosts()[out.index(ix, iy)], cost::kLethal);
+  ASSERT_TRUE(grid.cellOf(0.0, 0.0, ix, iy));
+  EXPECT_FLOAT_EQ(out.value(out.index(ix, iy)), 0.9f);
+  EXPECT_EQ(out.toCostmapCosts()[out.index(ix, iy)], 25);  // round(0.1·252)
+  const ClassMask only_bush = classMaskFromNames({"bush"});
+  EXPECT_TRUE(only_bush[semantic::kBush]);
+  EXPECT_FALSE(only_bush[semantic::kRock]);
+  EXPECT_THROW(classMaskFromNames({"lava"}), std::invalid_argument);
+}
+
+TEST(Tns, FlatHighRockLethalRampBetweenHoleUnknown) {
+  const LocalGrid grid = scene();
+  TraversabilityGrid out;
+  computeTns(grid, TnsConfig{}, out);
+  auto at = [&](double x, double y) {
+    int ix, iy;
+    EXPECT_TRUE(grid.cellOf(x, y, ix, iy));
+    return out.index(ix, iy);
+  };
+  EXPECT_GT(out.value(at(0.0, 0.0)), 0.95f);
+  EXPECT_EQ(out.state(at(2.0, 2.0)), CellState::kLethal);
+  EXPECT_EQ(out.state(at(-3.0, -3.0)), CellState::kUnknown);
+  const float ramp = out.value(at(4.0, -3.5));  // 20° against a 30° limit
+  EXPECT_GT(ramp, 0.4f);
+  EXPECT_LT(ramp, 0.8f);
+  // High grass looks like a 0.7 m obstacle to geometry: TNS marks it lethal (its known weakness).
+  EXPECT_EQ(out.state(at(-1.5, 1.5)), CellState::kLethal);
+  TnsConfig steep;
+  steep.critical_slope_deg = 15.0;
+  computeTns(grid, steep, out);
+  EXPECT_EQ(out.state(at(4.0, -3.5)), CellState::kLethal);
+  TnsConfig bad;
+  bad.w_step = 0.9;
+  EXPECT_THROW(computeTns(grid, bad, out), std::invalid_argument);
+  bad = TnsConfig{};
+  bad.critical_step = 0.0;
+  EXPECT_THROW(computeTns(grid, bad, out), std::invalid_argument);
+}
+
+TEST(CostmapImage, RainbowEndsAndPng) {
+  const cv::Vec3b red = rainbowColor(0.0f), purple = rainbowColor(1.0f), mid = rainbowColor(0.5f);
+  EXPECT_EQ(red, cv::Vec3b(0, 0, 255));  // BGR
+  EXPECT_GT(purple[0], 200);             // strong blue
+  EXPECT_GT(purple[2], 100);             // and red: purple
+  EXPECT_LT(purple[1], 10);
+  EXPECT_GT(mid[1], 200);                // green in the middle
+  const LocalGrid grid = scene();
+  TraversabilityGrid out;
+  computeTns(grid, TnsConfig{}, out);
+  const std::string path = (std::filesystem::temp_directory_path() / "trav_tns_test.png").string();
+  CostmapImageConfig cfg;
+  cfg.transparent_unknown = true;
+  cfg.title = "TNS";
+  writeTraversabilityPng(out, path, cfg);
+  const cv::Mat img = cv::imread(path, cv::IMREAD_UNCHANGED);
+  ASSERT_FALSE(img.empty());
+  EXPECT_EQ(img.channels(), 4);
+  EXPECT_EQ(img.cols, 400);
+  EXPECT_THROW(writeTraversabilityPng(out, "/nonexistent-dir/x.png"), std::runtime_error);
+}
