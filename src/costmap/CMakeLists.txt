@@ -3,7 +3,8 @@
 add_library(trav_costmap_costmap
   traversability_grid.cpp
   patches.cpp
-  tns.cpp)
+  tns.cpp
+  pipeline.cpp)
 add_library(trav_costmap::costmap ALIAS trav_costmap_costmap)
 set_target_properties(trav_costmap_costmap PROPERTIES EXPORT_NAME costmap)
 target_link_libraries(trav_costmap_costmap PUBLIC trav_costmap_core)

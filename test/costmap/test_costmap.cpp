@@ -10,6 +10,7 @@
 #include "trav_costmap/core/semantic_classes.hpp"
 #include "trav_costmap/costmap/cost_conversion.hpp"
 #include "trav_costmap/costmap/patches.hpp"
+#include "trav_costmap/costmap/pipeline.hpp"
 #include "trav_costmap/costmap/tns.hpp"
 #include "trav_costmap/costmap/traversability_grid.hpp"
 
@@ -214,4 +215,27 @@ TEST(CostmapImage, RainbowEndsAndPng) {
   EXPECT_EQ(img.channels(), 4);
   EXPECT_EQ(img.cols, 400);
   EXPECT_THROW(writeTraversabilityPng(out, "/nonexistent-dir/x.png"), std::runtime_error);
+}
+
+TEST(Pipeline, TnsEndToEndOnASyntheticFrame) {
+  CostmapPipeline pipeline(PipelineConfig{}, std::make_unique<TnsMethod>());
+  SemanticCloud cloud;
+  for (double x = -4.975; x < 5.0; x += 0.05)
+    for (double y = -4.975; y < 0.0; y += 0.05) cloud.push_back(point(x, y, 0.0, semantic::kGround));
+  cloud.push_back(point(1.0, -1.0, 0.1, semantic::kTrunk));
+  for (int i = 0; i < 30; ++i) cloud.push_back(point(1.02, -1.02, 0.05 * i, semantic::kTrunk));
+  const TraversabilityGrid& out = pipeline.update(cloud, {0.5, 0.0});
+  EXPECT_EQ(out.numKnown(), 100u * 50u);  // the right half (y < 0) was seen
+  // The trunk's cell, and the cells whose window or neighbourhood sees the trunk's height (the
+  // 5 × 5 window around it), are lethal; nothing further away.
+  EXPECT_EQ(out.numLethal(), 25u);
+  int ix, iy;
+  ASSERT_TRUE(pipeline.grid().cellOf(1.02, -1.02, ix, iy));
+  EXPECT_EQ(out.state(out.index(ix, iy)), CellState::kLethal);
+  EXPECT_EQ(out.state(out.index(ix + 3, iy)), CellState::kTraversable);
+  ASSERT_EQ(pipeline.times().stages.size(), 2u);
+  EXPECT_EQ(pipeline.times().stages[0].first, "grid");
+  EXPECT_NE(pipeline.times().toJson().find("\"tns_ms\""), std::string::npos);
+  EXPECT_EQ(pipeline.gridStats().used_points, cloud.size());
+  EXPECT_THROW(CostmapPipeline(PipelineConfig{}, nullptr), std::invalid_argument);
 }

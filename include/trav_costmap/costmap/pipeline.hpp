@@ -1,0 +1,86 @@
+// The costmap pipeline: cloud (robot frame) → local grid → traversability method → costmap, with a
+// timer per stage. One object serves the layer plugin, the standalone node, the tools and the tests;
+// the method (TNS, or the learned network) is chosen by configuration.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "trav_costmap/core/grid_features.hpp"
+#include "trav_costmap/core/local_grid.hpp"
+#include "trav_costmap/costmap/patches.hpp"
+#include "trav_costmap/costmap/tns.hpp"
+#include "trav_costmap/costmap/traversability_grid.hpp"
+
+namespace trav_costmap {
+
+/// The robot's motion, the network's second input.
+struct Velocity {
+  double v = 0.0;      ///< ‖(v_x, v_y)‖ [m/s]
+  double omega = 0.0;  ///< yaw rate [rad/s]
+};
+
+/// Wall time of each stage of one update [ms], in order.
+struct StageTimes {
+  std::vector<std::pair<std::string, double>> stages;
+  void clear() { stages.clear(); }
+  void add(std::string name, double ms) { stages.emplace_back(std::move(name), ms); }
+  double total() const;
+  /// {"<stage>_ms": ..., "total_ms": ...}
+  std::string toJson() const;
+};
+
+/// Turns a LocalGrid into a TraversabilityGrid of the same geometry.
+class TraversabilityMethod {
+ public:
+  virtual ~TraversabilityMethod() = default;
+  virtual std::string name() const = 0;
+  /// Adds its own stages to `times`. @throw std::invalid_argument on inputs it cannot use.
+  virtual void predict(const LocalGrid& grid, const Velocity& velocity, TraversabilityGrid& out,
+                       StageTimes& times) = 0;
+};
+
+/// The TNS baseline as a method.
+class TnsMethod : public TraversabilityMethod {
+ public:
+  explicit TnsMethod(const TnsConfig& config = {});
+  std::string name() const override { return "tns"; }
+  void predict(const LocalGrid& grid, const Velocity& velocity, TraversabilityGrid& out, StageTimes& times) override;
+
+ private:
+  TnsConfig config_;
+};
+
+struct PipelineConfig {
+  GridGeometry geometry = GridGeometry::centered(10.0, 10.0, 0.1);
+  GridFeatureConfig features;
+};
+
+class CostmapPipeline {
+ public:
+  /// @throw std::invalid_argument for an invalid config or a null method.
+  CostmapPipeline(const PipelineConfig& config, std::unique_ptr<TraversabilityMethod> method);
+
+  /// One update; the result stays valid until the next call.
+  const TraversabilityGrid& update(const SemanticCloud& cloud_in_robot_frame, const Velocity& velocity);
+
+  const PipelineConfig& config() const { return config_; }
+  TraversabilityMethod& method() { return *method_; }
+  const LocalGrid& grid() const { return grid_; }
+  const GridStats& gridStats() const { return stats_; }
+  const StageTimes& times() const { return times_; }
+  const TraversabilityGrid& result() const { return result_; }
+
+ private:
+  PipelineConfig config_;
+  std::unique_ptr<TraversabilityMethod> method_;
+  GridFeatureExtractor extractor_;
+  LocalGrid grid_;
+  GridStats stats_;
+  StageTimes times_;
+  TraversabilityGrid result_;
+};
+
+}  // namespace trav_costmap
