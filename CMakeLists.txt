@@ -31,7 +31,7 @@ find_package(PCL 1.10 REQUIRED COMPONENTS common octree)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 
 # --- ROS (optional) --------------------------------------------------------------------------------
-set(TRAV_ROS_COMPONENTS roscpp sensor_msgs)
+set(TRAV_ROS_COMPONENTS roscpp roslib sensor_msgs nav_msgs std_msgs geometry_msgs tf2 tf2_ros tf2_eigen)
 set(TRAV_HAVE_ROS OFF)
 if(TRAV_COSTMAP_WITH_ROS)
   find_package(catkin QUIET COMPONENTS ${TRAV_ROS_COMPONENTS})
@@ -39,7 +39,7 @@ if(TRAV_COSTMAP_WITH_ROS)
     set(TRAV_HAVE_ROS ON)
     catkin_package(
       INCLUDE_DIRS include
-      LIBRARIES trav_costmap_core trav_costmap_ros
+      LIBRARIES trav_costmap_core trav_costmap_costmap trav_costmap_ros
       CATKIN_DEPENDS ${TRAV_ROS_COMPONENTS}
       DEPENDS EIGEN3 PCL OpenCV)
   else()

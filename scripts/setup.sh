@@ -22,6 +22,8 @@ ros_pkgs=(
   libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev ros-nav-msgs ros-sensor-msgs
   libmessage-filters-dev libimage-transport-dev libcv-bridge-dev libnodelet-dev liburdf-dev
   librostest-dev python3-rostest python3-roslaunch ros-robot-state-publisher
+  python3-rospy python3-std-msgs python3-geometry-msgs python3-sensor-msgs python3-nav-msgs
+  python3-tf2-msgs python3-tf2-ros
 )
 py_pkgs=(python3-numpy python3-matplotlib python3-tqdm python3-torch)
 

@@ -56,3 +56,11 @@ set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRES
 
 trav_add_gtest(test_costmap costmap/test_costmap.cpp)
 target_link_libraries(test_costmap PRIVATE trav_costmap_costmap)
+
+# rostest: the standalone node with a real roscore (rostest starts it).
+if(TRAV_HAVE_ROS)
+  add_test(NAME rostest_traversability_node
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/run_rostest.sh ${CATKIN_DEVEL_PREFIX}
+            ${CMAKE_CURRENT_SOURCE_DIR}/ros/traversability_node.test)
+  set_tests_properties(rostest_traversability_node PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
+endif()

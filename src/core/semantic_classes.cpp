@@ -39,4 +39,11 @@ std::uint32_t packedColor(std::uint32_t id) {
   return (static_cast<std::uint32_t>(c.r) << 16) | (static_cast<std::uint32_t>(c.g) << 8) | c.b;
 }
 
+std::optional<std::uint8_t> classFromDisplayColor(std::uint32_t rgb) {
+  for (const auto& c : kSemanticClasses) {
+    if (packedColor(c.id) == (rgb & 0x00ffffffu)) return c.id;
+  }
+  return std::nullopt;
+}
+
 }  // namespace trav_costmap

@@ -4,7 +4,8 @@ add_library(trav_costmap_costmap
   traversability_grid.cpp
   patches.cpp
   tns.cpp
-  pipeline.cpp)
+  pipeline.cpp
+  methods.cpp)
 add_library(trav_costmap::costmap ALIAS trav_costmap_costmap)
 set_target_properties(trav_costmap_costmap PROPERTIES EXPORT_NAME costmap)
 target_link_libraries(trav_costmap_costmap PUBLIC trav_costmap_core)

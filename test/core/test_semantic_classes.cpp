@@ -54,3 +54,8 @@ TEST(SemanticClasses, LookupByNameAndBadIds) {
     EXPECT_NE(std::string(e.what()).find("42"), std::string::npos);
   }
 }
+
+TEST(SemanticClasses, ClassFromDisplayColour) {
+  for (const auto& c : kSemanticClasses) EXPECT_EQ(classFromDisplayColor(packedColor(c.id) | 0xff000000u), c.id);
+  EXPECT_FALSE(classFromDisplayColor(0x00123456u).has_value());
+}

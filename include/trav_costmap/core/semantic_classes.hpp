@@ -97,4 +97,9 @@ std::optional<float> groundTruthTraversability(std::uint32_t id);
 /// Packs a class's display colour the way PCL stores `rgb` (0x00RRGGBB).
 std::uint32_t packedColor(std::uint32_t id);
 
+/// The class whose display colour is exactly `rgb` (0x00RRGGBB; the alpha byte is ignored), or
+/// std::nullopt. Recovers the classes of a segmented cloud that lost its label field; black is
+/// "unknown".
+std::optional<std::uint8_t> classFromDisplayColor(std::uint32_t rgb);
+
 }  // namespace trav_costmap

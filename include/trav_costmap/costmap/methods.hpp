@@ -1,0 +1,27 @@
+// Choosing a traversability method by name, for the layer, the node and the tools.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "trav_costmap/costmap/patches.hpp"
+#include "trav_costmap/costmap/pipeline.hpp"
+#include "trav_costmap/costmap/tns.hpp"
+
+namespace trav_costmap {
+
+struct MethodConfig {
+  std::string method = "tns";  ///< "tns" (non-learned baseline) or "network" (the learned CostNet)
+  TnsConfig tns;
+  PatchConfig patches;                             ///< network: patch size and stride
+  ClassMask lethal_classes = impassableClassesFromTable();
+  std::string weights_path;                        ///< network: safetensors weights file
+  int num_threads = 2;                             ///< network: inference threads
+  bool use_lstm = true;                            ///< network: sequence path (false: last step only)
+};
+
+/// @throw std::invalid_argument naming the method or parameter when it cannot be built (an unknown
+///        name, a missing weights file, ...).
+std::unique_ptr<TraversabilityMethod> makeMethod(const MethodConfig& config);
+
+}  // namespace trav_costmap

@@ -1,0 +1,47 @@
+// The gravity-aligned robot frame the pipeline works in, and moving results into a global frame.
+//
+// The grid must be level even when the robot pitches on a slope, so the prediction frame G has the
+// robot's position and yaw in `odom_frame` (whose z axis is up) but no roll or pitch. It is not a tf
+// frame: results carry G's pose in the global frame with them.
+#pragma once
+
+#include <string>
+
+#include <Eigen/Geometry>
+#include <nav_msgs/OccupancyGrid.h>
+#include <ros/time.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <tf2_ros/buffer.h>
+
+#include "trav_costmap/core/local_grid.hpp"
+#include "trav_costmap/core/point_types.hpp"
+#include "trav_costmap/costmap/traversability_grid.hpp"
+
+namespace trav_costmap::ros_glue {
+
+/// Poses needed to predict from one cloud.
+struct PredictionFrames {
+  Eigen::Isometry3d g_from_cloud;   ///< points of the cloud → G
+  Eigen::Isometry3d odom_from_g;    ///< G → odom frame
+};
+
+/// Looks both transforms up at `stamp`. @throw tf2::TransformException (from tf2) on failure.
+PredictionFrames lookupPredictionFrames(const tf2_ros::Buffer& tf, const std::string& cloud_frame,
+                                        const std::string& robot_frame, const std::string& odom_frame,
+                                        const ros::Time& stamp, const ros::Duration& timeout);
+
+/// Level frame with the position and yaw of `pose`.
+Eigen::Isometry3d levelled(const Eigen::Isometry3d& pose);
+
+/// Applies T to every point (in place; NaN points stay NaN).
+void transformCloud(SemanticCloud& cloud, const Eigen::Isometry3f& T);
+
+/// The grid as an OccupancyGrid in `frame` (values 0–100, −1 unknown), rotated by G's yaw.
+void toOccupancyGrid(const TraversabilityGrid& grid, const Eigen::Isometry3d& frame_from_g, const std::string& frame,
+                     const ros::Time& stamp, float lethal_threshold, nav_msgs::OccupancyGrid& msg);
+
+/// Known cells as points (x, y, z = the cell's mean height, intensity = traversability) in `frame`.
+void toCostCloud(const TraversabilityGrid& grid, const LocalGrid& features, const Eigen::Isometry3d& frame_from_g,
+                 const std::string& frame, const ros::Time& stamp, sensor_msgs::PointCloud2& msg);
+
+}  // namespace trav_costmap::ros_glue

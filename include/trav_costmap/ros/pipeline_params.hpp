@@ -1,0 +1,33 @@
+// ROS parameters of the costmap pipeline, shared by the layer plugin and the standalone node, read
+// in one place so both accept the same names, defaults and units (launch_docs/ros.md lists them).
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+#include <ros/node_handle.h>
+
+#include "trav_costmap/costmap/methods.hpp"
+#include "trav_costmap/costmap/pipeline.hpp"
+
+namespace trav_costmap::ros_glue {
+
+struct PipelineParams {
+  PipelineConfig pipeline;
+  MethodConfig method;
+  std::string cloud_topic = "points";   ///< sensor_msgs/PointCloud2: x, y, z, rgb, label
+  std::string odom_topic = "odom";      ///< nav_msgs/Odometry, for (v, ω)
+  std::string robot_frame = "base_link";
+  std::string odom_frame = "odom";      ///< gravity-aligned (z up) frame used to level the robot frame
+  double transform_tolerance = 0.2;     ///< [s] how long to wait for tf
+  std::size_t max_points = 3000000;     ///< larger clouds are decimated (with a warning)
+  float lethal_threshold = 0.0f;        ///< traversability below this is lethal (0 disables)
+  double expected_update_rate = 1.0;    ///< [s] a cloud older than this makes the output stale (0 off)
+};
+
+/// Reads every parameter from `nh` (a private or layer namespace), falling back to the defaults.
+/// @throw std::invalid_argument naming the parameter for invalid values (negative sizes, a patch
+///        that is not a whole number of cells, an unknown class name, an unknown method, ...).
+PipelineParams loadPipelineParams(const ros::NodeHandle& nh);
+
+}  // namespace trav_costmap::ros_glue

@@ -1,0 +1,72 @@
+#include "trav_costmap/ros/pipeline_params.hpp"
+
+#include <stdexcept>
+#include <vector>
+
+#include <ros/package.h>
+
+namespace trav_costmap::ros_glue {
+namespace {
+
+template <typename T>
+T param(const ros::NodeHandle& nh, const std::string& name, const T& fallback) {
+  T v;
+  return nh.getParam(name, v) ? v : fallback;
+}
+
+double positive(const ros::NodeHandle& nh, const std::string& name, double fallback) {
+  const double v = param(nh, name, fallback);
+  if (!(v > 0.0)) {
+    throw std::invalid_argument("parameter " + nh.resolveName(name) + " must be > 0, got " + std::to_string(v));
+  }
+  return v;
+}
+
+}  // namespace
+
+PipelineParams loadPipelineParams(const ros::NodeHandle& nh) {
+  PipelineParams p;
+  p.cloud_topic = param(nh, "cloud_topic", p.cloud_topic);
+  p.odom_topic = param(nh, "odom_topic", p.odom_topic);
+  p.robot_frame = param(nh, "robot_frame", p.robot_frame);
+  p.odom_frame = param(nh, "odom_frame", p.odom_frame);
+  p.transform_tolerance = positive(nh, "transform_tolerance", p.transform_tolerance);
+  const int max_points = param(nh, "max_points", static_cast<int>(p.max_points));
+  if (max_points < 1) throw std::invalid_argument("parameter " + nh.resolveName("max_points") + " must be ≥ 1");
+  p.max_points = static_cast<std::size_t>(max_points);
+  p.lethal_threshold = static_cast<float>(param(nh, "lethal_threshold", static_cast<double>(p.lethal_threshold)));
+  if (!(p.lethal_threshold >= 0.0f && p.lethal_threshold <= 1.0f)) {
+    throw std::invalid_argument("parameter " + nh.resolveName("lethal_threshold") + " must be in [0, 1]");
+  }
+  p.expected_update_rate = param(nh, "expected_update_rate", p.expected_update_rate);
+  if (!(p.expected_update_rate >= 0.0)) {
+    throw std::invalid_argument("parameter " + nh.resolveName("expected_update_rate") + " must be ≥ 0 [s]");
+  }
+
+  const double size = positive(nh, "map_size", 10.0);
+  const double resolution = positive(nh, "resolution", 0.1);
+  p.pipeline.geometry = GridGeometry::centered(size, size, resolution);
+  p.pipeline.geometry.validate();
+  p.pipeline.features.max_height = param(nh, "max_height", p.pipeline.features.max_height);
+  p.pipeline.features.window_size = positive(nh, "normal_window", p.pipeline.features.window_size);
+  p.pipeline.features.validate(resolution);
+
+  p.method.method = param(nh, "method", p.method.method);
+  p.method.patches.patch_size = positive(nh, "patch_size", p.method.patches.patch_size);
+  p.method.patches.stride = positive(nh, "patch_stride", p.method.patches.stride);
+  PatchLayout(p.pipeline.geometry, p.method.patches);  // validates the patch parameters
+  std::vector<std::string> names;
+  if (nh.getParam("impassable_classes", names)) p.method.lethal_classes = classMaskFromNames(names);
+  p.method.num_threads = param(nh, "num_threads", p.method.num_threads);
+  if (p.method.num_threads < 1) throw std::invalid_argument("parameter " + nh.resolveName("num_threads") + " must be ≥ 1");
+  p.method.use_lstm = param(nh, "use_lstm", p.method.use_lstm);
+  const std::string share = ros::package::getPath("trav_costmap");
+  p.method.weights_path = param(nh, "weights_path", share.empty() ? std::string() : share + "/weights/costnet.safetensors");
+  p.method.tns.critical_slope_deg = positive(nh, "tns/critical_slope", p.method.tns.critical_slope_deg);
+  p.method.tns.critical_step = positive(nh, "tns/critical_step", p.method.tns.critical_step);
+  p.method.tns.critical_flatness = positive(nh, "tns/critical_flatness", p.method.tns.critical_flatness);
+  p.method.tns.validate();
+  return p;
+}
+
+}  // namespace trav_costmap::ros_glue
