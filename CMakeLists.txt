@@ -31,12 +31,21 @@ find_package(PCL 1.10 REQUIRED COMPONENTS common octree)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 
 # --- ROS (optional) --------------------------------------------------------------------------------
-set(TRAV_ROS_COMPONENTS roscpp roslib sensor_msgs nav_msgs std_msgs geometry_msgs tf2 tf2_ros tf2_eigen)
+set(TRAV_ROS_COMPONENTS roscpp roslib sensor_msgs nav_msgs std_msgs geometry_msgs tf2 tf2_ros tf2_eigen
+  dynamic_reconfigure)
 set(TRAV_HAVE_ROS OFF)
 if(TRAV_COSTMAP_WITH_ROS)
   find_package(catkin QUIET COMPONENTS ${TRAV_ROS_COMPONENTS})
   if(catkin_FOUND)
     set(TRAV_HAVE_ROS ON)
+    # The layer plugin needs costmap_2d (ROS navigation stack; not packaged by Debian).
+    find_package(costmap_2d QUIET)
+    find_package(pluginlib QUIET)
+    set(TRAV_HAVE_COSTMAP_2D OFF)
+    if(costmap_2d_FOUND AND pluginlib_FOUND)
+      set(TRAV_HAVE_COSTMAP_2D ON)
+    endif()
+    generate_dynamic_reconfigure_options(cfg/TraversabilityLayer.cfg)
     catkin_package(
       INCLUDE_DIRS include
       LIBRARIES trav_costmap_core trav_costmap_costmap trav_costmap_ros
@@ -46,7 +55,7 @@ if(TRAV_COSTMAP_WITH_ROS)
     message(STATUS "trav_costmap: catkin/ROS not found, building the ROS-free core only")
   endif()
 endif()
-message(STATUS "trav_costmap: ROS targets ${TRAV_HAVE_ROS}")
+message(STATUS "trav_costmap: ROS targets ${TRAV_HAVE_ROS}, costmap_2d layer ${TRAV_HAVE_COSTMAP_2D}")
 
 # --- Parts: one CMakeLists per part under src/, then the programs ------------------------------------
 add_subdirectory(src/core)

@@ -23,11 +23,16 @@
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_eigen</depend>
+  <depend>dynamic_reconfigure</depend>
+  <!-- The layer plugin builds where the ROS navigation stack is installed (not packaged by Debian). -->
+  <depend>costmap_2d</depend>
+  <depend>pluginlib</depend>
 
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rospy</test_depend>
 
   <export>
+    <costmap_2d plugin="${prefix}/plugins.xml"/>
   </export>
 </package>

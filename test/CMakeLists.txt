@@ -63,4 +63,16 @@ if(TRAV_HAVE_ROS)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/run_rostest.sh ${CATKIN_DEVEL_PREFIX}
             ${CMAKE_CURRENT_SOURCE_DIR}/ros/traversability_node.test)
   set_tests_properties(rostest_traversability_node PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
+  # The layer inside a real costmap_2d_node, where the navigation stack is installed; reported as
+  # skipped (not passed) elsewhere.
+  if(TRAV_HAVE_COSTMAP_2D)
+    add_test(NAME rostest_costmap_layer
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/run_rostest.sh ${CATKIN_DEVEL_PREFIX}
+              ${CMAKE_CURRENT_SOURCE_DIR}/ros/costmap_layer.test)
+    set_tests_properties(rostest_costmap_layer PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
+  else()
+    add_test(NAME rostest_costmap_layer COMMAND ${CMAKE_COMMAND} -E echo
+      "SKIPPED: costmap_2d (ROS navigation stack) is not installed; the layer plugin was not built")
+    set_tests_properties(rostest_costmap_layer PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED")
+  endif()
 endif()

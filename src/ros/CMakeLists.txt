@@ -19,3 +19,20 @@ install(TARGETS trav_costmap_ros
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(TARGETS traversability_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+# The costmap_2d layer: its logic in one library, the pluginlib registration in another (the one
+# plugins.xml names), so tests can link the layer without pluginlib.
+if(TRAV_HAVE_COSTMAP_2D)
+  add_library(trav_costmap_layer_impl traversability_layer.cpp)
+  target_include_directories(trav_costmap_layer_impl SYSTEM PUBLIC
+    ${costmap_2d_INCLUDE_DIRS} ${pluginlib_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+  target_link_libraries(trav_costmap_layer_impl PUBLIC trav_costmap_ros ${costmap_2d_LIBRARIES})
+  target_compile_options(trav_costmap_layer_impl PRIVATE ${TRAV_WARNINGS})
+  add_dependencies(trav_costmap_layer_impl ${PROJECT_NAME}_gencfg)
+
+  add_library(trav_costmap_layer plugins.cpp)
+  target_link_libraries(trav_costmap_layer PRIVATE trav_costmap_layer_impl ${pluginlib_LIBRARIES})
+  install(TARGETS trav_costmap_layer_impl trav_costmap_layer
+    LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+    ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+endif()

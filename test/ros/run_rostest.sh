@@ -1,11 +1,23 @@
 #!/usr/bin/env bash
 # Runs one rostest launch file against this build's devel space (rostest starts its own roscore).
+# Workspaces already sourced by the caller (for example one with the ROS navigation stack) stay
+# visible after the devel space's setup.
 #   run_rostest.sh DEVEL_DIR TEST_FILE
 set -eo pipefail
 devel=$1
 test_file=$2
 export PATH=/usr/bin:$PATH
+caller_prefix=${CMAKE_PREFIX_PATH:-}
+caller_packages=${ROS_PACKAGE_PATH:-}
+caller_ld=${LD_LIBRARY_PATH:-}
+caller_python=${PYTHONPATH:-}
 # shellcheck disable=SC1091
 source "$devel/setup.bash"
+export CMAKE_PREFIX_PATH=${CMAKE_PREFIX_PATH}${caller_prefix:+:$caller_prefix}
+export ROS_PACKAGE_PATH=${ROS_PACKAGE_PATH}${caller_packages:+:$caller_packages}
+export LD_LIBRARY_PATH=${LD_LIBRARY_PATH:-}${caller_ld:+:$caller_ld}
+export PYTHONPATH=${PYTHONPATH:-}${caller_python:+:$caller_python}
 export ROS_HOME=${ROS_HOME:-$(dirname "$devel")/ros_home}
-exec rostest --text "$test_file"
+export ROS_TEST_RESULTS_DIR=${ROS_TEST_RESULTS_DIR:-$(dirname "$devel")/test_results}
+# Not --text: in that mode rostest reports success whatever the test node found.
+rostest "$test_file"

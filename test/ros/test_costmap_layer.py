@@ -1,0 +1,89 @@
+#!/usr/bin/env python3
+"""rostest client: costmap_2d_node with trav_costmap/TraversabilityLayer publishes the costs the
+layer predicts (trunk lethal, flat ground free, unseen cells unknown), and keeps working after a
+malformed cloud."""
+from __future__ import annotations
+
+import math
+import sys
+import threading
+import time
+import unittest
+
+import numpy as np
+import rospy
+import rostest
+from geometry_msgs.msg import TransformStamped
+from nav_msgs.msg import OccupancyGrid, Odometry
+from tf2_msgs.msg import TFMessage
+
+from test_traversability_node import cloud_msg, ground_with_trunk
+
+
+class CostmapLayerTest(unittest.TestCase):
+    def setUp(self) -> None:
+        rospy.init_node("costmap_layer_test", anonymous=True)
+        self.maps: list[OccupancyGrid] = []
+        rospy.Subscriber("/costmap_node/costmap/costmap", OccupancyGrid, self.maps.append)
+        self.tf_pub = rospy.Publisher("/tf", TFMessage, queue_size=10)
+        self.odom_pub = rospy.Publisher("/odom", Odometry, queue_size=1)
+        from sensor_msgs.msg import PointCloud2
+        self.cloud_pub = rospy.Publisher("/camera/points", PointCloud2, queue_size=1)
+        self.running = True
+        self.tf_thread = threading.Thread(target=self.publish_tf_loop, daemon=True)
+        self.tf_thread.start()
+
+    def tearDown(self) -> None:
+        self.running = False
+
+    def publish_tf_loop(self) -> None:
+        # odom → base_link: robot at (1, 2) facing +y; base_link → camera identity; 20 Hz.
+        while self.running and not rospy.is_shutdown():
+            stamp = rospy.Time.now()
+            a = TransformStamped()
+            a.header.stamp, a.header.frame_id, a.child_frame_id = stamp, "odom", "base_link"
+            a.transform.translation.x, a.transform.translation.y = 1.0, 2.0
+            a.transform.rotation.z, a.transform.rotation.w = math.sin(math.pi / 4), math.cos(math.pi / 4)
+            b = TransformStamped()
+            b.header.stamp, b.header.frame_id, b.child_frame_id = stamp, "base_link", "camera"
+            b.transform.rotation.w = 1.0
+            self.tf_pub.publish(TFMessage([a, b]))
+            odom = Odometry()
+            odom.header.stamp, odom.header.frame_id, odom.child_frame_id = stamp, "odom", "base_link"
+            self.odom_pub.publish(odom)
+            time.sleep(0.05)
+
+    def cell(self, m: OccupancyGrid, x: float, y: float) -> int:
+        ix = int((x - m.info.origin.position.x) / m.info.resolution)
+        iy = int((y - m.info.origin.position.y) / m.info.resolution)
+        return m.data[iy * m.info.width + ix]
+
+    def wait_for(self, predicate, timeout: float = 30.0) -> OccupancyGrid | None:
+        deadline = time.time() + timeout
+        pts = ground_with_trunk()
+        while time.time() < deadline:
+            self.cloud_pub.publish(cloud_msg(pts, rospy.Time.now()))
+            time.sleep(0.4)
+            if self.maps and predicate(self.maps[-1]):
+                return self.maps[-1]
+        return None
+
+    def test_layer_costs(self) -> None:
+        # Robot-frame (x, y) is odom (1 − y, 2 + x).
+        m = self.wait_for(lambda m: self.cell(m, 1.0 - 1.05, 2.0 + 2.05) == 100)
+        self.assertIsNotNone(m, "the trunk never became lethal in the published costmap")
+        self.assertEqual(m.header.frame_id, "odom")
+        self.assertEqual(self.cell(m, 1.0 - 0.0, 2.0 + 3.5), 0)    # flat ground ahead: free
+        self.assertEqual(self.cell(m, 1.0 + 0.0, 2.0 - 2.5), -1)   # behind the robot: never observed
+        data = np.array(m.data)
+        self.assertGreater(np.count_nonzero(data == 0), 1000)
+        # A malformed cloud is ignored; the layer keeps its costs and keeps working.
+        bad = cloud_msg(ground_with_trunk(), rospy.Time.now(), fields=("x", "z", "rgb", "label"))
+        self.cloud_pub.publish(bad)
+        time.sleep(1.0)
+        m = self.wait_for(lambda m: self.cell(m, 1.0 - 1.05, 2.0 + 2.05) == 100, timeout=10)
+        self.assertIsNotNone(m, "costmap_2d_node stopped publishing after a malformed cloud")
+
+
+if __name__ == "__main__":
+    rostest.rosrun("trav_costmap", "costmap_layer_test", CostmapLayerTest, sys.argv)
