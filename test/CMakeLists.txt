@@ -59,16 +59,23 @@ target_link_libraries(test_costmap PRIVATE trav_costmap_costmap)
 
 # rostest: the standalone node with a real roscore (rostest starts it).
 if(TRAV_HAVE_ROS)
+  # Every launch file parses and names nodes that exist in their packages' metadata.
+  file(GLOB TRAV_LAUNCH_FILES ${PROJECT_SOURCE_DIR}/launch_docs/launch/*.launch)
+  foreach(launch ${TRAV_LAUNCH_FILES})
+    get_filename_component(launch_name ${launch} NAME_WE)
+    add_test(NAME launch_${launch_name}
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX} roslaunch --nodes ${launch})
+  endforeach()
   add_test(NAME rostest_traversability_node
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/run_rostest.sh ${CATKIN_DEVEL_PREFIX}
-            ${CMAKE_CURRENT_SOURCE_DIR}/ros/traversability_node.test)
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
+            rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/traversability_node.test)
   set_tests_properties(rostest_traversability_node PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
   # The layer inside a real costmap_2d_node, where the navigation stack is installed; reported as
   # skipped (not passed) elsewhere.
   if(TRAV_HAVE_COSTMAP_2D)
     add_test(NAME rostest_costmap_layer
-      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/run_rostest.sh ${CATKIN_DEVEL_PREFIX}
-              ${CMAKE_CURRENT_SOURCE_DIR}/ros/costmap_layer.test)
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
+              rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/costmap_layer.test)
     set_tests_properties(rostest_costmap_layer PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
   else()
     add_test(NAME rostest_costmap_layer COMMAND ${CMAKE_COMMAND} -E echo

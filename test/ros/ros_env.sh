@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
-# Runs one rostest launch file against this build's devel space (rostest starts its own roscore).
-# Workspaces already sourced by the caller (for example one with the ROS navigation stack) stay
-# visible after the devel space's setup.
-#   run_rostest.sh DEVEL_DIR TEST_FILE
+# Runs a command in this build's ROS environment (devel space). Workspaces already sourced by the
+# caller (for example one with the ROS navigation stack) stay visible after the devel setup.
+#   ros_env.sh DEVEL_DIR COMMAND [ARGS...]
+# rostest runs without --text: in that mode it reports success whatever its test node found.
 set -eo pipefail
 devel=$1
-test_file=$2
+shift
 export PATH=/usr/bin:$PATH
 caller_prefix=${CMAKE_PREFIX_PATH:-}
 caller_packages=${ROS_PACKAGE_PATH:-}
@@ -19,5 +19,4 @@ export LD_LIBRARY_PATH=${LD_LIBRARY_PATH:-}${caller_ld:+:$caller_ld}
 export PYTHONPATH=${PYTHONPATH:-}${caller_python:+:$caller_python}
 export ROS_HOME=${ROS_HOME:-$(dirname "$devel")/ros_home}
 export ROS_TEST_RESULTS_DIR=${ROS_TEST_RESULTS_DIR:-$(dirname "$devel")/test_results}
-# Not --text: in that mode rostest reports success whatever the test node found.
-rostest "$test_file"
+exec "$@"

@@ -1,0 +1,22 @@
+# Parameters of traversability_node, and (under the layer's name) of trav_costmap/TraversabilityLayer.
+# Units in brackets; every value shown is the default.
+robot_frame: base_link          # robot frame of the cloud's prediction (REP-105)
+odom_frame: odom                # gravity-aligned frame (z up) used to level the robot frame
+transform_tolerance: 0.2        # [s] how long to wait for tf
+map_size: 10.0                  # [m] edge of the square local window, centred on the robot
+resolution: 0.1                 # [m] cell edge of the local window
+max_height: 2.0                 # [m] points higher above base_link are ignored (no contact)
+normal_window: 0.5              # [m] edge of the square used for each cell's normal (slope)
+patch_size: 1.0                 # [m] network patch edge (a whole number of cells)
+patch_stride: 0.2               # [m] distance between patch centres (a whole number of cells)
+impassable_classes: [rock, bush, trunk, fallen_trunk]   # cells whose class is one of these are lethal
+lethal_threshold: 0.0           # traversability below this is lethal; 0 disables
+expected_update_rate: 1.0       # [s] a cloud older than this makes the layer not current; 0 disables
+max_points: 3000000             # larger clouds are decimated, with a warning
+num_threads: 2                  # network inference threads
+use_lstm: true                  # network: the sequence path (false: the last step only)
+# weights_path: <package>/weights/costnet.safetensors   # network weights (default: the shipped ones)
+tns:                            # the non-learned baseline
+  critical_slope: 30.0          # [deg] steepest slope the robot climbs
+  critical_step: 0.15           # [m] highest step it climbs
+  critical_flatness: 0.10       # [m] roughest cell it crosses
