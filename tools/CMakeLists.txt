@@ -18,8 +18,9 @@ target_link_libraries(trav_demo PRIVATE trav_costmap_core)
 # trav_bench: one program, one bench_<part>.cpp per part (see bench/bench_registry.hpp).
 add_executable(trav_bench
   bench/bench_main.cpp
-  bench/bench_geometry.cpp)
-target_link_libraries(trav_bench PRIVATE trav_costmap_core)
+  bench/bench_geometry.cpp
+  bench/bench_costmap.cpp)
+target_link_libraries(trav_bench PRIVATE trav_costmap_core trav_costmap_costmap)
 
 set(TRAV_TOOLS trav_demo trav_bench)
 foreach(tool ${TRAV_TOOLS})
