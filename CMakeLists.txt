@@ -60,6 +60,7 @@ message(STATUS "trav_costmap: ROS targets ${TRAV_HAVE_ROS}, costmap_2d layer ${T
 # --- Parts: one CMakeLists per part under src/, then the programs ------------------------------------
 add_subdirectory(src/core)
 add_subdirectory(src/costmap)
+add_subdirectory(src/dataset)
 if(TRAV_HAVE_ROS)
   add_subdirectory(src/ros)
 endif()

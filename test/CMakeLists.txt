@@ -83,3 +83,6 @@ if(TRAV_HAVE_ROS)
     set_tests_properties(rostest_costmap_layer PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED")
   endif()
 endif()
+
+trav_add_gtest(test_dataset dataset/test_dataset_builder.cpp)
+target_link_libraries(test_dataset PRIVATE trav_costmap_dataset)

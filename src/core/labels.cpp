@@ -72,6 +72,28 @@ RiskCalibration calibrateRisk(const std::vector<double>& a_z) {
   return {mu, sigma, n};
 }
 
+RiskCalibration calibrateRiskRobust(const std::vector<double>& a_z) {
+  std::vector<double> v;
+  for (double x : a_z)
+    if (std::isfinite(x)) v.push_back(x);
+  if (v.size() < 2) {
+    throw std::invalid_argument("calibrateRiskRobust: needs at least 2 finite a_z samples of steady motion, got " +
+                                std::to_string(v.size()));
+  }
+  auto median = [](std::vector<double> w) {
+    const std::size_t h = w.size() / 2;
+    std::nth_element(w.begin(), w.begin() + h, w.end());
+    if (w.size() % 2) return w[h];
+    const double hi = w[h];
+    return 0.5 * (hi + *std::max_element(w.begin(), w.begin() + h));
+  };
+  const double mu = median(v);
+  for (double& x : v) x = std::abs(x - mu);
+  const double sigma = 1.482602218505602 * median(v);
+  if (!(sigma > 0.0)) throw std::invalid_argument("calibrateRiskRobust: a_z is constant (σ = 0); is the IMU noise-free?");
+  return {mu, sigma, v.size()};
+}
+
 double riskLevel(double a_z, const RiskCalibration& cal) {
   if (!std::isfinite(a_z)) return kNaN;
   return std::erfc(std::abs(a_z - cal.mu) / (cal.sigma * std::sqrt(2.0)));

@@ -55,6 +55,21 @@ TEST(RiskLabels, OneAtTheMeanAndToZeroFarAway) {
   EXPECT_TRUE(std::isnan(riskLevel(NAN, c)));
 }
 
+TEST(RiskLabels, RobustCalibrationIgnoresAFewRoughMoments) {
+  std::mt19937 rng(8);
+  std::normal_distribution<double> smooth(9.81, 0.05), rough(9.81, 0.8);
+  std::vector<double> a;
+  for (int i = 0; i < 9000; ++i) a.push_back(smooth(rng));
+  for (int i = 0; i < 1000; ++i) a.push_back(rough(rng));  // 10 % taken for steady by mistake
+  const RiskCalibration plain = calibrateRisk(a), robust = calibrateRiskRobust(a);
+  EXPECT_GT(plain.sigma, 0.2);                // the plain fit is ruined
+  EXPECT_NEAR(robust.sigma, 0.05, 0.05 * 0.15);
+  EXPECT_NEAR(robust.mu, 9.81, 0.005);
+  std::vector<double> clean(a.begin(), a.begin() + 9000);
+  EXPECT_NEAR(calibrateRiskRobust(clean).sigma, 0.05, 0.05 * 0.05);  // consistent on Gaussian data
+  EXPECT_THROW(calibrateRiskRobust({1.0, 1.0, 1.0}), std::invalid_argument);
+}
+
 TEST(RiskLabels, CalibrationRejectsTooFewOrConstantSamples) {
   EXPECT_THROW(calibrateRisk({9.81}), std::invalid_argument);
   EXPECT_THROW(calibrateRisk({9.81, NAN, INFINITY}), std::invalid_argument);

@@ -53,6 +53,11 @@ std::vector<bool> steadyMotionMask(const std::vector<MotionSample>& motion,
 /// @throw std::invalid_argument for fewer than 2 finite samples or σ = 0.
 RiskCalibration calibrateRisk(const std::vector<double>& a_z_steady);
 
+/// Robust fit for samples that may hold a few rough moments the odometry took for steady motion:
+/// μ = median, σ = 1.4826 · median |a_z − μ| (the MAD, consistent with σ for Gaussian data).
+/// @throw std::invalid_argument for fewer than 2 finite samples or σ = 0.
+RiskCalibration calibrateRiskRobust(const std::vector<double>& a_z_steady);
+
 /// α = erfc(|a_z − μ| / (σ √2)). Non-finite a_z gives NaN.
 double riskLevel(double a_z, const RiskCalibration& calibration);
 

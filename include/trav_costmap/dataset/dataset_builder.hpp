@@ -1,0 +1,131 @@
+// Training data from drives (paper "Costmap Prediction" and "Training Data"; DESIGN.md 2.1–2.5).
+//
+// Per drive (one trajectory): every cloud goes into a global map of that drive; odometry is sampled
+// every sample_period; at each sample the 1 m × 1 m patch under the robot, aligned with its heading,
+// is cut from the global map and turned into the network's channels exactly as the costmap predictor
+// does (grid features over a window with a margin, so border cells have full normal windows, then
+// the centre patch); the sample carries (v, ω) and both labels:
+//  - ours: the mean risk level α of the five IMU samples nearest the sample's time, with μ and σ of
+//    a_z calibrated on the steady-motion samples (SteadyMotionCriteria: straight, constant speed,
+//    level, judged from odometry) of every drive together, by median and MAD so that a rough stretch
+//    the odometry took for steady motion cannot inflate σ;
+//  - HDIF: the 1–30 Hz band power of a_z over the 1 s window centred on the sample, min–max
+//    normalised over the data set.
+// Sequences: for every sample with T − 1 predecessors in the same drive, the indices of those T
+// consecutive samples, so a trainer runs the CNN once per sample and shares it across sequences.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "trav_costmap/core/global_map.hpp"
+#include "trav_costmap/core/grid_features.hpp"
+#include "trav_costmap/core/labels.hpp"
+#include "trav_costmap/costmap/patches.hpp"
+
+namespace trav_costmap {
+
+struct DatasetConfig {
+  double sample_period = 0.1;      ///< odometry sampling [s]
+  int sequence_length = 5;         ///< T
+  double patch_size = 1.0;         ///< [m]
+  double resolution = 0.1;         ///< [m]
+  GridFeatureConfig features;      ///< normal window, max height (robot frame)
+  double voxel_size = 0.05;        ///< global map voxel [m]
+  int label_imu_samples = 5;       ///< IMU samples averaged into one risk label
+  double imu_max_gap = 0.05;       ///< [s] a sample farther than this from any IMU sample has no label
+  double hdif_window = 1.0;        ///< [s]
+  BandpowerConfig bandpower;
+  SteadyMotionCriteria steady;
+  double min_patch_valid = 0.5;    ///< samples whose patch has fewer known cells (fraction) are dropped
+
+  /// @throw std::invalid_argument naming the parameter.
+  void validate() const;
+};
+
+struct OdometrySample {
+  double t;                   ///< [s]
+  Eigen::Isometry3d pose;     ///< odom ← base_link
+  double v;                   ///< ‖(v_x, v_y)‖ [m/s]
+  double omega;               ///< yaw rate [rad/s]
+};
+
+struct ImuSample {
+  double t;    ///< [s]
+  double a_z;  ///< specific force along body z [m/s²]
+};
+
+/// Why samples were not used, for the summary (nothing is dropped without a count).
+struct DatasetCounts {
+  std::size_t clouds = 0, cloud_points = 0, odometry = 0, imu = 0;
+  std::size_t samples = 0;                   ///< kept
+  std::size_t dropped_no_label = 0;          ///< no IMU sample near (a gap)
+  std::size_t dropped_no_hdif = 0;           ///< not a full 1 s of IMU around it
+  std::size_t dropped_sparse_patch = 0;      ///< too few known cells under the robot
+  std::size_t out_of_order = 0;              ///< odometry or IMU samples older than their predecessor (skipped)
+  std::size_t steady_imu = 0;                ///< IMU samples used to calibrate μ, σ
+};
+
+/// The data set, in memory; `writeDataset` (dataset_io.hpp) stores it.
+struct Dataset {
+  int patch_cells = 10;
+  std::vector<float> patches;               ///< N × 7 × P × P (PatchChannel order)
+  std::vector<float> velocity;              ///< N × 2: v [m/s], ω [rad/s]
+  std::vector<float> label;                 ///< N: mean α (ours)
+  std::vector<float> hdif_bandpower;        ///< N: raw band power [(m/s²)²]
+  std::vector<float> hdif_cost;             ///< N: min–max normalised, clipped (HDIF's label is 1 − this)
+  std::vector<std::int32_t> trajectory;     ///< N: drive index
+  std::vector<float> time;                  ///< N: seconds since the drive's first odometry sample
+  std::vector<std::int32_t> sequences;      ///< M × T sample indices
+  std::vector<std::string> trajectory_names;
+  RiskCalibration calibration;
+  HdifNormalization hdif_normalization;
+  DatasetCounts counts;
+  std::size_t size() const { return label.size(); }
+};
+
+class DatasetBuilder {
+ public:
+  /// @throw std::invalid_argument for an invalid config.
+  explicit DatasetBuilder(const DatasetConfig& config = {});
+
+  /// Starts a new drive (its own global map and time base).
+  void beginTrajectory(const std::string& name);
+  /// A cloud with the pose of its frame in odom (points in the cloud's own frame).
+  void addCloud(const SemanticCloud& cloud, const Eigen::Isometry3d& odom_from_cloud);
+  void addOdometry(const OdometrySample& sample);
+  void addImu(const ImuSample& sample);
+  /// Cuts the drive's samples (patches, velocities, raw IMU windows). Called by beginTrajectory and
+  /// finish for the open drive.
+  void endTrajectory();
+
+  /// Calibrates, labels every drive, builds sequences. @throw std::invalid_argument when no
+  /// steady motion was found to calibrate on (the message says what was searched).
+  Dataset finish();
+
+  const DatasetConfig& config() const { return config_; }
+
+ private:
+  struct Pending {  // a sample waiting for its labels
+    float t;
+    double t_abs;
+    int trajectory;
+  };
+  struct Drive {
+    std::vector<ImuSample> imu;
+    std::vector<MotionSample> motion;
+  };
+  DatasetConfig config_;
+  Dataset data_;
+  std::vector<Pending> pending_;
+  std::vector<Drive> drives_;
+  bool open_ = false;
+  GlobalMap map_;
+  std::vector<OdometrySample> odom_;
+  std::vector<ImuSample> imu_;
+};
+
+}  // namespace trav_costmap

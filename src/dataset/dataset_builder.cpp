@@ -1,0 +1,244 @@
+#include "trav_costmap/dataset/dataset_builder.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace trav_costmap {
+namespace {
+
+Eigen::Isometry3d levelled(const Eigen::Isometry3d& pose) {
+  const Eigen::Vector3d x = pose.linear().col(0);
+  Eigen::Isometry3d g = Eigen::Isometry3d::Identity();
+  g.translation() = pose.translation();
+  g.linear() = Eigen::AngleAxisd(std::atan2(x.y(), x.x()), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return g;
+}
+
+double median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+void DatasetConfig::validate() const {
+  auto positive = [](double v, const char* name) {
+    if (!(v > 0.0) || !std::isfinite(v)) throw std::invalid_argument(std::string("DatasetConfig: ") + name + " must be > 0");
+  };
+  positive(sample_period, "sample_period");
+  positive(patch_size, "patch_size");
+  positive(resolution, "resolution");
+  positive(voxel_size, "voxel_size");
+  positive(hdif_window, "hdif_window");
+  positive(imu_max_gap, "imu_max_gap");
+  if (sequence_length < 1) throw std::invalid_argument("DatasetConfig: sequence_length must be ≥ 1");
+  if (label_imu_samples < 1) throw std::invalid_argument("DatasetConfig: label_imu_samples must be ≥ 1");
+  if (!(min_patch_valid >= 0.0 && min_patch_valid <= 1.0))
+    throw std::invalid_argument("DatasetConfig: min_patch_valid must be in [0, 1]");
+  features.validate(resolution);
+}
+
+DatasetBuilder::DatasetBuilder(const DatasetConfig& config) : config_(config), map_([&] {
+  config.validate();
+  GlobalMapConfig m;
+  m.voxel_size = config.voxel_size;
+  return m;
+}()) {
+  data_.patch_cells = static_cast<int>(std::lround(config_.patch_size / config_.resolution));
+}
+
+void DatasetBuilder::beginTrajectory(const std::string& name) {
+  if (open_) endTrajectory();
+  data_.trajectory_names.push_back(name);
+  drives_.emplace_back();
+  map_.clear();
+  odom_.clear();
+  imu_.clear();
+  open_ = true;
+}
+
+void DatasetBuilder::addCloud(const SemanticCloud& cloud, const Eigen::Isometry3d& odom_from_cloud) {
+  if (!open_) beginTrajectory("drive" + std::to_string(drives_.size()));
+  data_.counts.clouds++;
+  data_.counts.cloud_points += map_.insert(cloud, odom_from_cloud);
+}
+
+void DatasetBuilder::addOdometry(const OdometrySample& s) {
+  if (!open_) beginTrajectory("drive" + std::to_string(drives_.size()));
+  if (!odom_.empty() && !(s.t > odom_.back().t)) {
+    data_.counts.out_of_order++;
+    return;
+  }
+  data_.counts.odometry++;
+  odom_.push_back(s);
+}
+
+void DatasetBuilder::addImu(const ImuSample& s) {
+  if (!open_) beginTrajectory("drive" + std::to_string(drives_.size()));
+  if (!imu_.empty() && !(s.t > imu_.back().t)) {
+    data_.counts.out_of_order++;
+    return;
+  }
+  data_.counts.imu++;
+  imu_.push_back(s);
+}
+
+void DatasetBuilder::endTrajectory() {
+  if (!open_) return;
+  open_ = false;
+  const int traj = static_cast<int>(drives_.size()) - 1;
+  Drive& drive = drives_.back();
+  drive.imu = imu_;
+  for (const auto& o : odom_) {
+    const Eigen::Matrix3d R = o.pose.linear();
+    drive.motion.push_back({o.t, o.v, o.omega, std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0))});
+  }
+  if (odom_.empty()) return;
+
+  // The grid around the patch: one normal half-window of margin on each side, so every patch cell
+  // has the full window it has inside the 10 m local grid at prediction time.
+  const double res = config_.resolution;
+  const int k = config_.features.halfWindowCells(res);
+  const double margin = k * res;
+  const GridGeometry geometry = GridGeometry::centered(config_.patch_size + 2 * margin, config_.patch_size + 2 * margin, res);
+  PatchConfig pc;
+  pc.patch_size = config_.patch_size;
+  pc.stride = k > 0 ? margin : res;
+  const PatchLayout layout(geometry, pc);
+  const std::size_t centre = layout.size() / 2;  // 3 × 3 patches (or 1): the middle one
+  GridFeatureExtractor extractor(geometry, config_.features);
+  LocalGrid grid(geometry);
+  std::vector<float> patches;
+  const std::size_t floats = layout.patchFloats();
+  const std::size_t plane = static_cast<std::size_t>(layout.patchCells()) * layout.patchCells();
+  const double reach = (0.5 * geometry.size_x) * std::sqrt(2.0) + config_.voxel_size;
+
+  const double t0 = odom_.front().t;
+  std::size_t j = 0;
+  SemanticCloud local;
+  for (double t = t0; t <= odom_.back().t + 1e-9; t += config_.sample_period) {
+    while (j + 1 < odom_.size() && std::abs(odom_[j + 1].t - t) <= std::abs(odom_[j].t - t)) ++j;
+    const OdometrySample& o = odom_[j];
+    const Eigen::Isometry3d g = levelled(o.pose);
+    const Eigen::Vector3d c = o.pose.translation();
+    const SemanticCloud box = map_.queryBox(c - Eigen::Vector3d(reach, reach, 20.0), c + Eigen::Vector3d(reach, reach, 20.0));
+    local.clear();
+    const Eigen::Isometry3f g_inv = g.inverse().cast<float>();
+    for (auto p : box) {
+      p.getVector3fMap() = g_inv * p.getVector3fMap();
+      local.push_back(p);
+    }
+    extractor.compute(local, grid);
+    extractPatches(grid, layout, patches);
+    const float* patch = patches.data() + centre * floats;
+    double valid = 0.0;
+    for (std::size_t i = 0; i < plane; ++i) valid += patch[static_cast<int>(PatchChannel::kValid) * plane + i];
+    if (valid < config_.min_patch_valid * plane) {
+      data_.counts.dropped_sparse_patch++;
+      continue;
+    }
+    data_.patches.insert(data_.patches.end(), patch, patch + floats);
+    data_.velocity.push_back(static_cast<float>(o.v));
+    data_.velocity.push_back(static_cast<float>(o.omega));
+    data_.trajectory.push_back(traj);
+    data_.time.push_back(static_cast<float>(t - t0));
+    pending_.push_back({static_cast<float>(t - t0), t, traj});
+  }
+}
+
+Dataset DatasetBuilder::finish() {
+  if (open_) endTrajectory();
+  // μ and σ from the IMU samples taken during steady motion, over every drive.
+  std::vector<double> steady_az;
+  for (const Drive& d : drives_) {
+    if (d.motion.empty()) continue;
+    const std::vector<bool> steady = steadyMotionMask(d.motion, config_.steady);
+    std::size_t m = 0;
+    for (const ImuSample& s : d.imu) {
+      while (m + 1 < d.motion.size() && std::abs(d.motion[m + 1].t - s.t) <= std::abs(d.motion[m].t - s.t)) ++m;
+      if (steady[m] && std::abs(d.motion[m].t - s.t) < 0.1) steady_az.push_back(s.a_z);
+    }
+  }
+  if (steady_az.size() < 2) {
+    throw std::invalid_argument(
+        "DatasetBuilder: found no steady motion to calibrate the IMU on (straight, constant speed ≥ " +
+        std::to_string(config_.steady.min_speed) + " m/s for " + std::to_string(config_.steady.window) +
+        " s on level ground); record such a segment in at least one drive");
+  }
+  data_.counts.steady_imu = steady_az.size();
+  data_.calibration = calibrateRiskRobust(steady_az);
+
+  // Labels per sample; samples without them are dropped (and counted).
+  std::vector<std::vector<double>> imu_t(drives_.size()), alpha(drives_.size());
+  std::vector<double> rate(drives_.size(), 0.0);
+  for (std::size_t d = 0; d < drives_.size(); ++d) {
+    std::vector<double> az, dt;
+    for (std::size_t i = 0; i < drives_[d].imu.size(); ++i) {
+      imu_t[d].push_back(drives_[d].imu[i].t);
+      az.push_back(drives_[d].imu[i].a_z);
+      if (i > 0) dt.push_back(drives_[d].imu[i].t - drives_[d].imu[i - 1].t);
+    }
+    alpha[d] = riskLevels(az, data_.calibration);
+    if (!dt.empty()) rate[d] = 1.0 / median(dt);
+  }
+  Dataset out;
+  out.patch_cells = data_.patch_cells;
+  out.trajectory_names = data_.trajectory_names;
+  out.calibration = data_.calibration;
+  out.counts = data_.counts;
+  const std::size_t floats = data_.patches.size() / std::max<std::size_t>(1, pending_.size());
+  std::vector<double> bandpowers;
+  for (std::size_t i = 0; i < pending_.size(); ++i) {
+    const Pending& p = pending_[i];
+    const auto& t = imu_t[p.trajectory];
+    const double label = riskLabelAt(t, alpha[p.trajectory], p.t_abs, static_cast<std::size_t>(config_.label_imu_samples),
+                                     config_.imu_max_gap);
+    if (std::isnan(label)) {
+      out.counts.dropped_no_label++;
+      continue;
+    }
+    const auto lo = std::lower_bound(t.begin(), t.end(), p.t_abs - 0.5 * config_.hdif_window);
+    const auto hi = std::upper_bound(t.begin(), t.end(), p.t_abs + 0.5 * config_.hdif_window);
+    const double expected = config_.hdif_window * rate[p.trajectory];
+    double bandpower = NAN;
+    if (rate[p.trajectory] > 0.0 && (hi - lo) >= 0.9 * expected) {
+      std::vector<double> window;
+      for (auto it = lo; it != hi; ++it) window.push_back(drives_[p.trajectory].imu[it - t.begin()].a_z);
+      try {
+        bandpower = welchBandpower(window, rate[p.trajectory], config_.bandpower);
+      } catch (const std::invalid_argument&) {
+        bandpower = NAN;
+      }
+    }
+    if (std::isnan(bandpower)) {
+      out.counts.dropped_no_hdif++;
+      continue;
+    }
+    out.patches.insert(out.patches.end(), data_.patches.begin() + i * floats, data_.patches.begin() + (i + 1) * floats);
+    out.velocity.push_back(data_.velocity[2 * i]);
+    out.velocity.push_back(data_.velocity[2 * i + 1]);
+    out.label.push_back(static_cast<float>(label));
+    out.hdif_bandpower.push_back(static_cast<float>(bandpower));
+    out.trajectory.push_back(p.trajectory);
+    out.time.push_back(p.t);
+    bandpowers.push_back(bandpower);
+  }
+  out.counts.samples = out.size();
+  if (!bandpowers.empty()) {
+    out.hdif_normalization = HdifNormalization::fit(bandpowers);
+    for (double b : bandpowers) out.hdif_cost.push_back(static_cast<float>(out.hdif_normalization.cost(b)));
+  }
+  // Sequences of T consecutive samples of one drive (no dropped sample inside).
+  const int T = config_.sequence_length;
+  for (std::size_t i = static_cast<std::size_t>(T) - 1; i < out.size(); ++i) {
+    const std::size_t first = i + 1 - T;
+    if (out.trajectory[first] != out.trajectory[i]) continue;
+    if (std::abs((out.time[i] - out.time[first]) - (T - 1) * config_.sample_period) > 0.5 * config_.sample_period) continue;
+    for (std::size_t s = first; s <= i; ++s) out.sequences.push_back(static_cast<std::int32_t>(s));
+  }
+  return out;
+}
+
+}  // namespace trav_costmap
