@@ -1,0 +1,1 @@
+"""trav_costmap: Python side of the traversability costmap (model, export, training tools)."""
