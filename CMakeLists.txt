@@ -19,6 +19,13 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(TRAV_COSTMAP_WITH_ROS "Build the ROS targets when catkin and the ROS packages are found" ON)
 option(TRAV_COSTMAP_BUILD_TESTS "Build the gtest suite" ON)
+# OFF: a portable binary (the compiler's default x86-64 baseline). ON: every target is compiled for
+# this machine's instruction set (Eigen then vectorises with AVX2/AVX-512; see launch_docs/inference.md).
+option(TRAV_COSTMAP_NATIVE "Compile for this machine's CPU (-march=native); the binaries will not run on older CPUs" OFF)
+if(TRAV_COSTMAP_NATIVE)
+  # Project-wide, so every translation unit agrees on Eigen's alignment and packet size.
+  add_compile_options(-march=native)
+endif()
 
 include(GNUInstallDirs)
 
@@ -50,6 +57,7 @@ message(STATUS "trav_costmap: ROS targets ${TRAV_HAVE_ROS}")
 
 # --- Parts: one CMakeLists per part under src/, then the programs ------------------------------------
 add_subdirectory(src/core)
+add_subdirectory(src/nn)
 if(TRAV_HAVE_ROS)
   add_subdirectory(src/ros)
 endif()

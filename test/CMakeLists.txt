@@ -52,3 +52,13 @@ add_test(NAME install_consumer
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer.cmake)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "consumer: ok")
+
+# --- nn: the inference engine (parity with PyTorch on committed fixtures, bad input, fuzzing) -------
+trav_add_gtest(test_nn
+  nn/test_safetensors.cpp
+  nn/test_layers.cpp
+  nn/test_cost_net.cpp
+  nn/test_bad_input.cpp)
+target_link_libraries(test_nn PRIVATE trav_costmap_nn)
+trav_add_gtest(test_nn_fuzz nn/test_fuzz_safetensors.cpp)
+target_link_libraries(test_nn_fuzz PRIVATE trav_costmap_nn)

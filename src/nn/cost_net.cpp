@@ -1,0 +1,515 @@
+// CostNet in C++: weights loading with full shape checks, batch-norm folding, the batched trunk run
+// in chunks of patches on a thread pool, and the per-frame velocity / per-output LSTM stages.
+#include "trav_costmap/nn/cost_net.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
+#include <stdexcept>
+
+#include "thread_pool.hpp"
+#include "trav_costmap/nn/layers.hpp"
+
+namespace trav_costmap::nn {
+
+namespace {
+
+using Eigen::Index;
+using json = nlohmann::json;
+using CMap = Eigen::Map<const Eigen::MatrixXf>;
+using MMap = Eigen::Map<Eigen::MatrixXf>;
+
+constexpr const char* kArchitecture = "trav_costmap.CostNet";
+constexpr int kFormatVersion = 1;
+/// Patches per trunk task. 64 keeps a task's activations and gathered columns (< 1 MB at width 64)
+/// in the L2 cache while giving the GEMMs enough columns.
+constexpr int kChunk = 64;
+/// Sequences per LSTM task.
+constexpr int kSeqChunk = 128;
+constexpr double kTwoPi = 6.283185307179586476925286766559;
+
+template <typename T>
+T getKey(const json& j, const char* key, const std::string& origin) {
+  const auto it = j.find(key);
+  if (it == j.end()) throw WeightsError(origin + ": config has no '" + key + "'");
+  try {
+    return it->get<T>();
+  } catch (const std::exception& e) {
+    throw WeightsError(origin + ": config '" + key + "' has the wrong type: " + e.what());
+  }
+}
+
+}  // namespace
+
+CostNetConfig CostNetConfig::fromJson(const std::string& text, const std::string& origin) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const std::exception& e) {
+    throw WeightsError(origin + ": config is not valid JSON: " + e.what());
+  }
+  if (!j.is_object()) throw WeightsError(origin + ": config is not a JSON object");
+  static const std::set<std::string> kKeys = {"in_channels", "patch_size", "trunk_width", "fourier_m", "fourier_sigma",
+                                              "velocity_scale", "use_omega", "mlp_widths", "use_lstm", "lstm_hidden",
+                                              "seq_len", "input_mean", "input_std", "bn_eps"};
+  for (auto it = j.begin(); it != j.end(); ++it)
+    if (!kKeys.count(it.key())) throw WeightsError(origin + ": config has unknown key '" + it.key() + "' (newer format?)");
+  CostNetConfig c;
+  c.in_channels = getKey<int>(j, "in_channels", origin);
+  c.patch_size = getKey<int>(j, "patch_size", origin);
+  c.trunk_width = getKey<int>(j, "trunk_width", origin);
+  c.fourier_m = getKey<int>(j, "fourier_m", origin);
+  c.fourier_sigma = getKey<double>(j, "fourier_sigma", origin);
+  const auto vs = getKey<std::vector<double>>(j, "velocity_scale", origin);
+  c.use_omega = getKey<bool>(j, "use_omega", origin);
+  c.mlp_widths = getKey<std::vector<int>>(j, "mlp_widths", origin);
+  c.use_lstm = getKey<bool>(j, "use_lstm", origin);
+  c.lstm_hidden = getKey<int>(j, "lstm_hidden", origin);
+  c.seq_len = getKey<int>(j, "seq_len", origin);
+  c.input_mean = getKey<std::vector<float>>(j, "input_mean", origin);
+  c.input_std = getKey<std::vector<float>>(j, "input_std", origin);
+  c.bn_eps = getKey<double>(j, "bn_eps", origin);
+  auto bad = [&](const std::string& what) { throw WeightsError(origin + ": config: " + what); };
+  // Bounds keep a hostile config from requesting absurd buffers.
+  if (c.in_channels < 1 || c.in_channels > 1024) bad("in_channels must be in [1, 1024]");
+  if (c.patch_size < 1 || c.patch_size > 256) bad("patch_size must be in [1, 256]");
+  if (c.trunk_width < 1 || c.trunk_width > 1024) bad("trunk_width must be in [1, 1024]");
+  if (c.fourier_m < 1 || c.fourier_m > 4096) bad("fourier_m must be in [1, 4096]");
+  if (vs.size() != 2 || !(vs[0] > 0) || !(vs[1] > 0)) bad("velocity_scale needs two positive values");
+  c.velocity_scale[0] = vs[0];
+  c.velocity_scale[1] = vs[1];
+  if (c.mlp_widths.empty()) bad("mlp_widths is empty");
+  for (int w : c.mlp_widths)
+    if (w < 1 || w > 65536) bad("mlp_widths entries must be in [1, 65536]");
+  if (c.lstm_hidden < 1 || c.lstm_hidden > 65536) bad("lstm_hidden must be in [1, 65536]");
+  if (c.seq_len < 1) bad("seq_len must be >= 1");
+  if (c.input_mean.size() != static_cast<std::size_t>(c.in_channels) || c.input_std.size() != c.input_mean.size())
+    bad("input_mean and input_std need in_channels values");
+  for (float s : c.input_std)
+    if (!(s > 0) || !std::isfinite(s)) bad("input_std values must be positive");
+  for (float m : c.input_mean)
+    if (!std::isfinite(m)) bad("input_mean values must be finite");
+  if (!(c.bn_eps >= 0)) bad("bn_eps must be >= 0");
+  return c;
+}
+
+std::string CostNetConfig::toJson() const {
+  json j = {{"in_channels", in_channels}, {"patch_size", patch_size}, {"trunk_width", trunk_width},
+            {"fourier_m", fourier_m}, {"fourier_sigma", fourier_sigma},
+            {"velocity_scale", {velocity_scale[0], velocity_scale[1]}}, {"use_omega", use_omega},
+            {"mlp_widths", mlp_widths}, {"use_lstm", use_lstm}, {"lstm_hidden", lstm_hidden}, {"seq_len", seq_len},
+            {"input_mean", input_mean}, {"input_std", input_std}, {"bn_eps", bn_eps}};
+  return j.dump();
+}
+
+struct CostNet::Impl {
+  struct Block {
+    Conv2d conv1, conv2;
+    std::optional<Conv2d> down;
+  };
+  /// Per-thread scratch of one trunk task.
+  struct Workspace {
+    std::vector<float> x, t, d, y, col;
+    Eigen::MatrixXf gates, h, c;
+  };
+
+  CostNetConfig cfg;
+  std::string origin;
+  std::optional<Conv2d> stem;
+  std::optional<MaxPool2d> pool;
+  std::vector<Block> blocks;
+  std::vector<float> fourier_b;
+  std::vector<Linear> mlp;
+  Lstm lstm;
+  Eigen::MatrixXf w_feat;  ///< LSTM: W_ih's CNN-feature columns [4H x F]; no LSTM: head's [1 x F]
+  Eigen::MatrixXf w_vel;   ///< the velocity columns [4H x U] or [1 x U]
+  Eigen::VectorXf head_w;  ///< LSTM head [H]
+  float head_b = 0;
+  Eigen::VectorXf lstm_b;  ///< b_ih + b_hh
+  std::size_t act_floats = 0, col_floats = 0;  ///< per-patch scratch sizes
+
+  std::unique_ptr<ThreadPool> pool_threads;
+  std::vector<Workspace> ws;
+  Eigen::MatrixXf features;  ///< F x patches
+  Eigen::MatrixXf proj;      ///< 4H x patches (LSTM) or 1 x patches (no LSTM)
+  Eigen::VectorXf frame_bias;
+  std::atomic<bool> nonfinite{false};
+
+  // ---- loading -----------------------------------------------------------------------------------
+  std::set<std::string> used;
+  const SafetensorsFile* file = nullptr;
+
+  std::vector<float> tensor(const std::string& name, const std::vector<std::int64_t>& shape) {
+    used.insert(name);
+    std::vector<float> v = file->floats(name, shape);
+    for (float x : v)
+      if (!std::isfinite(x)) throw WeightsError(origin + ": tensor '" + name + "' holds non-finite values");
+    return v;
+  }
+
+  Conv2d conv(const std::string& prefix, int in_ch, int out_ch, int k, int stride, int pad, int in_h, int in_w) {
+    return Conv2d(prefix, tensor(prefix + ".weight", {out_ch, in_ch, k, k}), {}, in_ch, out_ch, k, stride, pad, in_h, in_w);
+  }
+  void foldBn(Conv2d& c, const std::string& bn) {
+    const std::int64_t n = c.outChannels();
+    c.foldBatchNorm(tensor(bn + ".weight", {n}), tensor(bn + ".bias", {n}), tensor(bn + ".running_mean", {n}),
+                    tensor(bn + ".running_var", {n}), cfg.bn_eps);
+    used.insert(bn + ".num_batches_tracked");  // training counter; tolerated, unused
+  }
+
+  void load(const SafetensorsFile& f) {
+    file = &f;
+    origin = f.origin();
+    if (!f.metadata().count("architecture") || f.metadata().at("architecture") != kArchitecture)
+      throw WeightsError(origin + ": __metadata__ 'architecture' is not '" + kArchitecture + "' (another network's file?)");
+    if (f.metadata("format_version") != std::to_string(kFormatVersion))
+      throw WeightsError(origin + ": format_version '" + f.metadata("format_version") + "', this build reads " + std::to_string(kFormatVersion));
+    cfg = CostNetConfig::fromJson(f.metadata("config"), origin);
+    try {
+      build();
+    } catch (const std::invalid_argument& e) {
+      throw WeightsError(origin + ": " + e.what());
+    }
+    for (const auto& name : f.names())
+      if (!used.count(name)) throw WeightsError(origin + ": tensor '" + name + "' is not part of CostNet (another architecture?)");
+    file = nullptr;
+  }
+
+  void build() {
+    const int w = cfg.trunk_width;
+    int h = cfg.patch_size, wd = cfg.patch_size;
+    stem.emplace(conv("trunk.conv1", cfg.in_channels, w, 7, 2, 3, h, wd));
+    foldBn(*stem, "trunk.bn1");
+    act_floats = std::max<std::size_t>(static_cast<std::size_t>(cfg.in_channels) * h * wd, static_cast<std::size_t>(w) * stem->outH() * stem->outW());
+    col_floats = stem->colFloats(1);
+    h = stem->outH();
+    wd = stem->outW();
+    pool.emplace(w, 3, 2, 1, h, wd);
+    h = pool->outH();
+    wd = pool->outW();
+    int in_ch = w;
+    for (int layer = 0; layer < 4; ++layer) {
+      const int out_ch = w << layer;
+      for (int b = 0; b < 2; ++b) {
+        const std::string p = "trunk.layer" + std::to_string(layer + 1) + "." + std::to_string(b);
+        const int stride = (layer > 0 && b == 0) ? 2 : 1;
+        Conv2d c1 = conv(p + ".conv1", in_ch, out_ch, 3, stride, 1, h, wd);
+        foldBn(c1, p + ".bn1");
+        Conv2d c2 = conv(p + ".conv2", out_ch, out_ch, 3, 1, 1, c1.outH(), c1.outW());
+        foldBn(c2, p + ".bn2");
+        Block blk{std::move(c1), std::move(c2), {}};
+        if (stride != 1 || in_ch != out_ch) {
+          blk.down.emplace(conv(p + ".downsample.0", in_ch, out_ch, 1, stride, 0, h, wd));
+          foldBn(*blk.down, p + ".downsample.1");
+        }
+        for (const Conv2d* c : {&blk.conv1, &blk.conv2}) {
+          act_floats = std::max(act_floats, static_cast<std::size_t>(c->outChannels()) * c->outH() * c->outW());
+          col_floats = std::max(col_floats, c->colFloats(1));
+        }
+        act_floats = std::max(act_floats, static_cast<std::size_t>(in_ch) * h * wd);
+        h = blk.conv1.outH();
+        wd = blk.conv1.outW();
+        in_ch = out_ch;
+        blocks.push_back(std::move(blk));
+      }
+    }
+    const int fdim = cfg.featureDim();
+    fourier_b = tensor("fourier_b", {cfg.fourier_m});
+    int width = cfg.fourierDim();
+    for (std::size_t i = 0; i < cfg.mlp_widths.size(); ++i) {
+      const std::string p = "velocity_mlp." + std::to_string(2 * i);  // Linear, ReLU, Linear, ...
+      const int out = cfg.mlp_widths[i];
+      mlp.emplace_back(p, tensor(p + ".weight", {out, width}), tensor(p + ".bias", {out}), width, out);
+      width = out;
+    }
+    const int step = fdim + width;
+    if (cfg.use_lstm) {
+      const int hd = cfg.lstm_hidden;
+      lstm = Lstm("lstm", tensor("lstm.weight_ih_l0", {4 * hd, step}), tensor("lstm.weight_hh_l0", {4 * hd, hd}),
+                  tensor("lstm.bias_ih_l0", {4 * hd}), tensor("lstm.bias_hh_l0", {4 * hd}), step, hd);
+      w_feat = lstm.weightIh().leftCols(fdim);
+      w_vel = lstm.weightIh().rightCols(width);
+      lstm_b = lstm.bias();
+      const std::vector<float> hw = tensor("head.weight", {1, hd});
+      head_w = Eigen::Map<const Eigen::VectorXf>(hw.data(), hd);
+      head_b = tensor("head.bias", {1})[0];
+    } else {
+      const std::vector<float> hw = tensor("head.weight", {1, step});
+      const Eigen::Map<const Eigen::RowVectorXf> row(hw.data(), step);
+      w_feat = row.leftCols(fdim);
+      w_vel = row.rightCols(width);
+      head_b = tensor("head.bias", {1})[0];
+      lstm_b = Eigen::VectorXf::Constant(1, head_b);
+    }
+  }
+
+  void setThreads(int threads) {
+    if (threads < 1) throw std::invalid_argument("CostNet: threads must be >= 1, got " + std::to_string(threads));
+    pool_threads = std::make_unique<ThreadPool>(threads);
+    ws.assign(static_cast<std::size_t>(threads), Workspace{});
+    for (auto& s : ws) {
+      s.x.assign(act_floats * kChunk, 0.f);
+      s.t = s.d = s.y = s.x;
+      s.col.assign(col_floats * kChunk, 0.f);
+      const Index g = cfg.use_lstm ? 4 * cfg.lstm_hidden : 1;
+      s.gates.resize(g, kSeqChunk);
+      s.h.resize(cfg.use_lstm ? cfg.lstm_hidden : 1, kSeqChunk);
+      s.c.resize(s.h.rows(), kSeqChunk);
+    }
+  }
+
+  void reserve(std::size_t patches) {
+    if (static_cast<std::size_t>(features.cols()) < patches) {
+      features.resize(cfg.featureDim(), static_cast<Index>(patches));
+      proj.resize(w_feat.rows(), static_cast<Index>(patches));
+    }
+  }
+
+  // ---- running -----------------------------------------------------------------------------------
+  void checkShape(const PatchBatch& p, const char* fn) const {
+    if (p.channels != cfg.in_channels || p.height != cfg.patch_size || p.width != cfg.patch_size)
+      throw std::invalid_argument(std::string("CostNet::") + fn + ": patches are " + std::to_string(p.channels) + "x" +
+                                  std::to_string(p.height) + "x" + std::to_string(p.width) + " (CxHxW), the network in " +
+                                  origin + " takes " + std::to_string(cfg.in_channels) + "x" + std::to_string(cfg.patch_size) +
+                                  "x" + std::to_string(cfg.patch_size));
+    if (p.count > 0 && p.data == nullptr) throw std::invalid_argument(std::string("CostNet::") + fn + ": patch data is null");
+    if (p.count > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+      throw std::invalid_argument(std::string("CostNet::") + fn + ": too many patches");
+  }
+
+  [[noreturn]] void throwNonfinite(const PatchBatch& p, const char* fn) const {
+    const std::size_t per = cfg.patchFloats(), hw = static_cast<std::size_t>(cfg.patch_size) * cfg.patch_size;
+    for (std::size_t i = 0; i < p.count * per; ++i) {
+      if (!std::isfinite(p.data[i])) {
+        const std::size_t patch = i / per, c = (i % per) / hw, cell = i % hw;
+        throw std::invalid_argument(std::string("CostNet::") + fn + ": non-finite value in patch " + std::to_string(patch) +
+                                    ", channel " + std::to_string(c) + ", row " + std::to_string(cell / cfg.patch_size) +
+                                    ", column " + std::to_string(cell % cfg.patch_size) +
+                                    " (unknown cells must be 0 with mask 0)");
+      }
+    }
+    throw std::invalid_argument(std::string("CostNet::") + fn + ": non-finite input");
+  }
+
+  /// Normalises patches [first, first + n) into ws.x (CPN) and runs the trunk; stage outputs are
+  /// left in the workspace. Returns a pointer to the final map (C_last x (hw * n)).
+  const float* trunk(const float* patches, int n, Workspace& s, std::vector<std::vector<float>>* stages) {
+    const int c = cfg.in_channels, hw = cfg.patch_size * cfg.patch_size;
+    float* in = s.y.data();
+    bool bad = false;
+    for (int j = 0; j < n; ++j) {
+      for (int ch = 0; ch < c; ++ch) {
+        const float* src = patches + (static_cast<std::size_t>(j) * c + ch) * hw;
+        const float mean = cfg.input_mean[static_cast<std::size_t>(ch)];
+        const float inv = 1.0f / cfg.input_std[static_cast<std::size_t>(ch)];
+        for (int p = 0; p < hw; ++p) {
+          const float v = src[p];
+          bad |= !std::isfinite(v);
+          in[(static_cast<std::size_t>(p) * n + j) * c + ch] = (v - mean) * inv;
+        }
+      }
+    }
+    if (bad) nonfinite.store(true, std::memory_order_relaxed);
+    auto keep = [&](const float* buf, int ch, int h, int w) {
+      if (!stages) return;
+      std::vector<float> out(static_cast<std::size_t>(ch) * h * w * n);
+      fromCPN(buf, n, ch, h, w, out.data());
+      stages->push_back(std::move(out));
+    };
+    stem->forward(in, n, s.t.data(), s.col.data(), nullptr, true);
+    keep(s.t.data(), stem->outChannels(), stem->outH(), stem->outW());
+    pool->forward(s.t.data(), n, s.x.data());
+    keep(s.x.data(), stem->outChannels(), pool->outH(), pool->outW());
+    for (std::size_t b = 0; b < blocks.size(); ++b) {
+      const Block& blk = blocks[b];
+      blk.conv1.forward(s.x.data(), n, s.t.data(), s.col.data(), nullptr, true);
+      const float* identity = s.x.data();
+      if (blk.down) {
+        blk.down->forward(s.x.data(), n, s.d.data(), s.col.data(), nullptr, false);
+        identity = s.d.data();
+      }
+      blk.conv2.forward(s.t.data(), n, s.y.data(), s.col.data(), identity, true);
+      std::swap(s.x, s.y);
+      if (b % 2 == 1) keep(s.x.data(), blk.conv2.outChannels(), blk.conv2.outH(), blk.conv2.outW());
+    }
+    return s.x.data();
+  }
+
+  void featuresChunk(const PatchBatch& p, int task, int worker) {
+    const std::size_t first = static_cast<std::size_t>(task) * kChunk;
+    const int n = static_cast<int>(std::min<std::size_t>(kChunk, p.count - first));
+    Workspace& s = ws[static_cast<std::size_t>(worker)];
+    const float* last = trunk(p.data + first * cfg.patchFloats(), n, s, nullptr);
+    const Conv2d& lc = blocks.back().conv2;
+    MMap f(features.data() + first * features.rows(), features.rows(), n);
+    globalAveragePool(last, n, lc.outChannels(), lc.outH() * lc.outW(), f.data());
+    // The CNN part of the LSTM input projection (or of the head), once per patch.
+    MMap(proj.data() + first * proj.rows(), proj.rows(), n).noalias() = w_feat * f;
+  }
+
+  void computeFeatures(const PatchBatch& p, const char* fn) {
+    checkShape(p, fn);
+    reserve(p.count);
+    nonfinite.store(false);
+    const int tasks = static_cast<int>((p.count + kChunk - 1) / kChunk);
+    pool_threads->run(tasks, [&](int task, int worker) { featuresChunk(p, task, worker); });
+    if (nonfinite.load()) throwNonfinite(p, fn);
+  }
+
+  std::vector<double> fourier(Velocity v) const {
+    if (!std::isfinite(v.v) || !std::isfinite(v.omega))
+      throw std::invalid_argument("CostNet: velocity is not finite (v " + std::to_string(v.v) + " m/s, omega " +
+                                  std::to_string(v.omega) + " rad/s)");
+    const double comps[2] = {v.v / cfg.velocity_scale[0], v.omega / cfg.velocity_scale[1]};
+    std::vector<double> out;
+    out.reserve(static_cast<std::size_t>(cfg.fourierDim()));
+    // Double precision: 2*pi*b*v reaches a few hundred radians (sigma = 10), where float rounding of
+    // the argument alone would cost ~1e-5.
+    for (int c = 0; c < (cfg.use_omega ? 2 : 1); ++c) {
+      for (float b : fourier_b) out.push_back(std::cos(kTwoPi * comps[c] * static_cast<double>(b)));
+      for (float b : fourier_b) out.push_back(std::sin(kTwoPi * comps[c] * static_cast<double>(b)));
+    }
+    return out;
+  }
+
+  Eigen::VectorXf velocityFeatures(Velocity v) const {
+    const std::vector<double> f = fourier(v);
+    Eigen::VectorXf x = Eigen::Map<const Eigen::VectorXd>(f.data(), static_cast<Index>(f.size())).cast<float>();
+    for (const Linear& l : mlp) x = ((l.weight() * x) + l.bias()).cwiseMax(0.f);
+    return x;
+  }
+
+  void sequencesChunk(const SequenceBatch& sq, int task, int worker, float* out) {
+    const std::size_t first = static_cast<std::size_t>(task) * kSeqChunk;
+    const Index n = static_cast<Index>(std::min<std::size_t>(kSeqChunk, sq.count - first));
+    const std::int32_t* idx = sq.indices + first * static_cast<std::size_t>(sq.length);
+    const int len = sq.length;
+    if (!cfg.use_lstm) {
+      for (Index k = 0; k < n; ++k) {
+        const float logit = proj(0, idx[k * len + len - 1]) + frame_bias[0];
+        out[first + static_cast<std::size_t>(k)] = 1.0f / (1.0f + std::exp(-logit));
+      }
+      return;
+    }
+    Workspace& s = ws[static_cast<std::size_t>(worker)];
+    auto gates = s.gates.leftCols(n);
+    auto h = s.h.leftCols(n);
+    auto c = s.c.leftCols(n);
+    for (int t = 0; t < len; ++t) {
+      for (Index k = 0; k < n; ++k) gates.col(k) = proj.col(idx[k * len + t]) + frame_bias;
+      lstm.step(gates, h, c, t == 0);
+    }
+    Eigen::Map<Eigen::RowVectorXf> o(out + first, n);
+    o.noalias() = head_w.transpose() * h;
+    o = ((-(o.array() + head_b)).exp() + 1.0f).inverse();
+  }
+
+  void predict(const PatchBatch& p, Velocity v, const SequenceBatch& sq, float* out) {
+    checkShape(p, "predict");
+    if (sq.length < 1) throw std::invalid_argument("CostNet::predict: sequence length " + std::to_string(sq.length) + " (must be >= 1)");
+    if (sq.count == 0) return;
+    if (sq.indices == nullptr || out == nullptr) throw std::invalid_argument("CostNet::predict: null sequence indices or output");
+    for (std::size_t k = 0; k < sq.count; ++k)
+      for (int t = 0; t < sq.length; ++t) {
+        const std::int32_t i = sq.indices[k * static_cast<std::size_t>(sq.length) + static_cast<std::size_t>(t)];
+        if (i < 0 || static_cast<std::size_t>(i) >= p.count)
+          throw std::invalid_argument("CostNet::predict: output " + std::to_string(k) + ", step " + std::to_string(t) +
+                                      ": patch index " + std::to_string(i) + " outside the batch of " + std::to_string(p.count));
+      }
+    const Eigen::VectorXf u = velocityFeatures(v);  // validates v before any work
+    computeFeatures(p, "predict");
+    // The velocity part of the LSTM input projection plus both biases, once per frame.
+    frame_bias = w_vel * u + lstm_b;  // no LSTM: lstm_b holds the head's bias
+    const int tasks = static_cast<int>((sq.count + kSeqChunk - 1) / kSeqChunk);
+    pool_threads->run(tasks, [&](int task, int worker) { sequencesChunk(sq, task, worker, out); });
+  }
+
+  double flops(std::size_t patches, std::size_t outputs, int len) const {
+    double macs = stem->macsPerPatch();
+    for (const auto& b : blocks) macs += b.conv1.macsPerPatch() + b.conv2.macsPerPatch() + (b.down ? b.down->macsPerPatch() : 0.0);
+    macs += static_cast<double>(w_feat.size());
+    double total = 2.0 * macs * static_cast<double>(patches);
+    if (cfg.use_lstm) {
+      const double hd = cfg.lstm_hidden;
+      total += static_cast<double>(outputs) * (2.0 * 4 * hd * hd * std::max(0, len - 1) + 2.0 * hd);
+    }
+    return total;
+  }
+};
+
+CostNet::CostNet(const SafetensorsFile& weights, int threads) : impl_(std::make_unique<Impl>()) {
+  impl_->load(weights);
+  impl_->setThreads(threads);
+}
+
+CostNet CostNet::fromFile(const std::string& path, int threads) { return CostNet(SafetensorsFile::load(path), threads); }
+CostNet::CostNet(CostNet&&) noexcept = default;
+CostNet& CostNet::operator=(CostNet&&) noexcept = default;
+CostNet::~CostNet() = default;
+
+const CostNetConfig& CostNet::config() const { return impl_->cfg; }
+int CostNet::threads() const { return impl_->pool_threads->size(); }
+void CostNet::setThreads(int threads) { impl_->setThreads(threads); }
+void CostNet::reserve(std::size_t patches, std::size_t) { impl_->reserve(patches); }
+
+void CostNet::predict(const PatchBatch& patches, Velocity velocity, const SequenceBatch& sequences, float* traversability) {
+  impl_->predict(patches, velocity, sequences, traversability);
+}
+
+std::vector<float> CostNet::predict(const std::vector<float>& patches, Velocity velocity,
+                                    const std::vector<std::int32_t>& sequences, int seq_len) {
+  const std::size_t per = impl_->cfg.patchFloats();
+  if (patches.size() % per != 0)
+    throw std::invalid_argument("CostNet::predict: " + std::to_string(patches.size()) + " patch floats is not a multiple of " +
+                                std::to_string(per) + " (channels x patch_size^2)");
+  if (seq_len < 1) throw std::invalid_argument("CostNet::predict: sequence length " + std::to_string(seq_len) + " (must be >= 1)");
+  if (sequences.size() % static_cast<std::size_t>(seq_len) != 0)
+    throw std::invalid_argument("CostNet::predict: " + std::to_string(sequences.size()) + " indices is not a multiple of the sequence length " + std::to_string(seq_len));
+  const auto& c = impl_->cfg;
+  std::vector<float> out(sequences.size() / static_cast<std::size_t>(seq_len));
+  predict(PatchBatch{patches.data(), patches.size() / per, c.in_channels, c.patch_size, c.patch_size}, velocity,
+          SequenceBatch{sequences.data(), out.size(), seq_len}, out.data());
+  return out;
+}
+
+std::vector<float> CostNet::patchFeatures(const PatchBatch& patches) {
+  impl_->computeFeatures(patches, "patchFeatures");
+  const Index f = impl_->features.rows();
+  std::vector<float> out(static_cast<std::size_t>(f) * patches.count);
+  std::copy(impl_->features.data(), impl_->features.data() + out.size(), out.data());
+  return out;
+}
+
+std::vector<std::vector<float>> CostNet::trunkStages(const PatchBatch& patches) {
+  impl_->checkShape(patches, "trunkStages");
+  std::vector<std::vector<float>> all;
+  for (std::size_t first = 0; first < patches.count; first += kChunk) {
+    const int n = static_cast<int>(std::min<std::size_t>(kChunk, patches.count - first));
+    std::vector<std::vector<float>> st;
+    impl_->nonfinite.store(false);
+    impl_->trunk(patches.data + first * impl_->cfg.patchFloats(), n, impl_->ws[0], &st);
+    if (impl_->nonfinite.load()) impl_->throwNonfinite(patches, "trunkStages");
+    if (all.empty()) all.resize(st.size());
+    for (std::size_t i = 0; i < st.size(); ++i) all[i].insert(all[i].end(), st[i].begin(), st[i].end());
+  }
+  return all;
+}
+
+std::vector<float> CostNet::fourierFeatures(Velocity velocity) const {
+  const std::vector<double> f = impl_->fourier(velocity);
+  return std::vector<float>(f.begin(), f.end());
+}
+
+std::vector<float> CostNet::velocityFeatures(Velocity velocity) const {
+  const Eigen::VectorXf u = impl_->velocityFeatures(velocity);
+  return std::vector<float>(u.data(), u.data() + u.size());
+}
+
+double CostNet::flops(std::size_t patches, std::size_t outputs, int seq_len) const {
+  return impl_->flops(patches, outputs, seq_len);
+}
+
+}  // namespace trav_costmap::nn
