@@ -62,3 +62,17 @@ trav_add_gtest(test_nn
 target_link_libraries(test_nn PRIVATE trav_costmap_nn)
 trav_add_gtest(test_nn_fuzz nn/test_fuzz_safetensors.cpp)
 target_link_libraries(test_nn_fuzz PRIVATE trav_costmap_nn)
+# Fresh random full-size models exported by training/, through trav_infer, against PyTorch (skipped,
+# exit code 77, where PyTorch is missing).
+if(Python3_Interpreter_FOUND)
+  add_test(NAME python_nn_parity
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_nn_parity.py
+            --trav-infer $<TARGET_FILE:trav_infer> --workdir ${CMAKE_CURRENT_BINARY_DIR}/nn_parity)
+  set_tests_properties(python_nn_parity PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 PASS_REGULAR_EXPRESSION "parity: ok")
+endif()
+foreach(tool trav_infer)
+  add_test(NAME ${tool}_help COMMAND ${tool} --help)
+  set_tests_properties(${tool}_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: ${tool}")
+endforeach()
+add_test(NAME trav_bench_inference_runs COMMAND trav_bench inference --patches 100 --repeats 1 --threads 2)
+set_tests_properties(trav_bench_inference_runs PROPERTIES PASS_REGULAR_EXPRESSION "\"ms_per_frame\"")

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <random>
 #include <set>
 #include <stdexcept>
 
@@ -142,8 +143,35 @@ struct CostNet::Impl {
   std::set<std::string> used;
   const SafetensorsFile* file = nullptr;
 
+  /// Set by randomWeights(): tensors are drawn instead of read, and recorded.
+  std::mt19937* rng = nullptr;
+  std::vector<TensorToWrite>* record = nullptr;
+
+  std::vector<float> draw(const std::string& name, const std::vector<std::int64_t>& shape) {
+    std::size_t n = 1;
+    for (auto d : shape) n *= static_cast<std::size_t>(d);
+    const std::size_t fan_in = shape.size() > 1 ? n / static_cast<std::size_t>(shape[0]) : 1;
+    std::vector<float> v(n);
+    std::normal_distribution<float> normal(0.f, 1.f);
+    std::uniform_real_distribution<float> uni(0.5f, 1.5f);
+    auto ends = [&](const char* suffix) {
+      const std::string s(suffix);
+      return name.size() >= s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0;
+    };
+    const bool bn = name.find(".bn") != std::string::npos || name.find("downsample.1") != std::string::npos;
+    for (auto& x : v) {
+      if (name == "fourier_b") x = normal(*rng) * static_cast<float>(cfg.fourier_sigma);
+      else if (bn && (ends(".weight") || ends(".running_var"))) x = uni(*rng);
+      else if (bn || ends("bias")) x = 0.1f * normal(*rng);
+      else x = normal(*rng) * std::sqrt(2.0f / static_cast<float>(fan_in));  // He init
+    }
+    record->push_back({name, shape, v, {}, DType::F32});
+    return v;
+  }
+
   std::vector<float> tensor(const std::string& name, const std::vector<std::int64_t>& shape) {
     used.insert(name);
+    if (rng) return draw(name, shape);
     std::vector<float> v = file->floats(name, shape);
     for (float x : v)
       if (!std::isfinite(x)) throw WeightsError(origin + ": tensor '" + name + "' holds non-finite values");
@@ -158,6 +186,19 @@ struct CostNet::Impl {
     c.foldBatchNorm(tensor(bn + ".weight", {n}), tensor(bn + ".bias", {n}), tensor(bn + ".running_mean", {n}),
                     tensor(bn + ".running_var", {n}), cfg.bn_eps);
     used.insert(bn + ".num_batches_tracked");  // training counter; tolerated, unused
+  }
+
+  std::vector<std::uint8_t> randomWeights(const CostNetConfig& c, std::uint32_t seed) {
+    cfg = c;
+    std::mt19937 gen(seed);
+    std::vector<TensorToWrite> tensors;
+    rng = &gen;
+    record = &tensors;
+    build();
+    rng = nullptr;
+    record = nullptr;
+    return writeSafetensors(tensors, {{"architecture", kArchitecture}, {"format_version", std::to_string(kFormatVersion)},
+                                      {"config", c.toJson()}});
   }
 
   void load(const SafetensorsFile& f) {
@@ -506,6 +547,12 @@ std::vector<float> CostNet::fourierFeatures(Velocity velocity) const {
 std::vector<float> CostNet::velocityFeatures(Velocity velocity) const {
   const Eigen::VectorXf u = impl_->velocityFeatures(velocity);
   return std::vector<float>(u.data(), u.data() + u.size());
+}
+
+std::vector<std::uint8_t> CostNet::randomWeights(const CostNetConfig& config, std::uint32_t seed) {
+  CostNetConfig checked = CostNetConfig::fromJson(config.toJson(), "randomWeights");
+  Impl impl;
+  return impl.randomWeights(checked, seed);
 }
 
 double CostNet::flops(std::size_t patches, std::size_t outputs, int seq_len) const {

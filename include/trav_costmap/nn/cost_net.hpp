@@ -112,6 +112,11 @@ class CostNet {
   /// Output of the velocity MLP (velocityDim() values).
   std::vector<float> velocityFeatures(Velocity velocity) const;
 
+  /// A weights file image with random weights (He init, non-trivial batch norms) for `config`, for
+  /// benchmarks and tests; load it with SafetensorsFile::fromBytes.
+  /// @throw WeightsError when the config is invalid
+  static std::vector<std::uint8_t> randomWeights(const CostNetConfig& config, std::uint32_t seed);
+
   /// Useful floating-point operations of one predict() call (multiply-adds on valid kernel taps
   /// count 2; padding taps the engine skips are not counted) [FLOP].
   double flops(std::size_t patches, std::size_t outputs, int seq_len) const;

@@ -1,0 +1,166 @@
+#!/usr/bin/env python3
+"""PyTorch anchor of `trav_bench inference`: the same CostNet on the same costmap frame.
+
+CNN once per patch, then the T-step sequences (the T patches on the line from the grid centre to
+each patch) through the LSTM, exactly as the C++ engine does, in eval mode under torch.no_grad. The
+best CPU setting is picked by timing the variants (plain, channels-last, torch.jit.freeze,
+torch.jit.optimize_for_inference) unless --variant says which. Prints one JSON line with the fields
+of `trav_bench inference` (patches, threads, ms_per_frame, gflops with the same useful-FLOP count).
+
+  /usr/bin/python3 training/bench_torch.py --patches 2116 --threads 2
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import statistics
+import sys
+import time
+from pathlib import Path
+from typing import Callable, Dict, List, Optional, Tuple
+
+import numpy as np
+import torch
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from trav_costmap.config import CostNetConfig  # noqa: E402
+from trav_costmap.export import load  # noqa: E402
+from trav_costmap.model import CostNet, randomize_batchnorm  # noqa: E402
+
+VARIANTS = ("plain", "channels_last", "freeze", "freeze_channels_last", "optimize_for_inference")
+
+
+def frame_inputs(cfg: CostNetConfig, patches: int, seq_len: int, seed: int) -> Tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+    """Random patches in physical ranges and the line-of-sight sequences of trav_bench inference."""
+    rng = np.random.default_rng(seed)
+    p = cfg.patch_size
+    known = rng.random((patches, 1, p, p)) > 0.2
+    x = rng.random((patches, cfg.in_channels, p, p)).astype(np.float32)
+    scale = np.array([1, 1, 1, 45, 0.05, 0.15][: cfg.in_channels - 1] + [0] * max(0, cfg.in_channels - 7), np.float32)
+    x[:, : cfg.in_channels - 1] *= scale[:, None, None] * known
+    x[:, cfg.in_channels - 1] = known[:, 0]
+    side = math.ceil(math.sqrt(patches))
+    c = (side - 1) / 2.0
+    seq = np.zeros((patches, seq_len), np.int32)
+    for i in range(patches):
+        py, px = divmod(i, side)
+        dy, dx = py - c, px - c
+        n = max(1e-9, math.hypot(dx, dy))
+        for t in range(seq_len):
+            back = seq_len - 1 - t
+            qy = min(max(int(np.floor(py - back * dy / n + 0.5)), 0), side - 1)
+            qx = min(max(int(np.floor(px - back * dx / n + 0.5)), 0), side - 1)
+            seq[i, t] = min(qy * side + qx, patches - 1)
+    return torch.from_numpy(x), torch.from_numpy(seq).long(), torch.tensor([0.6, 0.3])
+
+
+def useful_flops(cfg: CostNetConfig, patches: int, outputs: int, seq_len: int) -> float:
+    """FLOPs of the work that matters (multiply-adds on kernel taps inside the map count 2), the
+    same count as CostNet::flops in C++."""
+    def conv(cin: int, cout: int, k: int, s: int, pad: int, h: int) -> Tuple[float, int]:
+        out = (h + 2 * pad - k) // s + 1
+        taps1d = [sum(1 for ky in range(k) if 0 <= o * s - pad + ky < h) for o in range(out)]
+        return float(sum(a * b for a in taps1d for b in taps1d)) * cin * cout, out
+    w, h = cfg.trunk_width, cfg.patch_size
+    macs, h = conv(cfg.in_channels, w, 7, 2, 3, h)
+    h = (h + 2 - 3) // 2 + 1
+    cin = w
+    for layer in range(4):
+        cout = w << layer
+        for b in range(2):
+            s = 2 if layer > 0 and b == 0 else 1
+            m1, h1 = conv(cin, cout, 3, s, 1, h)
+            m2, _ = conv(cout, cout, 3, 1, 1, h1)
+            macs += m1 + m2
+            if s != 1 or cin != cout:
+                macs += conv(cin, cout, 1, s, 0, h)[0]
+            cin, h = cout, h1
+    hd = cfg.lstm_hidden
+    macs += (4 * hd if cfg.use_lstm else 1) * cfg.feature_dim
+    total = 2.0 * macs * patches
+    if cfg.use_lstm:
+        total += outputs * (2.0 * 4 * hd * hd * max(0, seq_len - 1) + 2.0 * hd)
+    return total
+
+
+class Indexed(torch.nn.Module):
+    """forward_indexed as a module (for tracing)."""
+
+    def __init__(self, model: CostNet, channels_last: bool) -> None:
+        super().__init__()
+        self.model = model
+        self.channels_last = channels_last
+
+    def forward(self, patches: torch.Tensor, seq: torch.Tensor, vel: torch.Tensor) -> torch.Tensor:
+        if self.channels_last:
+            patches = patches.contiguous(memory_format=torch.channels_last)
+        return self.model.forward_indexed(patches, seq, vel)
+
+
+def build(model: CostNet, variant: str, inputs: Tuple[torch.Tensor, ...]) -> Callable[..., torch.Tensor]:
+    cl = "channels_last" in variant
+    m = Indexed(model, cl)
+    if cl:
+        m = m.to(memory_format=torch.channels_last)
+    m.eval()
+    if variant.startswith("freeze") or variant == "optimize_for_inference":
+        traced = torch.jit.trace(m, inputs)
+        return torch.jit.optimize_for_inference(traced) if variant == "optimize_for_inference" else torch.jit.freeze(traced)
+    return m
+
+
+def time_ms(fn: Callable[..., torch.Tensor], inputs: Tuple[torch.Tensor, ...], repeats: int) -> float:
+    with torch.no_grad():
+        fn(*inputs)
+        fn(*inputs)  # warm-up (profiling executor needs two runs)
+        t = []
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            fn(*inputs)
+            t.append((time.perf_counter() - t0) * 1e3)
+    return statistics.median(t)
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--patches", type=int, default=2116)
+    p.add_argument("--threads", type=int, default=1)
+    p.add_argument("--repeats", type=int, default=7)
+    p.add_argument("--seq-len", type=int, default=None, help="default: the config's seq_len")
+    p.add_argument("--weights", default=None, help="a weights file (default: random default-config model)")
+    p.add_argument("--variant", choices=("auto",) + VARIANTS, default="auto")
+    p.add_argument("--seed", type=int, default=1)
+    a = p.parse_args(argv)
+    torch.set_num_threads(a.threads)
+    torch.manual_seed(a.seed)
+    if a.weights:
+        model = load(a.weights)
+    else:
+        model = CostNet(CostNetConfig())
+        randomize_batchnorm(model, torch.Generator().manual_seed(a.seed))
+    model.eval()
+    cfg = model.config
+    seq_len = a.seq_len or cfg.seq_len
+    inputs = frame_inputs(cfg, a.patches, seq_len, a.seed)
+    trials: Dict[str, float] = {}
+    variants = VARIANTS if a.variant == "auto" else (a.variant,)
+    with torch.no_grad():
+        fns = {v: build(model, v, inputs) for v in variants}
+        if len(variants) > 1:
+            for v in variants:
+                trials[v] = round(time_ms(fns[v], inputs, 2), 1)
+        best = min(trials, key=trials.get) if trials else variants[0]
+        ms = time_ms(fns[best], inputs, a.repeats)
+        mean_t = float(fns[best](*inputs).mean())
+    flops = useful_flops(cfg, a.patches, a.patches, seq_len)
+    print(json.dumps({"benchmark": "inference", "engine": "pytorch", "torch": torch.__version__, "patches": a.patches,
+                      "outputs": a.patches, "seq_len": seq_len, "threads": torch.get_num_threads(), "repeats": a.repeats,
+                      "ms_per_frame": round(ms, 3), "gflops": round(flops / (ms * 1e6), 2),
+                      "gflop_per_frame": round(flops * 1e-9, 3), "variant": best, "variant_trials_ms": trials,
+                      "mean_traversability": round(mean_t, 4)}))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
