@@ -25,9 +25,9 @@ using MMap = Eigen::Map<Eigen::MatrixXf>;
 
 constexpr const char* kArchitecture = "trav_costmap.CostNet";
 constexpr int kFormatVersion = 1;
-/// Patches per trunk task. 64 keeps a task's activations and gathered columns (< 1 MB at width 64)
-/// in the L2 cache while giving the GEMMs enough columns.
-constexpr int kChunk = 64;
+/// Most patches per trunk task. Wider GEMMs amortise Eigen's packing of the weight matrix (measured:
+/// 128 beats 64 by ~15 % on a 2116-patch frame; 256 no longer fits a task's activations in L2).
+constexpr int kChunk = 128;
 /// Sequences per LSTM task.
 constexpr int kSeqChunk = 128;
 constexpr double kTwoPi = 6.283185307179586476925286766559;
@@ -379,9 +379,19 @@ struct CostNet::Impl {
     return s.x.data();
   }
 
-  void featuresChunk(const PatchBatch& p, int task, int worker) {
-    const std::size_t first = static_cast<std::size_t>(task) * kChunk;
-    const int n = static_cast<int>(std::min<std::size_t>(kChunk, p.count - first));
+  /// Patches per task: at most kChunk, and a task count that is a multiple of the thread count so no
+  /// thread idles at the end of a frame. Depends on the batch size and thread count only.
+  std::size_t chunkSize(std::size_t count) const {
+    const std::size_t threads = static_cast<std::size_t>(pool_threads->size());
+    std::size_t tasks = (count + kChunk - 1) / kChunk;
+    tasks = (tasks + threads - 1) / threads * threads;
+    return std::max<std::size_t>(1, (count + tasks - 1) / tasks);
+  }
+
+  void featuresChunk(const PatchBatch& p, std::size_t chunk, int task, int worker) {
+    const std::size_t first = static_cast<std::size_t>(task) * chunk;
+    if (first >= p.count) return;
+    const int n = static_cast<int>(std::min<std::size_t>(chunk, p.count - first));
     Workspace& s = ws[static_cast<std::size_t>(worker)];
     const float* last = trunk(p.data + first * cfg.patchFloats(), n, s, nullptr);
     const Conv2d& lc = blocks.back().conv2;
@@ -395,8 +405,9 @@ struct CostNet::Impl {
     checkShape(p, fn);
     reserve(p.count);
     nonfinite.store(false);
-    const int tasks = static_cast<int>((p.count + kChunk - 1) / kChunk);
-    pool_threads->run(tasks, [&](int task, int worker) { featuresChunk(p, task, worker); });
+    const std::size_t chunk = chunkSize(p.count);
+    const int tasks = static_cast<int>((p.count + chunk - 1) / chunk);
+    pool_threads->run(tasks, [&](int task, int worker) { featuresChunk(p, chunk, task, worker); });
     if (nonfinite.load()) throwNonfinite(p, fn);
   }
 
