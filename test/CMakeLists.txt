@@ -69,6 +69,8 @@ if(Python3_Interpreter_FOUND)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_nn_parity.py
             --trav-infer $<TARGET_FILE:trav_infer> --workdir ${CMAKE_CURRENT_BINARY_DIR}/nn_parity)
   set_tests_properties(python_nn_parity PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 PASS_REGULAR_EXPRESSION "parity: ok")
+  add_test(NAME python_nn_default_config
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_nn_config.py ${PROJECT_SOURCE_DIR})
 endif()
 foreach(tool trav_infer)
   add_test(NAME ${tool}_help COMMAND ${tool} --help)

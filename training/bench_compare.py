@@ -1,0 +1,52 @@
+#!/usr/bin/env python3
+"""Runs `trav_bench inference` (Eigen engine) and bench_torch.py (PyTorch) side by side, alternating,
+for each thread count, and prints each JSON line plus a summary with medians and the speed-up.
+
+  /usr/bin/python3 training/bench_compare.py --trav-bench build/bin/trav_bench --threads 1 2 --rounds 3
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import subprocess
+import sys
+from pathlib import Path
+from typing import Dict, List, Optional
+
+
+def run_json(cmd: List[str]) -> Dict[str, object]:
+    out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout.strip().splitlines()[-1]
+    print(out, flush=True)
+    return json.loads(out)
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--trav-bench", required=True, help="path of trav_bench")
+    p.add_argument("--patches", type=int, default=2116)
+    p.add_argument("--threads", type=int, nargs="+", default=[1, 2])
+    p.add_argument("--rounds", type=int, default=3, help="alternating runs of each program per thread count")
+    p.add_argument("--torch-variant", default="auto", help="bench_torch.py --variant (auto times all once)")
+    a = p.parse_args(argv)
+    torch_script = str(Path(__file__).resolve().parent / "bench_torch.py")
+    summary = []
+    for t in a.threads:
+        ours: List[float] = []
+        theirs: List[float] = []
+        variant = a.torch_variant
+        for _ in range(a.rounds):
+            ours.append(float(run_json([a.trav_bench, "inference", "--patches", str(a.patches), "--threads", str(t)])["ms_per_frame"]))
+            r = run_json([sys.executable, torch_script, "--patches", str(a.patches), "--threads", str(t), "--variant", variant])
+            variant = str(r["variant"])  # the auto choice is kept for the later rounds
+            theirs.append(float(r["ms_per_frame"]))
+        mo, mt = statistics.median(ours), statistics.median(theirs)
+        summary.append({"threads": t, "eigen_ms_per_frame": mo, "pytorch_ms_per_frame": mt, "speedup": round(mt / mo, 2),
+                        "pytorch_variant": variant, "rounds": a.rounds})
+    for s in summary:
+        print(json.dumps({"summary": s}))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
