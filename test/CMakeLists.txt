@@ -54,7 +54,7 @@ add_test(NAME install_consumer
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer.cmake)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "consumer: ok")
 
-trav_add_gtest(test_costmap costmap/test_costmap.cpp)
+trav_add_gtest(test_costmap costmap/test_costmap.cpp costmap/test_network_method.cpp)
 target_link_libraries(test_costmap PRIVATE trav_costmap_costmap)
 
 # rostest: the standalone node with a real roscore (rostest starts it).

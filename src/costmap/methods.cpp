@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "trav_costmap/costmap/network_method.hpp"
+
 namespace trav_costmap {
 
 std::unique_ptr<TraversabilityMethod> makeMethod(const MethodConfig& config) {
@@ -10,7 +12,17 @@ std::unique_ptr<TraversabilityMethod> makeMethod(const MethodConfig& config) {
     tns.lethal_classes = config.lethal_classes;
     return std::make_unique<TnsMethod>(tns);
   }
-  throw std::invalid_argument("unknown traversability method '" + config.method + "' (available: tns)");
+  if (config.method == "network") {
+    if (config.weights_path.empty()) throw std::invalid_argument("method 'network' needs weights_path");
+    NetworkMethodConfig n;
+    n.weights_path = config.weights_path;
+    n.num_threads = config.num_threads;
+    n.use_lstm = config.use_lstm;
+    n.patches = config.patches;
+    n.lethal_classes = config.lethal_classes;
+    return std::make_unique<NetworkMethod>(n);
+  }
+  throw std::invalid_argument("unknown traversability method '" + config.method + "' (available: tns, network)");
 }
 
 }  // namespace trav_costmap

@@ -1,0 +1,159 @@
+// The learned method on synthetic scenes, with the small random-weight fixtures of test/data (the
+// values are arbitrary; what is tested is the plumbing: shapes, sequences, masks, averaging).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <algorithm>
+#include <set>
+
+#include "trav_costmap/core/grid_features.hpp"
+#include "trav_costmap/core/semantic_classes.hpp"
+#include "trav_costmap/costmap/methods.hpp"
+#include "trav_costmap/costmap/network_method.hpp"
+#include "trav_costmap/nn/safetensors.hpp"
+
+using namespace trav_costmap;
+using cost::CellState;
+
+namespace {
+const std::string kWeights = std::string(TRAV_TEST_DATA_DIR) + "/costnet_w8.safetensors";
+const std::string kWeightsNoLstm = std::string(TRAV_TEST_DATA_DIR) + "/costnet_w4_nolstm.safetensors";
+
+LocalGrid scene() {
+  SemanticCloud cloud;
+  for (double x = -4.975; x < 5.0; x += 0.05) {
+    for (double y = -4.975; y < 5.0; y += 0.05) {
+      if (std::abs(x + 3.0) < 0.5 && std::abs(y + 3.0) < 0.5) continue;  // a hole without points
+      SemanticPoint p;
+      const bool rock = std::hypot(x - 2.0, y - 2.0) < 0.4;
+      p.x = static_cast<float>(x);
+      p.y = static_cast<float>(y);
+      p.z = rock ? 0.3f : 0.0f;
+      p.label = rock ? semantic::kRock : semantic::kGround;
+      p.rgba = packedColor(p.label);
+      cloud.push_back(p);
+    }
+  }
+  GridFeatureExtractor ex(GridGeometry::centered(10.0, 10.0, 0.1));
+  LocalGrid grid;
+  ex.compute(cloud, grid);
+  return grid;
+}
+
+void expectValid(const LocalGrid& grid, const TraversabilityGrid& out) {
+  int ix, iy;
+  ASSERT_TRUE(grid.cellOf(2.0, 2.0, ix, iy));
+  EXPECT_EQ(out.state(out.index(ix, iy)), CellState::kLethal);
+  ASSERT_TRUE(grid.cellOf(-3.0, -3.0, ix, iy));
+  EXPECT_EQ(out.state(out.index(ix, iy)), CellState::kUnknown);
+  std::size_t known = 0;
+  for (std::size_t i = 0; i < out.numCells(); ++i) {
+    if (out.state(i) != CellState::kTraversable) continue;
+    ++known;
+    EXPECT_GE(out.value(i), 0.0f);
+    EXPECT_LE(out.value(i), 1.0f);
+  }
+  EXPECT_GT(known, 9000u);
+}
+}  // namespace
+
+TEST(NetworkMethod, LineSequencesEndAtThePatchAndStepTowardsTheRobot) {
+  const PatchLayout layout(GridGeometry::centered(10.0, 10.0, 0.1));
+  const auto seq = NetworkMethod::lineSequences(layout, 5);
+  ASSERT_EQ(seq.size(), layout.size() * 5);
+  for (std::size_t p = 0; p < layout.size(); ++p) {
+    EXPECT_EQ(seq[p * 5 + 4], static_cast<std::int32_t>(p));
+    // Each step is at most one stride (plus snapping) farther from the robot than the one before,
+    // and lies on the segment from the robot to the patch, up to snapping to the patch grid.
+    for (int k = 1; k < 5; ++k) {
+      const Eigen::Vector2d a = layout.center(seq[p * 5 + k - 1]), b = layout.center(seq[p * 5 + k]);
+      const double r0 = a.norm(), r1 = b.norm();
+      EXPECT_LE(r0, r1 + 0.15) << p;
+      const Eigen::Vector2d c = layout.center(p);
+      const double t = std::clamp(a.dot(c) / std::max(c.squaredNorm(), 1e-12), 0.0, 1.0);
+      EXPECT_LE((a - t * c).norm(), 0.1 * std::sqrt(2.0) + 1e-9) << p;
+      EXPECT_LE(r1 - r0, 0.2 * std::sqrt(2.0) + 0.15) << p;
+    }
+  }
+  // A patch straight ahead: its sequence runs along +x, one stride apart.
+  std::size_t ahead = 0;
+  for (std::size_t p = 0; p < layout.size(); ++p)
+    if (std::abs(layout.center(p).x() - 2.5) < 1e-9 && std::abs(layout.center(p).y() - 0.1) < 1e-9) ahead = p;
+  for (int k = 0; k < 5; ++k) EXPECT_NEAR(layout.center(seq[ahead * 5 + k]).x(), 2.5 - 0.2 * (4 - k), 1e-9);
+}
+
+TEST(NetworkMethod, LstmAndNoLstmProduceValidGrids) {
+  const LocalGrid grid = scene();
+  for (const auto& [path, lstm] : {std::pair{kWeights, true}, std::pair{kWeights, false}, std::pair{kWeightsNoLstm, true}}) {
+    SCOPED_TRACE(path + (lstm ? " lstm" : " no lstm"));
+    NetworkMethodConfig cfg;
+    cfg.weights_path = path;
+    cfg.use_lstm = lstm;
+    NetworkMethod method(cfg);
+    TraversabilityGrid out;
+    StageTimes times;
+    method.predict(grid, {0.8, 0.2}, out, times);
+    expectValid(grid, out);
+    ASSERT_EQ(times.stages.size(), 3u);
+    EXPECT_EQ(times.stages[1].first, "inference");
+  }
+}
+
+TEST(NetworkMethod, VelocityChangesThePrediction) {
+  const LocalGrid grid = scene();
+  NetworkMethodConfig cfg;
+  cfg.weights_path = kWeights;
+  NetworkMethod method(cfg);
+  TraversabilityGrid slow, fast;
+  StageTimes times;
+  method.predict(grid, {0.1, 0.0}, slow, times);
+  method.predict(grid, {1.0, 1.5}, fast, times);
+  double diff = 0;
+  for (std::size_t i = 0; i < slow.numCells(); ++i)
+    if (slow.state(i) == CellState::kTraversable) diff += std::abs(slow.value(i) - fast.value(i));
+  EXPECT_GT(diff, 1e-3);
+}
+
+TEST(NetworkMethod, BadWeightsAndShapesAreClearErrors) {
+  NetworkMethodConfig cfg;
+  cfg.weights_path = "/nonexistent/costnet.safetensors";
+  try {
+    NetworkMethod method(cfg);
+    FAIL();
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/costnet.safetensors"), std::string::npos);
+  }
+  cfg.weights_path = kWeights;
+  cfg.patches.patch_size = 0.8;  // 8-cell patches for a 10-cell network
+  NetworkMethod method(cfg);
+  TraversabilityGrid out;
+  StageTimes times;
+  EXPECT_THROW(method.predict(scene(), {0.5, 0.0}, out, times), std::invalid_argument);
+  MethodConfig m;
+  m.method = "network";
+  EXPECT_THROW(makeMethod(m), std::invalid_argument);  // no weights_path
+  m.method = "magic";
+  EXPECT_THROW(makeMethod(m), std::invalid_argument);
+}
+
+TEST(NetworkMethod, ThroughThePipeline) {
+  MethodConfig m;
+  m.method = "network";
+  m.weights_path = kWeights;
+  CostmapPipeline pipeline(PipelineConfig{}, makeMethod(m));
+  SemanticCloud cloud;
+  for (double x = 0.025; x < 5.0; x += 0.05) {
+    for (double y = -2.475; y < 2.5; y += 0.05) {
+      SemanticPoint p;
+      p.x = static_cast<float>(x);
+      p.y = static_cast<float>(y);
+      p.z = -0.13f;
+      p.label = semantic::kGround;
+      p.rgba = packedColor(p.label);
+      cloud.push_back(p);
+    }
+  }
+  const TraversabilityGrid& out = pipeline.update(cloud, {0.5, 0.0});
+  EXPECT_EQ(out.numKnown(), 50u * 50u);
+  EXPECT_NE(pipeline.times().toJson().find("inference_ms"), std::string::npos);
+}
