@@ -1,7 +1,9 @@
 // trav_bench costmap: one full costmap update (cloud → grid → method → costmap), per stage, and the
 // memory over many consecutive updates.
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include "../cli.hpp"
@@ -10,6 +12,7 @@
 #include "trav_costmap/core/synthetic_scene.hpp"
 #include "trav_costmap/costmap/methods.hpp"
 #include "trav_costmap/costmap/pipeline.hpp"
+#include "trav_costmap/nn/cost_net.hpp"
 
 namespace trav_costmap::bench {
 namespace {
@@ -22,8 +25,9 @@ line: the median of each stage over the updates (<stage>_ms, total_ms) and the r
 before and after (rss_start_mb, rss_end_mb).
 
 options:
-  --method NAME    tns or network (default: network when weights are given, else tns)
-  --weights PATH   network weights (safetensors)
+  --method NAME    network or tns (default: network)
+  --weights PATH   network weights (safetensors; default: random weights of the default config,
+                   the same work as trained ones)
   --threads N      inference threads (default: 2)
   --updates N      consecutive updates (default: 50; use 1000 for the memory check)
   --points N       cloud size (default: 300000)
@@ -48,7 +52,17 @@ int run(int argc, char** argv, int first) {
   if (opt.helpRequested()) return 0;
   MethodConfig method;
   method.weights_path = opt.get("weights", "");
-  method.method = opt.get("method", method.weights_path.empty() ? "tns" : "network");
+  method.method = opt.get("method", "network");
+  std::string weights_note = method.weights_path;
+  if (method.method == "network" && method.weights_path.empty()) {
+    std::ifstream in(TRAV_DEFAULT_CONFIG);
+    const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto bytes = nn::CostNet::randomWeights(nn::CostNetConfig::fromJson(json, TRAV_DEFAULT_CONFIG), 1);
+    method.weights_path = (std::filesystem::temp_directory_path() / "trav_bench_costmap_random.safetensors").string();
+    std::ofstream(method.weights_path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()),
+                                                               static_cast<std::streamsize>(bytes.size()));
+    weights_note = "random";
+  }
   method.num_threads = static_cast<int>(opt.getInt("threads", 2));
   const long updates = std::max(1L, opt.getInt("updates", 50));
   SyntheticSceneConfig scene;
@@ -67,7 +81,8 @@ int run(int argc, char** argv, int first) {
   }
   const double rss_end = rssMb();
   // Median per stage (stages are the same every update).
-  std::string json = "{\"benchmark\": \"costmap\", \"method\": \"" + method.method + "\", \"points\": " +
+  std::string json = "{\"benchmark\": \"costmap\", \"method\": \"" + method.method + "\", \"weights\": \"" +
+                     weights_note + "\", \"points\": " +
                      std::to_string(cloud.size()) + ", \"threads\": " + std::to_string(method.num_threads) +
                      ", \"updates\": " + std::to_string(updates);
   char buf[96];
