@@ -36,6 +36,7 @@ set(TRAV_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PCL 1.10 REQUIRED COMPONENTS common octree)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(nlohmann_json 3 REQUIRED)
 
 # --- ROS (optional) --------------------------------------------------------------------------------
 set(TRAV_ROS_COMPONENTS roscpp roslib sensor_msgs nav_msgs std_msgs geometry_msgs tf2 tf2_ros tf2_eigen

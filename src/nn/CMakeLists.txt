@@ -1,5 +1,4 @@
 # trav_costmap::nn — the Eigen inference engine: safetensors reader, layers, CostNet (ROS-free).
-find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 add_library(trav_costmap_nn
   safetensors.cpp

@@ -137,3 +137,27 @@ TEST(DatasetBuilder, NoSteadyMotionIsAClearError) {
   bad.sample_period = 0;
   EXPECT_THROW(DatasetBuilder{bad}, std::invalid_argument);
 }
+
+#include <filesystem>
+
+#include "trav_costmap/dataset/dataset_io.hpp"
+
+TEST(DatasetIo, RoundTripThroughSafetensors) {
+  DatasetBuilder b;
+  drive(b, "a", 0.8);
+  const Dataset d = b.finish();
+  const std::string path = (std::filesystem::temp_directory_path() / "trav_dataset_test.safetensors").string();
+  writeDataset(d, b.config(), path);
+  const Dataset r = readDataset(path);
+  ASSERT_EQ(r.size(), d.size());
+  EXPECT_EQ(r.sequences, d.sequences);
+  EXPECT_EQ(r.trajectory, d.trajectory);
+  EXPECT_EQ(r.trajectory_names, d.trajectory_names);
+  EXPECT_EQ(r.label, d.label);
+  EXPECT_NEAR(r.calibration.sigma, d.calibration.sigma, 1e-6);
+  ASSERT_EQ(r.patches.size(), d.patches.size());
+  for (std::size_t i = 0; i < d.patches.size(); ++i) {
+    // Patches are stored as F16: 11 significant bits.
+    EXPECT_NEAR(r.patches[i], d.patches[i], 1e-3 * std::max(1.0f, std::abs(d.patches[i])));
+  }
+}

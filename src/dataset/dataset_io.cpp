@@ -1,0 +1,84 @@
+#include "trav_costmap/dataset/dataset_io.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include "trav_costmap/nn/safetensors.hpp"
+
+namespace trav_costmap {
+
+std::string countsJson(const DatasetCounts& c) {
+  nlohmann::json j = {{"clouds", c.clouds},
+                      {"cloud_points", c.cloud_points},
+                      {"odometry", c.odometry},
+                      {"imu", c.imu},
+                      {"samples", c.samples},
+                      {"dropped_no_label", c.dropped_no_label},
+                      {"dropped_no_hdif", c.dropped_no_hdif},
+                      {"dropped_sparse_patch", c.dropped_sparse_patch},
+                      {"out_of_order", c.out_of_order},
+                      {"steady_imu", c.steady_imu}};
+  return j.dump();
+}
+
+void writeDataset(const Dataset& d, const DatasetConfig& config, const std::string& path) {
+  using nn::DType;
+  using nn::TensorToWrite;
+  const auto n = static_cast<std::int64_t>(d.size());
+  const std::int64_t P = d.patch_cells, T = config.sequence_length;
+  std::vector<TensorToWrite> t;
+  t.push_back({"patches", {n, 7, P, P}, d.patches, {}, DType::F16});
+  t.push_back({"velocity", {n, 2}, d.velocity, {}, DType::F32});
+  t.push_back({"label", {n}, d.label, {}, DType::F32});
+  t.push_back({"hdif_bandpower", {n}, d.hdif_bandpower, {}, DType::F32});
+  t.push_back({"hdif_cost", {n}, d.hdif_cost, {}, DType::F32});
+  t.push_back({"trajectory", {n}, {}, d.trajectory, DType::I32});
+  t.push_back({"time", {n}, d.time, {}, DType::F32});
+  t.push_back({"sequences", {static_cast<std::int64_t>(d.sequences.size()) / std::max<std::int64_t>(1, T), T}, {},
+               d.sequences, DType::I32});
+  nlohmann::json cfg = {{"sample_period", config.sample_period},
+                        {"sequence_length", config.sequence_length},
+                        {"patch_size", config.patch_size},
+                        {"resolution", config.resolution},
+                        {"normal_window", config.features.window_size},
+                        {"max_height", config.features.max_height},
+                        {"voxel_size", config.voxel_size},
+                        {"label_imu_samples", config.label_imu_samples},
+                        {"hdif_window", config.hdif_window},
+                        {"hdif_band", {config.bandpower.f_min, config.bandpower.f_max}}};
+  std::map<std::string, std::string> meta = {
+      {"format", "trav_costmap.dataset.v1"},
+      {"config", cfg.dump()},
+      {"calibration_mu", std::to_string(d.calibration.mu)},
+      {"calibration_sigma", std::to_string(d.calibration.sigma)},
+      {"hdif_min", std::to_string(d.hdif_normalization.min)},
+      {"hdif_max", std::to_string(d.hdif_normalization.max)},
+      {"trajectories", nlohmann::json(d.trajectory_names).dump()},
+      {"counts", countsJson(d.counts)}};
+  nn::saveSafetensors(path, t, meta);
+}
+
+Dataset readDataset(const std::string& path) {
+  const nn::SafetensorsFile f = nn::SafetensorsFile::load(path);
+  if (f.metadata("format") != "trav_costmap.dataset.v1") {
+    throw nn::WeightsError(path + ": not a trav_costmap data set (format '" + f.metadata("format") + "')");
+  }
+  Dataset d;
+  d.patch_cells = static_cast<int>(f.info("patches").shape.at(2));
+  d.patches = f.floats("patches");
+  d.velocity = f.floats("velocity");
+  d.label = f.floats("label");
+  d.hdif_bandpower = f.floats("hdif_bandpower");
+  d.hdif_cost = f.floats("hdif_cost");
+  d.time = f.floats("time");
+  for (auto v : f.ints("trajectory")) d.trajectory.push_back(static_cast<std::int32_t>(v));
+  for (auto v : f.ints("sequences")) d.sequences.push_back(static_cast<std::int32_t>(v));
+  d.trajectory_names = nlohmann::json::parse(f.metadata("trajectories")).get<std::vector<std::string>>();
+  d.calibration.mu = std::stod(f.metadata("calibration_mu"));
+  d.calibration.sigma = std::stod(f.metadata("calibration_sigma"));
+  d.hdif_normalization.min = std::stod(f.metadata("hdif_min"));
+  d.hdif_normalization.max = std::stod(f.metadata("hdif_max"));
+  d.counts.samples = d.label.size();
+  return d;
+}
+
+}  // namespace trav_costmap
