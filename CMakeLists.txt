@@ -50,6 +50,7 @@ message(STATUS "trav_costmap: ROS targets ${TRAV_HAVE_ROS}")
 
 # --- Parts: one CMakeLists per part under src/, then the programs ------------------------------------
 add_subdirectory(src/core)
+add_subdirectory(src/sim)
 if(TRAV_HAVE_ROS)
   add_subdirectory(src/ros)
 endif()

@@ -21,6 +21,9 @@ trav_add_gtest(test_core
   core/test_global_map.cpp
   core/test_synthetic_scene.cpp)
 
+trav_add_gtest(test_sim sim/test_sim.cpp)
+target_link_libraries(test_sim PRIVATE trav_costmap_sim)
+
 if(TRAV_HAVE_ROS)
   trav_add_gtest(test_ros_conversion ros/test_cloud_conversion.cpp)
   target_link_libraries(test_ros_conversion PRIVATE trav_costmap_ros)

@@ -1,0 +1,156 @@
+// The simulated world without physics: a heightfield terrain with a class per cell, and simple
+// analytic objects (vertical cylinders, ellipsoids, capsules, boxes, grass volumes), each carrying a
+// class id from the shared table. Physics (simulator.hpp) and the camera (ray_caster.hpp) both build
+// on this one description, so what the vehicle hits is what the camera sees.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "trav_costmap/sim/sim_config.hpp"
+
+namespace trav_costmap::sim {
+
+/// Heightfield on a regular grid, heights at the grid's vertices. Between vertices the surface is
+/// the two triangles Bullet's btHeightfieldTerrainShape builds (diagonal from (i+1, j) to (i, j+1)),
+/// so the camera and the wheels see the same surface.
+class Terrain {
+ public:
+  Terrain() = default;
+  /// `nx` × `ny` vertices, spacing `resolution` [m], vertex (0, 0) at (x0, y0) [m].
+  Terrain(int nx, int ny, double resolution, double x0, double y0);
+
+  int nx() const { return nx_; }
+  int ny() const { return ny_; }
+  double resolution() const { return res_; }
+  double x0() const { return x0_; }
+  double y0() const { return y0_; }
+  double xMax() const { return x0_ + (nx_ - 1) * res_; }
+  double yMax() const { return y0_ + (ny_ - 1) * res_; }
+  float& at(int i, int j) { return h_[std::size_t(j) * nx_ + i]; }
+  float at(int i, int j) const { return h_[std::size_t(j) * nx_ + i]; }
+  const std::vector<float>& heights() const { return h_; }
+  /// Class of the cell whose lower-left vertex is (i, j): ground, trail or low_grass.
+  std::uint8_t& label(int i, int j) { return label_[std::size_t(j) * nx_ + i]; }
+  std::uint8_t label(int i, int j) const { return label_[std::size_t(j) * nx_ + i]; }
+  /// Class under (x, y) [m]; clamped to the map.
+  std::uint8_t labelAt(double x, double y) const;
+
+  /// Height [m] at (x, y) [m]; clamped to the map's edge outside it.
+  float height(float x, float y) const;
+  /// Upward unit normal at (x, y).
+  Eigen::Vector3f normal(float x, float y) const;
+  bool inside(double x, double y) const { return x >= x0_ && y >= y0_ && x <= xMax() && y <= yMax(); }
+
+  /// Recomputes the bounds and the Lipschitz constant after the heights changed.
+  void finalize();
+  float minHeight() const { return min_h_; }
+  float maxHeight() const { return max_h_; }
+  /// Upper bound of |∇h| over the map (used by the ray march).
+  float maxGradient() const { return max_grad_; }
+  /// Largest slope of any triangle [deg].
+  double maxSlopeDeg() const;
+
+ private:
+  int nx_ = 0, ny_ = 0;
+  double res_ = 0.1, x0_ = 0, y0_ = 0;
+  float inv_res_ = 10;
+  std::vector<float> h_;
+  std::vector<std::uint8_t> label_;
+  float min_h_ = 0, max_h_ = 0, max_grad_ = 0;
+};
+
+enum class ShapeType : std::uint8_t {
+  kCylinder,   ///< vertical cylinder: centre (x, y), z from centre.z - size.z to centre.z + size.z, radius size.x
+  kEllipsoid,  ///< axis-aligned ellipsoid: centre, semi-axes size
+  kCapsule,    ///< horizontal capsule: centre, radius size.x, half length size.y, axis at `yaw`
+  kBox,        ///< box: centre, half extents size, rotated by `yaw` about z
+  kGrass,      ///< grass volume: vertical cylinder like kCylinder, filled up to `grass_height` above the terrain
+};
+
+struct SceneObject {
+  ShapeType shape = ShapeType::kEllipsoid;
+  std::uint8_t label = 0;     ///< class id (semantic_classes.hpp)
+  bool solid = true;          ///< a physics body (false: canopy, grass)
+  Eigen::Vector3f center{0, 0, 0};  ///< [m] world
+  Eigen::Vector3f size{1, 1, 1};    ///< [m], meaning per shape (see ShapeType)
+  float yaw = 0;              ///< [rad]
+  float grass_height = 0;     ///< kGrass: grass height above the terrain [m]
+
+  /// Conservative horizontal bounding radius around center [m].
+  float horizontalRadius() const;
+  /// z range [m].
+  float zMin() const;
+  float zMax() const;
+};
+
+/// The trail as a polyline of its centre line (world x, y).
+struct Trail {
+  double width = 0;
+  std::vector<Eigen::Vector2d> centre;
+  /// Distance from (x, y) to the centre line [m] (infinity without a trail).
+  double distance(double x, double y) const;
+};
+
+/// Terrain, trail and objects, with a 2D grid of object indices for fast queries.
+class World {
+ public:
+  World() = default;
+  World(Terrain terrain, std::vector<SceneObject> objects, Trail trail = {});
+
+  /// The procedural world of `config` (terrain, trail, objects), deterministic in config.seed.
+  /// @throw std::invalid_argument for an invalid config.
+  static World generate(const SimConfig& config);
+
+  const Terrain& terrain() const { return terrain_; }
+  const std::vector<SceneObject>& objects() const { return objects_; }
+  const Trail& trail() const { return trail_; }
+
+  /// Object-grid cell size [m] and the indices of objects whose bounds touch cell (cx, cy).
+  double cellSize() const { return cell_; }
+  int gridCols() const { return gcols_; }
+  int gridRows() const { return grows_; }
+  const std::uint32_t* cellBegin(int cx, int cy) const { return &cell_items_[cell_start_[cy * gcols_ + cx]]; }
+  const std::uint32_t* cellEnd(int cx, int cy) const { return &cell_items_[cell_start_[cy * gcols_ + cx + 1]]; }
+  double gridX0() const { return terrain_.x0(); }
+  double gridY0() const { return terrain_.y0(); }
+
+  /// Indices of the objects whose horizontal bounds overlap the disc (x, y, r).
+  std::vector<std::uint32_t> objectsNear(double x, double y, double r) const;
+  /// True when (x, y) lies inside a high-grass volume's footprint.
+  bool inHighGrass(double x, double y) const;
+
+  /// Mean number of camera returns per metre of ray inside high grass [1/m].
+  double grassDensity() const { return grass_density_; }
+  void setGrassDensity(double per_metre) { grass_density_ = per_metre; }
+
+ private:
+  void buildGrid();
+  Terrain terrain_;
+  std::vector<SceneObject> objects_;
+  Trail trail_;
+  double cell_ = 2.0;
+  double grass_density_ = 6.0;
+  int gcols_ = 0, grows_ = 0;
+  std::vector<std::uint32_t> cell_start_, cell_items_;
+};
+
+/// Ground truth for evaluation at `resolution` [m] over the terrain's extent: per cell the class
+/// (solid object footprints over stones over high grass over the terrain's class) and the
+/// traversability (0 under trunk, bush, rock, fallen trunk; 1 elsewhere). Row-major, row 0 at y0.
+struct GroundTruthGrid {
+  int cols = 0, rows = 0;
+  double resolution = 0.1, x0 = 0, y0 = 0;
+  std::vector<std::uint8_t> label;
+  std::vector<std::uint8_t> traversable;  ///< 0 or 1
+};
+GroundTruthGrid groundTruthGrid(const World& world, double resolution = 0.1);
+
+/// Flat world for tests: terrain of `size` [m] × `size` centred on the origin, tilted by
+/// `tilt_deg` rising along +x, all ground, with `objects`.
+World makeFlatWorld(double size, double tilt_deg = 0.0, std::vector<SceneObject> objects = {},
+                    double resolution = 0.1);
+
+}  // namespace trav_costmap::sim

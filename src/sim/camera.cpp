@@ -1,0 +1,116 @@
+// RGB-D rendering by ray casting (see camera.hpp).
+#include "trav_costmap/sim/camera.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "random.hpp"
+#include "trav_costmap/core/semantic_classes.hpp"
+
+namespace trav_costmap::sim {
+
+Eigen::Matrix3d opticalToLink() {
+  Eigen::Matrix3d r;
+  // columns: optical x (right) → -y link, optical y (down) → -z link, optical z (forward) → x link
+  r << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  return r;
+}
+
+RgbdCamera::RgbdCamera(const CameraConfig& config, const Eigen::Isometry3d& base_T_camera, std::uint64_t seed)
+    : config_(config), base_T_camera_(base_T_camera), seed_(seed) {
+  if (config.width < 1 || config.height < 1)
+    throw std::invalid_argument("camera: width and height must be >= 1 px (a camera needs rays)");
+  if (!(config.hfov_deg > 1 && config.hfov_deg < 170 && config.vfov_deg > 1 && config.vfov_deg < 170))
+    throw std::invalid_argument("camera: hfov_deg and vfov_deg must be in (1, 170) deg");
+  if (!(config.max_range > config.min_range && config.min_range >= 0))
+    throw std::invalid_argument("camera: needs 0 <= min_range < max_range");
+  fx_ = 0.5 * config.width / std::tan(0.5 * config.hfov_deg * M_PI / 180.0);
+  fy_ = 0.5 * config.height / std::tan(0.5 * config.vfov_deg * M_PI / 180.0);
+  cx_ = 0.5 * config.width;
+  cy_ = 0.5 * config.height;
+  rays_opt_.resize(std::size_t(config.width) * config.height);
+  for (int v = 0; v < config.height; ++v)
+    for (int u = 0; u < config.width; ++u)
+      rays_opt_[std::size_t(v) * config.width + u] =
+          Eigen::Vector3f(float((u + 0.5 - cx_) / fx_), float((v + 0.5 - cy_) / fy_), 1.0f);
+}
+
+void RgbdCamera::render(const RayCaster& caster, const World& world, const Eigen::Isometry3d& world_T_base,
+                        std::int64_t stamp_ns, std::uint64_t index, CameraFrame& f) const {
+  const int W = config_.width, H = config_.height;
+  const std::size_t N = std::size_t(W) * H;
+  f.stamp_ns = stamp_ns;
+  f.index = index;
+  f.width = W;
+  f.height = H;
+  f.fx = fx_;
+  f.fy = fy_;
+  f.cx = cx_;
+  f.cy = cy_;
+  f.rgb.assign(N * 3, 0);
+  f.depth.assign(N, 0.0f);
+  f.semantic.assign(N, semantic::kUnknown);
+  f.cloud.clear();
+  f.cloud.reserve(N);
+  f.world_T_base = world_T_base;
+  f.base_T_camera = base_T_camera_;
+
+  const Eigen::Isometry3d world_T_cam = world_T_base * base_T_camera_;
+  const Eigen::Matrix3f R_world_opt = (world_T_cam.linear() * opticalToLink()).cast<float>();
+  const Eigen::Matrix3f R_base_opt = (base_T_camera_.linear() * opticalToLink()).cast<float>();
+  const Eigen::Vector3f t_base_cam = base_T_camera_.translation().cast<float>();
+  const Eigen::Vector3f origin = world_T_cam.translation().cast<float>();
+  const Eigen::Vector3f sun = Eigen::Vector3f(0.35f, 0.25f, 0.9f).normalized();
+  const double sigma_k = config_.noise_subpixel / (fx_ * config_.baseline);  // σ_z = k·z²
+  const std::uint64_t frame_key = detail::hash3(seed_, index, 0x63616du);
+  const float zmin = float(config_.min_range), zmax = float(config_.max_range);
+
+  for (std::size_t i = 0; i < N; ++i) {
+    const Eigen::Vector3f& ro = rays_opt_[i];
+    const float len = ro.norm();
+    const Eigen::Vector3f dir = (R_world_opt * ro) / len;
+    // Range limits are on z, the ray's length is z·len.
+    RayHit hit;
+    const std::uint64_t key = detail::splitmix64(frame_key ^ i);
+    std::uint8_t* px = &f.rgb[3 * i];
+    if (!caster.cast(origin, dir, zmin * len, zmax * len, key, hit)) {
+      // Sky: a vertical gradient, brighter at the horizon.
+      const float up = std::clamp(dir.z(), 0.0f, 1.0f);
+      px[0] = std::uint8_t(170 - 60 * up);
+      px[1] = std::uint8_t(200 - 40 * up);
+      px[2] = std::uint8_t(240 - 10 * up);
+      continue;
+    }
+    const float z = hit.t / len;
+    const std::uint64_t nk = detail::splitmix64(key ^ 0xd1b54a32d192ed03ull);
+    const double u1 = std::max(detail::toUnit(nk), 1e-12), u2 = detail::toUnit(detail::splitmix64(nk));
+    const double gauss = std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * M_PI * u2);
+    const float zn = float(z + sigma_k * z * z * gauss);
+    f.semantic[i] = hit.label;
+    // Colour: class colour × texture (value noise on the world surface) × Lambert light.
+    const Eigen::Vector3f p = origin + hit.t * dir;
+    const auto& cls = kSemanticClasses[hit.label < kNumSemanticClasses ? hit.label : 0];
+    const double tex = 0.85 + 0.15 * detail::valueNoise(p.x() * 6.0 + p.z() * 3.0, p.y() * 6.0 - p.z() * 3.0,
+                                                      std::uint64_t(hit.label) * 7919u + seed_);
+    const float light = 0.35f + 0.65f * std::max(0.0f, hit.normal.dot(sun));
+    const float s = float(tex) * light;
+    px[0] = std::uint8_t(std::clamp(cls.r * s, 0.0f, 255.0f));
+    px[1] = std::uint8_t(std::clamp(cls.g * s, 0.0f, 255.0f));
+    px[2] = std::uint8_t(std::clamp(cls.b * s, 0.0f, 255.0f));
+    if (zn < zmin || zn > zmax) continue;
+    f.depth[i] = zn;
+    const Eigen::Vector3f pb = t_base_cam + R_base_opt * (ro * zn);
+    SemanticPoint sp;
+    sp.x = pb.x();
+    sp.y = pb.y();
+    sp.z = pb.z();
+    sp.rgba = packedColor(hit.label) | 0xFF000000u;
+    sp.label = hit.label;
+    f.cloud.push_back(sp);
+  }
+  f.cloud.width = std::uint32_t(f.cloud.size());
+  f.cloud.height = 1;
+  f.cloud.is_dense = true;
+}
+
+}  // namespace trav_costmap::sim

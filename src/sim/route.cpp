@@ -1,0 +1,101 @@
+// Pure pursuit and route waypoints.
+#include "trav_costmap/sim/route.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace trav_costmap::sim {
+
+PurePursuit::PurePursuit(std::vector<Eigen::Vector2d> waypoints, double speed, double lookahead, double max_yaw_rate)
+    : wp_(std::move(waypoints)), speed_(speed), lookahead_(lookahead), max_w_(max_yaw_rate) {
+  if (wp_.empty()) throw std::invalid_argument("PurePursuit: the route has no waypoints");
+  if (!(speed > 0)) throw std::invalid_argument("PurePursuit: speed must be > 0");
+  if (!(lookahead > 0)) throw std::invalid_argument("PurePursuit: lookahead must be > 0");
+  if (!(max_yaw_rate > 0)) throw std::invalid_argument("PurePursuit: max_yaw_rate must be > 0");
+}
+
+double PurePursuit::length() const {
+  double l = 0;
+  for (std::size_t k = 1; k < wp_.size(); ++k) l += (wp_[k] - wp_[k - 1]).norm();
+  return l;
+}
+
+std::pair<double, double> PurePursuit::command(const Eigen::Vector2d& pos, double yaw) {
+  if (done_) return {0.0, 0.0};
+  // Advance along the segments while the robot is past the end of the current one.
+  while (seg_ + 1 < wp_.size()) {
+    const Eigen::Vector2d a = wp_[seg_], b = wp_[seg_ + 1];
+    const Eigen::Vector2d ab = b - a;
+    const double t = ab.squaredNorm() > 1e-12 ? (pos - a).dot(ab) / ab.squaredNorm() : 1.0;
+    if (t < 1.0 && (b - pos).norm() > lookahead_ * 0.5) break;
+    ++seg_;
+  }
+  const Eigen::Vector2d last = wp_.back();
+  if (seg_ + 1 >= wp_.size() && (last - pos).norm() < 0.3) {
+    done_ = true;
+    return {0.0, 0.0};
+  }
+  // Target: the point one lookahead ahead along the route from the robot's projection.
+  Eigen::Vector2d target = last;
+  {
+    double remaining = lookahead_;
+    Eigen::Vector2d from = pos;
+    if (seg_ + 1 < wp_.size()) {
+      const Eigen::Vector2d a = wp_[seg_], b = wp_[seg_ + 1];
+      const Eigen::Vector2d ab = b - a;
+      const double t = std::clamp((pos - a).dot(ab) / std::max(ab.squaredNorm(), 1e-12), 0.0, 1.0);
+      from = a + t * ab;
+    }
+    for (std::size_t k = seg_ + 1; k < wp_.size(); ++k) {
+      const double d = (wp_[k] - from).norm();
+      if (d >= remaining) {
+        target = from + (wp_[k] - from) * (remaining / d);
+        break;
+      }
+      remaining -= d;
+      from = wp_[k];
+    }
+  }
+  const Eigen::Vector2d rel = target - pos;
+  const double alpha = std::remainder(std::atan2(rel.y(), rel.x()) - yaw, 2 * M_PI);
+  const double dist = std::max(rel.norm(), 1e-3);
+  if (std::abs(alpha) > M_PI / 3) return {0.0, std::copysign(std::min(max_w_, 1.0), alpha)};
+  double v = speed_;
+  double w = 2.0 * v * std::sin(alpha) / dist;
+  if (std::abs(w) > max_w_) {
+    v *= max_w_ / std::abs(w);
+    w = std::copysign(max_w_, w);
+  }
+  // Slow down for the final approach.
+  const double to_end = (last - pos).norm();
+  if (seg_ + 2 >= wp_.size() && to_end < 1.0) v *= std::max(0.3, to_end);
+  return {v, w};
+}
+
+std::vector<Eigen::Vector2d> routeWaypoints(const RouteConfig& route, const World& world, const Eigen::Vector2d& start) {
+  std::vector<Eigen::Vector2d> wp;
+  if (route.follow_trail) {
+    const auto& c = world.trail().centre;
+    if (c.size() < 2) throw std::invalid_argument("route follows the trail, but the scene has none");
+    std::size_t best = 0;
+    for (std::size_t k = 0; k < c.size(); ++k)
+      if ((c[k] - start).norm() < (c[best] - start).norm()) best = k;
+    // Drive toward the farther end, staying 2 m inside the map.
+    const bool forward = (c.size() - 1 - best) >= best;
+    const double xlim = world.terrain().xMax() - 2.0, xmin = world.terrain().x0() + 2.0;
+    if (forward) {
+      for (std::size_t k = best; k < c.size(); ++k)
+        if (c[k].x() <= xlim) wp.push_back(c[k]);
+    } else {
+      for (std::size_t k = best + 1; k-- > 0;)
+        if (c[k].x() >= xmin) wp.push_back(c[k]);
+    }
+  } else {
+    for (const auto& [x, y] : route.waypoints) wp.emplace_back(x, y);
+  }
+  if (wp.empty()) throw std::invalid_argument("route has no waypoints");
+  return wp;
+}
+
+}  // namespace trav_costmap::sim

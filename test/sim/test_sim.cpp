@@ -1,0 +1,378 @@
+// Simulator tests: vehicle dynamics on flat ground, slopes, obstacles and grass; IMU at rest and on
+// stones; the camera against a known box; determinism; presets; bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <numeric>
+
+#include "trav_costmap/core/semantic_classes.hpp"
+#include "trav_costmap/sim/camera.hpp"
+#include "trav_costmap/sim/ray_caster.hpp"
+#include "trav_costmap/sim/route.hpp"
+#include "trav_costmap/sim/simulator.hpp"
+
+using namespace trav_costmap;
+using namespace trav_costmap::sim;
+
+namespace {
+
+SimConfig testConfig() {
+  SimConfig c;
+  c.vehicle.urdf = defaultDataDir() + "/urdf/husky_like.urdf";
+  c.camera.enabled = false;
+  return c;
+}
+
+struct Recorder : SensorSink {
+  std::vector<ImuSample> imu;
+  std::vector<OdometrySample> odom;
+  std::vector<std::vector<float>> depth;
+  std::vector<std::vector<std::uint8_t>> rgb;
+  void onImu(const ImuSample& s) override { imu.push_back(s); }
+  void onOdometry(const OdometrySample& s) override { odom.push_back(s); }
+  void onCamera(const CameraFrame& f) override {
+    depth.push_back(f.depth);
+    rgb.push_back(f.rgb);
+  }
+};
+
+double meanForwardSpeed(Simulator& sim, double seconds) {
+  double sum = 0;
+  int n = 0;
+  const std::int64_t end = sim.timeNs() + std::int64_t(seconds * 1e9);
+  while (sim.timeNs() < end) {
+    sim.step();
+    sum += sim.state().linear_velocity_body.x();
+    ++n;
+  }
+  return sum / n;
+}
+
+double variance(const std::vector<double>& v) {
+  const double m = std::accumulate(v.begin(), v.end(), 0.0) / v.size();
+  double s = 0;
+  for (double x : v) s += (x - m) * (x - m);
+  return s / v.size();
+}
+
+}  // namespace
+
+TEST(SimVehicle, HoldsCommandedSpeedAndStops) {
+  Simulator sim(testConfig(), makeFlatWorld(40));
+  sim.resetPose(-15, 0, 0);
+  sim.setCommand(0.8, 0);
+  sim.run(4.0);
+  const double v = meanForwardSpeed(sim, 2.0);
+  EXPECT_NEAR(v, 0.8, 0.8 * 0.05);
+  sim.setCommand(0, 0);
+  sim.run(2.0);
+  EXPECT_LT(sim.state().linear_velocity_world.norm(), 0.02);
+  EXPECT_EQ(sim.state().wheels_in_contact, 4);
+}
+
+TEST(SimVehicle, TurnsInPlace) {
+  Simulator sim(testConfig(), makeFlatWorld(20));
+  sim.resetPose(0, 0, 0);
+  sim.setCommand(0, 1.0);
+  sim.run(3.0);
+  double sum = 0;
+  int n = 0;
+  for (int k = 0; k < 400; ++k) {
+    sim.step();
+    sum += sim.state().angular_velocity_body.z();
+    ++n;
+  }
+  EXPECT_NEAR(sum / n, 1.0, 0.1);
+  EXPECT_LT(sim.state().pose.translation().head<2>().norm(), 0.3);
+}
+
+TEST(SimImu, SpecificForceAtRestAndOnStones) {
+  Recorder rest;
+  {
+    Simulator sim(testConfig(), makeFlatWorld(20));
+    sim.setSink(&rest);
+    sim.run(3.0);
+  }
+  std::vector<double> fz_rest;
+  for (std::size_t k = 200; k < rest.imu.size(); ++k) fz_rest.push_back(rest.imu[k].linear_acceleration.z());
+  ASSERT_GT(fz_rest.size(), 300u);
+  EXPECT_NEAR(std::accumulate(fz_rest.begin(), fz_rest.end(), 0.0) / fz_rest.size(), 9.81, 0.05);
+  EXPECT_NEAR(rest.imu.size() / 3.0, 200.0, 1.0);  // 200 Hz
+
+  auto drive = [](std::vector<SceneObject> objects) {
+    Recorder rec;
+    Simulator sim(testConfig(), makeFlatWorld(30, 0, std::move(objects)));
+    sim.setSink(&rec);
+    sim.resetPose(-10, 0, 0);
+    sim.setCommand(0.8, 0);
+    sim.run(10.0);
+    std::vector<double> fz;
+    for (std::size_t k = 400; k < rec.imu.size(); ++k) fz.push_back(rec.imu[k].linear_acceleration.z());
+    return variance(fz);
+  };
+  std::vector<SceneObject> stones;
+  for (int i = 0; i < 400; ++i) {
+    SceneObject s;
+    s.shape = ShapeType::kEllipsoid;
+    s.label = semantic::kStone;
+    const double x = -8 + 0.04 * i + 0.013 * ((i * 7919) % 11), y = -0.6 + 0.3 * ((i * 31) % 5);
+    s.center = Eigen::Vector3f(float(x), float(y), 0);
+    s.size = Eigen::Vector3f(0.05f, 0.05f, 0.05f + 0.005f * (i % 4));
+    stones.push_back(s);
+  }
+  const double var_flat = drive({});
+  const double var_stones = drive(stones);
+  EXPECT_GT(var_stones, 4.0 * var_flat) << "flat " << var_flat << " stones " << var_stones;
+}
+
+TEST(SimVehicle, ClimbsFifteenDegreesNotFortyFive) {
+  auto progress = [](double tilt) {
+    Simulator sim(testConfig(), makeFlatWorld(30, tilt));
+    sim.resetPose(-8, 0, 0);
+    sim.setCommand(0.8, 0);
+    sim.run(8.0);
+    return sim.state().pose.translation().x() + 8;
+  };
+  EXPECT_GT(progress(15), 4.0);
+  EXPECT_LT(progress(45), 0.5);
+}
+
+TEST(SimVehicle, DrivingIntoARockIsACollision) {
+  SceneObject rock;
+  rock.shape = ShapeType::kEllipsoid;
+  rock.label = semantic::kRock;
+  rock.center = Eigen::Vector3f(3, 0, 0.1f);
+  rock.size = Eigen::Vector3f(0.5f, 0.5f, 0.5f);
+  Simulator sim(testConfig(), makeFlatWorld(20, 0, {rock}));
+  sim.resetPose(0, 0, 0);
+  sim.setCommand(0.8, 0);
+  sim.run(6.0);
+  ASSERT_FALSE(sim.events().empty());
+  EXPECT_EQ(sim.events().front().type, EventType::kCollision);
+  EXPECT_EQ(sim.events().front().label, semantic::kRock);
+  EXPECT_LT(sim.state().pose.translation().x(), 3.0 - 0.5);
+}
+
+TEST(SimVehicle, HighGrassSlowsButPasses) {
+  SceneObject grass;
+  grass.shape = ShapeType::kGrass;
+  grass.label = semantic::kHighGrass;
+  grass.solid = false;
+  grass.center = Eigen::Vector3f(4, 0, 0.4f);
+  grass.size = Eigen::Vector3f(2, 2, 0.5f);
+  grass.grass_height = 0.8f;
+  Simulator sim(testConfig(), makeFlatWorld(30, 0, {grass}));
+  sim.resetPose(-4, 0, 0);
+  sim.setCommand(0.8, 0);
+  double sum = 0;
+  int n = 0;
+  for (int k = 0; k < 200 * 20; ++k) {
+    sim.step();
+    const auto s = sim.state();
+    if (s.in_high_grass && s.pose.translation().x() > 3 && s.pose.translation().x() < 5) {
+      sum += s.linear_velocity_body.x();
+      ++n;
+    }
+  }
+  ASSERT_GT(n, 0) << "never inside the grass";
+  EXPECT_LT(sum / n, 0.8 * 0.93);
+  EXPECT_GT(sim.state().pose.translation().x(), 7.0);
+  for (const auto& e : sim.events()) EXPECT_NE(e.type, EventType::kCollision);
+}
+
+TEST(SimCamera, HitsABoxAtTheRightDepthAndClass) {
+  SceneObject box;
+  box.shape = ShapeType::kBox;
+  box.label = semantic::kRock;
+  box.center = Eigen::Vector3f(3.5f, 0, 1.0f);  // near face at x = 3.0
+  box.size = Eigen::Vector3f(0.5f, 1.0f, 1.0f);
+  World world = makeFlatWorld(20, 0, {box});
+  RayCaster caster(world);
+  CameraConfig cc;
+  cc.width = 64;
+  cc.height = 48;
+  cc.noise_subpixel = 0;
+  Eigen::Isometry3d mount = Eigen::Isometry3d::Identity();
+  mount.translation() = Eigen::Vector3d(0, 0, 1.0);
+  RgbdCamera cam(cc, mount, 1);
+  CameraFrame f;
+  cam.render(caster, world, Eigen::Isometry3d::Identity(), 0, 0, f);
+  const std::size_t centre = std::size_t(24) * 64 + 32;
+  EXPECT_NEAR(f.depth[centre], 3.0, 1e-3);
+  EXPECT_EQ(f.semantic[centre], semantic::kRock);
+  // A ray to the floor below the box sees ground at the analytic distance.
+  const std::size_t bottom = std::size_t(47) * 64 + 32;
+  const double vy = (47 + 0.5 - f.cy) / f.fy;  // tan of the depression angle
+  EXPECT_NEAR(f.depth[bottom], 1.0 / vy, 2e-2);
+  EXPECT_EQ(f.semantic[bottom], semantic::kGround);
+  ASSERT_FALSE(f.cloud.empty());
+  bool found = false;
+  for (const auto& p : f.cloud)
+    if (std::abs(p.y) < 0.05 && std::abs(p.z - 1.0) < 0.05 && p.label == semantic::kRock) {
+      EXPECT_NEAR(p.x, 3.0, 1e-3);
+      found = true;
+    }
+  EXPECT_TRUE(found);
+}
+
+TEST(SimCamera, GrassReturnsPointsInsideItsVolume) {
+  SceneObject grass;
+  grass.shape = ShapeType::kGrass;
+  grass.label = semantic::kHighGrass;
+  grass.solid = false;
+  grass.center = Eigen::Vector3f(4, 0, 0.4f);
+  grass.size = Eigen::Vector3f(1.5f, 1.5f, 0.5f);
+  grass.grass_height = 0.8f;
+  World world = makeFlatWorld(20, 0, {grass});
+  RayCaster caster(world);
+  int hits = 0;
+  double lo = 1e9, hi = -1e9;
+  for (int k = 0; k < 2000; ++k) {
+    RayHit h;
+    const Eigen::Vector3f o(0, 0, 0.4f), d(1, 0, 0);
+    if (caster.cast(o, d, 0, 20, std::uint64_t(k), h) && h.label == semantic::kHighGrass) {
+      ++hits;
+      lo = std::min(lo, double(h.t));
+      hi = std::max(hi, double(h.t));
+    }
+  }
+  EXPECT_GT(hits, 1900);           // 3 m of grass at 6 returns/m: nearly every ray returns
+  EXPECT_GE(lo, 2.5 - 1e-3);       // never in front of the volume
+  EXPECT_GT(hi, 2.9);              // and spread into it, not a wall
+  EXPECT_LE(hi, 5.5 + 1e-3);
+}
+
+TEST(SimDeterminism, SameSeedIsBitIdentical) {
+  auto run = [](Recorder& rec) {
+    SimConfig c = loadSimConfig("forest", 7);
+    c.camera.width = 80;
+    c.camera.height = 60;
+    Simulator sim(c);
+    sim.setSink(&rec);
+    PurePursuit pp(routeWaypoints(c.routes.at("loop"), sim.world(), {c.start_x, c.start_y}), 0.8, 1.5);
+    for (int k = 0; k < 600; ++k) {
+      const auto s = sim.state();
+      const auto [v, w] = pp.command(s.pose.translation().head<2>(), s.yaw);
+      sim.setCommand(v, w);
+      sim.step();
+    }
+  };
+  Recorder a, b;
+  run(a);
+  run(b);
+  ASSERT_EQ(a.imu.size(), b.imu.size());
+  ASSERT_EQ(a.depth.size(), b.depth.size());
+  ASSERT_GT(a.depth.size(), 20u);
+  for (std::size_t k = 0; k < a.imu.size(); ++k) {
+    ASSERT_EQ(std::memcmp(a.imu[k].linear_acceleration.data(), b.imu[k].linear_acceleration.data(), 24), 0) << k;
+    ASSERT_EQ(std::memcmp(a.imu[k].angular_velocity.data(), b.imu[k].angular_velocity.data(), 24), 0) << k;
+  }
+  for (std::size_t k = 0; k < a.odom.size(); ++k)
+    ASSERT_EQ(std::memcmp(a.odom[k].pose.data(), b.odom[k].pose.data(), sizeof(double) * 16), 0) << k;
+  for (std::size_t k = 0; k < a.depth.size(); ++k) {
+    ASSERT_EQ(a.depth[k], b.depth[k]) << k;
+    ASSERT_EQ(a.rgb[k], b.rgb[k]) << k;
+  }
+  // It moved and saw something.
+  EXPECT_GT((a.odom.back().pose.translation() - a.odom.front().pose.translation()).norm(), 1.0);
+}
+
+TEST(SimWorld, PresetsMatchTheirDescription) {
+  const SimConfig hill = loadSimConfig("hill", 3);
+  const World hw = World::generate(hill);
+  // Slopes of the hill: steep somewhere, yet a steep rugged hillside, not cliffs.
+  std::vector<float> slopes;
+  const Terrain& t = hw.terrain();
+  for (int j = 0; j + 1 < t.ny(); j += 5)
+    for (int i = 0; i + 1 < t.nx(); i += 5) slopes.push_back(std::acos(t.normal(float(t.x0() + i * t.resolution() + 0.03), float(t.y0() + j * t.resolution() + 0.03)).z()) * 180 / M_PI);
+  std::sort(slopes.begin(), slopes.end());
+  const double p99 = slopes[slopes.size() * 99 / 100];
+  EXPECT_GT(p99, 25.0);
+  EXPECT_LT(p99, 45.0);
+  const SimConfig forest = loadSimConfig("forest", 3);
+  const World fw = World::generate(forest);
+  std::array<int, kNumSemanticClasses> count{};
+  for (const auto& o : fw.objects()) ++count[o.label];
+  EXPECT_GT(count[semantic::kTrunk], 150);
+  EXPECT_GT(count[semantic::kFallenTrunk], 5);
+  EXPECT_GT(count[semantic::kStone], 500);
+  EXPECT_GT(count[semantic::kHighGrass], 10);
+  EXPECT_GT(count[semantic::kBush], 20);
+  EXPECT_LT(fw.terrain().maxHeight() - fw.terrain().minHeight(), 3.0);
+  // Same seed, same world; another seed, another world.
+  const World fw2 = World::generate(forest);
+  ASSERT_EQ(fw.objects().size(), fw2.objects().size());
+  EXPECT_EQ(fw.terrain().heights(), fw2.terrain().heights());
+  EXPECT_NE(World::generate(loadSimConfig("forest", 4)).terrain().heights(), fw.terrain().heights());
+}
+
+TEST(SimWorld, GroundTruthMarksSolidObjects) {
+  SceneObject rock;
+  rock.shape = ShapeType::kEllipsoid;
+  rock.label = semantic::kRock;
+  rock.center = Eigen::Vector3f(1, 1, 0);
+  rock.size = Eigen::Vector3f(0.5f, 0.5f, 0.4f);
+  SceneObject grass = rock;
+  grass.shape = ShapeType::kGrass;
+  grass.label = semantic::kHighGrass;
+  grass.solid = false;
+  grass.center = Eigen::Vector3f(-2, -2, 0.3f);
+  const GroundTruthGrid g = groundTruthGrid(makeFlatWorld(10, 0, {rock, grass}), 0.1);
+  auto at = [&](double x, double y) { return std::size_t(int((y - g.y0) / 0.1)) * g.cols + int((x - g.x0) / 0.1); };
+  EXPECT_EQ(g.label[at(1.02, 1.02)], semantic::kRock);
+  EXPECT_EQ(g.traversable[at(1.02, 1.02)], 0);
+  EXPECT_EQ(g.label[at(-2.02, -2.02)], semantic::kHighGrass);
+  EXPECT_EQ(g.traversable[at(-2.02, -2.02)], 1);
+  EXPECT_EQ(g.traversable[at(3.05, -3.05)], 1);
+  EXPECT_EQ(g.label[at(3.05, -3.05)], semantic::kGround);
+  const int blocked = int(std::count(g.traversable.begin(), g.traversable.end(), 0));
+  EXPECT_NEAR(blocked, M_PI * 0.25 / 0.01, 10);
+}
+
+TEST(SimBadInput, ErrorsNameTheProblem) {
+  auto message = [](auto&& f) {
+    try {
+      f();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("<no exception>");
+  };
+  EXPECT_NE(message([] { loadSimConfig("desert", 1); }).find("unknown scene preset 'desert'"), std::string::npos);
+  SimConfig c = testConfig();
+  EXPECT_NE(message([&] { applyYamlText("terrain: {size_x: [1, 2", "bad.yaml", c); }).find("bad.yaml: malformed YAML"),
+            std::string::npos);
+  EXPECT_NE(message([&] { applyYamlText("terrain: {sise_x: 3}", "typo.yaml", c); }).find("'terrain.sise_x'"),
+            std::string::npos);
+  EXPECT_NE(message([&] { applyYamlText("camera: {width: abc}", "t.yaml", c); }).find("camera.width"), std::string::npos);
+  c = testConfig();
+  c.camera.width = 0;
+  EXPECT_NE(message([&] { c.validate(); }).find("camera.width"), std::string::npos);
+  c = testConfig();
+  c.objects.rocks.radius_min = -1;
+  EXPECT_NE(message([&] { c.validate(); }).find("objects.rocks.radius_min"), std::string::npos);
+  c = testConfig();
+  c.terrain.size_x = -5;
+  EXPECT_NE(message([&] { World::generate(c); }).find("terrain.size_x"), std::string::npos);
+  const std::string urdf = R"(<robot name="r"><link name="base_link"><inertial><mass value="1"/>
+      <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
+      <collision><geometry><box size="1 1 1"/></geometry></collision></link></robot>)";
+  EXPECT_NE(message([&] { parseVehicleModel(urdf, "two.urdf"); }).find("missing link 'front_left_wheel'"),
+            std::string::npos);
+  EXPECT_NE(message([&] { parseVehicleModel("<robot", "x.urdf"); }).find("x.urdf"), std::string::npos);
+  EXPECT_NE(message([&] { loadVehicleModel("/nonexistent.urdf"); }).find("/nonexistent.urdf"), std::string::npos);
+  c = testConfig();
+  c.vehicle.urdf = "/nonexistent.urdf";
+  EXPECT_NE(message([&] { Simulator s(c, makeFlatWorld(10)); }).find("/nonexistent.urdf"), std::string::npos);
+}
+
+TEST(SimVehicle, UrdfGivesHuskyNumbers) {
+  const VehicleModel m = loadVehicleModel(defaultDataDir() + "/urdf/husky_like.urdf");
+  EXPECT_NEAR(m.wheelbase, 0.512, 1e-6);
+  EXPECT_NEAR(m.track, 0.571, 1e-6);
+  EXPECT_NEAR(m.wheel_radius, 0.1651, 1e-6);
+  EXPECT_NEAR(m.base_height, 0.132, 1e-3);
+  EXPECT_NEAR(m.totalMass(), 56.6, 0.1);
+}
