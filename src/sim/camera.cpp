@@ -33,6 +33,14 @@ RgbdCamera::RgbdCamera(const CameraConfig& config, const Eigen::Isometry3d& base
     for (int u = 0; u < config.width; ++u)
       rays_opt_[std::size_t(v) * config.width + u] =
           Eigen::Vector3f(float((u + 0.5 - cx_) / fx_), float((v + 0.5 - cy_) / fy_), 1.0f);
+  texture_.resize(std::size_t(kTex) * kTex);
+  for (int j = 0; j < kTex; ++j)
+    for (int i = 0; i < kTex; ++i)
+      texture_[std::size_t(j) * kTex + i] =
+          float(0.6 * detail::valueNoise(i / 8.0, j / 8.0, seed) + 0.4 * detail::valueNoise(i / 2.0, j / 2.0, seed + 1));
+  detail::Rng rng(detail::hash3(seed, 0x6761, 0));
+  gaussian_.resize(kGauss);
+  for (auto& g : gaussian_) g = float(rng.normal());
 }
 
 void RgbdCamera::render(const RayCaster& caster, const World& world, const Eigen::Isometry3d& world_T_base,
@@ -82,16 +90,15 @@ void RgbdCamera::render(const RayCaster& caster, const World& world, const Eigen
       continue;
     }
     const float z = hit.t / len;
-    const std::uint64_t nk = detail::splitmix64(key ^ 0xd1b54a32d192ed03ull);
-    const double u1 = std::max(detail::toUnit(nk), 1e-12), u2 = detail::toUnit(detail::splitmix64(nk));
-    const double gauss = std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * M_PI * u2);
+    const float gauss = gaussian_[(key >> 20) & (kGauss - 1)];
     const float zn = float(z + sigma_k * z * z * gauss);
     f.semantic[i] = hit.label;
     // Colour: class colour × texture (value noise on the world surface) × Lambert light.
     const Eigen::Vector3f p = origin + hit.t * dir;
     const auto& cls = kSemanticClasses[hit.label < kNumSemanticClasses ? hit.label : 0];
-    const double tex = 0.85 + 0.15 * detail::valueNoise(p.x() * 6.0 + p.z() * 3.0, p.y() * 6.0 - p.z() * 3.0,
-                                                      std::uint64_t(hit.label) * 7919u + seed_);
+    const int ti = int(std::floor((p.x() + p.z() * 0.5f) * 48.0f + hit.label * 37)) & (kTex - 1);
+    const int tj = int(std::floor((p.y() - p.z() * 0.5f) * 48.0f + hit.label * 91)) & (kTex - 1);
+    const float tex = 0.85f + 0.15f * texture_[std::size_t(tj) * kTex + ti];
     const float light = 0.35f + 0.65f * std::max(0.0f, hit.normal.dot(sun));
     const float s = float(tex) * light;
     px[0] = std::uint8_t(std::clamp(cls.r * s, 0.0f, 255.0f));

@@ -15,52 +15,83 @@ RayCaster::RayCaster(const World& world) : world_(world) {}
 bool RayCaster::castTerrain(const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t_min, float t_max,
                             float& t_out) const {
   const Terrain& T = world_.terrain();
-  const float L = T.maxGradient();
   const float dxy = std::sqrt(d.x() * d.x() + d.y() * d.y());
-  // The height above the terrain along the ray falls at most this fast per metre of ray.
-  const float rate = L * dxy - d.z();
   const float top = T.maxHeight();
+  const float x0 = float(T.x0()), y0 = float(T.y0()), ts = T.tileSize(), inv_ts = 1.0f / ts;
+  const float xmax = float(T.xMax()), ymax = float(T.yMax());
+  const float inv_dx = std::abs(d.x()) > 1e-9f ? 1.0f / d.x() : std::numeric_limits<float>::infinity();
+  const float inv_dy = std::abs(d.y()) > 1e-9f ? 1.0f / d.y() : std::numeric_limits<float>::infinity();
   auto f = [&](float t) { return o.z() + t * d.z() - T.height(o.x() + t * d.x(), o.y() + t * d.y()); };
+  constexpr float kEps = 2e-3f, kMinStep = 0.01f;
   float t = t_min;
   float ft = f(t);
   if (ft <= 0) {
     t_out = t;
     return true;
   }
-  if (rate <= 0) return false;
-  constexpr float kEps = 2e-3f, kMinStep = 0.01f;
-  for (int it = 0; it < 512 && t < t_max; ++it) {
-    if (ft < kEps) {
-      t_out = t;
-      return true;
-    }
-    const float z = o.z() + t * d.z();
+  // Tile by tile: skip a tile the ray passes above; inside a tile, steps bounded by the tile's
+  // gradient never overshoot the surface (a Lipschitz march), so they converge in a few steps.
+  for (int tiles = 0; tiles < 100000 && t < t_max; ++tiles) {
+    const float px = o.x() + t * d.x(), py = o.y() + t * d.y(), z = o.z() + t * d.z();
+    if (px < x0 || py < y0 || px > xmax || py > ymax) return false;
     if (d.z() >= 0 && z > top) return false;
-    const float px = o.x() + t * d.x(), py = o.y() + t * d.y();
-    if (!T.inside(px, py)) return false;
-    const float step = std::max(ft / rate, kMinStep);
-    const float tn = std::min(t + step, t_max);
-    const float fn = f(tn);
-    if (fn <= 0) {
-      // The surface lies between t and tn: two secant steps are well below the depth noise.
-      float a = t, fa = ft, b = tn, fb = fn;
-      for (int k = 0; k < 2; ++k) {
-        const float m = a + (b - a) * fa / (fa - fb);
-        const float fm = f(m);
-        if (fm > 0) {
-          a = m;
-          fa = fm;
-        } else {
-          b = m;
-          fb = fm;
-        }
+    const int ti = std::min(int((px - x0) * inv_ts), T.tilesX() - 1);
+    const int tj = std::min(int((py - y0) * inv_ts), T.tilesY() - 1);
+    const float bx = x0 + (d.x() > 0 ? ti + 1 : ti) * ts, by = y0 + (d.y() > 0 ? tj + 1 : tj) * ts;
+    float t_exit = std::min((bx - o.x()) * inv_dx, (by - o.y()) * inv_dy);
+    if (!(t_exit > t)) t_exit = t;  // on the boundary: the nudge below moves on
+    t_exit = std::min(t_exit + 1e-4f, t_max);
+    const float hmax = T.tileMaxHeight(ti, tj);
+    float ts0 = t;
+    if (z > hmax) {
+      if (d.z() >= 0) {
+        t = t_exit;
+        continue;
       }
-      t_out = a + (b - a) * fa / (fa - fb);
-      return true;
+      ts0 = t + (z - hmax) / -d.z();
+      if (ts0 >= t_exit) {
+        t = t_exit;
+        continue;
+      }
     }
-    if (tn >= t_max) return false;
-    t = tn;
-    ft = fn;
+    const float rate = T.tileGradient(ti, tj) * dxy - d.z();
+    float tc = ts0, fc = (tc == t) ? ft : f(tc);
+    bool next_tile = false;
+    while (!next_tile) {
+      if (fc < kEps) {
+        t_out = tc;
+        return true;
+      }
+      float step = rate > 0 ? std::max(fc / rate, kMinStep) : (t_exit - tc);
+      float tn = tc + step;
+      if (tn >= t_exit) {
+        tn = t_exit;
+        next_tile = true;
+      }
+      const float fn = f(tn);
+      if (fn <= 0) {
+        // The surface lies between tc and tn: two secant steps are well below the depth noise.
+        float a = tc, fa = fc, b = tn, fb = fn;
+        for (int k = 0; k < 2; ++k) {
+          const float m = a + (b - a) * fa / (fa - fb);
+          const float fm = f(m);
+          if (fm > 0) {
+            a = m;
+            fa = fm;
+          } else {
+            b = m;
+            fb = fm;
+          }
+        }
+        t_out = a + (b - a) * fa / (fa - fb);
+        return true;
+      }
+      tc = tn;
+      fc = fn;
+    }
+    if (tc >= t_max) return false;
+    t = tc;
+    ft = fc;
   }
   return false;
 }

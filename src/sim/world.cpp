@@ -19,20 +19,9 @@ Terrain::Terrain(int nx, int ny, double resolution, double x0, double y0)
   if (nx < 2 || ny < 2) throw std::invalid_argument("Terrain: needs at least 2 x 2 vertices");
   if (!(resolution > 0)) throw std::invalid_argument("Terrain: resolution must be > 0");
   h_.assign(std::size_t(nx) * ny, 0.0f);
+  max_gx_ = float(nx - 1) - 1e-4f;
+  max_gy_ = float(ny - 1) - 1e-4f;
   label_.assign(std::size_t(nx) * ny, semantic::kGround);
-}
-
-float Terrain::height(float x, float y) const {
-  float gx = (x - float(x0_)) * inv_res_, gy = (y - float(y0_)) * inv_res_;
-  gx = std::clamp(gx, 0.0f, float(nx_ - 1) - 1e-4f);
-  gy = std::clamp(gy, 0.0f, float(ny_ - 1) - 1e-4f);
-  const int i = int(gx), j = int(gy);
-  const float u = gx - i, v = gy - j;
-  const float* row = &h_[std::size_t(j) * nx_ + i];
-  const float h00 = row[0], h10 = row[1], h01 = row[nx_], h11 = row[nx_ + 1];
-  // Same split as btHeightfieldTerrainShape without flipped edges: diagonal (i+1, j)–(i, j+1).
-  if (u + v <= 1.0f) return h00 + u * (h10 - h00) + v * (h01 - h00);
-  return h11 + (1.0f - u) * (h01 - h11) + (1.0f - v) * (h10 - h11);
 }
 
 Eigen::Vector3f Terrain::normal(float x, float y) const {
@@ -62,14 +51,26 @@ std::uint8_t Terrain::labelAt(double x, double y) const {
 void Terrain::finalize() {
   min_h_ = *std::min_element(h_.begin(), h_.end());
   max_h_ = *std::max_element(h_.begin(), h_.end());
+  const int K = kTileVertices;
+  tiles_x_ = (nx_ - 2) / K + 1;
+  tiles_y_ = (ny_ - 2) / K + 1;
+  inv_tile_ = float(1.0 / (K * res_));
+  tile_grad_.assign(std::size_t(tiles_x_) * tiles_y_, 0.0f);
+  tile_max_.assign(tile_grad_.size(), -std::numeric_limits<float>::infinity());
   float g = 0;
   for (int j = 0; j + 1 < ny_; ++j)
     for (int i = 0; i + 1 < nx_; ++i) {
       const float h00 = at(i, j), h10 = at(i + 1, j), h01 = at(i, j + 1), h11 = at(i + 1, j + 1);
       const float a = std::hypot(h10 - h00, h01 - h00), b = std::hypot(h11 - h01, h11 - h10);
-      g = std::max(g, std::max(a, b));
+      const float m = std::max(a, b);
+      g = std::max(g, m);
+      const std::size_t t = std::size_t(j / K) * tiles_x_ + i / K;
+      tile_grad_[t] = std::max(tile_grad_[t], m);
+      tile_max_[t] = std::max(tile_max_[t], std::max(std::max(h00, h10), std::max(h01, h11)));
     }
   max_grad_ = g * inv_res_ * 1.01f + 1e-4f;
+  for (auto& t : tile_grad_) t = t * inv_res_ * 1.01f + 1e-4f;
+  for (auto& t : tile_max_) t += 1e-4f;
 }
 
 double Terrain::maxSlopeDeg() const { return std::atan(max_grad_) * 180.0 / M_PI; }

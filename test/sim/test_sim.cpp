@@ -376,3 +376,38 @@ TEST(SimVehicle, UrdfGivesHuskyNumbers) {
   EXPECT_NEAR(m.base_height, 0.132, 1e-3);
   EXPECT_NEAR(m.totalMass(), 56.6, 0.1);
 }
+
+TEST(SimCamera, TerrainMarchAgreesWithADenseMarch) {
+  // The tile skipping and Lipschitz steps must find the same first hit as a 5 mm brute-force march.
+  const World world = World::generate(loadSimConfig("hill", 5));
+  const Terrain& T = world.terrain();
+  RayCaster caster(world);
+  std::uint64_t state = 12345;
+  auto uni = [&] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return double(state >> 11) / 9007199254740992.0;
+  };
+  int hits = 0;
+  for (int k = 0; k < 300; ++k) {
+    const float x = float(-20 + 40 * uni()), y = float(-20 + 40 * uni());
+    const Eigen::Vector3f o(x, y, T.height(x, y) + 0.3f + float(uni()));
+    const double yaw = 2 * M_PI * uni(), dip = -0.02 - 0.5 * uni();
+    const Eigen::Vector3f d = Eigen::Vector3f(float(std::cos(yaw)), float(std::sin(yaw)), float(dip)).normalized();
+    float t_fast = -1;
+    const bool fast = caster.castTerrain(o, d, 0.1f, 8.0f, t_fast);
+    float t_ref = -1;
+    for (float t = 0.1f; t <= 8.0f; t += 0.005f) {
+      const Eigen::Vector3f p = o + t * d;
+      if (p.z() <= T.height(p.x(), p.y())) {
+        t_ref = t;
+        break;
+      }
+    }
+    ASSERT_EQ(fast, t_ref >= 0) << "ray " << k;
+    if (fast) {
+      ++hits;
+      EXPECT_NEAR(t_fast, t_ref, 0.01) << "ray " << k;
+    }
+  }
+  EXPECT_GT(hits, 100);
+}

@@ -50,6 +50,10 @@ class RgbdCamera {
   std::uint64_t seed_;
   double fx_, fy_, cx_, cy_;
   std::vector<Eigen::Vector3f> rays_opt_;  // per pixel, optical frame, z = 1
+  // Tables instead of per-pixel transcendental calls: the caster's budget is ~300 ns per ray.
+  std::vector<float> texture_;   // kTex × kTex smooth noise in [-1, 1], tiled over the world
+  std::vector<float> gaussian_;  // kGauss standard normal samples, picked by a per-pixel hash
+  static constexpr int kTex = 256, kGauss = 4096;
 };
 
 }  // namespace trav_costmap::sim

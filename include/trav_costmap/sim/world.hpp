@@ -38,8 +38,20 @@ class Terrain {
   /// Class under (x, y) [m]; clamped to the map.
   std::uint8_t labelAt(double x, double y) const;
 
-  /// Height [m] at (x, y) [m]; clamped to the map's edge outside it.
-  float height(float x, float y) const;
+  /// Height [m] at (x, y) [m]; clamped to the map's edge outside it. Inline: the camera's ray
+  /// march calls it tens of millions of times per second.
+  float height(float x, float y) const {
+    float gx = (x - float(x0_)) * inv_res_, gy = (y - float(y0_)) * inv_res_;
+    gx = gx < 0.0f ? 0.0f : (gx > max_gx_ ? max_gx_ : gx);
+    gy = gy < 0.0f ? 0.0f : (gy > max_gy_ ? max_gy_ : gy);
+    const int i = int(gx), j = int(gy);
+    const float u = gx - float(i), v = gy - float(j);
+    const float* row = &h_[std::size_t(j) * std::size_t(nx_) + std::size_t(i)];
+    const float h00 = row[0], h10 = row[1], h01 = row[nx_], h11 = row[nx_ + 1];
+    // Same split as btHeightfieldTerrainShape without flipped edges: diagonal (i+1, j)–(i, j+1).
+    if (u + v <= 1.0f) return h00 + u * (h10 - h00) + v * (h01 - h00);
+    return h11 + (1.0f - u) * (h01 - h11) + (1.0f - v) * (h10 - h11);
+  }
   /// Upward unit normal at (x, y).
   Eigen::Vector3f normal(float x, float y) const;
   bool inside(double x, double y) const { return x >= x0_ && y >= y0_ && x <= xMax() && y <= yMax(); }
@@ -50,6 +62,14 @@ class Terrain {
   float maxHeight() const { return max_h_; }
   /// Upper bound of |∇h| over the map (used by the ray march).
   float maxGradient() const { return max_grad_; }
+  /// Tiles of kTileVertices × kTileVertices cells: per tile the largest |∇h| and height, so a ray
+  /// march can skip a tile the ray passes above and take long steps where the ground is smooth.
+  int tilesX() const { return tiles_x_; }
+  int tilesY() const { return tiles_y_; }
+  float tileSize() const { return float(kTileVertices * res_); }
+  float tileGradient(int ti, int tj) const { return tile_grad_[std::size_t(tj) * std::size_t(tiles_x_) + std::size_t(ti)]; }
+  float tileMaxHeight(int ti, int tj) const { return tile_max_[std::size_t(tj) * std::size_t(tiles_x_) + std::size_t(ti)]; }
+  static constexpr int kTileVertices = 8;
   /// Largest slope of any triangle [deg].
   double maxSlopeDeg() const;
 
@@ -57,6 +77,10 @@ class Terrain {
   int nx_ = 0, ny_ = 0;
   double res_ = 0.1, x0_ = 0, y0_ = 0;
   float inv_res_ = 10;
+  float max_gx_ = 0, max_gy_ = 0;
+  float inv_tile_ = 1;
+  int tiles_x_ = 1, tiles_y_ = 1;
+  std::vector<float> tile_grad_, tile_max_;
   std::vector<float> h_;
   std::vector<std::uint8_t> label_;
   float min_h_ = 0, max_h_ = 0, max_grad_ = 0;
