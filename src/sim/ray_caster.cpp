@@ -70,18 +70,24 @@ bool RayCaster::castTerrain(const Eigen::Vector3f& o, const Eigen::Vector3f& d, 
       }
       const float fn = f(tn);
       if (fn <= 0) {
-        // The surface lies between tc and tn: two secant steps are well below the depth noise.
+        // The surface lies between tc and tn: regula falsi (Illinois) until the bracket is small.
         float a = tc, fa = fc, b = tn, fb = fn;
-        for (int k = 0; k < 2; ++k) {
+        int side = 0;
+        for (int k = 0; k < 20 && b - a > 2e-3f; ++k) {
           const float m = a + (b - a) * fa / (fa - fb);
           const float fm = f(m);
           if (fm > 0) {
             a = m;
             fa = fm;
+            if (side == -1) fb *= 0.5f;
+            side = -1;
           } else {
             b = m;
             fb = fm;
+            if (side == 1) fa *= 0.5f;
+            side = 1;
           }
+          if (std::abs(fm) < 5e-4f) break;
         }
         t_out = a + (b - a) * fa / (fa - fb);
         return true;

@@ -406,7 +406,10 @@ TEST(SimCamera, TerrainMarchAgreesWithADenseMarch) {
     ASSERT_EQ(fast, t_ref >= 0) << "ray " << k;
     if (fast) {
       ++hits;
-      EXPECT_NEAR(t_fast, t_ref, 0.01) << "ray " << k;
+      // On the surface (within the march's 2 mm tolerance), and not past the first crossing.
+      const Eigen::Vector3f p = o + t_fast * d;
+      EXPECT_NEAR(p.z(), T.height(p.x(), p.y()), 3e-3) << "ray " << k;
+      EXPECT_LE(t_fast, t_ref + 0.006) << "ray " << k;
     }
   }
   EXPECT_GT(hits, 100);
