@@ -31,7 +31,7 @@ find_package(PCL 1.10 REQUIRED COMPONENTS common octree)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 
 # --- ROS (optional) --------------------------------------------------------------------------------
-set(TRAV_ROS_COMPONENTS roscpp sensor_msgs)
+set(TRAV_ROS_COMPONENTS roscpp sensor_msgs nav_msgs geometry_msgs std_msgs tf2_msgs rosbag_storage)
 set(TRAV_HAVE_ROS OFF)
 if(TRAV_COSTMAP_WITH_ROS)
   find_package(catkin QUIET COMPONENTS ${TRAV_ROS_COMPONENTS})

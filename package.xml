@@ -16,6 +16,14 @@
   <depend>libopencv-dev</depend>
   <depend>roscpp</depend>
   <depend>sensor_msgs</depend>
+  <depend>nav_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>std_msgs</depend>
+  <depend>tf2_msgs</depend>
+  <depend>rosbag_storage</depend>
+  <depend>bullet</depend>
+  <depend>urdfdom</depend>
+  <depend>yaml-cpp</depend>
 
   <test_depend>gtest</test_depend>
 

@@ -1,0 +1,160 @@
+// trav_sim: runs a simulator scene along a scripted route and writes a rosbag of what the robot
+// sensed; or, with --benchmark, measures the real-time factor (no ROS needed at run time).
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "cli.hpp"
+#include "trav_costmap/ros/sim_bag_writer.hpp"
+#include "trav_costmap/sim/route.hpp"
+#include "trav_costmap/sim/simulator.hpp"
+
+using namespace trav_costmap;
+using namespace trav_costmap::sim;
+
+namespace {
+
+const char* kUsage = R"(usage: trav_sim [options]
+
+Runs an off-road scene of the Bullet simulator with the Husky-like vehicle following a scripted route
+(pure pursuit) and records camera (RGB, depth, semantic images, semantic point cloud), IMU, odometry,
+/tf and events into a rosbag (no ROS master needed). See launch_docs/simulator.md.
+
+options:
+  --scene NAME       scene preset: forest or hill (default: forest)
+  --seed N           world and sensor-noise seed (default: 1)
+  --override FILE    YAML file applied over the preset (any parameter)
+  --route NAME       route of the preset (default: trail); --list-routes shows them
+  --duration S       simulated seconds at most (default: 60; stops earlier at the route's end)
+  --out BAG          output bag (default: trav_sim.bag)
+  --width W          camera width [px] (default: from the preset, 640)
+  --height H         camera height [px] (default: from the preset, 480)
+  --camera-rate HZ   camera frame rate [Hz] (default: 10)
+  --no-images        do not record images (point cloud, IMU, odometry and tf only)
+  --data-dir DIR     folder with urdf/ and config/ (default: the source tree's)
+  --list-routes      print the preset's routes and exit
+  --benchmark        measure real-time factors (forest, route loop, camera 10 Hz at 640x480 and
+                     320x240, physics and IMU 200 Hz, one thread) and print one JSON line
+  --bench-seconds S  simulated seconds per benchmark run (default: 20)
+  --help             this text
+)";
+
+struct NullSink : SensorSink {
+  std::size_t points = 0;
+  void onCamera(const CameraFrame& f) override { points += f.cloud.size(); }
+};
+
+double runBenchmark(const std::string& data_dir, int width, int height, double seconds) {
+  SimConfig c = loadSimConfig("forest", 1, "", data_dir);
+  c.camera.width = width;
+  c.camera.height = height;
+  c.camera.rate = 10;
+  c.physics_rate = 200;
+  c.imu.rate = 200;
+  c.validate();
+  Simulator sim(c);
+  NullSink sink;
+  sim.setSink(&sink);
+  PurePursuit pp(routeWaypoints(c.routes.at("loop"), sim.world(), {c.start_x, c.start_y}), c.routes.at("loop").speed,
+                 c.routes.at("loop").lookahead);
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::int64_t end = std::int64_t(seconds * 1e9);
+  while (sim.timeNs() < end) {
+    const VehicleState s = sim.state();
+    const auto [v, w] = pp.command(s.pose.translation().head<2>(), s.yaw);
+    sim.setCommand(v, w);
+    sim.step();
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::fprintf(stderr, "trav_sim: benchmark %dx%d: %.1f s simulated in %.2f s wall, %llu frames, %.0f points/frame\n",
+               width, height, sim.time(), wall, static_cast<unsigned long long>(sim.cameraFrames()),
+               sim.cameraFrames() ? double(sink.points) / double(sim.cameraFrames()) : 0.0);
+  return sim.time() / wall;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    cli::Options opt(argc, argv, 1, kUsage,
+                     {"scene", "seed", "override", "route", "duration", "out", "width", "height", "camera-rate",
+                      "data-dir", "bench-seconds"},
+                     {"no-images", "list-routes", "benchmark"});
+    if (opt.helpRequested()) return 0;
+    const std::string data_dir = opt.get("data-dir", defaultDataDir());
+    if (opt.has("benchmark")) {
+      const double secs = opt.getDouble("bench-seconds", 20.0);
+      if (!(secs > 0)) throw std::invalid_argument("--bench-seconds must be > 0");
+      const double rtf640 = runBenchmark(data_dir, 640, 480, secs);
+      const double rtf320 = runBenchmark(data_dir, 320, 240, secs);
+      std::printf("{\"realtime_factor_640x480\": %.3f, \"realtime_factor_320x240\": %.3f, \"scene\": \"forest\", "
+                  "\"route\": \"loop\", \"sim_seconds\": %.1f, \"camera_hz\": 10, \"physics_hz\": 200, \"threads\": 1}\n",
+                  rtf640, rtf320, secs);
+      return 0;
+    }
+    const long seed = opt.getInt("seed", 1);
+    if (seed < 0) throw std::invalid_argument("--seed must be >= 0");
+    SimConfig c = loadSimConfig(opt.get("scene", "forest"), std::uint64_t(seed), opt.get("override", ""), data_dir);
+    if (opt.has("list-routes")) {
+      for (const auto& [name, r] : c.routes)
+        std::printf("%s: %s, %.2f m/s\n", name.c_str(),
+                    r.follow_trail ? "follows the trail" : (std::to_string(r.waypoints.size()) + " waypoints").c_str(),
+                    r.speed);
+      return 0;
+    }
+    c.camera.width = int(opt.getInt("width", c.camera.width));
+    c.camera.height = int(opt.getInt("height", c.camera.height));
+    c.camera.rate = opt.getDouble("camera-rate", c.camera.rate);
+    c.validate();
+    const std::string route_name = opt.get("route", "trail");
+    const auto it = c.routes.find(route_name);
+    if (it == c.routes.end()) throw std::invalid_argument("scene '" + c.preset + "' has no route '" + route_name + "' (see --list-routes)");
+    const double duration = opt.getDouble("duration", 60.0);
+    if (!(duration > 0)) throw std::invalid_argument("--duration must be > 0");
+    const std::string out = opt.get("out", "trav_sim.bag");
+
+    std::fprintf(stderr, "trav_sim: generating scene '%s' (seed %ld)...\n", c.preset.c_str(), seed);
+    Simulator sim(c);
+    std::vector<Eigen::Vector2d> wps = routeWaypoints(it->second, sim.world(), {c.start_x, c.start_y});
+    // Start on the route, facing along it.
+    if (wps.size() >= 2) {
+      const Eigen::Vector2d dir = wps[1] - wps[0];
+      sim.resetPose(wps[0].x(), wps[0].y(), std::atan2(dir.y(), dir.x()));
+    }
+    PurePursuit pp(wps, it->second.speed, it->second.lookahead, c.vehicle.max_yaw_rate);
+    ros_glue::SimBagOptions bo;
+    bo.images = !opt.has("no-images");
+    ros_glue::SimBagWriter bag(out, sim.vehicle().base_T_camera, bo);
+    sim.setSink(&bag);
+    std::fprintf(stderr, "trav_sim: route '%s' (%.1f m), up to %.0f s, writing %s\n", route_name.c_str(), pp.length(),
+                 duration, out.c_str());
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::int64_t end = std::int64_t(duration * 1e9);
+    std::int64_t next_report = 0;
+    while (sim.timeNs() < end && !pp.done()) {
+      const VehicleState s = sim.state();
+      const auto [v, w] = pp.command(s.pose.translation().head<2>(), s.yaw);
+      sim.setCommand(v, w);
+      sim.step();
+      if (sim.timeNs() >= next_report) {
+        next_report += 1'000'000'000;
+        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        std::fprintf(stderr, "\r[%3.0f%%] t=%6.1f s  pos (%6.1f, %6.1f)  frames %5llu  events %zu  %.2fx real time   ",
+                     100.0 * sim.time() / duration, sim.time(), s.pose.translation().x(), s.pose.translation().y(),
+                     static_cast<unsigned long long>(sim.cameraFrames()), sim.events().size(),
+                     wall > 0 ? sim.time() / wall : 0.0);
+      }
+    }
+    bag.close();
+    std::fprintf(stderr, "\n");
+    for (const auto& e : sim.events()) std::printf("event: %s\n", e.describe().c_str());
+    std::printf("trav_sim: %.1f s simulated, route %s, %zu messages, %llu camera frames -> %s\n", sim.time(),
+                pp.done() ? "completed" : "not completed", bag.messages(),
+                static_cast<unsigned long long>(sim.cameraFrames()), out.c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "trav_sim: " << e.what() << "\n";
+    return 2;
+  }
+}
