@@ -27,6 +27,8 @@ target_link_libraries(test_sim PRIVATE trav_costmap_sim)
 if(TRAV_HAVE_ROS)
   trav_add_gtest(test_ros_conversion ros/test_cloud_conversion.cpp)
   target_link_libraries(test_ros_conversion PRIVATE trav_costmap_ros)
+  trav_add_gtest(test_sim_bag ros/test_sim_bag.cpp)
+  target_link_libraries(test_sim_bag PRIVATE trav_costmap_sim_bag)
 endif()
 
 # The Python mirror of the semantic class table must match the C++ header.
@@ -46,6 +48,20 @@ add_test(NAME trav_demo_bad_option COMMAND trav_demo --resolution -1)
 set_tests_properties(trav_demo_bad_option PROPERTIES WILL_FAIL TRUE)
 add_test(NAME trav_demo_runs COMMAND trav_demo --points 20000 --out ${CMAKE_CURRENT_BINARY_DIR}/demo_out)
 set_tests_properties(trav_demo_runs PROPERTIES PASS_REGULAR_EXPRESSION "picture: .*grid_features.png")
+add_test(NAME trav_demo_synthetic COMMAND trav_demo --source synthetic --points 20000
+  --out ${CMAKE_CURRENT_BINARY_DIR}/demo_out_synthetic)
+set_tests_properties(trav_demo_synthetic PROPERTIES PASS_REGULAR_EXPRESSION "picture: .*grid_features.png")
+add_test(NAME trav_demo_sim COMMAND trav_demo --drive 2 --out ${CMAKE_CURRENT_BINARY_DIR}/demo_out_sim)
+set_tests_properties(trav_demo_sim PROPERTIES PASS_REGULAR_EXPRESSION "picture: .*camera.png")
+if(TRAV_HAVE_ROS)
+  add_test(NAME trav_sim_help COMMAND trav_sim --help)
+  set_tests_properties(trav_sim_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: trav_sim")
+  add_test(NAME trav_sim_bad_preset COMMAND trav_sim --scene desert --out ${CMAKE_CURRENT_BINARY_DIR}/bad.bag)
+  set_tests_properties(trav_sim_bad_preset PROPERTIES PASS_REGULAR_EXPRESSION "unknown scene preset 'desert'")
+  add_test(NAME trav_sim_records COMMAND trav_sim --scene hill --route climb --duration 2 --width 80 --height 60
+    --out ${CMAKE_CURRENT_BINARY_DIR}/trav_sim_test.bag)
+  set_tests_properties(trav_sim_records PROPERTIES PASS_REGULAR_EXPRESSION "2.0 s simulated")
+endif()
 
 # Install into a scratch prefix and build a small consumer against find_package(trav_costmap).
 add_test(NAME install_consumer

@@ -1,5 +1,7 @@
-// trav_demo: the quick-start's main job. Takes the embedded default point cloud (a synthetic off-road
-// frame), computes the semantic/geometric grid, writes a PNG of its layers and prints a summary.
+// trav_demo: the quick-start's main job. By default drives the Husky-like vehicle a few seconds along
+// the trail of the simulator's forest scene, takes one RGB-D frame, writes a PNG of what the camera
+// saw (RGB, depth, semantic) and of the grid computed from its semantic point cloud, and prints a
+// summary. --source synthetic uses the embedded synthetic off-road cloud instead (no simulator).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +13,11 @@
 #include "trav_costmap/core/grid_image.hpp"
 #include "trav_costmap/core/semantic_classes.hpp"
 #include "trav_costmap/core/synthetic_scene.hpp"
+#include "trav_costmap/sim/route.hpp"
+#include "trav_costmap/sim/simulator.hpp"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 using namespace trav_costmap;
 
@@ -18,15 +25,21 @@ namespace {
 
 const char* kUsage = R"(usage: trav_demo [options]
 
-Runs trav_costmap's pipeline on the embedded default input and shows the result:
-a synthetic 10 m x 10 m off-road point cloud (rolling ground, trail, ramp, step, rock, trunk, bush,
-high grass, stones) becomes the 0.1 m semantic/geometric grid; the grid's layers are written as a PNG
-and a summary is printed.
+Runs trav_costmap's pipeline on the embedded default input and shows the result.
+Default (--source sim): the simulator's forest scene; the vehicle drives a few seconds along the
+trail, then one RGB-D frame is taken; camera.png shows its RGB, depth and semantic images, and its
+semantic point cloud (levelled by the robot's roll and pitch) becomes the 0.1 m grid, whose layers
+are written to grid_features.png.
+--source synthetic: a synthetic 10 m x 10 m off-road point cloud (rolling ground, trail, ramp, step,
+rock, trunk, bush, high grass, stones) becomes the grid instead.
 
 options:
   --out DIR        output folder (default: trav_demo_out)
+  --source S       sim or synthetic (default: sim)
+  --scene NAME     simulator scene: forest or hill (default: forest)
+  --drive S        seconds to drive before the frame (default: 4)
   --points N       points in the synthetic cloud (default: 300000)
-  --seed N         seed of the synthetic cloud (default: 1)
+  --seed N         seed of the scene / synthetic cloud (default: 1)
   --resolution R   grid cell size [m] (default: 0.1)
   --window W       slope window edge [m] (default: 0.5)
   --help           this text
@@ -47,11 +60,87 @@ void printLayerRange(const LocalGrid& grid, GridLayer layer, const char* unit) {
               n ? lo : NAN, n ? sum / n : NAN, n ? hi : NAN, unit);
 }
 
+// Depth [m] → a colour picture (near warm, far cool; black where no return).
+cv::Mat depthPicture(const sim::CameraFrame& f, double max_range) {
+  cv::Mat d(f.height, f.width, CV_8UC1);
+  for (int i = 0; i < f.width * f.height; ++i)
+    d.data[i] = f.depth[i] > 0 ? std::uint8_t(255 - std::min(254.0, 254.0 * f.depth[i] / max_range)) : 0;
+  cv::Mat c;
+  cv::applyColorMap(d, c, cv::COLORMAP_JET);
+  for (int i = 0; i < f.width * f.height; ++i)
+    if (f.depth[i] <= 0) c.at<cv::Vec3b>(i / f.width, i % f.width) = cv::Vec3b(0, 0, 0);
+  return c;
+}
+
+void writeCameraPng(const sim::CameraFrame& f, double max_range, const std::string& path) {
+  cv::Mat rgb(f.height, f.width, CV_8UC3), sem(f.height, f.width, CV_8UC3);
+  for (int i = 0; i < f.width * f.height; ++i) {
+    rgb.at<cv::Vec3b>(i / f.width, i % f.width) = cv::Vec3b(f.rgb[3 * i + 2], f.rgb[3 * i + 1], f.rgb[3 * i]);
+    const auto& c = semanticClass(f.semantic[i]);
+    sem.at<cv::Vec3b>(i / f.width, i % f.width) = cv::Vec3b(c.b, c.g, c.r);
+  }
+  cv::Mat row;
+  cv::hconcat(std::vector<cv::Mat>{rgb, depthPicture(f, max_range), sem}, row);
+  const int bar = 24;
+  cv::Mat out(row.rows + bar, row.cols, CV_8UC3, cv::Scalar(255, 255, 255));
+  row.copyTo(out(cv::Rect(0, bar, row.cols, row.rows)));
+  const char* titles[3] = {"RGB", "depth (0 - 8 m)", "semantic"};
+  for (int k = 0; k < 3; ++k)
+    cv::putText(out, titles[k], cv::Point(k * f.width + 6, 17), cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0), 1);
+  if (!cv::imwrite(path, out)) throw std::runtime_error("cannot write '" + path + "'");
+}
+
+/// Drives the forest (or hill) scene and returns the levelled cloud of one frame.
+SemanticCloud simulatorCloud(const cli::Options& opt, const std::filesystem::path& out) {
+  const long seed = opt.getInt("seed", 1);
+  if (seed < 0) throw std::invalid_argument("--seed must be >= 0");
+  const double drive = opt.getDouble("drive", 4.0);
+  if (!(drive >= 0 && drive <= 600)) throw std::invalid_argument("--drive must be in [0, 600] s");
+  sim::SimConfig c = sim::loadSimConfig(opt.get("scene", "forest"), std::uint64_t(seed));
+  c.camera.enabled = false;  // only the last frame is rendered
+  std::printf("trav_demo: simulator scene '%s' (seed %ld), driving %.1f s along the trail...\n", c.preset.c_str(),
+              seed, drive);
+  sim::Simulator simulator(c);
+  const auto& route = c.routes.count("trail") ? c.routes.at("trail") : c.routes.begin()->second;
+  const auto wps = sim::routeWaypoints(route, simulator.world(), {c.start_x, c.start_y});
+  if (wps.size() >= 2)
+    simulator.resetPose(wps[0].x(), wps[0].y(), std::atan2(wps[1].y() - wps[0].y(), wps[1].x() - wps[0].x()));
+  sim::PurePursuit pp(wps, route.speed, route.lookahead);
+  while (simulator.time() < drive) {
+    const auto s = simulator.state();
+    const auto [v, w] = pp.command(s.pose.translation().head<2>(), s.yaw);
+    simulator.setCommand(v, w);
+    simulator.step();
+  }
+  const sim::VehicleState s = simulator.state();
+  sim::CameraFrame frame;
+  const auto t0 = std::chrono::steady_clock::now();
+  simulator.camera().render(simulator.caster(), simulator.world(), s.pose, simulator.timeNs(), 0, frame);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const std::string png = (out / "camera.png").string();
+  writeCameraPng(frame, c.camera.max_range, png);
+  std::printf("  robot at (%.2f, %.2f), yaw %.1f deg; %d x %d frame in %.1f ms, %zu points; events: %zu\n",
+              s.pose.translation().x(), s.pose.translation().y(), s.yaw * 180 / M_PI, frame.width, frame.height, ms,
+              frame.cloud.size(), simulator.events().size());
+  std::printf("  picture: %s\n", png.c_str());
+  // The grid expects a gravity-aligned robot frame: undo roll and pitch, keep heading.
+  const Eigen::Matrix3d R = s.pose.linear();
+  const Eigen::Matrix3f level = (Eigen::AngleAxisd(-s.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R).cast<float>();
+  SemanticCloud cloud = frame.cloud;
+  for (auto& p : cloud) {
+    const Eigen::Vector3f q = level * Eigen::Vector3f(p.x, p.y, p.z);
+    p.x = q.x();
+    p.y = q.y();
+    p.z = q.z();
+  }
+  return cloud;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   try {
-    cli::Options opt(argc, argv, 1, kUsage, {"out", "points", "seed", "resolution", "window"});
+    cli::Options opt(argc, argv, 1, kUsage, {"out", "points", "seed", "resolution", "window", "source", "scene", "drive"});
     if (opt.helpRequested()) return 0;
     SyntheticSceneConfig scene;
     scene.num_points = static_cast<std::size_t>(std::max(0L, opt.getInt("points", 300000)));
@@ -62,7 +151,10 @@ int main(int argc, char** argv) {
     const std::filesystem::path out = opt.get("out", "trav_demo_out");
     std::filesystem::create_directories(out);
 
-    const SemanticCloud cloud = makeSyntheticScene(scene);
+    const std::string source = opt.get("source", "sim");
+    if (source != "sim" && source != "synthetic")
+      throw std::invalid_argument("--source must be 'sim' or 'synthetic', got '" + source + "'");
+    const SemanticCloud cloud = source == "sim" ? simulatorCloud(opt, out) : makeSyntheticScene(scene);
     GridFeatureExtractor extractor(geometry, features);
     LocalGrid grid(geometry);
     const auto t0 = std::chrono::steady_clock::now();

@@ -231,7 +231,7 @@ struct Simulator::Impl {
     }
     btTransform tr;
     tr.setIdentity();
-    tr.setOrigin(btVector3(btScalar(x), btScalar(y), btScalar(ground + model.base_height + 0.01)));
+    tr.setOrigin(btVector3(btScalar(x), btScalar(y), btScalar(ground + model.base_height + 0.002)));
     tr.setRotation(btQuaternion(btVector3(0, 0, 1), btScalar(yaw)));
     chassis->setWorldTransform(tr);
     chassis->setLinearVelocity(btVector3(0, 0, 0));
