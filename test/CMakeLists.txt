@@ -21,8 +21,10 @@ trav_add_gtest(test_core
   core/test_global_map.cpp
   core/test_synthetic_scene.cpp)
 
-trav_add_gtest(test_sim sim/test_sim.cpp)
-target_link_libraries(test_sim PRIVATE trav_costmap_sim)
+trav_add_gtest(test_sim sim/test_sim.cpp sim/test_bullet_terrain.cpp)
+find_package(Bullet REQUIRED)
+target_include_directories(test_sim SYSTEM PRIVATE ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})
+target_link_libraries(test_sim PRIVATE trav_costmap_sim BulletDynamics BulletCollision LinearMath)
 
 if(TRAV_HAVE_ROS)
   trav_add_gtest(test_ros_conversion ros/test_cloud_conversion.cpp)

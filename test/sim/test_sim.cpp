@@ -414,3 +414,40 @@ TEST(SimCamera, TerrainMarchAgreesWithADenseMarch) {
   }
   EXPECT_GT(hits, 100);
 }
+
+TEST(SimEvents, StuckAgainstAWallAndRolloverOnASideSlope) {
+  SceneObject wall;
+  wall.shape = ShapeType::kBox;
+  wall.label = semantic::kRock;
+  wall.center = Eigen::Vector3f(2, 0, 0.5f);
+  wall.size = Eigen::Vector3f(0.2f, 3, 1);
+  SimConfig c = testConfig();
+  c.events.stuck_time = 3.0;
+  {
+    Simulator sim(c, makeFlatWorld(20, 0, {wall}));
+    sim.setCommand(0.8, 0);
+    sim.run(8.0);
+    bool collision = false, stuck = false;
+    for (const auto& e : sim.events()) {
+      collision |= e.type == EventType::kCollision;
+      stuck |= e.type == EventType::kStuck;
+    }
+    EXPECT_TRUE(collision);
+    EXPECT_TRUE(stuck);
+  }
+  {
+    // Across a 60° slope (heading along y) the vehicle tips over sideways.
+    Simulator sim(c, makeFlatWorld(30, 60));
+    sim.resetPose(0, 0, M_PI / 2);
+    sim.run(3.0);
+    bool rollover = false;
+    for (const auto& e : sim.events()) rollover |= e.type == EventType::kRollover;
+    EXPECT_TRUE(rollover);
+  }
+  {
+    Simulator sim(c, makeFlatWorld(20));
+    sim.setCommand(0.8, 0.3);
+    sim.run(5.0);
+    EXPECT_TRUE(sim.events().empty()) << sim.events().front().describe();
+  }
+}
