@@ -132,11 +132,13 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     const std::int64_t end = std::int64_t(duration * 1e9);
     std::int64_t next_report = 0;
-    while (sim.timeNs() < end && !pp.done()) {
+    bool left = false;
+    while (sim.timeNs() < end && !pp.done() && !left) {
       const VehicleState s = sim.state();
       const auto [v, w] = pp.command(s.pose.translation().head<2>(), s.yaw);
       sim.setCommand(v, w);
       sim.step();
+      left = !sim.events().empty() && sim.events().back().type == EventType::kLeftMap;
       if (sim.timeNs() >= next_report) {
         next_report += 1'000'000'000;
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

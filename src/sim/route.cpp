@@ -78,18 +78,21 @@ std::vector<Eigen::Vector2d> routeWaypoints(const RouteConfig& route, const Worl
   if (route.follow_trail) {
     const auto& c = world.trail().centre;
     if (c.size() < 2) throw std::invalid_argument("route follows the trail, but the scene has none");
-    std::size_t best = 0;
-    for (std::size_t k = 0; k < c.size(); ++k)
-      if ((c[k] - start).norm() < (c[best] - start).norm()) best = k;
-    // Drive toward the farther end, staying 2 m inside the map.
-    const bool forward = (c.size() - 1 - best) >= best;
+    // Only the part of the trail at least 2 m inside the map, from the point nearest the start
+    // toward the farther end.
     const double xlim = world.terrain().xMax() - 2.0, xmin = world.terrain().x0() + 2.0;
-    if (forward) {
-      for (std::size_t k = best; k < c.size(); ++k)
-        if (c[k].x() <= xlim) wp.push_back(c[k]);
+    std::vector<Eigen::Vector2d> inner;
+    for (const auto& p : c)
+      if (p.x() >= xmin && p.x() <= xlim && p.y() >= world.terrain().y0() + 2.0 && p.y() <= world.terrain().yMax() - 2.0)
+        inner.push_back(p);
+    if (inner.size() < 2) throw std::invalid_argument("route follows the trail, but the trail lies outside the map");
+    std::size_t best = 0;
+    for (std::size_t k = 0; k < inner.size(); ++k)
+      if ((inner[k] - start).norm() < (inner[best] - start).norm()) best = k;
+    if (inner.size() - 1 - best >= best) {
+      wp.assign(inner.begin() + long(best), inner.end());
     } else {
-      for (std::size_t k = best + 1; k-- > 0;)
-        if (c[k].x() >= xmin) wp.push_back(c[k]);
+      for (std::size_t k = best + 1; k-- > 0;) wp.push_back(inner[k]);
     }
   } else {
     for (const auto& [x, y] : route.waypoints) wp.emplace_back(x, y);

@@ -114,6 +114,7 @@ void applyNode(const YAML::Node& root, const std::string& source, SimConfig& c) 
     o.get("canopy_base", O.canopy_base);
     o.get("trail_clearance", O.trail_clearance);
     o.get("spawn_clearance", O.spawn_clearance);
+    o.get("route_clearance", O.route_clearance);
     o.get("grass_density", O.grass_density);
     o.finish();
   }
@@ -257,6 +258,7 @@ void SimConfig::validate() const {
   require(fin(O.canopy_base) && O.canopy_base >= 0, "objects.canopy_base", "must be >= 0");
   require(fin(O.trail_clearance) && O.trail_clearance >= 0, "objects.trail_clearance", "must be >= 0");
   require(fin(O.spawn_clearance) && O.spawn_clearance >= 0, "objects.spawn_clearance", "must be >= 0");
+  require(fin(O.route_clearance) && O.route_clearance >= 0, "objects.route_clearance", "must be >= 0");
   require(fin(O.grass_density) && O.grass_density > 0, "objects.grass_density", "must be > 0");
   const auto& V = vehicle;
   for (auto [v, n] : {std::pair{V.max_speed, "max_speed"}, {V.max_yaw_rate, "max_yaw_rate"},

@@ -29,6 +29,7 @@ std::string SimEvent::describe() const {
       break;
     case EventType::kRollover: s << "rollover"; break;
     case EventType::kStuck: s << "stuck"; break;
+    case EventType::kLeftMap: s << "left the map"; break;
   }
   return s.str();
 }
@@ -100,7 +101,7 @@ struct Simulator::Impl {
   // Events.
   std::vector<SimEvent> events;
   std::vector<std::int32_t> touching;  // objects in contact with the chassis at the last step
-  bool rolled_over = false;
+  bool rolled_over = false, left_map = false;
   Eigen::Vector2d stuck_anchor = Eigen::Vector2d::Zero();
   std::int64_t stuck_anchor_ns = 0;
   bool stuck_reported = false;
@@ -222,17 +223,29 @@ struct Simulator::Impl {
   }
 
   void place(double x, double y, double yaw) {
+    // Aligned with the ground under the wheels: a level chassis on a slope would sit in the hill.
     const Terrain& T = world.terrain();
-    double ground = -1e9;
     const Eigen::Rotation2Dd rot(yaw);
+    Eigen::Vector3d n = Eigen::Vector3d::Zero();
+    double ground = 0;
     for (const auto& w : model.wheel_pos) {
       const Eigen::Vector2d p = Eigen::Vector2d(x, y) + rot * w.head<2>();
-      ground = std::max(ground, double(T.height(float(p.x()), float(p.y()))));
+      n += T.normal(float(p.x()), float(p.y())).cast<double>();
+      ground += 0.25 * T.height(float(p.x()), float(p.y()));
     }
+    n.normalize();
+    Eigen::Vector3d fwd(std::cos(yaw), std::sin(yaw), 0);
+    fwd = (fwd - n * n.dot(fwd)).normalized();
+    Eigen::Matrix3d R;
+    R.col(0) = fwd;
+    R.col(1) = n.cross(fwd);
+    R.col(2) = n;
+    const Eigen::Vector3d origin = Eigen::Vector3d(x, y, ground) + n * (model.base_height + 0.002);
+    const Eigen::Quaterniond q(R);
     btTransform tr;
     tr.setIdentity();
-    tr.setOrigin(btVector3(btScalar(x), btScalar(y), btScalar(ground + model.base_height + 0.002)));
-    tr.setRotation(btQuaternion(btVector3(0, 0, 1), btScalar(yaw)));
+    tr.setOrigin(bt(origin));
+    tr.setRotation(btQuaternion(btScalar(q.x()), btScalar(q.y()), btScalar(q.z()), btScalar(q.w())));
     chassis->setWorldTransform(tr);
     chassis->setLinearVelocity(btVector3(0, 0, 0));
     chassis->setAngularVelocity(btVector3(0, 0, 0));
@@ -378,6 +391,13 @@ struct Simulator::Impl {
     rolled_over = over;
 
     const Eigen::Vector2d xy = P.translation().head<2>();
+    if (!left_map && !world.terrain().inside(xy.x(), xy.y())) {
+      left_map = true;
+      SimEvent e;
+      e.stamp_ns = now_ns;
+      e.type = EventType::kLeftMap;
+      emit(e);
+    }
     if ((xy - stuck_anchor).norm() > config.events.stuck_distance || std::abs(v_cmd) < 0.05) {
       stuck_anchor = xy;
       stuck_anchor_ns = now_ns;

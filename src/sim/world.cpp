@@ -276,6 +276,19 @@ World World::generate(const SimConfig& config) {
 
   // Objects, largest first so the small ones fill the gaps.
   const ObjectsConfig& oc = config.objects;
+  // Corridors of the scripted waypoint routes stay free of solid objects, so they can be driven.
+  std::vector<Trail> corridors;
+  if (oc.route_clearance > 0) {
+    for (const auto& [name, route] : config.routes) {
+      if (route.follow_trail || route.waypoints.empty()) continue;
+      Trail c;
+      c.width = 2 * oc.route_clearance;
+      for (const auto& [x, y] : route.waypoints) c.centre.emplace_back(x, y);
+      if (c.centre.size() == 1) c.centre.push_back(c.centre.front());
+      corridors.push_back(std::move(c));
+    }
+  }
+
   std::vector<SceneObject> objects;
   Placement placement(terrain.x0(), terrain.y0(), terrain.xMax(), terrain.yMax());
   const double area = tc.size_x * tc.size_y / 100.0;
@@ -307,6 +320,9 @@ World World::generate(const SimConfig& config) {
           if (!ok) break;
           if (std::hypot(d.x - config.start_x, d.y - config.start_y) < d.r + (solid ? oc.spawn_clearance : 1.0)) ok = false;
           if (trail.centre.size() > 1 && trail.distance(d.x, d.y) < tc.trail_width / 2 + d.r + oc.trail_clearance) ok = false;
+          if (solid)
+            for (const auto& c : corridors)
+              if (ok && c.distance(d.x, d.y) < c.width / 2 + d.r) ok = false;
         }
         if (!ok) continue;
         placement.add(discs);

@@ -51,6 +51,7 @@ struct ObjectsConfig {
   double canopy_base = 2.2;           ///< lowest canopy height above ground [m]
   double trail_clearance = 0.5;       ///< solid objects keep this far off the trail's edge [m]
   double spawn_clearance = 3.0;       ///< no solid object within this radius of the start [m]
+  double route_clearance = 1.2;       ///< solid objects keep this far off the waypoint routes' lines [m]
   double grass_density = 6.0;         ///< camera hit density inside high grass [1/m]
 };
 

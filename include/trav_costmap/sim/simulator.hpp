@@ -38,7 +38,8 @@ struct OdometrySample {
   Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();  ///< body frame [rad/s]
 };
 
-enum class EventType : std::uint8_t { kCollision, kRollover, kStuck };
+/// kLeftMap: the vehicle drove off the terrain's edge (nothing beyond it holds it up).
+enum class EventType : std::uint8_t { kCollision, kRollover, kStuck, kLeftMap };
 
 struct SimEvent {
   std::int64_t stamp_ns = 0;
