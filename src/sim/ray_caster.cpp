@@ -23,6 +23,7 @@ bool RayCaster::castTerrain(const Eigen::Vector3f& o, const Eigen::Vector3f& d, 
   const float inv_dy = std::abs(d.y()) > 1e-9f ? 1.0f / d.y() : std::numeric_limits<float>::infinity();
   auto f = [&](float t) { return o.z() + t * d.z() - T.height(o.x() + t * d.x(), o.y() + t * d.y()); };
   constexpr float kEps = 2e-3f, kMinStep = 0.01f;
+  const float cell_len = dxy > 1e-6f ? float(T.resolution()) / dxy : 1e9f;
   float t = t_min;
   float ft = f(t);
   if (ft <= 0) {
@@ -56,6 +57,7 @@ bool RayCaster::castTerrain(const Eigen::Vector3f& o, const Eigen::Vector3f& d, 
     }
     const float rate = T.tileGradient(ti, tj) * dxy - d.z();
     float tc = ts0, fc = (tc == t) ? ft : f(tc);
+    float tp = -1, fp = 0;  // previous sample in this tile
     bool next_tile = false;
     while (!next_tile) {
       if (fc < kEps) {
@@ -63,6 +65,15 @@ bool RayCaster::castTerrain(const Eigen::Vector3f& o, const Eigen::Vector3f& d, 
         return true;
       }
       float step = rate > 0 ? std::max(fc / rate, kMinStep) : (t_exit - tc);
+      // Where the ground approaches steadily, jump to the secant's root, at most one cell ahead:
+      // within one cell the surface is two planes, so nothing is skipped but a sliver of a ridge,
+      // and an overshoot is caught by the sign change below.
+      if (tp >= 0 && fp > fc) {
+        const float secant = fc * (tc - tp) / (fp - fc);
+        step = std::max(step, std::min(secant, cell_len));
+      }
+      tp = tc;
+      fp = fc;
       float tn = tc + step;
       if (tn >= t_exit) {
         tn = t_exit;
@@ -303,12 +314,22 @@ bool RayCaster::cast(const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t
   double tnx = std::abs(d.x()) > 1e-12 ? t_min + ((gx0 + (cx + (sx > 0 ? 1 : 0)) * cs) - px) / d.x() : inf;
   double tny = std::abs(d.y()) > 1e-12 ? t_min + ((gy0 + (cy + (sy > 0 ? 1 : 0)) * cs) - py) / d.y() : inf;
   double t_cell = t_min;
-  const float z_lo = std::min(o.z() + t_min * d.z(), o.z() + t_max * d.z());
-  (void)z_lo;
+  const auto& bounds = world_.bounds();
+  const float dxy2 = d.x() * d.x() + d.y() * d.y();
   for (int it = 0; it < 4096; ++it) {
     if (t_cell >= t_best) break;
     if (cx >= 0 && cy >= 0 && cx < cols && cy < rows) {
+      // The ray's z range within this cell, for culling by height.
+      const float t_out = float(std::min(std::min(tnx, tny), double(t_best)));
+      const float za = o.z() + float(t_cell) * d.z(), zb = o.z() + t_out * d.z();
+      const float zlo = std::min(za, zb), zhi = std::max(za, zb);
       for (const std::uint32_t* p = world_.cellBegin(cx, cy); p != world_.cellEnd(cx, cy); ++p) {
+        const World::ObjectBounds& b = bounds[*p];
+        if (b.zmax < zlo || b.zmin > zhi) continue;
+        // Horizontal distance from the object's axis to the ray's line.
+        const float rx = b.cx - o.x(), ry = b.cy - o.y();
+        const float cross = rx * d.y() - ry * d.x();
+        if (cross * cross > b.radius * b.radius * dxy2) continue;
         RayHit h;
         if (castObject(world_.objects()[*p], o, d, t_min, t_best, key, *p, h)) {
           hit = h;

@@ -140,6 +140,9 @@ void World::buildGrid() {
     cell_items_.insert(cell_items_.end(), cells[c].begin(), cells[c].end());
   }
   cell_start_[cells.size()] = std::uint32_t(cell_items_.size());
+  bounds_.clear();
+  for (const auto& o : objects_)
+    bounds_.push_back({o.center.x(), o.center.y(), o.horizontalRadius(), o.zMin(), o.zMax()});
   cell_items_.push_back(0);  // keeps cellEnd() of the last cell a valid address
 }
 

@@ -146,6 +146,12 @@ class World {
   /// True when (x, y) lies inside a high-grass volume's footprint.
   bool inHighGrass(double x, double y) const;
 
+  /// Compact bounds of each object for culling rays before the exact test.
+  struct ObjectBounds {
+    float cx, cy, radius, zmin, zmax;
+  };
+  const std::vector<ObjectBounds>& bounds() const { return bounds_; }
+
   /// Mean number of camera returns per metre of ray inside high grass [1/m].
   double grassDensity() const { return grass_density_; }
   void setGrassDensity(double per_metre) { grass_density_ = per_metre; }
@@ -159,6 +165,7 @@ class World {
   double grass_density_ = 6.0;
   int gcols_ = 0, grows_ = 0;
   std::vector<std::uint32_t> cell_start_, cell_items_;
+  std::vector<ObjectBounds> bounds_;
 };
 
 /// Ground truth for evaluation at `resolution` [m] over the terrain's extent: per cell the class
