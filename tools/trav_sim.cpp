@@ -5,7 +5,11 @@
 #include <iostream>
 #include <memory>
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
 #include "cli.hpp"
+#include "trav_costmap/core/semantic_classes.hpp"
 #include "trav_costmap/ros/sim_bag_writer.hpp"
 #include "trav_costmap/sim/route.hpp"
 #include "trav_costmap/sim/simulator.hpp"
@@ -34,6 +38,10 @@ options:
   --no-images        do not record images (point cloud, IMU, odometry and tf only)
   --data-dir DIR     folder with urdf/ and config/ (default: the source tree's)
   --list-routes      print the preset's routes and exit
+  --ground-truth P   also write the world's 0.1 m ground truth: P_label.png (class ids, 8 bit),
+                     P_traversable.png (255 traversable, 0 trunk/bush/rock/fallen trunk) and
+                     P_semantic.png (class colours); image row 0 is the map's south edge (y min),
+                     column 0 its west edge (x min)
   --benchmark        measure real-time factors (forest, route loop, camera 10 Hz at 640x480 and
                      320x240, physics and IMU 200 Hz, one thread) and print one JSON line
   --bench-seconds S  simulated seconds per benchmark run (default: 20)
@@ -79,7 +87,7 @@ int main(int argc, char** argv) {
   try {
     cli::Options opt(argc, argv, 1, kUsage,
                      {"scene", "seed", "override", "route", "duration", "out", "width", "height", "camera-rate",
-                      "data-dir", "bench-seconds"},
+                      "data-dir", "bench-seconds", "ground-truth"},
                      {"no-images", "list-routes", "benchmark"});
     if (opt.helpRequested()) return 0;
     const std::string data_dir = opt.get("data-dir", defaultDataDir());
@@ -116,6 +124,22 @@ int main(int argc, char** argv) {
 
     std::fprintf(stderr, "trav_sim: generating scene '%s' (seed %ld)...\n", c.preset.c_str(), seed);
     Simulator sim(c);
+    if (opt.has("ground-truth")) {
+      const std::string prefix = opt.get("ground-truth", "");
+      const GroundTruthGrid g = groundTruthGrid(sim.world(), 0.1);
+      cv::Mat label(g.rows, g.cols, CV_8UC1, const_cast<std::uint8_t*>(g.label.data()));
+      cv::Mat trav(g.rows, g.cols, CV_8UC1), sem(g.rows, g.cols, CV_8UC3);
+      for (int i = 0; i < g.rows * g.cols; ++i) {
+        trav.data[i] = g.traversable[std::size_t(i)] ? 255 : 0;
+        const auto& k = semanticClass(g.label[std::size_t(i)]);
+        sem.at<cv::Vec3b>(i / g.cols, i % g.cols) = cv::Vec3b(k.b, k.g, k.r);
+      }
+      for (const auto& [name, img] : {std::pair<std::string, cv::Mat>{"_label.png", label}, {"_traversable.png", trav},
+                                       {"_semantic.png", sem}})
+        if (!cv::imwrite(prefix + name, img)) throw std::runtime_error("cannot write '" + prefix + name + "'");
+      std::fprintf(stderr, "trav_sim: ground truth %d x %d cells at 0.1 m -> %s_{label,traversable,semantic}.png\n",
+                   g.cols, g.rows, prefix.c_str());
+    }
     std::vector<Eigen::Vector2d> wps = routeWaypoints(it->second, sim.world(), {c.start_x, c.start_y});
     // Start on the route, facing along it.
     if (wps.size() >= 2) {

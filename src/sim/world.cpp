@@ -445,27 +445,26 @@ GroundTruthGrid groundTruthGrid(const World& world, double resolution) {
         const SceneObject& o = world.objects()[k];
         if (o.label == semantic::kCanopy) continue;
         const double dx = x - o.center.x(), dy = y - o.center.y();
+        // The footprint is the vertical projection of the part a vehicle can touch (from the
+        // ground up to 2 m): a fallen trunk resting on the ground blocks its full width.
+        if (o.zMax() <= zg || o.zMin() >= zg + 2.0f) continue;
         bool covers = false;
         switch (o.shape) {
           case ShapeType::kCylinder:
-          case ShapeType::kGrass: covers = dx * dx + dy * dy < o.size.x() * o.size.x() && o.zMax() > zg; break;
-          case ShapeType::kEllipsoid: {
-            const double dz = (zg - o.center.z()) / o.size.z();
-            covers = (dx * dx) / (o.size.x() * o.size.x()) + (dy * dy) / (o.size.y() * o.size.y()) < 1.0 - std::min(dz * dz, 1.0) && o.zMax() > zg;
+          case ShapeType::kGrass: covers = dx * dx + dy * dy < o.size.x() * o.size.x(); break;
+          case ShapeType::kEllipsoid:
+            covers = (dx * dx) / (o.size.x() * o.size.x()) + (dy * dy) / (o.size.y() * o.size.y()) < 1.0;
             break;
-          }
           case ShapeType::kCapsule: {
             const double ax = std::cos(o.yaw), ay = std::sin(o.yaw);
             const double along = std::clamp(dx * ax + dy * ay, -double(o.size.y()), double(o.size.y()));
             const double ex = dx - along * ax, ey = dy - along * ay;
-            const double dz = zg - o.center.z();
-            covers = ex * ex + ey * ey < o.size.x() * o.size.x() - std::min(dz * dz, double(o.size.x() * o.size.x()));
+            covers = ex * ex + ey * ey < o.size.x() * o.size.x();
             break;
           }
           case ShapeType::kBox: {
             const double c = std::cos(o.yaw), s = std::sin(o.yaw);
-            covers = std::abs(c * dx + s * dy) < o.size.x() && std::abs(-s * dx + c * dy) < o.size.y() &&
-                     o.zMax() > zg && o.zMin() < zg + 2.0;
+            covers = std::abs(c * dx + s * dy) < o.size.x() && std::abs(-s * dx + c * dy) < o.size.y();
             break;
           }
         }

@@ -328,7 +328,7 @@ TEST(SimWorld, GroundTruthMarksSolidObjects) {
   EXPECT_EQ(g.traversable[at(3.05, -3.05)], 1);
   EXPECT_EQ(g.label[at(3.05, -3.05)], semantic::kGround);
   const int blocked = int(std::count(g.traversable.begin(), g.traversable.end(), 0));
-  EXPECT_NEAR(blocked, M_PI * 0.25 / 0.01, 10);
+  EXPECT_NEAR(blocked, M_PI * 0.25 / 0.01, 12);  // the rock's projection, r = 0.5 m
 }
 
 TEST(SimBadInput, ErrorsNameTheProblem) {
