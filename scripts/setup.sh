@@ -19,7 +19,7 @@ ros_pkgs=(
   libpcl-ros-dev libpcl-conversions-dev pluginlib-dev
   libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure
   librosbag-dev librosbag-storage-dev python3-rosbag
-  libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev ros-nav-msgs ros-sensor-msgs
+  libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev libstd-msgs-dev libtf2-msgs-dev ros-nav-msgs ros-sensor-msgs
   libmessage-filters-dev libimage-transport-dev libcv-bridge-dev libnodelet-dev liburdf-dev
   librostest-dev python3-rostest python3-roslaunch ros-robot-state-publisher
 )

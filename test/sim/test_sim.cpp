@@ -451,3 +451,23 @@ TEST(SimEvents, StuckAgainstAWallAndRolloverOnASideSlope) {
     EXPECT_TRUE(sim.events().empty()) << sim.events().front().describe();
   }
 }
+
+TEST(SimRoutes, TrailsOfBothScenesAreDrivable) {
+  for (const std::string preset : {"forest", "hill"}) {
+    SimConfig c = loadSimConfig(preset, 1);
+    c.camera.enabled = false;
+    Simulator sim(c);
+    const auto wps = routeWaypoints(c.routes.at("trail"), sim.world(), {c.start_x, c.start_y});
+    ASSERT_GE(wps.size(), 2u);
+    sim.resetPose(wps[0].x(), wps[0].y(), std::atan2(wps[1].y() - wps[0].y(), wps[1].x() - wps[0].x()));
+    PurePursuit pp(wps, 0.8, 1.5);
+    for (int k = 0; k < 200 * 30; ++k) {
+      const auto s = sim.state();
+      const auto [v, w] = pp.command(s.pose.translation().head<2>(), s.yaw);
+      sim.setCommand(v, w);
+      sim.step();
+    }
+    for (const auto& e : sim.events()) ADD_FAILURE() << preset << ": " << e.describe();
+    EXPECT_GT((sim.state().pose.translation().head<2>() - wps[0]).norm(), 15.0) << preset;
+  }
+}
