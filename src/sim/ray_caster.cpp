@@ -26,16 +26,41 @@ bool RayCaster::castTerrain(const Eigen::Vector3f& o, const Eigen::Vector3f& d, 
   const float cell_len = dxy > 1e-6f ? float(T.resolution()) / dxy : 1e9f;
   float t = t_min;
   float ft = f(t);
+  bool ft_valid = true;  // ft is f(t); false after a skip moved t without sampling
   if (ft <= 0) {
     t_out = t;
     return true;
   }
+  const float ss = T.superTileSize(), inv_ss = 1.0f / ss;
+  // Exit distance of the ray from the square cell of size `size` holding (px, py).
+  auto cellExit = [&](float px, float py, float size, float inv_size) {
+    const int ci = int((px - x0) * inv_size), cj = int((py - y0) * inv_size);
+    const float bx = x0 + float(d.x() > 0 ? ci + 1 : ci) * size, by = y0 + float(d.y() > 0 ? cj + 1 : cj) * size;
+    return std::min((bx - o.x()) * inv_dx, (by - o.y()) * inv_dy);
+  };
   // Tile by tile: skip a tile the ray passes above; inside a tile, steps bounded by the tile's
   // gradient never overshoot the surface (a Lipschitz march), so they converge in a few steps.
   for (int tiles = 0; tiles < 100000 && t < t_max; ++tiles) {
     const float px = o.x() + t * d.x(), py = o.y() + t * d.y(), z = o.z() + t * d.z();
     if (px < x0 || py < y0 || px > xmax || py > ymax) return false;
     if (d.z() >= 0 && z > top) return false;
+    {
+      const int si = std::min(int((px - x0) * inv_ss), T.superTilesX() - 1);
+      const int sj = std::min(int((py - y0) * inv_ss), T.superTilesY() - 1);
+      const float smax = T.superMaxHeight(si, sj);
+      if (z > smax) {
+        float s_exit = cellExit(px, py, ss, inv_ss);
+        if (!(s_exit > t)) s_exit = t;
+        s_exit = s_exit + 1e-4f;
+        const float t_down = d.z() < 0 ? t + (z - smax) / -d.z() : std::numeric_limits<float>::infinity();
+        const float t_next = std::min(s_exit, t_down);
+        if (t_next > t + 1e-3f) {  // skip above the whole super tile (or down to its top)
+          t = t_next;
+          ft_valid = false;
+          continue;
+        }
+      }
+    }
     const int ti = std::min(int((px - x0) * inv_ts), T.tilesX() - 1);
     const int tj = std::min(int((py - y0) * inv_ts), T.tilesY() - 1);
     const float bx = x0 + (d.x() > 0 ? ti + 1 : ti) * ts, by = y0 + (d.y() > 0 ? tj + 1 : tj) * ts;
@@ -47,16 +72,18 @@ bool RayCaster::castTerrain(const Eigen::Vector3f& o, const Eigen::Vector3f& d, 
     if (z > hmax) {
       if (d.z() >= 0) {
         t = t_exit;
+        ft_valid = false;
         continue;
       }
       ts0 = t + (z - hmax) / -d.z();
       if (ts0 >= t_exit) {
         t = t_exit;
+        ft_valid = false;
         continue;
       }
     }
     const float rate = T.tileGradient(ti, tj) * dxy - d.z();
-    float tc = ts0, fc = (tc == t) ? ft : f(tc);
+    float tc = ts0, fc = (tc == t && ft_valid) ? ft : f(tc);
     float tp = -1, fp = 0;  // previous sample in this tile
     bool next_tile = false;
     while (!next_tile) {
@@ -109,6 +136,7 @@ bool RayCaster::castTerrain(const Eigen::Vector3f& o, const Eigen::Vector3f& d, 
     if (tc >= t_max) return false;
     t = tc;
     ft = fc;
+    ft_valid = true;
   }
   return false;
 }

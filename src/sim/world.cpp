@@ -71,6 +71,14 @@ void Terrain::finalize() {
   max_grad_ = g * inv_res_ * 1.01f + 1e-4f;
   for (auto& t : tile_grad_) t = t * inv_res_ * 1.01f + 1e-4f;
   for (auto& t : tile_max_) t += 1e-4f;
+  super_x_ = (tiles_x_ - 1) / kSuperTiles + 1;
+  super_y_ = (tiles_y_ - 1) / kSuperTiles + 1;
+  super_max_.assign(std::size_t(super_x_) * super_y_, -std::numeric_limits<float>::infinity());
+  for (int tj = 0; tj < tiles_y_; ++tj)
+    for (int ti = 0; ti < tiles_x_; ++ti) {
+      float& m = super_max_[std::size_t(tj / kSuperTiles) * super_x_ + ti / kSuperTiles];
+      m = std::max(m, tile_max_[std::size_t(tj) * tiles_x_ + ti]);
+    }
 }
 
 double Terrain::maxSlopeDeg() const { return std::atan(max_grad_) * 180.0 / M_PI; }

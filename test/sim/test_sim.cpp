@@ -388,10 +388,10 @@ TEST(SimCamera, TerrainMarchAgreesWithADenseMarch) {
     return double(state >> 11) / 9007199254740992.0;
   };
   int hits = 0;
-  for (int k = 0; k < 300; ++k) {
+  for (int k = 0; k < 600; ++k) {
     const float x = float(-20 + 40 * uni()), y = float(-20 + 40 * uni());
-    const Eigen::Vector3f o(x, y, T.height(x, y) + 0.3f + float(uni()));
-    const double yaw = 2 * M_PI * uni(), dip = -0.02 - 0.5 * uni();
+    const Eigen::Vector3f o(x, y, T.height(x, y) + 0.3f + 3.0f * float(uni()));
+    const double yaw = 2 * M_PI * uni(), dip = 0.1 - 0.6 * uni();
     const Eigen::Vector3f d = Eigen::Vector3f(float(std::cos(yaw)), float(std::sin(yaw)), float(dip)).normalized();
     float t_fast = -1;
     const bool fast = caster.castTerrain(o, d, 0.1f, 8.0f, t_fast);
@@ -412,7 +412,7 @@ TEST(SimCamera, TerrainMarchAgreesWithADenseMarch) {
       EXPECT_LE(t_fast, t_ref + 0.006) << "ray " << k;
     }
   }
-  EXPECT_GT(hits, 100);
+  EXPECT_GT(hits, 200);
 }
 
 TEST(SimEvents, StuckAgainstAWallAndRolloverOnASideSlope) {

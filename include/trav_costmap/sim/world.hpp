@@ -70,6 +70,13 @@ class Terrain {
   float tileGradient(int ti, int tj) const { return tile_grad_[std::size_t(tj) * std::size_t(tiles_x_) + std::size_t(ti)]; }
   float tileMaxHeight(int ti, int tj) const { return tile_max_[std::size_t(tj) * std::size_t(tiles_x_) + std::size_t(ti)]; }
   static constexpr int kTileVertices = 8;
+  /// Super tiles of kSuperTiles × kSuperTiles tiles with their largest height: rays above the
+  /// ground (most of the image's upper half) cross a whole super tile in one step.
+  static constexpr int kSuperTiles = 8;
+  float superTileSize() const { return float(kSuperTiles * kTileVertices * res_); }
+  int superTilesX() const { return super_x_; }
+  int superTilesY() const { return super_y_; }
+  float superMaxHeight(int si, int sj) const { return super_max_[std::size_t(sj) * std::size_t(super_x_) + std::size_t(si)]; }
   /// Largest slope of any triangle [deg].
   double maxSlopeDeg() const;
 
@@ -80,7 +87,8 @@ class Terrain {
   float max_gx_ = 0, max_gy_ = 0;
   float inv_tile_ = 1;
   int tiles_x_ = 1, tiles_y_ = 1;
-  std::vector<float> tile_grad_, tile_max_;
+  std::vector<float> tile_grad_, tile_max_, super_max_;
+  int super_x_ = 1, super_y_ = 1;
   std::vector<float> h_;
   std::vector<std::uint8_t> label_;
   float min_h_ = 0, max_h_ = 0, max_grad_ = 0;
