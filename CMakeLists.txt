@@ -40,7 +40,7 @@ find_package(nlohmann_json 3 REQUIRED)
 
 # --- ROS (optional) --------------------------------------------------------------------------------
 set(TRAV_ROS_COMPONENTS roscpp roslib sensor_msgs nav_msgs std_msgs geometry_msgs tf2 tf2_ros tf2_eigen
-  dynamic_reconfigure)
+  tf2_msgs rosbag_storage dynamic_reconfigure)
 set(TRAV_HAVE_ROS OFF)
 if(TRAV_COSTMAP_WITH_ROS)
   find_package(catkin QUIET COMPONENTS ${TRAV_ROS_COMPONENTS})
@@ -56,7 +56,8 @@ if(TRAV_COSTMAP_WITH_ROS)
     generate_dynamic_reconfigure_options(cfg/TraversabilityLayer.cfg)
     catkin_package(
       INCLUDE_DIRS include
-      LIBRARIES trav_costmap_core trav_costmap_costmap trav_costmap_ros
+      LIBRARIES trav_costmap_core trav_costmap_nn trav_costmap_costmap trav_costmap_dataset trav_costmap_sim
+                trav_costmap_ros trav_costmap_sim_bag
       CATKIN_DEPENDS ${TRAV_ROS_COMPONENTS}
       DEPENDS EIGEN3 PCL OpenCV)
   else()
@@ -70,6 +71,7 @@ add_subdirectory(src/core)
 add_subdirectory(src/nn)
 add_subdirectory(src/costmap)
 add_subdirectory(src/dataset)
+add_subdirectory(src/sim)
 if(TRAV_HAVE_ROS)
   add_subdirectory(src/ros)
 endif()

@@ -27,6 +27,12 @@
   <!-- The layer plugin builds where the ROS navigation stack is installed (not packaged by Debian). -->
   <depend>costmap_2d</depend>
   <depend>pluginlib</depend>
+  <depend>tf2_msgs</depend>
+  <depend>rosbag_storage</depend>
+  <depend>bullet</depend>
+  <depend>urdfdom</depend>
+  <depend>yaml-cpp</depend>
+  <depend>nlohmann-json-dev</depend>
 
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>

@@ -13,7 +13,7 @@ else()
   set(TRAV_TOOLS_INSTALL_DIR ${CMAKE_INSTALL_BINDIR})
 endif()
 add_executable(trav_demo trav_demo.cpp)
-target_link_libraries(trav_demo PRIVATE trav_costmap_core)
+target_link_libraries(trav_demo PRIVATE trav_costmap_core trav_costmap_sim)
 
 # trav_bench: one program, one bench_<part>.cpp per part (see bench/bench_registry.hpp).
 add_executable(trav_bench
@@ -30,6 +30,12 @@ add_executable(trav_infer trav_infer.cpp)
 target_link_libraries(trav_infer PRIVATE trav_costmap_nn)
 
 set(TRAV_TOOLS trav_demo trav_bench trav_infer)
+# trav_sim writes rosbags, so it needs the ROS message libraries (not a running ROS).
+if(TRAV_HAVE_ROS)
+  add_executable(trav_sim trav_sim.cpp)
+  target_link_libraries(trav_sim PRIVATE trav_costmap_sim_bag)
+  list(APPEND TRAV_TOOLS trav_sim)
+endif()
 foreach(tool ${TRAV_TOOLS})
   target_compile_options(${tool} PRIVATE ${TRAV_WARNINGS})
   set_target_properties(${tool} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${TRAV_TOOLS_OUTPUT_DIR})
