@@ -132,3 +132,20 @@ foreach(tool trav_infer)
 endforeach()
 add_test(NAME trav_bench_inference_runs COMMAND trav_bench inference --patches 100 --repeats 1 --threads 2)
 set_tests_properties(trav_bench_inference_runs PROPERTIES PASS_REGULAR_EXPRESSION "\"ms_per_frame\"")
+
+# trav_dataset on a short simulated drive (and on a bag without the asked topic).
+if(TRAV_HAVE_ROS)
+  add_test(NAME trav_dataset_bag COMMAND trav_sim --scene forest --route trail --duration 8 --width 160 --height 120
+    --no-images --out ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_test.bag)
+  set_tests_properties(trav_dataset_bag PROPERTIES FIXTURES_SETUP dataset_bag PASS_REGULAR_EXPRESSION "8.0 s simulated")
+  add_test(NAME trav_dataset_runs COMMAND trav_dataset --out ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_test.safetensors
+    ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_test.bag)
+  set_tests_properties(trav_dataset_runs PROPERTIES FIXTURES_REQUIRED dataset_bag
+    PASS_REGULAR_EXPRESSION "trav_dataset: [1-9][0-9]+ samples, [1-9][0-9]+ sequences of 5 from 1 drives")
+  add_test(NAME trav_dataset_missing_topic COMMAND trav_dataset --imu-topic /no_imu
+    --out ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_none.safetensors ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_test.bag)
+  set_tests_properties(trav_dataset_missing_topic PROPERTIES FIXTURES_REQUIRED dataset_bag
+    PASS_REGULAR_EXPRESSION "no messages on /no_imu; skipping this bag")
+  add_test(NAME trav_dataset_help COMMAND trav_dataset --help)
+  set_tests_properties(trav_dataset_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: trav_dataset")
+endif()

@@ -1,0 +1,246 @@
+// trav_dataset: rosbags of drives → the training data set (DESIGN.md 2.1–2.5). One bag is one drive.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nav_msgs/Odometry.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <sensor_msgs/Imu.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <tf2/buffer_core.h>
+#include <tf2/exceptions.h>
+#include <tf2_eigen/tf2_eigen.h>
+#include <tf2_msgs/TFMessage.h>
+
+#include "cli.hpp"
+#include "trav_costmap/core/semantic_classes.hpp"
+#include "trav_costmap/dataset/dataset_builder.hpp"
+#include "trav_costmap/dataset/dataset_io.hpp"
+#include "trav_costmap/ros/cloud_conversion.hpp"
+
+using namespace trav_costmap;
+
+namespace {
+
+const char* kUsage = R"(usage: trav_dataset [options] BAG [BAG ...]
+
+Builds the training data set from rosbags of drives (a robot's recordings or trav_sim's), one bag per
+drive: the global map of each drive from its clouds, odometry sampled every --sample-period, the
+1 m x 1 m patch under the robot aligned with its heading, (v, omega), the risk label (mean alpha of
+five IMU samples, mu and sigma calibrated on steady motion) and the HDIF label (1-30 Hz band power
+of a_z over 1 s), and sequences of T consecutive samples. Writes one safetensors file (format:
+include/trav_costmap/dataset/dataset_io.hpp) and prints a summary.
+
+options:
+  --out FILE            output file (default: dataset.safetensors)
+  --cloud-topic T       sensor_msgs/PointCloud2 with x, y, z, rgb, label (default: /camera/depth/points)
+  --imu-topic T         sensor_msgs/Imu (default: /imu/data)
+  --odom-topic T        nav_msgs/Odometry, pose in the odom frame, twist in base_link (default: /odom)
+  --odom-frame F        frame clouds are placed in through /tf (default: odom)
+  --sample-period S     odometry sampling [s] (default: 0.1)
+  --sequence-length T   steps per sequence (default: 5)
+  --high-cost-below A   labels below this count as high cost in the summary (default: 0.25)
+  --help                this text
+)";
+
+struct BagReport {
+  std::size_t clouds = 0, imu = 0, odom = 0, tf_failures = 0, unlabelled_clouds = 0;
+  std::size_t imu_gaps = 0, odom_gaps = 0;
+};
+
+void progress(const std::string& bag, std::size_t i, std::size_t n, const char* phase) {
+  if (n == 0 || (i % 200 != 0 && i + 1 != n)) return;
+  std::fprintf(stderr, "\r  %s: %s %3.0f%% (%zu/%zu messages)", bag.c_str(), phase, 100.0 * (i + 1) / n, i + 1, n);
+  if (i + 1 == n) std::fprintf(stderr, "\n");
+}
+
+// Reads one bag into the builder; returns false (with a message) when a needed topic is missing.
+bool readBag(const std::string& path, const cli::Options& opt, DatasetBuilder& builder, BagReport& r) {
+  const std::string cloud_topic = opt.get("cloud-topic", "/camera/depth/points");
+  const std::string imu_topic = opt.get("imu-topic", "/imu/data");
+  const std::string odom_topic = opt.get("odom-topic", "/odom");
+  const std::string odom_frame = opt.get("odom-frame", "odom");
+  const std::string name = std::filesystem::path(path).stem().string();
+  rosbag::Bag bag(path, rosbag::bagmode::Read);
+  {
+    rosbag::View all(bag);
+    std::map<std::string, std::size_t> per_topic;
+    for (const auto* c : all.getConnections()) per_topic[c->topic] = 0;
+    for (const char* needed : {cloud_topic.c_str(), imu_topic.c_str(), odom_topic.c_str()}) {
+      if (!per_topic.count(needed)) {
+        std::cerr << "trav_dataset: " << path << " has no messages on " << needed << "; skipping this bag\n";
+        return false;
+      }
+    }
+  }
+  builder.beginTrajectory(name);
+  // Pass 1: tf, odometry, IMU (clouds need the whole tf history of the drive).
+  tf2::BufferCore tf(ros::Duration(1e6));
+  rosbag::View pass1(bag, rosbag::TopicQuery({"/tf", "/tf_static", imu_topic, odom_topic}));
+  std::size_t i = 0;
+  const std::size_t n1 = pass1.size();
+  double last_imu = NAN, last_odom = NAN;
+  for (const rosbag::MessageInstance& m : pass1) {
+    progress(name, i++, n1, "tf/odom/imu");
+    if (m.getTopic() == "/tf" || m.getTopic() == "/tf_static") {
+      if (auto msg = m.instantiate<tf2_msgs::TFMessage>()) {
+        for (const auto& t : msg->transforms) {
+          try {
+            tf.setTransform(t, "bag", m.getTopic() == "/tf_static");
+          } catch (const std::exception& e) {
+            std::cerr << "\ntrav_dataset: " << name << ": bad transform on " << m.getTopic() << " at t = "
+                      << t.header.stamp.toSec() << ": " << e.what() << "\n";
+          }
+        }
+      }
+    } else if (m.getTopic() == imu_topic) {
+      if (auto msg = m.instantiate<sensor_msgs::Imu>()) {
+        const double t = msg->header.stamp.toSec();
+        if (!std::isnan(last_imu) && t - last_imu > 0.1) {
+          if (r.imu_gaps++ < 5) std::cerr << "\ntrav_dataset: " << name << ": gap of " << t - last_imu << " s on " << imu_topic << " at t = " << last_imu << "\n";
+        }
+        if (!std::isnan(last_imu) && !(t > last_imu)) {
+          std::cerr << "\ntrav_dataset: " << name << ": out-of-order stamp on " << imu_topic << " at t = " << t << " (skipped)\n";
+        }
+        last_imu = std::isnan(last_imu) ? t : std::max(last_imu, t);
+        builder.addImu({t, msg->linear_acceleration.z});
+        ++r.imu;
+      }
+    } else if (auto msg = m.instantiate<nav_msgs::Odometry>()) {
+      const double t = msg->header.stamp.toSec();
+      if (!std::isnan(last_odom) && t - last_odom > 0.2) {
+        if (r.odom_gaps++ < 5) std::cerr << "\ntrav_dataset: " << name << ": gap of " << t - last_odom << " s on " << odom_topic << " at t = " << last_odom << "\n";
+      }
+      if (!std::isnan(last_odom) && !(t > last_odom)) {
+        std::cerr << "\ntrav_dataset: " << name << ": out-of-order stamp on " << odom_topic << " at t = " << t << " (skipped)\n";
+      }
+      last_odom = std::isnan(last_odom) ? t : std::max(last_odom, t);
+      Eigen::Isometry3d pose;
+      tf2::fromMsg(msg->pose.pose, pose);
+      builder.addOdometry({t, pose, std::hypot(msg->twist.twist.linear.x, msg->twist.twist.linear.y),
+                           msg->twist.twist.angular.z});
+      ++r.odom;
+    }
+  }
+  // Pass 2: clouds, placed through tf.
+  rosbag::View pass2(bag, rosbag::TopicQuery(cloud_topic));
+  i = 0;
+  const std::size_t n2 = pass2.size();
+  for (const rosbag::MessageInstance& m : pass2) {
+    progress(name, i++, n2, "clouds     ");
+    auto msg = m.instantiate<sensor_msgs::PointCloud2>();
+    if (!msg) continue;
+    ros_glue::ConvertedCloud c;
+    try {
+      c = ros_glue::fromPointCloud2(*msg);
+    } catch (const std::exception& e) {
+      std::cerr << "\ntrav_dataset: " << name << ": malformed cloud on " << cloud_topic << " at t = "
+                << msg->header.stamp.toSec() << ": " << e.what() << " (skipped)\n";
+      continue;
+    }
+    if (!c.has_label) {
+      if (r.unlabelled_clouds++ == 0) {
+        std::cerr << "\ntrav_dataset: " << name << ": cloud on " << cloud_topic << " at t = " << msg->header.stamp.toSec()
+                  << " has no 'label' field: classes taken from exact display colours only\n";
+      }
+      for (auto& p : c.cloud)
+        if (const auto id = classFromDisplayColor(p.rgba)) p.label = *id;
+    }
+    try {
+      const auto T = tf.lookupTransform(odom_frame, msg->header.frame_id, msg->header.stamp);
+      builder.addCloud(c.cloud, tf2::transformToEigen(T));
+      ++r.clouds;
+    } catch (const tf2::TransformException& e) {
+      if (r.tf_failures++ < 5) {
+        std::cerr << "\ntrav_dataset: " << name << ": no transform " << odom_frame << " <- " << msg->header.frame_id
+                  << " for the cloud at t = " << msg->header.stamp.toSec() << ": " << e.what() << " (skipped)\n";
+      }
+    }
+  }
+  builder.endTrajectory();
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    std::vector<std::string> bags;
+    std::vector<char*> args{argv[0]};
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      if (a.rfind("--", 0) == 0 && a != "--help") {
+        args.push_back(argv[i]);
+        if (i + 1 < argc) args.push_back(argv[++i]);
+      } else if (a == "--help" || a == "-h") {
+        args.push_back(argv[i]);
+      } else {
+        bags.push_back(a);
+      }
+    }
+    cli::Options opt(static_cast<int>(args.size()), args.data(), 1, kUsage,
+                     {"out", "cloud-topic", "imu-topic", "odom-topic", "odom-frame", "sample-period", "sequence-length",
+                      "high-cost-below"});
+    if (opt.helpRequested()) return 0;
+    if (bags.empty()) throw std::invalid_argument("no bag given (see --help)");
+    DatasetConfig config;
+    config.sample_period = opt.getDouble("sample-period", config.sample_period);
+    config.sequence_length = static_cast<int>(opt.getInt("sequence-length", config.sequence_length));
+    DatasetBuilder builder(config);
+    std::size_t skipped = 0;
+    BagReport total;
+    for (std::size_t b = 0; b < bags.size(); ++b) {
+      std::fprintf(stderr, "[%zu/%zu] %s\n", b + 1, bags.size(), bags[b].c_str());
+      BagReport r;
+      try {
+        if (!readBag(bags[b], opt, builder, r)) ++skipped;
+      } catch (const rosbag::BagException& e) {
+        std::cerr << "trav_dataset: cannot read " << bags[b] << ": " << e.what() << "; skipping this bag\n";
+        ++skipped;
+      }
+      total.tf_failures += r.tf_failures;
+      total.unlabelled_clouds += r.unlabelled_clouds;
+      total.imu_gaps += r.imu_gaps;
+      total.odom_gaps += r.odom_gaps;
+    }
+    const Dataset data = builder.finish();
+    const std::string out = opt.get("out", "dataset.safetensors");
+    writeDataset(data, config, out);
+
+    const double high_below = opt.getDouble("high-cost-below", 0.25);
+    std::size_t hist[10] = {}, high = 0;
+    for (float l : data.label) {
+      ++hist[std::min(9, static_cast<int>(l * 10))];
+      high += l < high_below;
+    }
+    std::printf("trav_dataset: %zu samples, %zu sequences of %d from %zu drives (%zu bags skipped) -> %s\n", data.size(),
+                data.sequences.size() / std::max(1, config.sequence_length), config.sequence_length,
+                data.trajectory_names.size(), skipped, out.c_str());
+    std::printf("  IMU calibration on %zu steady samples: mu = %.4f, sigma = %.4f m/s^2\n", data.counts.steady_imu,
+                data.calibration.mu, data.calibration.sigma);
+    std::printf("  label histogram (alpha, 0 = rough .. 1 = smooth):\n");
+    for (int b = 0; b < 10; ++b) {
+      const int bar = data.size() ? static_cast<int>(50.0 * hist[b] / data.size()) : 0;
+      std::printf("    %.1f-%.1f %6zu %s\n", b / 10.0, (b + 1) / 10.0, hist[b], std::string(bar, '#').c_str());
+    }
+    std::printf("  low:high cost = %.2f:1 (high cost: label < %.2f, %zu samples)\n",
+                high ? double(data.size() - high) / high : INFINITY, high_below, high);
+    std::printf("  dropped: %zu without a risk label (IMU gap), %zu without a full HDIF window, %zu sparse patches, %zu out-of-order stamps\n",
+                data.counts.dropped_no_label, data.counts.dropped_no_hdif, data.counts.dropped_sparse_patch,
+                data.counts.out_of_order);
+    std::printf("  clouds: %zu placed, %zu without transform, %zu without labels; gaps: %zu IMU, %zu odometry\n",
+                data.counts.clouds, total.tf_failures, total.unlabelled_clouds, total.imu_gaps,
+                total.odom_gaps);
+    std::printf("%s\n", countsJson(data.counts).c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "trav_dataset: " << e.what() << "\n";
+    return 2;
+  }
+}
