@@ -13,7 +13,8 @@ else()
   set(TRAV_TOOLS_INSTALL_DIR ${CMAKE_INSTALL_BINDIR})
 endif()
 add_executable(trav_demo trav_demo.cpp)
-target_link_libraries(trav_demo PRIVATE trav_costmap_core trav_costmap_sim)
+target_link_libraries(trav_demo PRIVATE trav_costmap_core trav_costmap_costmap trav_costmap_sim)
+target_compile_definitions(trav_demo PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # trav_bench: one program, one bench_<part>.cpp per part (see bench/bench_registry.hpp).
 add_executable(trav_bench

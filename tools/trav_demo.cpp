@@ -9,6 +9,8 @@
 #include <iostream>
 
 #include "cli.hpp"
+#include "trav_costmap/costmap/methods.hpp"
+#include "trav_costmap/costmap/traversability_grid.hpp"
 #include "trav_costmap/core/grid_features.hpp"
 #include "trav_costmap/core/grid_image.hpp"
 #include "trav_costmap/core/semantic_classes.hpp"
@@ -22,6 +24,8 @@
 using namespace trav_costmap;
 
 namespace {
+
+const char* kShippedWeights = TRAV_SOURCE_DIR "/weights/costnet.safetensors";
 
 const char* kUsage = R"(usage: trav_demo [options]
 
@@ -42,6 +46,8 @@ options:
   --seed N         seed of the scene / synthetic cloud (default: 1)
   --resolution R   grid cell size [m] (default: 0.1)
   --window W       slope window edge [m] (default: 0.5)
+  --method M       costmap method: network or tns (default: network when weights exist, else tns)
+  --weights FILE   network weights (default: the shipped weights/costnet.safetensors)
   --help           this text
 )";
 
@@ -91,7 +97,7 @@ void writeCameraPng(const sim::CameraFrame& f, double max_range, const std::stri
 }
 
 /// Drives the forest (or hill) scene and returns the levelled cloud of one frame.
-SemanticCloud simulatorCloud(const cli::Options& opt, const std::filesystem::path& out) {
+SemanticCloud simulatorCloud(const cli::Options& opt, const std::filesystem::path& out, Velocity& velocity) {
   const long seed = opt.getInt("seed", 1);
   if (seed < 0) throw std::invalid_argument("--seed must be >= 0");
   const double drive = opt.getDouble("drive", 4.0);
@@ -113,6 +119,8 @@ SemanticCloud simulatorCloud(const cli::Options& opt, const std::filesystem::pat
     simulator.step();
   }
   const sim::VehicleState s = simulator.state();
+  velocity.v = std::hypot(s.linear_velocity_body.x(), s.linear_velocity_body.y());
+  velocity.omega = s.angular_velocity_body.z();
   sim::CameraFrame frame;
   const auto t0 = std::chrono::steady_clock::now();
   simulator.camera().render(simulator.caster(), simulator.world(), s.pose, simulator.timeNs(), 0, frame);
@@ -140,7 +148,8 @@ SemanticCloud simulatorCloud(const cli::Options& opt, const std::filesystem::pat
 
 int main(int argc, char** argv) {
   try {
-    cli::Options opt(argc, argv, 1, kUsage, {"out", "points", "seed", "resolution", "window", "source", "scene", "drive"});
+    cli::Options opt(argc, argv, 1, kUsage,
+                     {"out", "points", "seed", "resolution", "window", "source", "scene", "drive", "method", "weights"});
     if (opt.helpRequested()) return 0;
     SyntheticSceneConfig scene;
     scene.num_points = static_cast<std::size_t>(std::max(0L, opt.getInt("points", 300000)));
@@ -154,7 +163,8 @@ int main(int argc, char** argv) {
     const std::string source = opt.get("source", "sim");
     if (source != "sim" && source != "synthetic")
       throw std::invalid_argument("--source must be 'sim' or 'synthetic', got '" + source + "'");
-    const SemanticCloud cloud = source == "sim" ? simulatorCloud(opt, out) : makeSyntheticScene(scene);
+    Velocity velocity{0.8, 0.0};  // the synthetic frame: as if driving straight at 0.8 m/s
+    const SemanticCloud cloud = source == "sim" ? simulatorCloud(opt, out, velocity) : makeSyntheticScene(scene);
     GridFeatureExtractor extractor(geometry, features);
     LocalGrid grid(geometry);
     const auto t0 = std::chrono::steady_clock::now();
@@ -180,6 +190,32 @@ int main(int argc, char** argv) {
     for (const auto& c : kSemanticClasses)
       if (per_class[c.id]) std::printf(" %s=%zu", std::string(c.name).c_str(), per_class[c.id]);
     std::printf("\n  picture: %s\n", png.c_str());
+
+    // The costmap: the learned network with the shipped weights where they exist, else TNS.
+    MethodConfig method;
+    method.weights_path = opt.get("weights", kShippedWeights);
+    method.method = opt.get("method", std::filesystem::exists(method.weights_path) ? "network" : "tns");
+    auto predictor = makeMethod(method);
+    TraversabilityGrid costmap(geometry);
+    StageTimes times;
+    predictor->predict(grid, velocity, costmap, times);
+    double sum = 0;
+    std::size_t traversable = 0;
+    for (std::size_t i = 0; i < costmap.numCells(); ++i) {
+      if (costmap.state(i) != cost::CellState::kTraversable) continue;
+      sum += costmap.value(i);
+      ++traversable;
+    }
+    const std::string costmap_png = (out / "costmap.png").string();
+    CostmapImageConfig image;
+    image.title = method.method + ": red 0 .. purple 1, grey unknown";
+    writeTraversabilityPng(costmap, costmap_png, image);
+    std::printf("trav_demo: costmap by '%s'%s at v = %.2f m/s, omega = %.2f rad/s in %.1f ms\n", method.method.c_str(),
+                method.method == "tns" ? " (no trained weights found; --weights FILE to use some)" : "",
+                velocity.v, velocity.omega, times.total());
+    std::printf("  cells: %zu traversable (mean traversability %.3f), %zu lethal, %zu unknown\n", traversable,
+                traversable ? sum / traversable : NAN, costmap.numLethal(), costmap.numCells() - costmap.numKnown());
+    std::printf("  picture: %s\n", costmap_png.c_str());
     std::printf("%s\n", stats.toJson().c_str());
     return 0;
   } catch (const std::exception& e) {
