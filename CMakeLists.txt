@@ -16,6 +16,9 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# Installed libraries and programs find the package's other libraries beside them, so a consumer needs
+# no LD_LIBRARY_PATH (the linker's RUNPATH does not reach a library's own dependencies).
+set(CMAKE_INSTALL_RPATH "$ORIGIN;$ORIGIN/../lib;$ORIGIN/../../lib")
 
 option(TRAV_COSTMAP_WITH_ROS "Build the ROS targets when catkin and the ROS packages are found" ON)
 option(TRAV_COSTMAP_BUILD_TESTS "Build the gtest suite" ON)

@@ -71,9 +71,11 @@ add_test(NAME install_consumer
   COMMAND ${CMAKE_COMMAND}
     -DBUILD_DIR=${PROJECT_BINARY_DIR}
     -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install/consumer
+    -DEXAMPLE_DIR=${PROJECT_SOURCE_DIR}/examples/plain_cpp
+    -DWEIGHTS=${TRAV_TEST_DATA_DIR}/costnet_w8.safetensors
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer.cmake)
-set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "consumer: ok")
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "consumer: ok.*example: ok")
 
 trav_add_gtest(test_costmap costmap/test_costmap.cpp costmap/test_network_method.cpp)
 target_link_libraries(test_costmap PRIVATE trav_costmap_costmap)
