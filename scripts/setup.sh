@@ -25,7 +25,7 @@ ros_pkgs=(
   python3-rospy python3-std-msgs python3-geometry-msgs python3-sensor-msgs python3-nav-msgs
   python3-tf2-msgs python3-tf2-ros
 )
-py_pkgs=(python3-numpy python3-matplotlib python3-tqdm python3-torch)
+py_pkgs=(python3-numpy python3-matplotlib python3-tqdm python3-torch python3-pytest)
 
 want=("${core_pkgs[@]}")
 if [[ "${1:-}" != "--core" ]]; then

@@ -151,3 +151,11 @@ if(TRAV_HAVE_ROS)
   add_test(NAME trav_dataset_help COMMAND trav_dataset --help)
   set_tests_properties(trav_dataset_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: trav_dataset")
 endif()
+
+# The training side's own pytest suite (data reader, model shapes, export round trip, a tiny
+# training run); reported as skipped where PyTorch or pytest is missing.
+if(Python3_Interpreter_FOUND)
+  add_test(NAME python_training
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/run_pytest.py ${PROJECT_SOURCE_DIR}/training/tests)
+  set_tests_properties(python_training PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
+endif()
