@@ -45,6 +45,8 @@ options:
   --odom-frame F        frame clouds are placed in through /tf (default: odom)
   --sample-period S     odometry sampling [s] (default: 0.1)
   --sequence-length T   steps per sequence (default: 5)
+  --reference FILE      label like FILE (the training split): its IMU calibration and HDIF
+                        normalisation instead of fitting new ones (use for validation and test)
   --high-cost-below A   labels below this count as high cost in the summary (default: 0.25)
   --help                this text
 )";
@@ -186,12 +188,20 @@ int main(int argc, char** argv) {
     }
     cli::Options opt(static_cast<int>(args.size()), args.data(), 1, kUsage,
                      {"out", "cloud-topic", "imu-topic", "odom-topic", "odom-frame", "sample-period", "sequence-length",
-                      "high-cost-below"});
+                      "high-cost-below", "reference"});
     if (opt.helpRequested()) return 0;
     if (bags.empty()) throw std::invalid_argument("no bag given (see --help)");
     DatasetConfig config;
     config.sample_period = opt.getDouble("sample-period", config.sample_period);
     config.sequence_length = static_cast<int>(opt.getInt("sequence-length", config.sequence_length));
+    if (opt.has("reference")) {
+      const Dataset ref = readDataset(opt.get("reference", ""));
+      config.fixed_calibration = ref.calibration;
+      config.fixed_hdif_normalization = ref.hdif_normalization;
+      std::fprintf(stderr, "labelling like %s: mu = %.4f, sigma = %.4f, HDIF band power %.4g..%.4g\n",
+                   opt.get("reference", "").c_str(), ref.calibration.mu, ref.calibration.sigma,
+                   ref.hdif_normalization.min, ref.hdif_normalization.max);
+    }
     DatasetBuilder builder(config);
     std::size_t skipped = 0;
     BagReport total;
@@ -222,8 +232,13 @@ int main(int argc, char** argv) {
     std::printf("trav_dataset: %zu samples, %zu sequences of %d from %zu drives (%zu bags skipped) -> %s\n", data.size(),
                 data.sequences.size() / std::max(1, config.sequence_length), config.sequence_length,
                 data.trajectory_names.size(), skipped, out.c_str());
-    std::printf("  IMU calibration on %zu steady samples: mu = %.4f, sigma = %.4f m/s^2\n", data.counts.steady_imu,
-                data.calibration.mu, data.calibration.sigma);
+    if (opt.has("reference")) {
+      std::printf("  IMU calibration from %s: mu = %.4f, sigma = %.4f m/s^2\n", opt.get("reference", "").c_str(),
+                  data.calibration.mu, data.calibration.sigma);
+    } else {
+      std::printf("  IMU calibration on %zu steady samples: mu = %.4f, sigma = %.4f m/s^2\n", data.counts.steady_imu,
+                  data.calibration.mu, data.calibration.sigma);
+    }
     std::printf("  label histogram (alpha, 0 = rough .. 1 = smooth):\n");
     for (int b = 0; b < 10; ++b) {
       const int bar = data.size() ? static_cast<int>(50.0 * hist[b] / data.size()) : 0;

@@ -161,14 +161,18 @@ Dataset DatasetBuilder::finish() {
       if (steady[m] && std::abs(d.motion[m].t - s.t) < 0.1) steady_az.push_back(s.a_z);
     }
   }
-  if (steady_az.size() < 2) {
+  if (config_.fixed_calibration) {
+    data_.counts.steady_imu = steady_az.size();
+    data_.calibration = *config_.fixed_calibration;
+  } else if (steady_az.size() < 2) {
     throw std::invalid_argument(
         "DatasetBuilder: found no steady motion to calibrate the IMU on (straight, constant speed ≥ " +
         std::to_string(config_.steady.min_speed) + " m/s for " + std::to_string(config_.steady.window) +
         " s on level ground); record such a segment in at least one drive");
+  } else {
+    data_.counts.steady_imu = steady_az.size();
+    data_.calibration = calibrateRiskRobust(steady_az);
   }
-  data_.counts.steady_imu = steady_az.size();
-  data_.calibration = calibrateRiskRobust(steady_az);
 
   // Labels per sample; samples without them are dropped (and counted).
   std::vector<std::vector<double>> imu_t(drives_.size()), alpha(drives_.size());
@@ -227,7 +231,8 @@ Dataset DatasetBuilder::finish() {
   }
   out.counts.samples = out.size();
   if (!bandpowers.empty()) {
-    out.hdif_normalization = HdifNormalization::fit(bandpowers);
+    out.hdif_normalization = config_.fixed_hdif_normalization ? *config_.fixed_hdif_normalization
+                                                              : HdifNormalization::fit(bandpowers);
     for (double b : bandpowers) out.hdif_cost.push_back(static_cast<float>(out.hdif_normalization.cost(b)));
   }
   // Sequences of T consecutive samples of one drive (no dropped sample inside).

@@ -161,3 +161,23 @@ TEST(DatasetIo, RoundTripThroughSafetensors) {
     EXPECT_NEAR(r.patches[i], d.patches[i], 1e-3 * std::max(1.0f, std::abs(d.patches[i])));
   }
 }
+
+TEST(DatasetBuilder, FixedCalibrationLabelsLikeTheTrainingSplit) {
+  DatasetConfig cfg;
+  cfg.fixed_calibration = RiskCalibration{9.81, 0.5, 0};  // a rougher robot's σ: labels move up
+  cfg.fixed_hdif_normalization = HdifNormalization{0.0, 100.0};
+  DatasetBuilder fixed(cfg), fitted;
+  drive(fixed, "a", 0.8);
+  drive(fitted, "a", 0.8);
+  const Dataset a = fixed.finish(), b = fitted.finish();
+  EXPECT_DOUBLE_EQ(a.calibration.sigma, 0.5);
+  EXPECT_DOUBLE_EQ(a.hdif_normalization.max, 100.0);
+  ASSERT_EQ(a.size(), b.size());
+  double ma = 0, mb = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ma += a.label[i];
+    mb += b.label[i];
+    EXPECT_LT(a.hdif_cost[i], 0.1f);
+  }
+  EXPECT_GT(ma / a.size(), mb / b.size() + 0.2);
+}

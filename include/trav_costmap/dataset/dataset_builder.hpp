@@ -16,6 +16,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,10 @@ struct DatasetConfig {
   BandpowerConfig bandpower;
   SteadyMotionCriteria steady;
   double min_patch_valid = 0.5;    ///< samples whose patch has fewer known cells (fraction) are dropped
+  /// Validation and test splits must be labelled like the training split: when set, these replace
+  /// the calibration and the HDIF normalisation fitted on this data.
+  std::optional<RiskCalibration> fixed_calibration;
+  std::optional<HdifNormalization> fixed_hdif_normalization;
 
   /// @throw std::invalid_argument naming the parameter.
   void validate() const;
