@@ -7,6 +7,7 @@
 #include <random>
 #include <string>
 
+#include "../common/clouds.hpp"
 #include "trav_costmap/core/grid_features.hpp"
 #include "trav_costmap/core/semantic_classes.hpp"
 #include "trav_costmap/core/synthetic_scene.hpp"
@@ -17,15 +18,7 @@ namespace {
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
-SemanticPoint point(double x, double y, double z, std::uint8_t cls = semantic::kGround) {
-  SemanticPoint p;
-  p.x = static_cast<float>(x);
-  p.y = static_cast<float>(y);
-  p.z = static_cast<float>(z);
-  p.rgba = packedColor(cls);
-  p.label = cls;
-  return p;
-}
+using test::point;
 
 // Random points on the plane z = tan(slope) · (cos(az) x + sin(az) y) over [-h, h]².
 SemanticCloud plane(double slope_deg, double azimuth_deg, double half, std::size_t n, double sigma,

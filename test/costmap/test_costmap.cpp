@@ -6,6 +6,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "../common/clouds.hpp"
 #include "trav_costmap/core/grid_features.hpp"
 #include "trav_costmap/core/semantic_classes.hpp"
 #include "trav_costmap/costmap/cost_conversion.hpp"
@@ -18,15 +19,7 @@ using namespace trav_costmap;
 using cost::CellState;
 
 namespace {
-SemanticPoint point(double x, double y, double z, std::uint8_t cls) {
-  SemanticPoint p;
-  p.x = static_cast<float>(x);
-  p.y = static_cast<float>(y);
-  p.z = static_cast<float>(z);
-  p.rgba = packedColor(cls);
-  p.label = cls;
-  return p;
-}
+using test::point;
 
 // Flat ground with a rock (a 0.4 m hemisphere), a high-grass patch, a 20° ramp and a hole with no points.
 LocalGrid scene() {

@@ -4,7 +4,6 @@ layer predicts (trunk lethal, flat ground free, unseen cells unknown), and keeps
 malformed cloud."""
 from __future__ import annotations
 
-import math
 import sys
 import threading
 import time
@@ -13,11 +12,10 @@ import unittest
 import numpy as np
 import rospy
 import rostest
-from geometry_msgs.msg import TransformStamped
 from nav_msgs.msg import OccupancyGrid, Odometry
 from tf2_msgs.msg import TFMessage
 
-from test_traversability_node import cloud_msg, ground_with_trunk
+from test_traversability_node import cloud_msg, ground_with_trunk, robot_tf
 
 
 class CostmapLayerTest(unittest.TestCase):
@@ -37,17 +35,10 @@ class CostmapLayerTest(unittest.TestCase):
         self.running = False
 
     def publish_tf_loop(self) -> None:
-        # odom → base_link: robot at (1, 2) facing +y; base_link → camera identity; 20 Hz.
+        # tf and odometry at 20 Hz.
         while self.running and not rospy.is_shutdown():
             stamp = rospy.Time.now()
-            a = TransformStamped()
-            a.header.stamp, a.header.frame_id, a.child_frame_id = stamp, "odom", "base_link"
-            a.transform.translation.x, a.transform.translation.y = 1.0, 2.0
-            a.transform.rotation.z, a.transform.rotation.w = math.sin(math.pi / 4), math.cos(math.pi / 4)
-            b = TransformStamped()
-            b.header.stamp, b.header.frame_id, b.child_frame_id = stamp, "base_link", "camera"
-            b.transform.rotation.w = 1.0
-            self.tf_pub.publish(TFMessage([a, b]))
+            self.tf_pub.publish(robot_tf(stamp))
             odom = Odometry()
             odom.header.stamp, odom.header.frame_id, odom.child_frame_id = stamp, "odom", "base_link"
             self.odom_pub.publish(odom)

@@ -54,6 +54,18 @@ def ground_with_trunk() -> np.ndarray:
     return np.concatenate([ground, trunk])
 
 
+def robot_tf(stamp: rospy.Time) -> TFMessage:
+    """odom → base_link: the robot at (1, 2) facing +y; base_link → camera: identity."""
+    a = TransformStamped()
+    a.header.stamp, a.header.frame_id, a.child_frame_id = stamp, "odom", "base_link"
+    a.transform.translation.x, a.transform.translation.y = 1.0, 2.0
+    a.transform.rotation.z, a.transform.rotation.w = math.sin(math.pi / 4), math.cos(math.pi / 4)
+    b = TransformStamped()
+    b.header.stamp, b.header.frame_id, b.child_frame_id = stamp, "base_link", "camera"
+    b.transform.rotation.w = 1.0
+    return TFMessage([a, b])
+
+
 class TraversabilityNodeTest(unittest.TestCase):
     def setUp(self) -> None:
         rospy.init_node("traversability_node_test", anonymous=True)
@@ -68,15 +80,7 @@ class TraversabilityNodeTest(unittest.TestCase):
         self.assertGreater(self.cloud_pub.get_num_connections(), 0, "traversability_node did not subscribe")
 
     def publish_tf(self, stamp: rospy.Time) -> None:
-        # odom → base_link: robot at (1, 2) facing +y; base_link → camera: identity.
-        a = TransformStamped()
-        a.header.stamp, a.header.frame_id, a.child_frame_id = stamp, "odom", "base_link"
-        a.transform.translation.x, a.transform.translation.y = 1.0, 2.0
-        a.transform.rotation.z, a.transform.rotation.w = math.sin(math.pi / 4), math.cos(math.pi / 4)
-        b = TransformStamped()
-        b.header.stamp, b.header.frame_id, b.child_frame_id = stamp, "base_link", "camera"
-        b.transform.rotation.w = 1.0
-        self.tf_pub.publish(TFMessage([a, b]))
+        self.tf_pub.publish(robot_tf(stamp))
 
     def send(self, make_msg, settle: float = 0.3) -> OccupancyGrid | None:
         """Publishes tf + odom + a cloud until a new grid arrives (or 10 s pass)."""
