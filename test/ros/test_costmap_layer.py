@@ -22,7 +22,9 @@ class CostmapLayerTest(unittest.TestCase):
     def setUp(self) -> None:
         rospy.init_node("costmap_layer_test", anonymous=True)
         self.maps: list[OccupancyGrid] = []
+        self.global_maps: list[OccupancyGrid] = []
         rospy.Subscriber("/costmap_node/costmap/costmap", OccupancyGrid, self.maps.append)
+        rospy.Subscriber("/global_costmap_node/costmap/costmap", OccupancyGrid, self.global_maps.append)
         self.tf_pub = rospy.Publisher("/tf", TFMessage, queue_size=10)
         self.odom_pub = rospy.Publisher("/odom", Odometry, queue_size=1)
         from sensor_msgs.msg import PointCloud2
@@ -49,14 +51,15 @@ class CostmapLayerTest(unittest.TestCase):
         iy = int((y - m.info.origin.position.y) / m.info.resolution)
         return m.data[iy * m.info.width + ix]
 
-    def wait_for(self, predicate, timeout: float = 30.0) -> OccupancyGrid | None:
+    def wait_for(self, predicate, timeout: float = 30.0, maps: list | None = None) -> OccupancyGrid | None:
+        maps = self.maps if maps is None else maps
         deadline = time.time() + timeout
         pts = ground_with_trunk()
         while time.time() < deadline:
             self.cloud_pub.publish(cloud_msg(pts, rospy.Time.now()))
             time.sleep(0.4)
-            if self.maps and predicate(self.maps[-1]):
-                return self.maps[-1]
+            if maps and predicate(maps[-1]):
+                return maps[-1]
         return None
 
     def test_layer_costs(self) -> None:
@@ -68,6 +71,12 @@ class CostmapLayerTest(unittest.TestCase):
         self.assertEqual(self.cell(m, 1.0 + 0.0, 2.0 - 2.5), -1)   # behind the robot: never observed
         data = np.array(m.data)
         self.assertGreater(np.count_nonzero(data == 0), 1000)
+        # The static global costmap holds the same frame at the same place.
+        g = self.wait_for(lambda m: self.cell(m, 1.0 - 1.05, 2.0 + 2.05) == 100, maps=self.global_maps)
+        self.assertIsNotNone(g, "the trunk never became lethal in the static global costmap")
+        self.assertEqual((g.info.width, g.info.height), (200, 200))
+        self.assertEqual(self.cell(g, 1.0 - 0.0, 2.0 + 3.5), 0)
+        self.assertEqual(self.cell(g, 8.0, -8.0), -1)
         # A malformed cloud is ignored; the layer keeps its costs and keeps working.
         bad = cloud_msg(ground_with_trunk(), rospy.Time.now(), fields=("x", "z", "rgb", "label"))
         self.cloud_pub.publish(bad)
