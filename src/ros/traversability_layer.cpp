@@ -55,6 +55,8 @@ void TraversabilityLayer::onInitialize() {
     predictor_.reset();
     ROS_ERROR("%s: disabled, the traversability pipeline could not be set up: %s", name_.c_str(), e.what());
   }
+  // dynamic_reconfigure reads its start values from these parameters and expects the integer form.
+  nh.setParam("combination_method", combination_method_.load());
   reconfigure_ = std::make_unique<dynamic_reconfigure::Server<TraversabilityLayerConfig>>(nh);
   reconfigure_->setCallback([this](TraversabilityLayerConfig& c, std::uint32_t level) { onReconfigure(c, level); });
   if (predictor_) worker_ = std::thread(&TraversabilityLayer::workerLoop, this);

@@ -77,6 +77,9 @@ class CostmapLayerTest(unittest.TestCase):
         self.assertEqual((g.info.width, g.info.height), (200, 200))
         self.assertEqual(self.cell(g, 1.0 - 0.0, 2.0 + 3.5), 0)
         self.assertEqual(self.cell(g, 8.0, -8.0), -1)
+        # combination_method given as the string "max" survives dynamic_reconfigure's start-up.
+        self.assertEqual(rospy.get_param("/global_costmap_node/costmap/traversability/combination_method"), 1)
+        self.assertEqual(rospy.get_param("/costmap_node/costmap/traversability/combination_method"), 0)
         # A malformed cloud is ignored; the layer keeps its costs and keeps working.
         bad = cloud_msg(ground_with_trunk(), rospy.Time.now(), fields=("x", "z", "rgb", "label"))
         self.cloud_pub.publish(bad)
