@@ -12,6 +12,7 @@
 #include "trav_costmap/costmap/methods.hpp"
 #include "trav_costmap/costmap/traversability_grid.hpp"
 #include "trav_costmap/core/grid_features.hpp"
+#include "trav_costmap/core/pose.hpp"
 #include "trav_costmap/core/grid_image.hpp"
 #include "trav_costmap/core/semantic_classes.hpp"
 #include "trav_costmap/core/synthetic_scene.hpp"
@@ -132,8 +133,7 @@ SemanticCloud simulatorCloud(const cli::Options& opt, const std::filesystem::pat
               frame.cloud.size(), simulator.events().size());
   std::printf("  picture: %s\n", png.c_str());
   // The grid expects a gravity-aligned robot frame: undo roll and pitch, keep heading.
-  const Eigen::Matrix3d R = s.pose.linear();
-  const Eigen::Matrix3f level = (Eigen::AngleAxisd(-s.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R).cast<float>();
+  const Eigen::Matrix3f level = (levelledPose(s.pose).inverse() * s.pose).linear().cast<float>();
   SemanticCloud cloud = frame.cloud;
   for (auto& p : cloud) {
     const Eigen::Vector3f q = level * Eigen::Vector3f(p.x, p.y, p.z);

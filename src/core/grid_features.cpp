@@ -62,10 +62,7 @@ GridFeatureExtractor::GridFeatureExtractor(const GridGeometry& geometry,
 }
 
 GridStats GridFeatureExtractor::compute(const SemanticCloud& cloud, LocalGrid& grid) {
-  if (grid.cols() != cols_ || grid.rows() != rows_ ||
-      grid.geometry().origin_x != geometry_.origin_x ||
-      grid.geometry().origin_y != geometry_.origin_y ||
-      grid.geometry().resolution != geometry_.resolution) {
+  if (!grid.geometry().sameCells(geometry_)) {
     grid = LocalGrid(geometry_);
   } else {
     grid.clear();

@@ -1,20 +1,17 @@
 #include "trav_costmap/costmap/network_method.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
+#include "stage_timer.hpp"
+
 namespace trav_costmap {
 namespace {
-using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+using detail::Clock;
+using detail::msSince;
 
-bool sameGeometry(const GridGeometry& a, const GridGeometry& b) {
-  return a.cols() == b.cols() && a.rows() == b.rows() && a.resolution == b.resolution && a.origin_x == b.origin_x &&
-         a.origin_y == b.origin_y;
-}
 }  // namespace
 
 NetworkMethod::NetworkMethod(const NetworkMethodConfig& config)
@@ -49,7 +46,7 @@ std::vector<std::int32_t> NetworkMethod::lineSequences(const PatchLayout& layout
 
 void NetworkMethod::predict(const LocalGrid& grid, const Velocity& velocity, TraversabilityGrid& out,
                             StageTimes& times) {
-  if (!layout_ || !sameGeometry(layout_->geometry(), grid.geometry())) {
+  if (!layout_ || !layout_->geometry().sameCells(grid.geometry())) {
     layout_ = std::make_unique<PatchLayout>(grid.geometry(), config_.patches);
     if (layout_->patchCells() != net_->config().patch_size) {
       const int expected = net_->config().patch_size;

@@ -18,10 +18,6 @@ int wholeCells(double length, double resolution, const char* name) {
   return static_cast<int>(rounded);
 }
 
-bool sameGeometry(const GridGeometry& a, const GridGeometry& b) {
-  return a.cols() == b.cols() && a.rows() == b.rows() && a.resolution == b.resolution &&
-         a.origin_x == b.origin_x && a.origin_y == b.origin_y;
-}
 
 }  // namespace
 
@@ -62,7 +58,7 @@ Eigen::Vector2d PatchLayout::center(std::size_t p) const {
 }
 
 void extractPatches(const LocalGrid& grid, const PatchLayout& layout, std::vector<float>& out) {
-  if (!sameGeometry(grid.geometry(), layout.geometry())) {
+  if (!grid.geometry().sameCells(layout.geometry())) {
     throw std::invalid_argument("extractPatches: the grid's geometry differs from the patch layout's");
   }
   out.resize(layout.size() * layout.patchFloats());
@@ -89,14 +85,14 @@ void extractPatches(const LocalGrid& grid, const PatchLayout& layout, std::vecto
 
 void averagePatchPredictions(const LocalGrid& grid, const PatchLayout& layout, const std::vector<float>& predictions,
                              const ClassMask& lethal_classes, TraversabilityGrid& out) {
-  if (!sameGeometry(grid.geometry(), layout.geometry())) {
+  if (!grid.geometry().sameCells(layout.geometry())) {
     throw std::invalid_argument("averagePatchPredictions: the grid's geometry differs from the patch layout's");
   }
   if (predictions.size() != layout.size()) {
     throw std::invalid_argument("averagePatchPredictions: " + std::to_string(predictions.size()) +
                                 " predictions for " + std::to_string(layout.size()) + " patches");
   }
-  if (!sameGeometry(out.geometry(), grid.geometry())) out = TraversabilityGrid(grid.geometry());
+  if (!out.geometry().sameCells(grid.geometry())) out = TraversabilityGrid(grid.geometry());
   const int cols = grid.cols(), rows = grid.rows(), P = layout.patchCells();
   std::vector<float> sum(grid.numCells(), 0.0f);
   std::vector<std::uint16_t> n(grid.numCells(), 0);

@@ -1,16 +1,15 @@
 #include "trav_costmap/costmap/pipeline.hpp"
 
-#include <chrono>
 #include <cstdio>
 #include <sstream>
 #include <stdexcept>
 
+#include "stage_timer.hpp"
+
 namespace trav_costmap {
 namespace {
-using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
+using detail::Clock;
+using detail::msSince;
 }  // namespace
 
 double StageTimes::total() const {

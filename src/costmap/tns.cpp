@@ -27,10 +27,7 @@ void TnsConfig::validate() const {
 
 void computeTns(const LocalGrid& grid, const TnsConfig& config, TraversabilityGrid& out) {
   config.validate();
-  if (out.cols() != grid.cols() || out.rows() != grid.rows() ||
-      out.geometry().resolution != grid.geometry().resolution) {
-    out = TraversabilityGrid(grid.geometry());
-  }
+  if (!out.geometry().sameCells(grid.geometry())) out = TraversabilityGrid(grid.geometry());
   const float* count = grid.layer(GridLayer::kCount);
   const float* sem = grid.layer(GridLayer::kSemantic);
   const float* slope = grid.layer(GridLayer::kSlope);

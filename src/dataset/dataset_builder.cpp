@@ -1,5 +1,7 @@
 #include "trav_costmap/dataset/dataset_builder.hpp"
 
+#include "trav_costmap/core/pose.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -7,14 +9,6 @@
 
 namespace trav_costmap {
 namespace {
-
-Eigen::Isometry3d levelled(const Eigen::Isometry3d& pose) {
-  const Eigen::Vector3d x = pose.linear().col(0);
-  Eigen::Isometry3d g = Eigen::Isometry3d::Identity();
-  g.translation() = pose.translation();
-  g.linear() = Eigen::AngleAxisd(std::atan2(x.y(), x.x()), Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  return g;
-}
 
 double median(std::vector<double> v) {
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
@@ -121,7 +115,7 @@ void DatasetBuilder::endTrajectory() {
   for (double t = t0; t <= odom_.back().t + 1e-9; t += config_.sample_period) {
     while (j + 1 < odom_.size() && std::abs(odom_[j + 1].t - t) <= std::abs(odom_[j].t - t)) ++j;
     const OdometrySample& o = odom_[j];
-    const Eigen::Isometry3d g = levelled(o.pose);
+    const Eigen::Isometry3d g = levelledPose(o.pose);
     const Eigen::Vector3d c = o.pose.translation();
     const SemanticCloud box = map_.queryBox(c - Eigen::Vector3d(reach, reach, 20.0), c + Eigen::Vector3d(reach, reach, 20.0));
     local.clear();

@@ -5,16 +5,9 @@
 
 #include <tf2_eigen/tf2_eigen.h>
 
-namespace trav_costmap::ros_glue {
+#include "trav_costmap/core/pose.hpp"
 
-Eigen::Isometry3d levelled(const Eigen::Isometry3d& pose) {
-  const Eigen::Vector3d x = pose.linear().col(0);
-  const double yaw = std::atan2(x.y(), x.x());
-  Eigen::Isometry3d g = Eigen::Isometry3d::Identity();
-  g.translation() = pose.translation();
-  g.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  return g;
-}
+namespace trav_costmap::ros_glue {
 
 PredictionFrames lookupPredictionFrames(const tf2_ros::Buffer& tf, const std::string& cloud_frame,
                                         const std::string& robot_frame, const std::string& odom_frame,
@@ -22,7 +15,7 @@ PredictionFrames lookupPredictionFrames(const tf2_ros::Buffer& tf, const std::st
   const Eigen::Isometry3d odom_from_cloud = tf2::transformToEigen(tf.lookupTransform(odom_frame, cloud_frame, stamp, timeout));
   const Eigen::Isometry3d odom_from_robot = tf2::transformToEigen(tf.lookupTransform(odom_frame, robot_frame, stamp, timeout));
   PredictionFrames f;
-  f.odom_from_g = levelled(odom_from_robot);
+  f.odom_from_g = levelledPose(odom_from_robot);
   f.g_from_cloud = f.odom_from_g.inverse() * odom_from_cloud;
   return f;
 }

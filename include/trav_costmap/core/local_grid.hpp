@@ -33,6 +33,12 @@ struct GridGeometry {
   /// Cells along x and y: ceil(size / resolution), so the grid covers at least the asked extent.
   int cols() const;
   int rows() const;
+
+  /// True when both describe the same cells (same counts, resolution and origin).
+  bool sameCells(const GridGeometry& other) const {
+    return cols() == other.cols() && rows() == other.rows() && resolution == other.resolution &&
+           origin_x == other.origin_x && origin_y == other.origin_y;
+  }
 };
 
 /// Per-cell layers. Values of unknown cells (count == 0) are NaN in every float layer except kCount.

@@ -30,9 +30,6 @@ PredictionFrames lookupPredictionFrames(const tf2_ros::Buffer& tf, const std::st
                                         const std::string& robot_frame, const std::string& odom_frame,
                                         const ros::Time& stamp, const ros::Duration& timeout);
 
-/// Level frame with the position and yaw of `pose`.
-Eigen::Isometry3d levelled(const Eigen::Isometry3d& pose);
-
 /// Applies T to every point (in place; NaN points stay NaN).
 void transformCloud(SemanticCloud& cloud, const Eigen::Isometry3f& T);
 
