@@ -471,3 +471,52 @@ TEST(SimRoutes, TrailsOfBothScenesAreDrivable) {
     EXPECT_GT((sim.state().pose.translation().head<2>() - wps[0]).norm(), 15.0) << preset;
   }
 }
+
+TEST(SimConfigFiles, OverrideFileAppliesOverThePreset) {
+  const std::string path = ::testing::TempDir() + "trav_sim_override.yaml";
+  {
+    std::ofstream f(path);
+    f << "camera: {width: 160, height: 120, rate: 5}\nobjects:\n  rocks: {density: 3.0}\n"
+         "routes:\n  mine: {speed: 0.5, waypoints: [[0, 0], [5, 0]]}\n";
+  }
+  const SimConfig base = loadSimConfig("forest", 9);
+  const SimConfig c = loadSimConfig("forest", 9, path);
+  EXPECT_EQ(c.camera.width, 160);
+  EXPECT_EQ(c.camera.height, 120);
+  EXPECT_DOUBLE_EQ(c.camera.rate, 5.0);
+  EXPECT_DOUBLE_EQ(c.objects.rocks.density, 3.0);
+  EXPECT_DOUBLE_EQ(c.objects.rocks.radius_min, base.objects.rocks.radius_min);  // untouched keys stay
+  EXPECT_DOUBLE_EQ(c.terrain.amplitude, base.terrain.amplitude);
+  ASSERT_TRUE(c.routes.count("mine"));
+  EXPECT_EQ(c.routes.at("mine").waypoints.size(), 2u);
+  EXPECT_TRUE(c.routes.count("trail"));  // the preset's routes are kept
+  EXPECT_EQ(c.seed, 9u);
+  EXPECT_EQ(c.preset, "forest");
+}
+
+TEST(SimRoutes, PurePursuitReachesTheWaypoints) {
+  Simulator sim(testConfig(), makeFlatWorld(30));
+  sim.resetPose(0, 0, 0);
+  const std::vector<Eigen::Vector2d> wps{{0, 0}, {5, 0}, {5, 5}, {0, 5}};
+  PurePursuit pp(wps, 0.8, 1.0);
+  double max_dev = 0;
+  for (int k = 0; k < 200 * 40 && !pp.done(); ++k) {
+    const auto s = sim.state();
+    const auto [v, w] = pp.command(s.pose.translation().head<2>(), s.yaw);
+    sim.setCommand(v, w);
+    sim.step();
+    // Distance to the polyline.
+    const Eigen::Vector2d p = sim.state().pose.translation().head<2>();
+    double d = 1e9;
+    for (std::size_t i = 0; i + 1 < wps.size(); ++i) {
+      const Eigen::Vector2d ab = wps[i + 1] - wps[i];
+      const double t = std::clamp((p - wps[i]).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+      d = std::min(d, (wps[i] + t * ab - p).norm());
+    }
+    max_dev = std::max(max_dev, d);
+  }
+  EXPECT_TRUE(pp.done());
+  EXPECT_LT((sim.state().pose.translation().head<2>() - wps.back()).norm(), 0.35);
+  EXPECT_LT(max_dev, 0.8);
+  EXPECT_THROW(PurePursuit({}, 0.8, 1.0), std::invalid_argument);
+}
