@@ -317,10 +317,16 @@ bool RayCaster::castObject(const SceneObject& ob, const Eigen::Vector3f& o, cons
 
 bool RayCaster::cast(const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t_min, float t_max, std::uint64_t key,
                      RayHit& hit) const {
-  // Objects first (cheap after culling), then the terrain only up to the nearest object: in a
-  // forest many rays end on a trunk or bush long before they would reach the ground.
+  // Terrain first (a few samples per ray), then the objects only up to the terrain's hit.
   float t_best = t_max;
   bool found = false;
+  float tt;
+  if (castTerrain(o, d, t_min, t_max, tt)) {
+    t_best = tt;
+    found = true;
+    hit.t = tt;
+    hit.object = -1;
+  }
   // 2D DDA over the object grid, from t_min to the best hit so far.
   const double cs = world_.cellSize();
   const int cols = world_.gridCols(), rows = world_.gridRows();
@@ -370,12 +376,9 @@ bool RayCaster::cast(const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t
       cy += sy;
     }
   }
-  float tt;
-  if (castTerrain(o, d, t_min, t_best, tt) && (!found || tt < t_best)) {
-    found = true;
-    hit.t = tt;
-    hit.object = -1;
-    const Eigen::Vector3f p = o + tt * d;
+  if (found && hit.object < 0) {
+    // Label and normal of a terrain hit only now, when no object is in front of it.
+    const Eigen::Vector3f p = o + hit.t * d;
     hit.label = world_.terrain().labelAt(p.x(), p.y());
     hit.normal = world_.terrain().normal(p.x(), p.y());
   }
