@@ -351,7 +351,8 @@ bool RayCaster::cast(const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t
       const float zlo = std::min(za, zb), zhi = std::max(za, zb);
       for (const std::uint32_t* p = world_.cellBegin(cx, cy); p != world_.cellEnd(cx, cy); ++p) {
         const World::ObjectBounds& b = bounds[*p];
-        if (b.zmax < zlo || b.zmin > zhi) continue;
+        if (b.zmin > zhi) break;  // sorted by zmin: the rest of the cell starts higher still
+        if (b.zmax < zlo) continue;
         // Horizontal distance from the object's axis to the ray's line.
         const float rx = b.cx - o.x(), ry = b.cy - o.y();
         const float cross = rx * d.y() - ry * d.x();

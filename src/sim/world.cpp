@@ -141,6 +141,10 @@ void World::buildGrid() {
     for (int cy = cy0; cy <= cy1; ++cy)
       for (int cx = cx0; cx <= cx1; ++cx) cells[std::size_t(cy) * gcols_ + cx].push_back(k);
   }
+  // Each cell's objects sorted by their lowest point: a ray below the canopy stops scanning a cell
+  // at the first object that starts above it.
+  for (auto& c : cells)
+    std::stable_sort(c.begin(), c.end(), [&](std::uint32_t a, std::uint32_t b) { return objects_[a].zMin() < objects_[b].zMin(); });
   cell_start_.assign(cells.size() + 1, 0);
   cell_items_.clear();
   for (std::size_t c = 0; c < cells.size(); ++c) {

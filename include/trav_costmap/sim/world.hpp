@@ -140,7 +140,8 @@ class World {
   const std::vector<SceneObject>& objects() const { return objects_; }
   const Trail& trail() const { return trail_; }
 
-  /// Object-grid cell size [m] and the indices of objects whose bounds touch cell (cx, cy).
+  /// Object-grid cell size [m] and the indices of objects whose bounds touch cell (cx, cy),
+  /// sorted by the objects' lowest point.
   double cellSize() const { return cell_; }
   int gridCols() const { return gcols_; }
   int gridRows() const { return grows_; }
