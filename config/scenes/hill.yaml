@@ -26,9 +26,9 @@ start_y: 0
 start_yaw: 0
 routes:
   trail: {follow_trail: true, speed: 0.8}
-  climb:
+  climb:   # switchbacks up the hill (the ground rises along +x)
     speed: 0.8
-    waypoints: [[-26, 0], [-18, 6], [-10, 10], [-2, 6], [6, 0], [12, -6]]
+    waypoints: [[-26, 0], [-20, 10], [-14, 0], [-8, 10], [-2, 0], [4, 10], [10, 0]]
   traverse:
     speed: 0.8
     waypoints: [[-26, 0], [-20, -12], [-14, -20], [-4, -22], [4, -16]]

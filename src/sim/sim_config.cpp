@@ -232,8 +232,8 @@ void SimConfig::validate() const {
   require(fin(T.size_y) && T.size_y > 1, "terrain.size_y", "must be > 1 m");
   require(fin(T.resolution) && T.resolution >= 0.01 && T.resolution <= 1.0, "terrain.resolution",
           "must be in [0.01, 1] m");
-  require(T.size_x / T.resolution <= 8192 && T.size_y / T.resolution <= 8192, "terrain.size_x/size_y",
-          "give more than 8192 cells per side at this resolution");
+  require(T.size_x / T.resolution <= 4096 && T.size_y / T.resolution <= 4096, "terrain.size_x/size_y",
+          "give more than 4096 cells per side at this resolution");
   require(fin(T.amplitude) && T.amplitude >= 0, "terrain.amplitude", "must be >= 0");
   require(fin(T.wavelength) && T.wavelength > 0, "terrain.wavelength", "must be > 0");
   require(T.octaves >= 1 && T.octaves <= 12, "terrain.octaves", "must be in [1, 12]");
@@ -271,8 +271,8 @@ void SimConfig::validate() const {
                       {V.grass_drag, "grass_drag"}, {V.grass_drag_const, "grass_drag_const"}})
     require(fin(v) && v >= 0, std::string("vehicle.") + n, "must be >= 0");
   const auto& C = camera;
-  require(C.width >= 1 && C.width <= 8192, "camera.width", "must be in [1, 8192] px (a camera needs rays)");
-  require(C.height >= 1 && C.height <= 8192, "camera.height", "must be in [1, 8192] px (a camera needs rays)");
+  require(C.width >= 1 && C.width <= 4096, "camera.width", "must be in [1, 4096] px (a camera needs rays)");
+  require(C.height >= 1 && C.height <= 4096, "camera.height", "must be in [1, 4096] px (a camera needs rays)");
   require(fin(C.hfov_deg) && C.hfov_deg > 1 && C.hfov_deg < 170, "camera.hfov_deg", "must be in (1, 170) deg");
   require(fin(C.vfov_deg) && C.vfov_deg > 1 && C.vfov_deg < 170, "camera.vfov_deg", "must be in (1, 170) deg");
   require(fin(C.rate) && C.rate > 0 && C.rate <= physics_rate, "camera.rate", "must be in (0, physics_rate] Hz");
