@@ -291,7 +291,10 @@ bool RayCaster::castObject(const SceneObject& ob, const Eigen::Vector3f& o, cons
       const Terrain& T = world_.terrain();
       std::uint64_t h = detail::hash3(key, index, 0x67726173ull);
       float t = t_in;
-      for (int k = 0; k < 6; ++k) {
+      bool blade = false;
+      // Samples above the blades (the volume's top follows the highest ground) are skipped; the
+      // cap only bounds the work of a ray skimming a large patch.
+      for (int k = 0; k < 32 && !blade; ++k) {
         h = detail::splitmix64(h);
         const double u = std::max(detail::toUnit(h), 1e-12);
         t += float(-std::log(u) / density);
@@ -303,10 +306,10 @@ bool RayCaster::castObject(const SceneObject& ob, const Eigen::Vector3f& o, cons
           h = detail::splitmix64(h);
           const float jx = float(detail::toUnit(h)) - 0.5f, jy = float(detail::toUnit(detail::splitmix64(h))) - 0.5f;
           hit.normal = Eigen::Vector3f(jx, jy, 0.6f).normalized();
-          break;
+          blade = true;
         }
       }
-      if (hit.t != t) return false;
+      if (!blade) return false;
       break;
     }
   }
