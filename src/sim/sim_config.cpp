@@ -349,7 +349,12 @@ SimConfig loadSimConfig(const std::string& preset, std::uint64_t seed, const std
   c.seed = seed;
   if (!override_file.empty()) applyYamlFile(override_file, c);
   if (c.vehicle.urdf.empty()) c.vehicle.urdf = (std::filesystem::path(data_dir) / "urdf" / "husky_like.urdf").string();
-  c.validate();
+  try {
+    c.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string(e.what()) + " (preset '" + preset + "'" +
+                                (override_file.empty() ? "" : ", override '" + override_file + "'") + ")");
+  }
   return c;
 }
 
