@@ -333,13 +333,20 @@ struct Simulator::Impl {
       chassis->applyForce(bt(force), bt(p - com));
     }
 
-    // High grass: drag against the horizontal motion while the chassis is inside a grass volume.
-    in_grass = world.inHighGrass(com.x(), com.y());
+    // High grass: drag against the horizontal motion, in proportion to how much of the chassis'
+    // footprint (centre and four corners) overlaps grass.
+    int inside = world.inHighGrass(com.x(), com.y()) ? 1 : 0;
+    for (int cx : {-1, 1})
+      for (int cy : {-1, 1}) {
+        const Eigen::Vector3d corner = P * Eigen::Vector3d(cx * 0.5 * model.chassis_size.x(), cy * 0.5 * model.chassis_size.y(), 0);
+        inside += world.inHighGrass(corner.x(), corner.y()) ? 1 : 0;
+      }
+    in_grass = inside > 0;
     if (in_grass) {
       Eigen::Vector3d vh(v.x(), v.y(), 0);
       const double speed = vh.norm();
       if (speed > 1e-3) {
-        const double drag = vc.grass_drag * speed + vc.grass_drag_const * std::min(1.0, speed / 0.05);
+        const double drag = (inside / 5.0) * (vc.grass_drag * speed + vc.grass_drag_const * std::min(1.0, speed / 0.05));
         chassis->applyCentralForce(bt(-vh / speed * drag));
       }
     }
