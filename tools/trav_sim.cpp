@@ -149,7 +149,7 @@ int main(int argc, char** argv) {
     PurePursuit pp(wps, it->second.speed, it->second.lookahead, c.vehicle.max_yaw_rate);
     ros_glue::SimBagOptions bo;
     bo.images = !opt.has("no-images");
-    ros_glue::SimBagWriter bag(out, sim.vehicle().base_T_camera, bo);
+    ros_glue::SimBagWriter bag(out, sim.vehicle(), bo);
     sim.setSink(&bag);
     std::fprintf(stderr, "trav_sim: route '%s' (%.1f m), up to %.0f s, writing %s\n", route_name.c_str(), pp.length(),
                  duration, out.c_str());

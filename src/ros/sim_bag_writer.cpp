@@ -45,7 +45,7 @@ geometry_msgs::Transform toTransform(const Eigen::Isometry3d& T) {
 struct SimBagWriter::Impl {
   rosbag::Bag bag;
   SimBagOptions options;
-  Eigen::Isometry3d base_T_camera;
+  Eigen::Isometry3d base_T_camera, base_T_imu;
   std::size_t count = 0;
   bool static_written = false, open = false;
 
@@ -73,15 +73,21 @@ struct SimBagWriter::Impl {
     opt.linear() = sim::opticalToLink();
     b.transform = toTransform(opt);
     tf.transforms.push_back(b);
+    geometry_msgs::TransformStamped c;
+    c.header.stamp = t;
+    c.header.frame_id = "base_link";
+    c.child_frame_id = "imu_link";
+    c.transform = toTransform(base_T_imu);
+    tf.transforms.push_back(c);
     write("/tf_static", t, tf);
   }
 };
 
-SimBagWriter::SimBagWriter(const std::string& path, const Eigen::Isometry3d& base_T_camera,
-                           const SimBagOptions& options)
+SimBagWriter::SimBagWriter(const std::string& path, const sim::VehicleModel& vehicle, const SimBagOptions& options)
     : impl_(std::make_unique<Impl>()) {
   impl_->options = options;
-  impl_->base_T_camera = base_T_camera;
+  impl_->base_T_camera = vehicle.base_T_camera;
+  impl_->base_T_imu = vehicle.base_T_imu;
   try {
     impl_->bag.open(path, rosbag::bagmode::Write);
     impl_->bag.setCompression(rosbag::compression::LZ4);
@@ -113,7 +119,7 @@ void SimBagWriter::onImu(const sim::ImuSample& s) {
   impl_->writeStatic(t);
   sensor_msgs::Imu m;
   m.header.stamp = t;
-  m.header.frame_id = "base_link";
+  m.header.frame_id = "imu_link";
   m.orientation.w = s.orientation.w();
   m.orientation.x = s.orientation.x();
   m.orientation.y = s.orientation.y();

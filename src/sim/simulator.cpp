@@ -94,7 +94,7 @@ struct Simulator::Impl {
   // Sensors.
   detail::Rng imu_rng{0};
   Eigen::Vector3d accel_bias = Eigen::Vector3d::Zero(), gyro_bias = Eigen::Vector3d::Zero();
-  Eigen::Vector3d v_prev_imu = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_prev_imu = Eigen::Vector3d::Zero(), w_prev_imu = Eigen::Vector3d::Zero();
   std::uint64_t camera_index = 0;
   CameraFrame frame;
 
@@ -251,6 +251,7 @@ struct Simulator::Impl {
     chassis->setAngularVelocity(btVector3(0, 0, 0));
     chassis->clearForces();
     v_prev_imu.setZero();
+    w_prev_imu.setZero();
     v_ref = w_ref = yaw_integral = 0;
     for (int k = 0; k < 4; ++k) spring_len[k] = spring_len_prev[k] = spring_rest;
     stuck_anchor = Eigen::Vector2d(x, y);
@@ -429,8 +430,13 @@ struct Simulator::Impl {
     const Eigen::Vector3d v = eig(chassis->getLinearVelocity()), w = eig(chassis->getAngularVelocity());
     if (steps % std::uint64_t(imu_every) == 0) {
       const double T = dt * imu_every;
-      const Eigen::Vector3d a = (v - v_prev_imu) / T;
+      const Eigen::Vector3d alpha = (w - w_prev_imu) / T;
+      // Acceleration at the IMU's mount point (imu_joint), not at base_link: a + α×r + ω×(ω×r).
+      const Eigen::Vector3d r = R * model.base_T_imu.translation();
+      const Eigen::Vector3d a = (v - v_prev_imu) / T + alpha.cross(r) + w.cross(w.cross(r));
+      const Eigen::Matrix3d R_imu = R * model.base_T_imu.linear();
       v_prev_imu = v;
+      w_prev_imu = w;
       ImuSample s;
       s.stamp_ns = now_ns;
       const double rate = 1.0 / T;
@@ -438,9 +444,9 @@ struct Simulator::Impl {
       const double sg = config.imu.gyro_noise_density * std::sqrt(rate);
       const Eigen::Vector3d na(imu_rng.normal(), imu_rng.normal(), imu_rng.normal());
       const Eigen::Vector3d ng(imu_rng.normal(), imu_rng.normal(), imu_rng.normal());
-      s.linear_acceleration = R.transpose() * (a + Eigen::Vector3d(0, 0, kGravity)) + accel_bias + sa * na;
-      s.angular_velocity = R.transpose() * w + gyro_bias + sg * ng;
-      s.orientation = Eigen::Quaterniond(R);
+      s.linear_acceleration = R_imu.transpose() * (a + Eigen::Vector3d(0, 0, kGravity)) + accel_bias + sa * na;
+      s.angular_velocity = R_imu.transpose() * w + gyro_bias + sg * ng;
+      s.orientation = Eigen::Quaterniond(R_imu);
       if (sink) sink->onImu(s);
     }
     if (steps % std::uint64_t(odom_every) == 0 && sink) {

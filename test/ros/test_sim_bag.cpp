@@ -24,7 +24,7 @@ TEST(SimBag, WritesTheTopicsARobotWould) {
   sim::Simulator simulator(c);
   const std::string path = (std::filesystem::temp_directory_path() / "trav_sim_test.bag").string();
   {
-    ros_glue::SimBagWriter bag(path, simulator.vehicle().base_T_camera);
+    ros_glue::SimBagWriter bag(path, simulator.vehicle());
     simulator.setSink(&bag);
     simulator.setCommand(0.5, 0.0);
     simulator.run(1.0);

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <fstream>
 #include <numeric>
+#include <sstream>
 
 #include "trav_costmap/core/semantic_classes.hpp"
 #include "trav_costmap/sim/camera.hpp"
@@ -519,4 +520,37 @@ TEST(SimRoutes, PurePursuitReachesTheWaypoints) {
   EXPECT_LT((sim.state().pose.translation().head<2>() - wps.back()).norm(), 0.35);
   EXPECT_LT(max_dev, 0.8);
   EXPECT_THROW(PurePursuit({}, 0.8, 1.0), std::invalid_argument);
+}
+
+TEST(SimImu, LeverArmOfAnOffsetMount) {
+  // An IMU 0.3 m ahead of the centre of a vehicle turning in place at ω feels −ω²·0.3 along x.
+  std::ifstream in(defaultDataDir() + "/urdf/husky_like.urdf");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string urdf = ss.str();
+  const std::string from = "<child link=\"imu_link\"/>\n    <origin xyz=\"0 0 0\"/>";
+  const auto pos = urdf.find(from);
+  ASSERT_NE(pos, std::string::npos);
+  urdf.replace(pos, from.size(), "<child link=\"imu_link\"/>\n    <origin xyz=\"0.3 0 0\"/>");
+  const std::string path = ::testing::TempDir() + "husky_imu_offset.urdf";
+  std::ofstream(path) << urdf;
+  SimConfig c = testConfig();
+  c.vehicle.urdf = path;
+  c.imu.accel_noise_density = 0;
+  c.imu.accel_bias_sigma = 0;
+  Recorder rec;
+  Simulator sim(c, makeFlatWorld(20));
+  sim.setSink(&rec);
+  sim.setCommand(0, 1.5);
+  sim.run(4.0);
+  double fx = 0, w = 0;
+  int n = 0;
+  for (std::size_t k = rec.imu.size() - 200; k < rec.imu.size(); ++k, ++n) {
+    fx += rec.imu[k].linear_acceleration.x();
+    w += rec.imu[k].angular_velocity.z();
+  }
+  fx /= n;
+  w /= n;
+  EXPECT_NEAR(w, 1.5, 0.1);
+  EXPECT_NEAR(fx, -w * w * 0.3, 0.08);
 }

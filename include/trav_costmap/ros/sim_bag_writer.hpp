@@ -6,10 +6,10 @@
 //   /camera/semantic/image_raw   sensor_msgs/Image mono8 class ids
 //   /camera/color/camera_info    sensor_msgs/CameraInfo (pinhole, no distortion)
 //   /camera/depth/points         sensor_msgs/PointCloud2 x y z rgb label, frame base_link
-//   /imu/data                    sensor_msgs/Imu, frame base_link
+//   /imu/data                    sensor_msgs/Imu, frame imu_link
 //   /odom                        nav_msgs/Odometry odom → base_link (twist in base_link)
 //   /tf                          odom → base_link at the odometry rate
-//   /tf_static                   base_link → camera_link → camera_color_optical_frame
+//   /tf_static                   base_link → camera_link → camera_color_optical_frame, base_link → imu_link
 //   /sim/events                  std_msgs/String, one line per collision / rollover / stuck
 #pragma once
 
@@ -28,7 +28,8 @@ struct SimBagOptions {
 class SimBagWriter : public sim::SensorSink {
  public:
   /// Opens `path` for writing. @throw std::runtime_error naming the path when it cannot.
-  SimBagWriter(const std::string& path, const Eigen::Isometry3d& base_T_camera, const SimBagOptions& options = {});
+  /// The static transforms (camera and IMU mounts) come from `vehicle`.
+  SimBagWriter(const std::string& path, const sim::VehicleModel& vehicle, const SimBagOptions& options = {});
   ~SimBagWriter() override;
 
   void onImu(const sim::ImuSample& s) override;

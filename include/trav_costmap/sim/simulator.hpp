@@ -21,13 +21,14 @@
 
 namespace trav_costmap::sim {
 
-/// IMU sample in base_link: specific force f = Rᵀ(dv/dt − g) [m/s²] (≈ +9.81 on z at rest) and
-/// angular rate [rad/s], with white noise and a constant bias.
+/// IMU sample in imu_link (the URDF's imu_joint; the shipped URDF puts it at base_link): specific
+/// force f = Rᵀ(dv/dt − g) at the mount point [m/s²] (≈ +9.81 on z at rest) and angular rate
+/// [rad/s], with white noise and a constant bias.
 struct ImuSample {
   std::int64_t stamp_ns = 0;
   Eigen::Vector3d linear_acceleration = Eigen::Vector3d::Zero();
   Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();
-  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< true orientation in odom
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< true orientation of imu_link in odom
 };
 
 /// Ground-truth odometry of base_link in the odom (= world) frame.
