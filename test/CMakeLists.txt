@@ -63,6 +63,10 @@ if(TRAV_HAVE_ROS)
   add_test(NAME trav_sim_records COMMAND trav_sim --scene hill --route climb --duration 2 --width 80 --height 60
     --out ${CMAKE_CURRENT_BINARY_DIR}/trav_sim_test.bag)
   set_tests_properties(trav_sim_records PROPERTIES PASS_REGULAR_EXPRESSION "2.0 s simulated")
+  # The benchmark path (short here; the real numbers come from a 20 s run, see simulator.md).
+  add_test(NAME trav_sim_benchmark COMMAND trav_sim --benchmark --bench-seconds 0.5)
+  set_tests_properties(trav_sim_benchmark PROPERTIES
+    PASS_REGULAR_EXPRESSION "\\{\"realtime_factor_640x480\": [0-9.]+, \"realtime_factor_320x240\": [0-9.]+")
 endif()
 
 # Install into a scratch prefix and build a small consumer against find_package(trav_costmap).
