@@ -35,6 +35,7 @@ options:
   --width W          camera width [px] (default: from the preset, 640)
   --height H         camera height [px] (default: from the preset, 480)
   --camera-rate HZ   camera frame rate [Hz] (default: 10)
+  --threads N        camera rendering threads (default: 1; output is identical for any N)
   --no-images        do not record images (point cloud, IMU, odometry and tf only)
   --data-dir DIR     folder with urdf/ and config/ (default: the source tree's)
   --list-routes      print the preset's routes and exit
@@ -86,7 +87,7 @@ double runBenchmark(const std::string& data_dir, int width, int height, double s
 int main(int argc, char** argv) {
   try {
     cli::Options opt(argc, argv, 1, kUsage,
-                     {"scene", "seed", "override", "route", "duration", "out", "width", "height", "camera-rate",
+                     {"scene", "seed", "override", "route", "duration", "out", "width", "height", "camera-rate", "threads",
                       "data-dir", "bench-seconds", "ground-truth"},
                      {"no-images", "list-routes", "benchmark"});
     if (opt.helpRequested()) return 0;
@@ -114,6 +115,7 @@ int main(int argc, char** argv) {
     c.camera.width = int(opt.getInt("width", c.camera.width));
     c.camera.height = int(opt.getInt("height", c.camera.height));
     c.camera.rate = opt.getDouble("camera-rate", c.camera.rate);
+    c.camera.threads = int(opt.getInt("threads", c.camera.threads));
     c.validate();
     const std::string route_name = opt.get("route", "trail");
     const auto it = c.routes.find(route_name);

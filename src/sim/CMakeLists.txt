@@ -2,6 +2,7 @@
 find_package(Bullet REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)
 
 add_library(trav_costmap_sim
   sim_config.cpp
@@ -23,7 +24,7 @@ target_include_directories(trav_costmap_sim SYSTEM PRIVATE ${BULLET_ROOT_DIR}/${
 target_link_directories(trav_costmap_sim PRIVATE ${BULLET_ROOT_DIR}/${BULLET_LIBRARY_DIRS})
 target_link_libraries(trav_costmap_sim
   PUBLIC trav_costmap_core
-  PRIVATE BulletDynamics BulletCollision LinearMath ${urdfdom_LIBRARIES} yaml-cpp)
+  PRIVATE BulletDynamics BulletCollision LinearMath ${urdfdom_LIBRARIES} yaml-cpp Threads::Threads)
 # The shipped URDF and scene presets are found through this path at run time (TRAV_SIM_DATA_DIR in
 # the environment overrides it, e.g. for an installed copy).
 target_compile_definitions(trav_costmap_sim PRIVATE TRAV_SIM_DATA_DIR="${PROJECT_SOURCE_DIR}")

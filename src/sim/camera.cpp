@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <thread>
 
 #include "random.hpp"
 #include "trav_costmap/core/semantic_classes.hpp"
@@ -73,7 +74,8 @@ void RgbdCamera::render(const RayCaster& caster, const World& world, const Eigen
   const std::uint64_t frame_key = detail::hash3(seed_, index, 0x63616du);
   const float zmin = float(config_.min_range), zmax = float(config_.max_range);
 
-  for (std::size_t i = 0; i < N; ++i) {
+  auto renderRange = [&](std::size_t i0, std::size_t i1, SemanticCloud::VectorType& points) {
+  for (std::size_t i = i0; i < i1; ++i) {
     const Eigen::Vector3f& ro = rays_opt_[i];
     const float len = ro.norm();
     const Eigen::Vector3f dir = (R_world_opt * ro) / len;
@@ -113,7 +115,25 @@ void RgbdCamera::render(const RayCaster& caster, const World& world, const Eigen
     sp.z = pb.z();
     sp.rgba = packedColor(hit.label) | 0xFF000000u;
     sp.label = hit.label;
-    f.cloud.push_back(sp);
+    points.push_back(sp);
+  }
+  };
+  // Pixels are independent and their noise is keyed by pixel index, so any split over threads
+  // gives the same frame; the cloud is joined in pixel order.
+  const int threads = std::max(1, std::min(config_.threads, H));
+  if (threads == 1) {
+    renderRange(0, N, f.cloud.points);
+  } else {
+    std::vector<SemanticCloud::VectorType> parts(static_cast<std::size_t>(threads));
+    std::vector<std::thread> pool;
+    for (int k = 0; k < threads; ++k) {
+      const std::size_t i0 = std::size_t(H) * std::size_t(k) / std::size_t(threads) * std::size_t(W);
+      const std::size_t i1 = std::size_t(H) * std::size_t(k + 1) / std::size_t(threads) * std::size_t(W);
+      parts[std::size_t(k)].reserve(i1 - i0);
+      pool.emplace_back([&, i0, i1, k] { renderRange(i0, i1, parts[std::size_t(k)]); });
+    }
+    for (auto& t : pool) t.join();
+    for (const auto& p : parts) f.cloud.points.insert(f.cloud.points.end(), p.begin(), p.end());
   }
   f.cloud.width = std::uint32_t(f.cloud.size());
   f.cloud.height = 1;

@@ -151,6 +151,7 @@ void applyNode(const YAML::Node& root, const std::string& source, SimConfig& c) 
     v.get("max_range", C.max_range);
     v.get("noise_subpixel", C.noise_subpixel);
     v.get("baseline", C.baseline);
+    v.get("threads", C.threads);
     v.finish();
   }
   if (const YAML::Node n = r.child("imu")) {
@@ -280,6 +281,7 @@ void SimConfig::validate() const {
   require(fin(C.max_range) && C.max_range > C.min_range, "camera.max_range", "must be > min_range");
   require(fin(C.noise_subpixel) && C.noise_subpixel >= 0, "camera.noise_subpixel", "must be >= 0");
   require(fin(C.baseline) && C.baseline > 0, "camera.baseline", "must be > 0");
+  require(C.threads >= 1 && C.threads <= 256, "camera.threads", "must be in [1, 256]");
   require(fin(physics_rate) && physics_rate >= 50 && physics_rate <= 5000, "physics_rate", "must be in [50, 5000] Hz");
   require(fin(imu.rate) && imu.rate > 0 && imu.rate <= physics_rate, "imu.rate", "must be in (0, physics_rate] Hz");
   require(fin(imu.accel_noise_density) && imu.accel_noise_density >= 0, "imu.accel_noise_density", "must be >= 0");

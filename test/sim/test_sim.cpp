@@ -554,3 +554,26 @@ TEST(SimImu, LeverArmOfAnOffsetMount) {
   EXPECT_NEAR(w, 1.5, 0.1);
   EXPECT_NEAR(fx, -w * w * 0.3, 0.08);
 }
+
+TEST(SimCamera, ThreadedRenderingGivesTheSameFrame) {
+  SimConfig c = loadSimConfig("forest", 4);
+  c.camera.width = 96;
+  c.camera.height = 72;
+  const World world = World::generate(c);
+  RayCaster caster(world);
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = Eigen::Vector3d(-20, 0, world.terrain().height(-20, 0) + 0.132);
+  CameraFrame one, many;
+  RgbdCamera(c.camera, Eigen::Isometry3d::Identity(), 3).render(caster, world, pose, 0, 5, one);
+  c.camera.threads = 3;
+  RgbdCamera(c.camera, Eigen::Isometry3d::Identity(), 3).render(caster, world, pose, 0, 5, many);
+  EXPECT_EQ(one.depth, many.depth);
+  EXPECT_EQ(one.rgb, many.rgb);
+  EXPECT_EQ(one.semantic, many.semantic);
+  ASSERT_EQ(one.cloud.size(), many.cloud.size());
+  ASSERT_GT(one.cloud.size(), 1000u);
+  for (std::size_t k = 0; k < one.cloud.size(); ++k) {
+    ASSERT_EQ(one.cloud[k].x, many.cloud[k].x);
+    ASSERT_EQ(one.cloud[k].label, many.cloud[k].label);
+  }
+}
