@@ -301,7 +301,9 @@ bool RayCaster::castObject(const SceneObject& ob, const Eigen::Vector3f& o, cons
         if (t >= t_out) return false;
         const Eigen::Vector3f p = o + t * d;
         const float above = p.z() - T.height(p.x(), p.y());
-        if (above > 0 && above < ob.grass_height) {
+        // Blades of uneven length: a ragged top instead of a flat lid.
+        const float top = ob.grass_height * (0.7f + 0.3f * float(detail::toUnit(detail::splitmix64(h ^ 0x746f70ull))));
+        if (above > 0 && above < top) {
           hit.t = t;
           h = detail::splitmix64(h);
           const float jx = float(detail::toUnit(h)) - 0.5f, jy = float(detail::toUnit(detail::splitmix64(h))) - 0.5f;
