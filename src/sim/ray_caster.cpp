@@ -291,22 +291,27 @@ bool RayCaster::castObject(const SceneObject& ob, const Eigen::Vector3f& o, cons
       const Terrain& T = world_.terrain();
       std::uint64_t h = detail::hash3(key, index, 0x67726173ull);
       float t = t_in;
-      for (int k = 0; k < 6; ++k) {
+      bool blade = false;
+      // Samples above the blades (the volume's top follows the highest ground) are skipped; the
+      // cap only bounds the work of a ray skimming a large patch.
+      for (int k = 0; k < 32 && !blade; ++k) {
         h = detail::splitmix64(h);
         const double u = std::max(detail::toUnit(h), 1e-12);
         t += float(-std::log(u) / density);
         if (t >= t_out) return false;
         const Eigen::Vector3f p = o + t * d;
         const float above = p.z() - T.height(p.x(), p.y());
-        if (above > 0 && above < ob.grass_height) {
+        // Blades of uneven length: a ragged top instead of a flat lid.
+        const float top = ob.grass_height * (0.7f + 0.3f * float(detail::toUnit(detail::splitmix64(h ^ 0x746f70ull))));
+        if (above > 0 && above < top) {
           hit.t = t;
           h = detail::splitmix64(h);
           const float jx = float(detail::toUnit(h)) - 0.5f, jy = float(detail::toUnit(detail::splitmix64(h))) - 0.5f;
           hit.normal = Eigen::Vector3f(jx, jy, 0.6f).normalized();
-          break;
+          blade = true;
         }
       }
-      if (hit.t != t) return false;
+      if (!blade) return false;
       break;
     }
   }
@@ -317,10 +322,16 @@ bool RayCaster::castObject(const SceneObject& ob, const Eigen::Vector3f& o, cons
 
 bool RayCaster::cast(const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t_min, float t_max, std::uint64_t key,
                      RayHit& hit) const {
-  // Objects first (cheap after culling), then the terrain only up to the nearest object: in a
-  // forest many rays end on a trunk or bush long before they would reach the ground.
+  // Terrain first (a few samples per ray), then the objects only up to the terrain's hit.
   float t_best = t_max;
   bool found = false;
+  float tt;
+  if (castTerrain(o, d, t_min, t_max, tt)) {
+    t_best = tt;
+    found = true;
+    hit.t = tt;
+    hit.object = -1;
+  }
   // 2D DDA over the object grid, from t_min to the best hit so far.
   const double cs = world_.cellSize();
   const int cols = world_.gridCols(), rows = world_.gridRows();
@@ -345,7 +356,8 @@ bool RayCaster::cast(const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t
       const float zlo = std::min(za, zb), zhi = std::max(za, zb);
       for (const std::uint32_t* p = world_.cellBegin(cx, cy); p != world_.cellEnd(cx, cy); ++p) {
         const World::ObjectBounds& b = bounds[*p];
-        if (b.zmax < zlo || b.zmin > zhi) continue;
+        if (b.zmin > zhi) break;  // sorted by zmin: the rest of the cell starts higher still
+        if (b.zmax < zlo) continue;
         // Horizontal distance from the object's axis to the ray's line.
         const float rx = b.cx - o.x(), ry = b.cy - o.y();
         const float cross = rx * d.y() - ry * d.x();
@@ -370,12 +382,9 @@ bool RayCaster::cast(const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t
       cy += sy;
     }
   }
-  float tt;
-  if (castTerrain(o, d, t_min, t_best, tt) && (!found || tt < t_best)) {
-    found = true;
-    hit.t = tt;
-    hit.object = -1;
-    const Eigen::Vector3f p = o + tt * d;
+  if (found && hit.object < 0) {
+    // Label and normal of a terrain hit only now, when no object is in front of it.
+    const Eigen::Vector3f p = o + hit.t * d;
     hit.label = world_.terrain().labelAt(p.x(), p.y());
     hit.normal = world_.terrain().normal(p.x(), p.y());
   }

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <fstream>
 #include <numeric>
+#include <sstream>
 
 #include "trav_costmap/core/semantic_classes.hpp"
 #include "trav_costmap/sim/camera.hpp"
@@ -469,5 +470,110 @@ TEST(SimRoutes, TrailsOfBothScenesAreDrivable) {
     }
     for (const auto& e : sim.events()) ADD_FAILURE() << preset << ": " << e.describe();
     EXPECT_GT((sim.state().pose.translation().head<2>() - wps[0]).norm(), 15.0) << preset;
+  }
+}
+
+TEST(SimConfigFiles, OverrideFileAppliesOverThePreset) {
+  const std::string path = ::testing::TempDir() + "trav_sim_override.yaml";
+  {
+    std::ofstream f(path);
+    f << "camera: {width: 160, height: 120, rate: 5}\nobjects:\n  rocks: {density: 3.0}\n"
+         "routes:\n  mine: {speed: 0.5, waypoints: [[0, 0], [5, 0]]}\n";
+  }
+  const SimConfig base = loadSimConfig("forest", 9);
+  const SimConfig c = loadSimConfig("forest", 9, path);
+  EXPECT_EQ(c.camera.width, 160);
+  EXPECT_EQ(c.camera.height, 120);
+  EXPECT_DOUBLE_EQ(c.camera.rate, 5.0);
+  EXPECT_DOUBLE_EQ(c.objects.rocks.density, 3.0);
+  EXPECT_DOUBLE_EQ(c.objects.rocks.radius_min, base.objects.rocks.radius_min);  // untouched keys stay
+  EXPECT_DOUBLE_EQ(c.terrain.amplitude, base.terrain.amplitude);
+  ASSERT_TRUE(c.routes.count("mine"));
+  EXPECT_EQ(c.routes.at("mine").waypoints.size(), 2u);
+  EXPECT_TRUE(c.routes.count("trail"));  // the preset's routes are kept
+  EXPECT_EQ(c.seed, 9u);
+  EXPECT_EQ(c.preset, "forest");
+}
+
+TEST(SimRoutes, PurePursuitReachesTheWaypoints) {
+  Simulator sim(testConfig(), makeFlatWorld(30));
+  sim.resetPose(0, 0, 0);
+  const std::vector<Eigen::Vector2d> wps{{0, 0}, {5, 0}, {5, 5}, {0, 5}};
+  PurePursuit pp(wps, 0.8, 1.0);
+  double max_dev = 0;
+  for (int k = 0; k < 200 * 40 && !pp.done(); ++k) {
+    const auto s = sim.state();
+    const auto [v, w] = pp.command(s.pose.translation().head<2>(), s.yaw);
+    sim.setCommand(v, w);
+    sim.step();
+    // Distance to the polyline.
+    const Eigen::Vector2d p = sim.state().pose.translation().head<2>();
+    double d = 1e9;
+    for (std::size_t i = 0; i + 1 < wps.size(); ++i) {
+      const Eigen::Vector2d ab = wps[i + 1] - wps[i];
+      const double t = std::clamp((p - wps[i]).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+      d = std::min(d, (wps[i] + t * ab - p).norm());
+    }
+    max_dev = std::max(max_dev, d);
+  }
+  EXPECT_TRUE(pp.done());
+  EXPECT_LT((sim.state().pose.translation().head<2>() - wps.back()).norm(), 0.35);
+  EXPECT_LT(max_dev, 0.8);
+  EXPECT_THROW(PurePursuit({}, 0.8, 1.0), std::invalid_argument);
+}
+
+TEST(SimImu, LeverArmOfAnOffsetMount) {
+  // An IMU 0.3 m ahead of the centre of a vehicle turning in place at ω feels −ω²·0.3 along x.
+  std::ifstream in(defaultDataDir() + "/urdf/husky_like.urdf");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string urdf = ss.str();
+  const std::string from = "<child link=\"imu_link\"/>\n    <origin xyz=\"0 0 0\"/>";
+  const auto pos = urdf.find(from);
+  ASSERT_NE(pos, std::string::npos);
+  urdf.replace(pos, from.size(), "<child link=\"imu_link\"/>\n    <origin xyz=\"0.3 0 0\"/>");
+  const std::string path = ::testing::TempDir() + "husky_imu_offset.urdf";
+  std::ofstream(path) << urdf;
+  SimConfig c = testConfig();
+  c.vehicle.urdf = path;
+  c.imu.accel_noise_density = 0;
+  c.imu.accel_bias_sigma = 0;
+  Recorder rec;
+  Simulator sim(c, makeFlatWorld(20));
+  sim.setSink(&rec);
+  sim.setCommand(0, 1.5);
+  sim.run(4.0);
+  double fx = 0, w = 0;
+  int n = 0;
+  for (std::size_t k = rec.imu.size() - 200; k < rec.imu.size(); ++k, ++n) {
+    fx += rec.imu[k].linear_acceleration.x();
+    w += rec.imu[k].angular_velocity.z();
+  }
+  fx /= n;
+  w /= n;
+  EXPECT_NEAR(w, 1.5, 0.1);
+  EXPECT_NEAR(fx, -w * w * 0.3, 0.08);
+}
+
+TEST(SimCamera, ThreadedRenderingGivesTheSameFrame) {
+  SimConfig c = loadSimConfig("forest", 4);
+  c.camera.width = 96;
+  c.camera.height = 72;
+  const World world = World::generate(c);
+  RayCaster caster(world);
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = Eigen::Vector3d(-20, 0, world.terrain().height(-20, 0) + 0.132);
+  CameraFrame one, many;
+  RgbdCamera(c.camera, Eigen::Isometry3d::Identity(), 3).render(caster, world, pose, 0, 5, one);
+  c.camera.threads = 3;
+  RgbdCamera(c.camera, Eigen::Isometry3d::Identity(), 3).render(caster, world, pose, 0, 5, many);
+  EXPECT_EQ(one.depth, many.depth);
+  EXPECT_EQ(one.rgb, many.rgb);
+  EXPECT_EQ(one.semantic, many.semantic);
+  ASSERT_EQ(one.cloud.size(), many.cloud.size());
+  ASSERT_GT(one.cloud.size(), 1000u);
+  for (std::size_t k = 0; k < one.cloud.size(); ++k) {
+    ASSERT_EQ(one.cloud[k].x, many.cloud[k].x);
+    ASSERT_EQ(one.cloud[k].label, many.cloud[k].label);
   }
 }
