@@ -7,8 +7,10 @@
 Variants (the paper's ablations and baseline): ours, no_omega (velocity features of v only),
 no_lstm (the head reads the last step), hdif (HDIF's band-power labels, no LSTM).
 MSE loss, Adam (lr 3e-4, weight decay 1e-7), ExponentialLR 0.99 per epoch; sequences drawn with
-class balance by label bin; the CNN runs once per distinct patch of a batch and is shared by the
-overlapping sequences; the model with the lowest validation loss is kept. Deterministic per seed.
+class balance by label bin, in runs of --window consecutive sequences of a drive, which share all
+but one of their patches: the CNN runs once per distinct patch of a batch (about batch/window·(window
++ T − 1) patches instead of batch·T); the model with the lowest validation loss is kept.
+Deterministic per seed.
 """
 from __future__ import annotations
 
@@ -83,6 +85,7 @@ def main() -> int:
     ap.add_argument("--variant", choices=VARIANTS, default="ours")
     ap.add_argument("--epochs", type=int, default=50)
     ap.add_argument("--batch", type=int, default=64, help="sequences per batch")
+    ap.add_argument("--window", type=int, default=8, help="consecutive sequences drawn together (shared patches)")
     ap.add_argument("--lr", type=float, default=3e-4)
     ap.add_argument("--weight-decay", type=float, default=1e-7)
     ap.add_argument("--gamma", type=float, default=0.99, help="ExponentialLR factor per epoch")
@@ -117,9 +120,11 @@ def main() -> int:
 
     best, best_epoch, log = math.inf, -1, []
     t0 = time.time()
+    window = max(1, min(args.window, args.batch))
     for epoch in range(args.epochs):
         model.train()
-        order = torch.multinomial(weights, len(train), replacement=True, generator=gen)
+        anchors = torch.multinomial(weights, max(1, len(train) // window), replacement=True, generator=gen)
+        order = torch.clamp(anchors[:, None] + torch.arange(window)[None, :], max=len(train) - 1).reshape(-1)
         running = 0.0
         steps = range(0, len(order), args.batch)
         for i in tqdm(steps, desc=f"epoch {epoch + 1}/{args.epochs}", leave=False, file=sys.stderr):
