@@ -163,3 +163,8 @@ if(Python3_Interpreter_FOUND)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/run_pytest.py ${PROJECT_SOURCE_DIR}/training/tests)
   set_tests_properties(python_training PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
 endif()
+
+# The shipped weights reproduce PyTorch on the committed test split (skipped until weights ship).
+trav_add_gtest(test_shipped_weights nn/test_shipped_weights.cpp)
+target_link_libraries(test_shipped_weights PRIVATE trav_costmap_nn trav_costmap_dataset)
+target_compile_definitions(test_shipped_weights PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
