@@ -77,6 +77,28 @@ def constant_mse(train: dataset.TrajectoryData, test: dataset.TrajectoryData, va
     return float(((test.target(variant)[test.sequences[:, -1]] - mean) ** 2).mean())
 
 
+def per_scene(model: CostNet, train: dataset.TrajectoryData, test: dataset.TrajectoryData, variant: str,
+              scenes: tuple = ("forest", "hill")) -> Dict[str, Dict[str, float]]:
+    """Test MSE of the model and of the training mean, per scene (drives are named after their scene)."""
+    out: Dict[str, Dict[str, float]] = {}
+    mean = float(train.target(variant)[train.sequences[:, -1]].mean())
+    target = test.target(variant)
+    traj_of_seq = test.trajectory[test.sequences[:, -1]]
+    model.eval()
+    for scene in scenes:
+        ids = [i for i, n in enumerate(test.names) if scene in n]
+        mask = torch.isin(traj_of_seq, torch.tensor(ids, dtype=torch.long)) if ids else torch.zeros(len(test), dtype=torch.bool)
+        if not bool(mask.any()):
+            continue
+        seq = test.sequences[mask]
+        with torch.no_grad():
+            pred = torch.cat([batch_forward(model, test, seq[i:i + 256]) for i in range(0, seq.shape[0], 256)])
+        t = target[seq[:, -1]]
+        out[scene] = {"sequences": int(seq.shape[0]), "test_loss": float(((pred - t) ** 2).mean()),
+                      "test_loss_constant": float(((t - mean) ** 2).mean())}
+    return out
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--train", nargs="+", required=True, help="training data set file(s)")
@@ -150,7 +172,8 @@ def main() -> int:
     model.load_state_dict(torch.load(args.out_dir / "best.pt"))
     test_loss = evaluate(model, test, args.variant, 256)
     metrics = {"variant": args.variant, "best_epoch": best_epoch, "val_loss": best, "test_loss": test_loss,
-               "test_loss_constant": constant_mse(train, test, args.variant), "train_sequences": len(train),
+               "test_loss_constant": constant_mse(train, test, args.variant),
+               "per_scene": per_scene(model, train, test, args.variant), "train_sequences": len(train),
                "val_sequences": len(val), "test_sequences": len(test), "epochs": args.epochs, "batch": args.batch,
                "seconds": time.time() - t0, "seed": args.seed, "config": cfg.to_dict()}
     (args.out_dir / "metrics.json").write_text(json.dumps(metrics, indent=2))
