@@ -29,7 +29,7 @@ def main() -> int:
             continue
         m = json.loads(f.read_text())
         found += 1
-        lines.append(f"| {label} | {m['val_loss']:.4f} | {m['test_loss']:.4f} | {m['test_loss_constant']:.4f} | "
+        lines.append(f"| {label} | {m['val_loss']:.4g} | {m['test_loss']:.4g} | {m['test_loss_constant']:.4g} | "
                      f"{m['best_epoch']} / {m['epochs']} | {m['seconds'] / 60:.1f} min |")
     lines.append("")
     lines.append("HDIF's losses are against its own labels (1 − normalised band power), so they are not comparable "
