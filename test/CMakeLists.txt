@@ -97,6 +97,11 @@ if(TRAV_HAVE_ROS)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
             rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/traversability_node.test)
   set_tests_properties(rostest_traversability_node PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
+  # The same with the learned network and the shipped weights (the node's defaults).
+  add_test(NAME rostest_traversability_node_network
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
+            rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/traversability_node.test method:=network)
+  set_tests_properties(rostest_traversability_node_network PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
   # The layer inside a real costmap_2d_node, where the navigation stack is installed; reported as
   # skipped (not passed) elsewhere.
   if(TRAV_HAVE_COSTMAP_2D)

@@ -11,7 +11,7 @@ traversability:
   enabled: true
   cloud_topic: /camera/points
   odom_topic: /odom
-  method: tns                    # switch to "network" once weights are installed
+  method: network                # the learned CostNet with the shipped weights; tns: the baseline
   combination_method: overwrite  # or max
   decay_time: 0.0                # [s] forget unobserved cells after this long; 0 never
   expected_update_rate: 1.0      # [s]

@@ -3,7 +3,7 @@
 <launch>
   <arg name="cloud_topic" default="/camera/points"/>
   <arg name="odom_topic" default="/odom"/>
-  <arg name="method" default="tns" doc="tns (non-learned baseline) or network (learned CostNet)"/>
+  <arg name="method" default="network" doc="network (learned CostNet, shipped weights) or tns (non-learned baseline)"/>
   <arg name="params" default="$(find trav_costmap)/launch_docs/config/traversability_node.yaml"/>
   <arg name="rviz" default="false"/>
 

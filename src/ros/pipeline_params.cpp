@@ -51,7 +51,8 @@ PipelineParams loadPipelineParams(const ros::NodeHandle& nh) {
   p.pipeline.features.window_size = positive(nh, "normal_window", p.pipeline.features.window_size);
   p.pipeline.features.validate(resolution);
 
-  p.method.method = param(nh, "method", p.method.method);
+  // The learned network with the shipped weights by default; "tns" for the non-learned baseline.
+  p.method.method = param(nh, "method", std::string("network"));
   p.method.patches.patch_size = positive(nh, "patch_size", p.method.patches.patch_size);
   p.method.patches.stride = positive(nh, "patch_stride", p.method.patches.stride);
   PatchLayout(p.pipeline.geometry, p.method.patches);  // validates the patch parameters

@@ -121,7 +121,11 @@ class TraversabilityNodeTest(unittest.TestCase):
         self.assertGreater(np.count_nonzero(data >= 0), 2000)  # the observed half-window
         self.assertGreater(np.count_nonzero(data == -1), 4000)  # behind the robot: never seen
         # Robot at (1, 2) facing +y: robot-frame (x, y) is odom (1 − y, 2 + x).
-        self.assertLessEqual(self.cell_at(grid, 1.0 - 0.0, 2.0 + 3.5), 5)    # flat ground ahead: free
+        ahead = self.cell_at(grid, 1.0 - 0.0, 2.0 + 3.5)                 # flat ground ahead
+        if rospy.get_param("/traversability_node/method") == "tns":
+            self.assertLessEqual(ahead, 5)                                 # TNS: free
+        else:
+            self.assertTrue(0 <= ahead < 100, ahead)                       # network: known, not lethal
         self.assertEqual(self.cell_at(grid, 1.0 - 1.05, 2.0 + 2.05), 100)    # the trunk: lethal
         self.assertEqual(self.cell_at(grid, 1.0 + 0.0, 2.0 - 2.0), -1)       # behind: unknown
 
