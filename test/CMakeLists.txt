@@ -83,6 +83,7 @@ set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRES
 
 trav_add_gtest(test_costmap costmap/test_costmap.cpp costmap/test_network_method.cpp)
 target_link_libraries(test_costmap PRIVATE trav_costmap_costmap)
+target_compile_definitions(test_costmap PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # rostest: the standalone node with a real roscore (rostest starts it).
 if(TRAV_HAVE_ROS)

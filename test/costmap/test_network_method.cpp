@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <algorithm>
+#include <cstdio>
+#include <filesystem>
 #include <set>
 
 #include "trav_costmap/core/grid_features.hpp"
@@ -156,4 +158,69 @@ TEST(NetworkMethod, ThroughThePipeline) {
   const TraversabilityGrid& out = pipeline.update(cloud, {0.5, 0.0});
   EXPECT_EQ(out.numKnown(), 50u * 50u);
   EXPECT_NE(pipeline.times().toJson().find("inference_ms"), std::string::npos);
+}
+
+// With the shipped, trained weights (skipped until they ship): a flat trail scores higher than high
+// grass, rocks are lethal, cells without points unknown. The stone field is printed, not asserted:
+// the current weights do not rank it below the trail (weights/MODEL_CARD.md, limits).
+TEST(NetworkMethod, ShippedWeightsRankTerrain) {
+  const std::string weights = std::string(TRAV_SOURCE_DIR) + "/weights/costnet.safetensors";
+  if (!std::filesystem::exists(weights)) GTEST_SKIP() << "no shipped weights yet (" << weights << ")";
+  SemanticCloud cloud;
+  auto add = [&](double x, double y, double z, std::uint8_t cls) {
+    SemanticPoint p;
+    p.x = static_cast<float>(x);
+    p.y = static_cast<float>(y);
+    p.z = static_cast<float>(z);
+    p.label = cls;
+    p.rgba = packedColor(cls);
+    cloud.push_back(p);
+  };
+  for (double x = 0.01; x < 5.0; x += 0.03) {
+    for (double y = -2.5; y < 2.5; y += 0.03) {
+      const double ground = -0.132;
+      if (y > 0.5 && x > 1.0 && x < 4.0) {  // high grass: points through a 0.7 m volume
+        add(x, y, ground + 0.7 * std::fmod(17.0 * x + 29.0 * y, 1.0), semantic::kHighGrass);
+      } else if (y < -0.5 && x > 1.0 && x < 4.0) {  // stones: 6 cm bumps every 15 cm
+        const double bump = 0.06 * std::max(0.0, std::cos(2 * M_PI * x / 0.15) * std::cos(2 * M_PI * y / 0.15));
+        add(x, y, ground + bump, semantic::kStone);
+      } else if (std::hypot(x - 4.5, y) < 0.3) {
+        add(x, y, ground + 0.3, semantic::kRock);
+      } else {
+        add(x, y, ground, semantic::kTrail);
+      }
+    }
+  }
+  GridFeatureExtractor ex(GridGeometry::centered(10.0, 10.0, 0.1));
+  LocalGrid grid;
+  ex.compute(cloud, grid);
+  NetworkMethodConfig cfg;
+  cfg.weights_path = weights;
+  NetworkMethod method(cfg);
+  TraversabilityGrid out;
+  StageTimes times;
+  method.predict(grid, {0.8, 0.0}, out, times);
+  auto mean = [&](double x0, double x1, double y0, double y1) {
+    double s = 0;
+    int n = 0;
+    for (int iy = 0; iy < grid.rows(); ++iy) {
+      for (int ix = 0; ix < grid.cols(); ++ix) {
+        const Eigen::Vector2d c = grid.cellCenter(ix, iy);
+        if (c.x() < x0 || c.x() > x1 || c.y() < y0 || c.y() > y1) continue;
+        const std::size_t i = out.index(ix, iy);
+        if (out.state(i) != CellState::kTraversable) continue;
+        s += out.value(i);
+        ++n;
+      }
+    }
+    return n ? s / n : NAN;
+  };
+  const double trail = mean(1.5, 3.5, -0.3, 0.3), grass = mean(1.5, 3.5, 1.0, 2.0), stones = mean(1.5, 3.5, -2.0, -1.0);
+  std::printf("shipped weights: trail %.3f, high grass %.3f, stones %.3f\n", trail, grass, stones);
+  EXPECT_GT(trail, grass + 0.01);
+  int ix, iy;
+  ASSERT_TRUE(grid.cellOf(4.5, 0.0, ix, iy));
+  EXPECT_EQ(out.state(out.index(ix, iy)), CellState::kLethal);
+  ASSERT_TRUE(grid.cellOf(-2.0, 0.0, ix, iy));
+  EXPECT_EQ(out.state(out.index(ix, iy)), CellState::kUnknown);
 }
