@@ -23,6 +23,8 @@ class CostmapLayerTest(unittest.TestCase):
         rospy.init_node("costmap_layer_test", anonymous=True)
         self.maps: list[OccupancyGrid] = []
         self.global_maps: list[OccupancyGrid] = []
+        self.broken_maps: list[OccupancyGrid] = []
+        rospy.Subscriber("/broken_costmap_node/costmap/costmap", OccupancyGrid, self.broken_maps.append)
         rospy.Subscriber("/costmap_node/costmap/costmap", OccupancyGrid, self.maps.append)
         rospy.Subscriber("/global_costmap_node/costmap/costmap", OccupancyGrid, self.global_maps.append)
         self.tf_pub = rospy.Publisher("/tf", TFMessage, queue_size=10)
@@ -80,6 +82,11 @@ class CostmapLayerTest(unittest.TestCase):
         # combination_method given as the string "max" survives dynamic_reconfigure's start-up.
         self.assertEqual(rospy.get_param("/global_costmap_node/costmap/traversability/combination_method"), 1)
         self.assertEqual(rospy.get_param("/costmap_node/costmap/traversability/combination_method"), 0)
+        # The layer with a missing weights file contributes nothing, and its costmap keeps publishing.
+        n = len(self.broken_maps)
+        self.wait_for(lambda m: len(self.broken_maps) > n + 2, timeout=10)
+        self.assertGreater(len(self.broken_maps), n + 2, "the costmap with a broken layer stopped publishing")
+        self.assertTrue(all(v == -1 for v in self.broken_maps[-1].data))
         # A malformed cloud is ignored; the layer keeps its costs and keeps working.
         bad = cloud_msg(ground_with_trunk(), rospy.Time.now(), fields=("x", "z", "rgb", "label"))
         self.cloud_pub.publish(bad)
