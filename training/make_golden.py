@@ -157,7 +157,7 @@ def main(argv: Optional[List[str]] = None) -> int:
             export(model, str(out / f"{name}_f16.safetensors"), "F16")
             m16 = fp16_rounded(load(str(out / f"{name}.safetensors"))).double()
             safetensors_io.save(str(out / f"{name}_f16_golden.safetensors"),
-                                model_cases(m16, cfg, g, per_layer=False), {"model": f"{name}_f16.safetensors"})
+                                model_cases(m16, cfg, g, per_layer=True), {"model": f"{name}_f16.safetensors"})
     (out / "costnet_default_config.json").write_text(CostNetConfig().to_json() + "\n")
     for f in sorted(out.glob("costnet*")):
         print(f"make_golden: {f} ({f.stat().st_size} bytes)")

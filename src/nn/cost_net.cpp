@@ -137,6 +137,8 @@ struct CostNet::Impl {
   Eigen::MatrixXf features;  ///< F x patches
   Eigen::MatrixXf proj;      ///< 4H x patches (LSTM) or 1 x patches (no LSTM)
   Eigen::VectorXf frame_bias;
+  std::vector<double> four_buf;     ///< per-frame scratch of the velocity path
+  std::vector<float> vel_a, vel_b;
   std::atomic<bool> nonfinite{false};
 
   // ---- loading -----------------------------------------------------------------------------------
@@ -290,6 +292,10 @@ struct CostNet::Impl {
   void setThreads(int threads) {
     if (threads < 1) throw std::invalid_argument("CostNet: threads must be >= 1, got " + std::to_string(threads));
     pool_threads = std::make_unique<ThreadPool>(threads);
+    four_buf.reserve(static_cast<std::size_t>(cfg.fourierDim()));
+    vel_a.assign(maxVelocityWidth(), 0.f);
+    vel_b.assign(maxVelocityWidth(), 0.f);
+    frame_bias.setZero(w_vel.rows());
     ws.assign(static_cast<std::size_t>(threads), Workspace{});
     for (auto& s : ws) {
       s.x.assign(act_floats * kChunk, 0.f);
@@ -407,31 +413,62 @@ struct CostNet::Impl {
     nonfinite.store(false);
     const std::size_t chunk = chunkSize(p.count);
     const int tasks = static_cast<int>((p.count + chunk - 1) / chunk);
-    pool_threads->run(tasks, [&](int task, int worker) { featuresChunk(p, chunk, task, worker); });
+    auto task_fn = [&](int task, int worker) { featuresChunk(p, chunk, task, worker); };
+    pool_threads->run(tasks, task_fn);
     if (nonfinite.load()) throwNonfinite(p, fn);
   }
 
-  std::vector<double> fourier(Velocity v) const {
+  /// Fourier features into `out` (fourierDim() values; no allocation once sized).
+  void fourierInto(Velocity v, std::vector<double>& out) const {
     if (!std::isfinite(v.v) || !std::isfinite(v.omega))
       throw std::invalid_argument("CostNet: velocity is not finite (v " + std::to_string(v.v) + " m/s, omega " +
                                   std::to_string(v.omega) + " rad/s)");
     const double comps[2] = {v.v / cfg.velocity_scale[0], v.omega / cfg.velocity_scale[1]};
-    std::vector<double> out;
-    out.reserve(static_cast<std::size_t>(cfg.fourierDim()));
+    out.clear();
     // Double precision: 2*pi*b*v reaches a few hundred radians (sigma = 10), where float rounding of
     // the argument alone would cost ~1e-5.
     for (int c = 0; c < (cfg.use_omega ? 2 : 1); ++c) {
       for (float b : fourier_b) out.push_back(std::cos(kTwoPi * comps[c] * static_cast<double>(b)));
       for (float b : fourier_b) out.push_back(std::sin(kTwoPi * comps[c] * static_cast<double>(b)));
     }
+  }
+
+  std::vector<double> fourier(Velocity v) const {
+    std::vector<double> out;
+    fourierInto(v, out);
     return out;
   }
 
+  /// Velocity MLP output, computed in the scratch buffers a and b (each maxVelocityWidth() floats;
+  /// no allocation once sized). The result points into a or b.
+  Eigen::Map<const Eigen::VectorXf> velocityFeaturesInto(Velocity v, std::vector<double>& four, std::vector<float>& a,
+                                                         std::vector<float>& b) const {
+    fourierInto(v, four);
+    float* x = a.data();
+    float* y = b.data();
+    Eigen::Map<Eigen::VectorXf>(x, static_cast<Index>(four.size())) =
+        Eigen::Map<const Eigen::VectorXd>(four.data(), static_cast<Index>(four.size())).cast<float>();
+    Index width = static_cast<Index>(four.size());
+    for (const Linear& l : mlp) {
+      Eigen::Map<Eigen::VectorXf> out(y, l.out());
+      out.noalias() = l.weight() * Eigen::Map<const Eigen::VectorXf>(x, width);
+      out = (out + l.bias()).cwiseMax(0.f);
+      width = l.out();
+      std::swap(x, y);
+    }
+    return Eigen::Map<const Eigen::VectorXf>(x, width);
+  }
+
+  std::size_t maxVelocityWidth() const {
+    std::size_t w = static_cast<std::size_t>(cfg.fourierDim());
+    for (int m : cfg.mlp_widths) w = std::max(w, static_cast<std::size_t>(m));
+    return w;
+  }
+
   Eigen::VectorXf velocityFeatures(Velocity v) const {
-    const std::vector<double> f = fourier(v);
-    Eigen::VectorXf x = Eigen::Map<const Eigen::VectorXd>(f.data(), static_cast<Index>(f.size())).cast<float>();
-    for (const Linear& l : mlp) x = ((l.weight() * x) + l.bias()).cwiseMax(0.f);
-    return x;
+    std::vector<double> four;
+    std::vector<float> a(maxVelocityWidth()), b(maxVelocityWidth());
+    return velocityFeaturesInto(v, four, a, b);
   }
 
   void sequencesChunk(const SequenceBatch& sq, int task, int worker, float* out) {
@@ -471,12 +508,15 @@ struct CostNet::Impl {
           throw std::invalid_argument("CostNet::predict: output " + std::to_string(k) + ", step " + std::to_string(t) +
                                       ": patch index " + std::to_string(i) + " outside the batch of " + std::to_string(p.count));
       }
-    const Eigen::VectorXf u = velocityFeatures(v);  // validates v before any work
+    const Eigen::Map<const Eigen::VectorXf> u = velocityFeaturesInto(v, four_buf, vel_a, vel_b);  // validates v before any work
     computeFeatures(p, "predict");
     // The velocity part of the LSTM input projection plus both biases, once per frame.
-    frame_bias = w_vel * u + lstm_b;  // no LSTM: lstm_b holds the head's bias
+    // (Two statements: a product inside a sum would be evaluated into a heap temporary.)
+    frame_bias.noalias() = w_vel * u;
+    frame_bias += lstm_b;  // no LSTM: lstm_b holds the head's bias
     const int tasks = static_cast<int>((sq.count + kSeqChunk - 1) / kSeqChunk);
-    pool_threads->run(tasks, [&](int task, int worker) { sequencesChunk(sq, task, worker, out); });
+    auto fn = [&](int task, int worker) { sequencesChunk(sq, task, worker, out); };
+    pool_threads->run(tasks, fn);
   }
 
   double flops(std::size_t patches, std::size_t outputs, int len) const {

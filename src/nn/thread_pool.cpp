@@ -49,7 +49,7 @@ void ThreadPool::workerLoop(int worker) {
   }
 }
 
-void ThreadPool::run(int tasks, const std::function<void(int, int)>& fn) {
+void ThreadPool::run(int tasks, TaskRef fn) {
   if (tasks <= 0) return;
   if (workers_.empty() || tasks == 1) {
     for (int t = 0; t < tasks; ++t) fn(t, 0);

@@ -6,12 +6,24 @@
 #include <atomic>
 #include <condition_variable>
 #include <exception>
-#include <functional>
 #include <mutex>
 #include <thread>
 #include <vector>
 
 namespace trav_costmap::nn {
+
+/// A non-owning reference to a callable void(int task, int worker): unlike std::function it never
+/// allocates, so run() stays allocation-free whatever the lambda captures.
+class TaskRef {
+ public:
+  template <typename F>
+  TaskRef(F& f) : obj_(&f), call_([](void* o, int t, int w) { (*static_cast<F*>(o))(t, w); }) {}  // NOLINT
+  void operator()(int t, int w) const { call_(obj_, t, w); }
+
+ private:
+  void* obj_;
+  void (*call_)(void*, int, int);
+};
 
 class ThreadPool {
  public:
@@ -21,7 +33,7 @@ class ThreadPool {
   ThreadPool& operator=(const ThreadPool&) = delete;
   int size() const { return static_cast<int>(workers_.size()) + 1; }
   /// fn(task, worker) for task in [0, tasks); worker in [0, size()).
-  void run(int tasks, const std::function<void(int, int)>& fn);
+  void run(int tasks, TaskRef fn);
 
  private:
   void workerLoop(int worker);
@@ -29,7 +41,7 @@ class ThreadPool {
   std::vector<std::thread> workers_;
   std::mutex mutex_;
   std::condition_variable wake_, done_;
-  const std::function<void(int, int)>* fn_ = nullptr;
+  const TaskRef* fn_ = nullptr;
   int tasks_ = 0;
   std::atomic<int> next_{0};
   int busy_ = 0;

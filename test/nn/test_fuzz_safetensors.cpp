@@ -1,4 +1,4 @@
-// Randomised corruption of a real weights file: bytes flipped (mostly in the header), truncated,
+// Randomised corruption of a real weights file: bytes flipped (header and data), truncated,
 // extended, header length changed, thousands of times. Every variant either loads and runs, or
 // raises WeightsError; none may crash, hang or read out of bounds (run it under AddressSanitizer:
 // see launch_docs/inference.md). Seeded: the same run every time.
@@ -27,7 +27,7 @@ TEST(SafetensorsFuzz, CorruptedFilesNeverCrash) {
   std::vector<float> patches;
   for (int it = 0; it < iterations; ++it) {
     std::vector<std::uint8_t> b = orig;
-    const int op = static_cast<int>(rng() % 6);
+    const int op = static_cast<int>(rng() % 7);
     auto pick = [&](std::size_t n) { return static_cast<std::size_t>(rng() % std::max<std::size_t>(n, 1)); };
     switch (op) {
       case 0:  // flip bits in the header JSON
@@ -42,6 +42,10 @@ TEST(SafetensorsFuzz, CorruptedFilesNeverCrash) {
         break;
       case 4:  // extend with random bytes
         for (std::size_t k = 0, n = 1 + pick(64); k < n; ++k) b.push_back(static_cast<std::uint8_t>(rng()));
+        break;
+      case 5:  // flip bytes of the tensor data (may make weights non-finite: must be refused)
+        for (int k = 0, n = 1 + static_cast<int>(rng() % 4); k < n; ++k)
+          b[8 + header + pick(b.size() - 8 - header)] ^= static_cast<std::uint8_t>(rng());
         break;
       default: {  // change the header length
         std::uint64_t n = header;
