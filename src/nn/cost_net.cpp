@@ -226,6 +226,7 @@ struct CostNet::Impl {
     int h = cfg.patch_size, wd = cfg.patch_size;
     stem.emplace(conv("trunk.conv1", cfg.in_channels, w, 7, 2, 3, h, wd));
     foldBn(*stem, "trunk.bn1");
+    stem->setPatchMajorInput(true);
     act_floats = std::max<std::size_t>(static_cast<std::size_t>(cfg.in_channels) * h * wd, static_cast<std::size_t>(w) * stem->outH() * stem->outW());
     col_floats = stem->colFloats(1);
     h = stem->outH();
@@ -347,7 +348,9 @@ struct CostNet::Impl {
     const int c = cfg.in_channels, hw = cfg.patch_size * cfg.patch_size;
     float* in = s.y.data();
     bool bad = false;
+    // Normalise into the stem's patch-major layout (a per-patch CHW -> HWC transpose, in cache).
     for (int j = 0; j < n; ++j) {
+      float* dst = in + static_cast<std::size_t>(j) * hw * c;
       for (int ch = 0; ch < c; ++ch) {
         const float* src = patches + (static_cast<std::size_t>(j) * c + ch) * hw;
         const float mean = cfg.input_mean[static_cast<std::size_t>(ch)];
@@ -355,7 +358,7 @@ struct CostNet::Impl {
         for (int p = 0; p < hw; ++p) {
           const float v = src[p];
           bad |= !std::isfinite(v);
-          in[(static_cast<std::size_t>(p) * n + j) * c + ch] = (v - mean) * inv;
+          dst[static_cast<std::size_t>(p) * c + ch] = (v - mean) * inv;
         }
       }
     }

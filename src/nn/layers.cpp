@@ -77,6 +77,13 @@ void Conv2d::buildTaps() {
         tap_sets_.push_back(taps);
       }
       p.weight_index = it->second;
+      for (std::size_t t = 0; t < p.in_pos.size(); ++t) {
+        if (!p.runs.empty() && p.runs.back().first + p.runs.back().second == p.in_pos[t]) {
+          ++p.runs.back().second;
+        } else {
+          p.runs.emplace_back(p.in_pos[t], 1);
+        }
+      }
       max_taps_ = std::max(max_taps_, taps.size());
       positions_.push_back(std::move(p));
     }
@@ -124,7 +131,19 @@ void Conv2d::forward(const float* in, int n, float* out, float* col, const float
     MMap y(out + p.out_pos * block, out_ch_, n);
     const Eigen::MatrixXf& w = weights_[static_cast<std::size_t>(p.weight_index)];
     const std::size_t taps = p.in_pos.size();
-    if (taps == 1) {
+    if (patch_major_) {
+      const std::size_t k = taps * static_cast<std::size_t>(in_ch_);
+      const std::size_t patch_floats = static_cast<std::size_t>(in_h_) * in_w_ * in_ch_;
+      for (int j = 0; j < n; ++j) {
+        float* dst = col + j * k;
+        const float* src = in + j * patch_floats;
+        for (const auto& [first, count] : p.runs) {
+          std::memcpy(dst, src + static_cast<std::size_t>(first) * in_ch_, sizeof(float) * static_cast<std::size_t>(count) * in_ch_);
+          dst += static_cast<std::size_t>(count) * in_ch_;
+        }
+      }
+      y.noalias() = w * CMap(col, static_cast<Index>(k), n);
+    } else if (taps == 1) {
       y.noalias() = w * x.middleCols(static_cast<Index>(p.in_pos[0]) * n, n);
     } else {
       // Gather the valid taps of this position: column j = [x(:, tap0, j); x(:, tap1, j); ...].

@@ -37,6 +37,14 @@ TEST(Layers, Conv2dMatchesPyTorch) {
     toCPN(x.data(), n, ci, h, w, xc.data());
     conv.forward(xc.data(), n, yc.data(), col.data(), nullptr, false);
     fromCPN(yc.data(), n, co, conv.outH(), conv.outW(), y.data());
+    // The patch-major input path (used by the first convolution) gives the same bits.
+    std::vector<float> xpm(x.size()), ypm(yc.size());
+    for (int j = 0; j < n; ++j)
+      for (int c = 0; c < ci; ++c)
+        for (int q = 0; q < h * w; ++q) xpm[(static_cast<std::size_t>(j) * h * w + q) * ci + c] = x[(static_cast<std::size_t>(j) * ci + c) * h * w + q];
+    conv.setPatchMajorInput(true);
+    conv.forward(xpm.data(), n, ypm.data(), col.data(), nullptr, false);
+    EXPECT_EQ(ypm, yc) << p << ": patch-major input";
     const double err = maxAbsDiff(y, g.floats(p + ".expected"), p);
     EXPECT_LE(err, kParityTol) << p;
     RecordProperty(p + "_max_abs_err", std::to_string(err));

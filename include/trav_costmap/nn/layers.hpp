@@ -41,6 +41,12 @@ class Conv2d {
   void foldBatchNorm(const std::vector<float>& gamma, const std::vector<float>& beta, const std::vector<float>& mean,
                      const std::vector<float>& var, double eps);
 
+  /// Makes forward() read its input patch-major ("PHWC": patch j's map at in + j*in_h*in_w*in_ch,
+  /// channels innermost) instead of CPN. For the first convolution: a kernel row's valid taps are then
+  /// one contiguous run per patch, gathered with one copy instead of one per tap.
+  void setPatchMajorInput(bool on) { patch_major_ = on; }
+  bool patchMajorInput() const { return patch_major_; }
+
   /// out = conv(in) + bias [+ residual], then ReLU if `relu`. `in`: CPN in_ch x (in_h*in_w*n);
   /// `out` and `residual`: CPN out_ch x (out_h*out_w*n); `col`: scratch of colFloats(n) floats.
   /// `out` must not alias `in`, `col` or `residual`.
@@ -60,6 +66,7 @@ class Conv2d {
     int out_pos = 0;
     int weight_index = 0;       ///< into weights_
     std::vector<int> in_pos;    ///< input position of each valid tap, in the weight's tap order
+    std::vector<std::pair<int, int>> runs;  ///< (first input position, taps) of consecutive taps
   };
   void buildTaps();
   std::string name_;
@@ -70,6 +77,7 @@ class Conv2d {
   std::vector<std::vector<int>> tap_sets_;
   std::vector<Position> positions_;
   std::size_t max_taps_ = 1;
+  bool patch_major_ = false;
 };
 
 /// Max pooling (square window, stride, padding that never wins: PyTorch's -inf padding).
