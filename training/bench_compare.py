@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Runs `trav_bench inference` (Eigen engine) and bench_torch.py (PyTorch) side by side, alternating,
-for each thread count, and prints each JSON line plus a summary with medians and the speed-up.
+for each thread count, and prints each JSON line plus a summary: medians of the per-run medians, the fastest frames (the
+better estimate on a shared machine) and the speed-ups.
 
   /usr/bin/python3 training/bench_compare.py --trav-bench build/bin/trav_bench --threads 1 2 --rounds 3
 """
@@ -34,15 +35,22 @@ def main(argv: Optional[List[str]] = None) -> int:
     for t in a.threads:
         ours: List[float] = []
         theirs: List[float] = []
+        ours_min: List[float] = []
+        theirs_min: List[float] = []
         variant = a.torch_variant
         for _ in range(a.rounds):
-            ours.append(float(run_json([a.trav_bench, "inference", "--patches", str(a.patches), "--threads", str(t)])["ms_per_frame"]))
+            o = run_json([a.trav_bench, "inference", "--patches", str(a.patches), "--threads", str(t)])
+            ours.append(float(o["ms_per_frame"]))
+            ours_min.append(float(o["ms_min"]))
             r = run_json([sys.executable, torch_script, "--patches", str(a.patches), "--threads", str(t), "--variant", variant])
             variant = str(r["variant"])  # the auto choice is kept for the later rounds
             theirs.append(float(r["ms_per_frame"]))
+            theirs_min.append(float(r["ms_min"]))
         mo, mt = statistics.median(ours), statistics.median(theirs)
         summary.append({"threads": t, "eigen_ms_per_frame": mo, "pytorch_ms_per_frame": mt, "speedup": round(mt / mo, 2),
-                        "pytorch_variant": variant, "rounds": a.rounds})
+                        "eigen_ms_min": min(ours_min), "pytorch_ms_min": min(theirs_min),
+                        "speedup_min": round(min(theirs_min) / min(ours_min), 2), "pytorch_variant": variant,
+                        "rounds": a.rounds})
     for s in summary:
         print(json.dumps({"summary": s}))
     return 0

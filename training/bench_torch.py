@@ -111,6 +111,11 @@ def build(model: CostNet, variant: str, inputs: Tuple[torch.Tensor, ...]) -> Cal
 
 
 def time_ms(fn: Callable[..., torch.Tensor], inputs: Tuple[torch.Tensor, ...], repeats: int) -> float:
+    return time_stats(fn, inputs, repeats)[0]
+
+
+def time_stats(fn: Callable[..., torch.Tensor], inputs: Tuple[torch.Tensor, ...], repeats: int) -> Tuple[float, float]:
+    """(median, minimum) wall time of one call [ms]."""
     with torch.no_grad():
         fn(*inputs)
         fn(*inputs)  # warm-up (profiling executor needs two runs)
@@ -119,7 +124,7 @@ def time_ms(fn: Callable[..., torch.Tensor], inputs: Tuple[torch.Tensor, ...], r
             t0 = time.perf_counter()
             fn(*inputs)
             t.append((time.perf_counter() - t0) * 1e3)
-    return statistics.median(t)
+    return statistics.median(t), min(t)
 
 
 def main(argv: Optional[List[str]] = None) -> int:
@@ -151,12 +156,12 @@ def main(argv: Optional[List[str]] = None) -> int:
             for v in variants:
                 trials[v] = round(time_ms(fns[v], inputs, 2), 1)
         best = min(trials, key=trials.get) if trials else variants[0]
-        ms = time_ms(fns[best], inputs, a.repeats)
+        ms, ms_min = time_stats(fns[best], inputs, a.repeats)
         mean_t = float(fns[best](*inputs).mean())
     flops = useful_flops(cfg, a.patches, a.patches, seq_len)
     print(json.dumps({"benchmark": "inference", "engine": "pytorch", "torch": torch.__version__, "patches": a.patches,
                       "outputs": a.patches, "seq_len": seq_len, "threads": torch.get_num_threads(), "repeats": a.repeats,
-                      "ms_per_frame": round(ms, 3), "gflops": round(flops / (ms * 1e6), 2),
+                      "ms_per_frame": round(ms, 3), "ms_min": round(ms_min, 3), "gflops": round(flops / (ms * 1e6), 2),
                       "gflop_per_frame": round(flops * 1e-9, 3), "variant": best, "variant_trials_ms": trials,
                       "mean_traversability": round(mean_t, 4)}))
     return 0

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -21,7 +22,7 @@ const char* kUsage = R"(usage: trav_bench inference [options]
 CostNet on one costmap frame: --patches patches of CxPxP floats (the CNN once per patch) and one
 output per patch whose sequence is the T patches on the straight line from the robot (grid centre)
 towards it, one patch stride apart (DESIGN.md 2.5). Prints one JSON line with patches, threads,
-ms_per_frame (median over the repeats), gflops (useful work: valid kernel taps only) and the SIMD
+ms_per_frame (median over the repeats; ms_min the fastest), gflops (useful work: valid kernel taps only) and the SIMD
 instruction sets Eigen was compiled for.
 
 options:
@@ -96,15 +97,19 @@ int run(int argc, char** argv, int first) {
   std::vector<float> out(static_cast<std::size_t>(patches));
   const nn::Velocity vel{0.6, 0.3};
   net.predict(batch, vel, sequences, out.data());  // warm-up: buffers, caches
-  const double ms = medianMs(static_cast<int>(repeats), [&] { net.predict(batch, vel, sequences, out.data()); });
+  // Median and minimum: on a shared machine the minimum is the better estimate of an undisturbed frame.
+  std::vector<double> times;
+  for (long r = 0; r < repeats; ++r) times.push_back(medianMs(1, [&] { net.predict(batch, vel, sequences, out.data()); }));
+  std::sort(times.begin(), times.end());
+  const double ms = times[times.size() / 2], ms_min = times.front();
   double mean = 0;
   for (float t : out) mean += t;
   mean /= static_cast<double>(out.size());
   const double flops = net.flops(static_cast<std::size_t>(patches), static_cast<std::size_t>(patches), len);
   std::printf("{\"benchmark\": \"inference\", \"engine\": \"eigen\", \"patches\": %ld, \"outputs\": %ld, \"seq_len\": %d, "
-              "\"threads\": %ld, \"repeats\": %ld, \"ms_per_frame\": %.3f, \"gflops\": %.2f, \"gflop_per_frame\": %.3f, "
+              "\"threads\": %ld, \"repeats\": %ld, \"ms_per_frame\": %.3f, \"ms_min\": %.3f, \"gflops\": %.2f, \"gflop_per_frame\": %.3f, "
               "\"trunk_width\": %d, \"use_lstm\": %s, \"simd\": \"%s\", \"mean_traversability\": %.4f}\n",
-              patches, patches, len, threads, repeats, ms, flops / (ms * 1e6), flops * 1e-9, c.trunk_width,
+              patches, patches, len, threads, repeats, ms, ms_min, flops / (ms * 1e6), flops * 1e-9, c.trunk_width,
               c.use_lstm ? "true" : "false", Eigen::SimdInstructionSetsInUse(), mean);
   return 0;
 }

@@ -99,8 +99,8 @@ class CostNet {
   std::vector<float> predict(const std::vector<float>& patches, Velocity velocity,
                              const std::vector<std::int32_t>& sequences, int seq_len);
 
-  /// Grows the internal buffers for `patches` patches and `outputs` sequences (optional: predict()
-  /// grows them on first use).
+  /// Grows the per-patch buffers for `patches` patches (optional: predict() grows them on first
+  /// use). `outputs` is accepted for symmetry; the sequence scratch is per task and already sized.
   void reserve(std::size_t patches, std::size_t outputs);
 
   /// CNN features of each patch: count x featureDim() floats, row-major. @throw as predict()
