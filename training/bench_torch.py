@@ -156,12 +156,14 @@ def main(argv: Optional[List[str]] = None) -> int:
             for v in variants:
                 trials[v] = round(time_ms(fns[v], inputs, 2), 1)
         best = min(trials, key=trials.get) if trials else variants[0]
+        cpu0 = time.process_time()  # CPU time of all threads: shows waiting on a shared machine
         ms, ms_min = time_stats(fns[best], inputs, a.repeats)
+        cpu_ms = (time.process_time() - cpu0) * 1e3 / (a.repeats + 2)
         mean_t = float(fns[best](*inputs).mean())
     flops = useful_flops(cfg, a.patches, a.patches, seq_len)
     print(json.dumps({"benchmark": "inference", "engine": "pytorch", "torch": torch.__version__, "patches": a.patches,
                       "outputs": a.patches, "seq_len": seq_len, "threads": torch.get_num_threads(), "repeats": a.repeats,
-                      "ms_per_frame": round(ms, 3), "ms_min": round(ms_min, 3), "gflops": round(flops / (ms * 1e6), 2),
+                      "ms_per_frame": round(ms, 3), "ms_min": round(ms_min, 3), "cpu_ms_per_frame": round(cpu_ms, 3), "gflops": round(flops / (ms * 1e6), 2),
                       "gflop_per_frame": round(flops * 1e-9, 3), "variant": best, "variant_trials_ms": trials,
                       "mean_traversability": round(mean_t, 4)}))
     return 0

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <fstream>
 #include <random>
+#include <sys/resource.h>
 #include <sstream>
 
 #include "../cli.hpp"
@@ -98,18 +99,27 @@ int run(int argc, char** argv, int first) {
   const nn::Velocity vel{0.6, 0.3};
   net.predict(batch, vel, sequences, out.data());  // warm-up: buffers, caches
   // Median and minimum: on a shared machine the minimum is the better estimate of an undisturbed frame.
+  // Process CPU time per frame as well: on a machine shared with other jobs it shows how much of the
+  // wall time was waiting for a core (cpu_ms_per_frame / threads ~ ms_per_frame when undisturbed).
+  const auto cpu_now = [] {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return (u.ru_utime.tv_sec + u.ru_stime.tv_sec) * 1e3 + (u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-3;
+  };
+  const double cpu0 = cpu_now();
   std::vector<double> times;
   for (long r = 0; r < repeats; ++r) times.push_back(medianMs(1, [&] { net.predict(batch, vel, sequences, out.data()); }));
   std::sort(times.begin(), times.end());
+  const double cpu_ms = (cpu_now() - cpu0) / static_cast<double>(repeats);
   const double ms = times[times.size() / 2], ms_min = times.front();
   double mean = 0;
   for (float t : out) mean += t;
   mean /= static_cast<double>(out.size());
   const double flops = net.flops(static_cast<std::size_t>(patches), static_cast<std::size_t>(patches), len);
   std::printf("{\"benchmark\": \"inference\", \"engine\": \"eigen\", \"patches\": %ld, \"outputs\": %ld, \"seq_len\": %d, "
-              "\"threads\": %ld, \"repeats\": %ld, \"ms_per_frame\": %.3f, \"ms_min\": %.3f, \"gflops\": %.2f, \"gflop_per_frame\": %.3f, "
+              "\"threads\": %ld, \"repeats\": %ld, \"ms_per_frame\": %.3f, \"ms_min\": %.3f, \"cpu_ms_per_frame\": %.3f, \"gflops\": %.2f, \"gflop_per_frame\": %.3f, "
               "\"trunk_width\": %d, \"use_lstm\": %s, \"simd\": \"%s\", \"mean_traversability\": %.4f}\n",
-              patches, patches, len, threads, repeats, ms, ms_min, flops / (ms * 1e6), flops * 1e-9, c.trunk_width,
+              patches, patches, len, threads, repeats, ms, ms_min, cpu_ms, flops / (ms * 1e6), flops * 1e-9, c.trunk_width,
               c.use_lstm ? "true" : "false", Eigen::SimdInstructionSetsInUse(), mean);
   return 0;
 }
