@@ -75,8 +75,10 @@ CostNetConfig CostNetConfig::fromJson(const std::string& text, const std::string
   c.bn_eps = getKey<double>(j, "bn_eps", origin);
   auto bad = [&](const std::string& what) { throw WeightsError(origin + ": config: " + what); };
   // Bounds keep a hostile config from requesting absurd buffers.
-  if (c.in_channels < 1 || c.in_channels > 1024) bad("in_channels must be in [1, 1024]");
-  if (c.patch_size < 1 || c.patch_size > 256) bad("patch_size must be in [1, 256]");
+  if (c.in_channels < 1 || c.in_channels > 64) bad("in_channels must be in [1, 64]");
+  // Scratch grows with patch_size^2 x the chunk of 128 patches; 64 cells (6.4 m) is far above the
+  // 10-cell patches of DESIGN.md and keeps a corrupted config from asking for gigabytes.
+  if (c.patch_size < 1 || c.patch_size > 64) bad("patch_size must be in [1, 64]");
   if (c.trunk_width < 1 || c.trunk_width > 1024) bad("trunk_width must be in [1, 1024]");
   if (c.fourier_m < 1 || c.fourier_m > 4096) bad("fourier_m must be in [1, 4096]");
   if (vs.size() != 2 || !(vs[0] > 0) || !(vs[1] > 0)) bad("velocity_scale needs two positive values");
