@@ -46,7 +46,7 @@ if(TRAV_COSTMAP_WITH_ROS)
     set(TRAV_HAVE_ROS ON)
     catkin_package(
       INCLUDE_DIRS include
-      LIBRARIES trav_costmap_core trav_costmap_nn trav_costmap_ros
+      LIBRARIES trav_costmap_core trav_costmap_ros
       CATKIN_DEPENDS ${TRAV_ROS_COMPONENTS}
       DEPENDS EIGEN3 PCL OpenCV)
   else()

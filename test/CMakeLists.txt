@@ -62,6 +62,9 @@ trav_add_gtest(test_nn
 target_link_libraries(test_nn PRIVATE trav_costmap_nn)
 trav_add_gtest(test_nn_fuzz nn/test_fuzz_safetensors.cpp)
 target_link_libraries(test_nn_fuzz PRIVATE trav_costmap_nn)
+# Own program: it interposes malloc to count allocations.
+trav_add_gtest(test_nn_alloc nn/test_no_allocation.cpp)
+target_link_libraries(test_nn_alloc PRIVATE trav_costmap_nn)
 # Fresh random full-size models exported by training/, through trav_infer, against PyTorch (skipped,
 # exit code 77, where PyTorch is missing).
 if(Python3_Interpreter_FOUND)
@@ -78,5 +81,3 @@ foreach(tool trav_infer)
 endforeach()
 add_test(NAME trav_bench_inference_runs COMMAND trav_bench inference --patches 100 --repeats 1 --threads 2)
 set_tests_properties(trav_bench_inference_runs PROPERTIES PASS_REGULAR_EXPRESSION "\"ms_per_frame\"")
-trav_add_gtest(test_nn_alloc nn/test_no_allocation.cpp)
-target_link_libraries(test_nn_alloc PRIVATE trav_costmap_nn)
