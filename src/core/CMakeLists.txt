@@ -22,3 +22,8 @@ install(TARGETS trav_costmap_core EXPORT trav_costmapTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+if(TRAV_COSTMAP_NATIVE)
+  # Consumers of an installed native build must agree on Eigen's vector width (object layout):
+  # a consumer compiled for the baseline x86-64 against AVX-512 objects corrupts memory.
+  target_compile_options(trav_costmap_core INTERFACE $<INSTALL_INTERFACE:-march=native>)
+endif()
