@@ -110,6 +110,15 @@ if(TRAV_HAVE_ROS)
       COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
               rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/costmap_layer.test)
     set_tests_properties(rostest_costmap_layer PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
+    # The layer's life cycle driven directly: current, stale, reset.
+    add_executable(test_layer_lifecycle ros/test_layer_lifecycle.cpp)
+    target_link_libraries(test_layer_lifecycle PRIVATE trav_costmap_layer_impl GTest::gtest)
+    set_target_properties(test_layer_lifecycle PROPERTIES
+      RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+    add_test(NAME rostest_layer_lifecycle
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
+              rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/layer_lifecycle.test)
+    set_tests_properties(rostest_layer_lifecycle PROPERTIES RUN_SERIAL TRUE TIMEOUT 200)
   else()
     add_test(NAME rostest_costmap_layer COMMAND ${CMAKE_COMMAND} -E echo
       "SKIPPED: costmap_2d (ROS navigation stack) is not installed; the layer plugin was not built")
