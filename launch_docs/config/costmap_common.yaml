@@ -5,7 +5,7 @@ robot_base_frame: base_link
 transform_tolerance: 0.5
 track_unknown_space: true
 plugins:
-  - {name: traversability, type: "trav_costmap::TraversabilityLayer"}
+  - {name: traversability, type: "trav_costmap/TraversabilityLayer"}
   - {name: inflation, type: "costmap_2d::InflationLayer"}
 traversability:
   enabled: true
