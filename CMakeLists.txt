@@ -31,6 +31,7 @@ if(TRAV_COSTMAP_NATIVE)
 endif()
 
 include(GNUInstallDirs)
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/TravPart.cmake)
 
 # Warnings for our own targets only (never leaked to consumers).
 set(TRAV_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
@@ -40,6 +41,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PCL 1.10 REQUIRED COMPONENTS common octree)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
 
 # --- ROS (optional) --------------------------------------------------------------------------------
 set(TRAV_ROS_COMPONENTS roscpp roslib sensor_msgs nav_msgs std_msgs geometry_msgs tf2 tf2_ros tf2_eigen

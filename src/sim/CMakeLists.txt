@@ -4,7 +4,7 @@ find_package(urdfdom REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
 
-add_library(trav_costmap_sim
+trav_add_part(sim
   sim_config.cpp
   world.cpp
   ray_caster.cpp
@@ -12,11 +12,6 @@ add_library(trav_costmap_sim
   vehicle_model.cpp
   simulator.cpp
   route.cpp)
-add_library(trav_costmap::sim ALIAS trav_costmap_sim)
-set_target_properties(trav_costmap_sim PROPERTIES EXPORT_NAME sim)
-target_include_directories(trav_costmap_sim PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # Bullet, urdfdom and yaml-cpp stay private: the public headers only use Eigen and the core types.
 # BulletConfig.cmake gives paths relative to its root.
 target_include_directories(trav_costmap_sim SYSTEM PRIVATE ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR}
@@ -28,11 +23,5 @@ target_link_libraries(trav_costmap_sim
 # The shipped URDF and scene presets are found through this path at run time (TRAV_SIM_DATA_DIR in
 # the environment overrides it, e.g. for an installed copy).
 target_compile_definitions(trav_costmap_sim PRIVATE TRAV_SIM_DATA_DIR="${PROJECT_SOURCE_DIR}")
-target_compile_options(trav_costmap_sim PRIVATE ${TRAV_WARNINGS})
-
-install(TARGETS trav_costmap_sim EXPORT trav_costmapTargets
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/urdf ${PROJECT_SOURCE_DIR}/config
   DESTINATION ${CMAKE_INSTALL_DATADIR}/trav_costmap)
