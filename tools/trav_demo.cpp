@@ -94,7 +94,7 @@ void writeCameraPng(const sim::CameraFrame& f, double max_range, const std::stri
   const char* titles[3] = {"RGB", "depth (0 - 8 m)", "semantic"};
   for (int k = 0; k < 3; ++k)
     cv::putText(out, titles[k], cv::Point(k * f.width + 6, 17), cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0), 1);
-  if (!cv::imwrite(path, out)) throw std::runtime_error("cannot write '" + path + "'");
+  writePng(out, path, "trav_demo");
 }
 
 /// Drives the forest (or hill) scene and returns the levelled cloud of one frame.

@@ -9,6 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "cli.hpp"
+#include "trav_costmap/core/grid_image.hpp"
 #include "trav_costmap/core/semantic_classes.hpp"
 #include "trav_costmap/ros/sim_bag_writer.hpp"
 #include "trav_costmap/sim/route.hpp"
@@ -138,7 +139,7 @@ int main(int argc, char** argv) {
       }
       for (const auto& [name, img] : {std::pair<std::string, cv::Mat>{"_label.png", label}, {"_traversable.png", trav},
                                        {"_semantic.png", sem}})
-        if (!cv::imwrite(prefix + name, img)) throw std::runtime_error("cannot write '" + prefix + name + "'");
+        writePng(img, prefix + name, "trav_sim");
       std::fprintf(stderr, "trav_sim: ground truth %d x %d cells at 0.1 m -> %s_{label,traversable,semantic}.png\n",
                    g.cols, g.rows, prefix.c_str());
     }

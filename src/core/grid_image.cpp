@@ -108,15 +108,18 @@ cv::Mat renderFeaturePanels(const LocalGrid& grid, const GridImageConfig& config
   return out;
 }
 
-void writeFeaturePng(const LocalGrid& grid, const std::string& path, const GridImageConfig& config) {
-  const cv::Mat img = renderFeaturePanels(grid, config);
+void writePng(const cv::Mat& image, const std::string& path, const std::string& what) {
   bool ok = false;
   try {
-    ok = cv::imwrite(path, img);
+    ok = cv::imwrite(path, image);
   } catch (const cv::Exception& e) {
-    throw std::runtime_error("writeFeaturePng: cannot write '" + path + "': " + e.what());
+    throw std::runtime_error(what + ": cannot write '" + path + "': " + e.what());
   }
-  if (!ok) throw std::runtime_error("writeFeaturePng: cannot write '" + path + "'");
+  if (!ok) throw std::runtime_error(what + ": cannot write '" + path + "'");
+}
+
+void writeFeaturePng(const LocalGrid& grid, const std::string& path, const GridImageConfig& config) {
+  writePng(renderFeaturePanels(grid, config), path, "writeFeaturePng");
 }
 
 }  // namespace trav_costmap

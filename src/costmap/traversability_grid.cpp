@@ -5,8 +5,9 @@
 #include <limits>
 #include <stdexcept>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "trav_costmap/core/grid_image.hpp"
 
 namespace trav_costmap {
 
@@ -86,14 +87,7 @@ cv::Mat renderTraversability(const TraversabilityGrid& grid, const CostmapImageC
 
 void writeTraversabilityPng(const TraversabilityGrid& grid, const std::string& path,
                             const CostmapImageConfig& config) {
-  const cv::Mat img = renderTraversability(grid, config);
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path, img);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error("writeTraversabilityPng: cannot write '" + path + "': " + e.what());
-  }
-  if (!ok) throw std::runtime_error("writeTraversabilityPng: cannot write '" + path + "'");
+  writePng(renderTraversability(grid, config), path, "writeTraversabilityPng");
 }
 
 }  // namespace trav_costmap

@@ -20,6 +20,9 @@ struct GridImageConfig {
 /// One panel per layer (semantic, slope, flatness, height_diff), each with a title and its scale.
 cv::Mat renderFeaturePanels(const LocalGrid& grid, const GridImageConfig& config = {});
 
+/// Writes any picture as PNG. @throw std::runtime_error naming `what` and the path when it fails.
+void writePng(const cv::Mat& image, const std::string& path, const std::string& what);
+
 /// Writes renderFeaturePanels as PNG. @throw std::runtime_error naming the path when writing fails.
 void writeFeaturePng(const LocalGrid& grid, const std::string& path, const GridImageConfig& config = {});
 
