@@ -120,9 +120,11 @@ if(TRAV_HAVE_ROS)
               rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/layer_lifecycle.test)
     set_tests_properties(rostest_layer_lifecycle PROPERTIES RUN_SERIAL TRUE TIMEOUT 200)
   else()
-    add_test(NAME rostest_costmap_layer COMMAND ${CMAKE_COMMAND} -E echo
-      "SKIPPED: costmap_2d (ROS navigation stack) is not installed; the layer plugin was not built")
-    set_tests_properties(rostest_costmap_layer PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED")
+    foreach(skipped rostest_costmap_layer rostest_layer_lifecycle)
+      add_test(NAME ${skipped} COMMAND ${CMAKE_COMMAND} -E echo
+        "SKIPPED: costmap_2d (ROS navigation stack) is not installed; the layer plugin was not built")
+      set_tests_properties(${skipped} PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED")
+    endforeach()
   endif()
 endif()
 
