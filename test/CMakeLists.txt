@@ -172,6 +172,11 @@ if(TRAV_HAVE_ROS)
     --out ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_none.safetensors ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_test.bag)
   set_tests_properties(trav_dataset_missing_topic PROPERTIES FIXTURES_REQUIRED dataset_bag
     PASS_REGULAR_EXPRESSION "no messages on /no_imu; skipping this bag")
+  # A recording with an IMU gap, an out-of-order stamp and clouds without labels: each is named and
+  # counted, and the rest of the data is used.
+  add_test(NAME trav_dataset_faulty_bag
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/ros/test_dataset_bad_bag.py
+            $<TARGET_FILE:trav_dataset> ${CMAKE_CURRENT_BINARY_DIR}/dataset_faulty)
   add_test(NAME trav_dataset_help COMMAND trav_dataset --help)
   set_tests_properties(trav_dataset_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: trav_dataset")
 endif()
