@@ -56,6 +56,25 @@ struct BagReport {
   std::size_t imu_gaps = 0, odom_gaps = 0;
 };
 
+// Watches one topic's stamps: names its gaps (the first few) and its out-of-order stamps, which the
+// builder skips and counts.
+struct StampWatch {
+  std::string drive, topic;
+  double max_gap;  // [s]
+  double last = NAN;
+  std::size_t gaps = 0;
+
+  void check(double t) {
+    if (!std::isnan(last) && t - last > max_gap && gaps++ < 5) {  // every gap counted, five named
+      std::cerr << "\ntrav_dataset: " << drive << ": gap of " << t - last << " s on " << topic << " at t = " << last << "\n";
+    }
+    if (!std::isnan(last) && !(t > last)) {
+      std::cerr << "\ntrav_dataset: " << drive << ": out-of-order stamp on " << topic << " at t = " << t << " (skipped)\n";
+    }
+    last = std::isnan(last) ? t : std::max(last, t);
+  }
+};
+
 void progress(const std::string& bag, std::size_t i, std::size_t n, const char* phase) {
   if (n == 0 || (i % 200 != 0 && i + 1 != n)) return;
   std::fprintf(stderr, "\r  %s: %s %3.0f%% (%zu/%zu messages)", bag.c_str(), phase, 100.0 * (i + 1) / n, i + 1, n);
@@ -87,7 +106,7 @@ bool readBag(const std::string& path, const cli::Options& opt, DatasetBuilder& b
   rosbag::View pass1(bag, rosbag::TopicQuery({"/tf", "/tf_static", imu_topic, odom_topic}));
   std::size_t i = 0;
   const std::size_t n1 = pass1.size();
-  double last_imu = NAN, last_odom = NAN;
+  StampWatch imu_watch{name, imu_topic, 0.1}, odom_watch{name, odom_topic, 0.2};
   for (const rosbag::MessageInstance& m : pass1) {
     progress(name, i++, n1, "tf/odom/imu");
     if (m.getTopic() == "/tf" || m.getTopic() == "/tf_static") {
@@ -104,25 +123,13 @@ bool readBag(const std::string& path, const cli::Options& opt, DatasetBuilder& b
     } else if (m.getTopic() == imu_topic) {
       if (auto msg = m.instantiate<sensor_msgs::Imu>()) {
         const double t = msg->header.stamp.toSec();
-        if (!std::isnan(last_imu) && t - last_imu > 0.1) {
-          if (r.imu_gaps++ < 5) std::cerr << "\ntrav_dataset: " << name << ": gap of " << t - last_imu << " s on " << imu_topic << " at t = " << last_imu << "\n";
-        }
-        if (!std::isnan(last_imu) && !(t > last_imu)) {
-          std::cerr << "\ntrav_dataset: " << name << ": out-of-order stamp on " << imu_topic << " at t = " << t << " (skipped)\n";
-        }
-        last_imu = std::isnan(last_imu) ? t : std::max(last_imu, t);
+        imu_watch.check(t);
         builder.addImu({t, msg->linear_acceleration.z});
         ++r.imu;
       }
     } else if (auto msg = m.instantiate<nav_msgs::Odometry>()) {
       const double t = msg->header.stamp.toSec();
-      if (!std::isnan(last_odom) && t - last_odom > 0.2) {
-        if (r.odom_gaps++ < 5) std::cerr << "\ntrav_dataset: " << name << ": gap of " << t - last_odom << " s on " << odom_topic << " at t = " << last_odom << "\n";
-      }
-      if (!std::isnan(last_odom) && !(t > last_odom)) {
-        std::cerr << "\ntrav_dataset: " << name << ": out-of-order stamp on " << odom_topic << " at t = " << t << " (skipped)\n";
-      }
-      last_odom = std::isnan(last_odom) ? t : std::max(last_odom, t);
+      odom_watch.check(t);
       Eigen::Isometry3d pose;
       tf2::fromMsg(msg->pose.pose, pose);
       builder.addOdometry({t, pose, std::hypot(msg->twist.twist.linear.x, msg->twist.twist.linear.y),
@@ -130,6 +137,8 @@ bool readBag(const std::string& path, const cli::Options& opt, DatasetBuilder& b
       ++r.odom;
     }
   }
+  r.imu_gaps = imu_watch.gaps;
+  r.odom_gaps = odom_watch.gaps;
   // Pass 2: clouds, placed through tf.
   rosbag::View pass2(bag, rosbag::TopicQuery(cloud_topic));
   i = 0;
@@ -151,8 +160,7 @@ bool readBag(const std::string& path, const cli::Options& opt, DatasetBuilder& b
         std::cerr << "\ntrav_dataset: " << name << ": cloud on " << cloud_topic << " at t = " << msg->header.stamp.toSec()
                   << " has no 'label' field: classes taken from exact display colours only\n";
       }
-      for (auto& p : c.cloud)
-        if (const auto id = classFromDisplayColor(p.rgba)) p.label = *id;
+      labelFromDisplayColours(c.cloud);
     }
     try {
       const auto T = tf.lookupTransform(odom_frame, msg->header.frame_id, msg->header.stamp);

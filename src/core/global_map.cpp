@@ -5,6 +5,7 @@
 #include <string>
 
 #include "grid_features_common.hpp"
+#include "trav_costmap/core/checks.hpp"
 
 namespace trav_costmap {
 namespace {
@@ -14,10 +15,7 @@ constexpr std::int64_t kMask = (1 << 21) - 1;
 }  // namespace
 
 void GlobalMapConfig::validate() const {
-  if (!std::isfinite(voxel_size) || voxel_size <= 0.0) {
-    throw std::invalid_argument("GlobalMapConfig: voxel_size must be a positive finite number [m], got " +
-                                std::to_string(voxel_size));
-  }
+  requirePositive(voxel_size, "GlobalMapConfig: voxel_size [m]");
   if (std::isnan(max_height)) throw std::invalid_argument("GlobalMapConfig: max_height is NaN");
 }
 

@@ -1,5 +1,7 @@
 #include "trav_costmap/core/local_grid.hpp"
 
+#include "trav_costmap/core/checks.hpp"
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -7,13 +9,6 @@
 
 namespace trav_costmap {
 namespace {
-
-void requirePositive(double v, const char* name) {
-  if (!std::isfinite(v) || v <= 0.0) {
-    throw std::invalid_argument(std::string("GridGeometry: ") + name +
-                                " must be a positive finite number [m], got " + std::to_string(v));
-  }
-}
 
 int cellsAlong(double size, double resolution) {
   // A tiny tolerance so that 10.0 / 0.1 gives 100 cells, not 101.
@@ -33,9 +28,9 @@ GridGeometry GridGeometry::centered(double size_x, double size_y, double resolut
 }
 
 void GridGeometry::validate() const {
-  requirePositive(resolution, "resolution");
-  requirePositive(size_x, "size_x");
-  requirePositive(size_y, "size_y");
+  requirePositive(resolution, "GridGeometry: resolution [m]");
+  requirePositive(size_x, "GridGeometry: size_x [m]");
+  requirePositive(size_y, "GridGeometry: size_y [m]");
   if (!std::isfinite(origin_x) || !std::isfinite(origin_y)) {
     throw std::invalid_argument("GridGeometry: origin_x and origin_y must be finite [m]");
   }

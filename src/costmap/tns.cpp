@@ -5,15 +5,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "trav_costmap/core/checks.hpp"
+
 namespace trav_costmap {
 
 void TnsConfig::validate() const {
-  auto positive = [](double v, const char* name) {
-    if (!(v > 0.0) || !std::isfinite(v)) throw std::invalid_argument(std::string("TnsConfig: ") + name + " must be > 0");
-  };
-  positive(critical_slope_deg, "critical_slope_deg");
-  positive(critical_step, "critical_step");
-  positive(critical_flatness, "critical_flatness");
+  requirePositive(critical_slope_deg, "TnsConfig: critical_slope_deg");
+  requirePositive(critical_step, "TnsConfig: critical_step");
+  requirePositive(critical_flatness, "TnsConfig: critical_flatness");
   if (!(w_slope >= 0 && w_step >= 0 && w_flatness >= 0) || std::abs(w_slope + w_step + w_flatness - 1.0) > 1e-6) {
     throw std::invalid_argument("TnsConfig: w_slope, w_step and w_flatness must be ≥ 0 and sum to 1");
   }

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "trav_costmap/core/checks.hpp"
+
 namespace trav_costmap {
 namespace {
 
@@ -18,15 +20,12 @@ double median(std::vector<double> v) {
 }  // namespace
 
 void DatasetConfig::validate() const {
-  auto positive = [](double v, const char* name) {
-    if (!(v > 0.0) || !std::isfinite(v)) throw std::invalid_argument(std::string("DatasetConfig: ") + name + " must be > 0");
-  };
-  positive(sample_period, "sample_period");
-  positive(patch_size, "patch_size");
-  positive(resolution, "resolution");
-  positive(voxel_size, "voxel_size");
-  positive(hdif_window, "hdif_window");
-  positive(imu_max_gap, "imu_max_gap");
+  requirePositive(sample_period, "DatasetConfig: sample_period");
+  requirePositive(patch_size, "DatasetConfig: patch_size");
+  requirePositive(resolution, "DatasetConfig: resolution");
+  requirePositive(voxel_size, "DatasetConfig: voxel_size");
+  requirePositive(hdif_window, "DatasetConfig: hdif_window");
+  requirePositive(imu_max_gap, "DatasetConfig: imu_max_gap");
   if (sequence_length < 1) throw std::invalid_argument("DatasetConfig: sequence_length must be ≥ 1");
   if (label_imu_samples < 1) throw std::invalid_argument("DatasetConfig: label_imu_samples must be ≥ 1");
   if (!(min_patch_valid >= 0.0 && min_patch_valid <= 1.0))

@@ -36,13 +36,7 @@ bool CloudPredictor::predict(const sensor_msgs::PointCloud2& msg, const tf2_ros:
   }
   if (!converted.has_label) {
     // A cloud without labels: recover classes from exact display colours where possible.
-    std::size_t recovered = 0;
-    for (auto& p : converted.cloud) {
-      if (const auto id = classFromDisplayColor(p.rgba)) {
-        p.label = *id;
-        ++recovered;
-      }
-    }
+    const std::size_t recovered = labelFromDisplayColours(converted.cloud);
     if (!warned_labels_) {
       warned_labels_ = true;
       notice_ = "cloud on " + params_.cloud_topic + " has no 'label' field: falling back to colour only (" +
