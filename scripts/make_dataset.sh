@@ -14,10 +14,12 @@ bin=${TRAV_BUILD_DIR:-$root/build}/bin
 "$root/scripts/build.sh"
 mkdir -p "$out/bags"
 
-duration=30
-train_seeds=(1 2 3 4)
-val_seeds=(5)
-test_seeds=(6)
+duration=40
+# Ten training seeds: the per-scene balance keeps every high-cost sequence and only 2 (hill) or 5
+# (forest) low-cost ones per high-cost one, and high cost is rare on these drives (about 5 %).
+train_seeds=(1 2 3 4 5 6 7 8 9 10)
+val_seeds=(11)
+test_seeds=(12)
 if [[ $quick == 1 ]]; then duration=8; train_seeds=(1); fi
 declare -A routes=([forest]="trail loop cross" [hill]="trail climb traverse")
 
@@ -46,6 +48,7 @@ for split in train val test; do
   reference=()
   # Validation and test are labelled with the training split's IMU calibration and HDIF normalisation.
   if [[ $split != train ]]; then reference=(--reference "$out/train.safetensors"); fi
-  "$bin/trav_dataset" "${reference[@]}" --out "$out/$split.safetensors" "${bags[@]}" 2> "$out/$split.log" | tee "$out/$split.txt"
+  # The paper's low:high cost ratios (2:1 on the rough hill, 5:1 in the flatter forest), in every split.
+  "$bin/trav_dataset" "${reference[@]}" --balance hill=2,forest=5 --out "$out/$split.safetensors" "${bags[@]}" 2> "$out/$split.log" | tee "$out/$split.txt"
 done
 echo "data set in $out: train.safetensors, val.safetensors, test.safetensors (summaries in *.txt, messages in *.log)"

@@ -22,6 +22,13 @@ trav_add_gtest(test_core
   core/test_synthetic_scene.cpp
   core/test_labels.cpp)
 
+trav_add_gtest(test_eval eval/test_metrics.cpp eval/test_world_costmap.cpp)
+target_link_libraries(test_eval PRIVATE trav_costmap_eval)
+# The end-to-end navigation test drives the simulator with the shipped weights (tens of seconds).
+trav_add_gtest(test_navigation eval/test_navigation.cpp)
+target_link_libraries(test_navigation PRIVATE trav_costmap_eval)
+target_compile_definitions(test_navigation PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 trav_add_gtest(test_sim sim/test_sim.cpp sim/test_bullet_terrain.cpp)
 find_package(Bullet REQUIRED)
 target_include_directories(test_sim SYSTEM PRIVATE ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})
@@ -43,10 +50,17 @@ if(Python3_Interpreter_FOUND)
 endif()
 
 # Every program answers --help with its usage and exit code 0.
-foreach(tool trav_demo trav_bench)
+foreach(tool trav_demo trav_bench trav_eval)
   add_test(NAME ${tool}_help COMMAND ${tool} --help)
   set_tests_properties(${tool}_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: ${tool}")
 endforeach()
+# The experiments' quick mode end to end: every output exists and every metric is finite and in range.
+add_test(NAME trav_eval_quick
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/eval/check_quick_eval.py $<TARGET_FILE:trav_eval>
+          ${CMAKE_CURRENT_BINARY_DIR}/trav_eval_quick)
+set_tests_properties(trav_eval_quick PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "check_quick_eval: ok")
+add_test(NAME trav_eval_bad_method COMMAND trav_eval --methods ours,magic --out ${CMAKE_CURRENT_BINARY_DIR}/trav_eval_bad)
+set_tests_properties(trav_eval_bad_method PROPERTIES PASS_REGULAR_EXPRESSION "unknown evaluation method 'magic'")
 add_test(NAME trav_demo_bad_option COMMAND trav_demo --resolution -1)
 set_tests_properties(trav_demo_bad_option PROPERTIES WILL_FAIL TRUE)
 add_test(NAME trav_demo_runs COMMAND trav_demo --points 20000 --out ${CMAKE_CURRENT_BINARY_DIR}/demo_out)

@@ -30,7 +30,12 @@ target_compile_definitions(trav_bench PRIVATE
 add_executable(trav_infer trav_infer.cpp)
 target_link_libraries(trav_infer PRIVATE trav_costmap_nn)
 
-set(TRAV_TOOLS trav_demo trav_bench trav_infer)
+# trav_eval: the paper's experiments with one command (launch_docs/evaluation.md).
+add_executable(trav_eval trav_eval.cpp)
+target_link_libraries(trav_eval PRIVATE trav_costmap_eval trav_costmap_nn nlohmann_json::nlohmann_json)
+target_compile_definitions(trav_eval PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+set(TRAV_TOOLS trav_demo trav_bench trav_infer trav_eval)
 # trav_sim writes rosbags, so it needs the ROS message libraries (not a running ROS).
 if(TRAV_HAVE_ROS)
   add_executable(trav_sim trav_sim.cpp)

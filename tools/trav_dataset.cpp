@@ -33,8 +33,9 @@ const char* kUsage = R"(usage: trav_dataset [options] BAG [BAG ...]
 Builds the training data set from rosbags of drives (a robot's recordings or trav_sim's), one bag per
 drive: the global map of each drive from its clouds, odometry sampled every --sample-period, the
 1 m x 1 m patch under the robot aligned with its heading, (v, omega), the risk label (mean alpha of
-five IMU samples, mu and sigma calibrated on steady motion) and the HDIF label (1-30 Hz band power
-of a_z over 1 s), and sequences of T consecutive samples. Writes one safetensors file (format:
+five IMU samples, tilt-compensated with the IMU's orientation; mu from level steady motion, sigma
+from all steady driving; launch_docs/labels.md) and the HDIF label (1-30 Hz band power of a_z over
+1 s), and sequences of T consecutive samples. Writes one safetensors file (format:
 include/trav_costmap/dataset/dataset_io.hpp) and prints a summary.
 
 options:
@@ -47,9 +48,44 @@ options:
   --sequence-length T   steps per sequence (default: 5)
   --reference FILE      label like FILE (the training split): its IMU calibration and HDIF
                         normalisation instead of fitting new ones (use for validation and test)
-  --high-cost-below A   labels below this count as high cost in the summary (default: 0.25)
+  --high-cost-below A   labels below this count as high cost (summary, --balance) (default: 0.5)
+  --balance P=R,...     per scene, keep every high-cost sequence and a seeded random subset of the
+                        low-cost ones so that low:high <= R, for the drives whose bag name contains
+                        P, e.g. hill=2,forest=5 (the paper's ratios); other drives are kept whole
   --help                this text
 )";
+
+// The IMU's orientation gives the tilt; an IMU without one (covariance[0] = -1, REP-145) or with a
+// degenerate quaternion is labelled as if level, and counted.
+ImuSample imuSample(const sensor_msgs::Imu& msg) {
+  ImuSample s{msg.header.stamp.toSec(), msg.linear_acceleration.z};
+  const auto& q = msg.orientation;
+  const double n2 = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
+  if (msg.orientation_covariance[0] < 0.0 || !std::isfinite(n2) || n2 < 0.5 || n2 > 1.5) {
+    s.has_orientation = false;
+    return s;
+  }
+  s.up = 1.0 - 2.0 * (q.x * q.x + q.y * q.y) / n2;
+  return s;
+}
+
+std::vector<BalanceRule> parseBalance(const std::string& text) {
+  std::vector<BalanceRule> rules;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    const std::size_t end = std::min(text.find(',', start), text.size());
+    const std::string item = text.substr(start, end - start);
+    const std::size_t eq = item.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == item.size())
+      throw std::invalid_argument("--balance: '" + item + "' is not PATTERN=RATIO");
+    std::size_t used = 0;
+    const double ratio = std::stod(item.substr(eq + 1), &used);
+    if (used != item.size() - eq - 1) throw std::invalid_argument("--balance: '" + item + "' has a bad ratio");
+    rules.push_back({item.substr(0, eq), ratio});
+    start = end + 1;
+  }
+  return rules;
+}
 
 struct BagReport {
   std::size_t clouds = 0, imu = 0, odom = 0, tf_failures = 0, unlabelled_clouds = 0;
@@ -124,7 +160,7 @@ bool readBag(const std::string& path, const cli::Options& opt, DatasetBuilder& b
       if (auto msg = m.instantiate<sensor_msgs::Imu>()) {
         const double t = msg->header.stamp.toSec();
         imu_watch.check(t);
-        builder.addImu({t, msg->linear_acceleration.z});
+        builder.addImu(imuSample(*msg));
         ++r.imu;
       }
     } else if (auto msg = m.instantiate<nav_msgs::Odometry>()) {
@@ -196,7 +232,7 @@ int main(int argc, char** argv) {
     }
     cli::Options opt(static_cast<int>(args.size()), args.data(), 1, kUsage,
                      {"out", "cloud-topic", "imu-topic", "odom-topic", "odom-frame", "sample-period", "sequence-length",
-                      "high-cost-below", "reference"});
+                      "high-cost-below", "reference", "balance"});
     if (opt.helpRequested()) return 0;
     if (bags.empty()) throw std::invalid_argument("no bag given (see --help)");
     DatasetConfig config;
@@ -227,11 +263,14 @@ int main(int argc, char** argv) {
       total.imu_gaps += r.imu_gaps;
       total.odom_gaps += r.odom_gaps;
     }
-    const Dataset data = builder.finish();
+    Dataset data = builder.finish();
+    const double high_below = opt.getDouble("high-cost-below", 0.5);
+    std::vector<BalanceReport> balance;
+    if (opt.has("balance"))
+      balance = balanceDataset(data, parseBalance(opt.get("balance", "")), high_below, config.sequence_length);
     const std::string out = opt.get("out", "dataset.safetensors");
     writeDataset(data, config, out);
 
-    const double high_below = opt.getDouble("high-cost-below", 0.25);
     std::size_t hist[10] = {}, high = 0;
     for (float l : data.label) {
       ++hist[std::min(9, static_cast<int>(l * 10))];
@@ -244,8 +283,16 @@ int main(int argc, char** argv) {
       std::printf("  IMU calibration from %s: mu = %.4f, sigma = %.4f m/s^2\n", opt.get("reference", "").c_str(),
                   data.calibration.mu, data.calibration.sigma);
     } else {
-      std::printf("  IMU calibration on %zu steady samples: mu = %.4f, sigma = %.4f m/s^2\n", data.counts.steady_imu,
-                  data.calibration.mu, data.calibration.sigma);
+      std::printf("  IMU calibration: mu = %.4f m/s^2 on %zu level steady samples, sigma = %.4f m/s^2 on %zu steady driving samples\n",
+                  data.calibration.mu, data.counts.steady_imu, data.calibration.sigma, data.counts.driving_imu);
+    }
+    if (data.counts.imu_without_orientation)
+      std::printf("  %zu IMU samples had no orientation: labelled as if level (no tilt compensation)\n",
+                  data.counts.imu_without_orientation);
+    for (const BalanceReport& b : balance) {
+      std::printf("  balance '%s': %zu drives, %zu high-cost sequences, %zu of %zu low-cost kept -> low:high = %.2f:1\n",
+                  b.pattern.c_str(), b.drives, b.high, b.low_kept, b.low_before,
+                  b.high ? double(b.low_kept) / double(b.high) : INFINITY);
     }
     std::printf("  label histogram (alpha, 0 = rough .. 1 = smooth):\n");
     for (int b = 0; b < 10; ++b) {
@@ -254,9 +301,9 @@ int main(int argc, char** argv) {
     }
     std::printf("  low:high cost = %.2f:1 (high cost: label < %.2f, %zu samples)\n",
                 high ? double(data.size() - high) / high : INFINITY, high_below, high);
-    std::printf("  dropped: %zu without a risk label (IMU gap), %zu without a full HDIF window, %zu sparse patches, %zu out-of-order stamps\n",
+    std::printf("  dropped: %zu without a risk label (IMU gap), %zu without a full HDIF window, %zu sparse patches, %zu out-of-order stamps, %zu by balancing\n",
                 data.counts.dropped_no_label, data.counts.dropped_no_hdif, data.counts.dropped_sparse_patch,
-                data.counts.out_of_order);
+                data.counts.out_of_order, data.counts.dropped_balance);
     std::printf("  clouds: %zu placed, %zu without transform, %zu without labels; gaps: %zu IMU, %zu odometry\n",
                 data.counts.clouds, total.tf_failures, total.unlabelled_clouds, total.imu_gaps,
                 total.odom_gaps);

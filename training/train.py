@@ -113,6 +113,9 @@ def main() -> int:
     ap.add_argument("--gamma", type=float, default=0.99, help="ExponentialLR factor per epoch")
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--balance-bins", type=int, default=0,
+                    help="draw sequences so that each of N label bins is equally likely (0: uniform; the data "
+                         "set tool already balances low:high cost per scene)")
     ap.add_argument("--set", nargs="*", default=[], metavar="KEY=JSON", help="config overrides, e.g. trunk_width=32")
     ap.add_argument("--out-dir", type=Path, required=True, help="log.csv, metrics.json, best.pt")
     ap.add_argument("--export", type=Path, help="write the best model as a safetensors weights file")
@@ -135,7 +138,8 @@ def main() -> int:
     sched = torch.optim.lr_scheduler.ExponentialLR(opt, gamma=args.gamma)
     loss_fn = nn.MSELoss()
     target = train.target(args.variant)
-    weights = dataset.balance_weights(target[train.sequences[:, -1]])
+    last = target[train.sequences[:, -1]]
+    weights = dataset.balance_weights(last, args.balance_bins) if args.balance_bins > 0 else torch.full_like(last, 1.0 / len(last))
     gen = torch.Generator().manual_seed(args.seed)
     print(f"train.py: {args.variant}: {len(train)} / {len(val)} / {len(test)} sequences (train / val / test), "
           f"{sum(p.numel() for p in model.parameters())} parameters, {args.epochs} epochs of batch {args.batch}")
@@ -175,7 +179,7 @@ def main() -> int:
                "test_loss_constant": constant_mse(train, test, args.variant),
                "per_scene": per_scene(model, train, test, args.variant), "train_sequences": len(train),
                "val_sequences": len(val), "test_sequences": len(test), "epochs": args.epochs, "batch": args.batch,
-               "seconds": time.time() - t0, "seed": args.seed, "config": cfg.to_dict()}
+               "seconds": time.time() - t0, "seed": args.seed, "balance_bins": args.balance_bins, "config": cfg.to_dict()}
     (args.out_dir / "metrics.json").write_text(json.dumps(metrics, indent=2))
     with open(args.out_dir / "log.csv", "w") as f:
         f.write(",".join(log[0].keys()) + "\n")
@@ -183,7 +187,10 @@ def main() -> int:
             f.write(",".join(str(v) for v in r.values()) + "\n")
     if args.export:
         args.export.parent.mkdir(parents=True, exist_ok=True)
-        export(model.eval(), str(args.export), args.dtype)
+        # The training split's IMU calibration travels with the weights: the evaluation's stability
+        # metric labels its IMU samples the same way.
+        extra = {k: train.meta[0][k] for k in ("calibration_mu", "calibration_sigma") if k in train.meta[0]}
+        export(model.eval(), str(args.export), args.dtype, extra)
     print(f"train.py: best val {best:.5f} (epoch {best_epoch}), test {test_loss:.5f} "
           f"(constant {metrics['test_loss_constant']:.5f}) in {metrics['seconds']:.0f} s"
           + (f"; exported {args.export}" if args.export else ""))

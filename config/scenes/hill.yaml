@@ -18,7 +18,7 @@ objects:
   trees:         {density: 0.8, radius_min: 0.12, radius_max: 0.25, height_min: 4, height_max: 9}
   bushes:        {density: 2.0, radius_min: 0.4, radius_max: 1.0, height_min: 0.5, height_max: 1.2}
   rocks:         {density: 1.5, radius_min: 0.3, radius_max: 0.9, height_min: 0.3, height_max: 0.8}
-  stones:        {density: 15, radius_min: 0.03, radius_max: 0.08, height_min: 0.03, height_max: 0.07}
+  stones:        {density: 50, radius_min: 0.04, radius_max: 0.12, height_min: 0.04, height_max: 0.10}
   fallen_trunks: {density: 0.0}
   high_grass:    {density: 2.5, radius_min: 0.8, radius_max: 2.2, height_min: 0.5, height_max: 1.0}
 start_x: -26

@@ -94,14 +94,43 @@ RiskCalibration calibrateRiskRobust(const std::vector<double>& a_z) {
   return {mu, sigma, v.size()};
 }
 
-double riskLevel(double a_z, const RiskCalibration& cal) {
-  if (!std::isfinite(a_z)) return kNaN;
-  return std::erfc(std::abs(a_z - cal.mu) / (cal.sigma * std::sqrt(2.0)));
+RiskCalibration calibrateRiskOnDriving(const std::vector<double>& a_z_level, const std::vector<double>& a_z_driving,
+                                       const std::vector<double>& up_driving) {
+  if (a_z_driving.size() != up_driving.size()) {
+    throw std::invalid_argument("calibrateRiskOnDriving: " + std::to_string(a_z_driving.size()) + " a_z samples but " +
+                                std::to_string(up_driving.size()) + " tilt values");
+  }
+  RiskCalibration cal = calibrateRiskRobust(a_z_level);
+  double ss = 0.0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < a_z_driving.size(); ++i) {
+    const double r = a_z_driving[i] - cal.mu * up_driving[i];
+    if (!std::isfinite(r)) continue;
+    ss += r * r;
+    ++n;
+  }
+  if (n < 2) {
+    throw std::invalid_argument("calibrateRiskOnDriving: needs at least 2 finite a_z samples of steady driving, got " +
+                                std::to_string(n));
+  }
+  cal.sigma = std::sqrt(ss / double(n));
+  if (!(cal.sigma > 0.0)) throw std::invalid_argument("calibrateRiskOnDriving: a_z is constant (σ = 0)");
+  cal.samples = n;
+  return cal;
 }
 
-std::vector<double> riskLevels(const std::vector<double>& a_z, const RiskCalibration& cal) {
+double riskLevel(double a_z, const RiskCalibration& cal, double up) {
+  if (!std::isfinite(a_z) || !std::isfinite(up)) return kNaN;
+  return std::erfc(std::abs(a_z - cal.mu * up) / (cal.sigma * std::sqrt(2.0)));
+}
+
+std::vector<double> riskLevels(const std::vector<double>& a_z, const RiskCalibration& cal, const std::vector<double>& up) {
+  if (!up.empty() && up.size() != a_z.size()) {
+    throw std::invalid_argument("riskLevels: " + std::to_string(a_z.size()) + " a_z samples but " +
+                                std::to_string(up.size()) + " tilt values");
+  }
   std::vector<double> out(a_z.size());
-  std::transform(a_z.begin(), a_z.end(), out.begin(), [&](double v) { return riskLevel(v, cal); });
+  for (std::size_t i = 0; i < a_z.size(); ++i) out[i] = riskLevel(a_z[i], cal, up.empty() ? 1.0 : up[i]);
   return out;
 }
 

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <random>
 #include <stdexcept>
 #include <string>
 
@@ -143,41 +145,52 @@ void DatasetBuilder::endTrajectory() {
 
 Dataset DatasetBuilder::finish() {
   if (open_) endTrajectory();
-  // μ and σ from the IMU samples taken during steady motion, over every drive.
-  std::vector<double> steady_az;
+  // μ from the IMU samples on level steady motion, σ from all steady driving (any tilt), every drive.
+  std::vector<double> level_az, driving_az, driving_up;
+  SteadyMotionCriteria any_tilt = config_.steady;
+  any_tilt.max_tilt = std::numeric_limits<double>::infinity();
   for (const Drive& d : drives_) {
     if (d.motion.empty()) continue;
-    const std::vector<bool> steady = steadyMotionMask(d.motion, config_.steady);
+    const std::vector<bool> level = steadyMotionMask(d.motion, config_.steady);
+    const std::vector<bool> driving = steadyMotionMask(d.motion, any_tilt);
     std::size_t m = 0;
     for (const ImuSample& s : d.imu) {
       while (m + 1 < d.motion.size() && std::abs(d.motion[m + 1].t - s.t) <= std::abs(d.motion[m].t - s.t)) ++m;
-      if (steady[m] && std::abs(d.motion[m].t - s.t) < 0.1) steady_az.push_back(s.a_z);
+      if (std::abs(d.motion[m].t - s.t) >= 0.1) continue;
+      if (level[m]) level_az.push_back(s.a_z);
+      if (driving[m]) {
+        driving_az.push_back(s.a_z);
+        driving_up.push_back(s.up);
+      }
     }
   }
+  data_.counts.steady_imu = level_az.size();
+  data_.counts.driving_imu = driving_az.size();
   if (config_.fixed_calibration) {
-    data_.counts.steady_imu = steady_az.size();
     data_.calibration = *config_.fixed_calibration;
-  } else if (steady_az.size() < 2) {
+  } else if (level_az.size() < 2) {
     throw std::invalid_argument(
         "DatasetBuilder: found no steady motion to calibrate the IMU on (straight, constant speed ≥ " +
         std::to_string(config_.steady.min_speed) + " m/s for " + std::to_string(config_.steady.window) +
         " s on level ground); record such a segment in at least one drive");
   } else {
-    data_.counts.steady_imu = steady_az.size();
-    data_.calibration = calibrateRiskRobust(steady_az);
+    data_.calibration = calibrateRiskOnDriving(level_az, driving_az, driving_up);
   }
 
   // Labels per sample; samples without them are dropped (and counted).
   std::vector<std::vector<double>> imu_t(drives_.size()), alpha(drives_.size());
   std::vector<double> rate(drives_.size(), 0.0);
   for (std::size_t d = 0; d < drives_.size(); ++d) {
-    std::vector<double> az, dt;
+    std::vector<double> az, up, dt;
     for (std::size_t i = 0; i < drives_[d].imu.size(); ++i) {
-      imu_t[d].push_back(drives_[d].imu[i].t);
-      az.push_back(drives_[d].imu[i].a_z);
-      if (i > 0) dt.push_back(drives_[d].imu[i].t - drives_[d].imu[i - 1].t);
+      const ImuSample& s = drives_[d].imu[i];
+      imu_t[d].push_back(s.t);
+      az.push_back(s.a_z);
+      up.push_back(s.up);
+      if (!s.has_orientation) data_.counts.imu_without_orientation++;
+      if (i > 0) dt.push_back(s.t - drives_[d].imu[i - 1].t);
     }
-    alpha[d] = riskLevels(az, data_.calibration);
+    alpha[d] = riskLevels(az, data_.calibration, up);
     if (!dt.empty()) rate[d] = 1.0 / median(dt);
   }
   Dataset out;
@@ -237,6 +250,85 @@ Dataset DatasetBuilder::finish() {
     for (std::size_t s = first; s <= i; ++s) out.sequences.push_back(static_cast<std::int32_t>(s));
   }
   return out;
+}
+
+std::vector<BalanceReport> balanceDataset(Dataset& data, const std::vector<BalanceRule>& rules, double high_below,
+                                          int sequence_length, std::uint64_t seed) {
+  for (const BalanceRule& r : rules) {
+    if (r.pattern.empty()) throw std::invalid_argument("balanceDataset: empty drive-name pattern");
+    if (!(r.low_per_high > 0.0) || !std::isfinite(r.low_per_high)) {
+      throw std::invalid_argument("balanceDataset: ratio for '" + r.pattern + "' must be > 0, got " +
+                                  std::to_string(r.low_per_high));
+    }
+  }
+  std::vector<BalanceReport> reports(rules.size());
+  for (std::size_t k = 0; k < rules.size(); ++k) reports[k].pattern = rules[k].pattern;
+  // Which rule each drive falls under (-1: none).
+  std::vector<int> rule_of(data.trajectory_names.size(), -1);
+  for (std::size_t d = 0; d < data.trajectory_names.size(); ++d) {
+    for (std::size_t k = 0; k < rules.size() && rule_of[d] < 0; ++k) {
+      if (data.trajectory_names[d].find(rules[k].pattern) != std::string::npos) {
+        rule_of[d] = int(k);
+        reports[k].drives++;
+      }
+    }
+  }
+  if (sequence_length < 1 || data.sequences.size() % std::size_t(sequence_length) != 0) {
+    throw std::invalid_argument("balanceDataset: sequence length " + std::to_string(sequence_length) +
+                                " does not divide the " + std::to_string(data.sequences.size()) + " sequence indices");
+  }
+  const std::size_t T = std::size_t(sequence_length), M = data.sequences.size() / T;
+  // Low-cost sequences per rule, in a seeded random order; keep the first low_per_high · high.
+  std::vector<std::vector<std::size_t>> low(rules.size());
+  std::vector<bool> keep(M, true);
+  for (std::size_t m = 0; m < M; ++m) {
+    const std::int32_t last = data.sequences[m * T + T - 1];
+    const int k = rule_of[std::size_t(data.trajectory[std::size_t(last)])];
+    if (k < 0) continue;
+    if (data.label[std::size_t(last)] < high_below) {
+      reports[std::size_t(k)].high++;
+    } else {
+      low[std::size_t(k)].push_back(m);
+      reports[std::size_t(k)].low_before++;
+    }
+  }
+  std::mt19937_64 rng(seed);
+  for (std::size_t k = 0; k < rules.size(); ++k) {
+    std::shuffle(low[k].begin(), low[k].end(), rng);
+    const auto quota = std::size_t(std::floor(rules[k].low_per_high * double(reports[k].high) + 1e-9));
+    reports[k].low_kept = std::min(quota, low[k].size());
+    for (std::size_t i = reports[k].low_kept; i < low[k].size(); ++i) keep[low[k][i]] = false;
+  }
+  // Keep the samples the kept sequences use, in their order, and renumber the sequences.
+  std::vector<std::int32_t> new_index(data.size(), -1);
+  for (std::size_t m = 0; m < M; ++m)
+    if (keep[m])
+      for (std::size_t t = 0; t < T; ++t) new_index[std::size_t(data.sequences[m * T + t])] = 0;
+  Dataset out;
+  out.patch_cells = data.patch_cells;
+  out.trajectory_names = data.trajectory_names;
+  out.calibration = data.calibration;
+  out.hdif_normalization = data.hdif_normalization;
+  out.counts = data.counts;
+  const std::size_t floats = data.size() ? data.patches.size() / data.size() : 0;
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    if (new_index[i] < 0) continue;
+    new_index[i] = std::int32_t(out.label.size());
+    out.patches.insert(out.patches.end(), data.patches.begin() + i * floats, data.patches.begin() + (i + 1) * floats);
+    out.velocity.insert(out.velocity.end(), data.velocity.begin() + 2 * i, data.velocity.begin() + 2 * i + 2);
+    out.label.push_back(data.label[i]);
+    out.hdif_bandpower.push_back(data.hdif_bandpower[i]);
+    out.hdif_cost.push_back(data.hdif_cost[i]);
+    out.trajectory.push_back(data.trajectory[i]);
+    out.time.push_back(data.time[i]);
+  }
+  for (std::size_t m = 0; m < M; ++m)
+    if (keep[m])
+      for (std::size_t t = 0; t < T; ++t) out.sequences.push_back(new_index[std::size_t(data.sequences[m * T + t])]);
+  out.counts.dropped_balance = data.counts.dropped_balance + (data.size() - out.size());
+  out.counts.samples = out.size();
+  data = std::move(out);
+  return reports;
 }
 
 }  // namespace trav_costmap

@@ -16,7 +16,10 @@ std::string countsJson(const DatasetCounts& c) {
                       {"dropped_no_hdif", c.dropped_no_hdif},
                       {"dropped_sparse_patch", c.dropped_sparse_patch},
                       {"out_of_order", c.out_of_order},
-                      {"steady_imu", c.steady_imu}};
+                      {"steady_imu", c.steady_imu},
+                      {"driving_imu", c.driving_imu},
+                      {"imu_without_orientation", c.imu_without_orientation},
+                      {"dropped_balance", c.dropped_balance}};
   return j.dump();
 }
 

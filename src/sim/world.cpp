@@ -308,7 +308,10 @@ World World::generate(const SimConfig& config) {
   Placement placement(terrain.x0(), terrain.y0(), terrain.xMax(), terrain.yMax());
   const double area = tc.size_x * tc.size_y / 100.0;
   const double margin = 1.0;  // keep objects off the map's edge
-  auto place = [&](const ObjectKindConfig& kind, int kind_id, bool solid, auto&& make) {
+  // `blocks` marks the impassable kinds: they keep clear of the start, the trail and the routes'
+  // corridors. Stones are physics bodies too, but passable: they may lie on a route (that is where
+  // the drives meet the bumps the risk labels are about), only the trail itself stays smooth.
+  auto place = [&](const ObjectKindConfig& kind, int kind_id, bool blocks, auto&& make) {
     Rng rng(detail::hash3(seed, 100 + kind_id, 0));
     const int count = int(std::round(kind.density * area));
     for (int n = 0; n < count; ++n) {
@@ -333,9 +336,9 @@ World World::generate(const SimConfig& config) {
         bool ok = placement.free(discs);
         for (const auto& d : discs) {
           if (!ok) break;
-          if (std::hypot(d.x - config.start_x, d.y - config.start_y) < d.r + (solid ? oc.spawn_clearance : 1.0)) ok = false;
+          if (std::hypot(d.x - config.start_x, d.y - config.start_y) < d.r + (blocks ? oc.spawn_clearance : 1.0)) ok = false;
           if (trail.centre.size() > 1 && trail.distance(d.x, d.y) < tc.trail_width / 2 + d.r + oc.trail_clearance) ok = false;
-          if (solid)
+          if (blocks)
             for (const auto& c : corridors)
               if (ok && c.distance(d.x, d.y) < c.width / 2 + d.r) ok = false;
         }
@@ -412,7 +415,7 @@ World World::generate(const SimConfig& config) {
     o.grass_height = float(h);
     objects.push_back(o);
   });
-  place(oc.stones, 3, true, [&](double x, double y, double r, double h, double, double, double) {
+  place(oc.stones, 3, false, [&](double x, double y, double r, double h, double, double, double) {
     SceneObject o;
     o.shape = ShapeType::kEllipsoid;
     o.label = semantic::kStone;

@@ -55,6 +55,39 @@ TEST(RiskLabels, OneAtTheMeanAndToZeroFarAway) {
   EXPECT_TRUE(std::isnan(riskLevel(NAN, c)));
 }
 
+TEST(RiskLabels, CalibrationOnDrivingUsesTheRideAndTheTilt) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> level(9.81, 0.05), ride(0.0, 0.3);
+  std::vector<double> lvl(5000), az(20000), up(20000);
+  for (auto& v : lvl) v = level(rng);
+  for (std::size_t i = 0; i < az.size(); ++i) {
+    up[i] = std::cos(0.3 * std::sin(i * 1e-3));  // slopes up to 17°
+    az[i] = 9.81 * up[i] + ride(rng);
+  }
+  const RiskCalibration c = calibrateRiskOnDriving(lvl, az, up);
+  EXPECT_NEAR(c.mu, 9.81, 0.005);
+  EXPECT_NEAR(c.sigma, 0.3, 0.006);  // the ride's spread, not the level noise, and not the slopes
+  EXPECT_EQ(c.samples, az.size());
+  // Tilt-compensated α on the ride is uniform again (KS, 1 % critical value) ...
+  std::vector<double> a = riskLevels(az, c, up);
+  std::sort(a.begin(), a.end());
+  const double n = double(a.size());
+  double d = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) d = std::max({d, (i + 1) / n - a[i], a[i] - i / n});
+  EXPECT_LT(d, 1.63 / std::sqrt(n));
+  // ... and without the tilt it is not.
+  std::vector<double> b = riskLevels(az, c);
+  std::sort(b.begin(), b.end());
+  double d_level = 0.0;
+  for (std::size_t i = 0; i < b.size(); ++i) d_level = std::max({d_level, (i + 1) / n - b[i], b[i] - i / n});
+  EXPECT_GT(d_level, 3 * 1.63 / std::sqrt(n));
+  EXPECT_THROW(calibrateRiskOnDriving(lvl, az, {1.0}), std::invalid_argument);
+  EXPECT_THROW(calibrateRiskOnDriving(lvl, {}, {}), std::invalid_argument);
+  EXPECT_THROW(riskLevels(az, c, {1.0, 1.0}), std::invalid_argument);
+  EXPECT_NEAR(riskLevel(c.mu * 0.9, c, 0.9), 1.0, 1e-12);  // the expected a_z on the slope
+  EXPECT_TRUE(std::isnan(riskLevel(9.81, c, NAN)));
+}
+
 TEST(RiskLabels, RobustCalibrationIgnoresAFewRoughMoments) {
   std::mt19937 rng(8);
   std::normal_distribution<double> smooth(9.81, 0.05), rough(9.81, 0.8);

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -12,14 +13,17 @@ namespace {
 
 // A straight 20 s drive along +x at 0.8 m/s over flat ground seen ahead by the camera, smooth except
 // for a rough stretch between x = 8 m and x = 11 m; IMU at 200 Hz, odometry at 50 Hz, clouds at 2 Hz.
-Dataset drive(DatasetBuilder& b, const std::string& name, double rough_sigma, int gap_from = -1, int gap_to = -1) {
+// `tilt` pitches the whole drive (a steady climb; a_z = 9.81·cos(tilt) + noise), `orientation`
+// says whether the IMU reports it.
+Dataset drive(DatasetBuilder& b, const std::string& name, double rough_sigma, int gap_from = -1, int gap_to = -1,
+              double tilt = 0.0, bool orientation = true) {
   b.beginTrajectory(name);
   std::mt19937 rng(5);
   std::normal_distribution<double> n(0.0, 1.0);
   const double speed = 0.8;
   for (int i = 0; i <= 20 * 50; ++i) {
     const double t = 100.0 + i * 0.02;
-    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    Eigen::Isometry3d pose(Eigen::AngleAxisd(-tilt, Eigen::Vector3d::UnitY()));
     pose.translation() = Eigen::Vector3d(speed * (t - 100.0), 0.0, 0.132);
     const double x = pose.translation().x();
     if (x > 8.0 && x < 11.0) pose.rotate(Eigen::AngleAxisd(0.1 * std::sin(20.0 * t), Eigen::Vector3d::UnitY()));  // bumps pitch
@@ -45,7 +49,9 @@ Dataset drive(DatasetBuilder& b, const std::string& name, double rough_sigma, in
     const double t = 100.0 + i * 0.005;
     const double x = speed * (t - 100.0);
     const double sigma = (x > 8.0 && x < 11.0) ? rough_sigma : 0.05;
-    b.addImu({t, 9.81 + sigma * n(rng)});
+    ImuSample s{t, 9.81 * std::cos(tilt) + sigma * n(rng)};
+    if (orientation) s.up = std::cos(tilt); else s.has_orientation = false;
+    b.addImu(s);
   }
   b.endTrajectory();
   return {};
@@ -63,7 +69,10 @@ TEST(DatasetBuilder, SamplesPatchesLabelsAndSequences) {
   ASSERT_EQ(d.patches.size(), d.size() * 700);
   ASSERT_EQ(d.velocity.size(), 2 * d.size());
   EXPECT_NEAR(d.calibration.mu, 9.81, 0.01);
-  EXPECT_NEAR(d.calibration.sigma, 0.05, 0.005);
+  // σ is the RMS over all steady driving, the rough stretch included (3.75 s of the ~19 s the
+  // steady-motion windows cover): sqrt((15.25·0.05² + 3.75·0.8²) / 19) ≈ 0.357.
+  const double sigma = d.calibration.sigma;
+  EXPECT_NEAR(sigma, std::sqrt((15.25 * 0.05 * 0.05 + 3.75 * 0.8 * 0.8) / 19.0), 0.03);
   double smooth = 0, rough = 0;
   int ns = 0, nr = 0;
   double hdif_smooth = 0, hdif_rough = 0;
@@ -80,9 +89,11 @@ TEST(DatasetBuilder, SamplesPatchesLabelsAndSequences) {
     }
     EXPECT_FLOAT_EQ(d.velocity[2 * i], 0.8f);
   }
-  // On smooth ground α is uniform, so the mean of five is about 0.5; rough ground is near 0.
-  EXPECT_NEAR(smooth / ns, 0.5, 0.05);
-  EXPECT_LT(rough / nr, 0.05);
+  // For a_z ~ N(μ, s²) the mean of α = erfc(|a_z − μ|/(σ√2)) is 1 − (2/π)·atan(s/σ).
+  auto expected = [&](double s) { return 1.0 - 2.0 / 3.14159265358979 * std::atan(s / sigma); };
+  EXPECT_NEAR(smooth / ns, expected(0.05), 0.03);  // ≈ 0.91: the ordinary ride is smooth
+  EXPECT_NEAR(rough / nr, expected(0.8), 0.05);    // ≈ 0.27
+  EXPECT_LT(rough / nr, 0.5 * smooth / ns);
   EXPECT_GT(hdif_rough / nr, 5 * hdif_smooth / ns);
   // The patch under the robot on flat ground: fully known, level.
   const std::size_t mid = d.size() / 4;
@@ -164,13 +175,12 @@ TEST(DatasetIo, RoundTripThroughSafetensors) {
 
 TEST(DatasetBuilder, FixedCalibrationLabelsLikeTheTrainingSplit) {
   DatasetConfig cfg;
-  cfg.fixed_calibration = RiskCalibration{9.81, 0.5, 0};  // a rougher robot's σ: labels move up
+  cfg.fixed_calibration = RiskCalibration{9.81, 0.05, 0};  // σ at the noise floor: labels move down
   cfg.fixed_hdif_normalization = HdifNormalization{0.0, 100.0};
   DatasetBuilder fixed(cfg), fitted;
   drive(fixed, "a", 0.8);
   drive(fitted, "a", 0.8);
   const Dataset a = fixed.finish(), b = fitted.finish();
-  EXPECT_DOUBLE_EQ(a.calibration.sigma, 0.5);
   EXPECT_DOUBLE_EQ(a.hdif_normalization.max, 100.0);
   ASSERT_EQ(a.size(), b.size());
   double ma = 0, mb = 0;
@@ -179,5 +189,75 @@ TEST(DatasetBuilder, FixedCalibrationLabelsLikeTheTrainingSplit) {
     mb += b.label[i];
     EXPECT_LT(a.hdif_cost[i], 0.1f);
   }
-  EXPECT_GT(ma / a.size(), mb / b.size() + 0.2);
+  EXPECT_DOUBLE_EQ(a.calibration.sigma, 0.05);
+  EXPECT_LT(ma / a.size(), mb / b.size() - 0.2);
+}
+
+TEST(DatasetBuilder, TiltIsCompensatedWithTheImuOrientation) {
+  // A flat drive calibrates μ; a smooth steady climb at 15° (a_z = μ·cos 15° + noise) is labelled
+  // as smooth with the IMU's orientation, while without it the slope alone reads as a constant bump.
+  const double tilt = 15.0 * 3.14159265358979 / 180.0;
+  auto build = [&](bool orientation) {
+    DatasetBuilder b;
+    drive(b, "flat", 0.05);
+    drive(b, "climb", 0.05, -1, -1, tilt, orientation);
+    return b.finish();
+  };
+  const Dataset with = build(true), without = build(false);
+  EXPECT_EQ(with.counts.imu_without_orientation, 0u);
+  EXPECT_EQ(without.counts.imu_without_orientation, 4001u);
+  auto mean_alpha = [](const Dataset& d, int traj) {
+    double sum = 0;
+    int n = 0;
+    for (std::size_t i = 0; i < d.size(); ++i)
+      if (d.trajectory[i] == traj) sum += d.label[i], ++n;
+    return n ? sum / n : -1.0;
+  };
+  EXPECT_NEAR(with.calibration.sigma, 0.05, 0.005);
+  EXPECT_NEAR(mean_alpha(with, 1), mean_alpha(with, 0), 0.05);  // the climb rides like the flat
+  EXPECT_GT(mean_alpha(with, 1), 0.4);                          // uniform α on noise: mean ≈ 0.5
+  EXPECT_LT(mean_alpha(without, 1), 0.25);                      // 0.33 m/s² off μ
+}
+
+TEST(DatasetBuilder, BalanceKeepsEveryHighCostSequenceAndTheRatio) {
+  DatasetBuilder b;
+  drive(b, "scene_a_1", 0.8);
+  drive(b, "scene_b_1", 0.8);
+  Dataset d = b.finish();
+  const std::size_t before = d.size(), sequences_before = d.sequences.size() / 5;
+  auto count = [](const Dataset& x, int traj, bool high) {
+    std::size_t n = 0;
+    for (std::size_t s = 0; s < x.sequences.size(); s += 5) {
+      const auto last = std::size_t(x.sequences[s + 4]);
+      if (x.trajectory[last] == traj && (x.label[last] < 0.5) == high) ++n;
+    }
+    return n;
+  };
+  const std::size_t high_a = count(d, 0, true), low_b = count(d, 1, false), high_b = count(d, 1, true);
+  ASSERT_GT(high_a, 5u);
+  ASSERT_GT(count(d, 0, false), 2 * high_a);  // so that the rule has something to drop
+  const auto reports = balanceDataset(d, {{"scene_a", 2.0}}, 0.5, 5, 7);
+  ASSERT_EQ(reports.size(), 1u);
+  EXPECT_EQ(reports[0].drives, 1u);
+  EXPECT_EQ(reports[0].high, high_a);
+  EXPECT_EQ(reports[0].low_kept, 2 * high_a);
+  EXPECT_EQ(count(d, 0, true), high_a);
+  EXPECT_EQ(count(d, 0, false), 2 * high_a);
+  EXPECT_EQ(count(d, 1, false), low_b);  // no rule for scene_b: untouched
+  EXPECT_EQ(count(d, 1, true), high_b);
+  EXPECT_LT(d.sequences.size() / 5, sequences_before);
+  EXPECT_EQ(d.counts.dropped_balance, before - d.size());
+  EXPECT_EQ(d.counts.samples, d.size());
+  ASSERT_EQ(d.patches.size(), d.size() * 700);
+  // Every sequence is still T consecutive samples of one drive, every sample is used.
+  std::vector<bool> used(d.size(), false);
+  for (std::size_t s = 0; s < d.sequences.size(); s += 5) {
+    for (int k = 0; k < 5; ++k) used[std::size_t(d.sequences[s + k])] = true;
+    EXPECT_EQ(d.trajectory[d.sequences[s]], d.trajectory[d.sequences[s + 4]]);
+    EXPECT_NEAR(d.time[d.sequences[s + 4]] - d.time[d.sequences[s]], 0.4f, 1e-3);
+  }
+  EXPECT_EQ(std::count(used.begin(), used.end(), false), 0);
+  EXPECT_THROW(balanceDataset(d, {{"", 2.0}}, 0.5, 5), std::invalid_argument);
+  EXPECT_THROW(balanceDataset(d, {{"a", 0.0}}, 0.5, 5), std::invalid_argument);
+  EXPECT_THROW(balanceDataset(d, {{"a", 1.0}}, 0.5, 3), std::invalid_argument);
 }

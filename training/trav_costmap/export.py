@@ -1,7 +1,7 @@
 """Writes a CostNet to the safetensors weights file read by the C++ engine (and reads it back)."""
 from __future__ import annotations
 
-from typing import Dict
+from typing import Dict, Optional
 
 import numpy as np
 import torch
@@ -22,12 +22,14 @@ def state_dict_for_export(model: CostNet) -> Dict[str, torch.Tensor]:
     return out
 
 
-def export(model: CostNet, path: str, dtype: str = "F32") -> None:
-    """Writes `model` with its config in __metadata__; dtype F32 or F16 (floats only)."""
+def export(model: CostNet, path: str, dtype: str = "F32", extra_meta: Optional[Dict[str, str]] = None) -> None:
+    """Writes `model` with its config in __metadata__ (plus `extra_meta`, e.g. the IMU calibration of
+    the training data); dtype F32 or F16 (floats only)."""
     np_dtype = {"F32": np.float32, "F16": np.float16}[dtype]
     tensors = {k: v.detach().cpu().numpy().astype(np_dtype) for k, v in state_dict_for_export(model).items()}
     meta = {"architecture": ARCHITECTURE, "format_version": str(FORMAT_VERSION),
             "config": model.config.to_json()}
+    meta.update(extra_meta or {})
     safetensors_io.save(path, tensors, meta)
 
 

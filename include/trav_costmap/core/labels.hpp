@@ -1,9 +1,13 @@
 // Traversability labels from the IMU (DESIGN.md 2.1, paper "Traversability Labels Generation").
 //
-// Ours (risk-aware): the body-z specific force a_z is N(μ, σ²) on steady motion. Each sample's
-// |a_z − μ| / σ is taken as a value at risk of the half-normal distribution, and its risk level
-//   α = P[Z > z] = erfc(|a_z − μ| / (σ √2))  ∈ (0, 1],  1 = smooth (lowest cost), → 0 = rough,
+// Ours (risk-aware): the body-z specific force a_z is N(μ·u, σ²) on steady motion, u the up
+// component of the body z axis (cos of the tilt; the IMU's orientation gives it, 1 when level or
+// unknown). Each sample's |a_z − μ·u| / σ is taken as a value at risk of the half-normal
+// distribution, and its risk level
+//   α = P[Z > z] = erfc(|a_z − μ·u| / (σ √2))  ∈ (0, 1],  1 = smooth (lowest cost), → 0 = rough,
 // is the label. A trajectory sample's label is the mean α of five consecutive IMU samples there.
+// The tilt term keeps a steady climb from reading as a bump (a 15° slope alone shifts a_z by
+// 0.33 m/s²): the label is about roughness and bumpiness, slope is in the geometric features.
 //
 // HDIF baseline: the 1–30 Hz band power of a_z over a 1 s window (Welch's method), min–max
 // normalised over the data set and clipped to [0, 1]; that is HDIF's cost, its traversability 1 − cost.
@@ -58,11 +62,23 @@ RiskCalibration calibrateRisk(const std::vector<double>& a_z_steady);
 /// @throw std::invalid_argument for fewer than 2 finite samples or σ = 0.
 RiskCalibration calibrateRiskRobust(const std::vector<double>& a_z_steady);
 
-/// α = erfc(|a_z − μ| / (σ √2)). Non-finite a_z gives NaN.
-double riskLevel(double a_z, const RiskCalibration& calibration);
+/// The calibration the data set tool uses (see launch_docs/labels.md): μ is the median a_z on level
+/// steady motion (`a_z_level`), σ the root mean square of the tilt-compensated residual
+/// a_z − μ·u over all steady driving, terrain included (`a_z_driving`, `up_driving`). The scale
+/// against which a moment counts as risky is then the robot's ordinary ride, not the IMU's noise
+/// floor: with σ at the noise floor every bump of the terrain saturates α at 0.
+/// @throw std::invalid_argument for fewer than 2 finite samples in either set, sizes that differ,
+/// or σ = 0.
+RiskCalibration calibrateRiskOnDriving(const std::vector<double>& a_z_level, const std::vector<double>& a_z_driving,
+                                       const std::vector<double>& up_driving);
 
-/// Risk levels of a sequence of samples.
-std::vector<double> riskLevels(const std::vector<double>& a_z, const RiskCalibration& calibration);
+/// α = erfc(|a_z − μ·up| / (σ √2)); `up` = cos of the tilt (1: level). Non-finite a_z gives NaN.
+double riskLevel(double a_z, const RiskCalibration& calibration, double up = 1.0);
+
+/// Risk levels of a sequence of samples (`up` empty: level; otherwise one per sample).
+/// @throw std::invalid_argument when `up` is neither empty nor as long as `a_z`.
+std::vector<double> riskLevels(const std::vector<double>& a_z, const RiskCalibration& calibration,
+                               const std::vector<double>& up = {});
 
 /// The label at time t: the mean α of `count` consecutive IMU samples centred on the sample nearest
 /// to t (shifted inwards at the ends of the recording; NaN samples are skipped). `imu_t` sorted.

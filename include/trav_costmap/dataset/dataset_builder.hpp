@@ -5,10 +5,11 @@
 // is cut from the global map and turned into the network's channels exactly as the costmap predictor
 // does (grid features over a window with a margin, so border cells have full normal windows, then
 // the centre patch); the sample carries (v, ω) and both labels:
-//  - ours: the mean risk level α of the five IMU samples nearest the sample's time, with μ and σ of
-//    a_z calibrated on the steady-motion samples (SteadyMotionCriteria: straight, constant speed,
-//    level, judged from odometry) of every drive together, by median and MAD so that a rough stretch
-//    the odometry took for steady motion cannot inflate σ;
+//  - ours: the mean risk level α of the five IMU samples nearest the sample's time, tilt-compensated
+//    with the IMU's orientation; μ is the median a_z on level steady motion (SteadyMotionCriteria:
+//    straight, constant speed, level, judged from odometry) and σ the RMS of the tilt-compensated
+//    residual over all steady driving (the same criteria without the level one), every drive
+//    together (calibrateRiskOnDriving; launch_docs/labels.md says why);
 //  - HDIF: the 1–30 Hz band power of a_z over the 1 s window centred on the sample, min–max
 //    normalised over the data set.
 // Sequences: for every sample with T − 1 predecessors in the same drive, the indices of those T
@@ -59,8 +60,10 @@ struct OdometrySample {
 };
 
 struct ImuSample {
-  double t;    ///< [s]
-  double a_z;  ///< specific force along body z [m/s²]
+  double t;         ///< [s]
+  double a_z;       ///< specific force along body z [m/s²]
+  double up = 1.0;  ///< up component of the body z axis (cos of the tilt) from the IMU's orientation; 1 if unknown
+  bool has_orientation = true;  ///< false: the IMU gave no orientation, `up` is the level default
 };
 
 /// Why samples were not used, for the summary (nothing is dropped without a count).
@@ -71,7 +74,10 @@ struct DatasetCounts {
   std::size_t dropped_no_hdif = 0;           ///< not a full 1 s of IMU around it
   std::size_t dropped_sparse_patch = 0;      ///< too few known cells under the robot
   std::size_t out_of_order = 0;              ///< odometry or IMU samples older than their predecessor (skipped)
-  std::size_t steady_imu = 0;                ///< IMU samples used to calibrate μ, σ
+  std::size_t steady_imu = 0;                ///< IMU samples on level steady motion (μ)
+  std::size_t driving_imu = 0;               ///< IMU samples of steady driving, any tilt (σ)
+  std::size_t imu_without_orientation = 0;   ///< labelled as if level (no tilt compensation)
+  std::size_t dropped_balance = 0;           ///< samples no kept sequence uses after balancing
 };
 
 /// The data set, in memory; `writeDataset` (dataset_io.hpp) stores it.
@@ -91,6 +97,29 @@ struct Dataset {
   DatasetCounts counts;
   std::size_t size() const { return label.size(); }
 };
+
+/// Per-scene balance of the data set (the paper's "ratio of low to high cost frames"): for the
+/// drives whose name contains `pattern`, every high-cost sequence is kept and a seeded random subset
+/// of the low-cost ones, so that low:high ≤ `low_per_high`. A sequence's cost is that of its last
+/// sample (the one the network predicts); high cost = label below `high_below`.
+struct BalanceRule {
+  std::string pattern;
+  double low_per_high = 1.0;
+};
+
+/// What balancing did to one rule's drives.
+struct BalanceReport {
+  std::string pattern;
+  std::size_t drives = 0, high = 0, low_before = 0, low_kept = 0;
+};
+
+/// Applies the rules (the first matching rule wins; drives no rule matches are left as they are) and
+/// drops the samples no kept sequence uses (counted in counts.dropped_balance). `sequence_length` is
+/// the T the sequences were built with. Deterministic for a seed.
+/// @throw std::invalid_argument for an empty pattern, a ratio that is not > 0, or a T that does not
+/// match the sequences.
+std::vector<BalanceReport> balanceDataset(Dataset& data, const std::vector<BalanceRule>& rules, double high_below,
+                                          int sequence_length, std::uint64_t seed = 1);
 
 class DatasetBuilder {
  public:

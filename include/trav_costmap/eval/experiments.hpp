@@ -1,0 +1,125 @@
+// The paper's experiments in the simulator (launch_docs/evaluation.md): costmap quality along
+// driven routes, and navigation trials with a planner over each method's real-time costmap.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "trav_costmap/core/labels.hpp"
+#include "trav_costmap/costmap/methods.hpp"
+#include "trav_costmap/eval/metrics.hpp"
+#include "trav_costmap/eval/world_costmap.hpp"
+#include "trav_costmap/sim/sim_config.hpp"
+#include "trav_costmap/sim/world.hpp"
+
+namespace trav_costmap::eval {
+
+/// A method under evaluation: a display name and how to build it.
+struct EvalMethod {
+  std::string name;
+  MethodConfig config;
+};
+
+/// "ours" (CostNet with <weights_dir>/costnet.safetensors and the impassable-class rule), "tns"
+/// (the non-learned baseline), "hdif" (CostNet trained on HDIF's band-power labels,
+/// <weights_dir>/costnet_hdif.safetensors, without LSTM and without the semantic rule: HDIF as
+/// published learns from the IMU alone). @throw std::invalid_argument for another name.
+EvalMethod makeEvalMethod(const std::string& name, const std::string& weights_dir, int threads = 2);
+
+/// The camera the experiments use (320 × 240 at `rate`, the training data's resolution).
+void configureEvalCamera(sim::SimConfig& config, double rate);
+
+/// World-aligned grid of the ground truth's geometry.
+WorldGrid worldGridOf(const sim::GroundTruthGrid& gt);
+
+/// Ground truth as 0/1 per cell (the metrics' input).
+std::vector<std::uint8_t> groundTruthLabels(const sim::GroundTruthGrid& gt);
+
+using Progress = std::function<void(double fraction, const std::string& what)>;
+
+// --- Costmap evaluation ------------------------------------------------------------------------------
+
+struct CostmapDriveConfig {
+  double duration = 60.0;     ///< simulated seconds per route at most
+  double frame_rate = 5.0;    ///< camera frames (one prediction per method each) [Hz]
+  double snapshot_time = 15.0;///< when the side-by-side pictures are taken [s]
+};
+
+struct CostmapDriveResult {
+  std::vector<std::string> methods;
+  std::vector<FusedCostmap> fused;   ///< per method
+  std::vector<cv::Mat> snapshots;    ///< per method: the local costmap picture at snapshot_time
+  cv::Mat camera;                    ///< the RGB frame at snapshot_time
+  std::vector<Eigen::Vector2d> trajectory;
+  std::size_t frames = 0;
+  std::vector<double> update_ms;     ///< per method, mean per frame
+};
+
+/// Drives `route` of the scene by pure pursuit; every frame, each method predicts a local costmap
+/// from the same levelled cloud and velocity, and the predictions are fused (mean) in the world.
+CostmapDriveResult runCostmapDrive(const sim::SimConfig& config, const std::string& route,
+                                   std::vector<EvalMethod>& methods, const CostmapDriveConfig& drive,
+                                   const Progress& progress = {});
+
+// --- Navigation ----------------------------------------------------------------------------------------
+
+struct Trial {
+  Eigen::Vector2d start, goal;
+  double yaw = 0.0;  ///< start heading: towards the goal
+};
+
+struct TrialSelection {
+  int count = 8;
+  double min_distance = 12.0, max_distance = 18.0;  ///< start–goal [m]
+  double clearance = 1.5;       ///< no solid obstacle this close to start or goal [m]
+  double margin = 6.0;          ///< keep start and goal this far off the map's edge [m]
+  double blocked_within = 0.6;  ///< the straight line is "blocked" passing this close to a solid [m]
+  double rough_share = 0.15;    ///< ... or "rough" with this share of it on stones or high grass
+};
+
+/// `count` trials fixed by `seed`: start and goal clear of obstacles, the straight line between them
+/// blocked or rough, and a collision-free path on the ground truth. @throw std::runtime_error when
+/// not enough are found (the message says how many).
+std::vector<Trial> makeTrials(const sim::World& world, const sim::GroundTruthGrid& gt, std::uint64_t seed,
+                              const TrialSelection& selection = {}, const PlannerConfig& planner = {});
+
+struct NavigationConfig {
+  double speed = 0.8;           ///< preset speed, the same for every method [m/s]
+  double goal_tolerance = 0.5;  ///< success radius [m]
+  double frame_rate = 5.0;      ///< costmap updates [Hz]
+  double replan_period = 0.5;   ///< [s]
+  double lookahead = 1.0;       ///< path follower (pure pursuit) [m]
+  double timeout_min = 60.0;    ///< [s]
+  double timeout_per_metre = 4.0;  ///< timeout = max(min, per_metre · straight distance / speed) [s]
+  PlannerConfig planner;
+};
+
+struct TrialResult {
+  std::string method;
+  bool success = false;
+  std::string outcome;        ///< goal, collision, rollover, stuck, left_map, timeout
+  double time = 0.0;          ///< [s] simulated
+  double length = 0.0;        ///< driven [m]
+  double straight = 0.0;      ///< start–goal [m]
+  double stability = 0.0;     ///< mean α over the trial's IMU samples (tilt-compensated)
+  std::size_t imu_samples = 0, replans = 0, frames = 0;
+  double update_ms = 0.0;     ///< mean costmap update wall time
+  std::vector<Eigen::Vector2d> trajectory;
+};
+
+/// One trial: the simulated Husky drives from start to goal at the preset speed, following an A*
+/// path over the method's costmap of the latest frames (each world cell holds the latest
+/// prediction that saw it), re-planned every replan_period.
+TrialResult runTrial(const sim::SimConfig& config, const Trial& trial, EvalMethod& method,
+                     const NavigationConfig& nav, const RiskCalibration& calibration);
+/// The same in a given world (tests build their own).
+TrialResult runTrial(const sim::SimConfig& config, const sim::World& world, const Trial& trial, EvalMethod& method,
+                     const NavigationConfig& nav, const RiskCalibration& calibration);
+
+}  // namespace trav_costmap::eval

@@ -1,0 +1,8 @@
+# trav_costmap::eval — the paper's experiments in the simulator (ROS-free): costmap metrics against
+# ground truth, world-frame fusion, a grid planner, navigation trials and the figures.
+trav_add_part(eval
+  metrics.cpp
+  world_costmap.cpp
+  experiments.cpp
+  figures.cpp)
+target_link_libraries(trav_costmap_eval PUBLIC trav_costmap_costmap trav_costmap_sim)

@@ -1,0 +1,315 @@
+#include "trav_costmap/eval/experiments.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <optional>
+#include <random>
+#include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
+
+#include "trav_costmap/core/pose.hpp"
+#include "trav_costmap/core/semantic_classes.hpp"
+#include "trav_costmap/costmap/pipeline.hpp"
+#include "trav_costmap/sim/route.hpp"
+#include "trav_costmap/sim/simulator.hpp"
+
+namespace trav_costmap::eval {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+// Collects what the experiments need from the simulator's streams.
+class Recorder : public sim::SensorSink {
+ public:
+  void onImu(const sim::ImuSample& s) override {
+    a_z.push_back(s.linear_acceleration.z());
+    up.push_back(s.orientation.toRotationMatrix()(2, 2));
+  }
+  void onCamera(const sim::CameraFrame& f) override {
+    frame = f;
+    fresh = true;
+  }
+  std::vector<double> a_z, up;
+  sim::CameraFrame frame;
+  bool fresh = false;
+};
+
+// The cloud of a frame in the robot's levelled frame (the grid's frame), and the robot's velocity.
+SemanticCloud levelledCloud(const sim::CameraFrame& f) {
+  const Eigen::Matrix3f level = (levelledPose(f.world_T_base).inverse() * f.world_T_base).linear().cast<float>();
+  SemanticCloud cloud = f.cloud;
+  for (auto& p : cloud) p.getVector3fMap() = level * p.getVector3fMap();
+  return cloud;
+}
+
+Velocity velocityOf(const sim::VehicleState& s) {
+  return {std::hypot(s.linear_velocity_body.x(), s.linear_velocity_body.y()), s.angular_velocity_body.z()};
+}
+
+cv::Mat cameraImage(const sim::CameraFrame& f) {
+  cv::Mat rgb(f.height, f.width, CV_8UC3, const_cast<std::uint8_t*>(f.rgb.data()));
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  return bgr;
+}
+
+const char* outcomeOf(sim::EventType t) {
+  switch (t) {
+    case sim::EventType::kCollision: return "collision";
+    case sim::EventType::kRollover: return "rollover";
+    case sim::EventType::kStuck: return "stuck";
+    case sim::EventType::kLeftMap: return "left_map";
+  }
+  return "event";
+}
+
+}  // namespace
+
+EvalMethod makeEvalMethod(const std::string& name, const std::string& weights_dir, int threads) {
+  EvalMethod m;
+  m.name = name;
+  m.config.num_threads = threads;
+  if (name == "tns") {
+    m.config.method = "tns";
+  } else if (name == "ours") {
+    m.config.method = "network";
+    m.config.weights_path = weights_dir + "/costnet.safetensors";
+  } else if (name == "hdif") {
+    m.config.method = "network";
+    m.config.weights_path = weights_dir + "/costnet_hdif.safetensors";
+    m.config.lethal_classes = ClassMask{};
+  } else {
+    throw std::invalid_argument("unknown evaluation method '" + name + "' (expected ours, tns or hdif)");
+  }
+  return m;
+}
+
+void configureEvalCamera(sim::SimConfig& config, double rate) {
+  if (!(rate > 0)) throw std::invalid_argument("camera rate must be > 0");
+  config.camera.enabled = true;
+  config.camera.width = 320;
+  config.camera.height = 240;
+  config.camera.rate = rate;
+}
+
+WorldGrid worldGridOf(const sim::GroundTruthGrid& gt) { return {gt.cols, gt.rows, gt.resolution, gt.x0, gt.y0}; }
+
+std::vector<std::uint8_t> groundTruthLabels(const sim::GroundTruthGrid& gt) { return gt.traversable; }
+
+CostmapDriveResult runCostmapDrive(const sim::SimConfig& config, const std::string& route_name,
+                                   std::vector<EvalMethod>& methods, const CostmapDriveConfig& drive,
+                                   const Progress& progress) {
+  sim::SimConfig c = config;
+  configureEvalCamera(c, drive.frame_rate);
+  sim::Simulator simulator(c);
+  const auto it = c.routes.find(route_name);
+  if (it == c.routes.end()) throw std::invalid_argument("scene '" + c.preset + "' has no route '" + route_name + "'");
+  const auto wps = sim::routeWaypoints(it->second, simulator.world(), {c.start_x, c.start_y});
+  if (wps.size() >= 2)
+    simulator.resetPose(wps[0].x(), wps[0].y(), std::atan2(wps[1].y() - wps[0].y(), wps[1].x() - wps[0].x()));
+  sim::PurePursuit pp(wps, it->second.speed, it->second.lookahead);
+  Recorder rec;
+  simulator.setSink(&rec);
+
+  const WorldGrid wg = worldGridOf(sim::groundTruthGrid(simulator.world()));
+  CostmapDriveResult out;
+  std::vector<std::unique_ptr<CostmapPipeline>> pipelines;
+  for (const EvalMethod& m : methods) {
+    out.methods.push_back(m.name);
+    out.fused.emplace_back(wg);
+    pipelines.push_back(std::make_unique<CostmapPipeline>(PipelineConfig{}, makeMethod(m.config)));
+  }
+  out.update_ms.assign(methods.size(), 0.0);
+  double next_report = 0.0, next_sample = 0.0;
+  while (simulator.time() < drive.duration && !pp.done()) {
+    const sim::VehicleState s = simulator.state();
+    const auto [v, w] = pp.command(s.pose.translation().head<2>(), s.yaw);
+    simulator.setCommand(v, w);
+    simulator.step();
+    if (simulator.time() >= next_sample) {
+      out.trajectory.push_back(simulator.state().pose.translation().head<2>());
+      next_sample += 0.1;
+    }
+    if (!rec.fresh) continue;
+    rec.fresh = false;
+    const SemanticCloud cloud = levelledCloud(rec.frame);
+    const Velocity vel = velocityOf(simulator.state());
+    const Eigen::Isometry3d level = levelledPose(rec.frame.world_T_base);
+    const bool snap = out.snapshots.empty() && simulator.time() >= drive.snapshot_time;
+    for (std::size_t k = 0; k < pipelines.size(); ++k) {
+      const auto t0 = Clock::now();
+      const TraversabilityGrid& g = pipelines[k]->update(cloud, vel);
+      out.update_ms[k] += msSince(t0);
+      out.fused[k].add(g, level);
+      if (snap) {
+        CostmapImageConfig ic;
+        ic.pixels_per_cell = 3;
+        ic.title = methods[k].name;
+        out.snapshots.push_back(renderTraversability(g, ic));
+      }
+    }
+    if (snap) out.camera = cameraImage(rec.frame);
+    ++out.frames;
+    if (progress && simulator.time() >= next_report) {
+      progress(simulator.time() / drive.duration, "route " + route_name);
+      next_report += 1.0;
+    }
+  }
+  for (double& ms : out.update_ms) ms /= double(std::max<std::size_t>(1, out.frames));
+  return out;
+}
+
+std::vector<Trial> makeTrials(const sim::World& world, const sim::GroundTruthGrid& gt, std::uint64_t seed,
+                              const TrialSelection& sel, const PlannerConfig& planner_config) {
+  if (sel.count < 0 || !(sel.min_distance > 0) || !(sel.max_distance >= sel.min_distance))
+    throw std::invalid_argument("makeTrials: need count ≥ 0 and 0 < min_distance ≤ max_distance");
+  const WorldGrid wg = worldGridOf(gt);
+  // Distance of every cell to the nearest solid obstacle [m].
+  cv::Mat free(gt.rows, gt.cols, CV_8U);
+  for (int r = 0; r < gt.rows; ++r)
+    for (int c = 0; c < gt.cols; ++c) free.at<std::uint8_t>(r, c) = gt.traversable[std::size_t(r) * gt.cols + c] ? 255 : 0;
+  cv::Mat dist;
+  cv::distanceTransform(free, dist, cv::DIST_L2, 5);
+  auto clearance = [&](const Eigen::Vector2d& p) {
+    int c, r;
+    if (!wg.cellOf(p.x(), p.y(), c, r)) return 0.0;
+    return double(dist.at<float>(r, c)) * gt.resolution;
+  };
+  auto label = [&](const Eigen::Vector2d& p) {
+    int c, r;
+    return wg.cellOf(p.x(), p.y(), c, r) ? gt.label[std::size_t(r) * gt.cols + c] : std::uint8_t(0);
+  };
+  GridPlanner planner(wg, planner_config);
+  std::vector<float> t(gt.traversable.begin(), gt.traversable.end());
+  std::vector<std::uint8_t> lethal(gt.traversable.size());
+  for (std::size_t k = 0; k < lethal.size(); ++k) lethal[k] = !gt.traversable[k];
+  planner.setMap(t, lethal);
+
+  std::mt19937_64 rng(seed * 7919 + 17);
+  std::uniform_real_distribution<double> ux(gt.x0 + sel.margin, gt.x0 + gt.cols * gt.resolution - sel.margin);
+  std::uniform_real_distribution<double> uy(gt.y0 + sel.margin, gt.y0 + gt.rows * gt.resolution - sel.margin);
+  std::uniform_real_distribution<double> ua(-M_PI, M_PI), ud(sel.min_distance, sel.max_distance);
+  std::vector<Trial> trials;
+  for (int attempt = 0; attempt < 20000 && int(trials.size()) < sel.count; ++attempt) {
+    const Eigen::Vector2d s(ux(rng), uy(rng));
+    const double a = ua(rng), d = ud(rng);
+    const Eigen::Vector2d g = s + d * Eigen::Vector2d(std::cos(a), std::sin(a));
+    if (g.x() < gt.x0 + sel.margin || g.y() < gt.y0 + sel.margin ||
+        g.x() > gt.x0 + gt.cols * gt.resolution - sel.margin || g.y() > gt.y0 + gt.rows * gt.resolution - sel.margin)
+      continue;
+    if (clearance(s) < sel.clearance || clearance(g) < sel.clearance) continue;
+    bool far_from_others = true;
+    for (const Trial& o : trials)
+      if ((o.start - s).norm() < 3.0 && (o.goal - g).norm() < 3.0) far_from_others = false;
+    if (!far_from_others) continue;
+    double min_clear = 1e9;
+    int rough = 0, n = 0;
+    for (double u = 0; u <= d; u += 0.05, ++n) {
+      const Eigen::Vector2d p = s + (u / d) * (g - s);
+      min_clear = std::min(min_clear, clearance(p));
+      const std::uint8_t l = label(p);
+      rough += (l == semantic::kStone || l == semantic::kHighGrass);
+    }
+    const bool blocked = min_clear < sel.blocked_within;
+    const bool is_rough = n > 0 && double(rough) / n >= sel.rough_share;
+    if (!blocked && !is_rough) continue;
+    if (planner.plan(s, g).empty()) continue;
+    trials.push_back({s, g, a});
+  }
+  if (int(trials.size()) < sel.count) {
+    throw std::runtime_error("makeTrials: found only " + std::to_string(trials.size()) + " of " +
+                             std::to_string(sel.count) + " trials (seed " + std::to_string(seed) + ")");
+  }
+  return trials;
+}
+
+TrialResult runTrial(const sim::SimConfig& config, const Trial& trial, EvalMethod& method,
+                     const NavigationConfig& nav, const RiskCalibration& calibration) {
+  return runTrial(config, sim::World::generate(config), trial, method, nav, calibration);
+}
+
+TrialResult runTrial(const sim::SimConfig& config, const sim::World& world, const Trial& trial, EvalMethod& method,
+                     const NavigationConfig& nav, const RiskCalibration& calibration) {
+  sim::SimConfig c = config;
+  configureEvalCamera(c, nav.frame_rate);
+  sim::Simulator simulator(c, world);
+  simulator.resetPose(trial.start.x(), trial.start.y(), trial.yaw);
+  Recorder rec;
+  simulator.setSink(&rec);
+  const WorldGrid wg = worldGridOf(sim::groundTruthGrid(simulator.world()));
+  CostmapPipeline pipeline(PipelineConfig{}, makeMethod(method.config));
+  FusedCostmap fused(wg);
+  GridPlanner planner(wg, nav.planner);
+
+  TrialResult r;
+  r.method = method.name;
+  r.straight = (trial.goal - trial.start).norm();
+  const double timeout = std::max(nav.timeout_min, nav.timeout_per_metre * r.straight / nav.speed);
+  std::optional<sim::PurePursuit> follower;
+  double next_replan = 0.0, next_sample = 0.0, update_ms = 0.0;
+  Eigen::Vector2d last = simulator.state().pose.translation().head<2>();
+  r.trajectory.push_back(last);
+  while (true) {
+    const sim::VehicleState s = simulator.state();
+    const Eigen::Vector2d pos = s.pose.translation().head<2>();
+    if ((pos - trial.goal).norm() < nav.goal_tolerance) {
+      r.success = true;
+      r.outcome = "goal";
+      break;
+    }
+    if (!simulator.events().empty()) {
+      r.outcome = outcomeOf(simulator.events().front().type);
+      break;
+    }
+    if (simulator.time() > timeout) {
+      r.outcome = "timeout";
+      break;
+    }
+    if (rec.fresh) {
+      rec.fresh = false;
+      const auto t0 = Clock::now();
+      const TraversabilityGrid& g = pipeline.update(levelledCloud(rec.frame), velocityOf(s));
+      update_ms += msSince(t0);
+      fused.add(g, levelledPose(rec.frame.world_T_base));
+      ++r.frames;
+    }
+    if (simulator.time() >= next_replan) {
+      planner.setMap(fused.latest(), fused.latestLethal());
+      auto path = planner.plan(pos, trial.goal);
+      if (!path.empty()) follower.emplace(std::move(path), nav.speed, nav.lookahead);
+      ++r.replans;
+      next_replan += nav.replan_period;
+    }
+    double v = 0.0, w = 0.5;  // no path yet: turn in place and look for one
+    if (follower) std::tie(v, w) = follower->command(pos, s.yaw);
+    simulator.setCommand(v, w);
+    simulator.step();
+    if (simulator.time() >= next_sample) {
+      const Eigen::Vector2d p = simulator.state().pose.translation().head<2>();
+      r.length += (p - last).norm();
+      last = p;
+      r.trajectory.push_back(p);
+      next_sample += 0.1;
+    }
+  }
+  const Eigen::Vector2d p = simulator.state().pose.translation().head<2>();
+  r.length += (p - last).norm();
+  r.trajectory.push_back(p);
+  r.time = simulator.time();
+  double sum = 0.0;
+  for (std::size_t i = 0; i < rec.a_z.size(); ++i) {
+    const double a = riskLevel(rec.a_z[i], calibration, rec.up[i]);
+    if (std::isfinite(a)) {
+      sum += a;
+      ++r.imu_samples;
+    }
+  }
+  r.stability = r.imu_samples ? sum / double(r.imu_samples) : 0.0;
+  r.update_ms = r.frames ? update_ms / double(r.frames) : 0.0;
+  return r;
+}
+
+}  // namespace trav_costmap::eval

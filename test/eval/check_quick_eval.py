@@ -1,0 +1,77 @@
+#!/usr/bin/env python3
+"""Runs `trav_eval --quick` into a scratch folder and checks its outputs: every table, figure and the
+README exist, the PNGs are real pictures, and every metric in results.json is finite and in range.
+Usage: check_quick_eval.py TRAV_EVAL OUT_DIR"""
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+
+
+def fail(msg):
+    print(f"check_quick_eval: FAIL: {msg}")
+    sys.exit(1)
+
+
+def main():
+    if len(sys.argv) != 3:
+        print(__doc__)
+        return 2
+    tool, out = sys.argv[1], sys.argv[2]
+    shutil.rmtree(out, ignore_errors=True)
+    proc = subprocess.run([tool, "--quick", "--out", out], capture_output=True, text=True)
+    if proc.returncode != 0:
+        fail(f"trav_eval exited {proc.returncode}: {proc.stderr[-2000:]}")
+    for scene in ("forest", "hill"):
+        for name in (f"roc_{scene}.png", f"costmaps_{scene}.png", f"trajectories_{scene}.png"):
+            path = os.path.join(out, name)
+            if not os.path.isfile(path):
+                fail(f"missing {name}")
+            with open(path, "rb") as f:
+                if f.read(8) != b"\x89PNG\r\n\x1a\n":
+                    fail(f"{name} is not a PNG")
+            if os.path.getsize(path) < 2000:
+                fail(f"{name} is suspiciously small")
+    for name in ("table1.md", "table2.md", "results.json", "README.md"):
+        if not os.path.isfile(os.path.join(out, name)):
+            fail(f"missing {name}")
+    res = json.load(open(os.path.join(out, "results.json")))
+    rows = res.get("costmap", [])
+    if len(rows) != 6:
+        fail(f"expected 6 costmap rows (2 scenes x 3 methods), got {len(rows)}")
+    for r in rows:
+        for k in ("trav_accuracy", "all_accuracy", "auc", "mse"):
+            v = r[k]
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and 0.0 <= v <= 1.0):
+                fail(f"costmap {r['scene']}/{r['method']}: {k} = {v!r} not in [0, 1]")
+        if r["cells"] < 1000:
+            fail(f"costmap {r['scene']}/{r['method']}: only {r['cells']} cells observed")
+    nav = res.get("navigation", [])
+    if len(nav) != 6:
+        fail(f"expected 6 navigation rows, got {len(nav)}")
+    for r in nav:
+        if r["trials"] != 2 or not 0.0 <= r["success_rate"] <= 1.0:
+            fail(f"navigation {r['scene']}/{r['method']}: {r['trials']} trials, success rate {r['success_rate']}")
+        s = r["stability"]
+        if s is None or not (math.isfinite(s) and 0.0 < s <= 1.0):
+            fail(f"navigation {r['scene']}/{r['method']}: stability {s!r} not in (0, 1]")
+        for k in ("norm_length", "rel_time"):
+            v = r[k]
+            if v is not None and not (math.isfinite(v) and v > 0.0):
+                fail(f"navigation {r['scene']}/{r['method']}: {k} = {v!r}")
+        if r["norm_length"] is not None and r["norm_length"] < 0.9:
+            fail(f"navigation {r['scene']}/{r['method']}: trajectory shorter than the straight line ({r['norm_length']})")
+    trials = res.get("trials", [])
+    if len(trials) != 12:
+        fail(f"expected 12 trials, got {len(trials)}")
+    for t in trials:
+        if t["success"] != (t["outcome"] == "goal"):
+            fail(f"trial {t}: success and outcome disagree")
+    print(f"check_quick_eval: ok ({res['minutes']:.1f} min)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,84 @@
+// The whole system end to end: simulator → camera cloud → grid → method (the shipped weights, or
+// TNS) → costmap → A* planner → path follower drives the Husky around a rock field to its goal.
+#include <gtest/gtest.h>
+
+#include "trav_costmap/core/semantic_classes.hpp"
+#include "trav_costmap/eval/experiments.hpp"
+#include "trav_costmap/sim/simulator.hpp"
+
+using namespace trav_costmap;
+using namespace trav_costmap::eval;
+
+namespace {
+
+// Flat ground with a field of rocks across the straight line from (−7, 0) to (7, 0): rocks 0.5 m in
+// radius every 1.2 m from y = −3.6 to y = +3.6 (gaps of 0.2 m, narrower than the robot) in two
+// staggered rows, so the only ways through lie around the field's ends.
+sim::World rockField() {
+  std::vector<sim::SceneObject> rocks;
+  for (int row = 0; row < 2; ++row) {
+    for (int k = 0; k < 7; ++k) {
+      sim::SceneObject o;
+      o.shape = sim::ShapeType::kEllipsoid;
+      o.label = semantic::kRock;
+      o.center = Eigen::Vector3f(row * 0.9f, -3.6f + 1.2f * k + 0.6f * row, 0.0f);
+      o.size = Eigen::Vector3f(0.5f, 0.5f, 0.6f);
+      rocks.push_back(o);
+    }
+  }
+  return sim::makeFlatWorld(30.0, 0.0, rocks);
+}
+
+TrialResult drive(const std::string& method_name) {
+  const sim::SimConfig config = sim::loadSimConfig("forest", 3);
+  EvalMethod method = makeEvalMethod(method_name, TRAV_SOURCE_DIR "/weights", 2);
+  NavigationConfig nav;
+  nav.timeout_min = 60.0;
+  const Trial trial{{-7.0, 0.0}, {7.0, 0.0}, 0.0};
+  return runTrial(config, rockField(), trial, method, nav, RiskCalibration{9.81, 0.26, 0});
+}
+
+void expectArrivedAroundTheField(const TrialResult& r) {
+  EXPECT_TRUE(r.success) << r.method << ": " << r.outcome << " after " << r.time << " s";
+  EXPECT_EQ(r.outcome, "goal");
+  // Around, not through: the field spans |y| ≤ 4.1 m, so the path must leave the straight line.
+  double max_abs_y = 0.0;
+  for (const auto& p : r.trajectory) max_abs_y = std::max(max_abs_y, std::abs(p.y()));
+  EXPECT_GT(max_abs_y, 4.1) << r.method;
+  EXPECT_GT(r.length, 14.0);
+  EXPECT_LT(r.length, 25.0);
+  EXPECT_GT(r.frames, 10u);
+  EXPECT_GT(r.stability, 0.0);
+  EXPECT_LE(r.stability, 1.0);
+}
+
+}  // namespace
+
+TEST(Navigation, OursDrivesAroundARockFieldWithoutCollision) { expectArrivedAroundTheField(drive("ours")); }
+
+TEST(Navigation, TnsDrivesAroundARockFieldWithoutCollision) { expectArrivedAroundTheField(drive("tns")); }
+
+TEST(Navigation, TrialsAreClearBlockedAndReproducible) {
+  const sim::SimConfig config = sim::loadSimConfig("forest", 100);
+  const sim::World world = sim::World::generate(config);
+  const auto gt = sim::groundTruthGrid(world);
+  TrialSelection sel;
+  sel.count = 4;
+  const auto a = makeTrials(world, gt, 100, sel), b = makeTrials(world, gt, 100, sel);
+  ASSERT_EQ(a.size(), 4u);
+  const WorldGrid g = worldGridOf(gt);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].start, b[i].start);
+    EXPECT_EQ(a[i].goal, b[i].goal);
+    const double d = (a[i].goal - a[i].start).norm();
+    EXPECT_GE(d, sel.min_distance);
+    EXPECT_LE(d, sel.max_distance);
+    int c, r;
+    ASSERT_TRUE(g.cellOf(a[i].start.x(), a[i].start.y(), c, r));
+    EXPECT_EQ(gt.traversable[std::size_t(r) * gt.cols + c], 1);
+  }
+  EXPECT_NE(makeTrials(world, gt, 101, sel)[0].start, a[0].start);
+  sel.count = 1;
+  sel.min_distance = sel.max_distance = 100.0;  // longer than the 60 m map's diagonal
+  EXPECT_THROW(makeTrials(world, gt, 100, sel), std::runtime_error);
+}
