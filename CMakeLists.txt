@@ -45,7 +45,7 @@ find_package(Threads REQUIRED)
 
 # --- ROS (optional) --------------------------------------------------------------------------------
 set(TRAV_ROS_COMPONENTS roscpp roslib sensor_msgs nav_msgs std_msgs geometry_msgs tf2 tf2_ros tf2_eigen
-  tf2_msgs rosbag_storage dynamic_reconfigure)
+  tf2_msgs rosbag_storage dynamic_reconfigure rosgraph_msgs std_srvs)
 set(TRAV_HAVE_ROS OFF)
 if(TRAV_COSTMAP_WITH_ROS)
   find_package(catkin QUIET COMPONENTS ${TRAV_ROS_COMPONENTS})

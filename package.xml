@@ -29,11 +29,15 @@
   <depend>pluginlib</depend>
   <depend>tf2_msgs</depend>
   <depend>rosbag_storage</depend>
+  <depend>rosgraph_msgs</depend>
+  <depend>std_srvs</depend>
   <depend>bullet</depend>
   <depend>urdfdom</depend>
   <depend>yaml-cpp</depend>
   <depend>nlohmann-json-dev</depend>
 
+  <exec_depend>robot_state_publisher</exec_depend>
+  <exec_depend>rviz</exec_depend>
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rospy</test_depend>

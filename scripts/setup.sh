@@ -3,6 +3,7 @@
 # Idempotent: packages already installed are skipped, so the quick-start scripts call it each time.
 #   scripts/setup.sh            core + ROS + Python training dependencies
 #   scripts/setup.sh --core     only what the ROS-free core, tools and tests need
+#   scripts/setup.sh --viz      also rviz, Xvfb and ImageMagick (rviz and headless screenshots)
 set -euo pipefail
 
 core_pkgs=(
@@ -24,12 +25,19 @@ ros_pkgs=(
   librostest-dev python3-rostest python3-roslaunch ros-robot-state-publisher
   python3-rospy python3-std-msgs python3-geometry-msgs python3-sensor-msgs python3-nav-msgs
   python3-tf2-msgs python3-tf2-ros
+  libstd-srvs-dev python3-std-srvs libros-rosgraph-msgs-dev python3-rosgraph-msgs
 )
+# rviz for sim.launch / navigation.launch (rviz:=true, the default); xvfb and imagemagick take the
+# guide's screenshots headless (launch_docs/navigation.md). No test needs them.
+viz_pkgs=(rviz xvfb imagemagick)
 py_pkgs=(python3-numpy python3-matplotlib python3-tqdm python3-torch python3-pytest)
 
 want=("${core_pkgs[@]}")
 if [[ "${1:-}" != "--core" ]]; then
   want+=("${ros_pkgs[@]}" "${py_pkgs[@]}")
+fi
+if [[ "${1:-}" == "--viz" ]]; then
+  want+=("${viz_pkgs[@]}")
 fi
 
 missing=()

@@ -103,6 +103,13 @@ if(TRAV_HAVE_ROS)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
             rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/traversability_node.test method:=network)
   set_tests_properties(rostest_traversability_node_network PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
+  # The simulator node: topics, rates, stamps, tf, cmd_vel, command timeout, bad input, resets.
+  add_test(NAME rostest_trav_sim_node
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
+            rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/sim_node.test)
+  set_tests_properties(rostest_trav_sim_node PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
+  add_test(NAME trav_sim_node_help COMMAND trav_sim_node --help)
+  set_tests_properties(trav_sim_node_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: rosrun trav_costmap trav_sim_node")
   # The layer inside a real costmap_2d_node, where the navigation stack is installed; reported as
   # skipped (not passed) elsewhere.
   if(TRAV_HAVE_COSTMAP_2D)

@@ -39,7 +39,7 @@ endif()
 
 # Recording the simulator into rosbags (rosbag_storage: no ROS master). Its own target, so the ROS
 # glue above does not pull in the simulator.
-add_library(trav_costmap_sim_bag sim_bag_writer.cpp)
+add_library(trav_costmap_sim_bag sim_messages.cpp sim_bag_writer.cpp)
 target_include_directories(trav_costmap_sim_bag PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 target_include_directories(trav_costmap_sim_bag SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(trav_costmap_sim_bag PUBLIC trav_costmap_ros trav_costmap_sim ${catkin_LIBRARIES})
@@ -47,3 +47,11 @@ target_compile_options(trav_costmap_sim_bag PRIVATE ${TRAV_WARNINGS})
 install(TARGETS trav_costmap_sim_bag
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+
+# The simulator as a ROS node (a Gazebo stand-in): clock, sensors, tf, ground truth, cmd_vel.
+add_executable(trav_sim_node trav_sim_node.cpp)
+target_link_libraries(trav_sim_node PRIVATE trav_costmap_sim_bag)
+target_compile_options(trav_sim_node PRIVATE ${TRAV_WARNINGS})
+set_target_properties(trav_sim_node PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS trav_sim_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

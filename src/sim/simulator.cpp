@@ -256,6 +256,8 @@ struct Simulator::Impl {
     for (int k = 0; k < 4; ++k) spring_len[k] = spring_len_prev[k] = spring_rest;
     stuck_anchor = Eigen::Vector2d(x, y);
     stuck_anchor_ns = now_ns;
+    stuck_reported = false;
+    left_map = false;
   }
 
   Eigen::Isometry3d pose() const {
@@ -475,6 +477,44 @@ void Simulator::setCommand(double v, double omega) {
   impl_->w_cmd = std::isfinite(omega) ? std::clamp(omega, -vc.max_yaw_rate, vc.max_yaw_rate) : 0.0;
 }
 void Simulator::resetPose(double x, double y, double yaw) { impl_->place(x, y, yaw); }
+
+std::string Simulator::placementProblem(double x, double y, double margin) const {
+  std::ostringstream why;
+  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(margin)) {
+    why << "the pose (" << x << ", " << y << ") is not finite";
+    return why.str();
+  }
+  const VehicleModel& m = impl_->model;
+  const double r = 0.5 * std::hypot(m.chassis_size.x(), m.chassis_size.y()) + std::max(0.0, margin);
+  const Terrain& T = impl_->world.terrain();
+  if (x - r < T.x0() || y - r < T.y0() || x + r > T.xMax() || y + r > T.yMax()) {
+    why << "(" << x << ", " << y << ") is off the map: the robot needs " << r << " m inside [" << T.x0() << ", "
+        << T.xMax() << "] x [" << T.y0() << ", " << T.yMax() << "]";
+    return why.str();
+  }
+  const auto& objects = impl_->world.objects();
+  for (const std::uint32_t k : impl_->world.objectsNear(x, y, r)) {
+    const SceneObject& o = objects[k];
+    if (!o.solid || !isImpassable(o.label)) continue;
+    const Eigen::Vector2d p(x, y), c = o.center.head<2>().cast<double>();
+    double gap = 0;  // horizontal distance from the robot's centre to the object's footprint
+    if (o.shape == ShapeType::kCapsule) {
+      const Eigen::Vector2d axis(std::cos(double(o.yaw)), std::sin(double(o.yaw)));
+      const double t = std::clamp((p - c).dot(axis), -double(o.size.y()), double(o.size.y()));
+      gap = (p - (c + t * axis)).norm() - o.size.x();
+    } else {
+      gap = (p - c).norm() - o.horizontalRadius();
+    }
+    if (gap < r) {
+      why << "(" << x << ", " << y << ") is inside an obstacle: " << semanticClass(o.label).name << " (object " << k
+          << ") at (" << c.x() << ", " << c.y() << ") is " << std::max(0.0, gap) << " m from the robot's centre, less than "
+          << r << " m";
+      return why.str();
+    }
+  }
+  return {};
+}
+
 void Simulator::step() { impl_->step(); }
 void Simulator::run(double seconds) {
   const std::int64_t end = impl_->now_ns + std::int64_t(std::llround(seconds * 1e9));

@@ -156,6 +156,35 @@ TEST(SimVehicle, DrivingIntoARockIsACollision) {
   EXPECT_LT(sim.state().pose.translation().x(), 3.0 - 0.5);
 }
 
+TEST(SimVehicle, PlacementIsRefusedInsideObstaclesAndOffTheMap) {
+  SceneObject rock;
+  rock.shape = ShapeType::kEllipsoid;
+  rock.label = semantic::kRock;
+  rock.center = Eigen::Vector3f(3, 0, 0.1f);
+  rock.size = Eigen::Vector3f(0.5f, 0.5f, 0.5f);
+  SceneObject log;  // a fallen trunk along y: its footprint is the capsule's, not a circle
+  log.shape = ShapeType::kCapsule;
+  log.label = semantic::kFallenTrunk;
+  log.center = Eigen::Vector3f(-3, 0, 0.2f);
+  log.size = Eigen::Vector3f(0.2f, 3.0f, 0);
+  log.yaw = float(M_PI / 2);
+  SceneObject stone = rock;  // passable: never a reason to refuse
+  stone.label = semantic::kStone;
+  stone.center = Eigen::Vector3f(0, 5, 0.02f);
+  stone.size = Eigen::Vector3f(0.05f, 0.05f, 0.05f);
+  Simulator sim(testConfig(), makeFlatWorld(20, 0, {rock, log, stone}));
+  EXPECT_EQ(sim.placementProblem(0, 0), "");
+  EXPECT_EQ(sim.placementProblem(0, 5), "");
+  EXPECT_NE(sim.placementProblem(3, 0).find("inside an obstacle: rock"), std::string::npos);
+  EXPECT_NE(sim.placementProblem(2.3, 0.2).find("inside an obstacle"), std::string::npos);
+  EXPECT_NE(sim.placementProblem(-3, 2.5).find("fallen_trunk"), std::string::npos);
+  EXPECT_EQ(sim.placementProblem(-1.5, 2.5), "");   // beside the log, clear of it
+  EXPECT_EQ(sim.placementProblem(-4.5, 0), "");
+  EXPECT_NE(sim.placementProblem(9.8, 0).find("off the map"), std::string::npos);
+  EXPECT_NE(sim.placementProblem(0, -30).find("off the map"), std::string::npos);
+  EXPECT_NE(sim.placementProblem(std::nan(""), 0).find("not finite"), std::string::npos);
+}
+
 TEST(SimVehicle, HighGrassSlowsButPasses) {
   SceneObject grass;
   grass.shape = ShapeType::kGrass;

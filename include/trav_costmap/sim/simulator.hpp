@@ -86,8 +86,14 @@ class Simulator {
   void setSink(SensorSink* sink);
   /// Commanded linear speed [m/s] and yaw rate [rad/s], clamped to the vehicle's limits.
   void setCommand(double v, double omega);
-  /// Places the vehicle at rest on the terrain at (x, y) with heading `yaw`.
+  /// Places the vehicle at rest on the terrain at (x, y) with heading `yaw` (no check: see
+  /// placementProblem). Clears the left-the-map and stuck detectors.
   void resetPose(double x, double y, double yaw);
+  /// Why the vehicle cannot be placed at (x, y) [m]: a non-finite coordinate, its footprint circle
+  /// (half the chassis' diagonal + `margin` [m]) reaching past the map's edge, or overlapping an
+  /// impassable object (rock, bush, trunk, fallen trunk; stones and grass are driven over).
+  /// Empty when it can.
+  std::string placementProblem(double x, double y, double margin = 0.1) const;
 
   /// One fixed physics step (1 / physics_rate), then the sensors that are due.
   void step();
