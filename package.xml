@@ -41,6 +41,11 @@
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rospy</test_depend>
+  <test_depend>actionlib</test_depend>
+  <test_depend>move_base_msgs</test_depend>
+  <exec_depend>move_base</exec_depend>
+  <exec_depend>global_planner</exec_depend>
+  <exec_depend>dwa_local_planner</exec_depend>
 
   <export>
     <costmap_2d plugin="${prefix}/plugins.xml"/>

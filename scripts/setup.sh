@@ -26,6 +26,7 @@ ros_pkgs=(
   python3-rospy python3-std-msgs python3-geometry-msgs python3-sensor-msgs python3-nav-msgs
   python3-tf2-msgs python3-tf2-ros
   libstd-srvs-dev python3-std-srvs libros-rosgraph-msgs-dev python3-rosgraph-msgs
+  python3-actionlib python3-actionlib-msgs python3-move-base-msgs python3-rostopic python3-rospkg
 )
 # rviz for sim.launch / navigation.launch (rviz:=true, the default); xvfb and imagemagick take the
 # guide's screenshots headless (launch_docs/navigation.md). No test needs them.

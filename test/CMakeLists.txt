@@ -126,8 +126,22 @@ if(TRAV_HAVE_ROS)
       COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
               rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/layer_lifecycle.test)
     set_tests_properties(rostest_layer_lifecycle PROPERTIES RUN_SERIAL TRUE TIMEOUT 200)
+    # The whole loop: navigation.launch (simulator + move_base with the layer) on a fixed seed.
+    find_package(move_base QUIET)
+    find_package(global_planner QUIET)
+    find_package(dwa_local_planner QUIET)
+    if(move_base_FOUND AND global_planner_FOUND AND dwa_local_planner_FOUND)
+      add_test(NAME rostest_navigation
+        COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
+                rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/navigation.test)
+      set_tests_properties(rostest_navigation PROPERTIES RUN_SERIAL TRUE TIMEOUT 600)
+    else()
+      add_test(NAME rostest_navigation COMMAND ${CMAKE_COMMAND} -E echo
+        "SKIPPED: move_base, global_planner or dwa_local_planner (ROS navigation stack) is not installed")
+      set_tests_properties(rostest_navigation PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED")
+    endif()
   else()
-    foreach(skipped rostest_costmap_layer rostest_layer_lifecycle)
+    foreach(skipped rostest_costmap_layer rostest_layer_lifecycle rostest_navigation)
       add_test(NAME ${skipped} COMMAND ${CMAKE_COMMAND} -E echo
         "SKIPPED: costmap_2d (ROS navigation stack) is not installed; the layer plugin was not built")
       set_tests_properties(${skipped} PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED")

@@ -22,18 +22,22 @@
 
   <link name="front_left_wheel">
     <inertial><mass value="2.637"/><inertia ixx="0.02467" ixy="0" ixz="0" iyy="0.04411" iyz="0" izz="0.02467"/></inertial>
+    <visual><origin rpy="1.5708 0 0"/><geometry><cylinder radius="0.1651" length="0.1143"/></geometry></visual>
     <collision><origin rpy="1.5708 0 0"/><geometry><cylinder radius="0.1651" length="0.1143"/></geometry></collision>
   </link>
   <link name="front_right_wheel">
     <inertial><mass value="2.637"/><inertia ixx="0.02467" ixy="0" ixz="0" iyy="0.04411" iyz="0" izz="0.02467"/></inertial>
+    <visual><origin rpy="1.5708 0 0"/><geometry><cylinder radius="0.1651" length="0.1143"/></geometry></visual>
     <collision><origin rpy="1.5708 0 0"/><geometry><cylinder radius="0.1651" length="0.1143"/></geometry></collision>
   </link>
   <link name="rear_left_wheel">
     <inertial><mass value="2.637"/><inertia ixx="0.02467" ixy="0" ixz="0" iyy="0.04411" iyz="0" izz="0.02467"/></inertial>
+    <visual><origin rpy="1.5708 0 0"/><geometry><cylinder radius="0.1651" length="0.1143"/></geometry></visual>
     <collision><origin rpy="1.5708 0 0"/><geometry><cylinder radius="0.1651" length="0.1143"/></geometry></collision>
   </link>
   <link name="rear_right_wheel">
     <inertial><mass value="2.637"/><inertia ixx="0.02467" ixy="0" ixz="0" iyy="0.04411" iyz="0" izz="0.02467"/></inertial>
+    <visual><origin rpy="1.5708 0 0"/><geometry><cylinder radius="0.1651" length="0.1143"/></geometry></visual>
     <collision><origin rpy="1.5708 0 0"/><geometry><cylinder radius="0.1651" length="0.1143"/></geometry></collision>
   </link>
 
@@ -55,7 +59,9 @@
   </joint>
 
   <!-- D435-like camera on the front of the top plate, pitched 12 degrees down. -->
-  <link name="camera_link"/>
+  <link name="camera_link">
+    <visual><geometry><box size="0.025 0.09 0.025"/></geometry></visual>
+  </link>
   <joint name="camera_joint" type="fixed">
     <parent link="base_link"/><child link="camera_link"/>
     <origin xyz="0.38 0 0.42" rpy="0 0.21 0"/>

@@ -5,6 +5,7 @@
 #include <exception>
 
 #include <costmap_2d/cost_values.h>
+#include <std_msgs/String.h>
 #include <tf2/exceptions.h>
 #include <tf2_eigen/tf2_eigen.h>
 
@@ -47,6 +48,7 @@ void TraversabilityLayer::onInitialize() {
     expected_update_rate_ = params.expected_update_rate;
     cloud_topic_ = params.cloud_topic;
     predictor_ = std::make_unique<ros_glue::CloudPredictor>(params);
+    timing_pub_ = nh.advertise<std_msgs::String>("timing", 5);
     subscribe();
     ROS_INFO("%s: method '%s' on %s, %.1f m window at %.2f m, %s", name_.c_str(), params.method.method.c_str(),
              cloud_sub_.getTopic().c_str(), params.pipeline.geometry.size_x, params.pipeline.geometry.resolution,
@@ -122,6 +124,11 @@ void TraversabilityLayer::workerLoop() {
       frame.grid = predictor_->result();
       frame.global_from_g = global_from_odom * predictor_->odomFromG();
       frame.stamp = msg->header.stamp;
+      if (timing_pub_.getNumSubscribers() > 0) {
+        std_msgs::String timing;
+        timing.data = predictor_->times().toJson();
+        timing_pub_.publish(timing);
+      }
       std::lock_guard<std::mutex> lock(mutex_);
       pending_ = std::move(frame);
     } catch (const tf2::TransformException& e) {

@@ -62,6 +62,7 @@ class TraversabilityLayer : public costmap_2d::CostmapLayer {
   std::unique_ptr<ros_glue::CloudPredictor> predictor_;  // null when the pipeline could not be built
   std::unique_ptr<dynamic_reconfigure::Server<TraversabilityLayerConfig>> reconfigure_;
   ros::Subscriber cloud_sub_, odom_sub_;
+  ros::Publisher timing_pub_;  // one JSON line per predicted frame, as traversability_node's ~timing
   std::string cloud_topic_;
 
   // Guarded by mutex_: the newest cloud waiting for the worker, the newest result waiting for

@@ -1,0 +1,52 @@
+<!-- sim.launch + move_base with the traversability layer in the local (rolling) and global costmaps,
+     global_planner/GlobalPlanner (or navfn) and dwa_local_planner (or base_local_planner).
+       roslaunch trav_costmap navigation.launch               # then "2D Nav Goal" in rviz
+       roslaunch trav_costmap navigation.launch rviz:=false scene:=hill seed:=2
+     move_base, costmap_2d and the planners come from the ROS navigation stack, which Debian does not
+     package (Ubuntu + ROS Noetic: ros-noetic-navigation). check_navigation_stack.py names whatever
+     is missing and stops the launch. Parameters: launch_docs/config/*.yaml; guide:
+     launch_docs/navigation.md. -->
+<launch>
+  <arg name="scene" default="forest"/>
+  <arg name="seed" default="1"/>
+  <arg name="override" default=""/>
+  <arg name="real_time_factor" default="1.0"/>
+  <arg name="camera_width" default="320"/>
+  <arg name="camera_height" default="240"/>
+  <arg name="camera_rate" default="10.0"/>
+  <arg name="rviz" default="true"/>
+  <arg name="method" default="network" doc="the layer's method: network (learned, shipped weights) or tns"/>
+  <arg name="cloud_topic" default="/camera/depth/points"/>
+  <arg name="global_planner" default="global_planner/GlobalPlanner" doc="or navfn/NavfnROS"/>
+  <arg name="local_planner" default="dwa_local_planner/DWAPlannerROS" doc="or base_local_planner/TrajectoryPlannerROS"/>
+  <arg name="config" default="$(find trav_costmap)/launch_docs/config"/>
+
+  <!-- Fails the launch (required) with a message naming each missing package or plugin. -->
+  <node pkg="trav_costmap" type="check_navigation_stack.py" name="check_navigation_stack" output="screen"
+        required="true" args="--global-planner $(arg global_planner) --local-planner $(arg local_planner) --wait"/>
+
+  <include file="$(find trav_costmap)/launch_docs/launch/sim.launch">
+    <arg name="scene" value="$(arg scene)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="override" value="$(arg override)"/>
+    <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+    <arg name="camera_width" value="$(arg camera_width)"/>
+    <arg name="camera_height" value="$(arg camera_height)"/>
+    <arg name="camera_rate" value="$(arg camera_rate)"/>
+    <arg name="rviz" value="$(arg rviz)"/>
+  </include>
+
+  <node pkg="move_base" type="move_base" name="move_base" output="screen">
+    <rosparam file="$(arg config)/move_base.yaml" command="load"/>
+    <param name="base_global_planner" value="$(arg global_planner)"/>
+    <param name="base_local_planner" value="$(arg local_planner)"/>
+    <rosparam file="$(arg config)/costmap_common.yaml" command="load" ns="local_costmap"/>
+    <rosparam file="$(arg config)/local_costmap.yaml" command="load" ns="local_costmap"/>
+    <rosparam file="$(arg config)/costmap_common.yaml" command="load" ns="global_costmap"/>
+    <rosparam file="$(arg config)/global_costmap.yaml" command="load" ns="global_costmap"/>
+    <param name="local_costmap/traversability/cloud_topic" value="$(arg cloud_topic)"/>
+    <param name="global_costmap/traversability/cloud_topic" value="$(arg cloud_topic)"/>
+    <param name="local_costmap/traversability/method" value="$(arg method)"/>
+    <param name="global_costmap/traversability/method" value="$(arg method)"/>
+  </node>
+</launch>

@@ -1,0 +1,95 @@
+#!/usr/bin/env python3
+"""Measures a running simulation: the real-time factor (/clock advance per wall second) and the
+rate of topics, for example the traversability layer's `timing` topic (one message per predicted
+frame) to get the layer's update rate. Prints one JSON line.
+
+  measure_sim_rtf.py --seconds 60 --warmup 20 \\
+      --topic /move_base/local_costmap/traversability/timing \\
+      --topic /move_base/global_costmap/traversability/timing --topic /camera/depth/points
+
+Rates are per simulated second (what the robot sees) and per wall second. For topics carrying
+std_msgs/String JSON with "total_ms" (the layer's and traversability_node's timing), the mean and
+95th percentile of total_ms are reported too."""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import threading
+import time
+
+import rospy
+import rostopic
+from rosgraph_msgs.msg import Clock
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--seconds", type=float, default=30.0, help="wall seconds to measure [30]")
+    parser.add_argument("--warmup", type=float, default=5.0, help="wall seconds to wait before measuring [5]")
+    parser.add_argument("--topic", action="append", default=[], help="topic whose rate to measure (repeatable)")
+    args = parser.parse_args(rospy.myargv()[1:])
+
+    rospy.init_node("measure_sim_rtf", anonymous=True, disable_signals=True)
+    lock = threading.Lock()
+    state = {"measuring": False, "clock": []}
+    counts: dict[str, list[tuple[float, float, float | None]]] = {t: [] for t in args.topic}
+
+    def on_clock(m: Clock) -> None:
+        if state["measuring"]:
+            with lock:
+                state["clock"].append((time.monotonic(), m.clock.to_sec()))
+
+    def on_msg(msg, topic: str) -> None:
+        if not state["measuring"]:
+            return
+        total = None
+        data = getattr(msg, "data", None)
+        if isinstance(data, str) and data.startswith("{"):
+            try:
+                total = float(json.loads(data).get("total_ms"))
+            except (ValueError, TypeError):
+                total = None
+        with lock:
+            counts[topic].append((time.monotonic(), rospy.Time.now().to_sec(), total))
+
+    rospy.Subscriber("/clock", Clock, on_clock, queue_size=1000)
+    for t in args.topic:
+        deadline = time.monotonic() + 30
+        kind = None
+        while kind is None and time.monotonic() < deadline:
+            kind, _, _ = rostopic.get_topic_class(t)
+            if kind is None:
+                time.sleep(0.5)
+        if kind is None:
+            print(f"measure_sim_rtf: {t} is not published", file=sys.stderr)
+            return 1
+        rospy.Subscriber(t, kind, on_msg, callback_args=t, queue_size=100)
+
+    time.sleep(args.warmup)
+    state["measuring"] = True
+    time.sleep(args.seconds)
+    state["measuring"] = False
+    with lock:
+        clock = list(state["clock"])
+        got = {t: list(v) for t, v in counts.items()}
+    if len(clock) < 2:
+        print("measure_sim_rtf: no /clock", file=sys.stderr)
+        return 1
+    wall = clock[-1][0] - clock[0][0]
+    sim = clock[-1][1] - clock[0][1]
+    out: dict[str, object] = {"wall_s": round(wall, 2), "sim_s": round(sim, 2), "real_time_factor": round(sim / wall, 3)}
+    for t, v in got.items():
+        entry: dict[str, object] = {"messages": len(v), "per_sim_s": round(len(v) / sim, 2),
+                                    "per_wall_s": round(len(v) / wall, 2)}
+        totals = sorted(x[2] for x in v if x[2] is not None)
+        if totals:
+            entry["total_ms_mean"] = round(sum(totals) / len(totals), 1)
+            entry["total_ms_p95"] = round(totals[int(0.95 * (len(totals) - 1))], 1)
+        out[t] = entry
+    print(json.dumps(out), flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
