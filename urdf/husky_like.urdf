@@ -4,6 +4,9 @@
      r = 0.1651 m, width 0.1143 m, 2.637 kg; wheelbase 0.512 m, track 0.571 m; base_link 0.132 m
      above the ground. The simulator reads geometry and masses from here (sim/vehicle_model.hpp). -->
 <robot name="husky_like">
+  <!-- Colours for rviz only. -->
+  <material name="husky_yellow"><color rgba="0.95 0.75 0.05 1"/></material>
+  <material name="tyre_black"><color rgba="0.1 0.1 0.1 1"/></material>
   <link name="base_link">
     <inertial>
       <mass value="46.034"/>
@@ -13,6 +16,7 @@
     <visual>
       <origin xyz="0 0 0.124"/>
       <geometry><box size="0.987 0.571 0.248"/></geometry>
+      <material name="husky_yellow"/>
     </visual>
     <collision>
       <origin xyz="0 0 0.124"/>
@@ -22,22 +26,22 @@
 
   <link name="front_left_wheel">
     <inertial><mass value="2.637"/><inertia ixx="0.02467" ixy="0" ixz="0" iyy="0.04411" iyz="0" izz="0.02467"/></inertial>
-    <visual><origin rpy="1.5708 0 0"/><geometry><cylinder radius="0.1651" length="0.1143"/></geometry></visual>
+    <visual><origin rpy="1.5708 0 0"/><geometry><cylinder radius="0.1651" length="0.1143"/></geometry><material name="tyre_black"/></visual>
     <collision><origin rpy="1.5708 0 0"/><geometry><cylinder radius="0.1651" length="0.1143"/></geometry></collision>
   </link>
   <link name="front_right_wheel">
     <inertial><mass value="2.637"/><inertia ixx="0.02467" ixy="0" ixz="0" iyy="0.04411" iyz="0" izz="0.02467"/></inertial>
-    <visual><origin rpy="1.5708 0 0"/><geometry><cylinder radius="0.1651" length="0.1143"/></geometry></visual>
+    <visual><origin rpy="1.5708 0 0"/><geometry><cylinder radius="0.1651" length="0.1143"/></geometry><material name="tyre_black"/></visual>
     <collision><origin rpy="1.5708 0 0"/><geometry><cylinder radius="0.1651" length="0.1143"/></geometry></collision>
   </link>
   <link name="rear_left_wheel">
     <inertial><mass value="2.637"/><inertia ixx="0.02467" ixy="0" ixz="0" iyy="0.04411" iyz="0" izz="0.02467"/></inertial>
-    <visual><origin rpy="1.5708 0 0"/><geometry><cylinder radius="0.1651" length="0.1143"/></geometry></visual>
+    <visual><origin rpy="1.5708 0 0"/><geometry><cylinder radius="0.1651" length="0.1143"/></geometry><material name="tyre_black"/></visual>
     <collision><origin rpy="1.5708 0 0"/><geometry><cylinder radius="0.1651" length="0.1143"/></geometry></collision>
   </link>
   <link name="rear_right_wheel">
     <inertial><mass value="2.637"/><inertia ixx="0.02467" ixy="0" ixz="0" iyy="0.04411" iyz="0" izz="0.02467"/></inertial>
-    <visual><origin rpy="1.5708 0 0"/><geometry><cylinder radius="0.1651" length="0.1143"/></geometry></visual>
+    <visual><origin rpy="1.5708 0 0"/><geometry><cylinder radius="0.1651" length="0.1143"/></geometry><material name="tyre_black"/></visual>
     <collision><origin rpy="1.5708 0 0"/><geometry><cylinder radius="0.1651" length="0.1143"/></geometry></collision>
   </link>
 
@@ -60,7 +64,7 @@
 
   <!-- D435-like camera on the front of the top plate, pitched 12 degrees down. -->
   <link name="camera_link">
-    <visual><geometry><box size="0.025 0.09 0.025"/></geometry></visual>
+    <visual><geometry><box size="0.025 0.09 0.025"/></geometry><material name="tyre_black"/></visual>
   </link>
   <joint name="camera_joint" type="fixed">
     <parent link="base_link"/><child link="camera_link"/>

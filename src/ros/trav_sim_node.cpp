@@ -303,8 +303,9 @@ class SimNode : public sim::SensorSink {
         return;
       }
     }
-    if (std::abs(t.linear.y) > 1e-6 || std::abs(t.linear.z) > 1e-6 || std::abs(t.angular.x) > 1e-6 ||
-        std::abs(t.angular.y) > 1e-6) {
+    // Planners leave small numerical residues in the unused axes; only warn about real requests.
+    if (std::abs(t.linear.y) > 0.01 || std::abs(t.linear.z) > 0.01 || std::abs(t.angular.x) > 0.01 ||
+        std::abs(t.angular.y) > 0.01) {
       ROS_WARN_THROTTLE(10.0, "trav_sim_node: cmd_vel: a skid-steer robot uses linear.x and angular.z only; ignoring "
                         "linear.y = %g, linear.z = %g, angular.x = %g, angular.y = %g", t.linear.y, t.linear.z,
                         t.angular.x, t.angular.y);
