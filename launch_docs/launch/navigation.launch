@@ -20,6 +20,9 @@
   <arg name="global_planner" default="global_planner/GlobalPlanner" doc="or navfn/NavfnROS"/>
   <arg name="local_planner" default="dwa_local_planner/DWAPlannerROS" doc="or base_local_planner/TrajectoryPlannerROS"/>
   <arg name="config" default="$(find trav_costmap)/launch_docs/config"/>
+  <arg name="layer_threads" default="1" doc="inference threads of each of the two layers (local and global costmap)"/>
+  <arg name="move_base_prefix" default="nice -n 5"
+       doc="launch-prefix of move_base: by default a lower CPU priority than the simulator, so the simulated world keeps real time and the layers take the CPU that is left (empty: same priority)"/>
 
   <!-- Fails the launch (required) with a message naming each missing package or plugin. -->
   <node pkg="trav_costmap" type="check_navigation_stack.py" name="check_navigation_stack" output="screen"
@@ -36,7 +39,7 @@
     <arg name="rviz" value="$(arg rviz)"/>
   </include>
 
-  <node pkg="move_base" type="move_base" name="move_base" output="screen">
+  <node pkg="move_base" type="move_base" name="move_base" output="screen" launch-prefix="$(arg move_base_prefix)">
     <rosparam file="$(arg config)/move_base.yaml" command="load"/>
     <param name="base_global_planner" value="$(arg global_planner)"/>
     <param name="base_local_planner" value="$(arg local_planner)"/>
@@ -48,5 +51,7 @@
     <param name="global_costmap/traversability/cloud_topic" value="$(arg cloud_topic)"/>
     <param name="local_costmap/traversability/method" value="$(arg method)"/>
     <param name="global_costmap/traversability/method" value="$(arg method)"/>
+    <param name="local_costmap/traversability/num_threads" value="$(arg layer_threads)"/>
+    <param name="global_costmap/traversability/num_threads" value="$(arg layer_threads)"/>
   </node>
 </launch>
