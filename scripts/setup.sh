@@ -3,7 +3,7 @@
 # Idempotent: packages already installed are skipped, so the quick-start scripts call it each time.
 #   scripts/setup.sh            core + ROS + Python training dependencies
 #   scripts/setup.sh --core     only what the ROS-free core, tools and tests need
-#   scripts/setup.sh --viz      also rviz, Xvfb and ImageMagick (rviz and headless screenshots)
+#   scripts/setup.sh --viz      also rviz (sim.launch and navigation.launch show it by default)
 set -euo pipefail
 
 core_pkgs=(
@@ -28,9 +28,8 @@ ros_pkgs=(
   libstd-srvs-dev python3-std-srvs libros-rosgraph-msgs-dev python3-rosgraph-msgs
   python3-actionlib python3-actionlib-msgs python3-move-base-msgs python3-rostopic python3-rospkg
 )
-# rviz for sim.launch / navigation.launch (rviz:=true, the default); xvfb and imagemagick take the
-# guide's screenshots headless (launch_docs/navigation.md). No test needs them.
-viz_pkgs=(rviz xvfb imagemagick)
+# rviz for sim.launch / navigation.launch (rviz:=true, the default); no test needs it.
+viz_pkgs=(rviz)
 py_pkgs=(python3-numpy python3-matplotlib python3-tqdm python3-torch python3-pytest)
 
 want=("${core_pkgs[@]}")

@@ -110,6 +110,10 @@ if(TRAV_HAVE_ROS)
   set_tests_properties(rostest_trav_sim_node PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
   add_test(NAME trav_sim_node_help COMMAND trav_sim_node --help)
   set_tests_properties(trav_sim_node_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: rosrun trav_costmap trav_sim_node")
+  foreach(script check_navigation_stack measure_sim_rtf)
+    add_test(NAME ${script}_help COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/${script}.py --help)
+    set_tests_properties(${script}_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: ${script}.py")
+  endforeach()
   # The layer inside a real costmap_2d_node, where the navigation stack is installed; reported as
   # skipped (not passed) elsewhere.
   if(TRAV_HAVE_COSTMAP_2D)
@@ -135,12 +139,20 @@ if(TRAV_HAVE_ROS)
         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
                 rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/navigation.test)
       set_tests_properties(rostest_navigation PROPERTIES RUN_SERIAL TRUE TIMEOUT 600)
+      add_test(NAME check_navigation_stack_finds COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
+        /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_navigation_stack.py)
+      set_tests_properties(check_navigation_stack_finds PROPERTIES PASS_REGULAR_EXPRESSION "check_navigation_stack: found move_base")
     else()
       add_test(NAME rostest_navigation COMMAND ${CMAKE_COMMAND} -E echo
         "SKIPPED: move_base, global_planner or dwa_local_planner (ROS navigation stack) is not installed")
       set_tests_properties(rostest_navigation PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED")
     endif()
   else()
+    # navigation.launch's check names what is missing (here: the navigation stack and the layer plugin).
+    add_test(NAME check_navigation_stack_reports_missing COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh
+      ${CATKIN_DEVEL_PREFIX} /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_navigation_stack.py)
+    set_tests_properties(check_navigation_stack_reports_missing PROPERTIES
+      PASS_REGULAR_EXPRESSION "missing ROS packages: move_base, costmap_2d.*layer plugin \\(libtrav_costmap_layer\\) was not built")
     foreach(skipped rostest_costmap_layer rostest_layer_lifecycle rostest_navigation)
       add_test(NAME ${skipped} COMMAND ${CMAKE_COMMAND} -E echo
         "SKIPPED: costmap_2d (ROS navigation stack) is not installed; the layer plugin was not built")

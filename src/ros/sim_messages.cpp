@@ -85,34 +85,31 @@ std::vector<geometry_msgs::TransformStamped> staticTransforms(const sim::Vehicle
           make(kBaseFrame, kImuFrame, vehicle.base_T_imu)};
 }
 
+namespace {
+
+/// Header and geometry of a `width` × `height` image in the optical frame.
+void imageHeader(const sim::CameraFrame& f, const char* encoding, int bytes_per_pixel, sensor_msgs::Image& im) {
+  im.header.stamp = stamp(f.stamp_ns);
+  im.header.frame_id = kOpticalFrame;
+  im.header.seq = std::uint32_t(f.index);
+  im.width = std::uint32_t(f.width);
+  im.height = std::uint32_t(f.height);
+  im.is_bigendian = 0;
+  im.encoding = encoding;
+  im.step = std::uint32_t(bytes_per_pixel * f.width);
+}
+
+}  // namespace
+
 void toCameraMessages(const sim::CameraFrame& f, CameraMessages& msgs) {
-  sensor_msgs::Image& rgb = msgs.rgb;
-  rgb.header.stamp = stamp(f.stamp_ns);
-  rgb.header.frame_id = kOpticalFrame;
-  rgb.header.seq = std::uint32_t(f.index);
-  rgb.width = std::uint32_t(f.width);
-  rgb.height = std::uint32_t(f.height);
-  rgb.is_bigendian = 0;
-  rgb.encoding = "rgb8";
-  rgb.step = std::uint32_t(3 * f.width);
-  rgb.data = f.rgb;
-  sensor_msgs::Image& depth = msgs.depth;
-  depth.header = rgb.header;
-  depth.width = rgb.width;
-  depth.height = rgb.height;
-  depth.is_bigendian = 0;
-  depth.encoding = "32FC1";
-  depth.step = std::uint32_t(4 * f.width);
-  depth.data.resize(f.depth.size() * 4);
-  std::memcpy(depth.data.data(), f.depth.data(), depth.data.size());
-  sensor_msgs::Image& sem = msgs.semantic;
-  sem.header = rgb.header;
-  sem.width = rgb.width;
-  sem.height = rgb.height;
-  sem.is_bigendian = 0;
-  sem.encoding = "mono8";
-  sem.step = std::uint32_t(f.width);
-  sem.data = f.semantic;
+  imageHeader(f, "rgb8", 3, msgs.rgb);
+  msgs.rgb.data = f.rgb;
+  imageHeader(f, "32FC1", 4, msgs.depth);
+  msgs.depth.data.resize(f.depth.size() * 4);
+  std::memcpy(msgs.depth.data.data(), f.depth.data(), msgs.depth.data.size());
+  imageHeader(f, "mono8", 1, msgs.semantic);
+  msgs.semantic.data = f.semantic;
+  const sensor_msgs::Image& rgb = msgs.rgb;
   sensor_msgs::CameraInfo& info = msgs.info;
   info.header = rgb.header;
   info.width = rgb.width;

@@ -213,16 +213,10 @@ class SimNode : public sim::SensorSink {
   }
 
   // --- SensorSink: called from run()'s sim_.step(), under sim_mutex_ ---------------------------------
-  void onImu(const sim::ImuSample& s) override {
-    sensor_msgs::Imu m;
-    sim_ros::toImu(s, m);
-    imu_pub_.publish(m);
-  }
+  void onImu(const sim::ImuSample& s) override { publishAs<sensor_msgs::Imu>(imu_pub_, s, sim_ros::toImu); }
 
   void onOdometry(const sim::OdometrySample& s) override {
-    nav_msgs::Odometry m;
-    sim_ros::toOdometry(s, m);
-    odom_pub_.publish(m);
+    const auto m = publishAs<nav_msgs::Odometry>(odom_pub_, s, sim_ros::toOdometry);
     tf_.sendTransform(sim_ros::toOdomTransform(m));
     last_pose_ = s.pose;
     publishJoints(s);
@@ -249,13 +243,20 @@ class SimNode : public sim::SensorSink {
   }
 
   void onEvent(const sim::SimEvent& e) override {
-    std_msgs::String m;
-    sim_ros::toEvent(e, m);
-    events_pub_.publish(m);
+    const auto m = publishAs<std_msgs::String>(events_pub_, e, sim_ros::toEvent);
     ROS_WARN("trav_sim_node: event: %s", m.data.c_str());
   }
 
  private:
+  /// Converts `sample` with `convert(sample, msg)`, publishes it and returns it.
+  template <typename Msg, typename Sample, typename Convert>
+  static Msg publishAs(ros::Publisher& pub, const Sample& sample, Convert convert) {
+    Msg m;
+    convert(sample, m);
+    pub.publish(m);
+    return m;
+  }
+
   struct Command {
     double v = 0, w = 0;
     std::int64_t stamp_ns = 0;

@@ -140,12 +140,20 @@ TEST(SimVehicle, ClimbsFifteenDegreesNotFortyFive) {
   EXPECT_LT(progress(45), 0.5);
 }
 
-TEST(SimVehicle, DrivingIntoARockIsACollision) {
+namespace {
+/// A round rock of radius `r` [m] centred at (x, y), partly buried in flat ground.
+SceneObject rockAt(float x, float y, float r) {
   SceneObject rock;
   rock.shape = ShapeType::kEllipsoid;
   rock.label = semantic::kRock;
-  rock.center = Eigen::Vector3f(3, 0, 0.1f);
-  rock.size = Eigen::Vector3f(0.5f, 0.5f, 0.5f);
+  rock.center = Eigen::Vector3f(x, y, 0.1f);
+  rock.size = Eigen::Vector3f(r, r, r);
+  return rock;
+}
+}  // namespace
+
+TEST(SimVehicle, DrivingIntoARockIsACollision) {
+  const SceneObject rock = rockAt(3, 0, 0.5f);
   Simulator sim(testConfig(), makeFlatWorld(20, 0, {rock}));
   sim.resetPose(0, 0, 0);
   sim.setCommand(0.8, 0);
@@ -157,21 +165,15 @@ TEST(SimVehicle, DrivingIntoARockIsACollision) {
 }
 
 TEST(SimVehicle, PlacementIsRefusedInsideObstaclesAndOffTheMap) {
-  SceneObject rock;
-  rock.shape = ShapeType::kEllipsoid;
-  rock.label = semantic::kRock;
-  rock.center = Eigen::Vector3f(3, 0, 0.1f);
-  rock.size = Eigen::Vector3f(0.5f, 0.5f, 0.5f);
+  const SceneObject rock = rockAt(3, 0, 0.5f);
   SceneObject log;  // a fallen trunk along y: its footprint is the capsule's, not a circle
   log.shape = ShapeType::kCapsule;
   log.label = semantic::kFallenTrunk;
   log.center = Eigen::Vector3f(-3, 0, 0.2f);
   log.size = Eigen::Vector3f(0.2f, 3.0f, 0);
   log.yaw = float(M_PI / 2);
-  SceneObject stone = rock;  // passable: never a reason to refuse
+  SceneObject stone = rockAt(0, 5, 0.05f);  // passable: never a reason to refuse
   stone.label = semantic::kStone;
-  stone.center = Eigen::Vector3f(0, 5, 0.02f);
-  stone.size = Eigen::Vector3f(0.05f, 0.05f, 0.05f);
   Simulator sim(testConfig(), makeFlatWorld(20, 0, {rock, log, stone}));
   EXPECT_EQ(sim.placementProblem(0, 0), "");
   EXPECT_EQ(sim.placementProblem(0, 5), "");
