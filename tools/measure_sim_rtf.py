@@ -21,6 +21,7 @@ import time
 import rospy
 import rostopic
 from rosgraph_msgs.msg import Clock
+from std_msgs.msg import String
 
 
 def main() -> int:
@@ -58,13 +59,16 @@ def main() -> int:
         deadline = time.monotonic() + 30
         kind = None
         while kind is None and time.monotonic() < deadline:
-            kind, _, _ = rostopic.get_topic_class(t)
+            kind, _, _ = rostopic.get_topic_type(t)
             if kind is None:
                 time.sleep(0.5)
         if kind is None:
             print(f"measure_sim_rtf: {t} is not published", file=sys.stderr)
             return 1
-        rospy.Subscriber(t, kind, on_msg, callback_args=t, queue_size=100)
+        # Only timing lines are read; everything else is counted without deserialising (cheap, and
+        # needs no Python message package).
+        rospy.Subscriber(t, String if kind == "std_msgs/String" else rospy.AnyMsg, on_msg, callback_args=t,
+                         queue_size=100)
 
     time.sleep(args.warmup)
     state["measuring"] = True

@@ -59,6 +59,9 @@ Topics in: cmd_vel (geometry_msgs/Twist), sim/set_pose (geometry_msgs/PoseStampe
 Details: launch_docs/navigation.md
 )";
 
+/// [s of wall time] the pacing catches up on a delay up to this long; beyond it, it starts afresh.
+constexpr double kMaxDebt = 1.0;
+
 double yawOf(const geometry_msgs::Quaternion& q) {
   return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
 }
@@ -193,8 +196,9 @@ class SimNode : public sim::SensorSink {
                              std::chrono::duration<double>(wall - wall_ref).count();
         if (ahead > 0) {
           std::this_thread::sleep_for(std::chrono::duration<double>(ahead));
-        } else if (ahead < -0.25) {
-          // Behind: do not race to catch up (a burst of simulated time), start pacing afresh.
+        } else if (ahead < -kMaxDebt) {
+          // Far behind (the CPU was taken away): do not race through a long burst of simulated
+          // time, start pacing afresh. Smaller debts are caught up by not sleeping.
           ROS_WARN_THROTTLE(10.0, "trav_sim_node: cannot keep the real-time factor %.2f (%.2f s behind); a smaller "
                             "camera or a lower camera_rate helps", rtf, -ahead);
           wall_ref = wall;
