@@ -32,7 +32,8 @@ struct SimBagWriter::Impl {
   }
 };
 
-SimBagWriter::SimBagWriter(const std::string& path, const sim::VehicleModel& vehicle, const SimBagOptions& options)
+SimBagWriter::SimBagWriter(const std::string& path, const sim::VehicleModel& vehicle,
+                           const SimBagOptions& options)
     : impl_(std::make_unique<Impl>()) {
   impl_->options = options;
   impl_->vehicle = vehicle;

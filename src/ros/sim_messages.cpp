@@ -70,7 +70,8 @@ geometry_msgs::TransformStamped toOdomTransform(const nav_msgs::Odometry& odom) 
   return ts;
 }
 
-std::vector<geometry_msgs::TransformStamped> staticTransforms(const sim::VehicleModel& vehicle, const ros::Time& t) {
+std::vector<geometry_msgs::TransformStamped> staticTransforms(const sim::VehicleModel& vehicle,
+                                                              const ros::Time& t) {
   auto make = [&t](const char* parent, const char* child, const Eigen::Isometry3d& T) {
     geometry_msgs::TransformStamped ts;
     ts.header.stamp = t;
@@ -88,7 +89,8 @@ std::vector<geometry_msgs::TransformStamped> staticTransforms(const sim::Vehicle
 namespace {
 
 /// Header and geometry of a `width` × `height` image in the optical frame.
-void imageHeader(const sim::CameraFrame& f, const char* encoding, int bytes_per_pixel, sensor_msgs::Image& im) {
+void imageHeader(const sim::CameraFrame& f, const char* encoding, int bytes_per_pixel,
+                 sensor_msgs::Image& im) {
   im.header.stamp = stamp(f.stamp_ns);
   im.header.frame_id = kOpticalFrame;
   im.header.seq = std::uint32_t(f.index);

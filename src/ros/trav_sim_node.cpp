@@ -134,8 +134,8 @@ class SimNode : public sim::SensorSink {
     // Computed before advertising: a subscriber that connects while the publisher has no message
     // yet can miss a latched message published a moment later.
     nav_msgs::OccupancyGrid truth;
-    sim_ros::toOccupancyGrid(sim::groundTruthGrid(sim_.world(), params_.ground_truth_resolution), sim_ros::stamp(0),
-                             truth);
+    sim_ros::toOccupancyGrid(sim::groundTruthGrid(sim_.world(), params_.ground_truth_resolution),
+                             sim_ros::stamp(0), truth);
     truth_pub_ = nh.advertise<nav_msgs::OccupancyGrid>(t::kGroundTruthTopic, 1, /*latch=*/true);
     truth_pub_.publish(truth);
 
@@ -150,12 +150,14 @@ class SimNode : public sim::SensorSink {
     reset_srv_ = nh.advertiseService("sim/reset", &SimNode::onReset, this);
 
     const auto& c = sim_.config();
-    ROS_INFO("trav_sim_node: scene '%s' seed %llu, camera %dx%d at %.1f Hz, physics %.0f Hz, real-time factor %s, "
-             "start (%.2f, %.2f, yaw %.2f)",
-             c.preset.c_str(), static_cast<unsigned long long>(c.seed), c.camera.width, c.camera.height, c.camera.rate,
-             c.physics_rate,
-             params_.real_time_factor > 0 ? std::to_string(params_.real_time_factor).c_str() : "as fast as possible",
-             c.start_x, c.start_y, c.start_yaw);
+    ROS_INFO(
+        "trav_sim_node: scene '%s' seed %llu, camera %dx%d at %.1f Hz, physics %.0f Hz, real-time factor %s, "
+        "start (%.2f, %.2f, yaw %.2f)",
+        c.preset.c_str(), static_cast<unsigned long long>(c.seed), c.camera.width, c.camera.height,
+        c.camera.rate, c.physics_rate,
+        params_.real_time_factor > 0 ? std::to_string(params_.real_time_factor).c_str()
+                                     : "as fast as possible",
+        c.start_x, c.start_y, c.start_yaw);
   }
 
   /// Steps the simulator until ROS shuts down.
@@ -199,8 +201,10 @@ class SimNode : public sim::SensorSink {
         } else if (ahead < -kMaxDebt) {
           // Far behind (the CPU was taken away): do not race through a long burst of simulated
           // time, start pacing afresh. Smaller debts are caught up by not sleeping.
-          ROS_WARN_THROTTLE(10.0, "trav_sim_node: cannot keep the real-time factor %.2f (%.2f s behind); a smaller "
-                            "camera or a lower camera_rate helps", rtf, -ahead);
+          ROS_WARN_THROTTLE(10.0,
+                            "trav_sim_node: cannot keep the real-time factor %.2f (%.2f s behind); a smaller "
+                            "camera or a lower camera_rate helps",
+                            rtf, -ahead);
           wall_ref = wall;
           sim_ref = sim_now_ns_;
         }
@@ -208,8 +212,9 @@ class SimNode : public sim::SensorSink {
       const double since = std::chrono::duration<double>(wall - report_wall).count();
       if (since >= 30.0) {
         const VehicleStateLog s = stateLog();
-        ROS_INFO("trav_sim_node: t = %.1f s, real-time factor %.2f over the last %.0f s, robot at (%.2f, %.2f)",
-                 double(sim_now_ns_) * 1e-9, double(sim_now_ns_ - report_sim) * 1e-9 / since, since, s.x, s.y);
+        ROS_INFO(
+            "trav_sim_node: t = %.1f s, real-time factor %.2f over the last %.0f s, robot at (%.2f, %.2f)",
+            double(sim_now_ns_) * 1e-9, double(sim_now_ns_ - report_sim) * 1e-9 / since, since, s.x, s.y);
         report_wall = wall;
         report_sim = sim_now_ns_;
       }
@@ -229,7 +234,8 @@ class SimNode : public sim::SensorSink {
   void onCamera(const sim::CameraFrame& f) override {
     if (rgb_pub_.getNumSubscribers() + depth_pub_.getNumSubscribers() + semantic_pub_.getNumSubscribers() +
             rgb_info_pub_.getNumSubscribers() + depth_info_pub_.getNumSubscribers() +
-            semantic_info_pub_.getNumSubscribers() > 0) {
+            semantic_info_pub_.getNumSubscribers() >
+        0) {
       sim_ros::CameraMessages m;
       sim_ros::toCameraMessages(f, m);
       rgb_pub_.publish(m.rgb);
@@ -288,9 +294,11 @@ class SimNode : public sim::SensorSink {
     wheel_angle_[1] += right / m.wheel_radius * dt;
     sensor_msgs::JointState js;
     js.header.stamp = sim_ros::stamp(s.stamp_ns);
-    js.name = {"front_left_wheel_joint", "front_right_wheel_joint", "rear_left_wheel_joint", "rear_right_wheel_joint"};
+    js.name = {"front_left_wheel_joint", "front_right_wheel_joint", "rear_left_wheel_joint",
+               "rear_right_wheel_joint"};
     js.position = {wheel_angle_[0], wheel_angle_[1], wheel_angle_[0], wheel_angle_[1]};
-    js.velocity = {left / m.wheel_radius, right / m.wheel_radius, left / m.wheel_radius, right / m.wheel_radius};
+    js.velocity = {left / m.wheel_radius, right / m.wheel_radius, left / m.wheel_radius,
+                   right / m.wheel_radius};
     joint_pub_.publish(js);
   }
 
@@ -301,8 +309,11 @@ class SimNode : public sim::SensorSink {
     cmd.stamp_ns = sim_now_ns_;
     for (double x : all) {
       if (!std::isfinite(x)) {
-        ROS_WARN_THROTTLE(2.0, "trav_sim_node: refused cmd_vel with a non-finite value (linear %g %g %g, angular %g %g "
-                          "%g); the robot brakes", all[0], all[1], all[2], all[3], all[4], all[5]);
+        ROS_WARN_THROTTLE(
+            2.0,
+            "trav_sim_node: refused cmd_vel with a non-finite value (linear %g %g %g, angular %g %g "
+            "%g); the robot brakes",
+            all[0], all[1], all[2], all[3], all[4], all[5]);
         std::lock_guard<std::mutex> lock(cmd_mutex_);
         cmd_ = cmd;  // inactive: stop now
         return;
@@ -311,17 +322,21 @@ class SimNode : public sim::SensorSink {
     // Planners leave small numerical residues in the unused axes; only warn about real requests.
     if (std::abs(t.linear.y) > 0.01 || std::abs(t.linear.z) > 0.01 || std::abs(t.angular.x) > 0.01 ||
         std::abs(t.angular.y) > 0.01) {
-      ROS_WARN_THROTTLE(10.0, "trav_sim_node: cmd_vel: a skid-steer robot uses linear.x and angular.z only; ignoring "
-                        "linear.y = %g, linear.z = %g, angular.x = %g, angular.y = %g", t.linear.y, t.linear.z,
-                        t.angular.x, t.angular.y);
+      ROS_WARN_THROTTLE(
+          10.0,
+          "trav_sim_node: cmd_vel: a skid-steer robot uses linear.x and angular.z only; ignoring "
+          "linear.y = %g, linear.z = %g, angular.x = %g, angular.y = %g",
+          t.linear.y, t.linear.z, t.angular.x, t.angular.y);
     }
     const auto& vc = sim_.config().vehicle;
     cmd.v = std::clamp(t.linear.x, -vc.max_speed, vc.max_speed);
     cmd.w = std::clamp(t.angular.z, -vc.max_yaw_rate, vc.max_yaw_rate);
     if (cmd.v != t.linear.x || cmd.w != t.angular.z) {
-      ROS_WARN_THROTTLE(5.0, "trav_sim_node: cmd_vel (%.3f m/s, %.3f rad/s) beyond the robot's limits (%.1f m/s, %.1f "
-                        "rad/s); clamped to (%.3f, %.3f)", t.linear.x, t.angular.z, vc.max_speed, vc.max_yaw_rate,
-                        cmd.v, cmd.w);
+      ROS_WARN_THROTTLE(
+          5.0,
+          "trav_sim_node: cmd_vel (%.3f m/s, %.3f rad/s) beyond the robot's limits (%.1f m/s, %.1f "
+          "rad/s); clamped to (%.3f, %.3f)",
+          t.linear.x, t.angular.z, vc.max_speed, vc.max_yaw_rate, cmd.v, cmd.w);
     }
     cmd.active = true;
     std::lock_guard<std::mutex> lock(cmd_mutex_);
@@ -346,14 +361,16 @@ class SimNode : public sim::SensorSink {
 
   void onPose(const std::string& source, const std::string& frame, const geometry_msgs::Pose& p) {
     if (!frame.empty() && frame != sim_ros::kOdomFrame && frame != "map") {
-      ROS_WARN("trav_sim_node: refused %s: poses are in 'odom' (or 'map', the same here), got '%s'", source.c_str(),
-               frame.c_str());
+      ROS_WARN("trav_sim_node: refused %s: poses are in 'odom' (or 'map', the same here), got '%s'",
+               source.c_str(), frame.c_str());
       return;
     }
     const std::string problem = teleport(p.position.x, p.position.y, yawOf(p.orientation));
     if (!problem.empty()) ROS_WARN("trav_sim_node: refused %s: %s", source.c_str(), problem.c_str());
   }
-  void onSetPose(const geometry_msgs::PoseStamped::ConstPtr& m) { onPose("sim/set_pose", m->header.frame_id, m->pose); }
+  void onSetPose(const geometry_msgs::PoseStamped::ConstPtr& m) {
+    onPose("sim/set_pose", m->header.frame_id, m->pose);
+  }
   void onInitialPose(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& m) {
     onPose("initialpose", m->header.frame_id, m->pose.pose);
   }
@@ -386,8 +403,8 @@ class SimNode : public sim::SensorSink {
   std::int64_t last_joint_ns_ = 0;
   double wheel_angle_[2] = {0, 0};
 
-  ros::Publisher clock_pub_, rgb_pub_, depth_pub_, semantic_pub_, rgb_info_pub_, depth_info_pub_, semantic_info_pub_,
-      cloud_pub_, imu_pub_, odom_pub_, joint_pub_, events_pub_, truth_pub_;
+  ros::Publisher clock_pub_, rgb_pub_, depth_pub_, semantic_pub_, rgb_info_pub_, depth_info_pub_,
+      semantic_info_pub_, cloud_pub_, imu_pub_, odom_pub_, joint_pub_, events_pub_, truth_pub_;
   tf2_ros::TransformBroadcaster tf_;
   tf2_ros::StaticTransformBroadcaster static_tf_;
   ros::Subscriber cmd_sub_, pose_sub_, initial_pose_sub_;

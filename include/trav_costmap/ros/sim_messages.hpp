@@ -54,7 +54,8 @@ void toOdometry(const sim::OdometrySample& s, nav_msgs::Odometry& msg);
 /// The same pose as a tf transform odom → base_link.
 geometry_msgs::TransformStamped toOdomTransform(const nav_msgs::Odometry& odom);
 /// base_link → camera_link → camera_color_optical_frame and base_link → imu_link from the URDF's mounts.
-std::vector<geometry_msgs::TransformStamped> staticTransforms(const sim::VehicleModel& vehicle, const ros::Time& t);
+std::vector<geometry_msgs::TransformStamped> staticTransforms(const sim::VehicleModel& vehicle,
+                                                              const ros::Time& t);
 
 /// RGB (rgb8), depth (32FC1 [m], 0 = no return), semantic (mono8 class ids), all in the optical
 /// frame, and their one pinhole camera_info (registered images share it).
