@@ -37,8 +37,9 @@ if(TRAV_HAVE_COSTMAP_2D)
     ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 endif()
 
-# Recording the simulator into rosbags (rosbag_storage: no ROS master). Its own target, so the ROS
-# glue above does not pull in the simulator.
+# The simulator's samples as ROS messages (sim_messages, shared by the bag writer and trav_sim_node)
+# and recording them into rosbags (rosbag_storage: no ROS master). Its own target, so the ROS glue
+# above does not pull in the simulator.
 add_library(trav_costmap_sim_bag sim_messages.cpp sim_bag_writer.cpp)
 target_include_directories(trav_costmap_sim_bag PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 target_include_directories(trav_costmap_sim_bag SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})

@@ -2,6 +2,7 @@
 // stones; the camera against a known box; determinism; presets; bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -185,6 +186,22 @@ TEST(SimVehicle, PlacementIsRefusedInsideObstaclesAndOffTheMap) {
   EXPECT_NE(sim.placementProblem(9.8, 0).find("off the map"), std::string::npos);
   EXPECT_NE(sim.placementProblem(0, -30).find("off the map"), std::string::npos);
   EXPECT_NE(sim.placementProblem(std::nan(""), 0).find("not finite"), std::string::npos);
+}
+
+TEST(SimVehicle, ResetRearmsTheLeftMapEvent) {
+  Simulator sim(testConfig(), makeFlatWorld(8));
+  auto leftMap = [&sim] {
+    return std::count_if(sim.events().begin(), sim.events().end(),
+                         [](const SimEvent& e) { return e.type == EventType::kLeftMap; });
+  };
+  sim.resetPose(2, 0, 0);
+  sim.setCommand(1.0, 0);
+  sim.run(4.0);
+  EXPECT_EQ(leftMap(), 1);
+  sim.resetPose(2, 0, 0);
+  sim.setCommand(1.0, 0);
+  sim.run(4.0);
+  EXPECT_EQ(leftMap(), 2);
 }
 
 TEST(SimVehicle, HighGrassSlowsButPasses) {
