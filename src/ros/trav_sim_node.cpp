@@ -117,6 +117,9 @@ class SimNode : public sim::SensorSink {
  public:
   SimNode(ros::NodeHandle& nh, ros::NodeHandle& pnh, const sim::SimConfig& config, const NodeParams& params)
       : nh_(nh), pnh_(pnh), params_(params), sim_(config) {
+    const std::string start_problem = sim_.placementProblem(config.start_x, config.start_y);
+    if (!start_problem.empty())
+      throw std::invalid_argument("the start pose (~start_x, ~start_y) is unusable: " + start_problem);
     sim_.setSink(this);
     namespace t = sim_ros;
     clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
