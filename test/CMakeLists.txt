@@ -117,6 +117,17 @@ if(TRAV_HAVE_ROS)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
             rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/traversability_node.test method:=network)
   set_tests_properties(rostest_traversability_node_network PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
+  # The simulator node: topics, rates, stamps, tf, cmd_vel, command timeout, bad input, resets.
+  add_test(NAME rostest_trav_sim_node
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
+            rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/sim_node.test)
+  set_tests_properties(rostest_trav_sim_node PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
+  add_test(NAME trav_sim_node_help COMMAND trav_sim_node --help)
+  set_tests_properties(trav_sim_node_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: rosrun trav_costmap trav_sim_node")
+  foreach(script check_navigation_stack measure_sim_rtf)
+    add_test(NAME ${script}_help COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/${script}.py --help)
+    set_tests_properties(${script}_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: ${script}.py")
+  endforeach()
   # The layer inside a real costmap_2d_node, where the navigation stack is installed; reported as
   # skipped (not passed) elsewhere.
   if(TRAV_HAVE_COSTMAP_2D)
@@ -133,8 +144,30 @@ if(TRAV_HAVE_ROS)
       COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
               rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/layer_lifecycle.test)
     set_tests_properties(rostest_layer_lifecycle PROPERTIES RUN_SERIAL TRUE TIMEOUT 200)
+    # The whole loop: navigation.launch (simulator + move_base with the layer) on a fixed seed.
+    find_package(move_base QUIET)
+    find_package(global_planner QUIET)
+    find_package(dwa_local_planner QUIET)
+    if(move_base_FOUND AND global_planner_FOUND AND dwa_local_planner_FOUND)
+      add_test(NAME rostest_navigation
+        COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
+                rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/navigation.test)
+      set_tests_properties(rostest_navigation PROPERTIES RUN_SERIAL TRUE TIMEOUT 600)
+      add_test(NAME check_navigation_stack_finds COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
+        /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_navigation_stack.py)
+      set_tests_properties(check_navigation_stack_finds PROPERTIES PASS_REGULAR_EXPRESSION "check_navigation_stack: found move_base")
+    else()
+      add_test(NAME rostest_navigation COMMAND ${CMAKE_COMMAND} -E echo
+        "SKIPPED: move_base, global_planner or dwa_local_planner (ROS navigation stack) is not installed")
+      set_tests_properties(rostest_navigation PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED")
+    endif()
   else()
-    foreach(skipped rostest_costmap_layer rostest_layer_lifecycle)
+    # navigation.launch's check names what is missing (here: the navigation stack and the layer plugin).
+    add_test(NAME check_navigation_stack_reports_missing COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh
+      ${CATKIN_DEVEL_PREFIX} /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_navigation_stack.py)
+    set_tests_properties(check_navigation_stack_reports_missing PROPERTIES
+      PASS_REGULAR_EXPRESSION "missing ROS packages: move_base, costmap_2d.*layer plugin \\(libtrav_costmap_layer\\) was not built")
+    foreach(skipped rostest_costmap_layer rostest_layer_lifecycle rostest_navigation)
       add_test(NAME ${skipped} COMMAND ${CMAKE_COMMAND} -E echo
         "SKIPPED: costmap_2d (ROS navigation stack) is not installed; the layer plugin was not built")
       set_tests_properties(${skipped} PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED")

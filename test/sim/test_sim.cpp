@@ -2,6 +2,7 @@
 // stones; the camera against a known box; determinism; presets; bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -140,12 +141,20 @@ TEST(SimVehicle, ClimbsFifteenDegreesNotFortyFive) {
   EXPECT_LT(progress(45), 0.5);
 }
 
-TEST(SimVehicle, DrivingIntoARockIsACollision) {
+namespace {
+/// A round rock of radius `r` [m] centred at (x, y), partly buried in flat ground.
+SceneObject rockAt(float x, float y, float r) {
   SceneObject rock;
   rock.shape = ShapeType::kEllipsoid;
   rock.label = semantic::kRock;
-  rock.center = Eigen::Vector3f(3, 0, 0.1f);
-  rock.size = Eigen::Vector3f(0.5f, 0.5f, 0.5f);
+  rock.center = Eigen::Vector3f(x, y, 0.1f);
+  rock.size = Eigen::Vector3f(r, r, r);
+  return rock;
+}
+}  // namespace
+
+TEST(SimVehicle, DrivingIntoARockIsACollision) {
+  const SceneObject rock = rockAt(3, 0, 0.5f);
   Simulator sim(testConfig(), makeFlatWorld(20, 0, {rock}));
   sim.resetPose(0, 0, 0);
   sim.setCommand(0.8, 0);
@@ -154,6 +163,45 @@ TEST(SimVehicle, DrivingIntoARockIsACollision) {
   EXPECT_EQ(sim.events().front().type, EventType::kCollision);
   EXPECT_EQ(sim.events().front().label, semantic::kRock);
   EXPECT_LT(sim.state().pose.translation().x(), 3.0 - 0.5);
+}
+
+TEST(SimVehicle, PlacementIsRefusedInsideObstaclesAndOffTheMap) {
+  const SceneObject rock = rockAt(3, 0, 0.5f);
+  SceneObject log;  // a fallen trunk along y: its footprint is the capsule's, not a circle
+  log.shape = ShapeType::kCapsule;
+  log.label = semantic::kFallenTrunk;
+  log.center = Eigen::Vector3f(-3, 0, 0.2f);
+  log.size = Eigen::Vector3f(0.2f, 3.0f, 0);
+  log.yaw = float(M_PI / 2);
+  SceneObject stone = rockAt(0, 5, 0.05f);  // passable: never a reason to refuse
+  stone.label = semantic::kStone;
+  Simulator sim(testConfig(), makeFlatWorld(20, 0, {rock, log, stone}));
+  EXPECT_EQ(sim.placementProblem(0, 0), "");
+  EXPECT_EQ(sim.placementProblem(0, 5), "");
+  EXPECT_NE(sim.placementProblem(3, 0).find("inside an obstacle: rock"), std::string::npos);
+  EXPECT_NE(sim.placementProblem(2.3, 0.2).find("inside an obstacle"), std::string::npos);
+  EXPECT_NE(sim.placementProblem(-3, 2.5).find("fallen_trunk"), std::string::npos);
+  EXPECT_EQ(sim.placementProblem(-1.5, 2.5), "");   // beside the log, clear of it
+  EXPECT_EQ(sim.placementProblem(-4.5, 0), "");
+  EXPECT_NE(sim.placementProblem(9.8, 0).find("off the map"), std::string::npos);
+  EXPECT_NE(sim.placementProblem(0, -30).find("off the map"), std::string::npos);
+  EXPECT_NE(sim.placementProblem(std::nan(""), 0).find("not finite"), std::string::npos);
+}
+
+TEST(SimVehicle, ResetRearmsTheLeftMapEvent) {
+  Simulator sim(testConfig(), makeFlatWorld(8));
+  auto leftMap = [&sim] {
+    return std::count_if(sim.events().begin(), sim.events().end(),
+                         [](const SimEvent& e) { return e.type == EventType::kLeftMap; });
+  };
+  sim.resetPose(2, 0, 0);
+  sim.setCommand(1.0, 0);
+  sim.run(4.0);
+  EXPECT_EQ(leftMap(), 1);
+  sim.resetPose(2, 0, 0);
+  sim.setCommand(1.0, 0);
+  sim.run(4.0);
+  EXPECT_EQ(leftMap(), 2);
 }
 
 TEST(SimVehicle, HighGrassSlowsButPasses) {
