@@ -70,7 +70,8 @@ void NetworkMethod::predict(const LocalGrid& grid, const Velocity& velocity, Tra
   times.add("inference", msSince(t0));
 
   t0 = Clock::now();
-  averagePatchPredictions(grid, *layout_, predictions_, config_.lethal_classes, out);
+  patchValidShares(patches_, *layout_, valid_);
+  averagePatchPredictions(grid, *layout_, predictions_, config_.lethal_classes, out, &valid_, config_.min_patch_valid);
   times.add("averaging", msSince(t0));
 }
 

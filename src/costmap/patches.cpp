@@ -83,8 +83,28 @@ void extractPatches(const LocalGrid& grid, const PatchLayout& layout, std::vecto
   }
 }
 
+void patchValidShares(const std::vector<float>& patches, const PatchLayout& layout, std::vector<float>& out) {
+  const std::size_t floats = layout.patchFloats(), plane = std::size_t(layout.patchCells()) * layout.patchCells();
+  if (patches.size() != layout.size() * floats) {
+    throw std::invalid_argument("patchValidShares: " + std::to_string(patches.size()) + " floats for " +
+                                std::to_string(layout.size()) + " patches");
+  }
+  out.resize(layout.size());
+  for (std::size_t p = 0; p < layout.size(); ++p) {
+    const float* valid = patches.data() + p * floats + static_cast<std::size_t>(PatchChannel::kValid) * plane;
+    float sum = 0.0f;
+    for (std::size_t i = 0; i < plane; ++i) sum += valid[i];
+    out[p] = sum / float(plane);
+  }
+}
+
 void averagePatchPredictions(const LocalGrid& grid, const PatchLayout& layout, const std::vector<float>& predictions,
-                             const ClassMask& lethal_classes, TraversabilityGrid& out) {
+                             const ClassMask& lethal_classes, TraversabilityGrid& out,
+                             const std::vector<float>* patch_valid, float min_valid) {
+  if (patch_valid && patch_valid->size() != layout.size()) {
+    throw std::invalid_argument("averagePatchPredictions: " + std::to_string(patch_valid->size()) +
+                                " valid shares for " + std::to_string(layout.size()) + " patches");
+  }
   if (!grid.geometry().sameCells(layout.geometry())) {
     throw std::invalid_argument("averagePatchPredictions: the grid's geometry differs from the patch layout's");
   }
@@ -94,17 +114,23 @@ void averagePatchPredictions(const LocalGrid& grid, const PatchLayout& layout, c
   }
   if (!out.geometry().sameCells(grid.geometry())) out = TraversabilityGrid(grid.geometry());
   const int cols = grid.cols(), rows = grid.rows(), P = layout.patchCells();
-  std::vector<float> sum(grid.numCells(), 0.0f);
-  std::vector<std::uint16_t> n(grid.numCells(), 0);
+  // Two sums per cell: over the well-known patches, and over all (the fallback).
+  std::vector<float> sum(grid.numCells(), 0.0f), sum_all(grid.numCells(), 0.0f);
+  std::vector<std::uint16_t> n(grid.numCells(), 0), n_all(grid.numCells(), 0);
   for (std::size_t p = 0; p < layout.size(); ++p) {
     const float v = predictions[p];
     if (std::isnan(v)) continue;
+    const bool good = !patch_valid || (*patch_valid)[p] >= min_valid;
     const int x0 = layout.firstCellX(p), y0 = layout.firstCellY(p);
     for (int y = y0; y < y0 + P; ++y) {
       for (int x = x0; x < x0 + P; ++x) {
         const std::size_t i = static_cast<std::size_t>(y) * cols + x;
-        sum[i] += v;
-        ++n[i];
+        sum_all[i] += v;
+        ++n_all[i];
+        if (good) {
+          sum[i] += v;
+          ++n[i];
+        }
       }
     }
   }
@@ -117,10 +143,12 @@ void averagePatchPredictions(const LocalGrid& grid, const PatchLayout& layout, c
         out.setUnknown(i);
       } else if (lethal_classes[static_cast<std::size_t>(sem[i])]) {
         out.setLethal(i);
-      } else if (n[i] == 0) {
-        out.setUnknown(i);
-      } else {
+      } else if (n[i] > 0) {
         out.set(i, std::clamp(sum[i] / n[i], 0.0f, 1.0f));
+      } else if (n_all[i] > 0) {
+        out.set(i, std::clamp(sum_all[i] / n_all[i], 0.0f, 1.0f));
+      } else {
+        out.setUnknown(i);
       }
     }
   }

@@ -141,6 +141,37 @@ TEST(Patches, AveragingAtOverlapsIsTheMeanOfTheCoveringPatches) {
   EXPECT_THROW(averagePatchPredictions(grid, layout, std::vector<float>(5), ClassMask{}, out), std::invalid_argument);
 }
 
+TEST(Patches, MostlyEmptyPatchesOnlyFillCellsNoBetterPatchCovers) {
+  const LocalGrid grid = scene();
+  PatchLayout layout(grid.geometry());
+  std::vector<float> pred(layout.size()), valid(layout.size());
+  for (std::size_t p = 0; p < pred.size(); ++p) {
+    const bool good = (p % 46) >= 8;  // patch columns 0..7 count as mostly empty
+    pred[p] = good ? 0.8f : 0.2f;
+    valid[p] = good ? 0.9f : 0.1f;
+  }
+  TraversabilityGrid out;
+  averagePatchPredictions(grid, layout, pred, ClassMask{}, out, &valid, 0.5f);
+  // Cell ix = 20 is covered by patch columns 6..10: only 8, 9, 10 count.
+  EXPECT_NEAR(out.value(out.index(20, 50)), 0.8f, 1e-6);
+  // Cell ix = 5 is covered by columns 0..2 only, all mostly empty: the fallback averages them.
+  EXPECT_NEAR(out.value(out.index(5, 50)), 0.2f, 1e-6);
+  // Without the shares (or with threshold 0) every patch counts: (0.2·2 + 0.8·3) / 5 at ix = 20.
+  averagePatchPredictions(grid, layout, pred, ClassMask{}, out);
+  EXPECT_NEAR(out.value(out.index(20, 50)), (0.4f + 2.4f) / 5.0f, 1e-6);
+  std::vector<float> patches;
+  extractPatches(grid, layout, patches);
+  std::vector<float> shares;
+  patchValidShares(patches, layout, shares);
+  ASSERT_EQ(shares.size(), layout.size());
+  for (float v : shares) {
+    EXPECT_GE(v, 0.0f);
+    EXPECT_LE(v, 1.0f);
+  }
+  const std::vector<float> too_few(3, 1.0f);
+  EXPECT_THROW(averagePatchPredictions(grid, layout, pred, ClassMask{}, out, &too_few, 0.5f), std::invalid_argument);
+}
+
 TEST(Patches, LethalClassesOverridePredictions) {
   const LocalGrid grid = scene();
   PatchLayout layout(grid.geometry());

@@ -18,6 +18,7 @@ struct MethodConfig {
   std::string weights_path;                        ///< network: safetensors weights file
   int num_threads = 2;                             ///< network: inference threads
   bool use_lstm = true;                            ///< network: sequence path (false: last step only)
+  float min_patch_valid = 0.5f;                    ///< network: see NetworkMethodConfig
 };
 
 /// @throw std::invalid_argument naming the method or parameter when it cannot be built (an unknown

@@ -26,6 +26,9 @@ struct NetworkMethodConfig {
                          ///< have an LSTM that then sees one step)
   PatchConfig patches;
   ClassMask lethal_classes = impassableClassesFromTable();
+  /// Cells average only patches with at least this share of known cells where they have any (the
+  /// data set's min_patch_valid: the network never saw emptier patches); 0 averages every patch.
+  float min_patch_valid = 0.5f;
 };
 
 class NetworkMethod : public TraversabilityMethod {
@@ -46,7 +49,7 @@ class NetworkMethod : public TraversabilityMethod {
   std::unique_ptr<PatchLayout> layout_;  // built for the first grid's geometry
   std::vector<std::int32_t> sequences_;
   int length_ = 1;
-  std::vector<float> patches_, predictions_;
+  std::vector<float> patches_, predictions_, valid_;
 };
 
 }  // namespace trav_costmap

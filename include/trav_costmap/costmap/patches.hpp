@@ -75,7 +75,15 @@ void extractPatches(const LocalGrid& grid, const PatchLayout& layout, std::vecto
 /// The costmap of DESIGN.md 2.5: each cell the mean of the predictions (one per patch, in layout
 /// order) of every patch covering it; cells without points unknown; cells whose majority class is in
 /// `lethal_classes` lethal; cells covered by no patch unknown. NaN predictions are skipped.
+/// With `patch_valid` (the share of known cells per patch, layout order), a cell averages only the
+/// patches with at least `min_valid` known cells when it has any, and falls back to all its patches
+/// otherwise: the network was trained on patches at least half known (DatasetConfig::
+/// min_patch_valid), and the mostly empty patches at the edge of the view are outside what it saw.
 void averagePatchPredictions(const LocalGrid& grid, const PatchLayout& layout, const std::vector<float>& predictions,
-                             const ClassMask& lethal_classes, TraversabilityGrid& out);
+                             const ClassMask& lethal_classes, TraversabilityGrid& out,
+                             const std::vector<float>* patch_valid = nullptr, float min_valid = 0.0f);
+
+/// The share of known cells of every patch extracted by extractPatches (its valid channel).
+void patchValidShares(const std::vector<float>& patches, const PatchLayout& layout, std::vector<float>& out);
 
 }  // namespace trav_costmap
