@@ -311,18 +311,22 @@ int main(int argc, char** argv) {
 
     // --- Tables. -------------------------------------------------------------------------------------
     std::ostringstream t1, t2;
-    t1 << "| Scene | Method | Trav. Acc (%) ↑ | aAcc (%) ↑ | AUC ↑ | MSE ↓ | cells | costmap update (ms) |\n"
-       << "|---|---|---|---|---|---|---|---|\n";
+    t1 << "| Scene | Method | Trav. Acc (%) ↑ | aAcc (%) ↑ | AUC ↑ | MSE ↓ | mean t: traversable / obstacle | cells (obstacle) | costmap update (ms) |\n"
+       << "|---|---|---|---|---|---|---|---|---|\n";
     for (const CostmapRow& r : costmap_rows) {
       t1 << "| " << r.scene << " | " << r.method << " | " << fmt("%.2f", 100 * r.scores.trav_accuracy) << " | "
          << fmt("%.2f", 100 * r.scores.all_accuracy) << " | " << fmt("%.3f", r.scores.auc) << " | "
-         << fmt("%.4f", r.scores.mse) << " | " << r.scores.cells << " | " << fmt("%.1f", r.update_ms) << " |\n";
+         << fmt("%.4f", r.scores.mse) << " | " << fmt("%.3f", r.scores.mean_traversable) << " / "
+         << fmt("%.3f", r.scores.mean_obstacle) << " | " << r.scores.cells << " ("
+         << (r.scores.cells - r.scores.traversable) << ") | " << fmt("%.1f", r.update_ms) << " |\n";
       results["costmap"].push_back({{"scene", r.scene},
                                     {"method", r.method},
                                     {"trav_accuracy", r.scores.trav_accuracy},
                                     {"all_accuracy", r.scores.all_accuracy},
                                     {"auc", r.scores.auc},
                                     {"mse", r.scores.mse},
+                                    {"mean_traversable", r.scores.mean_traversable},
+                                    {"mean_obstacle", r.scores.mean_obstacle},
                                     {"cells", r.scores.cells},
                                     {"traversable_cells", r.scores.traversable},
                                     {"update_ms", r.update_ms}});
@@ -360,9 +364,9 @@ int main(int argc, char** argv) {
            << " minutes (scenes " << opt.get("scenes", "forest,hill") << ", seeds " << opt.get("seeds", "100")
            << ", " << trials_per << " trials per scene and seed). How every number is computed: "
            << "launch_docs/evaluation.md. Every number and trial: results.json.\n\n"
-           << "## Table 1: costmap quality (ours)\n\n" << t1.str() << "\nROC curves: "
+           << "## Table 1: costmap quality (this run)\n\n" << t1.str() << "\nROC curves: "
            << "roc_<scene>.png; the methods at one place: costmaps_<scene>.png.\n\n";
-    if (!nav_rows.empty()) readme << "## Table 2: navigation (ours)\n\n" << t2.str() << "\nTrajectories: trajectories_<scene>.png.\n\n";
+    if (!nav_rows.empty()) readme << "## Table 2: navigation (this run)\n\n" << t2.str() << "\nTrajectories: trajectories_<scene>.png.\n\n";
     if (fs::exists(out / "table3.md")) readme << "## Table 3: ablation (from training)\n\n" << readText(out / "table3.md") << "\n";
     readme << "## The paper's Tables 1 and 2\n\n" << kPaperTables << "\n";
     const fs::path findings = source / "launch_docs" / "evaluation_findings.md";

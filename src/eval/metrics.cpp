@@ -16,7 +16,7 @@ CostmapScores scoreCostmap(const std::vector<float>& prediction, const std::vect
   CostmapScores s;
   std::vector<std::pair<float, std::uint8_t>> scored;
   std::size_t trav_hit = 0, correct = 0;
-  double se = 0.0;
+  double se = 0.0, sum_pos = 0.0, sum_neg = 0.0;
   for (std::size_t i = 0; i < prediction.size(); ++i) {
     const float t = prediction[i];
     if (std::isnan(t) || truth[i] > 1) continue;
@@ -30,6 +30,7 @@ CostmapScores scoreCostmap(const std::vector<float>& prediction, const std::vect
     trav_hit += positive && called;
     correct += positive == called;
     se += (t - double(truth[i])) * (t - double(truth[i]));
+    (positive ? sum_pos : sum_neg) += t;
     scored.emplace_back(t, truth[i]);
   }
   if (s.cells == 0) return s;
@@ -37,6 +38,8 @@ CostmapScores scoreCostmap(const std::vector<float>& prediction, const std::vect
   s.trav_accuracy = s.traversable ? double(trav_hit) / double(s.traversable) : 0.0;
   s.all_accuracy = double(correct) / double(s.cells);
   s.mse = se / double(s.cells);
+  s.mean_traversable = s.traversable ? sum_pos / double(s.traversable) : 0.0;
+  s.mean_obstacle = negatives ? sum_neg / double(negatives) : 0.0;
   // AUC = P(score of a random positive > score of a random negative) + ½ P(equal): ranks with ties.
   std::sort(scored.begin(), scored.end());
   double rank_sum = 0.0;

@@ -29,6 +29,10 @@ TEST(CostmapMetrics, PerfectInvertedAndConstantPredictors) {
   EXPECT_DOUBLE_EQ(c.all_accuracy, 5.0 / 8.0);
   EXPECT_DOUBLE_EQ(c.auc, 0.5);
   EXPECT_NEAR(c.mse, (5 * 0.09 + 3 * 0.49) / 8.0, 1e-6);
+  EXPECT_NEAR(c.mean_traversable, 0.7, 1e-6);
+  EXPECT_NEAR(c.mean_obstacle, 0.7, 1e-6);
+  EXPECT_DOUBLE_EQ(p.mean_traversable, 1.0);
+  EXPECT_DOUBLE_EQ(p.mean_obstacle, 0.0);
 }
 
 TEST(CostmapMetrics, ThresholdIsInclusiveAndUnobservedCellsDoNotCount) {

@@ -30,6 +30,8 @@ struct CostmapScores {
   double all_accuracy = 0.0;    ///< [0, 1]
   double auc = 0.0;             ///< [0, 1]; 0.5 when one class is absent
   double mse = 0.0;
+  double mean_traversable = 0.0;  ///< mean t on the truly traversable cells (diagnostic)
+  double mean_obstacle = 0.0;     ///< mean t on the obstacle cells (diagnostic)
   std::vector<RocPoint> roc;    ///< from (1, 1) at threshold 0 down to (0, 0)
 };
 

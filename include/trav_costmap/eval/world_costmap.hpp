@@ -48,7 +48,7 @@ class FusedCostmap {
 };
 
 struct PlannerConfig {
-  double inscribed_radius = 0.45;   ///< [m] cells this close to a lethal cell are blocked
+  double inscribed_radius = 0.6;    ///< [m] cells this close to a lethal cell are blocked (the Husky's circumscribed radius is 0.57 m)
   double inflation_radius = 1.0;    ///< [m] beyond inscribed, cost decays to 0 here
   double inflation_cost = 0.6;      ///< extra (1 − t) added next to the inscribed ring, decaying
   double cost_factor = 15.0;        ///< cost per metre = 1 + cost_factor · (1 − t), like navfn's 50 + 3·cost
