@@ -135,8 +135,11 @@ trav_add_gtest(test_nn
   nn/test_safetensors.cpp
   nn/test_layers.cpp
   nn/test_cost_net.cpp
-  nn/test_bad_input.cpp)
-target_link_libraries(test_nn PRIVATE trav_costmap_nn)
+  nn/test_bad_input.cpp
+  nn/test_fast_scnn.cpp)
+target_link_libraries(test_nn PRIVATE trav_costmap_nn nlohmann_json::nlohmann_json)
+target_compile_definitions(test_nn PRIVATE
+  TRAV_FASTSCNN_DEFAULT_CONFIG="${TRAV_TEST_DATA_DIR}/fastscnn_default_config.json")
 trav_add_gtest(test_nn_fuzz nn/test_fuzz_safetensors.cpp)
 target_link_libraries(test_nn_fuzz PRIVATE trav_costmap_nn)
 # Own program: it interposes malloc to count allocations.

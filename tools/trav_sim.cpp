@@ -2,11 +2,13 @@
 // sensed; or, with --benchmark, measures the real-time factor (no ROS needed at run time).
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "cli.hpp"
 #include "trav_costmap/core/grid_image.hpp"
@@ -38,6 +40,11 @@ options:
   --camera-rate HZ   camera frame rate [Hz] (default: 10)
   --threads N        camera rendering threads (default: 1; output is identical for any N)
   --no-images        do not record images (point cloud, IMU, odometry and tf only)
+  --image-dir DIR    also write every camera frame as DIR/<prefix>_<frame>_rgb.png (8-bit RGB) and
+                     DIR/<prefix>_<frame>_label.png (8-bit class ids): the segmentation training data
+                     (training/train_segmentation.py); <prefix> is --image-prefix
+  --image-prefix P   file name prefix of --image-dir (default: <scene>_s<seed>_<route>)
+  --no-bag           write no bag (with --image-dir: images only)
   --data-dir DIR     folder with urdf/ and config/ (default: the source tree's)
   --list-routes      print the preset's routes and exit
   --ground-truth P   also write the world's 0.1 m ground truth: P_label.png (class ids, 8 bit),
@@ -49,6 +56,35 @@ options:
   --bench-seconds S  simulated seconds per benchmark run (default: 20)
   --help             this text
 )";
+
+/// Forwards every stream to the bag (if any) and writes each camera frame's RGB and label images.
+struct RecordingSink : SensorSink {
+  SensorSink* bag = nullptr;
+  std::string image_dir, prefix;
+  std::size_t images = 0;
+  void onImu(const ImuSample& s) override {
+    if (bag) bag->onImu(s);
+  }
+  void onOdometry(const OdometrySample& s) override {
+    if (bag) bag->onOdometry(s);
+  }
+  void onEvent(const SimEvent& e) override {
+    if (bag) bag->onEvent(e);
+  }
+  void onCamera(const CameraFrame& f) override {
+    if (bag) bag->onCamera(f);
+    if (image_dir.empty()) return;
+    char frame[32];
+    std::snprintf(frame, sizeof frame, "_%06llu", static_cast<unsigned long long>(f.index));
+    const std::string stem = image_dir + "/" + prefix + frame;
+    cv::Mat rgb(f.height, f.width, CV_8UC3, const_cast<std::uint8_t*>(f.rgb.data())), bgr;
+    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+    writePng(bgr, stem + "_rgb.png", "trav_sim");
+    writePng(cv::Mat(f.height, f.width, CV_8UC1, const_cast<std::uint8_t*>(f.semantic.data())), stem + "_label.png",
+             "trav_sim");
+    ++images;
+  }
+};
 
 struct NullSink : SensorSink {
   std::size_t points = 0;
@@ -89,8 +125,8 @@ int main(int argc, char** argv) {
   try {
     cli::Options opt(argc, argv, 1, kUsage,
                      {"scene", "seed", "override", "route", "duration", "out", "width", "height", "camera-rate", "threads",
-                      "data-dir", "bench-seconds", "ground-truth"},
-                     {"no-images", "list-routes", "benchmark"});
+                      "data-dir", "bench-seconds", "ground-truth", "image-dir", "image-prefix"},
+                     {"no-images", "list-routes", "benchmark", "no-bag"});
     if (opt.helpRequested()) return 0;
     const std::string data_dir = opt.get("data-dir", defaultDataDir());
     if (opt.has("benchmark")) {
@@ -152,10 +188,17 @@ int main(int argc, char** argv) {
     PurePursuit pp(wps, it->second.speed, it->second.lookahead, c.vehicle.max_yaw_rate);
     ros_glue::SimBagOptions bo;
     bo.images = !opt.has("no-images");
-    ros_glue::SimBagWriter bag(out, sim.vehicle(), bo);
-    sim.setSink(&bag);
+    RecordingSink rec;
+    rec.image_dir = opt.get("image-dir", "");
+    rec.prefix = opt.get("image-prefix", c.preset + "_s" + std::to_string(seed) + "_" + route_name);
+    if (opt.has("no-bag") && rec.image_dir.empty()) throw std::invalid_argument("--no-bag without --image-dir records nothing");
+    if (!rec.image_dir.empty()) std::filesystem::create_directories(rec.image_dir);
+    std::unique_ptr<ros_glue::SimBagWriter> bag;
+    if (!opt.has("no-bag")) bag = std::make_unique<ros_glue::SimBagWriter>(out, sim.vehicle(), bo);
+    rec.bag = bag.get();
+    sim.setSink(&rec);
     std::fprintf(stderr, "trav_sim: route '%s' (%.1f m), up to %.0f s, writing %s\n", route_name.c_str(), pp.length(),
-                 duration, out.c_str());
+                 duration, bag ? out.c_str() : rec.image_dir.c_str());
     const auto t0 = std::chrono::steady_clock::now();
     const std::int64_t end = std::int64_t(duration * 1e9);
     std::int64_t next_report = 0;
@@ -175,12 +218,13 @@ int main(int argc, char** argv) {
                      wall > 0 ? sim.time() / wall : 0.0);
       }
     }
-    bag.close();
+    if (bag) bag->close();
     std::fprintf(stderr, "\n");
     for (const auto& e : sim.events()) std::printf("event: %s\n", e.describe().c_str());
-    std::printf("trav_sim: %.1f s simulated, route %s, %zu messages, %llu camera frames -> %s\n", sim.time(),
-                pp.done() ? "completed" : "not completed", bag.messages(),
-                static_cast<unsigned long long>(sim.cameraFrames()), out.c_str());
+    std::printf("trav_sim: %.1f s simulated, route %s, %zu messages, %llu camera frames, %zu image pairs -> %s\n",
+                sim.time(), pp.done() ? "completed" : "not completed", bag ? bag->messages() : std::size_t(0),
+                static_cast<unsigned long long>(sim.cameraFrames()), rec.images,
+                bag ? out.c_str() : rec.image_dir.c_str());
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "trav_sim: " << e.what() << "\n";

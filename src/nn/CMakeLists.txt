@@ -1,10 +1,12 @@
-# trav_costmap::nn — the Eigen inference engine: safetensors reader, layers, CostNet (ROS-free).
+# trav_costmap::nn — the Eigen inference engine: safetensors reader, layers, CostNet, FastScnn (ROS-free).
 find_package(Threads REQUIRED)
 trav_add_part(nn
   safetensors.cpp
   layers.cpp
   thread_pool.cpp
-  cost_net.cpp)
+  cost_net.cpp
+  image_layers.cpp
+  fast_scnn.cpp)
 target_link_libraries(trav_costmap_nn PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 # Eigen's GEMM packs its operands in a buffer on the stack when it is below this size and on the heap
 # otherwise; with the largest layer (512 x 512) the default 128 KiB limit would mean a malloc per

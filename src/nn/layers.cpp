@@ -100,21 +100,29 @@ void Conv2d::buildTaps() {
   }
 }
 
-void Conv2d::foldBatchNorm(const std::vector<float>& gamma, const std::vector<float>& beta,
-                           const std::vector<float>& mean, const std::vector<float>& var, double eps) {
-  const std::size_t n = static_cast<std::size_t>(out_ch_);
+void foldBatchNorm(const std::string& what, std::vector<float>& weight, std::vector<float>& bias, int out_ch,
+                   const std::vector<float>& gamma, const std::vector<float>& beta, const std::vector<float>& mean,
+                   const std::vector<float>& var, double eps) {
+  const std::size_t n = static_cast<std::size_t>(out_ch);
   if (gamma.size() != n || beta.size() != n || mean.size() != n || var.size() != n)
-    throw std::invalid_argument("Conv2d " + name_ + ": batch norm parameters need " + std::to_string(n) + " values each");
-  const std::size_t per_out = weight_oihw_.size() / n;
+    throw std::invalid_argument(what + ": batch norm parameters need " + std::to_string(n) + " values each");
+  if (n == 0 || bias.size() != n || weight.size() % n != 0)
+    throw std::invalid_argument(what + ": weight/bias do not hold " + std::to_string(n) + " output channels");
+  const std::size_t per_out = weight.size() / n;
   for (std::size_t o = 0; o < n; ++o) {
     const double denom = static_cast<double>(var[o]) + eps;
-    if (!(denom > 0.0)) throw std::invalid_argument("Conv2d " + name_ + ": batch norm variance + eps <= 0 in channel " + std::to_string(o));
-    // In double so folding adds no rounding beyond the final cast to float.
+    if (!(denom > 0.0)) throw std::invalid_argument(what + ": batch norm variance + eps <= 0 in channel " + std::to_string(o));
     const double scale = static_cast<double>(gamma[o]) / std::sqrt(denom);
-    for (std::size_t i = 0; i < per_out; ++i)
-      weight_oihw_[o * per_out + i] = static_cast<float>(weight_oihw_[o * per_out + i] * scale);
-    bias_[static_cast<Index>(o)] = static_cast<float>((bias_[static_cast<Index>(o)] - mean[o]) * scale + beta[o]);
+    for (std::size_t i = 0; i < per_out; ++i) weight[o * per_out + i] = static_cast<float>(weight[o * per_out + i] * scale);
+    bias[o] = static_cast<float>((bias[o] - mean[o]) * scale + beta[o]);
   }
+}
+
+void Conv2d::foldBatchNorm(const std::vector<float>& gamma, const std::vector<float>& beta,
+                           const std::vector<float>& mean, const std::vector<float>& var, double eps) {
+  std::vector<float> bias(bias_.data(), bias_.data() + bias_.size());
+  nn::foldBatchNorm("Conv2d " + name_, weight_oihw_, bias, out_ch_, gamma, beta, mean, var, eps);
+  bias_ = Eigen::Map<const Eigen::VectorXf>(bias.data(), out_ch_);
   buildTaps();
 }
 

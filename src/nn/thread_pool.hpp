@@ -1,8 +1,9 @@
-// A small fixed thread pool for CostNet: run(tasks, fn) executes fn(task, worker) for every task on
+// A small fixed thread pool of the engine (CostNet, FastScnn): run(tasks, fn) executes fn(task, worker) for every task on
 // the caller's thread plus (threads - 1) workers and returns when all are done. No allocation per
 // run; the first exception thrown by a task is rethrown in the caller.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <condition_variable>
 #include <exception>
@@ -49,5 +50,23 @@ class ThreadPool {
   bool stop_ = false;
   std::exception_ptr error_;
 };
+
+/// Splits [0, n) into contiguous ranges run as fn(begin, end, worker) on `pool` (nullptr or one
+/// thread: fn(0, n, 0) on the caller's thread). About `per_thread` ranges per thread, so a thread
+/// slowed by other load on a shared machine does not hold the others up.
+template <typename F>
+void parallelRanges(ThreadPool* pool, int n, F&& fn, int per_thread = 4) {
+  if (n <= 0) return;
+  if (pool == nullptr || pool->size() == 1 || n == 1) {
+    fn(0, n, 0);
+    return;
+  }
+  const int tasks = std::min(n, pool->size() * per_thread);
+  auto task = [&](int t, int worker) {
+    fn(static_cast<int>(static_cast<long long>(n) * t / tasks), static_cast<int>(static_cast<long long>(n) * (t + 1) / tasks),
+       worker);
+  };
+  pool->run(tasks, task);
+}
 
 }  // namespace trav_costmap::nn

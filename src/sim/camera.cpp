@@ -42,6 +42,82 @@ RgbdCamera::RgbdCamera(const CameraConfig& config, const Eigen::Isometry3d& base
   detail::Rng rng(detail::hash3(seed, 0x6761, 0));
   gaussian_.resize(kGauss);
   for (auto& g : gaussian_) g = float(rng.normal());
+  // The sun of this seed: any azimuth, 30-65 deg above the horizon.
+  detail::Rng sun_rng(detail::hash3(seed, 0x73756eu, 0));
+  const double azimuth = sun_rng.uniform(0.0, 2.0 * M_PI);
+  const double elevation = sun_rng.uniform(30.0, 65.0) * M_PI / 180.0;
+  sun_ = Eigen::Vector3f(float(std::cos(elevation) * std::cos(azimuth)), float(std::cos(elevation) * std::sin(azimuth)),
+                         float(std::sin(elevation)));
+}
+
+namespace {
+
+/// Natural albedo of each class [0, 255] and how much it varies between objects (relative).
+/// Deliberately not the display colours: grass, bush and canopy are all greens whose ranges overlap
+/// once per-object variation, texture and light are applied, so colour alone does not tell them apart.
+struct Appearance {
+  float r, g, b;
+  float object_var;   ///< per-object (terrain: per ~3 m patch) brightness variation, +-
+  float texture_amp;  ///< texture contrast
+  float texture_freq; ///< texture cycles per metre (times the table's 1/8 lattice)
+};
+constexpr Appearance kAppearance[kNumSemanticClasses] = {
+    {128, 128, 128, 0.00f, 0.00f, 1.0f},  // unknown (never hit)
+    {118, 94, 66, 0.20f, 0.22f, 6.0f},    // ground
+    {148, 128, 98, 0.15f, 0.15f, 5.0f},   // trail
+    {98, 128, 58, 0.22f, 0.30f, 12.0f},   // low_grass
+    {92, 118, 52, 0.22f, 0.35f, 20.0f},   // high_grass
+    {128, 122, 112, 0.18f, 0.25f, 10.0f}, // stone
+    {112, 108, 104, 0.22f, 0.25f, 4.0f},  // rock
+    {78, 110, 50, 0.25f, 0.35f, 9.0f},    // bush
+    {88, 68, 48, 0.20f, 0.30f, 14.0f},    // trunk
+    {100, 80, 60, 0.20f, 0.30f, 10.0f},   // fallen_trunk
+    {70, 108, 52, 0.25f, 0.35f, 7.0f},    // canopy
+};
+
+}  // namespace
+
+void RgbdCamera::shade(const RayCaster& caster, const Eigen::Vector3f& p, const RayHit& hit, std::uint64_t key,
+                       float exposure, std::uint8_t* px) const {
+  const std::uint8_t label = hit.label < kNumSemanticClasses ? hit.label : 0;
+  const Appearance& a = kAppearance[label];
+  // Per-object tint: objects get their own brightness and a small hue shift; the terrain gets them
+  // from a coarse noise over the ground, so one class never has one colour.
+  float tint[3];
+  if (hit.object >= 0) {
+    detail::Rng r(detail::hash3(seed_, std::uint64_t(hit.object), 0x74696e74u));
+    const float b = 1.0f + a.object_var * float(r.uniform(-1.0, 1.0));
+    for (float& t : tint) t = b * float(1.0 + 0.10 * r.uniform(-1.0, 1.0));
+  } else {
+    const int ci = int(std::floor(p.x() * 2.7f)) & (kTex - 1), cj = int(std::floor(p.y() * 2.7f)) & (kTex - 1);
+    const float n0 = texture_[std::size_t(cj) * kTex + ci];
+    const float n1 = texture_[std::size_t(ci) * kTex + cj];
+    const float b = 1.0f + a.object_var * n0;
+    tint[0] = b * (1.0f + 0.08f * n1);
+    tint[1] = b;
+    tint[2] = b * (1.0f - 0.08f * n1);
+  }
+  // Texture: the noise table sampled on the surface at the class's own frequency.
+  const float fq = a.texture_freq;
+  const int ti = int(std::floor((p.x() + p.z() * 0.5f) * fq + label * 37)) & (kTex - 1);
+  const int tj = int(std::floor((p.y() - p.z() * 0.5f) * fq + label * 91)) & (kTex - 1);
+  const float tex = 1.0f + a.texture_amp * texture_[std::size_t(tj) * kTex + ti];
+  // Sun: Lambert term, zero in the shadow of anything between the point and the sun; sky light
+  // (slightly blue) everywhere.
+  float direct = std::max(0.0f, hit.normal.dot(sun_));
+  if (direct > 0.0f) {
+    RayHit occluder;
+    if (caster.cast(p + 0.03f * hit.normal, sun_, 0.0f, 25.0f, detail::splitmix64(key ^ 0x5348u), occluder))
+      direct = 0.0f;
+  }
+  const float sky[3] = {0.30f, 0.33f, 0.40f};
+  const float sun_rgb[3] = {0.80f, 0.76f, 0.68f};
+  const float base[3] = {a.r, a.g, a.b};
+  const float noise = 4.0f * gaussian_[(key >> 8) & (kGauss - 1)];
+  for (int c = 0; c < 3; ++c) {
+    const float v = base[c] * tint[c] * tex * (sky[c] + sun_rgb[c] * direct) * exposure * 1.25f + noise;
+    px[c] = std::uint8_t(std::clamp(v, 0.0f, 255.0f));
+  }
 }
 
 void RgbdCamera::render(const RayCaster& caster, const World& world, const Eigen::Isometry3d& world_T_base,
@@ -69,7 +145,8 @@ void RgbdCamera::render(const RayCaster& caster, const World& world, const Eigen
   const Eigen::Matrix3f R_base_opt = (base_T_camera_.linear() * opticalToLink()).cast<float>();
   const Eigen::Vector3f t_base_cam = base_T_camera_.translation().cast<float>();
   const Eigen::Vector3f origin = world_T_cam.translation().cast<float>();
-  const Eigen::Vector3f sun = Eigen::Vector3f(0.35f, 0.25f, 0.9f).normalized();
+  // Exposure varies a little from frame to frame (auto-exposure of a real camera).
+  const float exposure = float(0.9 + 0.2 * detail::toUnit(detail::hash3(seed_, index, 0x657870u)));
   const double sigma_k = config_.noise_subpixel / (fx_ * config_.baseline);  // σ_z = k·z²
   const std::uint64_t frame_key = detail::hash3(seed_, index, 0x63616du);
   const float zmin = float(config_.min_range), zmax = float(config_.max_range);
@@ -95,17 +172,8 @@ void RgbdCamera::render(const RayCaster& caster, const World& world, const Eigen
     const float gauss = gaussian_[(key >> 20) & (kGauss - 1)];
     const float zn = float(z + sigma_k * z * z * gauss);
     f.semantic[i] = hit.label;
-    // Colour: class colour × texture (value noise on the world surface) × Lambert light.
     const Eigen::Vector3f p = origin + hit.t * dir;
-    const auto& cls = kSemanticClasses[hit.label < kNumSemanticClasses ? hit.label : 0];
-    const int ti = int(std::floor((p.x() + p.z() * 0.5f) * 48.0f + hit.label * 37)) & (kTex - 1);
-    const int tj = int(std::floor((p.y() - p.z() * 0.5f) * 48.0f + hit.label * 91)) & (kTex - 1);
-    const float tex = 0.85f + 0.15f * texture_[std::size_t(tj) * kTex + ti];
-    const float light = 0.35f + 0.65f * std::max(0.0f, hit.normal.dot(sun));
-    const float s = float(tex) * light;
-    px[0] = std::uint8_t(std::clamp(cls.r * s, 0.0f, 255.0f));
-    px[1] = std::uint8_t(std::clamp(cls.g * s, 0.0f, 255.0f));
-    px[2] = std::uint8_t(std::clamp(cls.b * s, 0.0f, 255.0f));
+    shade(caster, p, hit, key, exposure, px);
     if (zn < zmin || zn > zmax) continue;
     f.depth[i] = zn;
     const Eigen::Vector3f pb = t_base_cam + R_base_opt * (ro * zn);

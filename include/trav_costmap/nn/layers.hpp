@@ -19,6 +19,14 @@ void toCPN(const float* nchw, int n, int c, int h, int w, float* dst);
 /// CPN -> NCHW.
 void fromCPN(const float* cpn, int n, int c, int h, int w, float* nchw);
 
+/// Folds eval-mode batch norm y = gamma (x - mean) / sqrt(var + eps) + beta into a convolution:
+/// `weight` holds out_ch equal blocks (output channel o's weights are block o, PyTorch's OIHW), `bias`
+/// out_ch values. Computed in double, so folding adds no rounding beyond the final cast to float.
+/// @throw std::invalid_argument naming `what` on size mismatch or var + eps <= 0
+void foldBatchNorm(const std::string& what, std::vector<float>& weight, std::vector<float>& bias, int out_ch,
+                   const std::vector<float>& gamma, const std::vector<float>& beta, const std::vector<float>& mean,
+                   const std::vector<float>& var, double eps);
+
 /// 2-D convolution (square kernel, stride, zero padding, optional bias) with an optional batch norm
 /// folded in at construction, specialised for one input size.
 ///

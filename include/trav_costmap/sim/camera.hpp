@@ -1,6 +1,7 @@
 // The simulated RGB-D camera (D435-like by default): pinhole rays cast by RayCaster give the depth
-// image (z along the optical axis, with noise growing with z²), an RGB image (class colour with
-// texture variation and Lambert lighting), the semantic image (class ids) and the coloured semantic
+// image (z along the optical axis, with noise growing with z²), an RGB image (a natural albedo per
+// class, varied per object and by surface texture, lit by a per-seed sun with cast shadows and sky
+// light, per-frame exposure and pixel noise: hard enough that segmentation is not a colour lookup), the semantic image (class ids) and the coloured semantic
 // point cloud in the robot frame (base_link, REP-103).
 #pragma once
 
@@ -49,6 +50,10 @@ class RgbdCamera {
   Eigen::Isometry3d base_T_camera_;
   std::uint64_t seed_;
   double fx_, fy_, cx_, cy_;
+  /// Colour of a hit at world point `p` into px[0..2].
+  void shade(const RayCaster& caster, const Eigen::Vector3f& p, const RayHit& hit, std::uint64_t key, float exposure,
+             std::uint8_t* px) const;
+  Eigen::Vector3f sun_;                    // unit vector towards the sun, world frame (per seed)
   std::vector<Eigen::Vector3f> rays_opt_;  // per pixel, optical frame, z = 1
   // Tables instead of per-pixel transcendental calls: the caster's budget is ~300 ns per ray.
   std::vector<float> texture_;   // kTex × kTex smooth noise in [-1, 1], tiled over the world

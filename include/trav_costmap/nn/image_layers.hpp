@@ -1,0 +1,127 @@
+// The inference engine's layers for one full-resolution image (Fast-SCNN, nn/fast_scnn.hpp).
+//
+// Layout ("HWC"): an image's activations with C channels on an H x W map are one column-major
+// C x (H*W) float matrix; column y * W + x holds the C channels of pixel (x, y). It is the CPN layout
+// of layers.hpp with one patch, so a 1x1 convolution is one GEMM (W [C_out x C_in] times the image),
+// and a depthwise convolution runs over contiguous channel vectors (SIMD over channels). Rows of
+// the output are split over a ThreadPool (nullptr: the caller's thread only); every layer gives the
+// same result for any number of threads.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace trav_costmap::nn {
+
+class ThreadPool;
+
+/// Size of a feature map [pixels].
+struct MapSize {
+  int h = 0, w = 0;
+  int pixels() const { return h * w; }
+  bool operator==(const MapSize& o) const { return h == o.h && w == o.w; }
+};
+
+/// Output size of a k x k convolution with padding k / 2 and `stride` (PyTorch's formula).
+MapSize convOutSize(MapSize in, int kernel, int stride);
+
+/// 1x1 convolution (pointwise), stride 1, with an optional folded batch norm.
+class PointwiseConv {
+ public:
+  PointwiseConv() = default;
+  /// @param weight  [out_ch, in_ch, 1, 1] (PyTorch layout); @param bias  out_ch values or empty
+  /// @throw std::invalid_argument naming `name` on size mismatch
+  PointwiseConv(std::string name, const std::vector<float>& weight, const std::vector<float>& bias, int in_ch,
+                int out_ch);
+  /// See foldBatchNorm() in layers.hpp. @throw std::invalid_argument naming the layer
+  void foldBatchNorm(const std::vector<float>& gamma, const std::vector<float>& beta, const std::vector<float>& mean,
+                     const std::vector<float>& var, double eps);
+  /// out = W in + b [+ residual], then ReLU if `relu`; in: in_ch x pixels, out/residual: out_ch x
+  /// pixels. `out` must not alias `in`; it may alias `residual`.
+  void forward(const float* in, int pixels, float* out, const float* residual, bool relu, ThreadPool* pool) const;
+  int inChannels() const { return static_cast<int>(w_.cols()); }
+  int outChannels() const { return static_cast<int>(w_.rows()); }
+  double macs(int pixels) const { return static_cast<double>(w_.size()) * pixels; }
+  const std::string& name() const { return name_; }
+
+ private:
+  std::string name_;
+  Eigen::MatrixXf w_;
+  Eigen::VectorXf b_;
+};
+
+/// Depthwise k x k convolution (groups = channels), padding k / 2, stride 1 or 2, folded batch norm.
+class DepthwiseConv {
+ public:
+  DepthwiseConv() = default;
+  /// @param weight  [channels, 1, k, k]; @throw std::invalid_argument naming `name`
+  DepthwiseConv(std::string name, const std::vector<float>& weight, const std::vector<float>& bias, int channels,
+                int kernel, int stride);
+  void foldBatchNorm(const std::vector<float>& gamma, const std::vector<float>& beta, const std::vector<float>& mean,
+                     const std::vector<float>& var, double eps);
+  MapSize outSize(MapSize in) const { return convOutSize(in, kernel_, stride_); }
+  /// in: channels x in.pixels(); out: channels x outSize(in).pixels(); out must not alias in.
+  void forward(const float* in, MapSize in_size, float* out, bool relu, ThreadPool* pool) const;
+  int channels() const { return static_cast<int>(w_.rows()); }
+  double macs(MapSize in) const { return static_cast<double>(w_.size()) * outSize(in).pixels(); }
+
+ private:
+  std::string name_;
+  int kernel_ = 3, stride_ = 1;
+  Eigen::MatrixXf w_;  ///< channels x (k*k), column ky * k + kx
+  Eigen::VectorXf b_;
+};
+
+/// Full k x k convolution, padding k / 2, any stride, folded batch norm: the image's first layer.
+/// Per output row the k x k x C_in taps are gathered (im2col) into per-worker scratch, then one GEMM.
+class DenseConv {
+ public:
+  DenseConv() = default;
+  /// @param weight  [out_ch, in_ch, k, k]; @throw std::invalid_argument naming `name`
+  DenseConv(std::string name, const std::vector<float>& weight, const std::vector<float>& bias, int in_ch, int out_ch,
+            int kernel, int stride);
+  void foldBatchNorm(const std::vector<float>& gamma, const std::vector<float>& beta, const std::vector<float>& mean,
+                     const std::vector<float>& var, double eps);
+  MapSize outSize(MapSize in) const { return convOutSize(in, kernel_, stride_); }
+  /// Scratch floats per worker for an input of `in` (see forward()).
+  std::size_t colFloats(MapSize in) const;
+  /// in: in_ch x in.pixels(); out: out_ch x outSize(in).pixels(); `col`: workers x colFloats(in).
+  void forward(const float* in, MapSize in_size, float* out, bool relu, float* col, ThreadPool* pool) const;
+  int inChannels() const { return in_ch_; }
+  int outChannels() const { return static_cast<int>(w_.rows()); }
+  double macs(MapSize in) const { return static_cast<double>(w_.size()) * outSize(in).pixels(); }
+
+ private:
+  std::string name_;
+  int in_ch_ = 0, kernel_ = 3, stride_ = 1;
+  Eigen::MatrixXf w_;  ///< out_ch x (k*k*in_ch), column (ky * k + kx) * in_ch + c
+  Eigen::VectorXf b_;
+};
+
+/// Bilinear resize with align_corners = true (PyTorch F.interpolate(..., mode="bilinear",
+/// align_corners=True)): source coordinate = destination * (in - 1) / (out - 1).
+/// in: c x in.pixels(), out: c x out.pixels(); out must not alias in.
+void upsampleBilinear(const float* in, int c, MapSize in_size, float* out, MapSize out_size, ThreadPool* pool);
+
+/// The same resize fused with an argmax over the c channels: `labels` gets, per output pixel
+/// (row-major), the index of the largest interpolated value (the first one on ties, as torch.argmax).
+/// @throw std::invalid_argument for c outside [1, 256]
+void upsampleBilinearArgmax(const float* in, int c, MapSize in_size, std::uint8_t* labels, MapSize out_size,
+                            ThreadPool* pool);
+
+/// Adaptive average pooling (PyTorch's bins: [floor(i*in/out), ceil((i+1)*in/out))); the output may
+/// be larger than the input. in: c x in.pixels(), out: c x out.pixels().
+void adaptiveAvgPool(const float* in, int c, MapSize in_size, float* out, MapSize out_size);
+
+/// Channel concatenation (torch.cat(dim=1)): part k has channels[k] rows; out has their sum.
+void concatChannels(const float* const* parts, const int* channels, int count, int pixels, float* out);
+
+/// Fills out[i] = (rgb[3i + c] / 255 - mean[c]) / std[c]: 8-bit interleaved RGB, rows of
+/// `row_bytes` bytes, to a 3 x (width*height) HWC float map.
+void normalizeRgb8(const std::uint8_t* rgb, int width, int height, std::size_t row_bytes, const float mean[3],
+                   const float stdev[3], float* out);
+
+}  // namespace trav_costmap::nn

@@ -1,0 +1,292 @@
+// Full-image layers of the inference engine (layout: see image_layers.hpp).
+#include "trav_costmap/nn/image_layers.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+#include "thread_pool.hpp"
+#include "trav_costmap/nn/layers.hpp"
+
+namespace trav_costmap::nn {
+
+namespace {
+
+using Eigen::Index;
+using CMap = Eigen::Map<const Eigen::MatrixXf>;
+using MMap = Eigen::Map<Eigen::MatrixXf>;
+using CArr = Eigen::Map<const Eigen::ArrayXf>;
+using MArr = Eigen::Map<Eigen::ArrayXf>;
+
+Eigen::VectorXf biasVector(const std::string& what, const std::vector<float>& bias, int n) {
+  if (bias.empty()) return Eigen::VectorXf::Zero(n);
+  if (bias.size() != static_cast<std::size_t>(n))
+    throw std::invalid_argument(what + ": bias has " + std::to_string(bias.size()) + " values, expected " + std::to_string(n));
+  return Eigen::Map<const Eigen::VectorXf>(bias.data(), n);
+}
+
+void checkSize(const std::string& what, const std::vector<float>& weight, std::size_t expect) {
+  if (weight.size() != expect)
+    throw std::invalid_argument(what + ": weight has " + std::to_string(weight.size()) + " values, expected " +
+                                std::to_string(expect));
+}
+
+/// Source coordinates of align_corners=True resizing, as PyTorch computes them (float scale).
+struct Lerp {
+  int i0, i1;
+  float l1;
+};
+Lerp lerpAt(int dst, int in, int out) {
+  const float scale = out > 1 ? static_cast<float>(in - 1) / static_cast<float>(out - 1) : 0.f;
+  const float src = scale * static_cast<float>(dst);
+  const int i0 = std::min(static_cast<int>(src), in - 1);
+  return {i0, i0 < in - 1 ? i0 + 1 : i0, src - static_cast<float>(i0)};
+}
+
+/// Folds batch norm into a weight whose rows are the output channels (Eigen, column-major).
+void foldRows(const std::string& what, Eigen::MatrixXf& w, Eigen::VectorXf& b, const std::vector<float>& gamma,
+              const std::vector<float>& beta, const std::vector<float>& mean, const std::vector<float>& var, double eps) {
+  // One implementation of the folding (layers.hpp): the weight as out_ch blocks, row-major.
+  const int out = static_cast<int>(w.rows());
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rm = w;
+  std::vector<float> weight(rm.data(), rm.data() + rm.size());
+  std::vector<float> bias(b.data(), b.data() + b.size());
+  foldBatchNorm(what, weight, bias, out, gamma, beta, mean, var, eps);
+  w = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(weight.data(), out, w.cols());
+  b = Eigen::Map<const Eigen::VectorXf>(bias.data(), out);
+}
+
+}  // namespace
+
+MapSize convOutSize(MapSize in, int kernel, int stride) {
+  const int pad = kernel / 2;
+  return {(in.h + 2 * pad - kernel) / stride + 1, (in.w + 2 * pad - kernel) / stride + 1};
+}
+
+// ---- PointwiseConv --------------------------------------------------------------------------------
+
+PointwiseConv::PointwiseConv(std::string name, const std::vector<float>& weight, const std::vector<float>& bias,
+                             int in_ch, int out_ch)
+    : name_(std::move(name)) {
+  if (in_ch < 1 || out_ch < 1) throw std::invalid_argument("PointwiseConv " + name_ + ": channels must be positive");
+  checkSize("PointwiseConv " + name_, weight, static_cast<std::size_t>(in_ch) * out_ch);
+  w_ = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(weight.data(), out_ch, in_ch);
+  b_ = biasVector("PointwiseConv " + name_, bias, out_ch);
+}
+
+void PointwiseConv::foldBatchNorm(const std::vector<float>& gamma, const std::vector<float>& beta,
+                                  const std::vector<float>& mean, const std::vector<float>& var, double eps) {
+  foldRows("PointwiseConv " + name_, w_, b_, gamma, beta, mean, var, eps);
+}
+
+void PointwiseConv::forward(const float* in, int pixels, float* out, const float* residual, bool relu,
+                            ThreadPool* pool) const {
+  const Index ci = w_.cols(), co = w_.rows();
+  // Blocks of 64 pixels: wide enough for the GEMM's packing to pay off, small enough to balance.
+  constexpr int kBlock = 64;
+  const int blocks = (pixels + kBlock - 1) / kBlock;
+  parallelRanges(pool, blocks, [&](int b0, int b1, int) {
+    const Index p0 = static_cast<Index>(b0) * kBlock, p1 = std::min<Index>(static_cast<Index>(b1) * kBlock, pixels);
+    const Index n = p1 - p0;
+    MMap y(out + p0 * co, co, n);
+    if (residual) {
+      const CMap r(residual + p0 * co, co, n);
+      if (residual == out) {
+        y.noalias() += w_ * CMap(in + p0 * ci, ci, n);
+      } else {
+        y.noalias() = w_ * CMap(in + p0 * ci, ci, n);
+        y += r;
+      }
+    } else {
+      y.noalias() = w_ * CMap(in + p0 * ci, ci, n);
+    }
+    y.colwise() += b_;
+    if (relu) y = y.cwiseMax(0.f);
+  });
+}
+
+// ---- DepthwiseConv --------------------------------------------------------------------------------
+
+DepthwiseConv::DepthwiseConv(std::string name, const std::vector<float>& weight, const std::vector<float>& bias,
+                             int channels, int kernel, int stride)
+    : name_(std::move(name)), kernel_(kernel), stride_(stride) {
+  if (channels < 1 || kernel < 1 || kernel % 2 == 0 || stride < 1)
+    throw std::invalid_argument("DepthwiseConv " + name_ + ": needs channels >= 1, an odd kernel and stride >= 1");
+  const int kk = kernel * kernel;
+  checkSize("DepthwiseConv " + name_, weight, static_cast<std::size_t>(channels) * kk);
+  w_ = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(weight.data(), channels, kk);
+  b_ = biasVector("DepthwiseConv " + name_, bias, channels);
+}
+
+void DepthwiseConv::foldBatchNorm(const std::vector<float>& gamma, const std::vector<float>& beta,
+                                  const std::vector<float>& mean, const std::vector<float>& var, double eps) {
+  foldRows("DepthwiseConv " + name_, w_, b_, gamma, beta, mean, var, eps);
+}
+
+void DepthwiseConv::forward(const float* in, MapSize in_size, float* out, bool relu, ThreadPool* pool) const {
+  const MapSize os = outSize(in_size);
+  const Index c = w_.rows();
+  const int k = kernel_, pad = k / 2, s = stride_;
+  parallelRanges(pool, os.h, [&](int y0, int y1, int) {
+    for (int oy = y0; oy < y1; ++oy) {
+      for (int ox = 0; ox < os.w; ++ox) {
+        MArr o(out + (static_cast<Index>(oy) * os.w + ox) * c, c);
+        o = b_.array();
+        for (int ky = 0; ky < k; ++ky) {
+          const int iy = oy * s - pad + ky;
+          if (iy < 0 || iy >= in_size.h) continue;
+          for (int kx = 0; kx < k; ++kx) {
+            const int ix = ox * s - pad + kx;
+            if (ix < 0 || ix >= in_size.w) continue;
+            o += w_.col(ky * k + kx).array() * CArr(in + (static_cast<Index>(iy) * in_size.w + ix) * c, c);
+          }
+        }
+        if (relu) o = o.max(0.f);
+      }
+    }
+  });
+}
+
+// ---- DenseConv ------------------------------------------------------------------------------------
+
+DenseConv::DenseConv(std::string name, const std::vector<float>& weight, const std::vector<float>& bias, int in_ch,
+                     int out_ch, int kernel, int stride)
+    : name_(std::move(name)), in_ch_(in_ch), kernel_(kernel), stride_(stride) {
+  if (in_ch < 1 || out_ch < 1 || kernel < 1 || kernel % 2 == 0 || stride < 1)
+    throw std::invalid_argument("DenseConv " + name_ + ": needs channels >= 1, an odd kernel and stride >= 1");
+  const int kk = kernel * kernel;
+  checkSize("DenseConv " + name_, weight, static_cast<std::size_t>(out_ch) * in_ch * kk);
+  w_.resize(out_ch, static_cast<Index>(kk) * in_ch);
+  for (int o = 0; o < out_ch; ++o)
+    for (int c = 0; c < in_ch; ++c)
+      for (int t = 0; t < kk; ++t) w_(o, static_cast<Index>(t) * in_ch + c) = weight[(static_cast<std::size_t>(o) * in_ch + c) * kk + t];
+  b_ = biasVector("DenseConv " + name_, bias, out_ch);
+}
+
+void DenseConv::foldBatchNorm(const std::vector<float>& gamma, const std::vector<float>& beta,
+                              const std::vector<float>& mean, const std::vector<float>& var, double eps) {
+  foldRows("DenseConv " + name_, w_, b_, gamma, beta, mean, var, eps);
+}
+
+std::size_t DenseConv::colFloats(MapSize in) const {
+  return static_cast<std::size_t>(w_.cols()) * static_cast<std::size_t>(outSize(in).w);
+}
+
+void DenseConv::forward(const float* in, MapSize in_size, float* out, bool relu, float* col, ThreadPool* pool) const {
+  const MapSize os = outSize(in_size);
+  const Index K = w_.cols(), co = w_.rows();
+  const int k = kernel_, pad = k / 2, s = stride_, ci = in_ch_;
+  const std::size_t col_floats = colFloats(in_size);
+  parallelRanges(pool, os.h, [&](int y0, int y1, int worker) {
+    float* cb = col + static_cast<std::size_t>(worker) * col_floats;
+    for (int oy = y0; oy < y1; ++oy) {
+      // Column ox of the row's im2col matrix: the k x k x C_in taps of output pixel (ox, oy), zero
+      // where the kernel reaches over the border.
+      for (int ox = 0; ox < os.w; ++ox) {
+        float* dst = cb + static_cast<std::size_t>(ox) * K;
+        for (int ky = 0; ky < k; ++ky) {
+          const int iy = oy * s - pad + ky;
+          for (int kx = 0; kx < k; ++kx, dst += ci) {
+            const int ix = ox * s - pad + kx;
+            if (iy < 0 || iy >= in_size.h || ix < 0 || ix >= in_size.w) {
+              std::fill(dst, dst + ci, 0.f);
+            } else {
+              std::memcpy(dst, in + (static_cast<Index>(iy) * in_size.w + ix) * ci, sizeof(float) * ci);
+            }
+          }
+        }
+      }
+      MMap y(out + static_cast<Index>(oy) * os.w * co, co, os.w);
+      y.noalias() = w_ * CMap(cb, K, os.w);
+      y.colwise() += b_;
+      if (relu) y = y.cwiseMax(0.f);
+    }
+  });
+}
+
+// ---- resizing, pooling, concatenation -------------------------------------------------------------
+
+void upsampleBilinear(const float* in, int c, MapSize is, float* out, MapSize os, ThreadPool* pool) {
+  parallelRanges(pool, os.h, [&](int y0, int y1, int) {
+    for (int oy = y0; oy < y1; ++oy) {
+      const Lerp ly = lerpAt(oy, is.h, os.h);
+      const float wy1 = ly.l1, wy0 = 1.f - ly.l1;
+      for (int ox = 0; ox < os.w; ++ox) {
+        const Lerp lx = lerpAt(ox, is.w, os.w);
+        const float wx1 = lx.l1, wx0 = 1.f - lx.l1;
+        auto at = [&](int y, int x) { return CArr(in + (static_cast<Index>(y) * is.w + x) * c, c); };
+        // PyTorch's order of the terms: h0lambda * (w0lambda * a + w1lambda * b) + h1lambda * (...).
+        MArr(out + (static_cast<Index>(oy) * os.w + ox) * c, c) =
+            wy0 * (wx0 * at(ly.i0, lx.i0) + wx1 * at(ly.i0, lx.i1)) + wy1 * (wx0 * at(ly.i1, lx.i0) + wx1 * at(ly.i1, lx.i1));
+      }
+    }
+  });
+}
+
+void upsampleBilinearArgmax(const float* in, int c, MapSize is, std::uint8_t* labels, MapSize os, ThreadPool* pool) {
+  if (c < 1 || c > 256) throw std::invalid_argument("upsampleBilinearArgmax: needs 1 to 256 channels");
+  parallelRanges(pool, os.h, [&](int y0, int y1, int) {
+    float v[256];
+    for (int oy = y0; oy < y1; ++oy) {
+      const Lerp ly = lerpAt(oy, is.h, os.h);
+      const float wy1 = ly.l1, wy0 = 1.f - ly.l1;
+      for (int ox = 0; ox < os.w; ++ox) {
+        const Lerp lx = lerpAt(ox, is.w, os.w);
+        const float wx1 = lx.l1, wx0 = 1.f - lx.l1;
+        const float* a = in + (static_cast<Index>(ly.i0) * is.w + lx.i0) * c;
+        const float* b = in + (static_cast<Index>(ly.i0) * is.w + lx.i1) * c;
+        const float* d = in + (static_cast<Index>(ly.i1) * is.w + lx.i0) * c;
+        const float* e = in + (static_cast<Index>(ly.i1) * is.w + lx.i1) * c;
+        int best = 0;
+        for (int ch = 0; ch < c; ++ch) {
+          v[ch] = wy0 * (wx0 * a[ch] + wx1 * b[ch]) + wy1 * (wx0 * d[ch] + wx1 * e[ch]);
+          if (v[ch] > v[best]) best = ch;
+        }
+        labels[static_cast<std::size_t>(oy) * os.w + ox] = static_cast<std::uint8_t>(best);
+      }
+    }
+  });
+}
+
+void adaptiveAvgPool(const float* in, int c, MapSize is, float* out, MapSize os) {
+  for (int oy = 0; oy < os.h; ++oy) {
+    const int ya = oy * is.h / os.h, yb = ((oy + 1) * is.h + os.h - 1) / os.h;
+    for (int ox = 0; ox < os.w; ++ox) {
+      const int xa = ox * is.w / os.w, xb = ((ox + 1) * is.w + os.w - 1) / os.w;
+      MArr o(out + (static_cast<Index>(oy) * os.w + ox) * c, c);
+      o.setZero();
+      for (int y = ya; y < yb; ++y)
+        for (int x = xa; x < xb; ++x) o += CArr(in + (static_cast<Index>(y) * is.w + x) * c, c);
+      o /= static_cast<float>((yb - ya) * (xb - xa));
+    }
+  }
+}
+
+void concatChannels(const float* const* parts, const int* channels, int count, int pixels, float* out) {
+  int total = 0;
+  for (int k = 0; k < count; ++k) total += channels[k];
+  for (int p = 0; p < pixels; ++p) {
+    float* dst = out + static_cast<std::size_t>(p) * total;
+    for (int k = 0; k < count; ++k) {
+      std::memcpy(dst, parts[k] + static_cast<std::size_t>(p) * channels[k], sizeof(float) * channels[k]);
+      dst += channels[k];
+    }
+  }
+}
+
+void normalizeRgb8(const std::uint8_t* rgb, int width, int height, std::size_t row_bytes, const float mean[3],
+                   const float stdev[3], float* out) {
+  float scale[3], shift[3];
+  for (int c = 0; c < 3; ++c) {
+    scale[c] = 1.f / (255.f * stdev[c]);
+    shift[c] = -mean[c] / stdev[c];
+  }
+  for (int y = 0; y < height; ++y) {
+    const std::uint8_t* src = rgb + static_cast<std::size_t>(y) * row_bytes;
+    float* dst = out + static_cast<std::size_t>(y) * width * 3;
+    for (int i = 0; i < 3 * width; ++i) dst[i] = static_cast<float>(src[i]) * scale[i % 3] + shift[i % 3];
+  }
+}
+
+}  // namespace trav_costmap::nn

@@ -1,0 +1,242 @@
+#!/usr/bin/env python3
+"""Trains Fast-SCNN on RGB + label images recorded by `trav_sim --image-dir` and exports it.
+
+  train_segmentation.py --train data_seg/train --eval data_seg/eval --iterations 3000 \
+      --out-dir training/runs/fastscnn --export weights/fastscnn.safetensors
+
+Training: random crops (--crop, full-resolution scale, so the network sees objects at the size the
+640 x 480 camera shows them) with horizontal flips and photometric augmentation that keeps the
+network from learning the simulator's exact colours (per-channel gain and offset = colour jitter and
+brightness, contrast, saturation, Gaussian blur, Gaussian noise); cross-entropy weighted by
+1/sqrt(class frequency); Adam with a polynomial learning-rate decay. Evaluation: every image of the
+--eval folder at full resolution; per-class IoU, mean IoU over the classes present (with and
+without "unknown", which in these images is the sky) and pixel accuracy, written to
+<out-dir>/metrics.json and as a Markdown table to <out-dir>/metrics.md. Deterministic per seed
+(up to PyTorch's multithreaded reductions).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+from typing import Dict, List, Tuple
+
+import numpy as np
+import torch
+import torch.nn.functional as F
+from PIL import Image
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from trav_costmap.fastscnn import FastSCNN, FastScnnConfig, export  # noqa: E402
+from trav_costmap.semantic_classes import SEMANTIC_CLASSES  # noqa: E402
+
+try:
+    from tqdm import tqdm
+except ImportError:  # progress display is optional
+    def tqdm(it, **_kw):  # type: ignore
+        return it
+
+
+def load_folder(folder: str) -> Tuple[np.ndarray, np.ndarray, List[str]]:
+    """All <stem>_rgb.png / <stem>_label.png pairs of `folder`: (N,H,W,3) uint8, (N,H,W) uint8, stems."""
+    rgb_files = sorted(Path(folder).glob("*_rgb.png"))
+    if not rgb_files:
+        raise SystemExit(f"{folder}: no *_rgb.png images (record them with trav_sim --image-dir)")
+    images, labels, stems = [], [], []
+    for f in tqdm(rgb_files, desc=f"loading {folder}", leave=False):
+        stem = str(f)[: -len("_rgb.png")]
+        img = np.asarray(Image.open(f).convert("RGB"))
+        lab = np.asarray(Image.open(stem + "_label.png"))
+        if lab.shape != img.shape[:2]:
+            raise SystemExit(f"{stem}: label {lab.shape} and image {img.shape[:2]} differ in size")
+        if lab.max() >= len(SEMANTIC_CLASSES):
+            raise SystemExit(f"{stem}: label {lab.max()} outside the semantic table")
+        images.append(img)
+        labels.append(lab)
+        stems.append(Path(stem).name)
+    return np.stack(images), np.stack(labels), stems
+
+
+def gaussian_blur(x: torch.Tensor, sigma: float) -> torch.Tensor:
+    r = max(1, int(math.ceil(2 * sigma)))
+    k = torch.exp(-0.5 * (torch.arange(-r, r + 1, dtype=torch.float32) / sigma) ** 2)
+    k = (k / k.sum()).to(x)
+    c = x.shape[1]
+    x = F.conv2d(F.pad(x, (r, r, 0, 0), mode="reflect"), k.view(1, 1, 1, -1).repeat(c, 1, 1, 1), groups=c)
+    return F.conv2d(F.pad(x, (0, 0, r, r), mode="reflect"), k.view(1, 1, -1, 1).repeat(c, 1, 1, 1), groups=c)
+
+
+def augment(x: torch.Tensor, g: torch.Generator) -> torch.Tensor:
+    """Photometric augmentation of a batch N x 3 x H x W in [0, 1], per image."""
+    n = x.shape[0]
+    out = []
+    for i in range(n):
+        im = x[i:i + 1]
+        u = torch.rand(8, generator=g)
+        # brightness and per-channel gain/offset (colour jitter)
+        gain = (0.7 + 0.6 * u[0]) * (0.85 + 0.3 * torch.rand(3, generator=g)).view(1, 3, 1, 1)
+        offset = (0.08 * (torch.rand(3, generator=g) - 0.5)).view(1, 3, 1, 1)
+        im = im * gain + offset
+        # contrast
+        mean = im.mean()
+        im = (im - mean) * (0.7 + 0.6 * u[1]) + mean
+        # saturation
+        grey = im.mean(dim=1, keepdim=True)
+        im = grey + (im - grey) * (0.6 + 0.8 * u[2])
+        # blur (half of the images)
+        if u[3] < 0.5:
+            im = gaussian_blur(im, 0.3 + 1.2 * float(u[4]))
+        # noise
+        im = im + (0.04 * float(u[5])) * torch.randn(im.shape, generator=g)
+        out.append(im)
+    return torch.cat(out).clamp_(0.0, 1.0)
+
+
+def sample_batch(images: np.ndarray, labels: np.ndarray, batch: int, crop: Tuple[int, int],
+                 rng: np.random.Generator) -> Tuple[torch.Tensor, torch.Tensor]:
+    n, h, w = labels.shape
+    cw, ch = crop
+    xs, ys = [], []
+    for _ in range(batch):
+        k = int(rng.integers(n))
+        y0, x0 = int(rng.integers(h - ch + 1)), int(rng.integers(w - cw + 1))
+        im = images[k, y0:y0 + ch, x0:x0 + cw]
+        lab = labels[k, y0:y0 + ch, x0:x0 + cw]
+        if rng.random() < 0.5:
+            im, lab = im[:, ::-1], lab[:, ::-1]
+        xs.append(np.ascontiguousarray(im))
+        ys.append(np.ascontiguousarray(lab))
+    x = torch.from_numpy(np.stack(xs)).permute(0, 3, 1, 2).float().div_(255.0)
+    return x, torch.from_numpy(np.stack(ys)).long()
+
+
+def confusion(model: FastSCNN, images: np.ndarray, labels: np.ndarray, classes: int, desc: str) -> np.ndarray:
+    model.eval()
+    cm = np.zeros((classes, classes), np.int64)
+    with torch.no_grad():
+        for k in tqdm(range(len(images)), desc=desc, leave=False):
+            x = torch.from_numpy(images[k:k + 1]).permute(0, 3, 1, 2).float().div_(255.0)
+            pred = model(x).argmax(1)[0].numpy()
+            cm += np.bincount(labels[k].reshape(-1).astype(np.int64) * classes + pred.reshape(-1),
+                              minlength=classes * classes).reshape(classes, classes)
+    return cm
+
+
+def metrics(cm: np.ndarray) -> Dict[str, object]:
+    """Per-class IoU (None for classes absent from both truth and prediction), mIoU, pixel accuracy."""
+    tp = np.diag(cm).astype(np.float64)
+    truth, pred = cm.sum(1), cm.sum(0)
+    per_class: Dict[str, object] = {}
+    for c in SEMANTIC_CLASSES:
+        denom = truth[c.id] + pred[c.id] - tp[c.id]
+        per_class[c.name] = None if truth[c.id] == 0 else round(float(tp[c.id] / denom), 4)
+    present = [v for v in per_class.values() if v is not None]
+    present_objects = [v for k, v in per_class.items() if v is not None and k != "unknown"]
+    return {"iou": per_class, "pixels": {c.name: int(truth[c.id]) for c in SEMANTIC_CLASSES},
+            "miou": round(float(np.mean(present)), 4), "miou_without_unknown": round(float(np.mean(present_objects)), 4),
+            "pixel_accuracy": round(float(tp.sum() / max(1, cm.sum())), 4)}
+
+
+def markdown(m: Dict[str, object], images: int) -> str:
+    lines = ["| class | IoU | pixels |", "|---|---|---|"]
+    for c in SEMANTIC_CLASSES:
+        v = m["iou"][c.name]
+        lines.append(f"| {c.id} {c.name}{' (sky)' if c.id == 0 else ''} | {'—' if v is None else f'{v:.3f}'} | "
+                     f"{m['pixels'][c.name]:,} |")
+    lines.append(f"| **mean IoU** (classes present) | **{m['miou']:.3f}** | {images} images |")
+    lines.append(f"| mean IoU without unknown/sky | {m['miou_without_unknown']:.3f} | |")
+    lines.append(f"| pixel accuracy | {m['pixel_accuracy']:.3f} | |")
+    return "\n".join(lines) + "\n"
+
+
+def main(argv: List[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--train", required=True, help="folder of training image pairs")
+    p.add_argument("--eval", required=True, help="folder of held-out image pairs (evaluation seeds)")
+    p.add_argument("--iterations", type=int, default=3000)
+    p.add_argument("--batch", type=int, default=8)
+    p.add_argument("--crop", default="320x240", help="training crop WxH [px] (default 320x240)")
+    p.add_argument("--lr", type=float, default=3e-3)
+    p.add_argument("--weight-decay", type=float, default=1e-5)
+    p.add_argument("--threads", type=int, default=2)
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--eval-every", type=int, default=0, help="evaluate on a subset every N iterations (0: end only)")
+    p.add_argument("--out-dir", default="training/runs/fastscnn")
+    p.add_argument("--export", default=None, help="write the trained weights here")
+    p.add_argument("--dtype", choices=("F32", "F16"), default="F16")
+    a = p.parse_args(argv)
+    torch.set_num_threads(a.threads)
+    torch.manual_seed(a.seed)
+    rng = np.random.default_rng(a.seed)
+    gen = torch.Generator().manual_seed(a.seed)
+    crop = tuple(int(v) for v in a.crop.lower().split("x"))
+    if len(crop) != 2 or min(crop) < 32:
+        raise SystemExit("--crop needs WxH, both >= 32")
+    out = Path(a.out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+
+    t_start = time.time()
+    tr_x, tr_y, tr_stems = load_folder(a.train)
+    ev_x, ev_y, ev_stems = load_folder(a.eval)
+    if tr_x.shape[1] < crop[1] or tr_x.shape[2] < crop[0]:
+        raise SystemExit(f"--crop {a.crop} is larger than the {tr_x.shape[2]}x{tr_x.shape[1]} images")
+    classes = len(SEMANTIC_CLASSES)
+    freq = np.bincount(tr_y.reshape(-1), minlength=classes).astype(np.float64)
+    freq /= freq.sum()
+    weight = np.where(freq > 0, 1.0 / np.sqrt(np.maximum(freq, 1e-12)), 0.0)
+    weight = weight / weight[freq > 0].mean()
+    print(f"train: {len(tr_x)} images, eval: {len(ev_x)} images; class frequencies "
+          + ", ".join(f"{c.name} {freq[c.id]:.3f}" for c in SEMANTIC_CLASSES), file=sys.stderr)
+
+    model = FastSCNN(FastScnnConfig())
+    opt = torch.optim.Adam(model.parameters(), lr=a.lr, weight_decay=a.weight_decay)
+    sched = torch.optim.lr_scheduler.LambdaLR(opt, lambda i: (1 - i / a.iterations) ** 0.9)
+    loss_fn = torch.nn.CrossEntropyLoss(weight=torch.tensor(weight, dtype=torch.float32))
+    log = []
+    bar = tqdm(range(a.iterations), desc="train")
+    t_train = time.time()
+    for it in bar:
+        model.train()
+        x, y = sample_batch(tr_x, tr_y, a.batch, crop, rng)
+        x = augment(x, gen)
+        loss = loss_fn(model(x), y)
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+        sched.step()
+        log.append(float(loss))
+        if hasattr(bar, "set_postfix"):
+            bar.set_postfix(loss=f"{np.mean(log[-50:]):.3f}")
+        if a.eval_every and (it + 1) % a.eval_every == 0:
+            sub = slice(0, len(ev_x), max(1, len(ev_x) // 40))
+            m = metrics(confusion(model, ev_x[sub], ev_y[sub], classes, "eval subset"))
+            print(f"\niteration {it + 1}: loss {np.mean(log[-50:]):.4f}, eval-subset mIoU {m['miou']:.3f}", file=sys.stderr)
+    train_s = time.time() - t_train
+    model.eval()
+    if a.export:
+        export(model, a.export, a.dtype)
+    # Evaluate what is shipped: the exported (possibly F16-rounded) weights.
+    if a.export and a.dtype == "F16":
+        from trav_costmap.fastscnn import load
+        model = load(a.export)
+    cm = confusion(model, ev_x, ev_y, classes, "eval")
+    m = metrics(cm)
+    result = {"train_images": len(tr_x), "eval_images": len(ev_x), "image_size": [int(ev_x.shape[2]), int(ev_x.shape[1])],
+              "iterations": a.iterations, "batch": a.batch, "crop": list(crop), "lr": a.lr, "seed": a.seed,
+              "threads": a.threads, "train_seconds": round(train_s, 1), "total_seconds": round(time.time() - t_start, 1),
+              "final_loss": round(float(np.mean(log[-50:])), 4), "dtype": a.dtype, **m,
+              "confusion": cm.tolist(), "train_drives": sorted({s.rsplit('_', 1)[0] for s in tr_stems}),
+              "eval_drives": sorted({s.rsplit('_', 1)[0] for s in ev_stems})}
+    (out / "metrics.json").write_text(json.dumps(result, indent=1))
+    (out / "metrics.md").write_text(markdown(m, len(ev_x)))
+    (out / "loss.json").write_text(json.dumps(log))
+    print(markdown(m, len(ev_x)))
+    print(json.dumps({k: result[k] for k in ("miou", "miou_without_unknown", "pixel_accuracy", "train_seconds")}))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
