@@ -61,7 +61,7 @@ if(TRAV_COSTMAP_WITH_ROS)
     generate_dynamic_reconfigure_options(cfg/TraversabilityLayer.cfg)
     catkin_package(
       INCLUDE_DIRS include
-      LIBRARIES trav_costmap_core trav_costmap_nn trav_costmap_costmap trav_costmap_dataset trav_costmap_sim
+      LIBRARIES trav_costmap_core trav_costmap_nn trav_costmap_costmap trav_costmap_dataset trav_costmap_seg trav_costmap_sim
                 trav_costmap_ros trav_costmap_sim_bag
       CATKIN_DEPENDS ${TRAV_ROS_COMPONENTS}
       DEPENDS EIGEN3 PCL OpenCV)
@@ -76,6 +76,7 @@ add_subdirectory(src/core)
 add_subdirectory(src/nn)
 add_subdirectory(src/costmap)
 add_subdirectory(src/dataset)
+add_subdirectory(src/seg)
 add_subdirectory(src/sim)
 if(TRAV_HAVE_ROS)
   add_subdirectory(src/ros)

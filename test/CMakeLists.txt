@@ -128,6 +128,10 @@ if(TRAV_HAVE_ROS)
   endif()
 endif()
 
+# --- seg: camera segmentation and RGB-D -> semantic cloud --------------------------------------------
+trav_add_gtest(test_seg seg/test_segmenter.cpp seg/test_semantic_cloud.cpp)
+target_link_libraries(test_seg PRIVATE trav_costmap_seg trav_costmap_sim)
+
 trav_add_gtest(test_dataset dataset/test_dataset_builder.cpp)
 target_link_libraries(test_dataset PRIVATE trav_costmap_dataset)
 # --- nn: the inference engine (parity with PyTorch on committed fixtures, bad input, fuzzing) -------

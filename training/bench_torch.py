@@ -1,5 +1,12 @@
 #!/usr/bin/env python3
-"""PyTorch anchor of `trav_bench inference`: the same CostNet on the same costmap frame.
+"""PyTorch anchor of `trav_bench inference` (CostNet, default) and `trav_bench segmentation`
+(`--model fastscnn`): the same network on the same work.
+
+Fast-SCNN: one --width x --height RGB image to a label image (forward, bilinear upsampling of the
+logits, argmax), random default-config weights unless --weights; prints the fields of
+`trav_bench segmentation` (ms_per_image, ...).
+
+CostNet:
 
 CNN once per patch, then the T-step sequences (the T patches on the line from the grid centre to
 each patch) through the LSTM, exactly as the C++ engine does, in eval mode under torch.no_grad. The
@@ -8,6 +15,7 @@ torch.jit.optimize_for_inference) unless --variant says which. Prints one JSON l
 of `trav_bench inference` (patches, threads, ms_per_frame, gflops with the same useful-FLOP count).
 
   /usr/bin/python3 training/bench_torch.py --patches 2116 --threads 2
+  /usr/bin/python3 training/bench_torch.py --model fastscnn --threads 2
 """
 from __future__ import annotations
 
@@ -127,8 +135,84 @@ def time_stats(fn: Callable[..., torch.Tensor], inputs: Tuple[torch.Tensor, ...]
     return statistics.median(t), min(t)
 
 
+class Labels(torch.nn.Module):
+    """Fast-SCNN image -> labels (what the segmentation node needs), as one module for tracing."""
+
+    def __init__(self, model: torch.nn.Module, channels_last: bool) -> None:
+        super().__init__()
+        self.model = model
+        self.channels_last = channels_last
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        if self.channels_last:
+            x = x.contiguous(memory_format=torch.channels_last)
+        return self.model(x).argmax(1)
+
+
+def fastscnn_flops(model: torch.nn.Module, width: int, height: int) -> float:
+    """Multiply-adds x 2 of the convolutions (the count of FastScnn::flops in C++), by hooks."""
+    total = [0.0]
+
+    def hook(m: torch.nn.Conv2d, _inp: Tuple[torch.Tensor, ...], out: torch.Tensor) -> None:
+        total[0] += 2.0 * out.numel() * (m.in_channels // m.groups) * m.kernel_size[0] * m.kernel_size[1]
+    handles = [m.register_forward_hook(hook) for m in model.modules() if isinstance(m, torch.nn.Conv2d)]
+    with torch.no_grad():
+        model(torch.zeros(1, 3, height, width))
+    for h in handles:
+        h.remove()
+    return total[0]
+
+
+def bench_fastscnn(a: argparse.Namespace) -> int:
+    from trav_costmap.fastscnn import FastSCNN, FastScnnConfig, load as load_fastscnn
+    if a.weights:
+        model = load_fastscnn(a.weights)
+    else:
+        model = FastSCNN(FastScnnConfig())
+        randomize_batchnorm(model, torch.Generator().manual_seed(a.seed))
+    model.eval()
+    g = torch.Generator().manual_seed(a.seed)
+    x = (torch.rand(1, 3, a.height, a.width, generator=g) * 255).round() / 255
+    inputs = (x,)
+    trials: Dict[str, float] = {}
+    variants = VARIANTS if a.variant == "auto" else (a.variant,)
+    with torch.no_grad():
+        fns = {}
+        for v in variants:
+            m = Labels(model, "channels_last" in v)
+            if "channels_last" in v:
+                m = m.to(memory_format=torch.channels_last)
+            m.eval()
+            if v.startswith("freeze") or v == "optimize_for_inference":
+                traced = torch.jit.trace(m, inputs)
+                m = torch.jit.optimize_for_inference(traced) if v == "optimize_for_inference" else torch.jit.freeze(traced)
+            fns[v] = m
+        failed: Dict[str, str] = {}
+        if len(variants) > 1:
+            for v in variants:
+                try:
+                    trials[v] = round(time_ms(fns[v], inputs, 2), 1)
+                except RuntimeError as e:  # e.g. MKL-DNN's adaptive pooling needs divisible sizes
+                    failed[v] = str(e).strip().splitlines()[-1][:120]
+        best = min(trials, key=trials.get) if trials else variants[0]
+        cpu0 = time.process_time()
+        ms, ms_min = time_stats(fns[best], inputs, a.repeats)
+        cpu_ms = (time.process_time() - cpu0) * 1e3 / (a.repeats + 2)
+    flops = fastscnn_flops(model, a.width, a.height)
+    print(json.dumps({"benchmark": "segmentation", "engine": "pytorch", "torch": torch.__version__, "width": a.width,
+                      "height": a.height, "threads": torch.get_num_threads(), "repeats": a.repeats,
+                      "ms_per_image": round(ms, 3), "ms_min": round(ms_min, 3), "cpu_ms_per_image": round(cpu_ms, 3),
+                      "hz": round(1e3 / ms, 2), "gflops": round(flops / (ms * 1e6), 2),
+                      "gflop_per_image": round(flops * 1e-9, 3), "variant": best, "variant_trials_ms": trials,
+                      "variants_failed": failed, "weights": a.weights or "random"}))
+    return 0
+
+
 def main(argv: Optional[List[str]] = None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--model", choices=("costnet", "fastscnn"), default="costnet")
+    p.add_argument("--width", type=int, default=640, help="fastscnn: image width [px]")
+    p.add_argument("--height", type=int, default=480, help="fastscnn: image height [px]")
     p.add_argument("--patches", type=int, default=2116)
     p.add_argument("--threads", type=int, default=1)
     p.add_argument("--repeats", type=int, default=7)
@@ -139,6 +223,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     a = p.parse_args(argv)
     torch.set_num_threads(a.threads)
     torch.manual_seed(a.seed)
+    if a.model == "fastscnn":
+        return bench_fastscnn(a)
     if a.weights:
         model = load(a.weights)
     else:

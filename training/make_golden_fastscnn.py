@@ -113,6 +113,11 @@ def main(argv: Optional[List[str]] = None) -> int:
     g = torch.Generator().manual_seed(a.seed)
     torch.manual_seed(a.seed)
     model = FastSCNN(SMALL)
+    # He init (PyTorch's default shrinks the activations layer by layer until the logits are nearly
+    # constant over the image, which would test little) and non-trivial batch norms.
+    for m in model.modules():
+        if isinstance(m, torch.nn.Conv2d):
+            torch.nn.init.kaiming_normal_(m.weight, nonlinearity="relu")
     randomize_batchnorm(model, torch.Generator().manual_seed(a.seed + 1))
     model.eval()
     export(model, str(out / "fastscnn_small.safetensors"), "F32")

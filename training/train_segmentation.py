@@ -156,9 +156,13 @@ def main(argv: List[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--train", required=True, help="folder of training image pairs")
     p.add_argument("--eval", required=True, help="folder of held-out image pairs (evaluation seeds)")
-    p.add_argument("--iterations", type=int, default=3000)
+    p.add_argument("--iterations", type=int, default=3000, help="iterations at most")
+    p.add_argument("--time-budget", type=float, default=0.0,
+                   help="minutes of training at most (0: none); the learning-rate decay then follows the larger of "
+                        "the iteration and the time fraction, so a run on a shared machine still ends on schedule "
+                        "(not bit-reproducible; leave it 0 for a deterministic run)")
     p.add_argument("--batch", type=int, default=8)
-    p.add_argument("--crop", default="320x240", help="training crop WxH [px] (default 320x240)")
+    p.add_argument("--crop", default="256x192", help="training crop WxH [px] (default 256x192)")
     p.add_argument("--lr", type=float, default=3e-3)
     p.add_argument("--weight-decay", type=float, default=1e-5)
     p.add_argument("--threads", type=int, default=2)
@@ -193,12 +197,23 @@ def main(argv: List[str] | None = None) -> int:
 
     model = FastSCNN(FastScnnConfig())
     opt = torch.optim.Adam(model.parameters(), lr=a.lr, weight_decay=a.weight_decay)
-    sched = torch.optim.lr_scheduler.LambdaLR(opt, lambda i: (1 - i / a.iterations) ** 0.9)
+    budget_s = 60.0 * a.time_budget
+
+    def progress(it: int) -> float:
+        frac = it / a.iterations
+        if budget_s > 0:
+            frac = max(frac, (time.time() - t_train) / budget_s)
+        return min(1.0, frac)
     loss_fn = torch.nn.CrossEntropyLoss(weight=torch.tensor(weight, dtype=torch.float32))
     log = []
     bar = tqdm(range(a.iterations), desc="train")
     t_train = time.time()
+    done = 0
     for it in bar:
+        if progress(it) >= 1.0:
+            break
+        for group in opt.param_groups:
+            group["lr"] = a.lr * (1.0 - progress(it)) ** 0.9
         model.train()
         x, y = sample_batch(tr_x, tr_y, a.batch, crop, rng)
         x = augment(x, gen)
@@ -206,12 +221,12 @@ def main(argv: List[str] | None = None) -> int:
         opt.zero_grad()
         loss.backward()
         opt.step()
-        sched.step()
+        done = it + 1
         log.append(float(loss))
         if hasattr(bar, "set_postfix"):
             bar.set_postfix(loss=f"{np.mean(log[-50:]):.3f}")
         if a.eval_every and (it + 1) % a.eval_every == 0:
-            sub = slice(0, len(ev_x), max(1, len(ev_x) // 40))
+            sub = slice(0, len(ev_x), max(1, len(ev_x) // 20))
             m = metrics(confusion(model, ev_x[sub], ev_y[sub], classes, "eval subset"))
             print(f"\niteration {it + 1}: loss {np.mean(log[-50:]):.4f}, eval-subset mIoU {m['miou']:.3f}", file=sys.stderr)
     train_s = time.time() - t_train
@@ -225,7 +240,7 @@ def main(argv: List[str] | None = None) -> int:
     cm = confusion(model, ev_x, ev_y, classes, "eval")
     m = metrics(cm)
     result = {"train_images": len(tr_x), "eval_images": len(ev_x), "image_size": [int(ev_x.shape[2]), int(ev_x.shape[1])],
-              "iterations": a.iterations, "batch": a.batch, "crop": list(crop), "lr": a.lr, "seed": a.seed,
+              "iterations": done, "time_budget_min": a.time_budget, "batch": a.batch, "crop": list(crop), "lr": a.lr, "seed": a.seed,
               "threads": a.threads, "train_seconds": round(train_s, 1), "total_seconds": round(time.time() - t_start, 1),
               "final_loss": round(float(np.mean(log[-50:])), 4), "dtype": a.dtype, **m,
               "confusion": cm.tolist(), "train_drives": sorted({s.rsplit('_', 1)[0] for s in tr_stems}),

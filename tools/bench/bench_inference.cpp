@@ -5,10 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <algorithm>
-#include <fstream>
 #include <random>
-#include <sys/resource.h>
-#include <sstream>
 
 #include "../cli.hpp"
 #include "bench_registry.hpp"
@@ -36,14 +33,6 @@ options:
   --seed N       seed of the random weights and inputs (default: 1)
 )";
 
-std::string readFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot read config " + path + " (pass --config or --weights)");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 int run(int argc, char** argv, int first) {
   cli::Options opt(argc, argv, first, kUsage, {"patches", "threads", "repeats", "seq-len", "weights", "config", "seed"});
   if (opt.helpRequested()) return 0;
@@ -58,7 +47,7 @@ int run(int argc, char** argv, int first) {
       opt.has("weights")
           ? nn::SafetensorsFile::load(opt.get("weights", ""))
           : nn::SafetensorsFile::fromBytes(
-                nn::CostNet::randomWeights(nn::CostNetConfig::fromJson(readFile(opt.get("config", TRAV_DEFAULT_CONFIG)), "config"), seed),
+                nn::CostNet::randomWeights(nn::CostNetConfig::fromJson(readTextFile(opt.get("config", TRAV_DEFAULT_CONFIG), "config (pass --config or --weights)"), "config"), seed),
                 "random weights");
   nn::CostNet net(file, static_cast<int>(threads));
   const auto& c = net.config();
@@ -99,18 +88,12 @@ int run(int argc, char** argv, int first) {
   const nn::Velocity vel{0.6, 0.3};
   net.predict(batch, vel, sequences, out.data());  // warm-up: buffers, caches
   // Median and minimum: on a shared machine the minimum is the better estimate of an undisturbed frame.
-  // Process CPU time per frame as well: on a machine shared with other jobs it shows how much of the
-  // wall time was waiting for a core (cpu_ms_per_frame / threads ~ ms_per_frame when undisturbed).
-  const auto cpu_now = [] {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return (u.ru_utime.tv_sec + u.ru_stime.tv_sec) * 1e3 + (u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-3;
-  };
-  const double cpu0 = cpu_now();
+  // Process CPU time per frame as well (see processCpuMs()).
+  const double cpu0 = processCpuMs();
   std::vector<double> times;
   for (long r = 0; r < repeats; ++r) times.push_back(medianMs(1, [&] { net.predict(batch, vel, sequences, out.data()); }));
   std::sort(times.begin(), times.end());
-  const double cpu_ms = (cpu_now() - cpu0) / static_cast<double>(repeats);
+  const double cpu_ms = (processCpuMs() - cpu0) / static_cast<double>(repeats);
   const double ms = times[times.size() / 2], ms_min = times.front();
   double mean = 0;
   for (float t : out) mean += t;
