@@ -58,6 +58,14 @@ if(TRAV_COSTMAP_WITH_ROS)
     if(costmap_2d_FOUND AND pluginlib_FOUND)
       set(TRAV_HAVE_COSTMAP_2D ON)
     endif()
+    # The segmentation node (optional: without these packages the rest still builds).
+    find_package(cv_bridge QUIET)
+    find_package(message_filters QUIET)
+    find_package(nodelet QUIET)
+    set(TRAV_HAVE_SEG_NODE OFF)
+    if(cv_bridge_FOUND AND message_filters_FOUND AND nodelet_FOUND)
+      set(TRAV_HAVE_SEG_NODE ON)
+    endif()
     generate_dynamic_reconfigure_options(cfg/TraversabilityLayer.cfg)
     catkin_package(
       INCLUDE_DIRS include
@@ -69,7 +77,7 @@ if(TRAV_COSTMAP_WITH_ROS)
     message(STATUS "trav_costmap: catkin/ROS not found, building the ROS-free core only")
   endif()
 endif()
-message(STATUS "trav_costmap: ROS targets ${TRAV_HAVE_ROS}, costmap_2d layer ${TRAV_HAVE_COSTMAP_2D}")
+message(STATUS "trav_costmap: ROS targets ${TRAV_HAVE_ROS}, costmap_2d layer ${TRAV_HAVE_COSTMAP_2D}, segmentation node ${TRAV_HAVE_SEG_NODE}")
 
 # --- Parts: one CMakeLists per part under src/, then the programs ------------------------------------
 add_subdirectory(src/core)
@@ -93,7 +101,7 @@ endif()
 set(TRAV_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/trav_costmap)
 # Each part's CMakeLists installs its targets into the trav_costmapTargets export set.
 install(DIRECTORY include/trav_costmap DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(FILES package.xml plugins.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/trav_costmap)
+install(FILES package.xml plugins.xml nodelet_plugins.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/trav_costmap)
 install(DIRECTORY launch_docs weights cfg DESTINATION ${CMAKE_INSTALL_DATADIR}/trav_costmap)
 install(EXPORT trav_costmapTargets NAMESPACE trav_costmap:: DESTINATION ${TRAV_CMAKE_DIR})
 include(CMakePackageConfigHelpers)

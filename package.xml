@@ -33,6 +33,10 @@
   <depend>urdfdom</depend>
   <depend>yaml-cpp</depend>
   <depend>nlohmann-json-dev</depend>
+  <!-- The segmentation node and nodelet (built where these are found). -->
+  <depend>cv_bridge</depend>
+  <depend>message_filters</depend>
+  <depend>nodelet</depend>
 
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
@@ -40,5 +44,6 @@
 
   <export>
     <costmap_2d plugin="${prefix}/plugins.xml"/>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
   </export>
 </package>

@@ -20,7 +20,7 @@ weights=$root/weights/fastscnn.safetensors
 duration=30
 train_seeds=(1 2 3 4)
 eval_seeds=(100 101)
-iterations=(--iterations 4000 --batch 8 --time-budget 45 --eval-every 250)
+iterations=(--iterations 4000 --batch 8 --time-budget 58 --eval-every 200)
 if [[ $quick == 1 ]]; then
   duration=3; train_seeds=(1); eval_seeds=(100); iterations=(--iterations 30 --batch 2)
   data=$root/data_quick/segmentation; runs=$root/training/runs_quick/fastscnn; weights=$runs/fastscnn.safetensors

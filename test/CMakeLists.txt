@@ -98,6 +98,28 @@ if(TRAV_HAVE_ROS)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
             rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/traversability_node.test)
   set_tests_properties(rostest_traversability_node PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
+  # The segmentation node on synthetic RGB-D frames (small random Fast-SCNN fixture).
+  if(TRAV_HAVE_SEG_NODE)
+    # The launch options that start it parse as well.
+    add_test(NAME launch_traversability_node_with_segmentation
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
+              roslaunch --nodes ${PROJECT_SOURCE_DIR}/launch_docs/launch/traversability_node.launch segmentation:=true)
+    set_tests_properties(launch_traversability_node_with_segmentation PROPERTIES PASS_REGULAR_EXPRESSION "/segmentation_node")
+    add_test(NAME launch_segmentation_nodelet
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
+              roslaunch --nodes ${PROJECT_SOURCE_DIR}/launch_docs/launch/segmentation.launch nodelet:=true)
+    set_tests_properties(launch_segmentation_nodelet PROPERTIES PASS_REGULAR_EXPRESSION "/segmentation_manager")
+    add_test(NAME rostest_segmentation_node
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
+              rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/segmentation_node.test)
+    set_tests_properties(rostest_segmentation_node PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
+    add_test(NAME rostest_segmentation_nodelet
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
+              rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/segmentation_node.test nodelet:=true)
+    set_tests_properties(rostest_segmentation_nodelet PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
+    add_test(NAME segmentation_node_help COMMAND segmentation_node --help)
+    set_tests_properties(segmentation_node_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: segmentation_node")
+  endif()
   # The same with the learned network and the shipped weights (the node's defaults).
   add_test(NAME rostest_traversability_node_network
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}

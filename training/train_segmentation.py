@@ -226,7 +226,7 @@ def main(argv: List[str] | None = None) -> int:
         if hasattr(bar, "set_postfix"):
             bar.set_postfix(loss=f"{np.mean(log[-50:]):.3f}")
         if a.eval_every and (it + 1) % a.eval_every == 0:
-            sub = slice(0, len(ev_x), max(1, len(ev_x) // 20))
+            sub = slice(0, len(ev_x), max(1, len(ev_x) // 12))
             m = metrics(confusion(model, ev_x[sub], ev_y[sub], classes, "eval subset"))
             print(f"\niteration {it + 1}: loss {np.mean(log[-50:]):.4f}, eval-subset mIoU {m['miou']:.3f}", file=sys.stderr)
     train_s = time.time() - t_train

@@ -20,6 +20,32 @@ install(TARGETS trav_costmap_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(TARGETS traversability_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
+# The segmentation node and nodelet (RGB-D -> Fast-SCNN -> semantic cloud), built where
+# message_filters, cv_bridge and nodelet are found (scripts/setup.sh installs them).
+if(TRAV_HAVE_SEG_NODE)
+  add_library(trav_costmap_segmentation segmentation_node.cpp)
+  target_include_directories(trav_costmap_segmentation SYSTEM PUBLIC
+    ${cv_bridge_INCLUDE_DIRS} ${message_filters_INCLUDE_DIRS} ${nodelet_INCLUDE_DIRS})
+  target_link_libraries(trav_costmap_segmentation PUBLIC trav_costmap_ros trav_costmap_seg
+    ${cv_bridge_LIBRARIES} ${message_filters_LIBRARIES})
+  target_compile_options(trav_costmap_segmentation PRIVATE ${TRAV_WARNINGS})
+
+  add_executable(segmentation_node segmentation_node_main.cpp)
+  target_link_libraries(segmentation_node PRIVATE trav_costmap_segmentation)
+  target_compile_options(segmentation_node PRIVATE ${TRAV_WARNINGS})
+  set_target_properties(segmentation_node PROPERTIES
+    RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+
+  # Registration alone in its library (the one nodelet_plugins.xml names).
+  add_library(trav_costmap_segmentation_nodelet segmentation_nodelet.cpp)
+  target_link_libraries(trav_costmap_segmentation_nodelet PRIVATE trav_costmap_segmentation ${nodelet_LIBRARIES})
+  target_compile_options(trav_costmap_segmentation_nodelet PRIVATE ${TRAV_WARNINGS})
+  install(TARGETS trav_costmap_segmentation trav_costmap_segmentation_nodelet
+    LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+    ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+  install(TARGETS segmentation_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()
+
 # The costmap_2d layer: its logic in one library, the pluginlib registration in another (the one
 # plugins.xml names), so tests can link the layer without pluginlib.
 if(TRAV_HAVE_COSTMAP_2D)

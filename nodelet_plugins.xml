@@ -1,0 +1,10 @@
+<!-- Nodelets of trav_costmap. -->
+<library path="lib/libtrav_costmap_segmentation_nodelet">
+  <class name="trav_costmap/SegmentationNodelet" type="trav_costmap::ros_glue::SegmentationNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>
+      Fast-SCNN segmentation of an RGB-D camera's colour image into the semantic point cloud the
+      traversability layer consumes.
+    </description>
+  </class>
+</library>
