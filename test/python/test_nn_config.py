@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
-"""The committed test/data/costnet_default_config.json (read by `trav_bench inference`) must equal the
-Python defaults in training/trav_costmap/config.py, the one place where they are defined.
-Regenerate it with training/make_golden.py.
+"""The committed test/data/costnet_default_config.json (read by `trav_bench inference`) and
+test/data/fastscnn_default_config.json (`trav_bench segmentation`, test_nn) must equal the Python
+defaults in training/trav_costmap/config.py and fastscnn_config.py, the one place where they are
+defined. Regenerate them with training/make_golden.py and training/make_golden_fastscnn.py.
 
   test_nn_config.py ROOT
 """
@@ -28,6 +29,14 @@ def main(argv: Optional[List[str]] = None) -> int:
               "run training/make_golden.py")
         return 1
     CostNetConfig.from_dict(committed)
+    from trav_costmap.fastscnn_config import FastScnnConfig  # noqa: E402
+    committed = json.loads((root / "test" / "data" / "fastscnn_default_config.json").read_text())
+    defaults = FastScnnConfig().to_dict()
+    if committed != defaults:
+        print(f"fastscnn_default_config.json differs from FastScnnConfig(): {committed} != {defaults}; "
+              "run training/make_golden_fastscnn.py")
+        return 1
+    FastScnnConfig.from_dict(committed)
     print("default config: ok")
     return 0
 

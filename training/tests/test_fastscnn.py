@@ -1,0 +1,115 @@
+"""Fast-SCNN on the training side: shapes, config checks, export round trip, the metrics and the
+augmentation of train_segmentation.py, and a tiny end-to-end training run on synthetic images."""
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+torch = pytest.importorskip("torch", reason="PyTorch is not importable: the training tests need it")
+
+from trav_costmap.fastscnn import FastSCNN, FastScnnConfig, export, load  # noqa: E402
+from trav_costmap.semantic_classes import SEMANTIC_CLASSES  # noqa: E402
+
+TRAINING = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(TRAINING))
+import train_segmentation  # noqa: E402
+
+SMALL = FastScnnConfig(downsample_channels=[4, 6, 8], block_channels=[8, 8, 12], block_repeats=[1, 1, 1],
+                       expansion=2, fusion_channels=8)
+
+
+@pytest.mark.parametrize("size", [(64, 48), (70, 45), (33, 40)])
+def test_logits_have_the_input_size_and_one_channel_per_class(size: tuple) -> None:
+    w, h = size
+    m = FastSCNN(SMALL).eval()
+    with torch.no_grad():
+        y = m(torch.rand(2, 3, h, w))
+    assert y.shape == (2, len(SEMANTIC_CLASSES), h, w)
+    f = m.features(torch.rand(1, 3, h, w))
+    assert f["ds2"].shape[2:] == f["fusion"].shape[2:]  # the fusion runs at 1/8
+
+
+def test_the_default_config_is_the_published_network() -> None:
+    m = FastSCNN()
+    params = sum(p.numel() for p in m.parameters())
+    assert 1.0e6 < params < 1.3e6  # the paper: 1.11 million
+    assert m.config.num_classes == len(SEMANTIC_CLASSES)
+
+
+def test_config_round_trip_and_validation() -> None:
+    c = FastScnnConfig.from_dict(json.loads(SMALL.to_json()))
+    assert c == SMALL
+    with pytest.raises(ValueError, match="unknown config keys"):
+        FastScnnConfig.from_dict({**SMALL.to_dict(), "surprise": 1})
+    with pytest.raises(ValueError, match="block_strides"):
+        FastScnnConfig.from_dict({**SMALL.to_dict(), "block_strides": [2, 3, 1]})
+    with pytest.raises(ValueError, match="pyramid"):
+        FastScnnConfig.from_dict({**SMALL.to_dict(), "block_channels": [8, 8, 10]})
+
+
+def test_export_round_trip(tmp_path: Path) -> None:
+    torch.manual_seed(0)
+    m = FastSCNN(SMALL).eval()
+    x = torch.rand(1, 3, 48, 64)
+    export(m, str(tmp_path / "f32.safetensors"), "F32")
+    export(m, str(tmp_path / "f16.safetensors"), "F16")
+    with torch.no_grad():
+        want = m(x)
+        assert torch.equal(load(str(tmp_path / "f32.safetensors"))(x), want)
+        assert torch.allclose(load(str(tmp_path / "f16.safetensors"))(x), want, atol=5e-2)
+    from trav_costmap import safetensors_io
+    tensors, meta = safetensors_io.load(str(tmp_path / "f32.safetensors"))
+    assert meta["architecture"] == "trav_costmap.FastSCNN"
+    assert json.loads(meta["config"]) == SMALL.to_dict()
+    assert not any(k.endswith("num_batches_tracked") for k in tensors)
+
+
+def test_metrics_per_class_iou_and_mean() -> None:
+    n = len(SEMANTIC_CLASSES)
+    cm = np.zeros((n, n), np.int64)
+    cm[1, 1], cm[1, 2] = 6, 2   # ground: 6 right, 2 read as trail
+    cm[2, 2] = 4                # trail: 4 right (+2 false positives)
+    m = train_segmentation.metrics(cm)
+    assert m["iou"]["ground"] == pytest.approx(6 / 8, abs=1e-4)  # rounded to 4 digits
+    assert m["iou"]["trail"] == pytest.approx(4 / 6, abs=1e-4)
+    assert m["iou"]["rock"] is None  # absent from the truth
+    assert m["miou"] == pytest.approx((6 / 8 + 4 / 6) / 2, abs=1e-4)
+    assert m["pixel_accuracy"] == pytest.approx(10 / 12, abs=1e-4)
+
+
+def test_augmentation_keeps_range_and_changes_colours() -> None:
+    g = torch.Generator().manual_seed(3)
+    x = torch.rand(4, 3, 32, 40, generator=g)
+    y = train_segmentation.augment(x.clone(), g)
+    assert y.shape == x.shape
+    assert float(y.min()) >= 0.0 and float(y.max()) <= 1.0
+    assert float((y - x).abs().mean()) > 0.01
+
+
+def test_tiny_training_run_writes_weights_and_metrics(tmp_path: Path) -> None:
+    from PIL import Image
+    rng = np.random.default_rng(0)
+    for split, n in (("train", 3), ("eval", 2)):
+        (tmp_path / split).mkdir()
+        for k in range(n):
+            lab = np.zeros((48, 64), np.uint8)
+            lab[24:] = 1
+            lab[30:40, 10:30] = 8
+            img = np.stack([lab * 20 + 50, lab * 10 + 90, 200 - lab * 15], -1).astype(np.uint8)
+            img = np.clip(img + rng.integers(-5, 5, img.shape), 0, 255).astype(np.uint8)
+            Image.fromarray(img).save(tmp_path / split / f"d_s{k}_r_{k:06d}_rgb.png")
+            Image.fromarray(lab).save(tmp_path / split / f"d_s{k}_r_{k:06d}_label.png")
+    out = tmp_path / "run"
+    rc = train_segmentation.main(["--train", str(tmp_path / "train"), "--eval", str(tmp_path / "eval"),
+                                  "--iterations", "3", "--batch", "2", "--crop", "32x32", "--threads", "1",
+                                  "--out-dir", str(out), "--export", str(tmp_path / "w.safetensors")])
+    assert rc == 0
+    r = json.loads((out / "metrics.json").read_text())
+    assert r["iterations"] == 3 and r["eval_images"] == 2
+    assert set(r["iou"]) == {c.name for c in SEMANTIC_CLASSES}
+    assert load(str(tmp_path / "w.safetensors")).config == FastScnnConfig()
+    assert "mean IoU" in (out / "metrics.md").read_text()
