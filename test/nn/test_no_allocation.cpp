@@ -7,6 +7,7 @@
 
 #include "golden.hpp"
 #include "trav_costmap/nn/cost_net.hpp"
+#include "trav_costmap/nn/fast_scnn.hpp"
 
 #if defined(__SANITIZE_ADDRESS__)
 #define TRAV_NO_MALLOC_HOOK 1
@@ -81,6 +82,26 @@ TEST(CostNetAllocation, PredictDoesNotAllocateAfterWarmUp) {
       for (int r = 0; r < 3; ++r) net.predict(batch, {0.5 + 0.1 * r, 0.2}, sq, out.data());
       g_counting = false;
       EXPECT_EQ(g_mallocs.load(), 0) << model << ", " << threads << " threads";
+    }
+  }
+#endif
+}
+
+TEST(FastScnnAllocation, LabelsDoNotAllocateAfterTheFirstImageOfASize) {
+#ifdef TRAV_NO_MALLOC_HOOK
+  GTEST_SKIP() << "malloc is owned by the sanitizer";
+#else
+  for (int threads : {1, 2}) {
+    FastScnn net = FastScnn::fromFile(test::dataPath("fastscnn_small.safetensors"), threads);
+    for (const auto& [w, h] : {std::pair<int, int>{96, 64}, {70, 45}}) {
+      std::vector<std::uint8_t> rgb(static_cast<std::size_t>(3 * w * h)), labels(static_cast<std::size_t>(w * h));
+      for (std::size_t i = 0; i < rgb.size(); ++i) rgb[i] = static_cast<std::uint8_t>(i * 13 % 251);
+      net.labels(rgb.data(), w, h, 3 * static_cast<std::size_t>(w), labels.data());  // plans the buffers
+      g_mallocs = 0;
+      g_counting = true;
+      for (int r = 0; r < 3; ++r) net.labels(rgb.data(), w, h, 3 * static_cast<std::size_t>(w), labels.data());
+      g_counting = false;
+      EXPECT_EQ(g_mallocs.load(), 0) << w << "x" << h << ", " << threads << " threads";
     }
   }
 #endif
