@@ -106,9 +106,11 @@ class Indexed(torch.nn.Module):
         return self.model.forward_indexed(patches, seq, vel)
 
 
-def build(model: CostNet, variant: str, inputs: Tuple[torch.Tensor, ...]) -> Callable[..., torch.Tensor]:
+def build(wrap: Callable[[bool], torch.nn.Module], variant: str,
+          inputs: Tuple[torch.Tensor, ...]) -> Callable[..., torch.Tensor]:
+    """The module `wrap(channels_last)` prepared as `variant` (plain, channels-last, traced and frozen...)."""
     cl = "channels_last" in variant
-    m = Indexed(model, cl)
+    m = wrap(cl)
     if cl:
         m = m.to(memory_format=torch.channels_last)
     m.eval()
@@ -116,6 +118,30 @@ def build(model: CostNet, variant: str, inputs: Tuple[torch.Tensor, ...]) -> Cal
         traced = torch.jit.trace(m, inputs)
         return torch.jit.optimize_for_inference(traced) if variant == "optimize_for_inference" else torch.jit.freeze(traced)
     return m
+
+
+def best_variant(wrap: Callable[[bool], torch.nn.Module], variant: str, inputs: Tuple[torch.Tensor, ...],
+                 repeats: int) -> Dict[str, object]:
+    """Builds the variants (all for "auto"), times each briefly, then times the fastest: median and
+    minimum wall time [ms], CPU time of all threads per call (shows waiting on a shared machine), and
+    the variants that failed (e.g. MKL-DNN's adaptive pooling needs divisible sizes)."""
+    variants = VARIANTS if variant == "auto" else (variant,)
+    trials: Dict[str, float] = {}
+    failed: Dict[str, str] = {}
+    with torch.no_grad():
+        fns = {v: build(wrap, v, inputs) for v in variants}
+        if len(variants) > 1:
+            for v in variants:
+                try:
+                    trials[v] = round(time_ms(fns[v], inputs, 2), 1)
+                except RuntimeError as e:
+                    failed[v] = str(e).strip().splitlines()[-1][:120]
+        best = min(trials, key=trials.get) if trials else variants[0]
+        cpu0 = time.process_time()
+        ms, ms_min = time_stats(fns[best], inputs, repeats)
+        cpu_ms = (time.process_time() - cpu0) * 1e3 / (repeats + 2)
+    return {"fn": fns[best], "variant": best, "trials": trials, "failed": failed, "ms": ms, "ms_min": ms_min,
+            "cpu_ms": cpu_ms}
 
 
 def time_ms(fn: Callable[..., torch.Tensor], inputs: Tuple[torch.Tensor, ...], repeats: int) -> float:
@@ -165,46 +191,31 @@ def fastscnn_flops(model: torch.nn.Module, width: int, height: int) -> float:
 
 def bench_fastscnn(a: argparse.Namespace) -> int:
     from trav_costmap.fastscnn import FastSCNN, FastScnnConfig, load as load_fastscnn
-    if a.weights:
-        model = load_fastscnn(a.weights)
+    shipped = Path(__file__).resolve().parent.parent / "weights" / "fastscnn.safetensors"
+    weights = a.weights or (str(shipped) if shipped.exists() and not a.random else None)
+    if weights:
+        model = load_fastscnn(weights)
     else:
+        # He init and non-trivial batch norms, as FastScnn::randomWeights in C++ (PyTorch's default
+        # init shrinks the activations into denormals, which would time something else).
         model = FastSCNN(FastScnnConfig())
+        for m in model.modules():
+            if isinstance(m, torch.nn.Conv2d):
+                torch.nn.init.kaiming_normal_(m.weight, nonlinearity="relu")
         randomize_batchnorm(model, torch.Generator().manual_seed(a.seed))
     model.eval()
     g = torch.Generator().manual_seed(a.seed)
     x = (torch.rand(1, 3, a.height, a.width, generator=g) * 255).round() / 255
     inputs = (x,)
-    trials: Dict[str, float] = {}
-    variants = VARIANTS if a.variant == "auto" else (a.variant,)
-    with torch.no_grad():
-        fns = {}
-        for v in variants:
-            m = Labels(model, "channels_last" in v)
-            if "channels_last" in v:
-                m = m.to(memory_format=torch.channels_last)
-            m.eval()
-            if v.startswith("freeze") or v == "optimize_for_inference":
-                traced = torch.jit.trace(m, inputs)
-                m = torch.jit.optimize_for_inference(traced) if v == "optimize_for_inference" else torch.jit.freeze(traced)
-            fns[v] = m
-        failed: Dict[str, str] = {}
-        if len(variants) > 1:
-            for v in variants:
-                try:
-                    trials[v] = round(time_ms(fns[v], inputs, 2), 1)
-                except RuntimeError as e:  # e.g. MKL-DNN's adaptive pooling needs divisible sizes
-                    failed[v] = str(e).strip().splitlines()[-1][:120]
-        best = min(trials, key=trials.get) if trials else variants[0]
-        cpu0 = time.process_time()
-        ms, ms_min = time_stats(fns[best], inputs, a.repeats)
-        cpu_ms = (time.process_time() - cpu0) * 1e3 / (a.repeats + 2)
+    r = best_variant(lambda cl: Labels(model, cl), a.variant, inputs, a.repeats)
+    ms, ms_min, cpu_ms = r["ms"], r["ms_min"], r["cpu_ms"]
     flops = fastscnn_flops(model, a.width, a.height)
     print(json.dumps({"benchmark": "segmentation", "engine": "pytorch", "torch": torch.__version__, "width": a.width,
                       "height": a.height, "threads": torch.get_num_threads(), "repeats": a.repeats,
                       "ms_per_image": round(ms, 3), "ms_min": round(ms_min, 3), "cpu_ms_per_image": round(cpu_ms, 3),
                       "hz": round(1e3 / ms, 2), "gflops": round(flops / (ms * 1e6), 2),
-                      "gflop_per_image": round(flops * 1e-9, 3), "variant": best, "variant_trials_ms": trials,
-                      "variants_failed": failed, "weights": a.weights or "random"}))
+                      "gflop_per_image": round(flops * 1e-9, 3), "variant": r["variant"], "variant_trials_ms": r["trials"],
+                      "variants_failed": r["failed"], "weights": weights or "random"}))
     return 0
 
 
@@ -217,7 +228,9 @@ def main(argv: Optional[List[str]] = None) -> int:
     p.add_argument("--threads", type=int, default=1)
     p.add_argument("--repeats", type=int, default=7)
     p.add_argument("--seq-len", type=int, default=None, help="default: the config's seq_len")
-    p.add_argument("--weights", default=None, help="a weights file (default: random default-config model)")
+    p.add_argument("--weights", default=None, help="a weights file (default: costnet: a random default-config "
+                   "model; fastscnn: weights/fastscnn.safetensors when it exists, else random)")
+    p.add_argument("--random", action="store_true", help="fastscnn: random weights even when the shipped ones exist")
     p.add_argument("--variant", choices=("auto",) + VARIANTS, default="auto")
     p.add_argument("--seed", type=int, default=1)
     a = p.parse_args(argv)
@@ -234,18 +247,10 @@ def main(argv: Optional[List[str]] = None) -> int:
     cfg = model.config
     seq_len = a.seq_len or cfg.seq_len
     inputs = frame_inputs(cfg, a.patches, seq_len, a.seed)
-    trials: Dict[str, float] = {}
-    variants = VARIANTS if a.variant == "auto" else (a.variant,)
+    r = best_variant(lambda cl: Indexed(model, cl), a.variant, inputs, a.repeats)
+    ms, ms_min, cpu_ms, best, trials = r["ms"], r["ms_min"], r["cpu_ms"], r["variant"], r["trials"]
     with torch.no_grad():
-        fns = {v: build(model, v, inputs) for v in variants}
-        if len(variants) > 1:
-            for v in variants:
-                trials[v] = round(time_ms(fns[v], inputs, 2), 1)
-        best = min(trials, key=trials.get) if trials else variants[0]
-        cpu0 = time.process_time()  # CPU time of all threads: shows waiting on a shared machine
-        ms, ms_min = time_stats(fns[best], inputs, a.repeats)
-        cpu_ms = (time.process_time() - cpu0) * 1e3 / (a.repeats + 2)
-        mean_t = float(fns[best](*inputs).mean())
+        mean_t = float(r["fn"](*inputs).mean())
     flops = useful_flops(cfg, a.patches, a.patches, seq_len)
     print(json.dumps({"benchmark": "inference", "engine": "pytorch", "torch": torch.__version__, "patches": a.patches,
                       "outputs": a.patches, "seq_len": seq_len, "threads": torch.get_num_threads(), "repeats": a.repeats,

@@ -13,6 +13,7 @@
 
 #include "thread_pool.hpp"
 #include "trav_costmap/nn/layers.hpp"
+#include "weights_util.hpp"
 
 namespace trav_costmap::nn {
 
@@ -32,32 +33,15 @@ constexpr int kChunk = 128;
 constexpr int kSeqChunk = 128;
 constexpr double kTwoPi = 6.283185307179586476925286766559;
 
-template <typename T>
-T getKey(const json& j, const char* key, const std::string& origin) {
-  const auto it = j.find(key);
-  if (it == j.end()) throw WeightsError(origin + ": config has no '" + key + "'");
-  try {
-    return it->get<T>();
-  } catch (const std::exception& e) {
-    throw WeightsError(origin + ": config '" + key + "' has the wrong type: " + e.what());
-  }
-}
+using detail::getKey;
 
 }  // namespace
 
 CostNetConfig CostNetConfig::fromJson(const std::string& text, const std::string& origin) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const std::exception& e) {
-    throw WeightsError(origin + ": config is not valid JSON: " + e.what());
-  }
-  if (!j.is_object()) throw WeightsError(origin + ": config is not a JSON object");
-  static const std::set<std::string> kKeys = {"in_channels", "patch_size", "trunk_width", "fourier_m", "fourier_sigma",
-                                              "velocity_scale", "use_omega", "mlp_widths", "use_lstm", "lstm_hidden",
-                                              "seq_len", "input_mean", "input_std", "bn_eps"};
-  for (auto it = j.begin(); it != j.end(); ++it)
-    if (!kKeys.count(it.key())) throw WeightsError(origin + ": config has unknown key '" + it.key() + "' (newer format?)");
+  const json j = detail::parseConfig(text, origin,
+                                     {"in_channels", "patch_size", "trunk_width", "fourier_m", "fourier_sigma",
+                                      "velocity_scale", "use_omega", "mlp_widths", "use_lstm", "lstm_hidden", "seq_len",
+                                      "input_mean", "input_std", "bn_eps"});
   CostNetConfig c;
   c.in_channels = getKey<int>(j, "in_channels", origin);
   c.patch_size = getKey<int>(j, "patch_size", origin);
@@ -176,10 +160,7 @@ struct CostNet::Impl {
   std::vector<float> tensor(const std::string& name, const std::vector<std::int64_t>& shape) {
     used.insert(name);
     if (rng) return draw(name, shape);
-    std::vector<float> v = file->floats(name, shape);
-    for (float x : v)
-      if (!std::isfinite(x)) throw WeightsError(origin + ": tensor '" + name + "' holds non-finite values");
-    return v;
+    return detail::finiteTensor(*file, name, shape);
   }
 
   Conv2d conv(const std::string& prefix, int in_ch, int out_ch, int k, int stride, int pad, int in_h, int in_w) {
@@ -208,18 +189,14 @@ struct CostNet::Impl {
   void load(const SafetensorsFile& f) {
     file = &f;
     origin = f.origin();
-    if (!f.metadata().count("architecture") || f.metadata().at("architecture") != kArchitecture)
-      throw WeightsError(origin + ": __metadata__ 'architecture' is not '" + kArchitecture + "' (another network's file?)");
-    if (f.metadata("format_version") != std::to_string(kFormatVersion))
-      throw WeightsError(origin + ": format_version '" + f.metadata("format_version") + "', this build reads " + std::to_string(kFormatVersion));
+    detail::checkArchitecture(f, kArchitecture, kFormatVersion);
     cfg = CostNetConfig::fromJson(f.metadata("config"), origin);
     try {
       build();
     } catch (const std::invalid_argument& e) {
       throw WeightsError(origin + ": " + e.what());
     }
-    for (const auto& name : f.names())
-      if (!used.count(name)) throw WeightsError(origin + ": tensor '" + name + "' is not part of CostNet (another architecture?)");
+    detail::refuseUnused(f, used, "CostNet");
     file = nullptr;
   }
 

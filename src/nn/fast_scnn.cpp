@@ -11,6 +11,7 @@
 
 #include "thread_pool.hpp"
 #include "trav_costmap/nn/image_layers.hpp"
+#include "weights_util.hpp"
 
 namespace trav_costmap::nn {
 
@@ -20,16 +21,7 @@ using json = nlohmann::json;
 constexpr const char* kArchitecture = "trav_costmap.FastSCNN";
 constexpr int kFormatVersion = 1;
 
-template <typename T>
-T getKey(const json& j, const char* key, const std::string& origin) {
-  const auto it = j.find(key);
-  if (it == j.end()) throw WeightsError(origin + ": config has no '" + key + "'");
-  try {
-    return it->get<T>();
-  } catch (const std::exception& e) {
-    throw WeightsError(origin + ": config '" + key + "' has the wrong type: " + e.what());
-  }
-}
+using detail::getKey;
 
 /// NCHW copy of an HWC map (one image).
 std::vector<float> toNchw(const std::vector<float>& hwc, int c, MapSize s) {
@@ -43,18 +35,10 @@ std::vector<float> toNchw(const std::vector<float>& hwc, int c, MapSize s) {
 }  // namespace
 
 FastScnnConfig FastScnnConfig::fromJson(const std::string& text, const std::string& origin) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const std::exception& e) {
-    throw WeightsError(origin + ": config is not valid JSON: " + e.what());
-  }
-  if (!j.is_object()) throw WeightsError(origin + ": config is not a JSON object");
-  static const std::set<std::string> kKeys = {"num_classes", "downsample_channels", "block_channels", "block_repeats",
-                                              "block_strides", "expansion", "pyramid_bins", "fusion_channels",
-                                              "input_mean", "input_std", "bn_eps"};
-  for (auto it = j.begin(); it != j.end(); ++it)
-    if (!kKeys.count(it.key())) throw WeightsError(origin + ": config has unknown key '" + it.key() + "' (newer format?)");
+  const json j = detail::parseConfig(text, origin,
+                                     {"num_classes", "downsample_channels", "block_channels", "block_repeats",
+                                      "block_strides", "expansion", "pyramid_bins", "fusion_channels", "input_mean",
+                                      "input_std", "bn_eps"});
   FastScnnConfig c;
   c.num_classes = getKey<int>(j, "num_classes", origin);
   c.downsample_channels = getKey<std::vector<int>>(j, "downsample_channels", origin);
@@ -325,29 +309,17 @@ FastScnn::FastScnn(const SafetensorsFile& w, int threads) : impl_(std::make_uniq
   if (threads < 1) throw std::invalid_argument("FastScnn: threads must be >= 1");
   Impl& m = *impl_;
   m.origin = w.origin();
-  const auto& meta = w.metadata();
-  const auto arch = meta.find("architecture");
-  if (arch == meta.end() || arch->second != kArchitecture)
-    throw WeightsError(m.origin + ": not a Fast-SCNN weights file (__metadata__ architecture '" +
-                       (arch == meta.end() ? std::string("<none>") : arch->second) + "', expected '" + kArchitecture + "')");
-  const auto ver = meta.find("format_version");
-  if (ver == meta.end() || ver->second != std::to_string(kFormatVersion))
-    throw WeightsError(m.origin + ": format_version '" + (ver == meta.end() ? std::string("<none>") : ver->second) +
-                       "' is not the supported " + std::to_string(kFormatVersion));
+  detail::checkArchitecture(w, kArchitecture, kFormatVersion);
   m.cfg = FastScnnConfig::fromJson(w.metadata("config"), m.origin);
   m.source = [&](const std::string& name, const std::vector<std::int64_t>& shape) {
-    std::vector<float> v = w.floats(name, shape);
-    for (float x : v)
-      if (!std::isfinite(x)) throw WeightsError(m.origin + ": tensor '" + name + "' holds non-finite values");
-    return v;
+    return detail::finiteTensor(w, name, shape);
   };
   try {
     m.build();
   } catch (const std::invalid_argument& e) {
     throw WeightsError(m.origin + ": " + e.what());
   }
-  for (const auto& name : w.names())
-    if (!m.used.count(name)) throw WeightsError(m.origin + ": unexpected tensor '" + name + "' (another architecture?)");
+  detail::refuseUnused(w, m.used, "Fast-SCNN");
   m.source = nullptr;
   m.pool = std::make_unique<ThreadPool>(threads);
 }

@@ -19,19 +19,6 @@ using MMap = Eigen::Map<Eigen::MatrixXf>;
 using CArr = Eigen::Map<const Eigen::ArrayXf>;
 using MArr = Eigen::Map<Eigen::ArrayXf>;
 
-Eigen::VectorXf biasVector(const std::string& what, const std::vector<float>& bias, int n) {
-  if (bias.empty()) return Eigen::VectorXf::Zero(n);
-  if (bias.size() != static_cast<std::size_t>(n))
-    throw std::invalid_argument(what + ": bias has " + std::to_string(bias.size()) + " values, expected " + std::to_string(n));
-  return Eigen::Map<const Eigen::VectorXf>(bias.data(), n);
-}
-
-void checkSize(const std::string& what, const std::vector<float>& weight, std::size_t expect) {
-  if (weight.size() != expect)
-    throw std::invalid_argument(what + ": weight has " + std::to_string(weight.size()) + " values, expected " +
-                                std::to_string(expect));
-}
-
 /// Source coordinates of align_corners=True resizing, as PyTorch computes them (float scale).
 struct Lerp {
   int i0, i1;
@@ -44,19 +31,6 @@ Lerp lerpAt(int dst, int in, int out) {
   return {i0, i0 < in - 1 ? i0 + 1 : i0, src - static_cast<float>(i0)};
 }
 
-/// Folds batch norm into a weight whose rows are the output channels (Eigen, column-major).
-void foldRows(const std::string& what, Eigen::MatrixXf& w, Eigen::VectorXf& b, const std::vector<float>& gamma,
-              const std::vector<float>& beta, const std::vector<float>& mean, const std::vector<float>& var, double eps) {
-  // One implementation of the folding (layers.hpp): the weight as out_ch blocks, row-major.
-  const int out = static_cast<int>(w.rows());
-  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rm = w;
-  std::vector<float> weight(rm.data(), rm.data() + rm.size());
-  std::vector<float> bias(b.data(), b.data() + b.size());
-  foldBatchNorm(what, weight, bias, out, gamma, beta, mean, var, eps);
-  w = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(weight.data(), out, w.cols());
-  b = Eigen::Map<const Eigen::VectorXf>(bias.data(), out);
-}
-
 }  // namespace
 
 MapSize convOutSize(MapSize in, int kernel, int stride) {
@@ -64,21 +38,49 @@ MapSize convOutSize(MapSize in, int kernel, int stride) {
   return {(in.h + 2 * pad - kernel) / stride + 1, (in.w + 2 * pad - kernel) / stride + 1};
 }
 
+// ---- ImageConv ------------------------------------------------------------------------------------
+
+using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+ImageConv::ImageConv(const char* kind, std::string name, const std::vector<float>& weight, const std::vector<float>& bias,
+                     int out_ch, int cols)
+    : name_(std::string(kind) + " " + std::move(name)) {
+  const std::size_t expect = static_cast<std::size_t>(out_ch) * cols;
+  if (weight.size() != expect)
+    throw std::invalid_argument(name_ + ": weight has " + std::to_string(weight.size()) + " values, expected " +
+                                std::to_string(expect));
+  w_ = Eigen::Map<const RowMajor>(weight.data(), out_ch, cols);
+  if (!bias.empty() && bias.size() != static_cast<std::size_t>(out_ch))
+    throw std::invalid_argument(name_ + ": bias has " + std::to_string(bias.size()) + " values, expected " +
+                                std::to_string(out_ch));
+  b_ = bias.empty() ? Eigen::VectorXf::Zero(out_ch) : Eigen::Map<const Eigen::VectorXf>(bias.data(), out_ch).eval();
+}
+
+void ImageConv::foldBatchNorm(const std::vector<float>& gamma, const std::vector<float>& beta,
+                              const std::vector<float>& mean, const std::vector<float>& var, double eps) {
+  // One implementation of the folding (layers.hpp), on the weight as out_ch row-major blocks.
+  const int out = static_cast<int>(w_.rows());
+  RowMajor rm = w_;
+  std::vector<float> weight(rm.data(), rm.data() + rm.size());
+  std::vector<float> bias(b_.data(), b_.data() + b_.size());
+  nn::foldBatchNorm(name_, weight, bias, out, gamma, beta, mean, var, eps);
+  w_ = Eigen::Map<const RowMajor>(weight.data(), out, w_.cols());
+  b_ = Eigen::Map<const Eigen::VectorXf>(bias.data(), out);
+}
+
 // ---- PointwiseConv --------------------------------------------------------------------------------
+
+namespace {
+int positive(int v, const char* what, const std::string& name) {
+  if (v < 1) throw std::invalid_argument(std::string(what) + " " + name + ": channels must be positive");
+  return v;
+}
+}  // namespace
 
 PointwiseConv::PointwiseConv(std::string name, const std::vector<float>& weight, const std::vector<float>& bias,
                              int in_ch, int out_ch)
-    : name_(std::move(name)) {
-  if (in_ch < 1 || out_ch < 1) throw std::invalid_argument("PointwiseConv " + name_ + ": channels must be positive");
-  checkSize("PointwiseConv " + name_, weight, static_cast<std::size_t>(in_ch) * out_ch);
-  w_ = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(weight.data(), out_ch, in_ch);
-  b_ = biasVector("PointwiseConv " + name_, bias, out_ch);
-}
-
-void PointwiseConv::foldBatchNorm(const std::vector<float>& gamma, const std::vector<float>& beta,
-                                  const std::vector<float>& mean, const std::vector<float>& var, double eps) {
-  foldRows("PointwiseConv " + name_, w_, b_, gamma, beta, mean, var, eps);
-}
+    : ImageConv("PointwiseConv", name, weight, bias, positive(out_ch, "PointwiseConv", name),
+                positive(in_ch, "PointwiseConv", name)) {}
 
 void PointwiseConv::forward(const float* in, int pixels, float* out, const float* residual, bool relu,
                             ThreadPool* pool) const {
@@ -108,21 +110,21 @@ void PointwiseConv::forward(const float* in, int pixels, float* out, const float
 
 // ---- DepthwiseConv --------------------------------------------------------------------------------
 
+namespace {
+/// Kernel and stride checks of the k x k convolutions, before the base class reads the weight;
+/// returns `out_ch`.
+int oddKernel(int out_ch, int kernel, int stride, const char* what, const std::string& name, int in_ch = 1) {
+  if (out_ch < 1 || in_ch < 1 || kernel < 1 || kernel % 2 == 0 || stride < 1)
+    throw std::invalid_argument(std::string(what) + " " + name + ": needs channels >= 1, an odd kernel and stride >= 1");
+  return out_ch;
+}
+}  // namespace
+
 DepthwiseConv::DepthwiseConv(std::string name, const std::vector<float>& weight, const std::vector<float>& bias,
                              int channels, int kernel, int stride)
-    : name_(std::move(name)), kernel_(kernel), stride_(stride) {
-  if (channels < 1 || kernel < 1 || kernel % 2 == 0 || stride < 1)
-    throw std::invalid_argument("DepthwiseConv " + name_ + ": needs channels >= 1, an odd kernel and stride >= 1");
-  const int kk = kernel * kernel;
-  checkSize("DepthwiseConv " + name_, weight, static_cast<std::size_t>(channels) * kk);
-  w_ = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(weight.data(), channels, kk);
-  b_ = biasVector("DepthwiseConv " + name_, bias, channels);
-}
-
-void DepthwiseConv::foldBatchNorm(const std::vector<float>& gamma, const std::vector<float>& beta,
-                                  const std::vector<float>& mean, const std::vector<float>& var, double eps) {
-  foldRows("DepthwiseConv " + name_, w_, b_, gamma, beta, mean, var, eps);
-}
+    : ImageConv("DepthwiseConv", name, weight, bias, oddKernel(channels, kernel, stride, "DepthwiseConv", name),
+                kernel * kernel),
+      kernel_(kernel), stride_(stride) {}
 
 void DepthwiseConv::forward(const float* in, MapSize in_size, float* out, bool relu, ThreadPool* pool) const {
   const MapSize os = outSize(in_size);
@@ -152,21 +154,15 @@ void DepthwiseConv::forward(const float* in, MapSize in_size, float* out, bool r
 
 DenseConv::DenseConv(std::string name, const std::vector<float>& weight, const std::vector<float>& bias, int in_ch,
                      int out_ch, int kernel, int stride)
-    : name_(std::move(name)), in_ch_(in_ch), kernel_(kernel), stride_(stride) {
-  if (in_ch < 1 || out_ch < 1 || kernel < 1 || kernel % 2 == 0 || stride < 1)
-    throw std::invalid_argument("DenseConv " + name_ + ": needs channels >= 1, an odd kernel and stride >= 1");
+    : ImageConv("DenseConv", name, weight, bias, oddKernel(out_ch, kernel, stride, "DenseConv", name, in_ch),
+                in_ch * kernel * kernel),
+      in_ch_(in_ch), kernel_(kernel), stride_(stride) {
+  // The base class holds PyTorch's OIHW rows (column c * k*k + t); reorder to tap-major columns
+  // (t * in_ch + c), so a pixel's im2col column is the k x k taps' channel vectors one after another.
   const int kk = kernel * kernel;
-  checkSize("DenseConv " + name_, weight, static_cast<std::size_t>(out_ch) * in_ch * kk);
-  w_.resize(out_ch, static_cast<Index>(kk) * in_ch);
-  for (int o = 0; o < out_ch; ++o)
-    for (int c = 0; c < in_ch; ++c)
-      for (int t = 0; t < kk; ++t) w_(o, static_cast<Index>(t) * in_ch + c) = weight[(static_cast<std::size_t>(o) * in_ch + c) * kk + t];
-  b_ = biasVector("DenseConv " + name_, bias, out_ch);
-}
-
-void DenseConv::foldBatchNorm(const std::vector<float>& gamma, const std::vector<float>& beta,
-                              const std::vector<float>& mean, const std::vector<float>& var, double eps) {
-  foldRows("DenseConv " + name_, w_, b_, gamma, beta, mean, var, eps);
+  const Eigen::MatrixXf oihw = w_;
+  for (int c = 0; c < in_ch; ++c)
+    for (int t = 0; t < kk; ++t) w_.col(static_cast<Index>(t) * in_ch + c) = oihw.col(static_cast<Index>(c) * kk + t);
 }
 
 std::size_t DenseConv::colFloats(MapSize in) const {

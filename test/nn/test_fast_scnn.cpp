@@ -278,7 +278,7 @@ TEST(FastScnn, BadWeightsFilesAreRefused) {
     FastScnn::fromFile(dataPath("costnet_w8.safetensors"));
     FAIL() << "a CostNet file was accepted";
   } catch (const WeightsError& e) {
-    EXPECT_NE(std::string(e.what()).find("not a Fast-SCNN"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("another network's file"), std::string::npos) << e.what();
   }
   const SafetensorsFile good = SafetensorsFile::load(dataPath("fastscnn_small.safetensors"));
   auto rewrite = [&](const std::function<void(std::vector<TensorToWrite>&, std::map<std::string, std::string>&)>& edit) {

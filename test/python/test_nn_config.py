@@ -22,21 +22,15 @@ def main(argv: Optional[List[str]] = None) -> int:
     root = Path(a.root)
     sys.path.insert(0, str(root / "training"))
     from trav_costmap.config import CostNetConfig  # noqa: E402  (pure Python, no torch)
-    committed = json.loads((root / "test" / "data" / "costnet_default_config.json").read_text())
-    defaults = CostNetConfig().to_dict()
-    if committed != defaults:
-        print(f"costnet_default_config.json differs from CostNetConfig(): {committed} != {defaults}; "
-              "run training/make_golden.py")
-        return 1
-    CostNetConfig.from_dict(committed)
     from trav_costmap.fastscnn_config import FastScnnConfig  # noqa: E402
-    committed = json.loads((root / "test" / "data" / "fastscnn_default_config.json").read_text())
-    defaults = FastScnnConfig().to_dict()
-    if committed != defaults:
-        print(f"fastscnn_default_config.json differs from FastScnnConfig(): {committed} != {defaults}; "
-              "run training/make_golden_fastscnn.py")
-        return 1
-    FastScnnConfig.from_dict(committed)
+    for name, cls, script in (("costnet_default_config.json", CostNetConfig, "make_golden.py"),
+                              ("fastscnn_default_config.json", FastScnnConfig, "make_golden_fastscnn.py")):
+        committed = json.loads((root / "test" / "data" / name).read_text())
+        defaults = cls().to_dict()
+        if committed != defaults:
+            print(f"{name} differs from {cls.__name__}(): {committed} != {defaults}; run training/{script}")
+            return 1
+        cls.from_dict(committed)
     print("default config: ok")
     return 0
 

@@ -5,10 +5,10 @@ from there (it has no defaults of its own), so a weights file always describes i
 """
 from __future__ import annotations
 
-import dataclasses
-import json
 from dataclasses import dataclass, field
-from typing import Any, Dict, List
+from typing import List
+
+from .json_config import JsonConfig
 
 #: Value of ``__metadata__["architecture"]``; the C++ loader refuses files without it.
 ARCHITECTURE = "trav_costmap.CostNet"
@@ -17,7 +17,7 @@ FORMAT_VERSION = 1
 
 
 @dataclass
-class CostNetConfig:
+class CostNetConfig(JsonConfig):
     """Hyper-parameters of CostNet (DESIGN.md 2.3, 2.4)."""
 
     #: patch channels: semantic colour r, g, b [0..1], slope [deg], flatness [m], height difference [m], valid mask
@@ -71,19 +71,3 @@ class CostNetConfig:
     def fourier_dim(self) -> int:
         """Length of the Fourier feature vector: 4m, or 2m without omega."""
         return (4 if self.use_omega else 2) * self.fourier_m
-
-    def to_dict(self) -> Dict[str, Any]:
-        return dataclasses.asdict(self)
-
-    def to_json(self) -> str:
-        return json.dumps(self.to_dict(), sort_keys=True)
-
-    @staticmethod
-    def from_dict(d: Dict[str, Any]) -> "CostNetConfig":
-        known = {f.name for f in dataclasses.fields(CostNetConfig)}
-        unknown = set(d) - known
-        if unknown:
-            raise ValueError(f"unknown config keys: {sorted(unknown)}")
-        cfg = CostNetConfig(**d)
-        cfg.validate()
-        return cfg

@@ -12,7 +12,6 @@ travel as JSON in the weights file's ``__metadata__["config"]``, where the C++ e
 """
 from __future__ import annotations
 
-import json
 from typing import Dict, List
 
 import torch
@@ -132,29 +131,13 @@ class FastSCNN(nn.Module):
 
 def export(model: FastSCNN, path: str, dtype: str = "F32") -> None:
     """Writes `model` with its config in __metadata__; dtype F32 or F16."""
-    import numpy as np
-
-    from . import safetensors_io
-    np_dtype = {"F32": np.float32, "F16": np.float16}[dtype]
-    tensors = {k: v.detach().cpu().numpy().astype(np_dtype) for k, v in model.state_dict().items()
-               if not k.endswith("num_batches_tracked")}
-    meta = {"architecture": ARCHITECTURE, "format_version": str(FORMAT_VERSION), "config": model.config.to_json()}
-    safetensors_io.save(path, tensors, meta)
+    from .export import save_weights
+    tensors = {k: v for k, v in model.state_dict().items() if not k.endswith("num_batches_tracked")}
+    save_weights(path, tensors, model.config.to_json(), ARCHITECTURE, FORMAT_VERSION, dtype)
 
 
 def load(path: str) -> FastSCNN:
     """Rebuilds a FastSCNN (fp32, eval mode) from a file written by export()."""
-    import numpy as np
-
-    from . import safetensors_io
-    tensors, meta = safetensors_io.load(path)
-    if meta.get("architecture") != ARCHITECTURE:
-        raise ValueError(f"{path}: not a {ARCHITECTURE} file")
-    model = FastSCNN(FastScnnConfig.from_dict(json.loads(meta["config"])))
-    sd = model.state_dict()
-    for k, v in tensors.items():
-        if k not in sd:
-            raise ValueError(f"{path}: unknown tensor {k}")
-        sd[k] = torch.from_numpy(v.astype(np.float32))
-    model.load_state_dict(sd)
-    return model.eval()
+    from .export import load_state, read_weights
+    tensors, config = read_weights(path, ARCHITECTURE)
+    return load_state(FastSCNN(FastScnnConfig.from_dict(config)), tensors, path)

@@ -5,11 +5,10 @@ The config is saved as JSON in the weights file's ``__metadata__["config"]``; th
 """
 from __future__ import annotations
 
-import dataclasses
-import json
 from dataclasses import dataclass, field
-from typing import Any, Dict, List
+from typing import List
 
+from .json_config import JsonConfig
 from .semantic_classes import SEMANTIC_CLASSES
 
 #: Value of ``__metadata__["architecture"]`` of a Fast-SCNN weights file.
@@ -19,7 +18,7 @@ FORMAT_VERSION = 1
 
 
 @dataclass
-class FastScnnConfig:
+class FastScnnConfig(JsonConfig):
     """Hyper-parameters of Fast-SCNN (defaults: the paper's network)."""
 
     #: output classes (the semantic table: class id = output channel)
@@ -65,19 +64,3 @@ class FastScnnConfig:
             raise ValueError("the last block's channels must divide by the number of pyramid levels")
         if len(self.input_mean) != 3 or len(self.input_std) != 3 or any(s <= 0 for s in self.input_std):
             raise ValueError("input_mean and input_std need three entries, std > 0")
-
-    def to_dict(self) -> Dict[str, Any]:
-        return dataclasses.asdict(self)
-
-    def to_json(self) -> str:
-        return json.dumps(self.to_dict(), sort_keys=True)
-
-    @staticmethod
-    def from_dict(d: Dict[str, Any]) -> "FastScnnConfig":
-        known = {f.name for f in dataclasses.fields(FastScnnConfig)}
-        unknown = set(d) - known
-        if unknown:
-            raise ValueError(f"unknown config keys: {sorted(unknown)}")
-        cfg = FastScnnConfig(**d)
-        cfg.validate()
-        return cfg

@@ -28,40 +28,48 @@ struct MapSize {
 /// Output size of a k x k convolution with padding k / 2 and `stride` (PyTorch's formula).
 MapSize convOutSize(MapSize in, int kernel, int stride);
 
+/// What the image convolutions share: a weight matrix whose rows are the output channels, a bias,
+/// a name for error messages, and batch-norm folding.
+class ImageConv {
+ public:
+  /// See foldBatchNorm() in layers.hpp. @throw std::invalid_argument naming the layer
+  void foldBatchNorm(const std::vector<float>& gamma, const std::vector<float>& beta, const std::vector<float>& mean,
+                     const std::vector<float>& var, double eps);
+  const std::string& name() const { return name_; }
+
+ protected:
+  ImageConv() = default;
+  /// @param kind  "PointwiseConv", ...; @param cols  weights per output channel
+  /// @throw std::invalid_argument naming the layer when weight/bias sizes differ from out_ch x cols
+  ImageConv(const char* kind, std::string name, const std::vector<float>& weight, const std::vector<float>& bias,
+            int out_ch, int cols);
+  std::string name_;
+  Eigen::MatrixXf w_;  ///< out_ch x cols
+  Eigen::VectorXf b_;
+};
+
 /// 1x1 convolution (pointwise), stride 1, with an optional folded batch norm.
-class PointwiseConv {
+class PointwiseConv : public ImageConv {
  public:
   PointwiseConv() = default;
   /// @param weight  [out_ch, in_ch, 1, 1] (PyTorch layout); @param bias  out_ch values or empty
   /// @throw std::invalid_argument naming `name` on size mismatch
   PointwiseConv(std::string name, const std::vector<float>& weight, const std::vector<float>& bias, int in_ch,
-                int out_ch);
-  /// See foldBatchNorm() in layers.hpp. @throw std::invalid_argument naming the layer
-  void foldBatchNorm(const std::vector<float>& gamma, const std::vector<float>& beta, const std::vector<float>& mean,
-                     const std::vector<float>& var, double eps);
-  /// out = W in + b [+ residual], then ReLU if `relu`; in: in_ch x pixels, out/residual: out_ch x
+                int out_ch);  /// out = W in + b [+ residual], then ReLU if `relu`; in: in_ch x pixels, out/residual: out_ch x
   /// pixels. `out` must not alias `in`; it may alias `residual`.
   void forward(const float* in, int pixels, float* out, const float* residual, bool relu, ThreadPool* pool) const;
   int inChannels() const { return static_cast<int>(w_.cols()); }
   int outChannels() const { return static_cast<int>(w_.rows()); }
   double macs(int pixels) const { return static_cast<double>(w_.size()) * pixels; }
-  const std::string& name() const { return name_; }
-
- private:
-  std::string name_;
-  Eigen::MatrixXf w_;
-  Eigen::VectorXf b_;
 };
 
 /// Depthwise k x k convolution (groups = channels), padding k / 2, stride 1 or 2, folded batch norm.
-class DepthwiseConv {
+class DepthwiseConv : public ImageConv {
  public:
   DepthwiseConv() = default;
   /// @param weight  [channels, 1, k, k]; @throw std::invalid_argument naming `name`
   DepthwiseConv(std::string name, const std::vector<float>& weight, const std::vector<float>& bias, int channels,
                 int kernel, int stride);
-  void foldBatchNorm(const std::vector<float>& gamma, const std::vector<float>& beta, const std::vector<float>& mean,
-                     const std::vector<float>& var, double eps);
   MapSize outSize(MapSize in) const { return convOutSize(in, kernel_, stride_); }
   /// in: channels x in.pixels(); out: channels x outSize(in).pixels(); out must not alias in.
   void forward(const float* in, MapSize in_size, float* out, bool relu, ThreadPool* pool) const;
@@ -69,22 +77,17 @@ class DepthwiseConv {
   double macs(MapSize in) const { return static_cast<double>(w_.size()) * outSize(in).pixels(); }
 
  private:
-  std::string name_;
-  int kernel_ = 3, stride_ = 1;
-  Eigen::MatrixXf w_;  ///< channels x (k*k), column ky * k + kx
-  Eigen::VectorXf b_;
+  int kernel_ = 3, stride_ = 1;  ///< w_: channels x (k*k), column ky * k + kx
 };
 
 /// Full k x k convolution, padding k / 2, any stride, folded batch norm: the image's first layer.
 /// Per output row the k x k x C_in taps are gathered (im2col) into per-worker scratch, then one GEMM.
-class DenseConv {
+class DenseConv : public ImageConv {
  public:
   DenseConv() = default;
   /// @param weight  [out_ch, in_ch, k, k]; @throw std::invalid_argument naming `name`
   DenseConv(std::string name, const std::vector<float>& weight, const std::vector<float>& bias, int in_ch, int out_ch,
             int kernel, int stride);
-  void foldBatchNorm(const std::vector<float>& gamma, const std::vector<float>& beta, const std::vector<float>& mean,
-                     const std::vector<float>& var, double eps);
   MapSize outSize(MapSize in) const { return convOutSize(in, kernel_, stride_); }
   /// Scratch floats per worker for an input of `in` (see forward()).
   std::size_t colFloats(MapSize in) const;
@@ -95,10 +98,7 @@ class DenseConv {
   double macs(MapSize in) const { return static_cast<double>(w_.size()) * outSize(in).pixels(); }
 
  private:
-  std::string name_;
-  int in_ch_ = 0, kernel_ = 3, stride_ = 1;
-  Eigen::MatrixXf w_;  ///< out_ch x (k*k*in_ch), column (ky * k + kx) * in_ch + c
-  Eigen::VectorXf b_;
+  int in_ch_ = 0, kernel_ = 3, stride_ = 1;  ///< w_: out_ch x (k*k*in_ch), column (ky * k + kx) * in_ch + c
 };
 
 /// Bilinear resize with align_corners = true (PyTorch F.interpolate(..., mode="bilinear",
