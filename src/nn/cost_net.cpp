@@ -73,12 +73,7 @@ CostNetConfig CostNetConfig::fromJson(const std::string& text, const std::string
     if (w < 1 || w > 65536) bad("mlp_widths entries must be in [1, 65536]");
   if (c.lstm_hidden < 1 || c.lstm_hidden > 65536) bad("lstm_hidden must be in [1, 65536]");
   if (c.seq_len < 1) bad("seq_len must be >= 1");
-  if (c.input_mean.size() != static_cast<std::size_t>(c.in_channels) || c.input_std.size() != c.input_mean.size())
-    bad("input_mean and input_std need in_channels values");
-  for (float s : c.input_std)
-    if (!(s > 0) || !std::isfinite(s)) bad("input_std values must be positive");
-  for (float m : c.input_mean)
-    if (!std::isfinite(m)) bad("input_mean values must be finite");
+  detail::checkNormalisation(c.input_mean, c.input_std, static_cast<std::size_t>(c.in_channels), "in_channels", origin);
   if (!(c.bn_eps >= 0)) bad("bn_eps must be >= 0");
   return c;
 }

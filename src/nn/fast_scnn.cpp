@@ -75,11 +75,7 @@ FastScnnConfig FastScnnConfig::fromJson(const std::string& text, const std::stri
   if (c.block_channels.back() % static_cast<int>(c.pyramid_bins.size()) != 0)
     bad("the last block's channels must divide by the number of pyramid levels");
   if (c.fusion_channels < 1 || c.fusion_channels > 4096) bad("fusion_channels must be in [1, 4096]");
-  if (c.input_mean.size() != 3 || c.input_std.size() != 3) bad("input_mean and input_std need 3 values");
-  for (float s : c.input_std)
-    if (!(s > 0) || !std::isfinite(s)) bad("input_std values must be positive");
-  for (float m : c.input_mean)
-    if (!std::isfinite(m)) bad("input_mean values must be finite");
+  detail::checkNormalisation(c.input_mean, c.input_std, 3, "3", origin);
   if (!(c.bn_eps >= 0)) bad("bn_eps must be >= 0");
   return c;
 }

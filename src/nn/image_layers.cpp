@@ -203,46 +203,51 @@ void DenseConv::forward(const float* in, MapSize in_size, float* out, bool relu,
 
 // ---- resizing, pooling, concatenation -------------------------------------------------------------
 
-void upsampleBilinear(const float* in, int c, MapSize is, float* out, MapSize os, ThreadPool* pool) {
+namespace {
+/// Calls fn(out_pixel, a, b, d, e, wy0, wy1, wx0, wx1) for every output pixel of an align_corners
+/// resize: a, b (d, e) are the channel vectors of the two source pixels of the upper (lower) row.
+template <typename F>
+void forEachBilinear(const float* in, int c, MapSize is, MapSize os, ThreadPool* pool, F&& fn) {
   parallelRanges(pool, os.h, [&](int y0, int y1, int) {
     for (int oy = y0; oy < y1; ++oy) {
       const Lerp ly = lerpAt(oy, is.h, os.h);
-      const float wy1 = ly.l1, wy0 = 1.f - ly.l1;
+      const float* row0 = in + static_cast<Index>(ly.i0) * is.w * c;
+      const float* row1 = in + static_cast<Index>(ly.i1) * is.w * c;
       for (int ox = 0; ox < os.w; ++ox) {
         const Lerp lx = lerpAt(ox, is.w, os.w);
-        const float wx1 = lx.l1, wx0 = 1.f - lx.l1;
-        auto at = [&](int y, int x) { return CArr(in + (static_cast<Index>(y) * is.w + x) * c, c); };
-        // PyTorch's order of the terms: h0lambda * (w0lambda * a + w1lambda * b) + h1lambda * (...).
-        MArr(out + (static_cast<Index>(oy) * os.w + ox) * c, c) =
-            wy0 * (wx0 * at(ly.i0, lx.i0) + wx1 * at(ly.i0, lx.i1)) + wy1 * (wx0 * at(ly.i1, lx.i0) + wx1 * at(ly.i1, lx.i1));
+        fn(static_cast<Index>(oy) * os.w + ox, row0 + static_cast<Index>(lx.i0) * c, row0 + static_cast<Index>(lx.i1) * c,
+           row1 + static_cast<Index>(lx.i0) * c, row1 + static_cast<Index>(lx.i1) * c, 1.f - ly.l1, ly.l1, 1.f - lx.l1, lx.l1);
       }
     }
   });
 }
+}  // namespace
+
+void upsampleBilinear(const float* in, int c, MapSize is, float* out, MapSize os, ThreadPool* pool) {
+  forEachBilinear(in, c, is, os, pool,
+                  [&](Index q, const float* a, const float* b, const float* d, const float* e, float wy0, float wy1,
+                      float wx0, float wx1) {
+                    // PyTorch's order of the terms: h0lambda * (w0lambda * a + w1lambda * b) + h1lambda * (...).
+                    MArr(out + q * c, c) = wy0 * (wx0 * CArr(a, c) + wx1 * CArr(b, c)) + wy1 * (wx0 * CArr(d, c) + wx1 * CArr(e, c));
+                  });
+}
 
 void upsampleBilinearArgmax(const float* in, int c, MapSize is, std::uint8_t* labels, MapSize os, ThreadPool* pool) {
   if (c < 1 || c > 256) throw std::invalid_argument("upsampleBilinearArgmax: needs 1 to 256 channels");
-  parallelRanges(pool, os.h, [&](int y0, int y1, int) {
-    float v[256];
-    for (int oy = y0; oy < y1; ++oy) {
-      const Lerp ly = lerpAt(oy, is.h, os.h);
-      const float wy1 = ly.l1, wy0 = 1.f - ly.l1;
-      for (int ox = 0; ox < os.w; ++ox) {
-        const Lerp lx = lerpAt(ox, is.w, os.w);
-        const float wx1 = lx.l1, wx0 = 1.f - lx.l1;
-        const float* a = in + (static_cast<Index>(ly.i0) * is.w + lx.i0) * c;
-        const float* b = in + (static_cast<Index>(ly.i0) * is.w + lx.i1) * c;
-        const float* d = in + (static_cast<Index>(ly.i1) * is.w + lx.i0) * c;
-        const float* e = in + (static_cast<Index>(ly.i1) * is.w + lx.i1) * c;
-        int best = 0;
-        for (int ch = 0; ch < c; ++ch) {
-          v[ch] = wy0 * (wx0 * a[ch] + wx1 * b[ch]) + wy1 * (wx0 * d[ch] + wx1 * e[ch]);
-          if (v[ch] > v[best]) best = ch;
-        }
-        labels[static_cast<std::size_t>(oy) * os.w + ox] = static_cast<std::uint8_t>(best);
-      }
-    }
-  });
+  forEachBilinear(in, c, is, os, pool,
+                  [&](Index q, const float* a, const float* b, const float* d, const float* e, float wy0, float wy1,
+                      float wx0, float wx1) {
+                    int best = 0;
+                    float best_v = -INFINITY;
+                    for (int ch = 0; ch < c; ++ch) {
+                      const float v = wy0 * (wx0 * a[ch] + wx1 * b[ch]) + wy1 * (wx0 * d[ch] + wx1 * e[ch]);
+                      if (v > best_v) {  // strict: the first maximum wins, as torch.argmax
+                        best_v = v;
+                        best = ch;
+                      }
+                    }
+                    labels[q] = static_cast<std::uint8_t>(best);
+                  });
 }
 
 void adaptiveAvgPool(const float* in, int c, MapSize is, float* out, MapSize os) {

@@ -39,6 +39,18 @@ T getKey(const nlohmann::json& j, const char* key, const std::string& origin) {
   }
 }
 
+/// @throw WeightsError naming `origin` unless mean and stdev hold n finite values each and stdev > 0
+/// (`n_name` says what n is, e.g. "in_channels")
+inline void checkNormalisation(const std::vector<float>& mean, const std::vector<float>& stdev, std::size_t n,
+                               const std::string& n_name, const std::string& origin) {
+  if (mean.size() != n || stdev.size() != n)
+    throw WeightsError(origin + ": config: input_mean and input_std need " + n_name + " values");
+  for (float s : stdev)
+    if (!(s > 0) || !std::isfinite(s)) throw WeightsError(origin + ": config: input_std values must be positive");
+  for (float m : mean)
+    if (!std::isfinite(m)) throw WeightsError(origin + ": config: input_mean values must be finite");
+}
+
 /// @throw WeightsError unless __metadata__ names `architecture` and `version`
 inline void checkArchitecture(const SafetensorsFile& f, const std::string& architecture, int version) {
   const auto& meta = f.metadata();
