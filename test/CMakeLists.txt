@@ -151,8 +151,9 @@ if(TRAV_HAVE_ROS)
 endif()
 
 # --- seg: camera segmentation and RGB-D -> semantic cloud --------------------------------------------
-trav_add_gtest(test_seg seg/test_segmenter.cpp seg/test_semantic_cloud.cpp)
+trav_add_gtest(test_seg seg/test_segmenter.cpp seg/test_semantic_cloud.cpp seg/test_shipped_segmenter.cpp)
 target_link_libraries(test_seg PRIVATE trav_costmap_seg trav_costmap_sim)
+target_compile_definitions(test_seg PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 trav_add_gtest(test_dataset dataset/test_dataset_builder.cpp)
 target_link_libraries(test_dataset PRIVATE trav_costmap_dataset)
