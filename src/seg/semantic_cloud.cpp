@@ -1,6 +1,8 @@
 // RGB-D + labels -> semantic cloud (see semantic_cloud.hpp).
 #include "trav_costmap/seg/semantic_cloud.hpp"
 
+#include "trav_costmap/seg/segmenter.hpp"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -84,6 +86,14 @@ SemanticCloud semanticCloudFromImages(const cv::Mat& rgb, const cv::Mat& depth, 
   cloud.is_dense = true;
   if (stats) *stats = st;
   return cloud;
+}
+
+SemanticCloud segmentToCloud(Segmenter& segmenter, const cv::Mat& rgb, const cv::Mat& depth, const PinholeIntrinsics& k,
+                             const SemanticCloudOptions& options, SemanticCloudStats* stats, cv::Mat* labels) {
+  cv::Mat own;
+  cv::Mat& l = labels ? *labels : own;
+  segmenter.segment(rgb, l);
+  return semanticCloudFromImages(rgb, depth, l, k, options, stats);
 }
 
 }  // namespace trav_costmap::seg

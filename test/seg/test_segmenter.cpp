@@ -6,6 +6,7 @@
 #include <set>
 
 #include "trav_costmap/seg/segmenter.hpp"
+#include "trav_costmap/seg/semantic_cloud.hpp"
 
 using namespace trav_costmap;
 using namespace trav_costmap::seg;
@@ -75,4 +76,21 @@ TEST(Segmenter, RefusesBadImages) {
   EXPECT_EQ(labels.at<std::uint8_t>(0, 0), 42) << "labels must stay untouched on error";
   EXPECT_THROW(Segmenter(dataPath("costnet_w8.safetensors")), nn::WeightsError);
   EXPECT_THROW(Segmenter("/nonexistent/fastscnn.safetensors"), nn::WeightsError);
+}
+
+TEST(Segmenter, SegmentToCloudLabelsEveryPointWithTheNetworksClass) {
+  Segmenter seg(dataPath("fastscnn_small.safetensors"));
+  cv::Mat rgb(48, 64, CV_8UC3);
+  cv::randu(rgb, 0, 255);
+  cv::Mat depth(48, 64, CV_32FC1, cv::Scalar(3.0f));
+  depth.at<float>(0, 0) = NAN;
+  cv::Mat labels;
+  seg::SemanticCloudStats st;
+  const SemanticCloud cloud = segmentToCloud(seg, rgb, depth, {40, 40, 31.5, 23.5}, {}, &st, &labels);
+  ASSERT_EQ(cloud.size(), 64u * 48u - 1u);
+  EXPECT_EQ(st.invalid_depth, 1u);
+  const cv::Mat direct = seg.segment(rgb);
+  EXPECT_EQ(cv::countNonZero(labels != direct), 0);
+  for (std::size_t i = 0; i < cloud.size(); ++i) ASSERT_EQ(cloud[i].label, direct.data[i + 1]) << i;  // pixel 0 dropped
+  EXPECT_THROW(segmentToCloud(seg, rgb, cv::Mat(24, 32, CV_32FC1), {40, 40, 1, 1}), std::invalid_argument);
 }

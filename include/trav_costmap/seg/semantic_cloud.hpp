@@ -52,4 +52,16 @@ SemanticCloud semanticCloudFromImages(const cv::Mat& rgb, const cv::Mat& depth, 
                                       const PinholeIntrinsics& intrinsics, const SemanticCloudOptions& options = {},
                                       SemanticCloudStats* stats = nullptr);
 
+class Segmenter;
+
+/// The whole chain for one RGB-D frame: labels of `rgb` (CV_8UC3, RGB order) by `segmenter`, then
+/// semanticCloudFromImages(). For the evaluation with predicted instead of simulated semantics:
+/// a simulator CameraFrame gives rgb, depth and intrinsics (principal point cx - 0.5, cy - 0.5, see
+/// launch_docs/segmentation.md); transform the result by base_T_camera * opticalToLink().
+/// @param labels  optional: receives the label image
+/// @throw std::invalid_argument as Segmenter::segment() and semanticCloudFromImages()
+SemanticCloud segmentToCloud(Segmenter& segmenter, const cv::Mat& rgb, const cv::Mat& depth,
+                             const PinholeIntrinsics& intrinsics, const SemanticCloudOptions& options = {},
+                             SemanticCloudStats* stats = nullptr, cv::Mat* labels = nullptr);
+
 }  // namespace trav_costmap::seg
