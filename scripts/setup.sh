@@ -20,12 +20,12 @@ ros_pkgs=(
   libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure
   librosbag-dev librosbag-storage-dev python3-rosbag
   libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev libstd-msgs-dev libtf2-msgs-dev ros-nav-msgs ros-sensor-msgs
-  libmessage-filters-dev libimage-transport-dev libcv-bridge-dev libnodelet-dev liburdf-dev
+  libmessage-filters-dev libimage-transport-dev libcv-bridge-dev libnodelet-dev libnodeletlib-tools liburdf-dev
   librostest-dev python3-rostest python3-roslaunch ros-robot-state-publisher
   python3-rospy python3-std-msgs python3-geometry-msgs python3-sensor-msgs python3-nav-msgs
   python3-tf2-msgs python3-tf2-ros
 )
-py_pkgs=(python3-numpy python3-matplotlib python3-tqdm python3-torch python3-pytest)
+py_pkgs=(python3-numpy python3-matplotlib python3-tqdm python3-torch python3-pytest python3-pil)
 
 want=("${core_pkgs[@]}")
 if [[ "${1:-}" != "--core" ]]; then
