@@ -52,7 +52,8 @@ options:
                      P_semantic.png (class colours); image row 0 is the map's south edge (y min),
                      column 0 its west edge (x min)
   --benchmark        measure real-time factors (forest, route loop, camera 10 Hz at 640x480 and
-                     320x240, physics and IMU 200 Hz, one thread) and print one JSON line
+                     320x240, physics and IMU 200 Hz, one thread) and print one JSON line;
+                     --override applies (e.g. camera: {shadows: false})
   --bench-seconds S  simulated seconds per benchmark run (default: 20)
   --help             this text
 )";
@@ -91,8 +92,8 @@ struct NullSink : SensorSink {
   void onCamera(const CameraFrame& f) override { points += f.cloud.size(); }
 };
 
-double runBenchmark(const std::string& data_dir, int width, int height, double seconds) {
-  SimConfig c = loadSimConfig("forest", 1, "", data_dir);
+double runBenchmark(const std::string& data_dir, const std::string& override_file, int width, int height, double seconds) {
+  SimConfig c = loadSimConfig("forest", 1, override_file, data_dir);
   c.camera.width = width;
   c.camera.height = height;
   c.camera.rate = 10;
@@ -132,8 +133,9 @@ int main(int argc, char** argv) {
     if (opt.has("benchmark")) {
       const double secs = opt.getDouble("bench-seconds", 20.0);
       if (!(secs > 0)) throw std::invalid_argument("--bench-seconds must be > 0");
-      const double rtf640 = runBenchmark(data_dir, 640, 480, secs);
-      const double rtf320 = runBenchmark(data_dir, 320, 240, secs);
+      const std::string override_file = opt.get("override", "");
+      const double rtf640 = runBenchmark(data_dir, override_file, 640, 480, secs);
+      const double rtf320 = runBenchmark(data_dir, override_file, 320, 240, secs);
       std::printf("{\"realtime_factor_640x480\": %.3f, \"realtime_factor_320x240\": %.3f, \"scene\": \"forest\", "
                   "\"route\": \"loop\", \"sim_seconds\": %.1f, \"camera_hz\": 10, \"physics_hz\": 200, \"threads\": 1}\n",
                   rtf640, rtf320, secs);

@@ -79,6 +79,7 @@ constexpr Appearance kAppearance[kNumSemanticClasses] = {
 
 void RgbdCamera::shade(const RayCaster& caster, const Eigen::Vector3f& p, const RayHit& hit, std::uint64_t key,
                        float exposure, std::uint8_t* px) const {
+  // Shadow rays stop at the first occluder and go 25 m at most (the tallest crowns at the lowest sun).
   const std::uint8_t label = hit.label < kNumSemanticClasses ? hit.label : 0;
   const Appearance& a = kAppearance[label];
   // Per-object tint: objects get their own brightness and a small hue shift; the terrain gets them
@@ -105,11 +106,9 @@ void RgbdCamera::shade(const RayCaster& caster, const Eigen::Vector3f& p, const 
   // Sun: Lambert term, zero in the shadow of anything between the point and the sun; sky light
   // (slightly blue) everywhere.
   float direct = std::max(0.0f, hit.normal.dot(sun_));
-  if (direct > 0.0f) {
-    RayHit occluder;
-    if (caster.cast(p + 0.03f * hit.normal, sun_, 0.0f, 25.0f, detail::splitmix64(key ^ 0x5348u), occluder))
-      direct = 0.0f;
-  }
+  if (direct > 0.0f && config_.shadows &&
+      caster.occluded(p + 0.03f * hit.normal, sun_, 0.0f, 25.0f, detail::splitmix64(key ^ 0x5348u)))
+    direct = 0.0f;
   const float sky[3] = {0.30f, 0.33f, 0.40f};
   const float sun_rgb[3] = {0.80f, 0.76f, 0.68f};
   const float base[3] = {a.r, a.g, a.b};

@@ -322,11 +322,23 @@ bool RayCaster::castObject(const SceneObject& ob, const Eigen::Vector3f& o, cons
 
 bool RayCaster::cast(const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t_min, float t_max, std::uint64_t key,
                      RayHit& hit) const {
+  return castImpl(o, d, t_min, t_max, key, hit, false);
+}
+
+bool RayCaster::occluded(const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t_min, float t_max,
+                         std::uint64_t key) const {
+  RayHit hit;
+  return castImpl(o, d, t_min, t_max, key, hit, true);
+}
+
+bool RayCaster::castImpl(const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t_min, float t_max, std::uint64_t key,
+                         RayHit& hit, bool occlusion) const {
   // Terrain first (a few samples per ray), then the objects only up to the terrain's hit.
   float t_best = t_max;
   bool found = false;
   float tt;
   if (castTerrain(o, d, t_min, t_max, tt)) {
+    if (occlusion) return true;
     t_best = tt;
     found = true;
     hit.t = tt;
@@ -364,6 +376,7 @@ bool RayCaster::cast(const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t
         if (cross * cross > b.radius * b.radius * dxy2) continue;
         RayHit h;
         if (castObject(world_.objects()[*p], o, d, t_min, t_best, key, *p, h)) {
+          if (occlusion) return true;
           hit = h;
           t_best = h.t;
           found = true;

@@ -152,6 +152,7 @@ void applyNode(const YAML::Node& root, const std::string& source, SimConfig& c) 
     v.get("noise_subpixel", C.noise_subpixel);
     v.get("baseline", C.baseline);
     v.get("threads", C.threads);
+    v.get("shadows", C.shadows);
     v.finish();
   }
   if (const YAML::Node n = r.child("imu")) {

@@ -2,6 +2,7 @@
 // stones; the camera against a known box; determinism; presets; bad input.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -576,4 +577,81 @@ TEST(SimCamera, ThreadedRenderingGivesTheSameFrame) {
     ASSERT_EQ(one.cloud[k].x, many.cloud[k].x);
     ASSERT_EQ(one.cloud[k].label, many.cloud[k].label);
   }
+}
+
+// The RGB image must not be a colour lookup (issue 9): classify every pixel of forest and hill frames
+// by the nearest class mean colour (the best a lookup can do with the frames' own statistics) and
+// require it to fail often, above all among the greens (grass, bush, canopy). Shadows change the
+// colours only.
+TEST(SimCamera, RgbIsNotAColourLookupAndShadowsChangeOnlyColour) {
+  std::vector<std::array<double, 3>> pix;
+  std::vector<int> lab;
+  std::vector<std::uint8_t> with_shadows, without;
+  for (const char* scene : {"forest", "hill"}) {
+    for (bool shadows : {true, false}) {
+      SimConfig c = loadSimConfig(scene, 7, "", defaultDataDir());
+      c.camera.width = 160;
+      c.camera.height = 120;
+      c.camera.rate = 2;
+      c.camera.shadows = shadows;
+      c.validate();
+      Simulator sim(c);
+      struct Frames : SensorSink {
+        std::vector<CameraFrame> f;
+        void onCamera(const CameraFrame& x) override { f.push_back(x); }
+      } frames;
+      sim.setSink(&frames);
+      sim.setCommand(0.8, 0.2);
+      sim.run(2.6);
+      ASSERT_GE(frames.f.size(), 4u);
+      for (const auto& f : frames.f) {
+        if (!shadows) {
+          without.insert(without.end(), f.rgb.begin(), f.rgb.end());
+          continue;
+        }
+        with_shadows.insert(with_shadows.end(), f.rgb.begin(), f.rgb.end());
+        for (std::size_t i = 0; i < f.semantic.size(); ++i) {
+          if (f.semantic[i] == semantic::kUnknown) continue;
+          pix.push_back({double(f.rgb[3 * i]), double(f.rgb[3 * i + 1]), double(f.rgb[3 * i + 2])});
+          lab.push_back(f.semantic[i]);
+        }
+      }
+    }
+  }
+  ASSERT_EQ(with_shadows.size(), without.size());
+  EXPECT_NE(with_shadows, without) << "shadows changed nothing";
+  std::array<std::array<double, 3>, kNumSemanticClasses> mean{};
+  std::array<double, kNumSemanticClasses> count{};
+  for (std::size_t k = 0; k < pix.size(); ++k) {
+    for (int c = 0; c < 3; ++c) mean[std::size_t(lab[k])][std::size_t(c)] += pix[k][std::size_t(c)];
+    count[std::size_t(lab[k])] += 1;
+  }
+  for (std::size_t id = 0; id < kNumSemanticClasses; ++id)
+    for (auto& m : mean[id]) m = count[id] > 0 ? m / count[id] : 1e9;
+  std::size_t right = 0, greens = 0, greens_right = 0;
+  for (std::size_t k = 0; k < pix.size(); ++k) {
+    std::size_t best = 0;
+    double best_d = INFINITY;
+    for (std::size_t id = 1; id < kNumSemanticClasses; ++id) {
+      if (count[id] == 0) continue;
+      double d = 0;
+      for (int c = 0; c < 3; ++c) d += std::pow(pix[k][std::size_t(c)] - mean[id][std::size_t(c)], 2);
+      if (d < best_d) {
+        best_d = d;
+        best = id;
+      }
+    }
+    right += best == std::size_t(lab[k]);
+    const int l = lab[k];
+    if (l == semantic::kLowGrass || l == semantic::kHighGrass || l == semantic::kBush || l == semantic::kCanopy) {
+      ++greens;
+      greens_right += best == std::size_t(l);
+    }
+  }
+  ASSERT_GT(greens, 1000u) << "the frames should show vegetation";
+  const double acc = double(right) / double(pix.size()), green_acc = double(greens_right) / double(greens);
+  RecordProperty("colour_lookup_accuracy", std::to_string(acc));
+  RecordProperty("colour_lookup_accuracy_greens", std::to_string(green_acc));
+  EXPECT_LT(acc, 0.8) << "a nearest-mean colour lookup labels " << acc << " of the pixels right";
+  EXPECT_LT(green_acc, 0.7) << "grass, bush and canopy are separable by colour alone";
 }

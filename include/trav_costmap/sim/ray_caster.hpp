@@ -30,11 +30,18 @@ class RayCaster {
   bool cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir, float t_min, float t_max,
             std::uint64_t key, RayHit& hit) const;
 
+  /// Whether cast() would hit anything (the same answer, `key` as there), stopping at the first hit
+  /// instead of looking for the nearest: the camera's shadow test towards the sun.
+  bool occluded(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir, float t_min, float t_max,
+                std::uint64_t key) const;
+
   /// The terrain alone (for tests and the wheels' debugging).
   bool castTerrain(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir, float t_min, float t_max,
                    float& t) const;
 
  private:
+  bool castImpl(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir, float t_min, float t_max, std::uint64_t key,
+                RayHit& hit, bool occlusion) const;
   bool castObject(const SceneObject& o, const Eigen::Vector3f& origin, const Eigen::Vector3f& dir, float t_min,
                   float t_best, std::uint64_t key, std::uint32_t index, RayHit& hit) const;
   const World& world_;

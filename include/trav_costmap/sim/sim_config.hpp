@@ -86,6 +86,7 @@ struct CameraConfig {
   double noise_subpixel = 0.08;  ///< disparity noise [px]; σ_z = z² · noise_subpixel / (f · baseline)
   double baseline = 0.05;   ///< stereo baseline of the noise model [m]
   int threads = 1;          ///< rendering threads (the frame is identical for any count)
+  bool shadows = true;      ///< RGB: cast shadows from the sun (a shadow ray per lit pixel)
 };
 
 struct ImuConfig {
