@@ -168,6 +168,8 @@ def main(argv: List[str] | None = None) -> int:
     p.add_argument("--threads", type=int, default=2)
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--eval-every", type=int, default=0, help="evaluate on a subset every N iterations (0: end only)")
+    p.add_argument("--init", default=None, help="start from these weights (a file written by --export) instead of "
+                   "a fresh network: a second training phase")
     p.add_argument("--out-dir", default="training/runs/fastscnn")
     p.add_argument("--export", default=None, help="write the trained weights here")
     p.add_argument("--dtype", choices=("F32", "F16"), default="F16")
@@ -195,7 +197,12 @@ def main(argv: List[str] | None = None) -> int:
     print(f"train: {len(tr_x)} images, eval: {len(ev_x)} images; class frequencies "
           + ", ".join(f"{c.name} {freq[c.id]:.3f}" for c in SEMANTIC_CLASSES), file=sys.stderr)
 
-    model = FastSCNN(FastScnnConfig())
+    if a.init:
+        from trav_costmap.fastscnn import load
+        model = load(a.init)
+        print(f"starting from {a.init}", file=sys.stderr)
+    else:
+        model = FastSCNN(FastScnnConfig())
     opt = torch.optim.Adam(model.parameters(), lr=a.lr, weight_decay=a.weight_decay)
     budget_s = 60.0 * a.time_budget
 
@@ -240,7 +247,7 @@ def main(argv: List[str] | None = None) -> int:
     cm = confusion(model, ev_x, ev_y, classes, "eval")
     m = metrics(cm)
     result = {"train_images": len(tr_x), "eval_images": len(ev_x), "image_size": [int(ev_x.shape[2]), int(ev_x.shape[1])],
-              "iterations": done, "time_budget_min": a.time_budget, "batch": a.batch, "crop": list(crop), "lr": a.lr, "seed": a.seed,
+              "iterations": done, "time_budget_min": a.time_budget, "init": a.init, "batch": a.batch, "crop": list(crop), "lr": a.lr, "seed": a.seed,
               "threads": a.threads, "train_seconds": round(train_s, 1), "total_seconds": round(time.time() - t_start, 1),
               "final_loss": round(float(np.mean(log[-50:])), 4), "dtype": a.dtype, **m,
               "confusion": cm.tolist(), "train_drives": sorted({s.rsplit('_', 1)[0] for s in tr_stems}),
