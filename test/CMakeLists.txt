@@ -188,6 +188,8 @@ foreach(tool trav_infer)
 endforeach()
 add_test(NAME trav_bench_inference_runs COMMAND trav_bench inference --patches 100 --repeats 1 --threads 2)
 set_tests_properties(trav_bench_inference_runs PROPERTIES PASS_REGULAR_EXPRESSION "\"ms_per_frame\"")
+add_test(NAME trav_bench_segmentation_runs COMMAND trav_bench segmentation --width 160 --height 120 --repeats 1 --threads 2 --random)
+set_tests_properties(trav_bench_segmentation_runs PROPERTIES PASS_REGULAR_EXPRESSION "\"ms_per_image\": [0-9.]+")
 
 # trav_dataset on a short simulated drive (and on a bag without the asked topic).
 if(TRAV_HAVE_ROS)
