@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The segmentation chain with one command: RGB + label images recorded by the simulator
 # (trav_sim --image-dir) in the `forest` and `hill` scenes over several seeds, Fast-SCNN trained on
-# them (training/train_segmentation.py) and exported to weights/fastscnn.safetensors (F16), with the
-# held-out metrics in training/runs/fastscnn/metrics.{json,md} (copied into weights/MODEL_CARD.md by
-# hand). Split by drive: training seeds 1-4, evaluation seeds 100 and 101 (the project's evaluation
+# them (training/train_segmentation.py) in two phases (58 min from scratch, then 18 min from its
+# weights with a lower learning rate: the time budgets of the shipped run on the shared 2-core
+# machine) and exported to weights/fastscnn.safetensors (F16), with the held-out metrics in
+# training/runs/fastscnn{,_phase2}/metrics.{json,md} (copied into weights/MODEL_CARD.md by hand). Split by drive: training seeds 1-4, evaluation seeds 100 and 101 (the project's evaluation
 # seeds, never used for training).
 #   scripts/train_segmentation.sh [--quick] [-- extra train_segmentation.py options]
 #   --quick: one short drive per split and 30 iterations (a smoke test of the chain, ~2 min)
@@ -20,9 +21,10 @@ weights=$root/weights/fastscnn.safetensors
 duration=30
 train_seeds=(1 2 3 4)
 eval_seeds=(100 101)
-iterations=(--iterations 4000 --batch 8 --time-budget 58 --eval-every 200)
+phase1=(--iterations 4000 --batch 8 --time-budget 58 --eval-every 200)
+phase2=(--iterations 4000 --batch 8 --lr 1e-3 --time-budget 18)
 if [[ $quick == 1 ]]; then
-  duration=3; train_seeds=(1); eval_seeds=(100); iterations=(--iterations 30 --batch 2)
+  duration=3; train_seeds=(1); eval_seeds=(100); phase1=(--iterations 30 --batch 2); phase2=(--iterations 10 --batch 2)
   data=$root/data_quick/segmentation; runs=$root/training/runs_quick/fastscnn; weights=$runs/fastscnn.safetensors
 fi
 "$root/scripts/build.sh"
@@ -47,6 +49,8 @@ for scene in forest hill; do
 done
 echo "images: $(ls "$data/train" | grep -c _rgb.png) train, $(ls "$data/eval" | grep -c _rgb.png) eval ($(( $(date +%s) - start )) s)"
 mkdir -p "$(dirname "$weights")"
-/usr/bin/python3 "$root/training/train_segmentation.py" --train "$data/train" --eval "$data/eval" "${iterations[@]}" \
-  --out-dir "$runs" --export "$weights" "$@"
-echo "segmentation chain: $(( $(date +%s) - start )) s; weights $weights, metrics $runs/metrics.md"
+/usr/bin/python3 "$root/training/train_segmentation.py" --train "$data/train" --eval "$data/eval" "${phase1[@]}" \
+  --out-dir "$runs" --export "$runs/phase1.safetensors" "$@"
+/usr/bin/python3 "$root/training/train_segmentation.py" --train "$data/train" --eval "$data/eval" "${phase2[@]}" \
+  --init "$runs/phase1.safetensors" --out-dir "${runs}_phase2" --export "$weights" "$@"
+echo "segmentation chain: $(( $(date +%s) - start )) s; weights $weights, metrics ${runs}_phase2/metrics.md"

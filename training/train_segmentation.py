@@ -117,9 +117,12 @@ def confusion(model: FastSCNN, images: np.ndarray, labels: np.ndarray, classes: 
     model.eval()
     cm = np.zeros((classes, classes), np.int64)
     with torch.no_grad():
+        # Traced and frozen for the evaluation: several times faster on the CPU than eager mode.
+        first = torch.from_numpy(images[0:1]).permute(0, 3, 1, 2).float().div_(255.0)
+        net = torch.jit.freeze(torch.jit.trace(model, first))
         for k in tqdm(range(len(images)), desc=desc, leave=False):
             x = torch.from_numpy(images[k:k + 1]).permute(0, 3, 1, 2).float().div_(255.0)
-            pred = model(x).argmax(1)[0].numpy()
+            pred = net(x).argmax(1)[0].numpy()
             cm += np.bincount(labels[k].reshape(-1).astype(np.int64) * classes + pred.reshape(-1),
                               minlength=classes * classes).reshape(classes, classes)
     return cm
