@@ -4,8 +4,9 @@
 # them (training/train_segmentation.py) in two phases (58 min from scratch, then 18 min from its
 # weights with a lower learning rate: the time budgets of the shipped run on the shared 2-core
 # machine) and exported to weights/fastscnn.safetensors (F16), with the held-out metrics in
-# training/runs/fastscnn{,_phase2}/metrics.{json,md} (copied into weights/MODEL_CARD.md by hand). Split by drive: training seeds 1-4, evaluation seeds 100 and 101 (the project's evaluation
-# seeds, never used for training).
+# training/runs/fastscnn{,_phase2}/metrics.{json,md} (copied into weights/MODEL_CARD.md by hand).
+# Split by drive: training seeds 1-4, evaluation seeds 100 and 101 (the project's evaluation seeds,
+# never used for training).
 #   scripts/train_segmentation.sh [--quick] [-- extra train_segmentation.py options]
 #   --quick: one short drive per split and 30 iterations (a smoke test of the chain, ~2 min)
 set -euo pipefail
