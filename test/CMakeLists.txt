@@ -182,7 +182,7 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME python_nn_default_config
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_nn_config.py ${PROJECT_SOURCE_DIR})
 endif()
-foreach(tool trav_infer)
+foreach(tool trav_infer trav_segment)
   add_test(NAME ${tool}_help COMMAND ${tool} --help)
   set_tests_properties(${tool}_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: ${tool}")
 endforeach()
@@ -190,6 +190,21 @@ add_test(NAME trav_bench_inference_runs COMMAND trav_bench inference --patches 1
 set_tests_properties(trav_bench_inference_runs PROPERTIES PASS_REGULAR_EXPRESSION "\"ms_per_frame\"")
 add_test(NAME trav_bench_segmentation_runs COMMAND trav_bench segmentation --width 160 --height 120 --repeats 1 --threads 2 --random)
 set_tests_properties(trav_bench_segmentation_runs PROPERTIES PASS_REGULAR_EXPRESSION "\"ms_per_image\": [0-9.]+")
+
+# trav_segment on a few simulator frames (small random fixture network: the numbers are meaningless,
+# the chain image pairs -> labels -> IoU JSON is what is checked).
+if(TRAV_HAVE_ROS)
+  add_test(NAME trav_segment_images COMMAND trav_sim --scene forest --route trail --duration 1 --width 96 --height 64
+    --camera-rate 4 --no-bag --image-dir ${CMAKE_CURRENT_BINARY_DIR}/trav_segment_images)
+  set_tests_properties(trav_segment_images PROPERTIES FIXTURES_SETUP segment_images PASS_REGULAR_EXPRESSION " 4 image pairs")
+  add_test(NAME trav_segment_eval COMMAND trav_segment --weights ${TRAV_TEST_DATA_DIR}/fastscnn_small.safetensors
+    --eval-dir ${CMAKE_CURRENT_BINARY_DIR}/trav_segment_images)
+  set_tests_properties(trav_segment_eval PROPERTIES FIXTURES_REQUIRED segment_images
+    PASS_REGULAR_EXPRESSION "\"images\": 4, \"miou\": [0-9.]+")
+  add_test(NAME trav_segment_bad_dir COMMAND trav_segment --weights ${TRAV_TEST_DATA_DIR}/fastscnn_small.safetensors
+    --eval-dir ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(trav_segment_bad_dir PROPERTIES PASS_REGULAR_EXPRESSION "no \\*_rgb.png images")
+endif()
 
 # trav_dataset on a short simulated drive (and on a bag without the asked topic).
 if(TRAV_HAVE_ROS)

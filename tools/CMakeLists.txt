@@ -33,7 +33,10 @@ target_compile_definitions(trav_bench PRIVATE
 add_executable(trav_infer trav_infer.cpp)
 target_link_libraries(trav_infer PRIVATE trav_costmap_nn)
 
-set(TRAV_TOOLS trav_demo trav_bench trav_infer)
+add_executable(trav_segment trav_segment.cpp)
+target_link_libraries(trav_segment PRIVATE trav_costmap_seg)
+
+set(TRAV_TOOLS trav_demo trav_bench trav_infer trav_segment)
 # trav_sim writes rosbags, so it needs the ROS message libraries (not a running ROS).
 if(TRAV_HAVE_ROS)
   add_executable(trav_sim trav_sim.cpp)
