@@ -9,8 +9,8 @@
  - fastscnn_layers_golden.safetensors: standalone layers (depthwise 3x3 stride 1/2, pointwise, dense
    3x3 stride 2, bilinear align_corners resizing up and down, adaptive average pooling to 1/2/3/6
    bins including bins larger than the map), float64 references;
- - fastscnn_shipped_golden.safetensors (when weights/fastscnn.safetensors exists): a simulator-like
-   image and the shipped weights' float64 logits, for test_shipped_weights;
+ - fastscnn_shipped_golden.safetensors (when weights/fastscnn.safetensors exists): a smooth random
+   image and the shipped weights' float64 logits, for test_seg (ShippedSegmenter);
  - fastscnn_default_config.json: the Python defaults (read by `trav_bench segmentation`).
 
   /usr/bin/python3 training/make_golden_fastscnn.py [--out test/data]
@@ -128,7 +128,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     if Path(a.weights).exists():
         shipped = load(a.weights).double()
         safetensors_io.save(str(out / "fastscnn_shipped_golden.safetensors"),
-                            model_cases(shipped, [(160, 120)], g, False), {"model": "weights/fastscnn.safetensors"})
+                            model_cases(shipped, [(96, 72)], g, False), {"model": "weights/fastscnn.safetensors"})
     (out / "fastscnn_default_config.json").write_text(FastScnnConfig().to_json() + "\n")
     for f in sorted(out.glob("fastscnn*")):
         print(f"{f}: {f.stat().st_size} bytes")
