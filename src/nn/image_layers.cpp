@@ -234,20 +234,38 @@ void upsampleBilinear(const float* in, int c, MapSize is, float* out, MapSize os
 
 void upsampleBilinearArgmax(const float* in, int c, MapSize is, std::uint8_t* labels, MapSize os, ThreadPool* pool) {
   if (c < 1 || c > 256) throw std::invalid_argument("upsampleBilinearArgmax: needs 1 to 256 channels");
-  forEachBilinear(in, c, is, os, pool,
-                  [&](Index q, const float* a, const float* b, const float* d, const float* e, float wy0, float wy1,
-                      float wx0, float wx1) {
-                    int best = 0;
-                    float best_v = -INFINITY;
-                    for (int ch = 0; ch < c; ++ch) {
-                      const float v = wy0 * (wx0 * a[ch] + wx1 * b[ch]) + wy1 * (wx0 * d[ch] + wx1 * e[ch]);
-                      if (v > best_v) {  // strict: the first maximum wins, as torch.argmax
-                        best_v = v;
-                        best = ch;
-                      }
-                    }
-                    labels[q] = static_cast<std::uint8_t>(best);
-                  });
+  // Separable: per output row the two source rows are blended once (one vectorised pass over
+  // in.w * c floats), then each output pixel blends two channel vectors of that row and takes the
+  // argmax. Equal to the 2-D formula up to float rounding (~1e-7), which only matters at ties.
+  const float sx = os.w > 1 ? static_cast<float>(is.w - 1) / static_cast<float>(os.w - 1) : 0.f;
+  const Index row_floats = static_cast<Index>(is.w) * c;
+  parallelRanges(pool, os.h, [&](int y0, int y1, int) {
+    thread_local std::vector<float> row;  // grows once per thread and size, then reused
+    if (row.size() < static_cast<std::size_t>(row_floats)) row.resize(static_cast<std::size_t>(row_floats));
+    for (int oy = y0; oy < y1; ++oy) {
+      const Lerp ly = lerpAt(oy, is.h, os.h);
+      MArr(row.data(), row_floats) = (1.f - ly.l1) * CArr(in + static_cast<Index>(ly.i0) * row_floats, row_floats) +
+                                     ly.l1 * CArr(in + static_cast<Index>(ly.i1) * row_floats, row_floats);
+      std::uint8_t* out = labels + static_cast<std::size_t>(oy) * os.w;
+      for (int ox = 0; ox < os.w; ++ox) {
+        const float src = sx * static_cast<float>(ox);
+        const int x0 = std::min(static_cast<int>(src), is.w - 1), x1 = x0 < is.w - 1 ? x0 + 1 : x0;
+        const float wx1 = src - static_cast<float>(x0), wx0 = 1.f - wx1;
+        const float* a = row.data() + static_cast<Index>(x0) * c;
+        const float* b = row.data() + static_cast<Index>(x1) * c;
+        int best = 0;
+        float best_v = wx0 * a[0] + wx1 * b[0];
+        for (int ch = 1; ch < c; ++ch) {
+          const float v = wx0 * a[ch] + wx1 * b[ch];
+          if (v > best_v) {  // strict: the first maximum wins, as torch.argmax
+            best_v = v;
+            best = ch;
+          }
+        }
+        out[ox] = static_cast<std::uint8_t>(best);
+      }
+    }
+  });
 }
 
 void adaptiveAvgPool(const float* in, int c, MapSize is, float* out, MapSize os) {
