@@ -35,6 +35,10 @@
   <depend>urdfdom</depend>
   <depend>yaml-cpp</depend>
   <depend>nlohmann-json-dev</depend>
+  <!-- The segmentation node and nodelet (built where these are found). -->
+  <depend>cv_bridge</depend>
+  <depend>message_filters</depend>
+  <depend>nodelet</depend>
 
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rviz</exec_depend>
@@ -49,5 +53,6 @@
 
   <export>
     <costmap_2d plugin="${prefix}/plugins.xml"/>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
   </export>
 </package>

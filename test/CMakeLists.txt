@@ -112,6 +112,28 @@ if(TRAV_HAVE_ROS)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
             rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/traversability_node.test)
   set_tests_properties(rostest_traversability_node PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
+  # The segmentation node on synthetic RGB-D frames (small random Fast-SCNN fixture).
+  if(TRAV_HAVE_SEG_NODE)
+    # The launch options that start it parse as well.
+    add_test(NAME launch_traversability_node_with_segmentation
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
+              roslaunch --nodes ${PROJECT_SOURCE_DIR}/launch_docs/launch/traversability_node.launch segmentation:=true)
+    set_tests_properties(launch_traversability_node_with_segmentation PROPERTIES PASS_REGULAR_EXPRESSION "/segmentation_node")
+    add_test(NAME launch_segmentation_nodelet
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
+              roslaunch --nodes ${PROJECT_SOURCE_DIR}/launch_docs/launch/segmentation.launch nodelet:=true)
+    set_tests_properties(launch_segmentation_nodelet PROPERTIES PASS_REGULAR_EXPRESSION "/segmentation_manager")
+    add_test(NAME rostest_segmentation_node
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
+              rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/segmentation_node.test)
+    set_tests_properties(rostest_segmentation_node PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
+    add_test(NAME rostest_segmentation_nodelet
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
+              rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/segmentation_node.test nodelet:=true)
+    set_tests_properties(rostest_segmentation_nodelet PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
+    add_test(NAME segmentation_node_help COMMAND segmentation_node --help)
+    set_tests_properties(segmentation_node_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: segmentation_node")
+  endif()
   # The same with the learned network and the shipped weights (the node's defaults).
   add_test(NAME rostest_traversability_node_network
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
@@ -175,6 +197,11 @@ if(TRAV_HAVE_ROS)
   endif()
 endif()
 
+# --- seg: camera segmentation and RGB-D -> semantic cloud --------------------------------------------
+trav_add_gtest(test_seg seg/test_segmenter.cpp seg/test_semantic_cloud.cpp seg/test_shipped_segmenter.cpp)
+target_link_libraries(test_seg PRIVATE trav_costmap_seg trav_costmap_sim)
+target_compile_definitions(test_seg PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 trav_add_gtest(test_dataset dataset/test_dataset_builder.cpp)
 target_link_libraries(test_dataset PRIVATE trav_costmap_dataset)
 # --- nn: the inference engine (parity with PyTorch on committed fixtures, bad input, fuzzing) -------
@@ -182,8 +209,11 @@ trav_add_gtest(test_nn
   nn/test_safetensors.cpp
   nn/test_layers.cpp
   nn/test_cost_net.cpp
-  nn/test_bad_input.cpp)
-target_link_libraries(test_nn PRIVATE trav_costmap_nn)
+  nn/test_bad_input.cpp
+  nn/test_fast_scnn.cpp)
+target_link_libraries(test_nn PRIVATE trav_costmap_nn nlohmann_json::nlohmann_json)
+target_compile_definitions(test_nn PRIVATE
+  TRAV_FASTSCNN_DEFAULT_CONFIG="${TRAV_TEST_DATA_DIR}/fastscnn_default_config.json")
 trav_add_gtest(test_nn_fuzz nn/test_fuzz_safetensors.cpp)
 target_link_libraries(test_nn_fuzz PRIVATE trav_costmap_nn)
 # Own program: it interposes malloc to count allocations.
@@ -199,12 +229,29 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME python_nn_default_config
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_nn_config.py ${PROJECT_SOURCE_DIR})
 endif()
-foreach(tool trav_infer)
+foreach(tool trav_infer trav_segment)
   add_test(NAME ${tool}_help COMMAND ${tool} --help)
   set_tests_properties(${tool}_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: ${tool}")
 endforeach()
 add_test(NAME trav_bench_inference_runs COMMAND trav_bench inference --patches 100 --repeats 1 --threads 2)
 set_tests_properties(trav_bench_inference_runs PROPERTIES PASS_REGULAR_EXPRESSION "\"ms_per_frame\"")
+add_test(NAME trav_bench_segmentation_runs COMMAND trav_bench segmentation --width 160 --height 120 --repeats 1 --threads 2 --random)
+set_tests_properties(trav_bench_segmentation_runs PROPERTIES PASS_REGULAR_EXPRESSION "\"ms_per_image\": [0-9.]+")
+
+# trav_segment on a few simulator frames (small random fixture network: the numbers are meaningless,
+# the chain image pairs -> labels -> IoU JSON is what is checked).
+if(TRAV_HAVE_ROS)
+  add_test(NAME trav_segment_images COMMAND trav_sim --scene forest --route trail --duration 1 --width 96 --height 64
+    --camera-rate 4 --no-bag --image-dir ${CMAKE_CURRENT_BINARY_DIR}/trav_segment_images)
+  set_tests_properties(trav_segment_images PROPERTIES FIXTURES_SETUP segment_images PASS_REGULAR_EXPRESSION " 4 image pairs")
+  add_test(NAME trav_segment_eval COMMAND trav_segment --weights ${TRAV_TEST_DATA_DIR}/fastscnn_small.safetensors
+    --eval-dir ${CMAKE_CURRENT_BINARY_DIR}/trav_segment_images)
+  set_tests_properties(trav_segment_eval PROPERTIES FIXTURES_REQUIRED segment_images
+    PASS_REGULAR_EXPRESSION "\"images\": 4, \"miou\": [0-9.]+")
+  add_test(NAME trav_segment_bad_dir COMMAND trav_segment --weights ${TRAV_TEST_DATA_DIR}/fastscnn_small.safetensors
+    --eval-dir ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(trav_segment_bad_dir PROPERTIES PASS_REGULAR_EXPRESSION "no \\*_rgb.png images")
+endif()
 
 # trav_dataset on a short simulated drive (and on a bag without the asked topic).
 if(TRAV_HAVE_ROS)

@@ -21,11 +21,14 @@ add_executable(trav_bench
   bench/bench_main.cpp
   bench/bench_geometry.cpp
   bench/bench_costmap.cpp
-  bench/bench_inference.cpp)
+  bench/bench_inference.cpp
+  bench/bench_segmentation.cpp)
 target_link_libraries(trav_bench PRIVATE trav_costmap_core trav_costmap_costmap trav_costmap_nn)
 # Default config of `trav_bench inference` (generated from the Python defaults by make_golden.py).
 target_compile_definitions(trav_bench PRIVATE
-  TRAV_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/test/data/costnet_default_config.json")
+  TRAV_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/test/data/costnet_default_config.json"
+  TRAV_FASTSCNN_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/test/data/fastscnn_default_config.json"
+  TRAV_FASTSCNN_WEIGHTS="${PROJECT_SOURCE_DIR}/weights/fastscnn.safetensors")
 
 add_executable(trav_infer trav_infer.cpp)
 target_link_libraries(trav_infer PRIVATE trav_costmap_nn)
@@ -35,7 +38,10 @@ add_executable(trav_eval trav_eval.cpp)
 target_link_libraries(trav_eval PRIVATE trav_costmap_eval trav_costmap_nn nlohmann_json::nlohmann_json)
 target_compile_definitions(trav_eval PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-set(TRAV_TOOLS trav_demo trav_bench trav_infer trav_eval)
+add_executable(trav_segment trav_segment.cpp)
+target_link_libraries(trav_segment PRIVATE trav_costmap_seg)
+
+set(TRAV_TOOLS trav_demo trav_bench trav_infer trav_eval trav_segment)
 # trav_sim writes rosbags, so it needs the ROS message libraries (not a running ROS).
 if(TRAV_HAVE_ROS)
   add_executable(trav_sim trav_sim.cpp)

@@ -1,0 +1,311 @@
+// Full-image layers of the inference engine (layout: see image_layers.hpp).
+#include "trav_costmap/nn/image_layers.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+#include "thread_pool.hpp"
+#include "trav_costmap/nn/layers.hpp"
+
+namespace trav_costmap::nn {
+
+namespace {
+
+using Eigen::Index;
+using CMap = Eigen::Map<const Eigen::MatrixXf>;
+using MMap = Eigen::Map<Eigen::MatrixXf>;
+using CArr = Eigen::Map<const Eigen::ArrayXf>;
+using MArr = Eigen::Map<Eigen::ArrayXf>;
+
+/// Source coordinates of align_corners=True resizing, as PyTorch computes them (float scale).
+struct Lerp {
+  int i0, i1;
+  float l1;
+};
+Lerp lerpAt(int dst, int in, int out) {
+  const float scale = out > 1 ? static_cast<float>(in - 1) / static_cast<float>(out - 1) : 0.f;
+  const float src = scale * static_cast<float>(dst);
+  const int i0 = std::min(static_cast<int>(src), in - 1);
+  return {i0, i0 < in - 1 ? i0 + 1 : i0, src - static_cast<float>(i0)};
+}
+
+}  // namespace
+
+MapSize convOutSize(MapSize in, int kernel, int stride) {
+  const int pad = kernel / 2;
+  return {(in.h + 2 * pad - kernel) / stride + 1, (in.w + 2 * pad - kernel) / stride + 1};
+}
+
+// ---- ImageConv ------------------------------------------------------------------------------------
+
+using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+ImageConv::ImageConv(const char* kind, std::string name, const std::vector<float>& weight, const std::vector<float>& bias,
+                     int out_ch, int cols)
+    : name_(std::string(kind) + " " + std::move(name)) {
+  const std::size_t expect = static_cast<std::size_t>(out_ch) * cols;
+  if (weight.size() != expect)
+    throw std::invalid_argument(name_ + ": weight has " + std::to_string(weight.size()) + " values, expected " +
+                                std::to_string(expect));
+  w_ = Eigen::Map<const RowMajor>(weight.data(), out_ch, cols);
+  if (!bias.empty() && bias.size() != static_cast<std::size_t>(out_ch))
+    throw std::invalid_argument(name_ + ": bias has " + std::to_string(bias.size()) + " values, expected " +
+                                std::to_string(out_ch));
+  b_ = bias.empty() ? Eigen::VectorXf::Zero(out_ch) : Eigen::Map<const Eigen::VectorXf>(bias.data(), out_ch).eval();
+}
+
+void ImageConv::foldBatchNorm(const std::vector<float>& gamma, const std::vector<float>& beta,
+                              const std::vector<float>& mean, const std::vector<float>& var, double eps) {
+  // One implementation of the folding (layers.hpp), on the weight as out_ch row-major blocks.
+  const int out = static_cast<int>(w_.rows());
+  RowMajor rm = w_;
+  std::vector<float> weight(rm.data(), rm.data() + rm.size());
+  std::vector<float> bias(b_.data(), b_.data() + b_.size());
+  nn::foldBatchNorm(name_, weight, bias, out, gamma, beta, mean, var, eps);
+  w_ = Eigen::Map<const RowMajor>(weight.data(), out, w_.cols());
+  b_ = Eigen::Map<const Eigen::VectorXf>(bias.data(), out);
+}
+
+// ---- PointwiseConv --------------------------------------------------------------------------------
+
+namespace {
+int positive(int v, const char* what, const std::string& name) {
+  if (v < 1) throw std::invalid_argument(std::string(what) + " " + name + ": channels must be positive");
+  return v;
+}
+}  // namespace
+
+PointwiseConv::PointwiseConv(std::string name, const std::vector<float>& weight, const std::vector<float>& bias,
+                             int in_ch, int out_ch)
+    : ImageConv("PointwiseConv", name, weight, bias, positive(out_ch, "PointwiseConv", name),
+                positive(in_ch, "PointwiseConv", name)) {}
+
+void PointwiseConv::forward(const float* in, int pixels, float* out, const float* residual, bool relu,
+                            ThreadPool* pool) const {
+  const Index ci = w_.cols(), co = w_.rows();
+  // Blocks of 64 pixels: wide enough for the GEMM's packing to pay off, small enough to balance.
+  constexpr int kBlock = 64;
+  const int blocks = (pixels + kBlock - 1) / kBlock;
+  parallelRanges(pool, blocks, [&](int b0, int b1, int) {
+    const Index p0 = static_cast<Index>(b0) * kBlock, p1 = std::min<Index>(static_cast<Index>(b1) * kBlock, pixels);
+    const Index n = p1 - p0;
+    MMap y(out + p0 * co, co, n);
+    if (residual) {
+      const CMap r(residual + p0 * co, co, n);
+      if (residual == out) {
+        y.noalias() += w_ * CMap(in + p0 * ci, ci, n);
+      } else {
+        y.noalias() = w_ * CMap(in + p0 * ci, ci, n);
+        y += r;
+      }
+    } else {
+      y.noalias() = w_ * CMap(in + p0 * ci, ci, n);
+    }
+    y.colwise() += b_;
+    if (relu) y = y.cwiseMax(0.f);
+  });
+}
+
+// ---- DepthwiseConv --------------------------------------------------------------------------------
+
+namespace {
+/// Kernel and stride checks of the k x k convolutions, before the base class reads the weight;
+/// returns `out_ch`.
+int oddKernel(int out_ch, int kernel, int stride, const char* what, const std::string& name, int in_ch = 1) {
+  if (out_ch < 1 || in_ch < 1 || kernel < 1 || kernel % 2 == 0 || stride < 1)
+    throw std::invalid_argument(std::string(what) + " " + name + ": needs channels >= 1, an odd kernel and stride >= 1");
+  return out_ch;
+}
+}  // namespace
+
+DepthwiseConv::DepthwiseConv(std::string name, const std::vector<float>& weight, const std::vector<float>& bias,
+                             int channels, int kernel, int stride)
+    : ImageConv("DepthwiseConv", name, weight, bias, oddKernel(channels, kernel, stride, "DepthwiseConv", name),
+                kernel * kernel),
+      kernel_(kernel), stride_(stride) {}
+
+void DepthwiseConv::forward(const float* in, MapSize in_size, float* out, bool relu, ThreadPool* pool) const {
+  const MapSize os = outSize(in_size);
+  const Index c = w_.rows();
+  const int k = kernel_, pad = k / 2, s = stride_;
+  parallelRanges(pool, os.h, [&](int y0, int y1, int) {
+    for (int oy = y0; oy < y1; ++oy) {
+      for (int ox = 0; ox < os.w; ++ox) {
+        MArr o(out + (static_cast<Index>(oy) * os.w + ox) * c, c);
+        o = b_.array();
+        for (int ky = 0; ky < k; ++ky) {
+          const int iy = oy * s - pad + ky;
+          if (iy < 0 || iy >= in_size.h) continue;
+          for (int kx = 0; kx < k; ++kx) {
+            const int ix = ox * s - pad + kx;
+            if (ix < 0 || ix >= in_size.w) continue;
+            o += w_.col(ky * k + kx).array() * CArr(in + (static_cast<Index>(iy) * in_size.w + ix) * c, c);
+          }
+        }
+        if (relu) o = o.max(0.f);
+      }
+    }
+  });
+}
+
+// ---- DenseConv ------------------------------------------------------------------------------------
+
+DenseConv::DenseConv(std::string name, const std::vector<float>& weight, const std::vector<float>& bias, int in_ch,
+                     int out_ch, int kernel, int stride)
+    : ImageConv("DenseConv", name, weight, bias, oddKernel(out_ch, kernel, stride, "DenseConv", name, in_ch),
+                in_ch * kernel * kernel),
+      in_ch_(in_ch), kernel_(kernel), stride_(stride) {
+  // The base class holds PyTorch's OIHW rows (column c * k*k + t); reorder to tap-major columns
+  // (t * in_ch + c), so a pixel's im2col column is the k x k taps' channel vectors one after another.
+  const int kk = kernel * kernel;
+  const Eigen::MatrixXf oihw = w_;
+  for (int c = 0; c < in_ch; ++c)
+    for (int t = 0; t < kk; ++t) w_.col(static_cast<Index>(t) * in_ch + c) = oihw.col(static_cast<Index>(c) * kk + t);
+}
+
+std::size_t DenseConv::colFloats(MapSize in) const {
+  return static_cast<std::size_t>(w_.cols()) * static_cast<std::size_t>(outSize(in).w);
+}
+
+void DenseConv::forward(const float* in, MapSize in_size, float* out, bool relu, float* col, ThreadPool* pool) const {
+  const MapSize os = outSize(in_size);
+  const Index K = w_.cols(), co = w_.rows();
+  const int k = kernel_, pad = k / 2, s = stride_, ci = in_ch_;
+  const std::size_t col_floats = colFloats(in_size);
+  parallelRanges(pool, os.h, [&](int y0, int y1, int worker) {
+    float* cb = col + static_cast<std::size_t>(worker) * col_floats;
+    for (int oy = y0; oy < y1; ++oy) {
+      // Column ox of the row's im2col matrix: the k x k x C_in taps of output pixel (ox, oy), zero
+      // where the kernel reaches over the border.
+      for (int ox = 0; ox < os.w; ++ox) {
+        float* dst = cb + static_cast<std::size_t>(ox) * K;
+        for (int ky = 0; ky < k; ++ky) {
+          const int iy = oy * s - pad + ky;
+          for (int kx = 0; kx < k; ++kx, dst += ci) {
+            const int ix = ox * s - pad + kx;
+            if (iy < 0 || iy >= in_size.h || ix < 0 || ix >= in_size.w) {
+              std::fill(dst, dst + ci, 0.f);
+            } else {
+              std::memcpy(dst, in + (static_cast<Index>(iy) * in_size.w + ix) * ci, sizeof(float) * ci);
+            }
+          }
+        }
+      }
+      MMap y(out + static_cast<Index>(oy) * os.w * co, co, os.w);
+      y.noalias() = w_ * CMap(cb, K, os.w);
+      y.colwise() += b_;
+      if (relu) y = y.cwiseMax(0.f);
+    }
+  });
+}
+
+// ---- resizing, pooling, concatenation -------------------------------------------------------------
+
+namespace {
+/// Calls fn(out_pixel, a, b, d, e, wy0, wy1, wx0, wx1) for every output pixel of an align_corners
+/// resize: a, b (d, e) are the channel vectors of the two source pixels of the upper (lower) row.
+template <typename F>
+void forEachBilinear(const float* in, int c, MapSize is, MapSize os, ThreadPool* pool, F&& fn) {
+  parallelRanges(pool, os.h, [&](int y0, int y1, int) {
+    for (int oy = y0; oy < y1; ++oy) {
+      const Lerp ly = lerpAt(oy, is.h, os.h);
+      const float* row0 = in + static_cast<Index>(ly.i0) * is.w * c;
+      const float* row1 = in + static_cast<Index>(ly.i1) * is.w * c;
+      for (int ox = 0; ox < os.w; ++ox) {
+        const Lerp lx = lerpAt(ox, is.w, os.w);
+        fn(static_cast<Index>(oy) * os.w + ox, row0 + static_cast<Index>(lx.i0) * c, row0 + static_cast<Index>(lx.i1) * c,
+           row1 + static_cast<Index>(lx.i0) * c, row1 + static_cast<Index>(lx.i1) * c, 1.f - ly.l1, ly.l1, 1.f - lx.l1, lx.l1);
+      }
+    }
+  });
+}
+}  // namespace
+
+void upsampleBilinear(const float* in, int c, MapSize is, float* out, MapSize os, ThreadPool* pool) {
+  forEachBilinear(in, c, is, os, pool,
+                  [&](Index q, const float* a, const float* b, const float* d, const float* e, float wy0, float wy1,
+                      float wx0, float wx1) {
+                    // PyTorch's order of the terms: h0lambda * (w0lambda * a + w1lambda * b) + h1lambda * (...).
+                    MArr(out + q * c, c) = wy0 * (wx0 * CArr(a, c) + wx1 * CArr(b, c)) + wy1 * (wx0 * CArr(d, c) + wx1 * CArr(e, c));
+                  });
+}
+
+void upsampleBilinearArgmax(const float* in, int c, MapSize is, std::uint8_t* labels, MapSize os, ThreadPool* pool) {
+  if (c < 1 || c > 256) throw std::invalid_argument("upsampleBilinearArgmax: needs 1 to 256 channels");
+  // Separable: per output row the two source rows are blended once (one vectorised pass over
+  // in.w * c floats), then each output pixel blends two channel vectors of that row and takes the
+  // argmax. Equal to the 2-D formula up to float rounding (~1e-7), which only matters at ties.
+  const float sx = os.w > 1 ? static_cast<float>(is.w - 1) / static_cast<float>(os.w - 1) : 0.f;
+  const Index row_floats = static_cast<Index>(is.w) * c;
+  parallelRanges(pool, os.h, [&](int y0, int y1, int) {
+    thread_local std::vector<float> row;  // grows once per thread and size, then reused
+    if (row.size() < static_cast<std::size_t>(row_floats)) row.resize(static_cast<std::size_t>(row_floats));
+    for (int oy = y0; oy < y1; ++oy) {
+      const Lerp ly = lerpAt(oy, is.h, os.h);
+      MArr(row.data(), row_floats) = (1.f - ly.l1) * CArr(in + static_cast<Index>(ly.i0) * row_floats, row_floats) +
+                                     ly.l1 * CArr(in + static_cast<Index>(ly.i1) * row_floats, row_floats);
+      std::uint8_t* out = labels + static_cast<std::size_t>(oy) * os.w;
+      for (int ox = 0; ox < os.w; ++ox) {
+        const float src = sx * static_cast<float>(ox);
+        const int x0 = std::min(static_cast<int>(src), is.w - 1), x1 = x0 < is.w - 1 ? x0 + 1 : x0;
+        const float wx1 = src - static_cast<float>(x0), wx0 = 1.f - wx1;
+        const float* a = row.data() + static_cast<Index>(x0) * c;
+        const float* b = row.data() + static_cast<Index>(x1) * c;
+        int best = 0;
+        float best_v = wx0 * a[0] + wx1 * b[0];
+        for (int ch = 1; ch < c; ++ch) {
+          const float v = wx0 * a[ch] + wx1 * b[ch];
+          if (v > best_v) {  // strict: the first maximum wins, as torch.argmax
+            best_v = v;
+            best = ch;
+          }
+        }
+        out[ox] = static_cast<std::uint8_t>(best);
+      }
+    }
+  });
+}
+
+void adaptiveAvgPool(const float* in, int c, MapSize is, float* out, MapSize os) {
+  for (int oy = 0; oy < os.h; ++oy) {
+    const int ya = oy * is.h / os.h, yb = ((oy + 1) * is.h + os.h - 1) / os.h;
+    for (int ox = 0; ox < os.w; ++ox) {
+      const int xa = ox * is.w / os.w, xb = ((ox + 1) * is.w + os.w - 1) / os.w;
+      MArr o(out + (static_cast<Index>(oy) * os.w + ox) * c, c);
+      o.setZero();
+      for (int y = ya; y < yb; ++y)
+        for (int x = xa; x < xb; ++x) o += CArr(in + (static_cast<Index>(y) * is.w + x) * c, c);
+      o /= static_cast<float>((yb - ya) * (xb - xa));
+    }
+  }
+}
+
+void concatChannels(const float* const* parts, const int* channels, int count, int pixels, float* out) {
+  int total = 0;
+  for (int k = 0; k < count; ++k) total += channels[k];
+  for (int p = 0; p < pixels; ++p) {
+    float* dst = out + static_cast<std::size_t>(p) * total;
+    for (int k = 0; k < count; ++k) {
+      std::memcpy(dst, parts[k] + static_cast<std::size_t>(p) * channels[k], sizeof(float) * channels[k]);
+      dst += channels[k];
+    }
+  }
+}
+
+void normalizeRgb8(const std::uint8_t* rgb, int width, int height, std::size_t row_bytes, const float mean[3],
+                   const float stdev[3], float* out) {
+  float scale[3], shift[3];
+  for (int c = 0; c < 3; ++c) {
+    scale[c] = 1.f / (255.f * stdev[c]);
+    shift[c] = -mean[c] / stdev[c];
+  }
+  for (int y = 0; y < height; ++y) {
+    const std::uint8_t* src = rgb + static_cast<std::size_t>(y) * row_bytes;
+    float* dst = out + static_cast<std::size_t>(y) * width * 3;
+    for (int i = 0; i < 3 * width; ++i) dst[i] = static_cast<float>(src[i]) * scale[i % 3] + shift[i % 3];
+  }
+}
+
+}  // namespace trav_costmap::nn
