@@ -2,6 +2,7 @@
 #include "trav_costmap/nn/image_layers.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -240,8 +241,19 @@ void upsampleBilinearArgmax(const float* in, int c, MapSize is, std::uint8_t* la
   const float sx = os.w > 1 ? static_cast<float>(is.w - 1) / static_cast<float>(os.w - 1) : 0.f;
   const Index row_floats = static_cast<Index>(is.w) * c;
   parallelRanges(pool, os.h, [&](int y0, int y1, int) {
-    thread_local std::vector<float> row;  // grows once per thread and size, then reused
-    if (row.size() < static_cast<std::size_t>(row_floats)) row.resize(static_cast<std::size_t>(row_floats));
+    // The blended row lives on this thread's stack (64 KB: source rows up to 16,384 floats, e.g.
+    // 1,489 px of 11 classes at 1/8 of the input width), so no call allocates whichever worker runs
+    // it; a thread_local buffer allocated lazily in whichever worker first got a range. Wider rows
+    // take a heap buffer per range.
+    constexpr Index kStackFloats = 16384;
+    std::array<float, kStackFloats> stack_row;
+    std::vector<float> heap_row;
+    if (row_floats > kStackFloats) heap_row.resize(static_cast<std::size_t>(row_floats));
+    float* const row_data = row_floats > kStackFloats ? heap_row.data() : stack_row.data();
+    struct {
+      float* p;
+      float* data() const { return p; }
+    } row{row_data};
     for (int oy = y0; oy < y1; ++oy) {
       const Lerp ly = lerpAt(oy, is.h, os.h);
       MArr(row.data(), row_floats) = (1.f - ly.l1) * CArr(in + static_cast<Index>(ly.i0) * row_floats, row_floats) +

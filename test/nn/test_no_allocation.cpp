@@ -96,9 +96,9 @@ TEST(FastScnnAllocation, LabelsDoNotAllocateAfterTheFirstImageOfASize) {
     for (const auto& [w, h] : {std::pair<int, int>{96, 64}, {70, 45}}) {
       std::vector<std::uint8_t> rgb(static_cast<std::size_t>(3 * w * h)), labels(static_cast<std::size_t>(w * h));
       for (std::size_t i = 0; i < rgb.size(); ++i) rgb[i] = static_cast<std::uint8_t>(i * 13 % 251);
-      // The first call plans the buffers; a second one lets every pool worker run at least once
-      // (a worker that starts late may allocate its own state on its first task: one failure
-      // under ctest -j2 on a loaded machine was seen with a single warm-up call).
+      // The first calls plan the buffers. Which worker runs which range changes from call to call,
+      // so per-thread state allocated on first use (the bilinear argmax once had a thread_local row)
+      // shows up only sometimes: it failed under ctest -j2 on a loaded machine before that was fixed.
       for (int warm = 0; warm < 2; ++warm) net.labels(rgb.data(), w, h, 3 * static_cast<std::size_t>(w), labels.data());
       g_mallocs = 0;
       g_counting = true;
