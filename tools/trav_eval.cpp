@@ -43,7 +43,8 @@ options:
   --out DIR          results folder (default: results)
   --scenes LIST      comma-separated scene presets (default: forest,hill)
   --seeds LIST       evaluation seeds, never used in training (default: 100)
-  --methods LIST     ours, tns, hdif (default: ours,tns,hdif)
+  --methods LIST     ours, tns, hdif, ours_seg (ours on Fast-SCNN's semantics from the RGB image)
+                     (default: ours,tns,hdif)
   --trials N         navigation trials per scene and seed (default: 8; --quick: 2)
   --routes LIST      costmap-evaluation routes (default: every route of the scene; --quick: trail)
   --route-seconds S  simulated seconds per costmap route at most (default: 60; --quick: 15)
@@ -372,7 +373,7 @@ int main(int argc, char** argv) {
     const fs::path findings = source / "launch_docs" / "evaluation_findings.md";
     if (fs::exists(findings)) readme << readText(findings);
     std::fprintf(stderr, "trav_eval: done in %.1f min; results in %s\n", minutes, out.c_str());
-    std::printf("%s\n%s", t1.str().c_str(), t2.str().c_str());
+    std::printf("%s\n%s", t1.str().c_str(), nav_rows.empty() ? "" : t2.str().c_str());
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "\ntrav_eval: " << e.what() << "\n";

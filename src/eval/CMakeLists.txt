@@ -5,4 +5,4 @@ trav_add_part(eval
   world_costmap.cpp
   experiments.cpp
   figures.cpp)
-target_link_libraries(trav_costmap_eval PUBLIC trav_costmap_costmap trav_costmap_sim)
+target_link_libraries(trav_costmap_eval PUBLIC trav_costmap_costmap trav_costmap_sim PRIVATE trav_costmap_seg)

@@ -12,6 +12,8 @@
 #include "trav_costmap/core/pose.hpp"
 #include "trav_costmap/core/semantic_classes.hpp"
 #include "trav_costmap/costmap/pipeline.hpp"
+#include "trav_costmap/seg/segmenter.hpp"
+#include "trav_costmap/seg/semantic_cloud.hpp"
 #include "trav_costmap/sim/route.hpp"
 #include "trav_costmap/sim/simulator.hpp"
 
@@ -43,6 +45,35 @@ SemanticCloud levelledCloud(const sim::CameraFrame& f) {
   SemanticCloud cloud = f.cloud;
   for (auto& p : cloud) p.getVector3fMap() = level * p.getVector3fMap();
   return cloud;
+}
+
+// The levelled cloud of a frame with the semantics Fast-SCNN reads off its RGB image: depth and
+// intrinsics as the simulator rendered them (its principal point is cx − 0.5 in the ROS
+// convention, launch_docs/segmentation.md), the optical-frame cloud moved into base_link.
+SemanticCloud segmentedCloud(seg::Segmenter& segmenter, const sim::CameraFrame& f) {
+  cv::Mat rgb(f.height, f.width, CV_8UC3, const_cast<std::uint8_t*>(f.rgb.data()));
+  cv::Mat depth(f.height, f.width, CV_32FC1, const_cast<float*>(f.depth.data()));
+  const seg::PinholeIntrinsics k{f.fx, f.fy, f.cx - 0.5, f.cy - 0.5};
+  SemanticCloud cloud = seg::segmentToCloud(segmenter, rgb, depth, k);
+  const Eigen::Matrix3d level = (levelledPose(f.world_T_base).inverse() * f.world_T_base).linear();
+  Eigen::Isometry3d base_T_optical = f.base_T_camera;
+  base_T_optical.linear() = f.base_T_camera.linear() * sim::opticalToLink();
+  const Eigen::Isometry3f T = (Eigen::Isometry3d(level) * base_T_optical).cast<float>();
+  for (auto& p : cloud) p.getVector3fMap() = T * p.getVector3fMap();
+  return cloud;
+}
+
+// One method's view of a frame: the true semantics, or its segmenter's.
+struct MethodInput {
+  std::unique_ptr<seg::Segmenter> segmenter;
+  SemanticCloud cloud(const sim::CameraFrame& f, const SemanticCloud& truth) const {
+    return segmenter ? segmentedCloud(*segmenter, f) : truth;
+  }
+};
+
+std::unique_ptr<seg::Segmenter> makeSegmenter(const EvalMethod& m) {
+  if (m.segmenter_weights.empty()) return nullptr;
+  return std::make_unique<seg::Segmenter>(m.segmenter_weights, m.config.num_threads);
 }
 
 Velocity velocityOf(const sim::VehicleState& s) {
@@ -81,8 +112,12 @@ EvalMethod makeEvalMethod(const std::string& name, const std::string& weights_di
     m.config.method = "network";
     m.config.weights_path = weights_dir + "/costnet_hdif.safetensors";
     m.config.lethal_classes = ClassMask{};
+  } else if (name == "ours_seg") {
+    m.config.method = "network";
+    m.config.weights_path = weights_dir + "/costnet.safetensors";
+    m.segmenter_weights = weights_dir + "/fastscnn.safetensors";
   } else {
-    throw std::invalid_argument("unknown evaluation method '" + name + "' (expected ours, tns or hdif)");
+    throw std::invalid_argument("unknown evaluation method '" + name + "' (expected ours, tns, hdif or ours_seg)");
   }
   return m;
 }
@@ -117,10 +152,13 @@ CostmapDriveResult runCostmapDrive(const sim::SimConfig& config, const std::stri
   const WorldGrid wg = worldGridOf(sim::groundTruthGrid(simulator.world()));
   CostmapDriveResult out;
   std::vector<std::unique_ptr<CostmapPipeline>> pipelines;
-  for (const EvalMethod& m : methods) {
+  std::vector<MethodInput> inputs(methods.size());
+  for (std::size_t k = 0; k < methods.size(); ++k) {
+    const EvalMethod& m = methods[k];
     out.methods.push_back(m.name);
     out.fused.emplace_back(wg);
     pipelines.push_back(std::make_unique<CostmapPipeline>(PipelineConfig{}, makeMethod(m.config)));
+    inputs[k].segmenter = makeSegmenter(m);
   }
   out.update_ms.assign(methods.size(), 0.0);
   double next_report = 0.0, next_sample = 0.0;
@@ -141,7 +179,7 @@ CostmapDriveResult runCostmapDrive(const sim::SimConfig& config, const std::stri
     const bool snap = out.snapshots.empty() && simulator.time() >= drive.snapshot_time;
     for (std::size_t k = 0; k < pipelines.size(); ++k) {
       const auto t0 = Clock::now();
-      const TraversabilityGrid& g = pipelines[k]->update(cloud, vel);
+      const TraversabilityGrid& g = pipelines[k]->update(inputs[k].cloud(rec.frame, cloud), vel);
       out.update_ms[k] += msSince(t0);
       out.fused[k].add(g, level);
       if (snap) {
@@ -241,6 +279,8 @@ TrialResult runTrial(const sim::SimConfig& config, const sim::World& world, cons
   simulator.setSink(&rec);
   const WorldGrid wg = worldGridOf(sim::groundTruthGrid(simulator.world()));
   CostmapPipeline pipeline(PipelineConfig{}, makeMethod(method.config));
+  MethodInput input;
+  input.segmenter = makeSegmenter(method);
   FusedCostmap fused(wg);
   GridPlanner planner(wg, nav.planner);
 
@@ -271,7 +311,7 @@ TrialResult runTrial(const sim::SimConfig& config, const sim::World& world, cons
     if (rec.fresh) {
       rec.fresh = false;
       const auto t0 = Clock::now();
-      const TraversabilityGrid& g = pipeline.update(levelledCloud(rec.frame), velocityOf(s));
+      const TraversabilityGrid& g = pipeline.update(input.cloud(rec.frame, levelledCloud(rec.frame)), velocityOf(s));
       update_ms += msSince(t0);
       fused.add(g, levelledPose(rec.frame.world_T_base));
       ++r.frames;

@@ -24,12 +24,16 @@ namespace trav_costmap::eval {
 struct EvalMethod {
   std::string name;
   MethodConfig config;
+  /// Non-empty: the method sees the semantic cloud built from the camera's RGB by this Fast-SCNN
+  /// (seg::segmentToCloud) instead of the simulator's true semantics.
+  std::string segmenter_weights;
 };
 
 /// "ours" (CostNet with <weights_dir>/costnet.safetensors and the impassable-class rule), "tns"
 /// (the non-learned baseline), "hdif" (CostNet trained on HDIF's band-power labels,
 /// <weights_dir>/costnet_hdif.safetensors, without LSTM and without the semantic rule: HDIF as
-/// published learns from the IMU alone). @throw std::invalid_argument for another name.
+/// published learns from the IMU alone), "ours_seg" (ours on the cloud segmented from the RGB
+/// image by <weights_dir>/fastscnn.safetensors). @throw std::invalid_argument for another name.
 EvalMethod makeEvalMethod(const std::string& name, const std::string& weights_dir, int threads = 2);
 
 /// The camera the experiments use (320 × 240 at `rate`, the training data's resolution).
