@@ -199,14 +199,12 @@ int main(int argc, char** argv) {
           const CostmapDriveResult r = runCostmapDrive(cfg, route, methods, dc, [&](double f, const std::string&) {
             progressLine("[costmap] " + tag + fmt(" %3.0f%%", 100 * std::min(1.0, f)));
           });
-          const auto gt = sim::groundTruthGrid(sim::World::generate(cfg));  // the world is a function of the config
-          const auto labels = groundTruthLabels(gt);
           for (std::size_t k = 0; k < methods.size(); ++k) {
             const auto m = r.fused[k].mean();
             pred[k].insert(pred[k].end(), m.begin(), m.end());
             update_ms[k] += r.update_ms[k];
           }
-          truth.insert(truth.end(), labels.begin(), labels.end());
+          truth.insert(truth.end(), r.truth.begin(), r.truth.end());
           if (side_by_side.empty() && !r.snapshots.empty()) {
             side_by_side = sideBySide(r.camera, r.snapshots,
                                       scene + " (seed " + std::to_string(seed) + ", route " + route +
@@ -245,7 +243,7 @@ int main(int argc, char** argv) {
           for (std::size_t i = 0; i < trials.size(); ++i) {
             progressLine("[navigation] " + scene + " seed " + std::to_string(seed) + " trial " + std::to_string(i + 1) +
                          "/" + std::to_string(trials.size()) + " " + m.name + " ...");
-            TrialResult r = runTrial(cfg, trials[i], m, nav, calibration);
+            TrialResult r = runTrial(cfg, world, trials[i], m, nav, calibration);
             progressLine("[navigation] " + scene + " seed " + std::to_string(seed) + " trial " + std::to_string(i + 1) +
                          "/" + std::to_string(trials.size()) + " " + m.name + ": " + r.outcome + fmt(" after %.1f s", r.time) +
                          fmt(", %.1f m", r.length) + fmt(" (straight %.1f m)", r.straight));

@@ -132,7 +132,6 @@ void configureEvalCamera(sim::SimConfig& config, double rate) {
 
 WorldGrid worldGridOf(const sim::GroundTruthGrid& gt) { return {gt.cols, gt.rows, gt.resolution, gt.x0, gt.y0}; }
 
-std::vector<std::uint8_t> groundTruthLabels(const sim::GroundTruthGrid& gt) { return gt.traversable; }
 
 CostmapDriveResult runCostmapDrive(const sim::SimConfig& config, const std::string& route_name,
                                    std::vector<EvalMethod>& methods, const CostmapDriveConfig& drive,
@@ -149,8 +148,10 @@ CostmapDriveResult runCostmapDrive(const sim::SimConfig& config, const std::stri
   Recorder rec;
   simulator.setSink(&rec);
 
-  const WorldGrid wg = worldGridOf(sim::groundTruthGrid(simulator.world()));
+  sim::GroundTruthGrid gt = sim::groundTruthGrid(simulator.world());
+  const WorldGrid wg = worldGridOf(gt);
   CostmapDriveResult out;
+  out.truth = std::move(gt.traversable);
   std::vector<std::unique_ptr<CostmapPipeline>> pipelines;
   std::vector<MethodInput> inputs(methods.size());
   for (std::size_t k = 0; k < methods.size(); ++k) {

@@ -42,9 +42,6 @@ void configureEvalCamera(sim::SimConfig& config, double rate);
 /// World-aligned grid of the ground truth's geometry.
 WorldGrid worldGridOf(const sim::GroundTruthGrid& gt);
 
-/// Ground truth as 0/1 per cell (the metrics' input).
-std::vector<std::uint8_t> groundTruthLabels(const sim::GroundTruthGrid& gt);
-
 using Progress = std::function<void(double fraction, const std::string& what)>;
 
 // --- Costmap evaluation ------------------------------------------------------------------------------
@@ -58,6 +55,7 @@ struct CostmapDriveConfig {
 struct CostmapDriveResult {
   std::vector<std::string> methods;
   std::vector<FusedCostmap> fused;   ///< per method
+  std::vector<std::uint8_t> truth;   ///< the world's ground truth, 0/1 per cell of the fused grids
   std::vector<cv::Mat> snapshots;    ///< per method: the local costmap picture at snapshot_time
   cv::Mat camera;                    ///< the RGB frame at snapshot_time
   std::vector<Eigen::Vector2d> trajectory;
