@@ -31,8 +31,9 @@ namespace {
 const char* kUsage = R"(usage: trav_dataset [options] BAG [BAG ...]
 
 Builds the training data set from rosbags of drives (a robot's recordings or trav_sim's), one bag per
-drive: the global map of each drive from its clouds, odometry sampled every --sample-period, the
-1 m x 1 m patch under the robot aligned with its heading, (v, omega), the risk label (mean alpha of
+drive: odometry sampled every --sample-period; the 1 m x 1 m patch under the robot, as one earlier
+frame saw it from 0.5-7 m away (--patch-view frame, the costmap's own view of a cell) or from the
+drive's global map (--patch-view map); (v, omega), the risk label (mean alpha of
 five IMU samples, tilt-compensated with the IMU's orientation; mu from level steady motion, sigma
 from all steady driving; launch_docs/labels.md) and the HDIF label (1-30 Hz band power of a_z over
 1 s), and sequences of T consecutive samples. Writes one safetensors file (format:
@@ -48,6 +49,11 @@ options:
   --sequence-length T   steps per sequence (default: 5)
   --reference FILE      label like FILE (the training split): its IMU calibration and HDIF
                         normalisation instead of fitting new ones (use for validation and test)
+  --patch-view V        frame (default): from one earlier frame, in its levelled robot frame;
+                        map: from the voxel map of the whole drive, along the heading at the sample
+  --view-distance A,B   frame: robot positions the view may be taken from, A..B m away from the
+                        patch (default: 0.5,7)
+  --view-seed N         frame: seed of the random choice among the frames in range (default: 1)
   --high-cost-below A   labels below this count as high cost (summary, --balance) (default: 0.5)
   --balance P=R,...     per scene, keep every high-cost sequence and a seeded random subset of the
                         low-cost ones so that low:high <= R, for the drives whose bag name contains
@@ -200,7 +206,7 @@ bool readBag(const std::string& path, const cli::Options& opt, DatasetBuilder& b
     }
     try {
       const auto T = tf.lookupTransform(odom_frame, msg->header.frame_id, msg->header.stamp);
-      builder.addCloud(c.cloud, tf2::transformToEigen(T));
+      builder.addCloud(c.cloud, tf2::transformToEigen(T), msg->header.stamp.toSec());
       ++r.clouds;
     } catch (const tf2::TransformException& e) {
       if (r.tf_failures++ < 5) {
@@ -238,6 +244,23 @@ int main(int argc, char** argv) {
     DatasetConfig config;
     config.sample_period = opt.getDouble("sample-period", config.sample_period);
     config.sequence_length = static_cast<int>(opt.getInt("sequence-length", config.sequence_length));
+    config.patch_view = parsePatchView(opt.get("patch-view", patchViewName(config.patch_view)));
+    if (opt.has("view-distance")) {
+      const std::string v = opt.get("view-distance", "");
+      const auto comma = v.find(',');
+      std::size_t used_a = 0, used_b = 0;
+      try {
+        if (comma == std::string::npos) throw std::invalid_argument("no comma");
+        config.view_min_distance = std::stod(v.substr(0, comma), &used_a);
+        config.view_max_distance = std::stod(v.substr(comma + 1), &used_b);
+      } catch (const std::exception&) {
+        throw std::invalid_argument("--view-distance: '" + v + "' is not MIN,MAX in metres");
+      }
+      if (used_a != comma || used_b != v.size() - comma - 1)
+        throw std::invalid_argument("--view-distance: '" + v + "' is not MIN,MAX in metres");
+    }
+    config.view_seed = static_cast<std::uint64_t>(opt.getInt("view-seed", static_cast<long>(config.view_seed)));
+    config.validate();
     if (opt.has("reference")) {
       const Dataset ref = readDataset(opt.get("reference", ""));
       config.fixed_calibration = ref.calibration;
@@ -301,9 +324,15 @@ int main(int argc, char** argv) {
     }
     std::printf("  low:high cost = %.2f:1 (high cost: label < %.2f, %zu samples)\n",
                 high ? double(data.size() - high) / high : INFINITY, high_below, high);
-    std::printf("  dropped: %zu without a risk label (IMU gap), %zu without a full HDIF window, %zu sparse patches, %zu out-of-order stamps, %zu by balancing\n",
+    std::printf("  dropped: %zu without a risk label (IMU gap), %zu without a full HDIF window, %zu sparse patches, %zu without an earlier view, %zu out-of-order stamps, %zu by balancing\n",
                 data.counts.dropped_no_label, data.counts.dropped_no_hdif, data.counts.dropped_sparse_patch,
-                data.counts.out_of_order, data.counts.dropped_balance);
+                data.counts.dropped_no_view, data.counts.out_of_order, data.counts.dropped_balance);
+    if (config.patch_view == PatchView::kFrame && data.size()) {
+      std::vector<float> d = data.view_distance;
+      std::sort(d.begin(), d.end());
+      std::printf("  patch views: one frame each, from %.1f / %.1f / %.1f m away (10th / 50th / 90th percentile)\n",
+                  d[d.size() / 10], d[d.size() / 2], d[d.size() * 9 / 10]);
+    }
     std::printf("  clouds: %zu placed, %zu without transform, %zu without labels; gaps: %zu IMU, %zu odometry\n",
                 data.counts.clouds, total.tf_failures, total.unlabelled_clouds, total.imu_gaps,
                 total.odom_gaps);

@@ -21,6 +21,14 @@ double median(std::vector<double> v) {
 
 }  // namespace
 
+PatchView parsePatchView(const std::string& name) {
+  if (name == "frame") return PatchView::kFrame;
+  if (name == "map") return PatchView::kGlobalMap;
+  throw std::invalid_argument("patch view '" + name + "' is not one of: frame, map");
+}
+
+std::string patchViewName(PatchView view) { return view == PatchView::kFrame ? "frame" : "map"; }
+
 void DatasetConfig::validate() const {
   requirePositive(sample_period, "DatasetConfig: sample_period");
   requirePositive(patch_size, "DatasetConfig: patch_size");
@@ -32,6 +40,9 @@ void DatasetConfig::validate() const {
   if (label_imu_samples < 1) throw std::invalid_argument("DatasetConfig: label_imu_samples must be ≥ 1");
   if (!(min_patch_valid >= 0.0 && min_patch_valid <= 1.0))
     throw std::invalid_argument("DatasetConfig: min_patch_valid must be in [0, 1]");
+  if (!(view_min_distance >= 0.0) || !(view_max_distance > view_min_distance) || !std::isfinite(view_max_distance))
+    throw std::invalid_argument("DatasetConfig: view distances must satisfy 0 <= view_min_distance < view_max_distance < inf");
+  if (view_tries < 1) throw std::invalid_argument("DatasetConfig: view_tries must be ≥ 1");
   features.validate(resolution);
 }
 
@@ -51,13 +62,33 @@ void DatasetBuilder::beginTrajectory(const std::string& name) {
   map_.clear();
   odom_.clear();
   imu_.clear();
+  frames_.clear();
   open_ = true;
 }
 
-void DatasetBuilder::addCloud(const SemanticCloud& cloud, const Eigen::Isometry3d& odom_from_cloud) {
+void DatasetBuilder::addCloud(const SemanticCloud& cloud, const Eigen::Isometry3d& odom_from_cloud, double stamp) {
+  if (config_.patch_view == PatchView::kGlobalMap) {
+    if (!open_) beginTrajectory("drive" + std::to_string(drives_.size()));
+    data_.counts.clouds++;
+    data_.counts.cloud_points += map_.insert(cloud, odom_from_cloud);
+    return;
+  }
+  if (!std::isfinite(stamp)) {
+    throw std::invalid_argument("DatasetBuilder::addCloud: patch view 'frame' needs each cloud's stamp, got " +
+                                std::to_string(stamp));
+  }
   if (!open_) beginTrajectory("drive" + std::to_string(drives_.size()));
   data_.counts.clouds++;
-  data_.counts.cloud_points += map_.insert(cloud, odom_from_cloud);
+  Frame f{stamp, {}};
+  f.points.reserve(cloud.size());
+  const Eigen::Isometry3f T = odom_from_cloud.cast<float>();
+  for (auto p : cloud) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+    p.getVector3fMap() = T * p.getVector3fMap();
+    f.points.push_back(p);
+  }
+  data_.counts.cloud_points += f.points.size();
+  frames_.push_back(std::move(f));
 }
 
 void DatasetBuilder::addOdometry(const OdometrySample& s) {
@@ -90,7 +121,10 @@ void DatasetBuilder::endTrajectory() {
     const Eigen::Matrix3d R = o.pose.linear();
     drive.motion.push_back({o.t, o.v, o.omega, std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0))});
   }
-  if (odom_.empty()) return;
+  if (odom_.empty()) {
+    frames_.clear();
+    return;
+  }
 
   // The grid around the patch: one normal half-window of margin on each side, so every patch cell
   // has the full window it has inside the 10 m local grid at prediction time.
@@ -110,37 +144,96 @@ void DatasetBuilder::endTrajectory() {
   const std::size_t plane = static_cast<std::size_t>(layout.patchCells()) * layout.patchCells();
   const double reach = (0.5 * geometry.size_x) * std::sqrt(2.0) + config_.voxel_size;
 
-  const double t0 = odom_.front().t;
-  std::size_t j = 0;
+  // The centre patch of the grid over `local` (points in a frame whose origin is the patch centre);
+  // its known share.
   SemanticCloud local;
-  for (double t = t0; t <= odom_.back().t + 1e-9; t += config_.sample_period) {
-    while (j + 1 < odom_.size() && std::abs(odom_[j + 1].t - t) <= std::abs(odom_[j].t - t)) ++j;
-    const OdometrySample& o = odom_[j];
-    const Eigen::Isometry3d g = levelledPose(o.pose);
-    const Eigen::Vector3d c = o.pose.translation();
-    const SemanticCloud box = map_.queryBox(c - Eigen::Vector3d(reach, reach, 20.0), c + Eigen::Vector3d(reach, reach, 20.0));
-    local.clear();
-    const Eigen::Isometry3f g_inv = g.inverse().cast<float>();
-    for (auto p : box) {
-      p.getVector3fMap() = g_inv * p.getVector3fMap();
-      local.push_back(p);
-    }
+  auto cut = [&]() -> double {
     extractor.compute(local, grid);
     extractPatches(grid, layout, patches);
     const float* patch = patches.data() + centre * floats;
     double valid = 0.0;
     for (std::size_t i = 0; i < plane; ++i) valid += patch[static_cast<int>(PatchChannel::kValid) * plane + i];
-    if (valid < config_.min_patch_valid * plane) {
-      data_.counts.dropped_sparse_patch++;
-      continue;
+    return valid / static_cast<double>(plane);
+  };
+  // The odometry sample nearest to t (j: a running hint for increasing t).
+  auto nearestOdom = [&](double t, std::size_t& j) -> const OdometrySample& {
+    while (j + 1 < odom_.size() && std::abs(odom_[j + 1].t - t) <= std::abs(odom_[j].t - t)) ++j;
+    return odom_[j];
+  };
+  // kFrame: each frame's levelled robot pose (the frame the costmap would see it in).
+  std::vector<Eigen::Isometry3d> frame_pose;
+  std::sort(frames_.begin(), frames_.end(), [](const Frame& a, const Frame& b) { return a.t < b.t; });
+  {
+    std::size_t jf = 0;
+    for (const Frame& f : frames_) frame_pose.push_back(levelledPose(nearestOdom(f.t, jf).pose));
+  }
+  std::mt19937_64 rng(config_.view_seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(traj));
+
+  const double t0 = odom_.front().t;
+  std::size_t j = 0;
+  std::vector<std::size_t> candidates;
+  for (double t = t0; t <= odom_.back().t + 1e-9; t += config_.sample_period) {
+    const OdometrySample& o = nearestOdom(t, j);
+    const Eigen::Vector3d c = o.pose.translation();
+    double view_distance = 0.0;
+    bool found = false;
+    if (config_.patch_view == PatchView::kGlobalMap) {
+      const Eigen::Isometry3d g = levelledPose(o.pose);
+      const SemanticCloud box = map_.queryBox(c - Eigen::Vector3d(reach, reach, 20.0), c + Eigen::Vector3d(reach, reach, 20.0));
+      local.clear();
+      const Eigen::Isometry3f g_inv = g.inverse().cast<float>();
+      for (auto p : box) {
+        p.getVector3fMap() = g_inv * p.getVector3fMap();
+        local.push_back(p);
+      }
+      found = cut() >= config_.min_patch_valid;
+      if (!found) data_.counts.dropped_sparse_patch++;
+    } else {
+      // Frames taken before the robot got here, from within the distance range.
+      candidates.clear();
+      for (std::size_t k = 0; k < frames_.size() && frames_[k].t <= t + 1e-9; ++k) {
+        const double d = (frame_pose[k].translation() - c).head<2>().norm();
+        if (d >= config_.view_min_distance && d <= config_.view_max_distance) candidates.push_back(k);
+      }
+      if (candidates.empty()) {
+        data_.counts.dropped_no_view++;
+        continue;
+      }
+      std::shuffle(candidates.begin(), candidates.end(), rng);
+      const std::size_t tries = std::min<std::size_t>(candidates.size(), static_cast<std::size_t>(config_.view_tries));
+      for (std::size_t n = 0; n < tries && !found; ++n) {
+        const std::size_t k = candidates[n];
+        // Into the frame's levelled robot frame, then shifted (not turned) so the patch centre is the origin.
+        const Eigen::Isometry3f g_inv = frame_pose[k].inverse().cast<float>();
+        const Eigen::Vector3f q = g_inv * c.cast<float>();
+        const Eigen::Vector3f shift(q.x(), q.y(), 0.0f);
+        const float r = static_cast<float>(reach);
+        local.clear();
+        for (auto p : frames_[k].points) {
+          const Eigen::Vector3f v = g_inv * p.getVector3fMap() - shift;
+          if (std::abs(v.x()) > r || std::abs(v.y()) > r) continue;
+          p.getVector3fMap() = v;
+          local.push_back(p);
+        }
+        if (cut() >= config_.min_patch_valid) {
+          found = true;
+          view_distance = (frame_pose[k].translation() - c).head<2>().norm();
+        }
+      }
+      if (!found) data_.counts.dropped_sparse_patch++;
     }
+    if (!found) continue;
+    const float* patch = patches.data() + centre * floats;
     data_.patches.insert(data_.patches.end(), patch, patch + floats);
     data_.velocity.push_back(static_cast<float>(o.v));
     data_.velocity.push_back(static_cast<float>(o.omega));
     data_.trajectory.push_back(traj);
     data_.time.push_back(static_cast<float>(t - t0));
+    data_.view_distance.push_back(static_cast<float>(view_distance));
     pending_.push_back({static_cast<float>(t - t0), t, traj});
   }
+  frames_.clear();
+  frames_.shrink_to_fit();
 }
 
 Dataset DatasetBuilder::finish() {
@@ -233,6 +326,7 @@ Dataset DatasetBuilder::finish() {
     out.hdif_bandpower.push_back(static_cast<float>(bandpower));
     out.trajectory.push_back(p.trajectory);
     out.time.push_back(p.t);
+    out.view_distance.push_back(data_.view_distance[i]);
     bandpowers.push_back(bandpower);
   }
   out.counts.samples = out.size();
@@ -278,6 +372,16 @@ std::vector<BalanceReport> balanceDataset(Dataset& data, const std::vector<Balan
                                 " does not divide the " + std::to_string(data.sequences.size()) + " sequence indices");
   }
   const std::size_t T = std::size_t(sequence_length), M = data.sequences.size() / T;
+  for (std::size_t m = 0; m < M; ++m) {  // T consecutive samples of one drive each
+    for (std::size_t t = 1; t < T; ++t) {
+      const std::int32_t a = data.sequences[m * T + t - 1], b = data.sequences[m * T + t];
+      if (b != a + 1 || b < 0 || std::size_t(b) >= data.size() || data.trajectory[std::size_t(a)] != data.trajectory[std::size_t(b)]) {
+        throw std::invalid_argument("balanceDataset: sequence length " + std::to_string(sequence_length) +
+                                    " does not match the data set's sequences (sequence " + std::to_string(m) +
+                                    " is not consecutive samples of one drive)");
+      }
+    }
+  }
   // Low-cost sequences per rule, in a seeded random order; keep the first low_per_high · high.
   std::vector<std::vector<std::size_t>> low(rules.size());
   std::vector<bool> keep(M, true);
@@ -321,6 +425,7 @@ std::vector<BalanceReport> balanceDataset(Dataset& data, const std::vector<Balan
     out.hdif_cost.push_back(data.hdif_cost[i]);
     out.trajectory.push_back(data.trajectory[i]);
     out.time.push_back(data.time[i]);
+    out.view_distance.push_back(i < data.view_distance.size() ? data.view_distance[i] : 0.0f);
   }
   for (std::size_t m = 0; m < M; ++m)
     if (keep[m])

@@ -15,6 +15,7 @@ std::string countsJson(const DatasetCounts& c) {
                       {"dropped_no_label", c.dropped_no_label},
                       {"dropped_no_hdif", c.dropped_no_hdif},
                       {"dropped_sparse_patch", c.dropped_sparse_patch},
+                      {"dropped_no_view", c.dropped_no_view},
                       {"out_of_order", c.out_of_order},
                       {"steady_imu", c.steady_imu},
                       {"driving_imu", c.driving_imu},
@@ -36,6 +37,8 @@ void writeDataset(const Dataset& d, const DatasetConfig& config, const std::stri
   t.push_back({"hdif_cost", {n}, d.hdif_cost, {}, DType::F32});
   t.push_back({"trajectory", {n}, {}, d.trajectory, DType::I32});
   t.push_back({"time", {n}, d.time, {}, DType::F32});
+  // A data set assembled by hand may have no view distances: written as 0 (global map).
+  t.push_back({"view_distance", {n}, d.view_distance.size() == d.size() ? d.view_distance : std::vector<float>(d.size(), 0.0f), {}, DType::F32});
   t.push_back({"sequences", {static_cast<std::int64_t>(d.sequences.size()) / std::max<std::int64_t>(1, T), T}, {},
                d.sequences, DType::I32});
   nlohmann::json cfg = {{"sample_period", config.sample_period},
@@ -47,6 +50,9 @@ void writeDataset(const Dataset& d, const DatasetConfig& config, const std::stri
                         {"voxel_size", config.voxel_size},
                         {"label_imu_samples", config.label_imu_samples},
                         {"hdif_window", config.hdif_window},
+                        {"patch_view", patchViewName(config.patch_view)},
+                        {"view_distance", {config.view_min_distance, config.view_max_distance}},
+                        {"min_patch_valid", config.min_patch_valid},
                         {"hdif_band", {config.bandpower.f_min, config.bandpower.f_max}}};
   std::map<std::string, std::string> meta = {
       {"format", "trav_costmap.dataset.v1"},
@@ -73,6 +79,8 @@ Dataset readDataset(const std::string& path) {
   d.hdif_bandpower = f.floats("hdif_bandpower");
   d.hdif_cost = f.floats("hdif_cost");
   d.time = f.floats("time");
+  // Data sets written before the per-frame views have no view distances: 0 (global map).
+  d.view_distance = f.has("view_distance") ? f.floats("view_distance") : std::vector<float>(d.time.size(), 0.0f);
   for (auto v : f.ints("trajectory")) d.trajectory.push_back(static_cast<std::int32_t>(v));
   for (auto v : f.ints("sequences")) d.sequences.push_back(static_cast<std::int32_t>(v));
   d.trajectory_names = nlohmann::json::parse(f.metadata("trajectories")).get<std::vector<std::string>>();

@@ -12,11 +12,12 @@ using namespace trav_costmap;
 namespace {
 
 // A straight 20 s drive along +x at 0.8 m/s over flat ground seen ahead by the camera, smooth except
-// for a rough stretch between x = 8 m and x = 11 m; IMU at 200 Hz, odometry at 50 Hz, clouds at 2 Hz.
+// for a rough stretch between x = 8 m and x = 11 m; IMU at 200 Hz, odometry at 50 Hz, clouds at 2 Hz
+// covering `near` (default 0.5 m behind) to 5 m ahead of the robot, every 4 cm.
 // `tilt` pitches the whole drive (a steady climb; a_z = 9.81·cos(tilt) + noise), `orientation`
 // says whether the IMU reports it.
 Dataset drive(DatasetBuilder& b, const std::string& name, double rough_sigma, int gap_from = -1, int gap_to = -1,
-              double tilt = 0.0, bool orientation = true) {
+              double tilt = 0.0, bool orientation = true, double near = -0.5) {
   b.beginTrajectory(name);
   std::mt19937 rng(5);
   std::normal_distribution<double> n(0.0, 1.0);
@@ -30,7 +31,7 @@ Dataset drive(DatasetBuilder& b, const std::string& name, double rough_sigma, in
     b.addOdometry({t, pose, speed, 0.0});
     if (i % 25 == 0) {  // a cloud: ground from 0.5 m behind to 5 m ahead, 4 cm spacing
       SemanticCloud cloud;
-      for (double x = pose.translation().x() - 0.5; x < pose.translation().x() + 5.0; x += 0.04) {
+      for (double x = pose.translation().x() + near; x < pose.translation().x() + 5.0; x += 0.04) {
         for (double y = -2.0; y < 2.0; y += 0.04) {
           SemanticPoint p;
           p.x = static_cast<float>(x);
@@ -41,7 +42,7 @@ Dataset drive(DatasetBuilder& b, const std::string& name, double rough_sigma, in
           cloud.push_back(p);
         }
       }
-      b.addCloud(cloud, Eigen::Isometry3d::Identity());
+      b.addCloud(cloud, Eigen::Isometry3d::Identity(), t);
     }
   }
   for (int i = 0; i <= 20 * 200; ++i) {
@@ -64,8 +65,13 @@ TEST(DatasetBuilder, SamplesPatchesLabelsAndSequences) {
   drive(b, "flat_rough", 0.8);
   const Dataset d = b.finish();
   // 20 s at 0.1 s → 201 samples minus those without a full 1 s HDIF window at either end.
-  EXPECT_EQ(d.counts.samples + d.counts.dropped_no_hdif + d.counts.dropped_no_label + d.counts.dropped_sparse_patch, 201u);
-  EXPECT_GE(d.size(), 185u);
+  // The first 0.6 s have no frame from at least 0.5 m back (clouds come every 0.4 m).
+  EXPECT_EQ(d.counts.samples + d.counts.dropped_no_hdif + d.counts.dropped_no_label + d.counts.dropped_sparse_patch +
+                d.counts.dropped_no_view,
+            201u);
+  EXPECT_GE(d.counts.dropped_no_view, 5u);
+  EXPECT_LE(d.counts.dropped_no_view, 7u);
+  EXPECT_GE(d.size(), 180u);
   ASSERT_EQ(d.patches.size(), d.size() * 700);
   ASSERT_EQ(d.velocity.size(), 2 * d.size());
   EXPECT_NEAR(d.calibration.mu, 9.81, 0.01);
@@ -105,6 +111,12 @@ TEST(DatasetBuilder, SamplesPatchesLabelsAndSequences) {
   // Sequences: T = 5 consecutive samples of one drive.
   ASSERT_EQ(d.sequences.size() % 5, 0u);
   EXPECT_EQ(d.sequences.size() / 5, d.size() - 4);
+  // Every patch came from one frame 0.5–5.5 m back (the clouds reach 5 m ahead, a patch 0.5 m on).
+  ASSERT_EQ(d.view_distance.size(), d.size());
+  for (float v : d.view_distance) {
+    EXPECT_GE(v, 0.5f);
+    EXPECT_LE(v, 5.5f);
+  }
   for (std::size_t s = 0; s < d.sequences.size(); s += 5)
     for (int k = 1; k < 5; ++k) EXPECT_EQ(d.sequences[s + k], d.sequences[s + k - 1] + 1);
 }
@@ -165,6 +177,7 @@ TEST(DatasetIo, RoundTripThroughSafetensors) {
   EXPECT_EQ(r.trajectory, d.trajectory);
   EXPECT_EQ(r.trajectory_names, d.trajectory_names);
   EXPECT_EQ(r.label, d.label);
+  EXPECT_EQ(r.view_distance, d.view_distance);
   EXPECT_NEAR(r.calibration.sigma, d.calibration.sigma, 1e-6);
   ASSERT_EQ(r.patches.size(), d.patches.size());
   for (std::size_t i = 0; i < d.patches.size(); ++i) {
@@ -260,4 +273,59 @@ TEST(DatasetBuilder, BalanceKeepsEveryHighCostSequenceAndTheRatio) {
   EXPECT_THROW(balanceDataset(d, {{"", 2.0}}, 0.5, 5), std::invalid_argument);
   EXPECT_THROW(balanceDataset(d, {{"a", 0.0}}, 0.5, 5), std::invalid_argument);
   EXPECT_THROW(balanceDataset(d, {{"a", 1.0}}, 0.5, 3), std::invalid_argument);
+}
+
+TEST(DatasetBuilder, FrameViewsAreSingleEarlierFramesInTheDistanceRange) {
+  // Clouds that see only 2–5 m ahead of the robot: no single frame from 0.5–1.5 m back sees the
+  // ground under the robot, while the whole drive's map does.
+  DatasetConfig near_views;
+  near_views.view_max_distance = 1.5;
+  DatasetBuilder b(near_views);
+  drive(b, "blind", 0.8, -1, -1, 0.0, true, 2.0);
+  const Dataset none = b.finish();
+  EXPECT_EQ(none.size(), 0u);
+  EXPECT_GT(none.counts.dropped_sparse_patch, 150u);
+
+  DatasetConfig map;
+  map.patch_view = PatchView::kGlobalMap;
+  DatasetBuilder m(map);
+  drive(m, "blind", 0.8, -1, -1, 0.0, true, 2.0);
+  const Dataset all = m.finish();
+  EXPECT_GT(all.size(), 150u);
+  for (float v : all.view_distance) EXPECT_EQ(v, 0.0f);
+
+  // With the full range, views come from 2–5 m back, chosen at random but the same for a seed.
+  DatasetBuilder f1, f2;
+  drive(f1, "blind", 0.8, -1, -1, 0.0, true, 2.0);
+  drive(f2, "blind", 0.8, -1, -1, 0.0, true, 2.0);
+  const Dataset a = f1.finish(), c = f2.finish();
+  ASSERT_GT(a.size(), 150u);
+  EXPECT_EQ(a.view_distance, c.view_distance);
+  EXPECT_EQ(a.patches, c.patches);
+  float lo = 1e9f, hi = 0.0f;
+  for (float v : a.view_distance) {
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  EXPECT_GE(lo, 1.5f);  // part of the patch's 0.5 m half-width may be seen from 1.5 m
+  EXPECT_LE(hi, 5.5f);
+  EXPECT_GT(hi - lo, 1.5f);  // a spread, not always the nearest frame
+  DatasetConfig other_seed;
+  other_seed.view_seed = 7;
+  DatasetBuilder f3(other_seed);
+  drive(f3, "blind", 0.8, -1, -1, 0.0, true, 2.0);
+  EXPECT_NE(f3.finish().view_distance, a.view_distance);
+}
+
+TEST(DatasetBuilder, FrameViewsNeedStampsAndValidDistances) {
+  DatasetBuilder b;
+  SemanticCloud cloud(1, 1);
+  EXPECT_THROW(b.addCloud(cloud, Eigen::Isometry3d::Identity()), std::invalid_argument);
+  DatasetConfig bad;
+  bad.view_min_distance = 3.0;
+  bad.view_max_distance = 2.0;
+  EXPECT_THROW(DatasetBuilder{bad}, std::invalid_argument);
+  EXPECT_THROW(parsePatchView("grid"), std::invalid_argument);
+  EXPECT_EQ(parsePatchView("map"), PatchView::kGlobalMap);
+  EXPECT_EQ(patchViewName(parsePatchView("frame")), "frame");
 }

@@ -1,10 +1,19 @@
 // Training data from drives (paper "Costmap Prediction" and "Training Data"; DESIGN.md 2.1–2.5).
 //
-// Per drive (one trajectory): every cloud goes into a global map of that drive; odometry is sampled
-// every sample_period; at each sample the 1 m × 1 m patch under the robot, aligned with its heading,
-// is cut from the global map and turned into the network's channels exactly as the costmap predictor
-// does (grid features over a window with a margin, so border cells have full normal windows, then
-// the centre patch); the sample carries (v, ω) and both labels:
+// Per drive (one trajectory): odometry is sampled every sample_period; at each sample the 1 m × 1 m
+// patch of ground under the robot is cut from the drive's clouds and turned into the network's
+// channels exactly as the costmap predictor does (grid features over a window with a margin, so
+// border cells have full normal windows, then the centre patch). Where the patch comes from is
+// `patch_view`:
+//  - kFrame (default): from ONE earlier frame, taken while the robot was `view_min_distance` to
+//    `view_max_distance` away, in that frame's levelled robot frame (patch axes along the heading of
+//    then). That is how the costmap sees a cell at prediction time: in a single frame, from a
+//    distance, sparse and partly occluded. A seeded random choice among the frames in range; the
+//    first whose patch is at least min_patch_valid known wins (up to view_tries), else the sample is
+//    dropped and counted. Needs each cloud's stamp.
+//  - kGlobalMap: from the voxel map of every frame of the drive (dense, aligned with the heading at
+//    the sample); what session-1/2 weights were trained on (launch_docs/labels.md says why it changed).
+// The sample carries (v, ω) and both labels:
 //  - ours: the mean risk level α of the five IMU samples nearest the sample's time, tilt-compensated
 //    with the IMU's orientation; μ is the median a_z on level steady motion (SteadyMotionCriteria:
 //    straight, constant speed, level, judged from odometry) and σ the RMS of the tilt-compensated
@@ -17,6 +26,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,6 +39,13 @@
 #include "trav_costmap/costmap/patches.hpp"
 
 namespace trav_costmap {
+
+/// Where a sample's patch is cut from (see the file comment).
+enum class PatchView { kFrame, kGlobalMap };
+
+/// "frame" / "map"; @throw std::invalid_argument naming the accepted values.
+PatchView parsePatchView(const std::string& name);
+std::string patchViewName(PatchView view);
 
 struct DatasetConfig {
   double sample_period = 0.1;      ///< odometry sampling [s]
@@ -43,6 +60,11 @@ struct DatasetConfig {
   BandpowerConfig bandpower;
   SteadyMotionCriteria steady;
   double min_patch_valid = 0.5;    ///< samples whose patch has fewer known cells (fraction) are dropped
+  PatchView patch_view = PatchView::kFrame;
+  double view_min_distance = 0.5;  ///< [m] kFrame: nearest robot position (horizontal) a view is taken from
+  double view_max_distance = 7.0;  ///< [m] kFrame: farthest (a 10 m local grid reaches 7.1 m at its corners)
+  int view_tries = 8;              ///< kFrame: frames tried per sample before it is dropped
+  std::uint64_t view_seed = 1;     ///< kFrame: the random choice of frames (deterministic per seed)
   /// Validation and test splits must be labelled like the training split: when set, these replace
   /// the calibration and the HDIF normalisation fitted on this data.
   std::optional<RiskCalibration> fixed_calibration;
@@ -73,6 +95,7 @@ struct DatasetCounts {
   std::size_t dropped_no_label = 0;          ///< no IMU sample near (a gap)
   std::size_t dropped_no_hdif = 0;           ///< not a full 1 s of IMU around it
   std::size_t dropped_sparse_patch = 0;      ///< too few known cells under the robot
+  std::size_t dropped_no_view = 0;           ///< kFrame: no earlier frame in the distance range
   std::size_t out_of_order = 0;              ///< odometry or IMU samples older than their predecessor (skipped)
   std::size_t steady_imu = 0;                ///< IMU samples on level steady motion (μ)
   std::size_t driving_imu = 0;               ///< IMU samples of steady driving, any tilt (σ)
@@ -90,6 +113,7 @@ struct Dataset {
   std::vector<float> hdif_cost;             ///< N: min–max normalised, clipped (HDIF's label is 1 − this)
   std::vector<std::int32_t> trajectory;     ///< N: drive index
   std::vector<float> time;                  ///< N: seconds since the drive's first odometry sample
+  std::vector<float> view_distance;         ///< N: kFrame: robot's distance from the patch in its view [m]; 0 for kGlobalMap
   std::vector<std::int32_t> sequences;      ///< M × T sample indices
   std::vector<std::string> trajectory_names;
   RiskCalibration calibration;
@@ -128,8 +152,11 @@ class DatasetBuilder {
 
   /// Starts a new drive (its own global map and time base).
   void beginTrajectory(const std::string& name);
-  /// A cloud with the pose of its frame in odom (points in the cloud's own frame).
-  void addCloud(const SemanticCloud& cloud, const Eigen::Isometry3d& odom_from_cloud);
+  /// A cloud with the pose of its frame in odom (points in the cloud's own frame) and its stamp [s],
+  /// on the odometry's clock. kFrame needs the stamp (the robot's pose then, from odometry, is the
+  /// view's frame): @throw std::invalid_argument for a non-finite stamp under kFrame.
+  void addCloud(const SemanticCloud& cloud, const Eigen::Isometry3d& odom_from_cloud,
+                double stamp = std::numeric_limits<double>::quiet_NaN());
   void addOdometry(const OdometrySample& sample);
   void addImu(const ImuSample& sample);
   /// Cuts the drive's samples (patches, velocities, raw IMU windows). Called by beginTrajectory and
@@ -148,6 +175,10 @@ class DatasetBuilder {
     double t_abs;
     int trajectory;
   };
+  struct Frame {  // kFrame: one cloud, its points in odom
+    double t;
+    SemanticCloud points;
+  };
   struct Drive {
     std::vector<ImuSample> imu;
     std::vector<MotionSample> motion;
@@ -160,6 +191,7 @@ class DatasetBuilder {
   GlobalMap map_;
   std::vector<OdometrySample> odom_;
   std::vector<ImuSample> imu_;
+  std::vector<Frame> frames_;
 };
 
 }  // namespace trav_costmap
