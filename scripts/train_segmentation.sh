@@ -7,13 +7,28 @@
 # training/runs/fastscnn{,_phase2}/metrics.{json,md} (copied into weights/MODEL_CARD.md by hand).
 # Split by drive: training seeds 1-4, evaluation seeds 100 and 101 (the project's evaluation seeds,
 # never used for training).
-#   scripts/train_segmentation.sh [--quick] [-- extra train_segmentation.py options]
+#   scripts/train_segmentation.sh [--quick] [--phase3] [-- extra train_segmentation.py options]
 #   --quick: one short drive per split and 30 iterations (a smoke test of the chain, ~2 min)
+#   --phase3: instead of phases 1 and 2, one fine-tuning phase from the shipped weights
+#     (weights/fastscnn.safetensors; with --quick the quick chain's) with class-aware crops
+#     (--rare-crops 0.5: half of the crops centred on a pixel of a class below 1 % of the training
+#     pixels: stone, rock, bush, fallen_trunk, canopy), lr 1e-3 decayed over 40 min; it writes
+#     training/runs/fastscnn_phase3/{fastscnn.safetensors,metrics.*} and leaves weights/ alone (copy
+#     the file there by hand if its metrics beat the model card's). Options after -- override the
+#     phase's (the last occurrence wins), e.g. -- --init other.safetensors --time-budget 60.
+# The default chain does not use --rare-crops: it is the command that made the shipped weights.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 quick=0
-if [[ "${1:-}" == "--quick" ]]; then quick=1; shift; fi
-if [[ "${1:-}" == "--" ]]; then shift; fi
+do_phase3=0
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --quick) quick=1; shift ;;
+    --phase3) do_phase3=1; shift ;;
+    --) shift; break ;;
+    *) break ;;
+  esac
+done
 export PATH=/usr/bin:$PATH
 bin=${TRAV_BUILD_DIR:-$root/build}/bin
 data=$root/data/segmentation
@@ -24,9 +39,15 @@ train_seeds=(1 2 3 4)
 eval_seeds=(100 101)
 phase1=(--iterations 4000 --batch 8 --time-budget 58 --eval-every 200)
 phase2=(--iterations 4000 --batch 8 --lr 1e-3 --time-budget 18)
+phase3=(--iterations 3000 --batch 8 --lr 1e-3 --time-budget 40 --eval-every 200 --rare-crops 0.5)
 if [[ $quick == 1 ]]; then
   duration=3; train_seeds=(1); eval_seeds=(100); phase1=(--iterations 30 --batch 2); phase2=(--iterations 10 --batch 2)
+  phase3=(--iterations 10 --batch 2 --lr 1e-3 --rare-crops 0.5)
   data=$root/data_quick/segmentation; runs=$root/training/runs_quick/fastscnn; weights=$runs/fastscnn.safetensors
+fi
+if [[ $do_phase3 == 1 && ! -f "$weights" ]]; then
+  echo "--phase3 starts from $weights, which does not exist (run the chain without --phase3 first)" >&2
+  exit 1
 fi
 "$root/scripts/build.sh"
 declare -A routes=([forest]="trail loop cross" [hill]="trail climb traverse")
@@ -49,6 +70,12 @@ for scene in forest hill; do
   done
 done
 echo "images: $(ls "$data/train" | grep -c _rgb.png) train, $(ls "$data/eval" | grep -c _rgb.png) eval ($(( $(date +%s) - start )) s)"
+if [[ $do_phase3 == 1 ]]; then
+  /usr/bin/python3 "$root/training/train_segmentation.py" --train "$data/train" --eval "$data/eval" "${phase3[@]}" \
+    --init "$weights" --out-dir "${runs}_phase3" --export "${runs}_phase3/fastscnn.safetensors" "$@"
+  echo "segmentation phase 3: $(( $(date +%s) - start )) s; weights ${runs}_phase3/fastscnn.safetensors, metrics ${runs}_phase3/metrics.md"
+  exit 0
+fi
 mkdir -p "$(dirname "$weights")"
 /usr/bin/python3 "$root/training/train_segmentation.py" --train "$data/train" --eval "$data/eval" "${phase1[@]}" \
   --out-dir "$runs" --export "$runs/phase1.safetensors" "$@"

@@ -8,11 +8,22 @@ Training: random crops (--crop, full-resolution scale, so the network sees objec
 640 x 480 camera shows them) with horizontal flips and photometric augmentation that keeps the
 network from learning the simulator's exact colours (per-channel gain and offset = colour jitter and
 brightness, contrast, saturation, Gaussian blur, Gaussian noise); cross-entropy weighted by
-1/sqrt(class frequency); Adam with a polynomial learning-rate decay. Evaluation: every image of the
+1/sqrt(class frequency); Adam with a polynomial learning-rate decay. Class-aware crops (--rare-crops P,
+default 0 = off): a fraction P of the crops is centred (within +-1/4 of the crop, clamped inside the
+image) on a pixel of a rare class (pixel share below --rare-share), the class drawn uniformly among
+the rare classes of the training set, then the pixel uniformly among that class's pixels (a uniform
+subsample of at most --rare-positions per class is kept). Evaluation: every image of the
 --eval folder at full resolution; per-class IoU, mean IoU over the classes present (with and
 without "unknown", which in these images is the sky) and pixel accuracy, written to
 <out-dir>/metrics.json and as a Markdown table to <out-dir>/metrics.md. Deterministic per seed
 (up to PyTorch's multithreaded reductions).
+
+A fine-tuning phase from exported weights with class-aware crops (see scripts/train_segmentation.sh
+--phase3):
+
+  train_segmentation.py --train data/segmentation/train --eval data/segmentation/eval \
+      --init weights/fastscnn.safetensors --rare-crops 0.5 --lr 1e-3 --iterations 3000 \
+      --out-dir training/runs/fastscnn_phase3 --export training/runs/fastscnn_phase3/fastscnn.safetensors
 """
 from __future__ import annotations
 
@@ -95,14 +106,71 @@ def augment(x: torch.Tensor, g: torch.Generator) -> torch.Tensor:
     return torch.cat(out).clamp_(0.0, 1.0)
 
 
+def rare_classes(freq: np.ndarray, share: float) -> List[int]:
+    """Ids of the classes present in the training set whose pixel share is below `share`."""
+    return [int(c) for c in np.flatnonzero((freq > 0) & (freq < share))]
+
+
+def rare_positions(labels: np.ndarray, classes: List[int], cap: int,
+                   rng: np.random.Generator) -> Dict[int, np.ndarray]:
+    """Per class of `classes`, the flat indices (image * H * W + y * W + x, int64) of a uniform
+    subsample of at most about `cap` of its pixels in `labels` (N x H x W): every pixel is kept with
+    probability min(1, cap / class pixels), one image at a time, so memory stays at the kept indices
+    plus one image. Classes without pixels get an empty array."""
+    n, h, w = labels.shape
+    per_image = np.stack([np.bincount(labels[k].reshape(-1), minlength=len(SEMANTIC_CLASSES)) for k in range(n)])
+    counts = per_image.sum(0)
+    keep = {c: min(1.0, cap / counts[c]) if counts[c] else 0.0 for c in classes}
+    parts: Dict[int, List[np.ndarray]] = {c: [] for c in classes}
+    for k in range(n):
+        flat = labels[k].reshape(-1)
+        for c in classes:
+            if per_image[k, c] == 0:
+                continue
+            idx = np.flatnonzero(flat == c)
+            if keep[c] < 1.0:
+                idx = idx[rng.random(idx.size) < keep[c]]
+            parts[c].append(idx.astype(np.int64) + k * h * w)
+    return {c: np.concatenate(parts[c]) if parts[c] else np.zeros(0, np.int64) for c in classes}
+
+
+def rare_crop_origin(pos: Dict[int, np.ndarray], shape: Tuple[int, int, int], crop: Tuple[int, int],
+                     rng: np.random.Generator) -> Tuple[int, int, int]:
+    """(image, y0, x0) of a crop around a rare pixel: a class drawn uniformly among those of `pos`
+    with pixels, then one of its pixels; the pixel lies within +-1/4 of the crop size of the crop's
+    centre and, after clamping the crop inside the image, always inside the crop."""
+    _, h, w = shape
+    cw, ch = crop
+    classes = [c for c in sorted(pos) if pos[c].size]
+    c = classes[int(rng.integers(len(classes)))]
+    flat = int(pos[c][int(rng.integers(pos[c].size))])
+    k, rem = divmod(flat, h * w)
+    y, x = divmod(rem, w)
+    # Offset of the pixel in the crop: uniform in [size/4, 3 size/4] (the crop's central half).
+    uy = ch // 4 + int(rng.integers(ch - 2 * (ch // 4)))
+    ux = cw // 4 + int(rng.integers(cw - 2 * (cw // 4)))
+    y0 = min(max(y - uy, 0), h - ch)
+    x0 = min(max(x - ux, 0), w - cw)
+    return k, y0, x0
+
+
 def sample_batch(images: np.ndarray, labels: np.ndarray, batch: int, crop: Tuple[int, int],
-                 rng: np.random.Generator) -> Tuple[torch.Tensor, torch.Tensor]:
+                 rng: np.random.Generator, rare: Dict[int, np.ndarray] | None = None,
+                 rare_p: float = 0.0) -> Tuple[torch.Tensor, torch.Tensor]:
+    """`batch` random crops (horizontally flipped with probability 1/2) as N x 3 x H x W floats in
+    [0, 1] and N x H x W class ids. With `rare` (rare_positions()) and rare_p > 0, each crop is
+    centred on a rare pixel with probability rare_p (rare_crop_origin()); with rare_p = 0 the
+    random stream, and so the crops, are those of a run without class-aware crops."""
     n, h, w = labels.shape
     cw, ch = crop
+    use_rare = rare_p > 0 and rare is not None and any(v.size for v in rare.values())
     xs, ys = [], []
     for _ in range(batch):
-        k = int(rng.integers(n))
-        y0, x0 = int(rng.integers(h - ch + 1)), int(rng.integers(w - cw + 1))
+        if use_rare and rng.random() < rare_p:
+            k, y0, x0 = rare_crop_origin(rare, labels.shape, crop, rng)
+        else:
+            k = int(rng.integers(n))
+            y0, x0 = int(rng.integers(h - ch + 1)), int(rng.integers(w - cw + 1))
         im = images[k, y0:y0 + ch, x0:x0 + cw]
         lab = labels[k, y0:y0 + ch, x0:x0 + cw]
         if rng.random() < 0.5:
@@ -173,6 +241,15 @@ def main(argv: List[str] | None = None) -> int:
     p.add_argument("--eval-every", type=int, default=0, help="evaluate on a subset every N iterations (0: end only)")
     p.add_argument("--init", default=None, help="start from these weights (a file written by --export) instead of "
                    "a fresh network: a second training phase")
+    p.add_argument("--rare-crops", type=float, default=0.0,
+                   help="fraction of the crops centred on a pixel of a rare class (0 to 1; default 0: uniform "
+                        "random crops, as the shipped run; 0.5 for a fine-tuning phase on the rare classes)")
+    p.add_argument("--rare-share", type=float, default=0.01,
+                   help="a class is rare when its share of the training pixels is below this (default 0.01: on "
+                        "the simulator's images stone, rock, bush, fallen_trunk and canopy)")
+    p.add_argument("--rare-positions", type=int, default=200000,
+                   help="pixel positions kept per rare class for --rare-crops (a uniform subsample; default 200000, "
+                        "1.6 MB per class)")
     p.add_argument("--out-dir", default="training/runs/fastscnn")
     p.add_argument("--export", default=None, help="write the trained weights here")
     p.add_argument("--dtype", choices=("F32", "F16"), default="F16")
@@ -184,6 +261,10 @@ def main(argv: List[str] | None = None) -> int:
     crop = tuple(int(v) for v in a.crop.lower().split("x"))
     if len(crop) != 2 or min(crop) < 32:
         raise SystemExit("--crop needs WxH, both >= 32")
+    if not 0.0 <= a.rare_crops <= 1.0:
+        raise SystemExit("--rare-crops needs a fraction in [0, 1]")
+    if a.rare_positions < 1:
+        raise SystemExit("--rare-positions needs at least 1")
     out = Path(a.out_dir)
     out.mkdir(parents=True, exist_ok=True)
 
@@ -199,6 +280,16 @@ def main(argv: List[str] | None = None) -> int:
     weight = weight / weight[freq > 0].mean()
     print(f"train: {len(tr_x)} images, eval: {len(ev_x)} images; class frequencies "
           + ", ".join(f"{c.name} {freq[c.id]:.3f}" for c in SEMANTIC_CLASSES), file=sys.stderr)
+    rare: Dict[int, np.ndarray] | None = None
+    rare_ids: List[int] = []
+    if a.rare_crops > 0:
+        rare_ids = rare_classes(freq, a.rare_share)
+        if not rare_ids:
+            raise SystemExit(f"--rare-crops: no class of the training set has a pixel share below --rare-share {a.rare_share}")
+        # Its own generator, so the crops' stream depends on the seed alone, not on the subsample.
+        rare = rare_positions(tr_y, rare_ids, a.rare_positions, np.random.default_rng([a.seed, 1]))
+        print(f"rare-class crops: {a.rare_crops:.2f} of the crops on "
+              + ", ".join(f"{SEMANTIC_CLASSES[c].name} ({rare[c].size} positions)" for c in rare_ids), file=sys.stderr)
 
     if a.init:
         from trav_costmap.fastscnn import load
@@ -225,7 +316,7 @@ def main(argv: List[str] | None = None) -> int:
         for group in opt.param_groups:
             group["lr"] = a.lr * (1.0 - progress(it)) ** 0.9
         model.train()
-        x, y = sample_batch(tr_x, tr_y, a.batch, crop, rng)
+        x, y = sample_batch(tr_x, tr_y, a.batch, crop, rng, rare, a.rare_crops)
         x = augment(x, gen)
         loss = loss_fn(model(x), y)
         opt.zero_grad()
@@ -250,7 +341,9 @@ def main(argv: List[str] | None = None) -> int:
     cm = confusion(model, ev_x, ev_y, classes, "eval")
     m = metrics(cm)
     result = {"train_images": len(tr_x), "eval_images": len(ev_x), "image_size": [int(ev_x.shape[2]), int(ev_x.shape[1])],
-              "iterations": done, "time_budget_min": a.time_budget, "init": a.init, "batch": a.batch, "crop": list(crop), "lr": a.lr, "seed": a.seed,
+              "iterations": done, "time_budget_min": a.time_budget, "init": a.init, "rare_crops": a.rare_crops,
+              "rare_classes": [SEMANTIC_CLASSES[c].name for c in rare_ids], "rare_share": a.rare_share,
+              "batch": a.batch, "crop": list(crop), "lr": a.lr, "seed": a.seed,
               "threads": a.threads, "train_seconds": round(train_s, 1), "total_seconds": round(time.time() - t_start, 1),
               "final_loss": round(float(np.mean(log[-50:])), 4), "dtype": a.dtype, **m,
               "confusion": cm.tolist(), "train_drives": sorted({s.rsplit('_', 1)[0] for s in tr_stems}),
