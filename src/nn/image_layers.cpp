@@ -127,26 +127,137 @@ DepthwiseConv::DepthwiseConv(std::string name, const std::vector<float>& weight,
                 kernel * kernel),
       kernel_(kernel), stride_(stride) {}
 
+namespace {
+
+// The depthwise loops keep the accumulators of one packet of channels in registers over all taps
+// (one store per output instead of one load and store per tap) and, in the image's interior, the
+// packet's 3 x 3 weights too, for groups of four output pixels (four independent FMA chains).
+// Every output channel is still bias + w_0 x_0 + w_1 x_1 + ... in tap order (ky, then kx), taps
+// over the border skipped, with the multiply-add of the former per-pixel Eigen loop (fused where the
+// build has FMA): the same numbers, bit for bit, in native and portable builds. Eigen's packet
+// functions (internal, but stable since 3.3) give the build's SIMD width.
+using Packet = Eigen::internal::packet_traits<float>::type;
+constexpr int kPacket = Eigen::internal::packet_traits<float>::size;
+
+/// One output row of a depthwise convolution.
+struct DepthwiseRow {
+  const float* in;  ///< the input map, c x (in.h * in.w)
+  MapSize in_size;
+  int c, k, s, pad, oy;
+  const float* w;  ///< c x (k * k), column-major: tap t's c weights at w + t * c
+  const float* b;
+  float* out;  ///< the output row, c x out.w
+  bool relu;
+};
+
+/// Channels [c0, c) of output pixels [ox0, ox1) of the row, any odd k: per pixel and packet of
+/// channels, the valid taps' products summed in registers; the last c % kPacket channels scalar.
+void depthwiseAnyTaps(const DepthwiseRow& r, int ox0, int ox1, int c0) {
+  using namespace Eigen::internal;
+  const int c = r.c;
+  for (int ox = ox0; ox < ox1; ++ox) {
+    float* o = r.out + static_cast<Index>(ox) * c;
+    int cb = c0;
+    for (; cb + kPacket <= c; cb += kPacket) {
+      Packet acc = ploadu<Packet>(r.b + cb);
+      for (int ky = 0; ky < r.k; ++ky) {
+        const int iy = r.oy * r.s - r.pad + ky;
+        if (iy < 0 || iy >= r.in_size.h) continue;
+        for (int kx = 0; kx < r.k; ++kx) {
+          const int ix = ox * r.s - r.pad + kx;
+          if (ix < 0 || ix >= r.in_size.w) continue;
+          acc = pmadd(ploadu<Packet>(r.w + static_cast<Index>(ky * r.k + kx) * c + cb),
+                      ploadu<Packet>(r.in + (static_cast<Index>(iy) * r.in_size.w + ix) * c + cb), acc);
+        }
+      }
+      if (r.relu) acc = pmax(acc, pset1<Packet>(0.f));
+      pstoreu(o + cb, acc);
+    }
+    for (; cb < c; ++cb) {
+      float acc = r.b[cb];
+      for (int ky = 0; ky < r.k; ++ky) {
+        const int iy = r.oy * r.s - r.pad + ky;
+        if (iy < 0 || iy >= r.in_size.h) continue;
+        for (int kx = 0; kx < r.k; ++kx) {
+          const int ix = ox * r.s - r.pad + kx;
+          if (ix < 0 || ix >= r.in_size.w) continue;
+          acc += r.w[static_cast<Index>(ky * r.k + kx) * c + cb] * r.in[(static_cast<Index>(iy) * r.in_size.w + ix) * c + cb];
+        }
+      }
+      o[cb] = r.relu ? std::max(acc, 0.f) : acc;
+    }
+  }
+}
+
+/// G neighbouring output pixels of a 3 x 3 row, one packet of channels: `src` is input row 0's
+/// channel cb at the first pixel's first tap (x = ox * s - 1), `step` the floats between the
+/// pixels' first taps; rows ky = 0 / 2 only when Top / Bottom (inside the map).
+template <int G, bool Top, bool Bottom>
+EIGEN_STRONG_INLINE void depthwise3x3Group(const float* const src[3], Index step, Index c, const Packet wv[9],
+                                           const Packet& bias, bool relu, float* o) {
+  using namespace Eigen::internal;
+  Packet acc[G];
+  for (int g = 0; g < G; ++g) acc[g] = bias;
+  for (int ky = Top ? 0 : 1; ky < (Bottom ? 3 : 2); ++ky)
+    for (int g = 0; g < G; ++g)
+      for (int kx = 0; kx < 3; ++kx) acc[g] = pmadd(wv[ky * 3 + kx], ploadu<Packet>(src[ky] + g * step + kx * c), acc[g]);
+  for (int g = 0; g < G; ++g) pstoreu(o + g * c, relu ? pmax(acc[g], pset1<Packet>(0.f)) : acc[g]);
+}
+
+/// Output pixels [ox0, ox1) of a 3 x 3 row whose three column taps are all inside the map.
+template <bool Top, bool Bottom>
+void depthwise3x3Interior(const DepthwiseRow& r, int ox0, int ox1) {
+  using namespace Eigen::internal;
+  const Index c = r.c, step = static_cast<Index>(r.s) * c;
+  const float* rows[3];
+  for (int ky = 0; ky < 3; ++ky) {
+    const int iy = r.oy * r.s - 1 + ky;
+    rows[ky] = iy >= 0 && iy < r.in_size.h ? r.in + static_cast<Index>(iy) * r.in_size.w * c : r.in;
+  }
+  const Index vec_c = c - c % kPacket;
+  for (Index cb = 0; cb < vec_c; cb += kPacket) {
+    Packet wv[9];
+    for (int t = 0; t < 9; ++t) wv[t] = ploadu<Packet>(r.w + t * c + cb);
+    const Packet bias = ploadu<Packet>(r.b + cb);
+    int ox = ox0;
+    const auto at = [&](int x) {
+      const Index off = (static_cast<Index>(x) * r.s - 1) * c + cb;
+      return std::array<const float*, 3>{rows[0] + off, rows[1] + off, rows[2] + off};
+    };
+    for (; ox + 4 <= ox1; ox += 4)
+      depthwise3x3Group<4, Top, Bottom>(at(ox).data(), step, c, wv, bias, r.relu, r.out + ox * c + cb);
+    for (; ox < ox1; ++ox) depthwise3x3Group<1, Top, Bottom>(at(ox).data(), step, c, wv, bias, r.relu, r.out + ox * c + cb);
+  }
+  if (vec_c < c) depthwiseAnyTaps(r, ox0, ox1, static_cast<int>(vec_c));
+}
+
+}  // namespace
+
 void DepthwiseConv::forward(const float* in, MapSize in_size, float* out, bool relu, ThreadPool* pool) const {
   const MapSize os = outSize(in_size);
-  const Index c = w_.rows();
+  const int c = static_cast<int>(w_.rows());
   const int k = kernel_, pad = k / 2, s = stride_;
+  // Columns whose 3 taps are inside the map: ox * s - 1 >= 0 and ox * s + 1 <= in.w - 1.
+  const int x_lo = std::min(1, os.w);
+  const int x_hi = k == 3 && in_size.w >= 2 ? std::clamp((in_size.w - 2) / s + 1, x_lo, os.w) : x_lo;
   parallelRanges(pool, os.h, [&](int y0, int y1, int) {
     for (int oy = y0; oy < y1; ++oy) {
-      for (int ox = 0; ox < os.w; ++ox) {
-        MArr o(out + (static_cast<Index>(oy) * os.w + ox) * c, c);
-        o = b_.array();
-        for (int ky = 0; ky < k; ++ky) {
-          const int iy = oy * s - pad + ky;
-          if (iy < 0 || iy >= in_size.h) continue;
-          for (int kx = 0; kx < k; ++kx) {
-            const int ix = ox * s - pad + kx;
-            if (ix < 0 || ix >= in_size.w) continue;
-            o += w_.col(ky * k + kx).array() * CArr(in + (static_cast<Index>(iy) * in_size.w + ix) * c, c);
-          }
-        }
-        if (relu) o = o.max(0.f);
+      const DepthwiseRow r{in, in_size, c, k, s, pad, oy, w_.data(), b_.data(), out + static_cast<Index>(oy) * os.w * c, relu};
+      if (k != 3 || x_hi == x_lo) {
+        depthwiseAnyTaps(r, 0, os.w, 0);
+        continue;
       }
+      depthwiseAnyTaps(r, 0, x_lo, 0);
+      const bool top = oy * s - 1 >= 0, bottom = oy * s + 1 < in_size.h;
+      if (top && bottom)
+        depthwise3x3Interior<true, true>(r, x_lo, x_hi);
+      else if (top)
+        depthwise3x3Interior<true, false>(r, x_lo, x_hi);
+      else if (bottom)
+        depthwise3x3Interior<false, true>(r, x_lo, x_hi);
+      else
+        depthwise3x3Interior<false, false>(r, x_lo, x_hi);
+      depthwiseAnyTaps(r, x_hi, os.w, 0);
     }
   });
 }

@@ -3,6 +3,7 @@
 // random network on images of several sizes, the labels, threading, and bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -75,6 +76,54 @@ TEST(ImageLayers, DepthwiseConvMatchesPyTorch) {
     EXPECT_LE(maxAbsDiff(toNchw(y, e.c, e.h, e.w), g.floats(p + ".expected"), p), kParityTol) << p;
   }
   EXPECT_GE(cases, 4);
+}
+
+// The PyTorch cases above have at most 16 channels; the engine's depthwise loops block the channels
+// in SIMD packets (16 floats with AVX-512) and the pixels of a row in groups of four, with other
+// paths for border columns, border rows and the channels left over. This runs every combination
+// against a plain double loop: channel counts below, at and between packets, maps of one row or
+// column up to several groups wide, both strides, ReLU, and kernels other than 3 x 3.
+TEST(ImageLayers, DepthwiseConvMatchesAPlainLoopForAnyChannelCountAndMapSize) {
+  std::uint32_t state = 12345;
+  const auto next = [&state] {
+    state = state * 1664525u + 1013904223u;
+    return static_cast<float>(state >> 8) / 8388608.f - 1.f;  // [-1, 1)
+  };
+  int cases = 0;
+  for (int k : {3, 1, 5})
+    for (int c : {1, 7, 16, 17, 40, 64})
+      for (MapSize in : {MapSize{1, 1}, MapSize{1, 6}, MapSize{5, 1}, MapSize{2, 3}, MapSize{7, 9}, MapSize{10, 13}})
+        for (int s : {1, 2}) {
+          std::vector<float> w(static_cast<std::size_t>(c) * k * k), b(static_cast<std::size_t>(c)),
+              x(static_cast<std::size_t>(c) * in.pixels());
+          for (auto* v : {&w, &b, &x})
+            for (float& f : *v) f = next();
+          const DepthwiseConv conv("wide", w, b, c, k, s);  // w: [c, 1, k, k]
+          const MapSize os = conv.outSize(in);
+          for (bool relu : {false, true}) {
+            std::vector<float> y(static_cast<std::size_t>(c) * os.pixels(), std::nanf("")), ref(y.size());
+            conv.forward(x.data(), in, y.data(), relu, nullptr);
+            for (int oy = 0; oy < os.h; ++oy)
+              for (int ox = 0; ox < os.w; ++ox)
+                for (int ch = 0; ch < c; ++ch) {
+                  double acc = b[ch];
+                  for (int ky = 0; ky < k; ++ky)
+                    for (int kx = 0; kx < k; ++kx) {
+                      const int iy = oy * s - k / 2 + ky, ix = ox * s - k / 2 + kx;
+                      if (iy >= 0 && iy < in.h && ix >= 0 && ix < in.w)
+                        acc += static_cast<double>(w[(static_cast<std::size_t>(ch) * k + ky) * k + kx]) *
+                               x[(static_cast<std::size_t>(iy) * in.w + ix) * c + ch];
+                    }
+                  ref[(static_cast<std::size_t>(oy) * os.w + ox) * c + ch] = static_cast<float>(relu ? std::max(acc, 0.0) : acc);
+                }
+            const std::string what = "k " + std::to_string(k) + ", c " + std::to_string(c) + ", " + std::to_string(in.h) +
+                                     " x " + std::to_string(in.w) + ", stride " + std::to_string(s) + (relu ? ", relu" : "");
+            EXPECT_LE(maxAbsDiff(y, ref, what), kParityTol) << what;
+            EXPECT_TRUE(std::all_of(y.begin(), y.end(), [](float v) { return std::isfinite(v); })) << what << ": unwritten outputs";
+            ++cases;
+          }
+        }
+  EXPECT_EQ(cases, 3 * 6 * 6 * 2 * 2);
 }
 
 TEST(ImageLayers, PointwiseConvMatchesPyTorchWithReluAndResidual) {
