@@ -11,7 +11,7 @@
 #   --quick: one short drive per split and 30 iterations (a smoke test of the chain, ~2 min)
 #   --phase3: instead of phases 1 and 2, one fine-tuning phase from the shipped weights
 #     (weights/fastscnn.safetensors; with --quick the quick chain's) with class-aware crops
-#     (--rare-crops 0.5: half of the crops centred on a pixel of a class below 1 % of the training
+#     (--rare-crops 0.5: half of the crops centred on a pixel of a class below 1.5 % of the training
 #     pixels: stone, rock, bush, fallen_trunk, canopy), lr 1e-3 decayed over 40 min; it writes
 #     training/runs/fastscnn_phase3/{fastscnn.safetensors,metrics.*} and leaves weights/ alone (copy
 #     the file there by hand if its metrics beat the model card's). Options after -- override the

@@ -244,9 +244,10 @@ def main(argv: List[str] | None = None) -> int:
     p.add_argument("--rare-crops", type=float, default=0.0,
                    help="fraction of the crops centred on a pixel of a rare class (0 to 1; default 0: uniform "
                         "random crops, as the shipped run; 0.5 for a fine-tuning phase on the rare classes)")
-    p.add_argument("--rare-share", type=float, default=0.01,
-                   help="a class is rare when its share of the training pixels is below this (default 0.01: on "
-                        "the simulator's images stone, rock, bush, fallen_trunk and canopy)")
+    p.add_argument("--rare-share", type=float, default=0.015,
+                   help="a class is rare when its share of the training pixels is below this (default 0.015: on "
+                        "the simulator's images stone, rock, fallen_trunk, canopy (0.1 %% or less) and bush (0.9 %%), "
+                        "not trunk (2.6 %%))")
     p.add_argument("--rare-positions", type=int, default=200000,
                    help="pixel positions kept per rare class for --rare-crops (a uniform subsample; default 200000, "
                         "1.6 MB per class)")
