@@ -18,9 +18,11 @@ duration=40
 # Ten training seeds: the per-scene balance keeps every high-cost sequence and only 2 (hill) or 5
 # (forest) low-cost ones per high-cost one, and high cost is rare on these drives (about 5 %).
 train_seeds=(1 2 3 4 5 6 7 8 9 10)
-val_seeds=(11)
-test_seeds=(12)
-if [[ $quick == 1 ]]; then duration=8; train_seeds=(1); fi
+# Three validation and two test seeds: one seed gave fewer than 300 sequences after balancing, too few
+# to pick the best epoch on (the validation loss jumped by ±0.01 between epochs).
+val_seeds=(11 13 15)
+test_seeds=(12 14)
+if [[ $quick == 1 ]]; then duration=8; train_seeds=(1); val_seeds=(11); test_seeds=(12); fi
 declare -A routes=([forest]="trail loop cross" [hill]="trail climb traverse")
 
 drive() {  # split scene seed route

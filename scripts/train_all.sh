@@ -6,7 +6,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 quick=()
-epochs=(--epochs 20)  # 50 (the paper's) does not fit a shared 2-core machine; best epochs were 17-20
+epochs=(--epochs 50)  # the paper's; about 4 min for ours on a quiet 2-core machine (session 3)
 if [[ "${1:-}" == "--quick" ]]; then quick=(--quick); epochs=(--epochs 2); shift; fi
 if [[ "${1:-}" == "--" ]]; then shift; fi
 data=$root/data

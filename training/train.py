@@ -6,7 +6,8 @@
 
 Variants (the paper's ablations and baseline): ours, no_omega (velocity features of v only),
 no_lstm (the head reads the last step), hdif (HDIF's band-power labels, no LSTM).
-MSE loss, Adam (lr 3e-4, weight decay 1e-7), ExponentialLR 0.99 per epoch; sequences drawn with
+MSE loss, Adam (lr 3e-4, weight decay 1e-7), ExponentialLR 0.99 per epoch; half of the training
+windows mirrored left-right (--mirror); sequences drawn with
 class balance by label bin, in runs of --window consecutive sequences of a drive, which share all
 but one of their patches: the CNN runs once per distinct patch of a batch (about batch/window·(window
 + T − 1) patches instead of batch·T); the model with the lowest validation loss is kept.
@@ -50,11 +51,27 @@ def variant_config(variant: str, overrides: Dict[str, object]) -> CostNetConfig:
     return cfg
 
 
-def batch_forward(model: CostNet, d: dataset.TrajectoryData, seq: torch.Tensor) -> torch.Tensor:
-    """Traversability of each sequence's last sample; the CNN runs once per distinct patch."""
-    unique, inverse = torch.unique(seq, return_inverse=True)
-    feats = model.patch_features(d.patches[unique])
-    return model.sequence_head(feats[inverse], d.velocity[seq[:, -1]])
+def batch_forward(model: CostNet, d: dataset.TrajectoryData, seq: torch.Tensor,
+                  mirror: torch.Tensor | None = None) -> torch.Tensor:
+    """Traversability of each sequence's last sample; the CNN runs once per distinct patch.
+
+    mirror (bool per sequence, optional): that sequence is seen mirrored left-right: every patch
+    flipped across the robot's heading (the patch rows are the robot's y axis) and ω negated. The
+    channels (colour, slope, flatness, height difference, valid) are the same in the mirror world,
+    and so is the ride: the label stays.
+    """
+    if mirror is None:
+        unique, inverse = torch.unique(seq, return_inverse=True)
+        feats = model.patch_features(d.patches[unique])
+        return model.sequence_head(feats[inverse], d.velocity[seq[:, -1]])
+    key = seq * 2 + mirror.long()[:, None]
+    unique, inverse = torch.unique(key, return_inverse=True)
+    patches = d.patches[unique // 2]
+    flip = (unique % 2).bool()
+    patches[flip] = patches[flip].flip(-2)
+    velocity = d.velocity[seq[:, -1]].clone()
+    velocity[mirror, 1] = -velocity[mirror, 1]
+    return model.sequence_head(model.patch_features(patches)[inverse], velocity)
 
 
 def evaluate(model: CostNet, d: dataset.TrajectoryData, variant: str, batch: int) -> float:
@@ -116,11 +133,16 @@ def main() -> int:
     ap.add_argument("--balance-bins", type=int, default=0,
                     help="draw sequences so that each of N label bins is equally likely (0: uniform; the data "
                          "set tool already balances low:high cost per scene)")
+    ap.add_argument("--mirror", type=float, default=0.5,
+                    help="share of the training windows seen mirrored left-right (patches flipped across the "
+                         "heading, omega negated): data augmentation (default 0.5; 0: off)")
     ap.add_argument("--set", nargs="*", default=[], metavar="KEY=JSON", help="config overrides, e.g. trunk_width=32")
     ap.add_argument("--out-dir", type=Path, required=True, help="log.csv, metrics.json, best.pt")
     ap.add_argument("--export", type=Path, help="write the best model as a safetensors weights file")
     ap.add_argument("--dtype", choices=("F32", "F16"), default="F16", help="storage of the exported weights")
     args = ap.parse_args()
+    if not 0.0 <= args.mirror <= 1.0:
+        raise SystemExit(f"train.py: --mirror must be in [0, 1], got {args.mirror}")
 
     torch.manual_seed(args.seed)
     torch.set_num_threads(args.threads)
@@ -151,13 +173,15 @@ def main() -> int:
         model.train()
         anchors = torch.multinomial(weights, max(1, len(train) // window), replacement=True, generator=gen)
         order = torch.clamp(anchors[:, None] + torch.arange(window)[None, :], max=len(train) - 1).reshape(-1)
+        # One mirror decision per window, so its sequences still share their patches.
+        mirrored = (torch.rand(len(anchors), generator=gen) < args.mirror).repeat_interleave(window)
         running = 0.0
         steps = range(0, len(order), args.batch)
         for i in tqdm(steps, desc=f"epoch {epoch + 1}/{args.epochs}", leave=False, file=sys.stderr):
             seq = train.sequences[order[i:i + args.batch]]
             if seq.shape[0] < 2:
                 continue  # batch norm needs more than one sample
-            out = batch_forward(model, train, seq)
+            out = batch_forward(model, train, seq, mirrored[i:i + args.batch] if args.mirror > 0 else None)
             loss = loss_fn(out, target[seq[:, -1]])
             opt.zero_grad()
             loss.backward()
@@ -179,7 +203,7 @@ def main() -> int:
                "test_loss_constant": constant_mse(train, test, args.variant),
                "per_scene": per_scene(model, train, test, args.variant), "train_sequences": len(train),
                "val_sequences": len(val), "test_sequences": len(test), "epochs": args.epochs, "batch": args.batch,
-               "seconds": time.time() - t0, "seed": args.seed, "balance_bins": args.balance_bins, "config": cfg.to_dict()}
+               "seconds": time.time() - t0, "seed": args.seed, "balance_bins": args.balance_bins, "mirror": args.mirror, "config": cfg.to_dict()}
     (args.out_dir / "metrics.json").write_text(json.dumps(metrics, indent=2))
     with open(args.out_dir / "log.csv", "w") as f:
         f.write(",".join(log[0].keys()) + "\n")

@@ -2,6 +2,7 @@
 Skipped as a whole (with the reason) where PyTorch is not importable."""
 from __future__ import annotations
 
+import dataclasses
 import json
 import subprocess
 import sys
@@ -103,3 +104,25 @@ def test_tiny_training_run_learns_and_exports(tmp_path: Path) -> None:
     assert metrics["test_loss"] < metrics["test_loss_constant"]
     assert (out / "w.safetensors").exists()
     assert load(str(out / "w.safetensors")).config.trunk_width == 4
+
+
+def test_mirrored_sequences_are_the_flipped_patches_with_negated_omega(tmp_path: Path) -> None:
+    from train import batch_forward  # noqa: E402
+    fake_dataset(tmp_path / "a.safetensors", n=20, drives=1)
+    d = dataset.load([tmp_path / "a.safetensors"])
+    g = torch.Generator().manual_seed(3)
+    d.patches = torch.rand(d.patches.shape, generator=g)  # asymmetric patches
+    d.velocity[:, 1] = torch.linspace(-0.5, 0.5, d.velocity.shape[0])
+    model = CostNet(CostNetConfig.from_dict({**CostNetConfig().to_dict(), "trunk_width": 4})).eval()
+    seq = d.sequences[:6]
+    mirror = torch.tensor([True, False, True, False, False, True])
+    with torch.no_grad():
+        got = batch_forward(model, d, seq, mirror)
+        plain = batch_forward(model, d, seq)
+        omega_negated = d.velocity.clone()
+        omega_negated[:, 1] *= -1
+        flipped = dataclasses.replace(d, patches=d.patches.flip(-2), velocity=omega_negated)
+        by_hand = batch_forward(model, flipped, seq)
+    assert torch.allclose(got[~mirror], plain[~mirror], atol=1e-6)
+    assert torch.allclose(got[mirror], by_hand[mirror], atol=1e-6)
+    assert not torch.allclose(got[mirror], plain[mirror], atol=1e-4)  # the mirror is really applied
