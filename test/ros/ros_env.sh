@@ -6,6 +6,10 @@
 set -eo pipefail
 devel=$1
 shift
+# `source` hands the script our own arguments when it is given none: keep the command apart, so that
+# setup.bash does not read, say, a final --help as its own option.
+command=("$@")
+set --
 export PATH=/usr/bin:$PATH
 caller_prefix=${CMAKE_PREFIX_PATH:-}
 caller_packages=${ROS_PACKAGE_PATH:-}
@@ -19,4 +23,4 @@ export LD_LIBRARY_PATH=${LD_LIBRARY_PATH:-}${caller_ld:+:$caller_ld}
 export PYTHONPATH=${PYTHONPATH:-}${caller_python:+:$caller_python}
 export ROS_HOME=${ROS_HOME:-$(dirname "$devel")/ros_home}
 export ROS_TEST_RESULTS_DIR=${ROS_TEST_RESULTS_DIR:-$(dirname "$devel")/test_results}
-exec "$@"
+exec "${command[@]}"
