@@ -150,6 +150,21 @@ struct DepthwiseRow {
   bool relu;
 };
 
+/// Calls f(weight offset, input offset) for each tap of output pixel ox of the row that lies inside
+/// the input, in row-major tap order (the order the sums are formed in).
+template <class F>
+EIGEN_STRONG_INLINE void forEachTap(const DepthwiseRow& r, int ox, F&& f) {
+  for (int ky = 0; ky < r.k; ++ky) {
+    const int iy = r.oy * r.s - r.pad + ky;
+    if (iy < 0 || iy >= r.in_size.h) continue;
+    for (int kx = 0; kx < r.k; ++kx) {
+      const int ix = ox * r.s - r.pad + kx;
+      if (ix < 0 || ix >= r.in_size.w) continue;
+      f(static_cast<Index>(ky * r.k + kx) * r.c, (static_cast<Index>(iy) * r.in_size.w + ix) * r.c);
+    }
+  }
+}
+
 /// Channels [c0, c) of output pixels [ox0, ox1) of the row, any odd k: per pixel and packet of
 /// channels, the valid taps' products summed in registers; the last c % kPacket channels scalar.
 void depthwiseAnyTaps(const DepthwiseRow& r, int ox0, int ox1, int c0) {
@@ -160,30 +175,13 @@ void depthwiseAnyTaps(const DepthwiseRow& r, int ox0, int ox1, int c0) {
     int cb = c0;
     for (; cb + kPacket <= c; cb += kPacket) {
       Packet acc = ploadu<Packet>(r.b + cb);
-      for (int ky = 0; ky < r.k; ++ky) {
-        const int iy = r.oy * r.s - r.pad + ky;
-        if (iy < 0 || iy >= r.in_size.h) continue;
-        for (int kx = 0; kx < r.k; ++kx) {
-          const int ix = ox * r.s - r.pad + kx;
-          if (ix < 0 || ix >= r.in_size.w) continue;
-          acc = pmadd(ploadu<Packet>(r.w + static_cast<Index>(ky * r.k + kx) * c + cb),
-                      ploadu<Packet>(r.in + (static_cast<Index>(iy) * r.in_size.w + ix) * c + cb), acc);
-        }
-      }
+      forEachTap(r, ox, [&](Index w, Index in) { acc = pmadd(ploadu<Packet>(r.w + w + cb), ploadu<Packet>(r.in + in + cb), acc); });
       if (r.relu) acc = pmax(acc, pset1<Packet>(0.f));
       pstoreu(o + cb, acc);
     }
     for (; cb < c; ++cb) {
       float acc = r.b[cb];
-      for (int ky = 0; ky < r.k; ++ky) {
-        const int iy = r.oy * r.s - r.pad + ky;
-        if (iy < 0 || iy >= r.in_size.h) continue;
-        for (int kx = 0; kx < r.k; ++kx) {
-          const int ix = ox * r.s - r.pad + kx;
-          if (ix < 0 || ix >= r.in_size.w) continue;
-          acc += r.w[static_cast<Index>(ky * r.k + kx) * c + cb] * r.in[(static_cast<Index>(iy) * r.in_size.w + ix) * c + cb];
-        }
-      }
+      forEachTap(r, ox, [&](Index w, Index in) { acc += r.w[w + cb] * r.in[in + cb]; });
       o[cb] = r.relu ? std::max(acc, 0.f) : acc;
     }
   }
