@@ -11,7 +11,7 @@
 //    distance, sparse and partly occluded. A seeded random choice among the frames in range; the
 //    first whose patch is at least min_patch_valid known wins (up to view_tries), else the sample is
 //    dropped and counted. Needs each cloud's stamp. Keeps the open drive's clouds in memory until
-//    endTrajectory (about 0.7 GB for a 40 s drive of 320 × 240 frames at 10 Hz).
+//    endTrajectory: 400 clouds of about 56,000 points at 32 bytes, 0.7 GB, for one of our 40 s drives.
 //  - kGlobalMap: from the voxel map of every frame of the drive (dense, aligned with the heading at
 //    the sample); what session-1/2 weights were trained on (launch_docs/labels.md says why it changed).
 // The sample carries (v, ω) and both labels:
