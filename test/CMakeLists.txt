@@ -271,6 +271,18 @@ if(TRAV_HAVE_ROS)
   add_test(NAME trav_dataset_faulty_bag
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/ros/test_dataset_bad_bag.py
             $<TARGET_FILE:trav_dataset> ${CMAKE_CURRENT_BINARY_DIR}/dataset_faulty)
+  # The patch-view options are accepted, and a bad one is named.
+  add_test(NAME trav_dataset_map_view COMMAND trav_dataset --patch-view map --view-seed 3
+    --out ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_map.safetensors ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_test.bag)
+  set_tests_properties(trav_dataset_map_view PROPERTIES FIXTURES_REQUIRED dataset_bag
+    PASS_REGULAR_EXPRESSION "trav_dataset: [1-9][0-9]+ samples, [1-9][0-9]+ sequences of 5 from 1 drives")
+  add_test(NAME trav_dataset_view_distance COMMAND trav_dataset --view-distance 0.5,4
+    --out ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_near.safetensors ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_test.bag)
+  set_tests_properties(trav_dataset_view_distance PROPERTIES FIXTURES_REQUIRED dataset_bag
+    PASS_REGULAR_EXPRESSION "patch views: one frame each, from [0-3][.][0-9] / [0-3][.][0-9] / [0-4][.][0-9] m away")
+  add_test(NAME trav_dataset_bad_view COMMAND trav_dataset --patch-view grid ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_test.bag)
+  set_tests_properties(trav_dataset_bad_view PROPERTIES FIXTURES_REQUIRED dataset_bag
+    PASS_REGULAR_EXPRESSION "patch view 'grid' is not one of: frame, map")
   add_test(NAME trav_dataset_help COMMAND trav_dataset --help)
   set_tests_properties(trav_dataset_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: trav_dataset")
 endif()

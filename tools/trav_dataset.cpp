@@ -238,7 +238,7 @@ int main(int argc, char** argv) {
     }
     cli::Options opt(static_cast<int>(args.size()), args.data(), 1, kUsage,
                      {"out", "cloud-topic", "imu-topic", "odom-topic", "odom-frame", "sample-period", "sequence-length",
-                      "high-cost-below", "reference", "balance"});
+                      "high-cost-below", "reference", "balance", "patch-view", "view-distance", "view-seed"});
     if (opt.helpRequested()) return 0;
     if (bags.empty()) throw std::invalid_argument("no bag given (see --help)");
     DatasetConfig config;

@@ -61,9 +61,7 @@ def batch_forward(model: CostNet, d: dataset.TrajectoryData, seq: torch.Tensor,
     and so is the ride: the label stays.
     """
     if mirror is None:
-        unique, inverse = torch.unique(seq, return_inverse=True)
-        feats = model.patch_features(d.patches[unique])
-        return model.sequence_head(feats[inverse], d.velocity[seq[:, -1]])
+        mirror = torch.zeros(seq.shape[0], dtype=torch.bool)
     key = seq * 2 + mirror.long()[:, None]
     unique, inverse = torch.unique(key, return_inverse=True)
     patches = d.patches[unique // 2]

@@ -8,6 +8,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "trav_costmap/core/checks.hpp"
 
@@ -144,10 +145,18 @@ void DatasetBuilder::endTrajectory() {
   const std::size_t plane = static_cast<std::size_t>(layout.patchCells()) * layout.patchCells();
   const double reach = (0.5 * geometry.size_x) * std::sqrt(2.0) + config_.voxel_size;
 
-  // The centre patch of the grid over `local` (points in a frame whose origin is the patch centre);
-  // its known share.
+  // The centre patch of the grid over `points` moved into a frame whose origin is the patch centre
+  // (g_inv, then `shift` without turning; points beyond `reach` skipped); its known share.
   SemanticCloud local;
-  auto cut = [&]() -> double {
+  auto cut = [&](const SemanticCloud& points, const Eigen::Isometry3f& g_inv, const Eigen::Vector3f& shift) -> double {
+    const float r = static_cast<float>(reach);
+    local.clear();
+    for (auto p : points) {
+      const Eigen::Vector3f v = g_inv * p.getVector3fMap() - shift;
+      if (std::abs(v.x()) > r || std::abs(v.y()) > r) continue;
+      p.getVector3fMap() = v;
+      local.push_back(p);
+    }
     extractor.compute(local, grid);
     extractPatches(grid, layout, patches);
     const float* patch = patches.data() + centre * floats;
@@ -171,29 +180,22 @@ void DatasetBuilder::endTrajectory() {
 
   const double t0 = odom_.front().t;
   std::size_t j = 0;
-  std::vector<std::size_t> candidates;
+  std::vector<std::pair<std::size_t, double>> candidates;  // frame, its distance
   for (double t = t0; t <= odom_.back().t + 1e-9; t += config_.sample_period) {
     const OdometrySample& o = nearestOdom(t, j);
     const Eigen::Vector3d c = o.pose.translation();
     double view_distance = 0.0;
     bool found = false;
     if (config_.patch_view == PatchView::kGlobalMap) {
-      const Eigen::Isometry3d g = levelledPose(o.pose);
       const SemanticCloud box = map_.queryBox(c - Eigen::Vector3d(reach, reach, 20.0), c + Eigen::Vector3d(reach, reach, 20.0));
-      local.clear();
-      const Eigen::Isometry3f g_inv = g.inverse().cast<float>();
-      for (auto p : box) {
-        p.getVector3fMap() = g_inv * p.getVector3fMap();
-        local.push_back(p);
-      }
-      found = cut() >= config_.min_patch_valid;
+      found = cut(box, levelledPose(o.pose).inverse().cast<float>(), Eigen::Vector3f::Zero()) >= config_.min_patch_valid;
       if (!found) data_.counts.dropped_sparse_patch++;
     } else {
       // Frames taken before the robot got here, from within the distance range.
       candidates.clear();
       for (std::size_t k = 0; k < frames_.size() && frames_[k].t <= t + 1e-9; ++k) {
         const double d = (frame_pose[k].translation() - c).head<2>().norm();
-        if (d >= config_.view_min_distance && d <= config_.view_max_distance) candidates.push_back(k);
+        if (d >= config_.view_min_distance && d <= config_.view_max_distance) candidates.push_back({k, d});
       }
       if (candidates.empty()) {
         data_.counts.dropped_no_view++;
@@ -202,22 +204,13 @@ void DatasetBuilder::endTrajectory() {
       std::shuffle(candidates.begin(), candidates.end(), rng);
       const std::size_t tries = std::min<std::size_t>(candidates.size(), static_cast<std::size_t>(config_.view_tries));
       for (std::size_t n = 0; n < tries && !found; ++n) {
-        const std::size_t k = candidates[n];
+        const auto [k, d] = candidates[n];
         // Into the frame's levelled robot frame, then shifted (not turned) so the patch centre is the origin.
         const Eigen::Isometry3f g_inv = frame_pose[k].inverse().cast<float>();
         const Eigen::Vector3f q = g_inv * c.cast<float>();
-        const Eigen::Vector3f shift(q.x(), q.y(), 0.0f);
-        const float r = static_cast<float>(reach);
-        local.clear();
-        for (auto p : frames_[k].points) {
-          const Eigen::Vector3f v = g_inv * p.getVector3fMap() - shift;
-          if (std::abs(v.x()) > r || std::abs(v.y()) > r) continue;
-          p.getVector3fMap() = v;
-          local.push_back(p);
-        }
-        if (cut() >= config_.min_patch_valid) {
+        if (cut(frames_[k].points, g_inv, Eigen::Vector3f(q.x(), q.y(), 0.0f)) >= config_.min_patch_valid) {
           found = true;
-          view_distance = (frame_pose[k].translation() - c).head<2>().norm();
+          view_distance = d;
         }
       }
       if (!found) data_.counts.dropped_sparse_patch++;
@@ -375,7 +368,8 @@ std::vector<BalanceReport> balanceDataset(Dataset& data, const std::vector<Balan
   for (std::size_t m = 0; m < M; ++m) {  // T consecutive samples of one drive each
     for (std::size_t t = 1; t < T; ++t) {
       const std::int32_t a = data.sequences[m * T + t - 1], b = data.sequences[m * T + t];
-      if (b != a + 1 || b < 0 || std::size_t(b) >= data.size() || data.trajectory[std::size_t(a)] != data.trajectory[std::size_t(b)]) {
+      if (a < 0 || b != a + 1 || std::size_t(b) >= data.size() ||
+          data.trajectory[std::size_t(a)] != data.trajectory[std::size_t(b)]) {
         throw std::invalid_argument("balanceDataset: sequence length " + std::to_string(sequence_length) +
                                     " does not match the data set's sequences (sequence " + std::to_string(m) +
                                     " is not consecutive samples of one drive)");
