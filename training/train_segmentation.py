@@ -8,7 +8,7 @@ Training: random crops (--crop, full-resolution scale, so the network sees objec
 640 x 480 camera shows them) with horizontal flips and photometric augmentation that keeps the
 network from learning the simulator's exact colours (per-channel gain and offset = colour jitter and
 brightness, contrast, saturation, Gaussian blur, Gaussian noise); cross-entropy weighted by
-1/sqrt(class frequency); Adam with a polynomial learning-rate decay. Class-aware crops (--rare-crops P,
+1/(class frequency)^P (--class-weight-power P, default 0.5: 1/sqrt; 0: unweighted); Adam with a polynomial learning-rate decay. Class-aware crops (--rare-crops P,
 default 0 = off): a fraction P of the crops is centred (within +-1/4 of the crop, clamped inside the
 image) on a pixel of a rare class (pixel share below --rare-share), the class drawn uniformly among
 the rare classes of the training set, then the pixel uniformly among that class's pixels (a uniform
@@ -104,6 +104,14 @@ def augment(x: torch.Tensor, g: torch.Generator) -> torch.Tensor:
         im = im + (0.04 * float(u[5])) * torch.randn(im.shape, generator=g)
         out.append(im)
     return torch.cat(out).clamp_(0.0, 1.0)
+
+
+def class_weights(freq: np.ndarray, power: float) -> np.ndarray:
+    """Cross-entropy weight per class: 1/freq^power for the classes present (normalised to mean 1
+    over them), 0 for the absent ones. power 0 gives 1 for every class present."""
+    present = freq > 0
+    weight = np.where(present, np.power(np.maximum(freq, 1e-12), -power), 0.0)
+    return weight / weight[present].mean()
 
 
 def rare_classes(freq: np.ndarray, share: float) -> List[int]:
@@ -251,6 +259,9 @@ def main(argv: List[str] | None = None) -> int:
     p.add_argument("--rare-positions", type=int, default=200000,
                    help="pixel positions kept per rare class for --rare-crops (a uniform subsample; default 200000, "
                         "1.6 MB per class)")
+    p.add_argument("--class-weight-power", type=float, default=0.5,
+                   help="cross-entropy class weights 1/frequency^P, normalised to mean 1 over the classes present "
+                        "(default 0.5: 1/sqrt(frequency); 0: unweighted, every pixel counts the same)")
     p.add_argument("--out-dir", default="training/runs/fastscnn")
     p.add_argument("--export", default=None, help="write the trained weights here")
     p.add_argument("--dtype", choices=("F32", "F16"), default="F16")
@@ -264,6 +275,8 @@ def main(argv: List[str] | None = None) -> int:
         raise SystemExit("--crop needs WxH, both >= 32")
     if not 0.0 <= a.rare_crops <= 1.0:
         raise SystemExit("--rare-crops needs a fraction in [0, 1]")
+    if not 0.0 <= a.class_weight_power <= 1.0:
+        raise SystemExit("--class-weight-power needs a power in [0, 1]")
     if a.rare_positions < 1:
         raise SystemExit("--rare-positions needs at least 1")
     out = Path(a.out_dir)
@@ -277,8 +290,7 @@ def main(argv: List[str] | None = None) -> int:
     classes = len(SEMANTIC_CLASSES)
     freq = np.bincount(tr_y.reshape(-1), minlength=classes).astype(np.float64)
     freq /= freq.sum()
-    weight = np.where(freq > 0, 1.0 / np.sqrt(np.maximum(freq, 1e-12)), 0.0)
-    weight = weight / weight[freq > 0].mean()
+    weight = class_weights(freq, a.class_weight_power)
     print(f"train: {len(tr_x)} images, eval: {len(ev_x)} images; class frequencies "
           + ", ".join(f"{c.name} {freq[c.id]:.3f}" for c in SEMANTIC_CLASSES), file=sys.stderr)
     rare: Dict[int, np.ndarray] | None = None
@@ -344,6 +356,7 @@ def main(argv: List[str] | None = None) -> int:
     result = {"train_images": len(tr_x), "eval_images": len(ev_x), "image_size": [int(ev_x.shape[2]), int(ev_x.shape[1])],
               "iterations": done, "time_budget_min": a.time_budget, "init": a.init, "rare_crops": a.rare_crops,
               "rare_classes": [SEMANTIC_CLASSES[c].name for c in rare_ids], "rare_share": a.rare_share,
+              "class_weight_power": a.class_weight_power, "class_weights": [round(float(v), 4) for v in weight],
               "batch": a.batch, "crop": list(crop), "lr": a.lr, "seed": a.seed,
               "threads": a.threads, "train_seconds": round(train_s, 1), "total_seconds": round(time.time() - t_start, 1),
               "final_loss": round(float(np.mean(log[-50:])), 4), "dtype": a.dtype, **m,

@@ -67,6 +67,148 @@ void ImageConv::foldBatchNorm(const std::vector<float>& gamma, const std::vector
   nn::foldBatchNorm(name_, weight, bias, out, gamma, beta, mean, var, eps);
   w_ = Eigen::Map<const RowMajor>(weight.data(), out, w_.cols());
   b_ = Eigen::Map<const Eigen::VectorXf>(bias.data(), out);
+  if (!panel_.empty()) packPanels();
+}
+
+// ---- the register-blocked product of the 1x1 and im2col convolutions ------------------------------
+//
+// out[p] = W x[p] + b for a few pixels p at a time: the accumulators of kTileRows pixels times one
+// tile of output channels (kTilePackets SIMD packets) stay in registers over all input channels k;
+// per k the tile's weights are kTilePackets contiguous loads from the panel and each pixel's x[p][k]
+// one broadcast. The inputs are read where they lie (no packing per call), and the bias (the
+// accumulators' start), residual and ReLU are applied before the single store of each output. The
+// sums run over k in order, so every output is the same for any pixel split (any thread count).
+
+namespace {
+
+using GemmPacket = Eigen::internal::packet_traits<float>::type;
+constexpr int kGemmPacket = Eigen::internal::packet_traits<float>::size;
+constexpr int kTilePackets = 2;
+constexpr int kTileWidth = kTilePackets * kGemmPacket;
+/// Pixels per register block: 2 x 8 accumulators of the 32 AVX-512 registers, 2 x 6 of the 16 of
+/// AVX/SSE, leaving registers for the weights and the broadcast.
+constexpr int kTileRows = kGemmPacket >= 16 ? 8 : 6;
+
+Index paddedChannels(Index co) { return (co + kGemmPacket - 1) / kGemmPacket * kGemmPacket; }
+
+/// Where a register block reads its inputs: pixel r's inputs start at x + r * stride and come in
+/// runs of `run` contiguous floats, run j at offset j * run_stride. One run: a 1x1 convolution or
+/// an im2col matrix; k runs of k * C_in floats, one input row apart: a k x k convolution's window
+/// read where it lies.
+struct GemmInput {
+  const float* x;
+  Index stride, run, run_stride;
+};
+
+/// One register block: `R` pixels times `NP` packets of output channels starting at c0 (`valid`
+/// of them real, the rest padding), over `ci` inputs, written to y (stride co).
+template <int NP, int R>
+EIGEN_STRONG_INLINE void gemmBlock(const GemmInput& in, Index ci, const float* panel, const float* bias, const float* res,
+                                   float* y, Index co, int valid, bool relu) {
+  using namespace Eigen::internal;
+  GemmPacket acc[R][NP];
+  for (int j = 0; j < NP; ++j) {
+    const GemmPacket b = ploadu<GemmPacket>(bias + j * kGemmPacket);
+    for (int r = 0; r < R; ++r) acc[r][j] = b;
+  }
+  const float* wk = panel;
+  for (const float* run = in.x; wk < panel + ci * (NP * kGemmPacket); run += in.run_stride) {
+    for (Index k = 0; k < in.run; ++k, wk += NP * kGemmPacket) {
+      GemmPacket w[NP];
+      for (int j = 0; j < NP; ++j) w[j] = ploadu<GemmPacket>(wk + j * kGemmPacket);
+      for (int r = 0; r < R; ++r) {
+        const GemmPacket xv = pset1<GemmPacket>(run[r * in.stride + k]);
+        for (int j = 0; j < NP; ++j) acc[r][j] = pmadd(w[j], xv, acc[r][j]);
+      }
+    }
+  }
+  const GemmPacket zero = pset1<GemmPacket>(0.f);
+  for (int r = 0; r < R; ++r) {
+    float* yr = y + r * co;
+    const float* rr = res ? res + r * co : nullptr;
+    for (int j = 0; j < NP; ++j) {
+      const int n = std::min(kGemmPacket, valid - j * kGemmPacket);
+      if (n <= 0) break;
+      GemmPacket v = acc[r][j];
+      if (n == kGemmPacket) {
+        if (rr) v = padd(v, ploadu<GemmPacket>(rr + j * kGemmPacket));
+        if (relu) v = pmax(v, zero);
+        pstoreu(yr + j * kGemmPacket, v);
+      } else {  // the last, partial packet of output channels
+        alignas(64) float tmp[kGemmPacket] = {};
+        if (rr) {
+          std::memcpy(tmp, rr + j * kGemmPacket, sizeof(float) * static_cast<std::size_t>(n));
+          v = padd(v, ploadu<GemmPacket>(tmp));
+        }
+        if (relu) v = pmax(v, zero);
+        pstoreu(tmp, v);
+        std::memcpy(yr + j * kGemmPacket, tmp, sizeof(float) * static_cast<std::size_t>(n));
+      }
+    }
+  }
+}
+
+/// Pixels [0, n) against one tile: whole blocks of kTileRows, then one block of the remainder.
+template <int NP>
+void gemmTile(GemmInput in, Index ci, Index n, const float* panel, const float* bias, const float* res, float* y,
+              Index co, int valid, bool relu) {
+  Index p = 0;
+  for (; p + kTileRows <= n; p += kTileRows, in.x += kTileRows * in.stride)
+    gemmBlock<NP, kTileRows>(in, ci, panel, bias, res ? res + p * co : nullptr, y + p * co, co, valid, relu);
+  const float* rr = res ? res + p * co : nullptr;
+  float* yr = y + p * co;
+  switch (n - p) {
+    case 7: gemmBlock<NP, 7>(in, ci, panel, bias, rr, yr, co, valid, relu); break;
+    case 6: gemmBlock<NP, 6>(in, ci, panel, bias, rr, yr, co, valid, relu); break;
+    case 5: gemmBlock<NP, 5>(in, ci, panel, bias, rr, yr, co, valid, relu); break;
+    case 4: gemmBlock<NP, 4>(in, ci, panel, bias, rr, yr, co, valid, relu); break;
+    case 3: gemmBlock<NP, 3>(in, ci, panel, bias, rr, yr, co, valid, relu); break;
+    case 2: gemmBlock<NP, 2>(in, ci, panel, bias, rr, yr, co, valid, relu); break;
+    case 1: gemmBlock<NP, 1>(in, ci, panel, bias, rr, yr, co, valid, relu); break;
+    default: break;
+  }
+}
+
+void gemmTiles(const GemmInput& in, Index ci, Index co, Index pixels, const std::vector<float>& panels,
+               const std::vector<float>& bias_pad, float* out, const float* residual, bool relu) {
+  const Index co_pad = paddedChannels(co);
+  for (Index c0 = 0; c0 < co_pad; c0 += kTileWidth) {
+    const float* panel = panels.data() + c0 * ci;
+    const float* bias = bias_pad.data() + c0;
+    const float* res = residual ? residual + c0 : nullptr;
+    const int valid = static_cast<int>(std::min<Index>(kTileWidth, co - c0));
+    if (co_pad - c0 >= kTileWidth)
+      gemmTile<kTilePackets>(in, ci, pixels, panel, bias, res, out + c0, co, valid, relu);
+    else
+      gemmTile<1>(in, ci, pixels, panel, bias, res, out + c0, co, valid, relu);
+  }
+}
+
+}  // namespace
+
+void ImageConv::packPanels() {
+  // Tile t covers output channels [t * kTileWidth, ...): kTilePackets packets, the last tile one
+  // packet when the padded width leaves only one. Its block is cols x width, row-major, at
+  // offset first_channel * cols.
+  const Index co = w_.rows(), ci = w_.cols(), co_pad = paddedChannels(co);
+  panel_.assign(static_cast<std::size_t>(co_pad * ci), 0.f);
+  bias_pad_.assign(static_cast<std::size_t>(co_pad), 0.f);
+  for (Index c0 = 0; c0 < co_pad; c0 += kTileWidth) {
+    const Index width = std::min<Index>(kTileWidth, co_pad - c0);
+    float* block = panel_.data() + c0 * ci;
+    for (Index k = 0; k < ci; ++k)
+      for (Index j = 0; j < width && c0 + j < co; ++j) block[k * width + j] = w_(c0 + j, k);
+  }
+  for (Index c = 0; c < co; ++c) bias_pad_[static_cast<std::size_t>(c)] = b_(c);
+}
+
+void ImageConv::gemm(const float* x, Index pixels, float* out, const float* residual, bool relu) const {
+  gemmTiles({x, w_.cols(), w_.cols(), 0}, w_.cols(), w_.rows(), pixels, panel_, bias_pad_, out, residual, relu);
+}
+
+void ImageConv::gemmWindows(const float* x, Index stride, Index run, Index run_stride, Index pixels, float* out,
+                            bool relu) const {
+  gemmTiles({x, stride, run, run_stride}, w_.cols(), w_.rows(), pixels, panel_, bias_pad_, out, nullptr, relu);
 }
 
 // ---- PointwiseConv --------------------------------------------------------------------------------
@@ -81,31 +223,19 @@ int positive(int v, const char* what, const std::string& name) {
 PointwiseConv::PointwiseConv(std::string name, const std::vector<float>& weight, const std::vector<float>& bias,
                              int in_ch, int out_ch)
     : ImageConv("PointwiseConv", name, weight, bias, positive(out_ch, "PointwiseConv", name),
-                positive(in_ch, "PointwiseConv", name)) {}
+                positive(in_ch, "PointwiseConv", name)) {
+  packPanels();
+}
 
 void PointwiseConv::forward(const float* in, int pixels, float* out, const float* residual, bool relu,
                             ThreadPool* pool) const {
   const Index ci = w_.cols(), co = w_.rows();
-  // Blocks of 64 pixels: wide enough for the GEMM's packing to pay off, small enough to balance.
+  // Blocks of 64 pixels for the thread split: enough to amortise a task, small enough to balance.
   constexpr int kBlock = 64;
   const int blocks = (pixels + kBlock - 1) / kBlock;
   parallelRanges(pool, blocks, [&](int b0, int b1, int) {
     const Index p0 = static_cast<Index>(b0) * kBlock, p1 = std::min<Index>(static_cast<Index>(b1) * kBlock, pixels);
-    const Index n = p1 - p0;
-    MMap y(out + p0 * co, co, n);
-    if (residual) {
-      const CMap r(residual + p0 * co, co, n);
-      if (residual == out) {
-        y.noalias() += w_ * CMap(in + p0 * ci, ci, n);
-      } else {
-        y.noalias() = w_ * CMap(in + p0 * ci, ci, n);
-        y += r;
-      }
-    } else {
-      y.noalias() = w_ * CMap(in + p0 * ci, ci, n);
-    }
-    y.colwise() += b_;
-    if (relu) y = y.cwiseMax(0.f);
+    gemm(in + p0 * ci, p1 - p0, out + p0 * co, residual ? residual + p0 * co : nullptr, relu);
   });
 }
 
@@ -273,6 +403,7 @@ DenseConv::DenseConv(std::string name, const std::vector<float>& weight, const s
   const Eigen::MatrixXf oihw = w_;
   for (int c = 0; c < in_ch; ++c)
     for (int t = 0; t < kk; ++t) w_.col(static_cast<Index>(t) * in_ch + c) = oihw.col(static_cast<Index>(c) * kk + t);
+  packPanels();
 }
 
 std::size_t DenseConv::colFloats(MapSize in) const {
@@ -284,29 +415,49 @@ void DenseConv::forward(const float* in, MapSize in_size, float* out, bool relu,
   const Index K = w_.cols(), co = w_.rows();
   const int k = kernel_, pad = k / 2, s = stride_, ci = in_ch_;
   const std::size_t col_floats = colFloats(in_size);
+  // Pixels whose k x k window lies inside the input read it in place: the window's row ky is
+  // k * ci contiguous floats, columns [ky * k * ci, (ky + 1) * k * ci) of the product, one input row
+  // after row ky - 1. The others (a border of pad pixels) go through an im2col matrix with zeros
+  // over the border.
+  auto inside = [&](int o, int n) { return o * s - pad >= 0 && o * s - pad + k <= n; };
+  int x_lo = 0, x_hi = os.w;
+  while (x_lo < os.w && !inside(x_lo, in_size.w)) ++x_lo;
+  while (x_hi > x_lo && !inside(x_hi - 1, in_size.w)) --x_hi;
   parallelRanges(pool, os.h, [&](int y0, int y1, int worker) {
     float* cb = col + static_cast<std::size_t>(worker) * col_floats;
     for (int oy = y0; oy < y1; ++oy) {
-      // Column ox of the row's im2col matrix: the k x k x C_in taps of output pixel (ox, oy), zero
-      // where the kernel reaches over the border.
-      for (int ox = 0; ox < os.w; ++ox) {
-        float* dst = cb + static_cast<std::size_t>(ox) * K;
-        for (int ky = 0; ky < k; ++ky) {
-          const int iy = oy * s - pad + ky;
-          for (int kx = 0; kx < k; ++kx, dst += ci) {
-            const int ix = ox * s - pad + kx;
-            if (iy < 0 || iy >= in_size.h || ix < 0 || ix >= in_size.w) {
-              std::fill(dst, dst + ci, 0.f);
-            } else {
-              std::memcpy(dst, in + (static_cast<Index>(iy) * in_size.w + ix) * ci, sizeof(float) * ci);
+      float* row_out = out + static_cast<Index>(oy) * os.w * co;
+      const bool row_inside = inside(oy, in_size.h) && x_lo < x_hi;
+      // im2col columns of output pixels [a, b) of the row: the k x k x C_in taps, zero where the
+      // kernel reaches over the border; then their product.
+      auto viaColumns = [&](int a, int b) {
+        if (a >= b) return;
+        for (int ox = a; ox < b; ++ox) {
+          float* dst = cb + static_cast<std::size_t>(ox - a) * K;
+          for (int ky = 0; ky < k; ++ky) {
+            const int iy = oy * s - pad + ky;
+            for (int kx = 0; kx < k; ++kx, dst += ci) {
+              const int ix = ox * s - pad + kx;
+              if (iy < 0 || iy >= in_size.h || ix < 0 || ix >= in_size.w) {
+                std::fill(dst, dst + ci, 0.f);
+              } else {
+                std::memcpy(dst, in + (static_cast<Index>(iy) * in_size.w + ix) * ci, sizeof(float) * ci);
+              }
             }
           }
         }
+        gemm(cb, b - a, row_out + static_cast<Index>(a) * co, nullptr, relu);
+      };
+      if (!row_inside) {
+        viaColumns(0, os.w);
+        continue;
       }
-      MMap y(out + static_cast<Index>(oy) * os.w * co, co, os.w);
-      y.noalias() = w_ * CMap(cb, K, os.w);
-      y.colwise() += b_;
-      if (relu) y = y.cwiseMax(0.f);
+      viaColumns(0, x_lo);
+      const float* first = in + (static_cast<Index>(oy * s - pad) * in_size.w + (x_lo * s - pad)) * ci;
+      gemmWindows(first, static_cast<Index>(s) * ci, static_cast<Index>(k) * ci, static_cast<Index>(in_size.w) * ci,
+                  x_hi - x_lo, row_out + static_cast<Index>(x_lo) * co,
+                  relu);
+      viaColumns(x_hi, os.w);
     }
   });
 }
@@ -345,45 +496,56 @@ void upsampleBilinear(const float* in, int c, MapSize is, float* out, MapSize os
 void upsampleBilinearArgmax(const float* in, int c, MapSize is, std::uint8_t* labels, MapSize os, ThreadPool* pool) {
   if (c < 1 || c > 256) throw std::invalid_argument("upsampleBilinearArgmax: needs 1 to 256 channels");
   // Separable: per output row the two source rows are blended once (one vectorised pass over
-  // in.w * c floats), then each output pixel blends two channel vectors of that row and takes the
-  // argmax. Equal to the 2-D formula up to float rounding (~1e-7), which only matters at ties.
+  // in.w * c floats); then the output pixels between two source columns (a run: the same pair of
+  // channel vectors a, b, ~8 pixels for the network's x8) are done kLanes at a time, each lane its
+  // own weights, the channels in order with a running maximum (vectorised over the lanes). Equal to
+  // the 2-D formula up to float rounding (~1e-7), which only matters at ties.
+  constexpr int kLanes = 16;
   const float sx = os.w > 1 ? static_cast<float>(is.w - 1) / static_cast<float>(os.w - 1) : 0.f;
+  auto column0 = [&](int ox) { return std::min(static_cast<int>(sx * static_cast<float>(ox)), is.w - 1); };
   const Index row_floats = static_cast<Index>(is.w) * c;
   parallelRanges(pool, os.h, [&](int y0, int y1, int) {
     // The blended row lives on this thread's stack (64 KB: source rows up to 16,384 floats, e.g.
-    // 1,489 px of 11 classes at 1/8 of the input width), so no call allocates whichever worker runs
-    // it; a thread_local buffer allocated lazily in whichever worker first got a range. Wider rows
-    // take a heap buffer per range.
+    // 1,489 px of 11 classes at 1/8 of the input width), so no call allocates; wider rows take a
+    // heap buffer per range.
     constexpr Index kStackFloats = 16384;
     std::array<float, kStackFloats> stack_row;
     std::vector<float> heap_row;
     if (row_floats > kStackFloats) heap_row.resize(static_cast<std::size_t>(row_floats));
-    float* const row_data = row_floats > kStackFloats ? heap_row.data() : stack_row.data();
-    struct {
-      float* p;
-      float* data() const { return p; }
-    } row{row_data};
+    float* const row = row_floats > kStackFloats ? heap_row.data() : stack_row.data();
     for (int oy = y0; oy < y1; ++oy) {
       const Lerp ly = lerpAt(oy, is.h, os.h);
-      MArr(row.data(), row_floats) = (1.f - ly.l1) * CArr(in + static_cast<Index>(ly.i0) * row_floats, row_floats) +
-                                     ly.l1 * CArr(in + static_cast<Index>(ly.i1) * row_floats, row_floats);
+      MArr(row, row_floats) = (1.f - ly.l1) * CArr(in + static_cast<Index>(ly.i0) * row_floats, row_floats) +
+                              ly.l1 * CArr(in + static_cast<Index>(ly.i1) * row_floats, row_floats);
       std::uint8_t* out = labels + static_cast<std::size_t>(oy) * os.w;
-      for (int ox = 0; ox < os.w; ++ox) {
-        const float src = sx * static_cast<float>(ox);
-        const int x0 = std::min(static_cast<int>(src), is.w - 1), x1 = x0 < is.w - 1 ? x0 + 1 : x0;
-        const float wx1 = src - static_cast<float>(x0), wx0 = 1.f - wx1;
-        const float* a = row.data() + static_cast<Index>(x0) * c;
-        const float* b = row.data() + static_cast<Index>(x1) * c;
-        int best = 0;
-        float best_v = wx0 * a[0] + wx1 * b[0];
-        for (int ch = 1; ch < c; ++ch) {
-          const float v = wx0 * a[ch] + wx1 * b[ch];
-          if (v > best_v) {  // strict: the first maximum wins, as torch.argmax
-            best_v = v;
-            best = ch;
+      for (int s = 0; s < os.w;) {
+        const int x0 = column0(s);
+        int e = s + 1;
+        while (e < os.w && column0(e) == x0) ++e;
+        const float* a = row + static_cast<Index>(x0) * c;
+        const float* b = row + static_cast<Index>(x0 < is.w - 1 ? x0 + 1 : x0) * c;
+        for (int t0 = s; t0 < e; t0 += kLanes) {
+          float w0[kLanes], w1[kLanes], best[kLanes];
+          std::int32_t arg[kLanes];
+          for (int t = 0; t < kLanes; ++t) {
+            w1[t] = sx * static_cast<float>(t0 + t) - static_cast<float>(x0);
+            w0[t] = 1.f - w1[t];
+            best[t] = w0[t] * a[0] + w1[t] * b[0];
+            arg[t] = 0;
           }
+          for (int ch = 1; ch < c; ++ch) {
+            const float ac = a[ch], bc = b[ch];
+            for (int t = 0; t < kLanes; ++t) {
+              const float v = w0[t] * ac + w1[t] * bc;
+              const bool greater = v > best[t];  // strict: the first maximum wins, as torch.argmax
+              best[t] = greater ? v : best[t];
+              arg[t] = greater ? ch : arg[t];
+            }
+          }
+          const int n = std::min(kLanes, e - t0);
+          for (int t = 0; t < n; ++t) out[t0 + t] = static_cast<std::uint8_t>(arg[t]);
         }
-        out[ox] = static_cast<std::uint8_t>(best);
+        s = e;
       }
     }
   });

@@ -126,6 +126,105 @@ TEST(ImageLayers, DepthwiseConvMatchesAPlainLoopForAnyChannelCountAndMapSize) {
   EXPECT_EQ(cases, 3 * 6 * 6 * 2 * 2);
 }
 
+namespace {
+/// Uniform values in [-1, 1) from a fixed linear congruential stream.
+struct Lcg {
+  std::uint32_t state;
+  float operator()() {
+    state = state * 1664525u + 1013904223u;
+    return static_cast<float>(state >> 8) / 8388608.f - 1.f;
+  }
+  std::vector<float> values(std::size_t n) {
+    std::vector<float> v(n);
+    for (float& f : v) f = (*this)();
+    return v;
+  }
+};
+}  // namespace
+
+// The 1x1 convolution's product works on tiles of two SIMD packets of output channels (the last
+// tile one packet, its last packet partly padding) times blocks of 8 (AVX-512) or 6 pixels, with
+// every smaller block for the pixels left over, and the bias, residual (separate or the output
+// itself) and ReLU applied in registers. Every combination against a plain double loop.
+TEST(ImageLayers, PointwiseConvMatchesAPlainLoopForAnyChannelAndPixelCount) {
+  Lcg next{777};
+  int cases = 0;
+  for (int ci : {1, 3, 16, 37})
+    for (int co : {1, 5, 16, 17, 32, 33, 48, 70})
+      for (int pixels : {1, 5, 7, 8, 9, 15, 64, 131}) {
+        const auto w = next.values(static_cast<std::size_t>(co) * ci), b = next.values(static_cast<std::size_t>(co)),
+                   x = next.values(static_cast<std::size_t>(ci) * pixels),
+                   r = next.values(static_cast<std::size_t>(co) * pixels);
+        const PointwiseConv conv("plain", w, b, ci, co);
+        for (int residual = 0; residual < 3; ++residual)  // none, separate, in place
+          for (bool relu : {false, true}) {
+            std::vector<float> y(static_cast<std::size_t>(co) * pixels, std::nanf("")), ref(y.size());
+            if (residual == 2) y = r;
+            conv.forward(x.data(), pixels, y.data(), residual == 1 ? r.data() : residual == 2 ? y.data() : nullptr, relu,
+                         nullptr);
+            for (int p = 0; p < pixels; ++p)
+              for (int o = 0; o < co; ++o) {
+                double acc = b[static_cast<std::size_t>(o)];
+                for (int i = 0; i < ci; ++i)
+                  acc += static_cast<double>(w[static_cast<std::size_t>(o) * ci + i]) * x[static_cast<std::size_t>(p) * ci + i];
+                if (residual) acc += r[static_cast<std::size_t>(p) * co + o];
+                ref[static_cast<std::size_t>(p) * co + o] = static_cast<float>(relu ? std::max(acc, 0.0) : acc);
+              }
+            const std::string what = "ci " + std::to_string(ci) + ", co " + std::to_string(co) + ", " +
+                                     std::to_string(pixels) + " px, residual " + std::to_string(residual) +
+                                     (relu ? ", relu" : "");
+            EXPECT_LE(maxAbsDiff(y, ref, what), kParityTol) << what;
+            EXPECT_TRUE(std::all_of(y.begin(), y.end(), [](float v) { return std::isfinite(v); })) << what;
+            ++cases;
+          }
+      }
+  EXPECT_EQ(cases, 4 * 8 * 8 * 3 * 2);
+}
+
+// The dense k x k convolution reads the windows that lie inside the input in place (one run of
+// k x C_in floats per kernel row) and builds im2col columns for the border pixels only; maps too
+// small to have an inside pixel take the im2col path alone.
+TEST(ImageLayers, DenseConvMatchesAPlainLoopInsideAndOnTheBorder) {
+  Lcg next{4242};
+  int cases = 0;
+  for (int k : {3, 1, 5})
+    for (int ci : {1, 3, 8})
+      for (int co : {4, 17, 32})
+        for (MapSize in : {MapSize{1, 1}, MapSize{2, 3}, MapSize{4, 17}, MapSize{9, 12}})
+          for (int s : {1, 2}) {
+            const auto w = next.values(static_cast<std::size_t>(co) * ci * k * k),
+                       b = next.values(static_cast<std::size_t>(co)), x = next.values(static_cast<std::size_t>(ci) * in.pixels());
+            const DenseConv conv("plain", w, b, ci, co, k, s);  // w: [co, ci, k, k]
+            const MapSize os = conv.outSize(in);
+            std::vector<float> col(conv.colFloats(in)), y(static_cast<std::size_t>(co) * os.pixels(), std::nanf("")),
+                ref(y.size());
+            conv.forward(x.data(), in, y.data(), true, col.data(), nullptr);
+            for (int oy = 0; oy < os.h; ++oy)
+              for (int ox = 0; ox < os.w; ++ox)
+                for (int o = 0; o < co; ++o) {
+                  double acc = b[static_cast<std::size_t>(o)];
+                  for (int c = 0; c < ci; ++c)
+                    for (int ky = 0; ky < k; ++ky)
+                      for (int kx = 0; kx < k; ++kx) {
+                        const int iy = oy * s - k / 2 + ky, ix = ox * s - k / 2 + kx;
+                        if (iy >= 0 && iy < in.h && ix >= 0 && ix < in.w)
+                          acc += static_cast<double>(w[((static_cast<std::size_t>(o) * ci + c) * k + ky) * k + kx]) *
+                                 x[(static_cast<std::size_t>(iy) * in.w + ix) * ci + c];
+                      }
+                  ref[(static_cast<std::size_t>(oy) * os.w + ox) * co + o] = static_cast<float>(std::max(acc, 0.0));
+                }
+            const std::string what = "k " + std::to_string(k) + ", ci " + std::to_string(ci) + ", co " +
+                                     std::to_string(co) + ", " + std::to_string(in.h) + " x " + std::to_string(in.w) +
+                                     ", stride " + std::to_string(s);
+            // Sums of up to 200 products of [-1, 1) values: float rounding grows like sqrt(terms).
+            const double tol = kParityTol * std::max(1.0, std::sqrt(static_cast<double>(ci * k * k) / 16.0));
+            EXPECT_LE(maxAbsDiff(y, ref, what), tol) << what;
+            EXPECT_TRUE(std::all_of(y.begin(), y.end(), [](float v) { return std::isfinite(v); })) << what;
+            ++cases;
+          }
+  EXPECT_EQ(cases, 3 * 3 * 3 * 4 * 2);
+}
+
 TEST(ImageLayers, PointwiseConvMatchesPyTorchWithReluAndResidual) {
   const auto& g = layerGolden();
   int cases = 0;

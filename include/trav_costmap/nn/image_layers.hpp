@@ -43,9 +43,24 @@ class ImageConv {
   /// @throw std::invalid_argument naming the layer when weight/bias sizes differ from out_ch x cols
   ImageConv(const char* kind, std::string name, const std::vector<float>& weight, const std::vector<float>& bias,
             int out_ch, int cols);
+  /// Copies w_ and b_ into the panels of gemm() (the layers that multiply by w_ call it after
+  /// every change of w_; foldBatchNorm() repacks when panels exist).
+  void packPanels();
+  /// out = w_ x + b [+ residual], then ReLU if `relu`, for `pixels` columns of x (each `w_.cols()`
+  /// floats, contiguous); out and residual: out_ch floats per pixel; out may alias residual, not x.
+  /// Register-blocked (tiles of 2 SIMD packets of output channels times a few pixels), with the
+  /// bias, residual and ReLU applied before the one store of each output.
+  void gemm(const float* x, Eigen::Index pixels, float* out, const float* residual, bool relu) const;
+  /// The same product, without a residual, with pixel p's inputs at x + p * stride in runs of
+  /// `run` contiguous floats, run j at offset j * run_stride (a convolution's window read where it
+  /// lies: one run per kernel row).
+  void gemmWindows(const float* x, Eigen::Index stride, Eigen::Index run, Eigen::Index run_stride, Eigen::Index pixels,
+                   float* out, bool relu) const;
   std::string name_;
   Eigen::MatrixXf w_;  ///< out_ch x cols
   Eigen::VectorXf b_;
+  std::vector<float> panel_;     ///< w_ by tiles of output channels (see packPanels())
+  std::vector<float> bias_pad_;  ///< b_ zero-padded to whole packets
 };
 
 /// 1x1 convolution (pointwise), stride 1, with an optional folded batch norm.
