@@ -1,32 +1,39 @@
 #!/usr/bin/env bash
 # The segmentation chain with one command: RGB + label images recorded by the simulator
 # (trav_sim --image-dir) in the `forest` and `hill` scenes over several seeds, Fast-SCNN trained on
-# them (training/train_segmentation.py) in five phases and exported to weights/fastscnn.safetensors
-# (F16), with the held-out metrics in training/runs/fastscnn{,_phase2,...,_phase5}/metrics.{json,md}
+# them (training/train_segmentation.py) in six phases and exported to weights/fastscnn.safetensors
+# (F16), with the held-out metrics in training/runs/fastscnn{,_phase2,...,_phase6}/metrics.{json,md}
 # (copied into weights/MODEL_CARD.md by hand):
 #   1. from scratch, lr 3e-3, 58 min budget;  2. from 1, lr 1e-3, 18 min budget (session 2's time
 #   budgets on a shared machine);  3. from 2, class-aware crops (--rare-crops 0.5: half of the crops
 #   centred on a pixel of a class below 1.5 % of the training pixels: stone, rock, bush,
 #   fallen_trunk, canopy), lr 1e-3, 3000 iterations;  4. from 3, --rare-crops 0.2, lr 3e-4, 1500
 #   iterations (phase 3 alone over-predicted the rare classes);  5. from 4, uniform crops again, lr
-#   3e-4, 1500 iterations (gives back some of the ground/trail separation phases 3-4 cost).
-# Split by drive: training seeds 1-4, evaluation seeds 100 and 101 (the project's evaluation seeds,
-# never used for training).
-#   scripts/train_segmentation.sh [--quick] [--phase3] [-- extra train_segmentation.py options]
+#   3e-4, 1500 iterations (gives back some of the ground/trail separation phases 3-4 cost);
+#   6. from 5, whole 640 x 480 images instead of crops (batch 4, lr 3e-4, 1000 iterations): the
+#   pyramid pooling then pools over the same field of view in training as in use.
+# Split by drive: training seeds 1-4; validation seeds 100 and 101 (the project's evaluation seeds,
+# reported after every phase and used to choose between phases); test seeds 102 and 103, evaluated
+# once on the final weights (test_* in the last phase's metrics.json), used for no choice.
+#   scripts/train_segmentation.sh [--quick] [--phase3 | --phase6] [--init F] [-- extra options]
 #   --quick: one short drive per split and 30 iterations (a smoke test of the chain, ~2 min)
-#   --phase3: phases 3 to 5 only, fine-tuning weights/fastscnn.safetensors (with --quick the quick
-#     chain's) into training/runs/fastscnn_phase{3,4,5}/; weights/ is left alone (copy the file there
-#     by hand if its metrics beat the model card's). The shipped weights are session 2's phases 1-2
-#     (git show 866a0ef:weights/fastscnn.safetensors) fine-tuned this way in session 3.
+#   --phase3: phases 3 to 6 only; --phase6: phase 6 only. Both fine-tune --init F (default
+#     weights/fastscnn.safetensors; with --quick the quick chain's) into
+#     training/runs/fastscnn_phase{3,...,6}/; weights/ is left alone (copy the file there by hand if
+#     its metrics beat the model card's). The shipped weights are session 3's phase 5
+#     (git show 35f1109:weights/fastscnn.safetensors) fine-tuned by phase 6 in session 4.
 # Options after -- are passed to every phase and override its own (the last occurrence wins).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 quick=0
-do_phase3=0
+from_phase=1
+init=
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --quick) quick=1; shift ;;
-    --phase3) do_phase3=1; shift ;;
+    --phase3) from_phase=3; shift ;;
+    --phase6) from_phase=6; shift ;;
+    --init) init=$2; shift 2 ;;
     --) shift; break ;;
     *) break ;;
   esac
@@ -39,20 +46,25 @@ weights=$root/weights/fastscnn.safetensors
 duration=30
 train_seeds=(1 2 3 4)
 eval_seeds=(100 101)
+test_seeds=(102 103)
 phase1=(--iterations 4000 --batch 8 --time-budget 58 --eval-every 200)
 phase2=(--iterations 4000 --batch 8 --lr 1e-3 --time-budget 18)
 phase3=(--iterations 3000 --batch 8 --lr 1e-3 --eval-every 200 --rare-crops 0.5)
 phase4=(--iterations 1500 --batch 8 --lr 3e-4 --eval-every 300 --rare-crops 0.2)
 phase5=(--iterations 1500 --batch 8 --lr 3e-4 --eval-every 500 --rare-crops 0)
+phase6=(--iterations 1000 --batch 4 --crop 640x480 --lr 3e-4 --rare-crops 0)
 if [[ $quick == 1 ]]; then
-  duration=3; train_seeds=(1); eval_seeds=(100); phase1=(--iterations 30 --batch 2); phase2=(--iterations 10 --batch 2)
+  duration=3; train_seeds=(1); eval_seeds=(100); test_seeds=(102)
+  phase1=(--iterations 30 --batch 2); phase2=(--iterations 10 --batch 2)
   phase3=(--iterations 10 --batch 2 --lr 1e-3 --rare-crops 0.5)
   phase4=(--iterations 10 --batch 2 --lr 3e-4 --rare-crops 0.2)
   phase5=(--iterations 10 --batch 2 --lr 3e-4 --rare-crops 0)
+  phase6=(--iterations 4 --batch 1 --crop 640x480 --lr 3e-4 --rare-crops 0)
   data=$root/data_quick/segmentation; runs=$root/training/runs_quick/fastscnn; weights=$runs/fastscnn.safetensors
 fi
-if [[ $do_phase3 == 1 && ! -f "$weights" ]]; then
-  echo "--phase3 starts from $weights, which does not exist (run the chain without --phase3 first)" >&2
+init=${init:-$weights}
+if [[ $from_phase -gt 1 && ! -f "$init" ]]; then
+  echo "--phase$from_phase starts from $init, which does not exist (run the whole chain first, or give --init)" >&2
   exit 1
 fi
 "$root/scripts/build.sh"
@@ -73,28 +85,38 @@ for scene in forest hill; do
   for route in ${routes[$scene]}; do
     for seed in "${train_seeds[@]}"; do record train 2 "$scene" "$seed" "$route"; done
     for seed in "${eval_seeds[@]}"; do record eval 1 "$scene" "$seed" "$route"; done
+    for seed in "${test_seeds[@]}"; do record test 1 "$scene" "$seed" "$route"; done
   done
 done
-echo "images: $(ls "$data/train" | grep -c _rgb.png) train, $(ls "$data/eval" | grep -c _rgb.png) eval ($(( $(date +%s) - start )) s)"
-# Phases 3 to 5: fine-tuning with class-aware crops and then without, from $1, the last phase's weights to $2.
-finetune() {
-  /usr/bin/python3 "$root/training/train_segmentation.py" --train "$data/train" --eval "$data/eval" "${phase3[@]}" \
-    --init "$1" --out-dir "${runs}_phase3" --export "${runs}_phase3/fastscnn.safetensors" "${extra[@]}"
-  /usr/bin/python3 "$root/training/train_segmentation.py" --train "$data/train" --eval "$data/eval" "${phase4[@]}" \
-    --init "${runs}_phase3/fastscnn.safetensors" --out-dir "${runs}_phase4" --export "${runs}_phase4/fastscnn.safetensors" "${extra[@]}"
-  /usr/bin/python3 "$root/training/train_segmentation.py" --train "$data/train" --eval "$data/eval" "${phase5[@]}" \
-    --init "${runs}_phase4/fastscnn.safetensors" --out-dir "${runs}_phase5" --export "$2" "${extra[@]}"
-}
+echo "images: $(ls "$data/train" | grep -c _rgb.png) train, $(ls "$data/eval" | grep -c _rgb.png) validation," \
+  "$(ls "$data/test" | grep -c _rgb.png) test ($(( $(date +%s) - start )) s)"
 extra=("$@")
-if [[ $do_phase3 == 1 ]]; then
-  finetune "$weights" "${runs}_phase5/fastscnn.safetensors"
-  echo "segmentation phases 3-5: $(( $(date +%s) - start )) s; weights ${runs}_phase5/fastscnn.safetensors, metrics ${runs}_phase5/metrics.md"
+phase() {  # number, weights to start from ("" = from scratch), weights to write, options...
+  local n=$1 from=$2 to=$3 dir="${runs}_phase$1"
+  shift 3
+  [[ $n == 1 ]] && dir=$runs
+  /usr/bin/python3 "$root/training/train_segmentation.py" --train "$data/train" --eval "$data/eval" "$@" \
+    ${from:+--init "$from"} --out-dir "$dir" --export "$to" "${extra[@]}"
+}
+# Phases 3 to 6: fine-tuning with class-aware crops, then without, then on whole images, from $1 to $2.
+finetune() {
+  phase 3 "$1" "${runs}_phase3/fastscnn.safetensors" "${phase3[@]}"
+  phase 4 "${runs}_phase3/fastscnn.safetensors" "${runs}_phase4/fastscnn.safetensors" "${phase4[@]}"
+  phase 5 "${runs}_phase4/fastscnn.safetensors" "${runs}_phase5/fastscnn.safetensors" "${phase5[@]}"
+  phase 6 "${runs}_phase5/fastscnn.safetensors" "$2" "${phase6[@]}" --test "$data/test"
+}
+if [[ $from_phase -gt 1 ]]; then
+  out="${runs}_phase6/fastscnn.safetensors"
+  if [[ $from_phase == 3 ]]; then
+    finetune "$init" "$out"
+  else
+    phase 6 "$init" "$out" "${phase6[@]}" --test "$data/test"
+  fi
+  echo "segmentation phases $from_phase-6: $(( $(date +%s) - start )) s; weights $out, metrics ${runs}_phase6/metrics.md"
   exit 0
 fi
 mkdir -p "$(dirname "$weights")"
-/usr/bin/python3 "$root/training/train_segmentation.py" --train "$data/train" --eval "$data/eval" "${phase1[@]}" \
-  --out-dir "$runs" --export "$runs/phase1.safetensors" "${extra[@]}"
-/usr/bin/python3 "$root/training/train_segmentation.py" --train "$data/train" --eval "$data/eval" "${phase2[@]}" \
-  --init "$runs/phase1.safetensors" --out-dir "${runs}_phase2" --export "${runs}_phase2/fastscnn.safetensors" "${extra[@]}"
+phase 1 "" "$runs/phase1.safetensors" "${phase1[@]}"
+phase 2 "$runs/phase1.safetensors" "${runs}_phase2/fastscnn.safetensors" "${phase2[@]}"
 finetune "${runs}_phase2/fastscnn.safetensors" "$weights"
-echo "segmentation chain: $(( $(date +%s) - start )) s; weights $weights, metrics ${runs}_phase5/metrics.md"
+echo "segmentation chain: $(( $(date +%s) - start )) s; weights $weights, metrics ${runs}_phase6/metrics.md"

@@ -14,7 +14,8 @@ image) on a pixel of a rare class (pixel share below --rare-share), the class dr
 the rare classes of the training set, then the pixel uniformly among that class's pixels (a uniform
 subsample of at most --rare-positions per class is kept). Evaluation: every image of the
 --eval folder at full resolution; per-class IoU, mean IoU over the classes present (with and
-without "unknown", which in these images is the sky) and pixel accuracy, written to
+without "unknown", which in these images is the sky) and pixel accuracy, the same for the --test
+folder when given (seeds kept out of every choice), written to
 <out-dir>/metrics.json and as a Markdown table to <out-dir>/metrics.md. Deterministic per seed
 (up to PyTorch's multithreaded reductions).
 
@@ -234,7 +235,11 @@ def markdown(m: Dict[str, object], images: int) -> str:
 def main(argv: List[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--train", required=True, help="folder of training image pairs")
-    p.add_argument("--eval", required=True, help="folder of held-out image pairs (evaluation seeds)")
+    p.add_argument("--eval", required=True, help="folder of held-out image pairs (validation seeds: reported after "
+                   "every phase, the basis for choosing between phases)")
+    p.add_argument("--test", default=None, help="folder of image pairs of further held-out seeds, evaluated once on "
+                   "the exported weights (test_* keys of metrics.json, a second table in metrics.md); never used to "
+                   "choose anything")
     p.add_argument("--iterations", type=int, default=3000, help="iterations at most")
     p.add_argument("--time-budget", type=float, default=0.0,
                    help="minutes of training at most (0: none); the learning-rate decay then follows the larger of "
@@ -353,7 +358,16 @@ def main(argv: List[str] | None = None) -> int:
         model = load(a.export)
     cm = confusion(model, ev_x, ev_y, classes, "eval")
     m = metrics(cm)
-    result = {"train_images": len(tr_x), "eval_images": len(ev_x), "image_size": [int(ev_x.shape[2]), int(ev_x.shape[1])],
+    test: Dict[str, object] = {}
+    n_train = len(tr_x)
+    if a.test:
+        del tr_x, tr_y  # the training images are no longer needed; the test set takes their place
+        te_x, te_y, te_stems = load_folder(a.test)
+        test_cm = confusion(model, te_x, te_y, classes, "test")
+        tm = metrics(test_cm)
+        test = {"test_images": len(te_x), "test_drives": sorted({s.rsplit('_', 1)[0] for s in te_stems}),
+                **{f"test_{k}": v for k, v in tm.items()}, "test_confusion": test_cm.tolist()}
+    result = {"train_images": n_train, "eval_images": len(ev_x), "image_size": [int(ev_x.shape[2]), int(ev_x.shape[1])],
               "iterations": done, "time_budget_min": a.time_budget, "init": a.init, "rare_crops": a.rare_crops,
               "rare_classes": [SEMANTIC_CLASSES[c].name for c in rare_ids], "rare_share": a.rare_share,
               "class_weight_power": a.class_weight_power, "class_weights": [round(float(v), 4) for v in weight],
@@ -361,12 +375,17 @@ def main(argv: List[str] | None = None) -> int:
               "threads": a.threads, "train_seconds": round(train_s, 1), "total_seconds": round(time.time() - t_start, 1),
               "final_loss": round(float(np.mean(log[-50:])), 4), "dtype": a.dtype, **m,
               "confusion": cm.tolist(), "train_drives": sorted({s.rsplit('_', 1)[0] for s in tr_stems}),
-              "eval_drives": sorted({s.rsplit('_', 1)[0] for s in ev_stems})}
+              "eval_drives": sorted({s.rsplit('_', 1)[0] for s in ev_stems}), **test}
     (out / "metrics.json").write_text(json.dumps(result, indent=1))
-    (out / "metrics.md").write_text(markdown(m, len(ev_x)))
+    md = markdown(m, len(ev_x))
+    if test:
+        md += "\nTest seeds (" + a.test + "):\n\n" + markdown({k[5:]: v for k, v in test.items() if k.startswith("test_")},
+                                                              int(test["test_images"]))
+    (out / "metrics.md").write_text(md)
     (out / "loss.json").write_text(json.dumps(log))
-    print(markdown(m, len(ev_x)))
-    print(json.dumps({k: result[k] for k in ("miou", "miou_without_unknown", "pixel_accuracy", "train_seconds")}))
+    print(md)
+    print(json.dumps({k: result[k] for k in ("miou", "miou_without_unknown", "pixel_accuracy", "train_seconds",
+                                             *(("test_miou", "test_pixel_accuracy") if test else ()))}))
     return 0
 
 

@@ -497,10 +497,13 @@ void upsampleBilinearArgmax(const float* in, int c, MapSize is, std::uint8_t* la
   if (c < 1 || c > 256) throw std::invalid_argument("upsampleBilinearArgmax: needs 1 to 256 channels");
   // Separable: per output row the two source rows are blended once (one vectorised pass over
   // in.w * c floats); then the output pixels between two source columns (a run: the same pair of
-  // channel vectors a, b, ~8 pixels for the network's x8) are done kLanes at a time, each lane its
-  // own weights, the channels in order with a running maximum (vectorised over the lanes). Equal to
+  // channel vectors a, b, ~8 pixels for the network's x8) are done a SIMD packet of pixels at a
+  // time, each lane its own weights, the channels in order with a running maximum. Equal to
   // the 2-D formula up to float rounding (~1e-7), which only matters at ties.
-  constexpr int kLanes = 16;
+  using namespace Eigen::internal;
+  // Lanes of 8 floats (4 without AVX): a run is about 8 pixels.
+  using LanePacket = find_best_packet<float, 8>::type;
+  constexpr int kLanes = unpacket_traits<LanePacket>::size;
   const float sx = os.w > 1 ? static_cast<float>(is.w - 1) / static_cast<float>(os.w - 1) : 0.f;
   auto column0 = [&](int ox) { return std::min(static_cast<int>(sx * static_cast<float>(ox)), is.w - 1); };
   const Index row_floats = static_cast<Index>(is.w) * c;
@@ -525,25 +528,21 @@ void upsampleBilinearArgmax(const float* in, int c, MapSize is, std::uint8_t* la
         const float* a = row + static_cast<Index>(x0) * c;
         const float* b = row + static_cast<Index>(x0 < is.w - 1 ? x0 + 1 : x0) * c;
         for (int t0 = s; t0 < e; t0 += kLanes) {
-          float w0[kLanes], w1[kLanes], best[kLanes];
-          std::int32_t arg[kLanes];
-          for (int t = 0; t < kLanes; ++t) {
-            w1[t] = sx * static_cast<float>(t0 + t) - static_cast<float>(x0);
-            w0[t] = 1.f - w1[t];
-            best[t] = w0[t] * a[0] + w1[t] * b[0];
-            arg[t] = 0;
-          }
+          const LanePacket w1 = psub(pmul(pset1<LanePacket>(sx), plset<LanePacket>(static_cast<float>(t0))),
+                                     pset1<LanePacket>(static_cast<float>(x0)));
+          const LanePacket w0 = psub(pset1<LanePacket>(1.f), w1);
+          LanePacket best = pmadd(w0, pset1<LanePacket>(a[0]), pmul(w1, pset1<LanePacket>(b[0])));
+          LanePacket arg = pset1<LanePacket>(0.f);
           for (int ch = 1; ch < c; ++ch) {
-            const float ac = a[ch], bc = b[ch];
-            for (int t = 0; t < kLanes; ++t) {
-              const float v = w0[t] * ac + w1[t] * bc;
-              const bool greater = v > best[t];  // strict: the first maximum wins, as torch.argmax
-              best[t] = greater ? v : best[t];
-              arg[t] = greater ? ch : arg[t];
-            }
+            const LanePacket v = pmadd(w0, pset1<LanePacket>(a[ch]), pmul(w1, pset1<LanePacket>(b[ch])));
+            const LanePacket greater = pcmp_lt(best, v);  // strict: the first maximum wins, as torch.argmax
+            best = pselect(greater, v, best);
+            arg = pselect(greater, pset1<LanePacket>(static_cast<float>(ch)), arg);
           }
+          alignas(64) float lanes[kLanes];
+          pstoreu(lanes, arg);
           const int n = std::min(kLanes, e - t0);
-          for (int t = 0; t < n; ++t) out[t0 + t] = static_cast<std::uint8_t>(arg[t]);
+          for (int t = 0; t < n; ++t) out[t0 + t] = static_cast<std::uint8_t>(lanes[t]);
         }
         s = e;
       }

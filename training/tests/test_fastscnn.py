@@ -93,7 +93,7 @@ def test_augmentation_keeps_range_and_changes_colours() -> None:
 def test_tiny_training_run_writes_weights_and_metrics(tmp_path: Path) -> None:
     from PIL import Image
     rng = np.random.default_rng(0)
-    for split, n in (("train", 3), ("eval", 2)):
+    for split, n in (("train", 3), ("eval", 2), ("test", 2)):
         (tmp_path / split).mkdir()
         for k in range(n):
             lab = np.zeros((48, 64), np.uint8)
@@ -106,10 +106,27 @@ def test_tiny_training_run_writes_weights_and_metrics(tmp_path: Path) -> None:
     out = tmp_path / "run"
     rc = train_segmentation.main(["--train", str(tmp_path / "train"), "--eval", str(tmp_path / "eval"),
                                   "--iterations", "3", "--batch", "2", "--crop", "32x32", "--threads", "1",
-                                  "--out-dir", str(out), "--export", str(tmp_path / "w.safetensors")])
+                                  "--out-dir", str(out), "--export", str(tmp_path / "w.safetensors"),
+                                  "--test", str(tmp_path / "test"), "--class-weight-power", "0.25"])
     assert rc == 0
     r = json.loads((out / "metrics.json").read_text())
     assert r["iterations"] == 3 and r["eval_images"] == 2
+    assert r["test_images"] == 2 and 0.0 <= r["test_miou"] <= 1.0 and set(r["test_iou"]) == set(r["iou"])
+    assert r["class_weight_power"] == 0.25 and len(r["class_weights"]) == len(SEMANTIC_CLASSES)
+    assert "Test seeds" in (out / "metrics.md").read_text()
     assert set(r["iou"]) == {c.name for c in SEMANTIC_CLASSES}
     assert load(str(tmp_path / "w.safetensors")).config == FastScnnConfig()
     assert "mean IoU" in (out / "metrics.md").read_text()
+
+
+def test_class_weights_follow_the_power_and_leave_absent_classes_out() -> None:
+    freq = np.array([0.0, 0.64, 0.32, 0.04, 0.0])
+    flat = train_segmentation.class_weights(freq, 0.0)
+    assert flat.tolist() == [0.0, 1.0, 1.0, 1.0, 0.0]
+    w = train_segmentation.class_weights(freq, 0.5)
+    assert w[0] == 0.0 and w[4] == 0.0
+    assert w[[1, 2, 3]].mean() == pytest.approx(1.0)
+    assert w[3] / w[1] == pytest.approx(4.0)  # sqrt(0.64 / 0.04)
+    assert w[2] / w[1] == pytest.approx(np.sqrt(2.0))
+    with pytest.raises(SystemExit):
+        train_segmentation.main(["--train", "x", "--eval", "y", "--class-weight-power", "2"])
