@@ -59,7 +59,7 @@ if [[ $quick == 1 ]]; then
   phase3=(--iterations 10 --batch 2 --lr 1e-3 --rare-crops 0.5)
   phase4=(--iterations 10 --batch 2 --lr 3e-4 --rare-crops 0.2)
   phase5=(--iterations 10 --batch 2 --lr 3e-4 --rare-crops 0)
-  phase6=(--iterations 4 --batch 1 --crop 640x480 --lr 3e-4 --rare-crops 0)
+  phase6=(--iterations 4 --batch 2 --crop 640x480 --lr 3e-4 --rare-crops 0)
   data=$root/data_quick/segmentation; runs=$root/training/runs_quick/fastscnn; weights=$runs/fastscnn.safetensors
 fi
 init=${init:-$weights}
@@ -112,7 +112,8 @@ if [[ $from_phase -gt 1 ]]; then
   else
     phase 6 "$init" "$out" "${phase6[@]}" --test "$data/test"
   fi
-  echo "segmentation phases $from_phase-6: $(( $(date +%s) - start )) s; weights $out, metrics ${runs}_phase6/metrics.md"
+  label="phases 3-6"; [[ $from_phase == 6 ]] && label="phase 6"
+  echo "segmentation $label: $(( $(date +%s) - start )) s; weights $out, metrics ${runs}_phase6/metrics.md"
   exit 0
 fi
 mkdir -p "$(dirname "$weights")"
