@@ -45,8 +45,8 @@ class ThreadPool {
   const TaskRef* fn_ = nullptr;
   int tasks_ = 0;
   std::atomic<int> next_{0};
-  int busy_ = 0;
-  unsigned generation_ = 0;
+  std::atomic<int> busy_{0};
+  std::atomic<unsigned> generation_{0};
   bool stop_ = false;
   std::exception_ptr error_;
 };
