@@ -523,7 +523,12 @@ void upsampleBilinearArgmax(const float* in, int c, MapSize is, std::uint8_t* la
       std::uint8_t* out = labels + static_cast<std::size_t>(oy) * os.w;
       for (int s = 0; s < os.w;) {
         const int x0 = column0(s);
-        int e = s + 1;
+        // The run ends where sx * ox reaches x0 + 1: estimated, then corrected against column0()
+        // itself (float rounding may put the estimate one pixel off).
+        int e = os.w;
+        if (x0 < is.w - 1 && sx > 0.f)
+          e = std::clamp(static_cast<int>(std::ceil(static_cast<float>(x0 + 1) / sx)), s + 1, os.w);
+        while (e > s + 1 && column0(e - 1) != x0) --e;
         while (e < os.w && column0(e) == x0) ++e;
         const float* a = row + static_cast<Index>(x0) * c;
         const float* b = row + static_cast<Index>(x0 < is.w - 1 ? x0 + 1 : x0) * c;

@@ -297,6 +297,36 @@ TEST(ImageLayers, BilinearAlignCornersMatchesPyTorchUpAndDown) {
   EXPECT_GE(cases, 6);
 }
 
+// The fused resize + argmax walks the output row in runs of pixels between two source columns;
+// against the plain resize followed by an argmax, for ratios up, down, odd and one pixel wide.
+TEST(ImageLayers, FusedArgmaxEqualsResizeThenArgmaxForAnySizes) {
+  Lcg next{99};
+  int checked = 0;
+  for (MapSize is : {MapSize{1, 1}, MapSize{3, 5}, MapSize{7, 9}, MapSize{60, 80}})
+    for (MapSize os : {MapSize{1, 1}, MapSize{1, 7}, MapSize{4, 3}, MapSize{17, 23}, MapSize{61, 81}, MapSize{480, 640}})
+      for (int c : {1, 2, 11}) {
+        const auto x = next.values(static_cast<std::size_t>(c) * is.pixels());
+        std::vector<float> up(static_cast<std::size_t>(c) * os.pixels());
+        std::vector<std::uint8_t> labels(static_cast<std::size_t>(os.pixels()), 255);
+        upsampleBilinear(x.data(), c, is, up.data(), os, nullptr);
+        upsampleBilinearArgmax(x.data(), c, is, labels.data(), os, nullptr);
+        for (int q = 0; q < os.pixels(); ++q) {
+          const float* v = up.data() + static_cast<std::size_t>(q) * c;
+          int best = 0;
+          float second = -INFINITY;
+          for (int ch = 1; ch < c; ++ch)
+            if (v[ch] > v[best]) best = ch;
+          for (int ch = 0; ch < c; ++ch)
+            if (ch != best) second = std::max(second, v[ch]);
+          if (v[best] - second < 1e-5f) continue;  // a near-tie: rounding may pick either
+          ASSERT_EQ(labels[static_cast<std::size_t>(q)], best)
+              << is.h << "x" << is.w << " -> " << os.h << "x" << os.w << ", c " << c << ", pixel " << q;
+          ++checked;
+        }
+      }
+  EXPECT_GT(checked, 900000);
+}
+
 TEST(ImageLayers, AdaptiveAvgPoolMatchesPyTorchIncludingBinsLargerThanTheMap) {
   const auto& g = layerGolden();
   int cases = 0;
