@@ -359,6 +359,7 @@ def main(argv: List[str] | None = None) -> int:
     cm = confusion(model, ev_x, ev_y, classes, "eval")
     m = metrics(cm)
     test: Dict[str, object] = {}
+    test_md = ""
     n_train = len(tr_x)
     if a.test:
         del tr_x, tr_y  # the training images are no longer needed; the test set takes their place
@@ -367,6 +368,7 @@ def main(argv: List[str] | None = None) -> int:
         tm = metrics(test_cm)
         test = {"test_images": len(te_x), "test_drives": sorted({s.rsplit('_', 1)[0] for s in te_stems}),
                 **{f"test_{k}": v for k, v in tm.items()}, "test_confusion": test_cm.tolist()}
+        test_md = "\nTest seeds (" + a.test + "):\n\n" + markdown(tm, len(te_x))
     result = {"train_images": n_train, "eval_images": len(ev_x), "image_size": [int(ev_x.shape[2]), int(ev_x.shape[1])],
               "iterations": done, "time_budget_min": a.time_budget, "init": a.init, "rare_crops": a.rare_crops,
               "rare_classes": [SEMANTIC_CLASSES[c].name for c in rare_ids], "rare_share": a.rare_share,
@@ -377,10 +379,7 @@ def main(argv: List[str] | None = None) -> int:
               "confusion": cm.tolist(), "train_drives": sorted({s.rsplit('_', 1)[0] for s in tr_stems}),
               "eval_drives": sorted({s.rsplit('_', 1)[0] for s in ev_stems}), **test}
     (out / "metrics.json").write_text(json.dumps(result, indent=1))
-    md = markdown(m, len(ev_x))
-    if test:
-        md += "\nTest seeds (" + a.test + "):\n\n" + markdown({k[5:]: v for k, v in test.items() if k.startswith("test_")},
-                                                              int(test["test_images"]))
+    md = markdown(m, len(ev_x)) + test_md
     (out / "metrics.md").write_text(md)
     (out / "loss.json").write_text(json.dumps(log))
     print(md)

@@ -15,8 +15,6 @@ namespace trav_costmap::nn {
 namespace {
 
 using Eigen::Index;
-using CMap = Eigen::Map<const Eigen::MatrixXf>;
-using MMap = Eigen::Map<Eigen::MatrixXf>;
 using CArr = Eigen::Map<const Eigen::ArrayXf>;
 using MArr = Eigen::Map<Eigen::ArrayXf>;
 

@@ -78,26 +78,36 @@ TEST(ImageLayers, DepthwiseConvMatchesPyTorch) {
   EXPECT_GE(cases, 4);
 }
 
+namespace {
+/// Uniform values in [-1, 1) from a fixed linear congruential stream.
+struct Lcg {
+  std::uint32_t state;
+  float operator()() {
+    state = state * 1664525u + 1013904223u;
+    return static_cast<float>(state >> 8) / 8388608.f - 1.f;
+  }
+  std::vector<float> values(std::size_t n) {
+    std::vector<float> v(n);
+    for (float& f : v) f = (*this)();
+    return v;
+  }
+};
+}  // namespace
+
 // The PyTorch cases above have at most 16 channels; the engine's depthwise loops block the channels
 // in SIMD packets (16 floats with AVX-512) and the pixels of a row in groups of four, with other
 // paths for border columns, border rows and the channels left over. This runs every combination
 // against a plain double loop: channel counts below, at and between packets, maps of one row or
 // column up to several groups wide, both strides, ReLU, and kernels other than 3 x 3.
 TEST(ImageLayers, DepthwiseConvMatchesAPlainLoopForAnyChannelCountAndMapSize) {
-  std::uint32_t state = 12345;
-  const auto next = [&state] {
-    state = state * 1664525u + 1013904223u;
-    return static_cast<float>(state >> 8) / 8388608.f - 1.f;  // [-1, 1)
-  };
+  Lcg next{12345};
   int cases = 0;
   for (int k : {3, 1, 5})
     for (int c : {1, 7, 16, 17, 40, 64})
       for (MapSize in : {MapSize{1, 1}, MapSize{1, 6}, MapSize{5, 1}, MapSize{2, 3}, MapSize{7, 9}, MapSize{10, 13}})
         for (int s : {1, 2}) {
-          std::vector<float> w(static_cast<std::size_t>(c) * k * k), b(static_cast<std::size_t>(c)),
-              x(static_cast<std::size_t>(c) * in.pixels());
-          for (auto* v : {&w, &b, &x})
-            for (float& f : *v) f = next();
+          const auto w = next.values(static_cast<std::size_t>(c) * k * k), b = next.values(static_cast<std::size_t>(c)),
+                     x = next.values(static_cast<std::size_t>(c) * in.pixels());
           const DepthwiseConv conv("wide", w, b, c, k, s);  // w: [c, 1, k, k]
           const MapSize os = conv.outSize(in);
           for (bool relu : {false, true}) {
@@ -125,22 +135,6 @@ TEST(ImageLayers, DepthwiseConvMatchesAPlainLoopForAnyChannelCountAndMapSize) {
         }
   EXPECT_EQ(cases, 3 * 6 * 6 * 2 * 2);
 }
-
-namespace {
-/// Uniform values in [-1, 1) from a fixed linear congruential stream.
-struct Lcg {
-  std::uint32_t state;
-  float operator()() {
-    state = state * 1664525u + 1013904223u;
-    return static_cast<float>(state >> 8) / 8388608.f - 1.f;
-  }
-  std::vector<float> values(std::size_t n) {
-    std::vector<float> v(n);
-    for (float& f : v) f = (*this)();
-    return v;
-  }
-};
-}  // namespace
 
 // The 1x1 convolution's product works on tiles of two SIMD packets of output channels (the last
 // tile one packet, its last packet partly padding) times blocks of 8 (AVX-512) or 6 pixels, with
