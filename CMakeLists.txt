@@ -45,10 +45,10 @@ find_package(Threads REQUIRED)
 
 # --- ROS (optional) --------------------------------------------------------------------------------
 set(TRAV_ROS_COMPONENTS roscpp roslib sensor_msgs nav_msgs std_msgs geometry_msgs tf2 tf2_ros tf2_eigen
-  tf2_msgs rosbag_storage dynamic_reconfigure rosgraph_msgs std_srvs)
+  tf2_msgs rosbag_storage dynamic_reconfigure rosgraph_msgs std_srvs diagnostic_msgs)
 set(TRAV_HAVE_ROS OFF)
 if(TRAV_COSTMAP_WITH_ROS)
-  find_package(catkin QUIET COMPONENTS ${TRAV_ROS_COMPONENTS})
+  find_package(catkin QUIET COMPONENTS ${TRAV_ROS_COMPONENTS} message_generation)
   if(catkin_FOUND)
     set(TRAV_HAVE_ROS ON)
     # The layer plugin needs costmap_2d (ROS navigation stack; not packaged by Debian).
@@ -66,12 +66,15 @@ if(TRAV_COSTMAP_WITH_ROS)
     if(cv_bridge_FOUND AND message_filters_FOUND AND nodelet_FOUND)
       set(TRAV_HAVE_SEG_NODE ON)
     endif()
+    # trav_costmap/TraversabilityMap: traversability_node's lossless output, the layer's grid input.
+    add_message_files(DIRECTORY msg FILES TraversabilityMap.msg)
+    generate_messages(DEPENDENCIES std_msgs nav_msgs)
     generate_dynamic_reconfigure_options(cfg/TraversabilityLayer.cfg)
     catkin_package(
       INCLUDE_DIRS include
       LIBRARIES trav_costmap_core trav_costmap_nn trav_costmap_costmap trav_costmap_dataset trav_costmap_seg trav_costmap_sim
                 trav_costmap_ros trav_costmap_sim_bag
-      CATKIN_DEPENDS ${TRAV_ROS_COMPONENTS}
+      CATKIN_DEPENDS ${TRAV_ROS_COMPONENTS} message_runtime
       DEPENDS EIGEN3 PCL OpenCV)
   else()
     message(STATUS "trav_costmap: catkin/ROS not found, building the ROS-free core only")

@@ -1,4 +1,13 @@
 <!-- Nodelets of trav_costmap. -->
+<library path="lib/libtrav_costmap_traversability_nodelet">
+  <class name="trav_costmap/TraversabilityNodelet" type="trav_costmap::ros_glue::TraversabilityNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>
+      traversability_node in a nodelet manager: predicts the traversability grid once per semantic
+      cloud and publishes it (~grid) for every TraversabilityLayer, rviz and other consumers.
+    </description>
+  </class>
+</library>
 <library path="lib/libtrav_costmap_segmentation_nodelet">
   <class name="trav_costmap/SegmentationNodelet" type="trav_costmap::ros_glue::SegmentationNodelet"
          base_class_type="nodelet::Nodelet">

@@ -10,6 +10,9 @@
   <license>BSD-3-Clause</license>
 
   <buildtool_depend>catkin</buildtool_depend>
+  <build_depend>message_generation</build_depend>
+  <exec_depend>message_runtime</exec_depend>
+  <depend>diagnostic_msgs</depend>
 
   <depend>eigen</depend>
   <depend>libpcl-all-dev</depend>

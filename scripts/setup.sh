@@ -27,6 +27,8 @@ ros_pkgs=(
   python3-tf2-msgs python3-tf2-ros
   libstd-srvs-dev python3-std-srvs libros-rosgraph-msgs-dev python3-rosgraph-msgs
   python3-actionlib python3-actionlib-msgs python3-move-base-msgs python3-rostopic python3-rospkg
+  ros-message-generation ros-message-runtime python3-genmsg python3-gencpp python3-genpy
+  libdiagnostic-msgs-dev python3-diagnostic-msgs rosbash
 )
 # rviz for sim.launch / navigation.launch (rviz:=true, the default); no test needs it.
 viz_pkgs=(rviz)

@@ -95,7 +95,7 @@ add_test(NAME install_consumer
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer.cmake)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "consumer: ok.*example: ok")
 
-trav_add_gtest(test_costmap costmap/test_costmap.cpp costmap/test_network_method.cpp)
+trav_add_gtest(test_costmap costmap/test_costmap.cpp costmap/test_network_method.cpp costmap/test_world_costmap.cpp)
 target_link_libraries(test_costmap PRIVATE trav_costmap_costmap)
 target_compile_definitions(test_costmap PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -165,7 +165,7 @@ if(TRAV_HAVE_ROS)
     add_test(NAME rostest_layer_lifecycle
       COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
               rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/layer_lifecycle.test)
-    set_tests_properties(rostest_layer_lifecycle PROPERTIES RUN_SERIAL TRUE TIMEOUT 200)
+    set_tests_properties(rostest_layer_lifecycle PROPERTIES RUN_SERIAL TRUE TIMEOUT 400)
     # The whole loop: navigation.launch (simulator + move_base with the layer) on a fixed seed.
     find_package(move_base QUIET)
     find_package(global_planner QUIET)

@@ -1,5 +1,7 @@
 <!-- sim.launch + move_base with the traversability layer in the local (rolling) and global costmaps,
      global_planner/GlobalPlanner (or navfn) and dwa_local_planner (or base_local_planner).
+     The network runs once per cloud in traversability_node, and both layers consume its ~grid
+     (trav_costmap/TraversabilityMap); per_layer_prediction:=true makes each layer run it instead.
        roslaunch trav_costmap navigation.launch               # then "2D Nav Goal" in rviz
        roslaunch trav_costmap navigation.launch rviz:=false scene:=hill seed:=2
      move_base, costmap_2d and the planners come from the ROS navigation stack, which Debian does not
@@ -20,7 +22,9 @@
   <arg name="global_planner" default="global_planner/GlobalPlanner" doc="or navfn/NavfnROS"/>
   <arg name="local_planner" default="dwa_local_planner/DWAPlannerROS" doc="or base_local_planner/TrajectoryPlannerROS"/>
   <arg name="config" default="$(find trav_costmap)/launch_docs/config"/>
-  <arg name="layer_threads" default="1" doc="inference threads of each of the two layers (local and global costmap)"/>
+  <arg name="per_layer_prediction" default="false"
+       doc="true: each of the two layers runs the network on every cloud (twice the CPU); false: traversability_node predicts once for both"/>
+  <arg name="prediction_threads" default="2" doc="inference threads of traversability_node (or of each layer with per_layer_prediction)"/>
   <arg name="move_base_prefix" default="nice -n 5"
        doc="launch-prefix of move_base: by default a lower CPU priority than the simulator, so the simulated world keeps real time and the layers take the CPU that is left (empty: same priority)"/>
 
@@ -39,6 +43,15 @@
     <arg name="rviz" value="$(arg rviz)"/>
   </include>
 
+  <node unless="$(arg per_layer_prediction)" pkg="trav_costmap" type="traversability_node" name="traversability_node"
+        output="screen" launch-prefix="$(arg move_base_prefix)">
+    <rosparam file="$(arg config)/traversability_node.yaml" command="load"/>
+    <param name="cloud_topic" value="$(arg cloud_topic)"/>
+    <param name="odom_topic" value="/odom"/>
+    <param name="method" value="$(arg method)"/>
+    <param name="num_threads" value="$(arg prediction_threads)"/>
+  </node>
+
   <node pkg="move_base" type="move_base" name="move_base" output="screen" launch-prefix="$(arg move_base_prefix)">
     <rosparam file="$(arg config)/move_base.yaml" command="load"/>
     <param name="base_global_planner" value="$(arg global_planner)"/>
@@ -47,11 +60,16 @@
     <rosparam file="$(arg config)/local_costmap.yaml" command="load" ns="local_costmap"/>
     <rosparam file="$(arg config)/costmap_common.yaml" command="load" ns="global_costmap"/>
     <rosparam file="$(arg config)/global_costmap.yaml" command="load" ns="global_costmap"/>
-    <param name="local_costmap/traversability/cloud_topic" value="$(arg cloud_topic)"/>
-    <param name="global_costmap/traversability/cloud_topic" value="$(arg cloud_topic)"/>
-    <param name="local_costmap/traversability/method" value="$(arg method)"/>
-    <param name="global_costmap/traversability/method" value="$(arg method)"/>
-    <param name="local_costmap/traversability/num_threads" value="$(arg layer_threads)"/>
-    <param name="global_costmap/traversability/num_threads" value="$(arg layer_threads)"/>
+    <group if="$(arg per_layer_prediction)">
+      <!-- No observation_sources: each layer predicts from cloud_topic itself. -->
+      <param name="local_costmap/traversability/observation_sources" value=""/>
+      <param name="global_costmap/traversability/observation_sources" value=""/>
+      <param name="local_costmap/traversability/cloud_topic" value="$(arg cloud_topic)"/>
+      <param name="global_costmap/traversability/cloud_topic" value="$(arg cloud_topic)"/>
+      <param name="local_costmap/traversability/method" value="$(arg method)"/>
+      <param name="global_costmap/traversability/method" value="$(arg method)"/>
+      <param name="local_costmap/traversability/num_threads" value="$(arg prediction_threads)"/>
+      <param name="global_costmap/traversability/num_threads" value="$(arg prediction_threads)"/>
+    </group>
   </node>
 </launch>

@@ -6,5 +6,6 @@ trav_add_part(costmap
   tns.cpp
   pipeline.cpp
   methods.cpp
-  network_method.cpp)
+  network_method.cpp
+  world_costmap.cpp)
 target_link_libraries(trav_costmap_costmap PUBLIC trav_costmap_core trav_costmap_nn)

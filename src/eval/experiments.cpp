@@ -314,7 +314,7 @@ TrialResult runTrial(const sim::SimConfig& config, const sim::World& world, cons
       const auto t0 = Clock::now();
       const TraversabilityGrid& g = pipeline.update(input.cloud(rec.frame, levelledCloud(rec.frame)), velocityOf(s));
       update_ms += msSince(t0);
-      fused.add(g, levelledPose(rec.frame.world_T_base));
+      fused.add(g, levelledPose(rec.frame.world_T_base), simulator.time());
       ++r.frames;
     }
     if (simulator.time() >= next_replan) {

@@ -19,12 +19,13 @@ bool WorldGrid::cellOf(double x, double y, int& c, int& r) const {
 }
 
 FusedCostmap::FusedCostmap(const WorldGrid& grid)
-    : grid_(grid), sum_(grid.size(), 0.0), count_(grid.size(), 0), latest_(grid.size(), kNaN),
-      latest_lethal_(grid.size(), 0) {
+    : grid_(grid), sum_(grid.size(), 0.0), count_(grid.size(), 0),
+      latest_(unsigned(std::max(grid.cols, 1)), unsigned(std::max(grid.rows, 1)), grid.resolution > 0 ? grid.resolution : 1.0,
+              grid.x0, grid.y0) {
   if (grid.cols <= 0 || grid.rows <= 0 || !(grid.resolution > 0)) throw std::invalid_argument("FusedCostmap: empty grid");
 }
 
-void FusedCostmap::add(const TraversabilityGrid& local, const Eigen::Isometry3d& world_T_level) {
+void FusedCostmap::add(const TraversabilityGrid& local, const Eigen::Isometry3d& world_T_level, double stamp) {
   const GridGeometry& g = local.geometry();
   for (int iy = 0; iy < local.rows(); ++iy) {
     for (int ix = 0; ix < local.cols(); ++ix) {
@@ -38,10 +39,9 @@ void FusedCostmap::add(const TraversabilityGrid& local, const Eigen::Isometry3d&
       const std::size_t k = std::size_t(r) * grid_.cols + c;
       sum_[k] += t;
       count_[k]++;
-      latest_[k] = t;
-      latest_lethal_[k] = local.state(i) == cost::CellState::kLethal;
     }
   }
+  latest_.place(local, world_T_level, stamp);
 }
 
 std::vector<float> FusedCostmap::mean() const {
@@ -49,6 +49,18 @@ std::vector<float> FusedCostmap::mean() const {
   for (std::size_t k = 0; k < m.size(); ++k)
     if (count_[k]) m[k] = float(sum_[k] / count_[k]);
   return m;
+}
+
+std::vector<float> FusedCostmap::latest() const {
+  std::vector<float> t(latest_.numCells());
+  for (std::size_t k = 0; k < t.size(); ++k) t[k] = latest_.value(k);
+  return t;
+}
+
+std::vector<std::uint8_t> FusedCostmap::latestLethal() const {
+  std::vector<std::uint8_t> lethal(latest_.numCells());
+  for (std::size_t k = 0; k < lethal.size(); ++k) lethal[k] = latest_.state(k) == cost::CellState::kLethal;
+  return lethal;
 }
 
 std::size_t FusedCostmap::observed() const {

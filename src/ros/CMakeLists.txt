@@ -3,19 +3,28 @@ add_library(trav_costmap_ros
   cloud_conversion.cpp
   pipeline_params.cpp
   frames.cpp
+  grid_message.cpp
   cloud_predictor.cpp)
 target_include_directories(trav_costmap_ros PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
-target_include_directories(trav_costmap_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+# The generated headers: dynamic_reconfigure's config and trav_costmap/TraversabilityMap.h.
+target_include_directories(trav_costmap_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS}
+  $<BUILD_INTERFACE:${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION}>)
 target_link_libraries(trav_costmap_ros PUBLIC trav_costmap_costmap ${catkin_LIBRARIES})
 target_compile_options(trav_costmap_ros PRIVATE ${TRAV_WARNINGS})
+add_dependencies(trav_costmap_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
-add_executable(traversability_node traversability_node.cpp)
-target_link_libraries(traversability_node PRIVATE trav_costmap_ros)
+# traversability_node: the logic in a library shared with the nodelet.
+add_library(trav_costmap_node traversability_node.cpp)
+target_link_libraries(trav_costmap_node PUBLIC trav_costmap_ros)
+target_compile_options(trav_costmap_node PRIVATE ${TRAV_WARNINGS})
+
+add_executable(traversability_node traversability_node_main.cpp)
+target_link_libraries(traversability_node PRIVATE trav_costmap_node)
 target_compile_options(traversability_node PRIVATE ${TRAV_WARNINGS})
 set_target_properties(traversability_node PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
-install(TARGETS trav_costmap_ros
+install(TARGETS trav_costmap_ros trav_costmap_node
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(TARGETS traversability_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -23,6 +32,15 @@ install(TARGETS traversability_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DES
 # The segmentation node and nodelet (RGB-D -> Fast-SCNN -> semantic cloud), built where
 # message_filters, cv_bridge and nodelet are found (scripts/setup.sh installs them).
 if(TRAV_HAVE_SEG_NODE)
+  # trav_costmap/TraversabilityNodelet (nodelet is found together with the segmentation node's packages).
+  add_library(trav_costmap_traversability_nodelet traversability_nodelet.cpp)
+  target_include_directories(trav_costmap_traversability_nodelet SYSTEM PRIVATE ${nodelet_INCLUDE_DIRS})
+  target_link_libraries(trav_costmap_traversability_nodelet PRIVATE trav_costmap_node ${nodelet_LIBRARIES})
+  target_compile_options(trav_costmap_traversability_nodelet PRIVATE ${TRAV_WARNINGS})
+  install(TARGETS trav_costmap_traversability_nodelet
+    LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+    ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+
   add_library(trav_costmap_segmentation segmentation_node.cpp)
   target_include_directories(trav_costmap_segmentation SYSTEM PUBLIC
     ${cv_bridge_INCLUDE_DIRS} ${message_filters_INCLUDE_DIRS} ${nodelet_INCLUDE_DIRS})
@@ -54,7 +72,6 @@ if(TRAV_HAVE_COSTMAP_2D)
     ${costmap_2d_INCLUDE_DIRS} ${pluginlib_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
   target_link_libraries(trav_costmap_layer_impl PUBLIC trav_costmap_ros ${costmap_2d_LIBRARIES})
   target_compile_options(trav_costmap_layer_impl PRIVATE ${TRAV_WARNINGS})
-  add_dependencies(trav_costmap_layer_impl ${PROJECT_NAME}_gencfg)
 
   add_library(trav_costmap_layer plugins.cpp)
   target_link_libraries(trav_costmap_layer PRIVATE trav_costmap_layer_impl ${pluginlib_LIBRARIES})

@@ -1,13 +1,45 @@
 #include "trav_costmap/ros/cloud_predictor.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <exception>
 
 #include <tf2/exceptions.h>
 
-#include "trav_costmap/ros/cloud_conversion.hpp"
+#include "trav_costmap/core/semantic_classes.hpp"
 
 namespace trav_costmap::ros_glue {
+
+const char* cloudOutcomeName(CloudOutcome outcome) {
+  switch (outcome) {
+    case CloudOutcome::kPredicted: return "predicted";
+    case CloudOutcome::kMalformed: return "malformed";
+    case CloudOutcome::kNoFinitePoints: return "no_finite_points";
+    case CloudOutcome::kUnlabelled: return "unlabelled";
+    case CloudOutcome::kNoTransform: return "no_transform";
+    case CloudOutcome::kNothingObserved: return "nothing_observed";
+    case CloudOutcome::kFailed: return "failed";
+  }
+  return "?";
+}
+
+std::uint64_t CloudCounts::rejected() const {
+  std::uint64_t n = 0;
+  for (int i = 1; i < kNumCloudOutcomes; ++i) n += by_outcome[i];
+  return n;
+}
+
+std::string CloudCounts::summary() const {
+  std::string s = "received " + std::to_string(received);
+  auto item = [&s](const char* name, std::uint64_t n) {
+    if (n > 0) s += std::string(", ") + name + " " + std::to_string(n);
+  };
+  item("predicted", by_outcome[0]);
+  item("superseded", superseded);
+  item("disabled", disabled);
+  for (int i = 1; i < kNumCloudOutcomes; ++i) item(cloudOutcomeName(static_cast<CloudOutcome>(i)), by_outcome[i]);
+  return s;
+}
 
 CloudPredictor::CloudPredictor(const PipelineParams& params)
     : params_(params), pipeline_(std::make_unique<CostmapPipeline>(params.pipeline, makeMethod(params.method))) {}
@@ -18,28 +50,47 @@ std::string CloudPredictor::takeNotice() {
   return n;
 }
 
-bool CloudPredictor::predict(const sensor_msgs::PointCloud2& msg, const tf2_ros::Buffer& tf,
-                             const Velocity& velocity, std::string& error) {
+CloudOutcome CloudPredictor::checkPoints(const ConvertedCloud& converted, std::string& error) {
+  std::size_t finite = 0, labelled = 0;
+  for (const SemanticPoint& p : converted.cloud) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+    ++finite;
+    labelled += p.label != semantic::kUnknown;
+  }
+  if (finite == 0) {
+    error = "cloud on " + topic_ + " (frame '" + converted_frame_ + "') has " +
+            std::to_string(converted.cloud.size()) + " points and none with finite x, y, z: ignored";
+    return CloudOutcome::kNoFinitePoints;
+  }
+  if (converted.has_label && labelled == 0) {
+    error = "cloud on " + topic_ + " has a label field but all " + std::to_string(finite) +
+            " finite points are unknown (0): ignored (is the segmentation running?)";
+    return CloudOutcome::kUnlabelled;
+  }
+  return CloudOutcome::kPredicted;
+}
+
+CloudOutcome CloudPredictor::predict(const sensor_msgs::PointCloud2& msg, const tf2_ros::Buffer& tf,
+                                     const Velocity& velocity, std::string& error, const std::string& topic) {
+  topic_ = topic.empty() ? params_.cloud_topic : topic;
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   ConvertedCloud converted;
   try {
     converted = fromPointCloud2(msg);
   } catch (const std::exception& e) {
-    error = std::string("malformed cloud on ") + params_.cloud_topic + " (frame '" + msg.header.frame_id +
+    error = std::string("malformed cloud on ") + topic_ + " (frame '" + msg.header.frame_id +
             "'): " + e.what();
-    return false;
+    return CloudOutcome::kMalformed;
   }
-  if (converted.cloud.empty()) {
-    error = "empty cloud on " + params_.cloud_topic;
-    return false;
-  }
+  converted_frame_ = msg.header.frame_id;
+  if (const CloudOutcome o = checkPoints(converted, error); o != CloudOutcome::kPredicted) return o;
   if (!converted.has_label) {
     // A cloud without labels: recover classes from exact display colours where possible.
     const std::size_t recovered = labelFromDisplayColours(converted.cloud);
     if (!warned_labels_) {
       warned_labels_ = true;
-      notice_ = "cloud on " + params_.cloud_topic + " has no 'label' field: falling back to colour only (" +
+      notice_ = "cloud on " + topic_ + " has no 'label' field: falling back to colour only (" +
                 std::to_string(recovered) + " of " + std::to_string(converted.cloud.size()) +
                 " points carry a class display colour); impassable classes cannot be detected otherwise";
     }
@@ -49,7 +100,7 @@ bool CloudPredictor::predict(const sensor_msgs::PointCloud2& msg, const tf2_ros:
     const std::size_t step = (cloud_.size() + params_.max_points - 1) / params_.max_points;
     if (!warned_decimation_) {
       warned_decimation_ = true;
-      notice_ = "cloud on " + params_.cloud_topic + " has " + std::to_string(cloud_.size()) +
+      notice_ = "cloud on " + topic_ + " has " + std::to_string(cloud_.size()) +
                 " points, more than max_points = " + std::to_string(params_.max_points) + ": keeping one point in " +
                 std::to_string(step);
     }
@@ -62,9 +113,9 @@ bool CloudPredictor::predict(const sensor_msgs::PointCloud2& msg, const tf2_ros:
     frames = lookupPredictionFrames(tf, msg.header.frame_id, params_.robot_frame, params_.odom_frame,
                                     msg.header.stamp, ros::Duration(params_.transform_tolerance));
   } catch (const tf2::TransformException& e) {
-    error = "no transform for the cloud on " + params_.cloud_topic + " at t = " +
+    error = "no transform for the cloud on " + topic_ + " at t = " +
             std::to_string(msg.header.stamp.toSec()) + ": " + e.what();
-    return false;
+    return CloudOutcome::kNoTransform;
   }
   transformCloud(cloud_, frames.g_from_cloud.cast<float>());
   const double prepare_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -72,14 +123,19 @@ bool CloudPredictor::predict(const sensor_msgs::PointCloud2& msg, const tf2_ros:
     pipeline_->update(cloud_, velocity);
   } catch (const std::exception& e) {
     error = std::string("prediction failed: ") + e.what();
-    return false;
+    return CloudOutcome::kFailed;
+  }
+  if (pipeline_->result().numKnown() == 0) {
+    error = "no point of the cloud on " + topic_ + " fell into the " +
+            std::to_string(params_.pipeline.geometry.size_x) + " m grid (all too high or too far): ignored";
+    return CloudOutcome::kNothingObserved;
   }
   times_.clear();
   times_.add("prepare", prepare_ms);
   for (const auto& s : pipeline_->times().stages) times_.add(s.first, s.second);
   odom_from_g_ = frames.odom_from_g;
   stamp_ = msg.header.stamp;
-  return true;
+  return CloudOutcome::kPredicted;
 }
 
 }  // namespace trav_costmap::ros_glue

@@ -3,13 +3,17 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <sstream>
 
 #include <costmap_2d/cost_values.h>
+#include <costmap_2d/footprint.h>
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <std_msgs/String.h>
 #include <tf2/exceptions.h>
 #include <tf2_eigen/tf2_eigen.h>
 
 #include "trav_costmap/costmap/cost_conversion.hpp"
+#include "trav_costmap/ros/grid_message.hpp"
 
 namespace trav_costmap {
 
@@ -19,287 +23,520 @@ static_assert(cost::kNoInformation == costmap_2d::NO_INFORMATION);
 static_assert(cost::kInscribed == costmap_2d::INSCRIBED_INFLATED_OBSTACLE);
 static_assert(cost::kFreeSpace == costmap_2d::FREE_SPACE);
 
-TraversabilityLayer::~TraversabilityLayer() { stopWorker(); }
+using ros_glue::CloudCounts;
+using ros_glue::CloudOutcome;
+using Lock = std::lock_guard<std::mutex>;
+using CostmapLock = std::lock_guard<costmap_2d::Costmap2D::mutex_t>;
+
+bool TraversabilityLayer::Throttle::ready(double period) {
+  const ros::WallTime now = ros::WallTime::now();
+  if (!last.isZero() && (now - last).toSec() < period) return false;
+  last = now;
+  return true;
+}
+
+TraversabilityLayer::~TraversabilityLayer() {
+  // Callbacks first (shutdown waits for one in flight), then the worker, then the rest.
+  unsubscribe();
+  odom_sub_.shutdown();
+  stopWorker();
+  reconfigure_.reset();
+}
+
+// --- Set-up ----------------------------------------------------------------------------------------
 
 void TraversabilityLayer::onInitialize() {
   ros::NodeHandle nh("~/" + name_);
-  current_ = true;
+  current_ = false;
   enabled_ = nh.param("enabled", true);
-  const bool track_unknown = nh.param("track_unknown_space", layered_costmap_->isTrackingUnknown());
-  default_value_ = track_unknown ? costmap_2d::NO_INFORMATION : costmap_2d::FREE_SPACE;
-  std::string combination = "overwrite";
-  int combination_int = -1;
-  if (nh.getParam("combination_method", combination_int)) {
-    combination_method_ = combination_int == 1 ? 1 : 0;  // costmap_2d convention: 0 overwrite, 1 max
-  } else {
-    nh.param<std::string>("combination_method", combination, "overwrite");
-    if (combination != "overwrite" && combination != "max") {
-      ROS_ERROR("%s: combination_method must be 'overwrite' or 'max', got '%s'; using overwrite", name_.c_str(),
-                combination.c_str());
-    }
-    combination_method_ = combination == "max" ? 1 : 0;
-  }
-  decay_time_ = std::max(0.0, nh.param("decay_time", 0.0));
+  global_frame_ = layered_costmap_->getGlobalFrameID();
   matchSize();
-
   try {
-    const ros_glue::PipelineParams params = ros_glue::loadPipelineParams(nh);
-    lethal_threshold_ = params.lethal_threshold;
-    expected_update_rate_ = params.expected_update_rate;
-    cloud_topic_ = params.cloud_topic;
-    predictor_ = std::make_unique<ros_glue::CloudPredictor>(params);
-    timing_pub_ = nh.advertise<std_msgs::String>("timing", 5);
-    subscribe();
-    ROS_INFO("%s: method '%s' on %s, %.1f m window at %.2f m, %s", name_.c_str(), params.method.method.c_str(),
-             cloud_sub_.getTopic().c_str(), params.pipeline.geometry.size_x, params.pipeline.geometry.resolution,
-             combination_method_ == 1 ? "max" : "overwrite");
+    readParameters(nh);
+    params_ = ros_glue::loadPipelineParams(nh);
+    lethal_threshold_ = params_.lethal_threshold;
+    readSources(nh, params_);
+    const bool any_cloud = std::any_of(sources_.begin(), sources_.end(),
+                                       [](const auto& s) { return s->type == SourceType::kCloud; });
+    if (any_cloud) predictor_ = std::make_unique<ros_glue::CloudPredictor>(params_);
+    usable_ = true;
   } catch (const std::exception& e) {
-    predictor_.reset();
-    ROS_ERROR("%s: disabled, the traversability pipeline could not be set up: %s", name_.c_str(), e.what());
+    usable_ = false;
+    ROS_ERROR("%s: disabled, it writes nothing and reports itself %s: %s", nh.getNamespace().c_str(),
+              broken_is_current_ ? "current (broken_is_current)" : "not current", e.what());
   }
+  diagnostics_pub_ = ros::NodeHandle().advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 2);
+  timing_pub_ = nh.advertise<std_msgs::String>("timing", 5);
   // dynamic_reconfigure reads its start values from these parameters and expects the integer form.
-  nh.setParam("combination_method", combination_method_.load());
+  nh.setParam("combination_method", combination_.load());
   reconfigure_ = std::make_unique<dynamic_reconfigure::Server<TraversabilityLayerConfig>>(nh);
   reconfigure_->setCallback([this](TraversabilityLayerConfig& c, std::uint32_t level) { onReconfigure(c, level); });
-  if (predictor_) worker_ = std::thread(&TraversabilityLayer::workerLoop, this);
+  if (!usable_) return;
+  std::ostringstream list;
+  for (const auto& s : sources_) {
+    list << " " << s->name << " (" << (s->type == SourceType::kCloud ? "PointCloud2" : "TraversabilityMap") << " on "
+         << s->topic << ")";
+  }
+  ROS_INFO("%s: method '%s', sources:%s; combination %s, footprint clearing %s", nh.getNamespace().c_str(),
+           params_.method.method.c_str(), list.str().c_str(), combinationName(Combination(combination_.load())),
+           footprint_clearing_ ? "on" : "off");
+  subscribe();
+  startWorker();
+}
+
+void TraversabilityLayer::readParameters(const ros::NodeHandle& nh) {
+  track_unknown_ = nh.param("track_unknown_space", layered_costmap_->isTrackingUnknown());
+  default_value_ = costmap_2d::NO_INFORMATION;  // the layer's own grid: unknown until observed
+  broken_is_current_ = nh.param("broken_is_current", false);
+  footprint_clearing_ = nh.param("footprint_clearing_enabled", true);
+  decay_time_ = std::max(0.0, nh.param("decay_time", 0.0));
+  int as_int = 0;
+  std::string as_name;
+  if (nh.getParam("combination_method", as_int)) {
+    combination_ = static_cast<int>(combinationFromInt(as_int));
+  } else if (nh.getParam("combination_method", as_name)) {
+    combination_ = static_cast<int>(combinationFromName(as_name));
+  } else if (nh.hasParam("combination_method")) {
+    throw std::invalid_argument("parameter " + nh.resolveName("combination_method") +
+                                " must be an integer (0, 1, 99) or a name (overwrite, max, nothing)");
+  }
+}
+
+void TraversabilityLayer::readSources(const ros::NodeHandle& nh, const ros_glue::PipelineParams& params) {
+  std::string names;
+  if (!nh.getParam("observation_sources", names)) names = "";
+  std::istringstream in(names);
+  std::string name;
+  while (in >> name) {
+    ros::NodeHandle s(nh, name);
+    auto src = std::make_unique<Source>();
+    src->name = name;
+    src->topic = s.param("topic", name);  // costmap_2d's default: the source's name
+    const std::string type = s.param<std::string>("data_type", "PointCloud2");
+    if (type == "PointCloud2") {
+      src->type = SourceType::kCloud;
+    } else if (type == "TraversabilityMap") {
+      src->type = SourceType::kGrid;
+    } else {
+      throw std::invalid_argument("parameter " + s.resolveName("data_type") +
+                                  " must be PointCloud2 or TraversabilityMap, got '" + type + "'");
+    }
+    src->expected_update_rate = s.param("expected_update_rate", params.expected_update_rate);
+    if (!(src->expected_update_rate >= 0.0)) {
+      throw std::invalid_argument("parameter " + s.resolveName("expected_update_rate") + " must be >= 0 [s]");
+    }
+    sources_.push_back(std::move(src));
+  }
+  if (!names.empty() && sources_.empty()) {
+    throw std::invalid_argument("parameter " + nh.resolveName("observation_sources") + " names no source");
+  }
+  if (sources_.empty()) {  // no list: one cloud source from cloud_topic
+    auto src = std::make_unique<Source>();
+    src->name = "cloud";
+    src->topic = params.cloud_topic;
+    src->expected_update_rate = params.expected_update_rate;
+    sources_.push_back(std::move(src));
+  }
 }
 
 void TraversabilityLayer::subscribe() {
   ros::NodeHandle g;
-  cloud_sub_ = g.subscribe(predictor_->params().cloud_topic, 1, &TraversabilityLayer::onCloud, this);
-  odom_sub_ = g.subscribe(predictor_->params().odom_topic, 10, &TraversabilityLayer::onOdom, this);
+  bool any_cloud = false;
+  for (auto& s : sources_) {
+    Source* src = s.get();
+    if (src->type == SourceType::kCloud) {
+      any_cloud = true;
+      src->subscriber = g.subscribe<sensor_msgs::PointCloud2>(
+          src->topic, 1, [this, src](const sensor_msgs::PointCloud2::ConstPtr& m) { onCloud(src, m); });
+    } else {
+      src->subscriber = g.subscribe<trav_costmap::TraversabilityMap>(
+          src->topic, 2, [this, src](const trav_costmap::TraversabilityMap::ConstPtr& m) { onGrid(src, m); });
+    }
+  }
+  if (any_cloud) odom_sub_ = g.subscribe(params_.odom_topic, 10, &TraversabilityLayer::onOdom, this);
+  CostmapLock lock(*getMutex());
+  started_ = ros::Time::now();
 }
 
-void TraversabilityLayer::onReconfigure(TraversabilityLayerConfig& config, std::uint32_t) {
-  enabled_ = config.enabled;
-  lethal_threshold_ = static_cast<float>(config.lethal_threshold);
-  decay_time_ = config.decay_time;
-  combination_method_ = config.combination_method;
+void TraversabilityLayer::unsubscribe() {
+  for (auto& s : sources_) s->subscriber.shutdown();
+  odom_sub_.shutdown();
+}
+
+// --- Input -----------------------------------------------------------------------------------------
+
+bool TraversabilityLayer::admit(Source* source) {
+  // Called with mutex_ held. A disabled layer takes no input, so it costs no CPU.
+  if (!enabled_) {
+    ++source->counts.disabled;
+    return false;
+  }
+  ++source->counts.received;
+  if (source->cloud || source->grid) ++source->counts.superseded;  // only the newest message matters
+  source->waiting_received = ros::Time::now();
+  return true;
+}
+
+void TraversabilityLayer::onCloud(Source* source, const sensor_msgs::PointCloud2::ConstPtr& msg) {
+  {
+    Lock lock(mutex_);
+    if (!admit(source)) return;
+    source->cloud = msg;
+  }
+  wake_.notify_one();
+}
+
+void TraversabilityLayer::onGrid(Source* source, const trav_costmap::TraversabilityMap::ConstPtr& msg) {
+  {
+    Lock lock(mutex_);
+    if (!admit(source)) return;
+    source->grid = msg;
+  }
+  wake_.notify_one();
 }
 
 void TraversabilityLayer::onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  Lock lock(mutex_);
   velocity_.v = std::hypot(msg->twist.twist.linear.x, msg->twist.twist.linear.y);
   velocity_.omega = msg->twist.twist.angular.z;
   have_odom_ = true;
 }
 
-void TraversabilityLayer::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    waiting_cloud_ = msg;  // only the newest cloud matters
+void TraversabilityLayer::dropWaiting() {
+  // Called with mutex_ held.
+  for (auto& s : sources_) {
+    s->cloud.reset();
+    s->grid.reset();
   }
-  wake_.notify_one();
+  pending_.clear();
 }
 
-void TraversabilityLayer::workerLoop() {
-  const std::string global_frame = layered_costmap_->getGlobalFrameID();
-  while (!stop_) {
-    sensor_msgs::PointCloud2::ConstPtr msg;
-    Velocity velocity;
-    {
-      std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait(lock, [this] { return stop_ || waiting_cloud_; });
-      if (stop_) return;
-      msg.swap(waiting_cloud_);
-      velocity = velocity_;
-      if (!have_odom_) ROS_WARN_THROTTLE(10.0, "%s: no odometry yet, predicting with v = ω = 0", name_.c_str());
-    }
-    try {
-      std::string error;
-      const bool ok = predictor_->predict(*msg, *tf_, velocity, error);
-      const std::string notice = predictor_->takeNotice();
-      if (!notice.empty()) ROS_WARN("%s: %s", name_.c_str(), notice.c_str());
-      if (!ok) {
-        ROS_WARN_THROTTLE(2.0, "%s: %s", name_.c_str(), error.c_str());
-        continue;
-      }
-      const auto& params = predictor_->params();
-      Eigen::Isometry3d global_from_odom = Eigen::Isometry3d::Identity();
-      if (global_frame != params.odom_frame) {
-        global_from_odom = tf2::transformToEigen(tf_->lookupTransform(
-            global_frame, params.odom_frame, msg->header.stamp, ros::Duration(params.transform_tolerance)));
-      }
-      Frame frame;
-      frame.grid = predictor_->result();
-      frame.global_from_g = global_from_odom * predictor_->odomFromG();
-      frame.stamp = msg->header.stamp;
-      if (timing_pub_.getNumSubscribers() > 0) {
-        std_msgs::String timing;
-        timing.data = predictor_->times().toJson();
-        timing_pub_.publish(timing);
-      }
-      std::lock_guard<std::mutex> lock(mutex_);
-      pending_ = std::move(frame);
-    } catch (const tf2::TransformException& e) {
-      ROS_WARN_THROTTLE(2.0, "%s: no transform %s → %s for the cloud at t = %.3f: %s", name_.c_str(),
-                        predictor_->params().odom_frame.c_str(), global_frame.c_str(), msg->header.stamp.toSec(),
-                        e.what());
-    } catch (const std::exception& e) {
-      ROS_ERROR_THROTTLE(2.0, "%s: prediction failed: %s", name_.c_str(), e.what());
-    }
+void TraversabilityLayer::onReconfigure(TraversabilityLayerConfig& config, std::uint32_t) {
+  try {
+    combination_ = static_cast<int>(combinationFromInt(config.combination_method));
+  } catch (const std::invalid_argument& e) {
+    ROS_ERROR("%s: %s; keeping %s", name_.c_str(), e.what(), combinationName(Combination(combination_.load())));
+    config.combination_method = combination_;
   }
+  {
+    Lock lock(mutex_);
+    if (enabled_ && !config.enabled) dropWaiting();
+    enabled_ = config.enabled;
+  }
+  const bool threshold_changed = lethal_threshold_ != static_cast<float>(config.lethal_threshold);
+  lethal_threshold_ = static_cast<float>(config.lethal_threshold);
+  decay_time_ = config.decay_time;
+  footprint_clearing_ = config.footprint_clearing_enabled;
+  if (threshold_changed) requestFullUpdate();  // every stored cell reads differently now
+}
+
+void TraversabilityLayer::requestFullUpdate() {
+  CostmapLock lock(*getMutex());
+  addExtraBounds(origin_x_, origin_y_, origin_x_ + getSizeInMetersX(), origin_y_ + getSizeInMetersY());
+}
+
+// --- Worker ----------------------------------------------------------------------------------------
+
+void TraversabilityLayer::startWorker() {
+  if (worker_.joinable()) return;
+  stop_ = false;
+  worker_ = std::thread(&TraversabilityLayer::workerLoop, this);
 }
 
 void TraversabilityLayer::stopWorker() {
-  stop_ = true;
+  {
+    Lock lock(mutex_);
+    stop_ = true;
+  }
   wake_.notify_all();
   if (worker_.joinable()) worker_.join();
 }
 
-void TraversabilityLayer::applyFrame(const Frame& frame, double* min_x, double* min_y, double* max_x,
-                                     double* max_y) {
-  const GridGeometry& g = frame.grid.geometry();
-  // The rotated grid's footprint in the global frame.
-  double lo_x = 1e300, lo_y = 1e300, hi_x = -1e300, hi_y = -1e300;
-  for (double cx : {g.origin_x, g.origin_x + g.cols() * g.resolution}) {
-    for (double cy : {g.origin_y, g.origin_y + g.rows() * g.resolution}) {
-      const Eigen::Vector3d w = frame.global_from_g * Eigen::Vector3d(cx, cy, 0.0);
-      lo_x = std::min(lo_x, w.x());
-      lo_y = std::min(lo_y, w.y());
-      hi_x = std::max(hi_x, w.x());
-      hi_y = std::max(hi_y, w.y());
-    }
+bool TraversabilityLayer::takeWaiting(Source*& source, sensor_msgs::PointCloud2::ConstPtr& cloud,
+                                      trav_costmap::TraversabilityMap::ConstPtr& grid, ros::Time& received,
+                                      Velocity& velocity, std::uint64_t& generation) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  auto waiting = [this] {
+    return std::any_of(sources_.begin(), sources_.end(), [](const auto& s) { return s->cloud || s->grid; });
+  };
+  wake_.wait(lock, [&] { return stop_ || waiting(); });
+  if (stop_) return false;
+  // The source whose message has waited longest, so no source starves another.
+  source = nullptr;
+  for (auto& s : sources_) {
+    if ((s->cloud || s->grid) && (!source || s->waiting_received < source->waiting_received)) source = s.get();
   }
-  int i0, j0, i1, j1;
-  worldToMapEnforceBounds(lo_x, lo_y, i0, j0);
-  worldToMapEnforceBounds(hi_x, hi_y, i1, j1);
-  // Only the heading matters for the 2-D placement: G is level.
-  const Eigen::Isometry3d g_from_global = frame.global_from_g.inverse();
-  const Eigen::Matrix2d R = g_from_global.linear().topLeftCorner<2, 2>();
-  const Eigen::Vector2d t = g_from_global.translation().head<2>();
-  const float threshold = lethal_threshold_;
-  const double stamp = frame.stamp.toSec();
-  bool touched = false;
-  for (int j = j0; j <= j1; ++j) {
-    for (int i = i0; i <= i1; ++i) {
-      double wx, wy;
-      mapToWorld(static_cast<unsigned>(i), static_cast<unsigned>(j), wx, wy);
-      const Eigen::Vector2d p = R * Eigen::Vector2d(wx, wy) + t;
-      const double fx = (p.x() - g.origin_x) / g.resolution, fy = (p.y() - g.origin_y) / g.resolution;
-      if (!(fx >= 0.0 && fy >= 0.0 && fx < g.cols() && fy < g.rows())) continue;
-      const std::size_t k = frame.grid.index(static_cast<int>(fx), static_cast<int>(fy));
-      if (frame.grid.state(k) == cost::CellState::kUnknown) continue;  // not observed: keep the old value
-      const unsigned idx = getIndex(static_cast<unsigned>(i), static_cast<unsigned>(j));
-      costmap_[idx] = cost::toCostmapCost(frame.grid.state(k), frame.grid.value(k), threshold);
-      observed_at_[idx] = stamp;
-      touched = true;
-    }
+  cloud.swap(source->cloud);
+  grid.swap(source->grid);
+  received = source->waiting_received;
+  velocity = velocity_;
+  generation = generation_;
+  if (cloud && !have_odom_ && odom_log_.ready(10.0)) {
+    ROS_WARN("%s: no odometry on %s yet, predicting with v = 0, w = 0", name_.c_str(), params_.odom_topic.c_str());
   }
-  if (touched) {
-    touch(lo_x, lo_y, min_x, min_y, max_x, max_y);
-    touch(hi_x, hi_y, min_x, min_y, max_x, max_y);
+  return true;
+}
+
+void TraversabilityLayer::workerLoop() {
+  Source* source = nullptr;
+  sensor_msgs::PointCloud2::ConstPtr cloud;
+  trav_costmap::TraversabilityMap::ConstPtr grid;
+  ros::Time received;
+  Velocity velocity;
+  std::uint64_t generation = 0;
+  while (takeWaiting(source, cloud, grid, received, velocity, generation)) {
+    PlacedFrame frame;
+    std::string error;
+    CloudOutcome outcome = CloudOutcome::kFailed;
+    try {
+      outcome = cloud ? predictCloud(*source, *cloud, velocity, frame, error) : readGrid(*grid, frame, error);
+    } catch (const tf2::TransformException& e) {
+      outcome = CloudOutcome::kNoTransform;
+      error = "no transform to " + global_frame_ + ": " + e.what();
+    } catch (const std::exception& e) {
+      outcome = CloudOutcome::kFailed;
+      error = e.what();
+    }
+    cloud.reset();
+    grid.reset();
+    Lock lock(mutex_);
+    source->counts.add(outcome);
+    if (outcome != CloudOutcome::kPredicted) {
+      if (error_log_.ready(2.0)) ROS_WARN("%s: %s: %s", name_.c_str(), source->topic.c_str(), error.c_str());
+      continue;
+    }
+    if (generation != generation_ || !enabled_) continue;  // reset or disabled while predicting
+    source->last_usable = received;
+    frame.stamp = received.toSec();  // decay counts from receipt, like the staleness check
+    pending_.push_back(std::move(frame));
   }
 }
 
-void TraversabilityLayer::decay(const ros::Time& now, double* min_x, double* min_y, double* max_x, double* max_y) {
-  const double limit = decay_time_;
-  if (limit <= 0.0) return;
-  const double cutoff = now.toSec() - limit;
-  for (unsigned j = 0; j < size_y_; ++j) {
-    for (unsigned i = 0; i < size_x_; ++i) {
-      const unsigned idx = getIndex(i, j);
-      if (costmap_[idx] == default_value_ || observed_at_[idx] >= cutoff) continue;
-      costmap_[idx] = default_value_;
-      double wx, wy;
-      mapToWorld(i, j, wx, wy);
-      touch(wx, wy, min_x, min_y, max_x, max_y);
-    }
+ros_glue::CloudOutcome TraversabilityLayer::predictCloud(const Source& source, const sensor_msgs::PointCloud2& msg,
+                                                         const Velocity& velocity, PlacedFrame& frame,
+                                                         std::string& error) {
+  const CloudOutcome outcome = predictor_->predict(msg, *tf_, velocity, error, source.topic);
+  const std::string notice = predictor_->takeNotice();
+  if (!notice.empty()) ROS_WARN("%s: %s", name_.c_str(), notice.c_str());
+  if (outcome != CloudOutcome::kPredicted) return outcome;
+  frame.grid = predictor_->result();
+  frame.world_from_grid = globalFrom(params_.odom_frame, msg.header.stamp) * predictor_->odomFromG();
+  frame.stamp = msg.header.stamp.toSec();
+  if (timing_pub_.getNumSubscribers() > 0) {
+    std_msgs::String timing;
+    timing.data = predictor_->times().toJson();
+    timing_pub_.publish(timing);
   }
+  return outcome;
 }
 
-void TraversabilityLayer::updateBounds(double robot_x, double robot_y, double, double* min_x, double* min_y,
-                                       double* max_x, double* max_y) {
+ros_glue::CloudOutcome TraversabilityLayer::readGrid(const trav_costmap::TraversabilityMap& msg,
+                                                     PlacedFrame& frame, std::string& error) {
+  ros_glue::ReceivedGrid received;
   try {
+    received = ros_glue::fromGridMessage(msg);
+  } catch (const std::invalid_argument& e) {
+    error = e.what();
+    return CloudOutcome::kMalformed;
+  }
+  if (received.grid.numKnown() == 0) {
+    error = "a TraversabilityMap without any observed cell: ignored";
+    return CloudOutcome::kNothingObserved;
+  }
+  frame.world_from_grid = globalFrom(msg.header.frame_id, msg.header.stamp) * received.frame_from_grid;
+  frame.grid = std::move(received.grid);
+  frame.stamp = msg.header.stamp.toSec();
+  return CloudOutcome::kPredicted;
+}
+
+Eigen::Isometry3d TraversabilityLayer::globalFrom(const std::string& frame, const ros::Time& stamp) const {
+  if (frame == global_frame_) return Eigen::Isometry3d::Identity();
+  return tf2::transformToEigen(
+      tf_->lookupTransform(global_frame_, frame, stamp, ros::Duration(params_.transform_tolerance)));
+}
+
+// --- costmap_2d's cycle ----------------------------------------------------------------------------
+
+void TraversabilityLayer::touchCells(const CellBounds& cells, double* min_x, double* min_y, double* max_x,
+                                     double* max_y) {
+  if (cells.empty()) return;
+  touch(origin_x_ + cells.min_i * resolution_, origin_y_ + cells.min_j * resolution_, min_x, min_y, max_x, max_y);
+  touch(origin_x_ + cells.max_i * resolution_, origin_y_ + cells.max_j * resolution_, min_x, min_y, max_x, max_y);
+}
+
+void TraversabilityLayer::placePendingFrames(double* min_x, double* min_y, double* max_x, double* max_y) {
+  std::deque<PlacedFrame> frames;
+  {
+    Lock lock(mutex_);
+    frames.swap(pending_);
+  }
+  for (const PlacedFrame& f : frames) touchCells(world_.place(f.grid, f.world_from_grid, f.stamp), min_x, min_y, max_x, max_y);
+}
+
+void TraversabilityLayer::clearFootprint(double robot_x, double robot_y, double robot_yaw, double* min_x,
+                                         double* min_y, double* max_x, double* max_y) {
+  if (!footprint_clearing_) return;
+  std::vector<geometry_msgs::Point> footprint;
+  costmap_2d::transformFootprint(robot_x, robot_y, robot_yaw, getFootprint(), footprint);
+  std::vector<Eigen::Vector2d> polygon;
+  for (const auto& p : footprint) polygon.emplace_back(p.x, p.y);
+  touchCells(world_.clearPolygon(polygon, ros::Time::now().toSec()), min_x, min_y, max_x, max_y);
+}
+
+bool TraversabilityLayer::sourcesCurrent(const ros::Time& now) {
+  bool current = true;
+  Lock lock(mutex_);
+  for (const auto& s : sources_) {
+    if (s->expected_update_rate <= 0.0) continue;
+    const bool fresh = !s->last_usable.isZero() && (now - s->last_usable).toSec() <= s->expected_update_rate;
+    current = current && fresh;
+    // Quiet during the start-up grace period: no message could have arrived yet.
+    const ros::Time since = std::max(s->last_usable, started_);
+    if (!fresh && (now - since).toSec() > s->expected_update_rate && stale_log_.ready(5.0)) {
+      ROS_WARN("%s: no usable frame from %s for more than expected_update_rate = %.2f s (%s)", name_.c_str(),
+               s->topic.c_str(), s->expected_update_rate, s->counts.summary().c_str());
+    }
+  }
+  return current;
+}
+
+void TraversabilityLayer::updateBounds(double robot_x, double robot_y, double robot_yaw, double* min_x,
+                                       double* min_y, double* max_x, double* max_y) {
+  try {
+    CostmapLock lock(*getMutex());
     // costmap_2d moves only the master grid of a rolling window; each layer follows it itself.
     if (layered_costmap_->isRolling()) {
       updateOrigin(robot_x - getSizeInMetersX() / 2, robot_y - getSizeInMetersY() / 2);
     }
-    if (!predictor_) {
-      ROS_ERROR_THROTTLE(30.0, "%s: disabled (see the error at start-up); the rest of the costmap is unaffected",
-                         name_.c_str());
+    useExtraBounds(min_x, min_y, max_x, max_y);  // clear-costmap recovery, threshold changes
+    if (!usable_) {
+      current_ = broken_is_current_;
+      if (broken_log_.ready(30.0)) ROS_ERROR("%s: disabled (see the error at start-up)", name_.c_str());
       return;
     }
-    std::optional<Frame> frame;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      frame.swap(pending_);
-    }
-    if (frame) {
-      last_frame_stamp_ = frame->stamp;
-      applyFrame(*frame, min_x, min_y, max_x, max_y);
-    }
     const ros::Time now = ros::Time::now();
-    decay(now, min_x, min_y, max_x, max_y);
-    if (expected_update_rate_ > 0.0) {
-      const bool fresh = !last_frame_stamp_.isZero() && (now - last_frame_stamp_).toSec() <= expected_update_rate_;
-      if (!fresh && current_) {
-        ROS_WARN_THROTTLE(5.0, "%s: no frame from %s for more than expected_update_rate = %.2f s", name_.c_str(),
-                          cloud_topic_.c_str(), expected_update_rate_);
-      }
-      current_ = fresh;
-    }
+    placePendingFrames(min_x, min_y, max_x, max_y);
+    touchCells(world_.decay(now.toSec(), decay_time_), min_x, min_y, max_x, max_y);
+    clearFootprint(robot_x, robot_y, robot_yaw, min_x, min_y, max_x, max_y);
+    current_ = sourcesCurrent(now);
+    reportInput(now);
   } catch (const std::exception& e) {
-    ROS_ERROR_THROTTLE(2.0, "%s: updateBounds failed: %s", name_.c_str(), e.what());
+    current_ = false;
+    if (error_log_.ready(2.0)) ROS_ERROR("%s: updateBounds failed: %s", name_.c_str(), e.what());
   }
 }
 
 void TraversabilityLayer::updateCosts(costmap_2d::Costmap2D& master, int min_i, int min_j, int max_i, int max_j) {
-  if (!enabled_) return;
+  if (!enabled_ || !usable_) return;
   try {
-    if (combination_method_ == 1) {
-      updateWithMax(master, min_i, min_j, max_i, max_j);
-    } else {
-      updateWithOverwrite(master, min_i, min_j, max_i, max_j);
-    }
+    CostmapLock lock(*getMutex());
+    const CellBounds bounds{min_i, min_j, max_i, max_j};
+    const float threshold = lethal_threshold_;
+    world_.renderCosts(costmap_, bounds, threshold, /*track_unknown=*/true);  // the layer's own view
+    world_.combineInto(master.getCharMap(), bounds, Combination(combination_.load()), threshold);
   } catch (const std::exception& e) {
-    ROS_ERROR_THROTTLE(2.0, "%s: updateCosts failed: %s", name_.c_str(), e.what());
+    if (error_log_.ready(2.0)) ROS_ERROR("%s: updateCosts failed: %s", name_.c_str(), e.what());
   }
+}
+
+void TraversabilityLayer::reportInput(const ros::Time& now) {
+  const CloudCounts total = inputCounts();
+  if (total.rejected() > reported_rejections_ && input_log_.ready(10.0)) {
+    ROS_WARN("%s: %llu clouds gave no frame so far: %s", name_.c_str(),
+             static_cast<unsigned long long>(total.rejected()), total.summary().c_str());
+    reported_rejections_ = total.rejected();
+  }
+  if (!last_diagnostics_.isZero() && (now - last_diagnostics_).toSec() < 1.0) return;
+  last_diagnostics_ = now;
+  diagnostic_msgs::DiagnosticArray array;
+  array.header.stamp = now;
+  Lock lock(mutex_);
+  for (const auto& s : sources_) {
+    diagnostic_msgs::DiagnosticStatus status;
+    status.name = ros::NodeHandle("~/" + name_).getNamespace() + ": " + s->name;
+    status.hardware_id = s->topic;
+    const double age = s->last_usable.isZero() ? -1.0 : (now - s->last_usable).toSec();
+    const bool stale = s->expected_update_rate > 0.0 && (age < 0.0 || age > s->expected_update_rate);
+    status.level = stale ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::OK;
+    status.message = (stale ? "stale; " : "") + s->counts.summary();
+    auto value = [&status](const std::string& key, const std::string& v) {
+      diagnostic_msgs::KeyValue kv;
+      kv.key = key;
+      kv.value = v;
+      status.values.push_back(kv);
+    };
+    value("received", std::to_string(s->counts.received));
+    value("superseded", std::to_string(s->counts.superseded));
+    for (int i = 0; i < ros_glue::kNumCloudOutcomes; ++i) {
+      value(ros_glue::cloudOutcomeName(static_cast<CloudOutcome>(i)), std::to_string(s->counts.by_outcome[i]));
+    }
+    value("age_of_last_frame_s", age < 0.0 ? "none" : std::to_string(age));
+    array.status.push_back(status);
+  }
+  diagnostics_pub_.publish(array);
+}
+
+ros_glue::CloudCounts TraversabilityLayer::inputCounts() const {
+  CloudCounts total;
+  Lock lock(mutex_);
+  for (const auto& s : sources_) {
+    for (int i = 0; i < ros_glue::kNumCloudOutcomes; ++i) total.by_outcome[i] += s->counts.by_outcome[i];
+    total.received += s->counts.received;
+    total.superseded += s->counts.superseded;
+    total.disabled += s->counts.disabled;
+  }
+  return total;
+}
+
+WorldCostmap TraversabilityLayer::worldCostmap() {
+  CostmapLock lock(*getMutex());
+  return world_;
 }
 
 void TraversabilityLayer::matchSize() {
+  CostmapLock lock(*getMutex());
   CostmapLayer::matchSize();
-  observed_at_.assign(static_cast<std::size_t>(size_x_) * size_y_, 0.0);
+  world_ = WorldCostmap(size_x_, size_y_, resolution_, origin_x_, origin_y_);
 }
 
 void TraversabilityLayer::updateOrigin(double new_origin_x, double new_origin_y) {
-  // Shift the observation times exactly as Costmap2D::updateOrigin shifts the costs.
-  const int cell_ox = static_cast<int>((new_origin_x - origin_x_) / resolution_);
-  const int cell_oy = static_cast<int>((new_origin_y - origin_y_) / resolution_);
-  const int sx = static_cast<int>(size_x_), sy = static_cast<int>(size_y_);
-  const int lx = std::min(std::max(cell_ox, 0), sx), ly = std::min(std::max(cell_oy, 0), sy);
-  const int ux = std::min(std::max(cell_ox + sx, 0), sx), uy = std::min(std::max(cell_oy + sy, 0), sy);
-  std::vector<double> shifted(observed_at_.size(), 0.0);
-  for (int y = ly; y < uy; ++y) {
-    for (int x = lx; x < ux; ++x) {
-      shifted[static_cast<std::size_t>(y - cell_oy) * sx + (x - cell_ox)] = observed_at_[static_cast<std::size_t>(y) * sx + x];
-    }
-  }
-  observed_at_.swap(shifted);
-  CostmapLayer::updateOrigin(new_origin_x, new_origin_y);
+  // In place (Costmap2D::updateOrigin would copy the overlap each cycle); the same cell arithmetic,
+  // so the layer stays aligned with the master grid.
+  CostmapLock lock(*getMutex());
+  world_.moveOrigin(new_origin_x, new_origin_y);
+  origin_x_ = world_.originX();
+  origin_y_ = world_.originY();
+  world_.renderCosts(costmap_, world_.all(), lethal_threshold_, /*track_unknown=*/true);
+}
+
+void TraversabilityLayer::clearArea(int start_x, int start_y, int end_x, int end_y, bool invert_area) {
+  CostmapLock lock(*getMutex());
+  world_.clearArea(start_x, start_y, end_x, end_y, invert_area);
+  CostmapLayer::clearArea(start_x, start_y, end_x, end_y, invert_area);
 }
 
 void TraversabilityLayer::reset() {
   {
-    std::lock_guard<std::mutex> lock(mutex_);
-    pending_.reset();
+    Lock lock(mutex_);
+    ++generation_;  // a frame being predicted now is dropped when it arrives
+    dropWaiting();
   }
+  CostmapLock lock(*getMutex());
+  world_.clear();
   resetMaps();
-  std::fill(observed_at_.begin(), observed_at_.end(), 0.0);
-  last_frame_stamp_ = ros::Time();
 }
 
 void TraversabilityLayer::activate() {
-  if (!predictor_ || worker_.joinable()) return;
-  stop_ = false;
+  if (!usable_ || worker_.joinable()) return;
   subscribe();
-  worker_ = std::thread(&TraversabilityLayer::workerLoop, this);
+  startWorker();
 }
 
 void TraversabilityLayer::deactivate() {
-  cloud_sub_.shutdown();
-  odom_sub_.shutdown();
+  unsubscribe();
   stopWorker();
+  Lock lock(mutex_);
+  dropWaiting();
 }
 
 }  // namespace trav_costmap

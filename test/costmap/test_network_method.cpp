@@ -160,12 +160,12 @@ TEST(NetworkMethod, ThroughThePipeline) {
   EXPECT_NE(pipeline.times().toJson().find("inference_ms"), std::string::npos);
 }
 
-// With the shipped, trained weights (skipped until they ship): a flat trail scores higher than high
+// With the shipped, trained weights (which ship with the repository): a flat trail scores higher than high
 // grass, rocks are lethal, cells without points unknown. The stone field is printed, not asserted:
 // the current weights do not rank it below the trail (weights/MODEL_CARD.md, limits).
 TEST(NetworkMethod, ShippedWeightsRankTerrain) {
   const std::string weights = std::string(TRAV_SOURCE_DIR) + "/weights/costnet.safetensors";
-  if (!std::filesystem::exists(weights)) GTEST_SKIP() << "no shipped weights yet (" << weights << ")";
+  ASSERT_TRUE(std::filesystem::exists(weights)) << "missing shipped weights " << weights;
   SemanticCloud cloud;
   auto add = [&](double x, double y, double z, std::uint8_t cls) {
     SemanticPoint p;

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """rostest client: costmap_2d_node with trav_costmap/TraversabilityLayer publishes the costs the
-layer predicts (trunk lethal, flat ground free, unseen cells unknown), and keeps working after a
-malformed cloud."""
+layer predicts (trunk lethal, flat ground free, unseen cells unknown); a malformed or all-NaN cloud
+is counted as rejected on /diagnostics and the layer keeps working."""
 from __future__ import annotations
 
 import sys
@@ -13,6 +13,7 @@ import numpy as np
 import rospy
 import rostest
 from nav_msgs.msg import OccupancyGrid, Odometry
+from diagnostic_msgs.msg import DiagnosticArray
 from tf2_msgs.msg import TFMessage
 
 from test_traversability_node import cloud_msg, ground_with_trunk, robot_tf
@@ -27,6 +28,8 @@ class CostmapLayerTest(unittest.TestCase):
         rospy.Subscriber("/broken_costmap_node/costmap/costmap", OccupancyGrid, self.broken_maps.append)
         rospy.Subscriber("/costmap_node/costmap/costmap", OccupancyGrid, self.maps.append)
         rospy.Subscriber("/global_costmap_node/costmap/costmap", OccupancyGrid, self.global_maps.append)
+        self.diagnostics: dict[str, dict[str, str]] = {}
+        rospy.Subscriber("/diagnostics", DiagnosticArray, self.on_diagnostics)
         self.tf_pub = rospy.Publisher("/tf", TFMessage, queue_size=10)
         self.odom_pub = rospy.Publisher("/odom", Odometry, queue_size=1)
         from sensor_msgs.msg import PointCloud2
@@ -37,6 +40,17 @@ class CostmapLayerTest(unittest.TestCase):
 
     def tearDown(self) -> None:
         self.running = False
+
+    def on_diagnostics(self, msg: DiagnosticArray) -> None:
+        for status in msg.status:
+            self.diagnostics[status.name] = {kv.key: kv.value for kv in status.values}
+
+    def layer_count(self, key: str) -> int:
+        """A count of the rolling costmap's layer from /diagnostics (-1 before the first report)."""
+        for name, values in self.diagnostics.items():
+            if name.startswith("/costmap_node/costmap/traversability"):
+                return int(values.get(key, -1))
+        return -1
 
     def publish_tf_loop(self) -> None:
         # tf and odometry at 20 Hz.
@@ -79,21 +93,34 @@ class CostmapLayerTest(unittest.TestCase):
         self.assertEqual((g.info.width, g.info.height), (200, 200))
         self.assertEqual(self.cell(g, 1.0 - 0.0, 2.0 + 3.5), 0)
         self.assertEqual(self.cell(g, 8.0, -8.0), -1)
-        # combination_method given as the string "max" survives dynamic_reconfigure's start-up.
+        # combination_method given as the string "max" survives dynamic_reconfigure's start-up, and
+        # the default is maximum (1), as for costmap_2d's own layers.
         self.assertEqual(rospy.get_param("/global_costmap_node/costmap/traversability/combination_method"), 1)
-        self.assertEqual(rospy.get_param("/costmap_node/costmap/traversability/combination_method"), 0)
+        self.assertEqual(rospy.get_param("/costmap_node/costmap/traversability/combination_method"), 1)
         # The layer with a missing weights file contributes nothing, and its costmap keeps publishing.
         n = len(self.broken_maps)
         self.wait_for(lambda m: len(self.broken_maps) > n + 2, timeout=10)
         self.assertGreater(len(self.broken_maps), n + 2, "the costmap with a broken layer stopped publishing")
         self.assertTrue(all(v == -1 for v in self.broken_maps[-1].data))
-        # A malformed cloud is ignored; the layer keeps its costs and keeps working.
-        bad = cloud_msg(ground_with_trunk(), rospy.Time.now(), fields=("x", "z", "rgb", "label"))
-        self.cloud_pub.publish(bad)
-        time.sleep(1.0)
+        # A malformed cloud and an all-NaN cloud are rejected and counted; the layer keeps working.
+        deadline = time.time() + 10
+        while self.layer_count("malformed") < 0 and time.time() < deadline:
+            time.sleep(0.2)
+        malformed, nan = self.layer_count("malformed"), self.layer_count("no_finite_points")
+        self.assertGreaterEqual(malformed, 0, "the layer published no diagnostics")
+        self.cloud_pub.publish(cloud_msg(ground_with_trunk(), rospy.Time.now(), fields=("x", "z", "rgb", "label")))
+        time.sleep(0.5)
+        all_nan = ground_with_trunk()
+        all_nan[:, 0:3] = np.nan
+        self.cloud_pub.publish(cloud_msg(all_nan, rospy.Time.now()))
+        deadline = time.time() + 10
+        while (self.layer_count("malformed") <= malformed or self.layer_count("no_finite_points") <= nan) \
+                and time.time() < deadline:
+            time.sleep(0.2)
+        self.assertEqual(self.layer_count("malformed"), malformed + 1, "the malformed cloud was not rejected")
+        self.assertEqual(self.layer_count("no_finite_points"), nan + 1, "the all-NaN cloud was not rejected")
         m = self.wait_for(lambda m: self.cell(m, 1.0 - 1.05, 2.0 + 2.05) == 100, timeout=10)
-        self.assertIsNotNone(m, "costmap_2d_node stopped publishing after a malformed cloud")
-
+        self.assertIsNotNone(m, "costmap_2d_node stopped publishing after bad clouds")
 
 if __name__ == "__main__":
     rostest.rosrun("trav_costmap", "costmap_layer_test", CostmapLayerTest, sys.argv)

@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
-"""rostest client for traversability_node: a known cloud gives the expected OccupancyGrid cells;
-malformed clouds (missing fields, NaN, empty, 5 million points) give warnings, never a crash."""
+"""rostest client for traversability_node: a known cloud gives the expected OccupancyGrid cells and
+the lossless ~grid (trav_costmap/TraversabilityMap); each malformed cloud (missing field, all NaN,
+empty, unlabelled) is rejected and counted on /diagnostics, publishes nothing, and never stops the
+node; a 5-million-point cloud still gives a grid."""
 from __future__ import annotations
 
 import math
@@ -15,6 +17,7 @@ import rostest
 from geometry_msgs.msg import TransformStamped
 from nav_msgs.msg import OccupancyGrid, Odometry
 from sensor_msgs.msg import PointCloud2, PointField
+from diagnostic_msgs.msg import DiagnosticArray
 from tf2_msgs.msg import TFMessage
 
 GROUND, TRUNK = 1, 8
@@ -69,8 +72,13 @@ def robot_tf(stamp: rospy.Time) -> TFMessage:
 class TraversabilityNodeTest(unittest.TestCase):
     def setUp(self) -> None:
         rospy.init_node("traversability_node_test", anonymous=True)
+        from trav_costmap.msg import TraversabilityMap  # generated into the devel space
         self.grids: list[OccupancyGrid] = []
+        self.float_grids: list = []
+        self.counts: dict[str, int] = {}
         rospy.Subscriber("/traversability_node/traversability", OccupancyGrid, self.grids.append)
+        rospy.Subscriber("/traversability_node/grid", TraversabilityMap, self.float_grids.append)
+        rospy.Subscriber("/diagnostics", DiagnosticArray, self.on_diagnostics)
         self.cloud_pub = rospy.Publisher("/camera/points", PointCloud2, queue_size=1)
         self.odom_pub = rospy.Publisher("/odom", Odometry, queue_size=1)
         self.tf_pub = rospy.Publisher("/tf", TFMessage, queue_size=10)
@@ -78,6 +86,26 @@ class TraversabilityNodeTest(unittest.TestCase):
         while self.cloud_pub.get_num_connections() == 0 and time.time() < deadline:
             time.sleep(0.1)
         self.assertGreater(self.cloud_pub.get_num_connections(), 0, "traversability_node did not subscribe")
+
+    def on_diagnostics(self, msg: DiagnosticArray) -> None:
+        for status in msg.status:
+            if status.name.startswith("/traversability_node"):
+                self.counts = {kv.key: int(kv.value) for kv in status.values if kv.value.isdigit()}
+
+    def reject(self, msg: PointCloud2, reason: str) -> None:
+        """Sends one bad cloud and waits until the node counts it under `reason`, publishing nothing."""
+        deadline = time.time() + 10
+        while not self.counts and time.time() < deadline:
+            time.sleep(0.1)
+        before, grids = dict(self.counts), len(self.float_grids)
+        self.publish_tf(msg.header.stamp)
+        self.cloud_pub.publish(msg)
+        deadline = time.time() + 10
+        while self.counts.get(reason, 0) <= before.get(reason, 0) and time.time() < deadline:
+            time.sleep(0.1)
+        self.assertEqual(self.counts.get(reason, 0), before.get(reason, 0) + 1, f"not counted as {reason}: {self.counts}")
+        self.assertEqual(self.counts.get("predicted"), before.get("predicted"), f"{reason} cloud was predicted")
+        self.assertEqual(len(self.float_grids), grids, f"a grid was published for a {reason} cloud")
 
     def publish_tf(self, stamp: rospy.Time) -> None:
         self.tf_pub.publish(robot_tf(stamp))
@@ -129,14 +157,32 @@ class TraversabilityNodeTest(unittest.TestCase):
         self.assertEqual(self.cell_at(grid, 1.0 - 1.05, 2.0 + 2.05), 100)    # the trunk: lethal
         self.assertEqual(self.cell_at(grid, 1.0 + 0.0, 2.0 - 2.0), -1)       # behind: unknown
 
-        # Malformed input: the node warns and keeps working.
-        no_y = cloud_msg(pts, rospy.Time.now(), fields=("x", "z", "rgb", "label"))
-        self.cloud_pub.publish(no_y)
+        # The lossless grid: the same cells as floats, lethal cells as LETHAL.
+        self.assertTrue(self.float_grids, "no trav_costmap/TraversabilityMap published")
+        g = self.float_grids[-1]
+        self.assertEqual(g.header.frame_id, "odom")
+        self.assertEqual(len(g.traversability), g.info.width * g.info.height)
+        t = np.array(g.traversability, dtype=np.float32)
+        state = np.frombuffer(bytes(g.state), dtype=np.uint8) if isinstance(g.state, bytes) else np.array(g.state)
+        self.assertEqual(int(np.count_nonzero(state == g.UNKNOWN)), int(np.count_nonzero(data == -1)))
+        self.assertTrue(np.all(np.isnan(t[state == g.UNKNOWN])))
+        self.assertGreater(int(np.count_nonzero(state == g.LETHAL)), 0)
+        known = state == g.TRAVERSABLE
+        self.assertTrue(np.all((t[known] >= 0) & (t[known] <= 1)))
+
+        # Malformed input, one cloud at a time: each is rejected and counted, and nothing is published.
+        self.reject(cloud_msg(pts, rospy.Time.now(), fields=("x", "z", "rgb", "label")), "malformed")
         nan = pts.copy()
-        nan[::3, 0:3] = np.nan
-        self.cloud_pub.publish(cloud_msg(nan, rospy.Time.now()))
-        self.cloud_pub.publish(cloud_msg(pts[:0], rospy.Time.now()))
-        time.sleep(0.5)
+        nan[:, 0:3] = np.nan
+        self.reject(cloud_msg(nan, rospy.Time.now()), "no_finite_points")
+        self.reject(cloud_msg(pts[:0], rospy.Time.now()), "no_finite_points")
+        unlabelled = pts.copy()
+        unlabelled[:, 4] = 0
+        self.reject(cloud_msg(unlabelled, rospy.Time.now()), "unlabelled")
+        # A cloud with some NaN points is fine: the finite ones are used.
+        partly = pts.copy()
+        partly[::3, 0:3] = np.nan
+        self.assertIsNotNone(self.send(lambda s: cloud_msg(partly, s)), "no grid for a partly-NaN cloud")
         huge = np.tile(pts, (5_000_000 // len(pts) + 1, 1))[:5_000_000]
         grid = self.send(lambda s: cloud_msg(huge, s), settle=2.0)
         self.assertIsNotNone(grid, "no grid after a 5-million-point cloud")

@@ -22,8 +22,9 @@ constexpr double kMinPixelAccuracy = 0.80;
 }  // namespace
 
 TEST(ShippedSegmenter, ReproducesPyTorch) {
-  if (!std::filesystem::exists(kWeights) || !std::filesystem::exists(kGolden))
-    GTEST_SKIP() << "no shipped segmentation weights yet (" << kWeights << ")";
+  // The weights ship with the repository: their absence is a failure, not a reason to skip.
+  ASSERT_TRUE(std::filesystem::exists(kWeights)) << "missing shipped weights " << kWeights;
+  ASSERT_TRUE(std::filesystem::exists(kGolden)) << "missing golden file " << kGolden;
   const auto g = nn::SafetensorsFile::load(kGolden);
   nn::FastScnn net = nn::FastScnn::fromFile(kWeights, 2);
   const auto& s = g.info("case0.image").shape;
@@ -40,7 +41,7 @@ TEST(ShippedSegmenter, ReproducesPyTorch) {
 }
 
 TEST(ShippedSegmenter, SegmentsHeldOutSimulatorFrames) {
-  if (!std::filesystem::exists(kWeights)) GTEST_SKIP() << "no shipped segmentation weights yet (" << kWeights << ")";
+  ASSERT_TRUE(std::filesystem::exists(kWeights)) << "missing shipped weights " << kWeights;
   seg::Segmenter segmenter(kWeights, 2);
   for (const auto& [scene, seed] : {std::pair<const char*, int>{"forest", 100}, {"hill", 101}}) {
     sim::SimConfig c = sim::loadSimConfig(scene, static_cast<std::uint64_t>(seed), "", sim::defaultDataDir());

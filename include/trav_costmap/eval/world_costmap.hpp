@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 
 #include "trav_costmap/costmap/traversability_grid.hpp"
+#include "trav_costmap/costmap/world_costmap.hpp"
 
 namespace trav_costmap::eval {
 
@@ -25,26 +26,28 @@ struct WorldGrid {
 /// Per-frame local costmaps fused into the world grid. Each world cell keeps the mean of every
 /// prediction that fell on it (the costmap evaluation's fusion: a cell seen from many places and
 /// distances is judged by all of them) and the latest one (what a planner on the current frame
-/// sees). Lethal cells enter as t = 0 and are remembered as lethal in `latest`.
+/// sees). The latest map is the layer's own WorldCostmap, placed the same way, so the navigation
+/// trials plan on what the costmap_2d layer would hold. Lethal cells enter as t = 0.
 class FusedCostmap {
  public:
   explicit FusedCostmap(const WorldGrid& grid);
-  /// Adds a local grid whose frame sits at `world_T_level` (the robot's levelled pose).
-  void add(const TraversabilityGrid& local, const Eigen::Isometry3d& world_T_level);
+  /// Adds a local grid whose frame sits at `world_T_level` (the robot's levelled pose), seen at `stamp`.
+  void add(const TraversabilityGrid& local, const Eigen::Isometry3d& world_T_level, double stamp = 0.0);
   const WorldGrid& grid() const { return grid_; }
   /// Mean traversability per cell; NaN where never observed.
   std::vector<float> mean() const;
   /// Latest traversability per cell; NaN where never observed, 0 where the latest was lethal.
-  const std::vector<float>& latest() const { return latest_; }
-  const std::vector<std::uint8_t>& latestLethal() const { return latest_lethal_; }
+  std::vector<float> latest() const;
+  std::vector<std::uint8_t> latestLethal() const;
+  /// The latest map itself (the layer's WorldCostmap).
+  const WorldCostmap& latestMap() const { return latest_; }
   std::size_t observed() const;
 
  private:
   WorldGrid grid_;
   std::vector<double> sum_;
   std::vector<std::uint32_t> count_;
-  std::vector<float> latest_;
-  std::vector<std::uint8_t> latest_lethal_;
+  WorldCostmap latest_;
 };
 
 struct PlannerConfig {
