@@ -50,6 +50,7 @@ void TraversabilityLayer::onInitialize() {
   current_ = false;
   enabled_ = nh.param("enabled", true);
   global_frame_ = layered_costmap_->getGlobalFrameID();
+  default_value_ = costmap_2d::NO_INFORMATION;  // the layer's own grid: unknown until observed
   matchSize();
   try {
     readParameters(nh);
@@ -86,7 +87,6 @@ void TraversabilityLayer::onInitialize() {
 
 void TraversabilityLayer::readParameters(const ros::NodeHandle& nh) {
   track_unknown_ = nh.param("track_unknown_space", layered_costmap_->isTrackingUnknown());
-  default_value_ = costmap_2d::NO_INFORMATION;  // the layer's own grid: unknown until observed
   broken_is_current_ = nh.param("broken_is_current", false);
   footprint_clearing_ = nh.param("footprint_clearing_enabled", true);
   decay_time_ = std::max(0.0, nh.param("decay_time", 0.0));

@@ -78,6 +78,7 @@ struct Harness {
 
   Harness(const std::string& name, const std::function<void(ros::NodeHandle&)>& params, bool rolling = false)
       : layered("odom", rolling, true), ns(name) {
+    tf.setUsingDedicatedThread(true);  // the test thread fills it, as a TransformListener would
     ros::NodeHandle nh("~/" + name);
     nh.setParam("method", "tns");
     nh.setParam("cloud_topic", "/" + name + "/points");
@@ -128,6 +129,23 @@ bool feedUntil(Harness& h, ros::Publisher& pub, const std::function<sensor_msgs:
     if (done()) return true;
   }
   return false;
+}
+
+/// Sets one parameter of a layer through its dynamic_reconfigure service.
+bool reconfigure(const std::string& layer, const std::string& name, double value, bool is_bool) {
+  dynamic_reconfigure::Reconfigure srv;
+  if (is_bool) {
+    dynamic_reconfigure::BoolParameter p;
+    p.name = name;
+    p.value = value != 0.0;
+    srv.request.config.bools.push_back(p);
+  } else {
+    dynamic_reconfigure::DoubleParameter p;
+    p.name = name;
+    p.value = value;
+    srv.request.config.doubles.push_back(p);
+  }
+  return ros::service::call(ros::this_node::getName() + "/" + layer + "/set_parameters", srv);
 }
 
 }  // namespace
@@ -285,6 +303,13 @@ TEST(LayerLifecycle, FootprintClearingAndGridInput) {
   h.layered.updateMap(0.0, 0.0, 0.0);
   EXPECT_EQ(h.layerCost(0.05, 0.05), costmap_2d::FREE_SPACE) << "a lethal cell under the footprint";
   EXPECT_EQ(h.layerCost(-0.25, -0.15), costmap_2d::FREE_SPACE) << "an unseen cell under the footprint";
+  // Defect: a lethal_threshold change applied to new frames only. Above t = 0.4: lethal at once.
+  ASSERT_TRUE(reconfigure("footprint", "lethal_threshold", 0.5, false));
+  h.layered.updateMap(0.0, 0.0, 0.0);
+  EXPECT_EQ(h.masterCost(1.0, 0.5), costmap_2d::LETHAL_OBSTACLE);
+  ASSERT_TRUE(reconfigure("footprint", "lethal_threshold", 0.0, false));
+  h.layered.updateMap(0.0, 0.0, 0.0);
+  EXPECT_EQ(h.masterCost(1.0, 0.5), cost::toCostmapCost(cost::CellState::kTraversable, 0.4f));
 }
 
 // Several sources: the layer is current only while every source delivers.
@@ -316,39 +341,14 @@ TEST(LayerLifecycle, SeveralObservationSources) {
   EXPECT_FALSE(h.layer->isCurrent()) << "a silent source must make the layer stale";
 }
 
-// Defects: disabling through dynamic_reconfigure left inference running; deactivate must stop it;
-// a lethal_threshold change applied to new frames only.
+// Defects: disabling through dynamic_reconfigure left inference running; deactivate must stop it.
 TEST(LayerLifecycle, DisableDeactivateAndThresholdChanges) {
   Harness h("toggle", [](ros::NodeHandle&) {});
   ros::Publisher pub = advertiseAndWait<sensor_msgs::PointCloud2>("/toggle/points");
   ASSERT_TRUE(feedUntil(h, pub, [](ros::Time t) { return groundCloud(t); },
                         [&] { return h.layerCost(1.5, 0.0) != costmap_2d::NO_INFORMATION; }));
-  const unsigned char free_cost = h.layerCost(1.5, 0.0);
-  ASSERT_LT(free_cost, 100);
-  auto reconfigure = [](const std::string& name, double value, bool is_bool) {
-    dynamic_reconfigure::Reconfigure srv;
-    if (is_bool) {
-      dynamic_reconfigure::BoolParameter p;
-      p.name = name;
-      p.value = value != 0.0;
-      srv.request.config.bools.push_back(p);
-    } else {
-      dynamic_reconfigure::DoubleParameter p;
-      p.name = name;
-      p.value = value;
-      srv.request.config.doubles.push_back(p);
-    }
-    return ros::service::call(ros::this_node::getName() + "/toggle/set_parameters", srv);
-  };
-  // Threshold above the trail's traversability: the stored cells become lethal at once.
-  ASSERT_TRUE(reconfigure("lethal_threshold", 0.999, false));
-  h.layered.updateMap(0.0, 0.0, 0.0);
-  EXPECT_EQ(h.masterCost(1.5, 0.0), costmap_2d::LETHAL_OBSTACLE);
-  ASSERT_TRUE(reconfigure("lethal_threshold", 0.0, false));
-  h.layered.updateMap(0.0, 0.0, 0.0);
-  EXPECT_EQ(h.masterCost(1.5, 0.0), free_cost);
   // Disabled: clouds are not predicted.
-  ASSERT_TRUE(reconfigure("enabled", 0.0, true));
+  ASSERT_TRUE(reconfigure("toggle", "enabled", 0.0, true));
   const auto before = h.layer->inputCounts();
   for (int i = 0; i < 5; ++i) {
     pub.publish(groundCloud(ros::Time::now()));
@@ -357,7 +357,7 @@ TEST(LayerLifecycle, DisableDeactivateAndThresholdChanges) {
   auto after = h.layer->inputCounts();
   EXPECT_EQ(after.count(ros_glue::CloudOutcome::kPredicted), before.count(ros_glue::CloudOutcome::kPredicted));
   EXPECT_GT(after.disabled, before.disabled);
-  ASSERT_TRUE(reconfigure("enabled", 1.0, true));
+  ASSERT_TRUE(reconfigure("toggle", "enabled", 1.0, true));
   // Deactivated: not even received.
   h.layer->deactivate();
   const auto deactivated = h.layer->inputCounts();
