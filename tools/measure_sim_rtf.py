@@ -9,11 +9,16 @@ frame) to get the layer's update rate. Prints one JSON line.
 
 Rates are per simulated second (what the robot sees) and per wall second. For topics carrying
 std_msgs/String JSON with "total_ms" (the layer's and traversability_node's timing), the mean and
-95th percentile of total_ms are reported too."""
+95th percentile of total_ms are reported too. --process NAME (repeatable) also reports the CPU that
+each process whose command line contains NAME used during the measurement (user + system time per
+wall second, in percent of one core, from /proc), and their sum: the CPU of the navigation loop.
+
+  measure_sim_rtf.py --seconds 40 --process move_base --process traversability_node --process trav_sim_node"""
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import threading
 import time
@@ -24,11 +29,39 @@ from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
 
 
+def find_processes(name: str) -> list[int]:
+    """Process ids whose command line contains `name` (this script excluded)."""
+    pids = []
+    for entry in os.listdir("/proc"):
+        if not entry.isdigit() or int(entry) == os.getpid():
+            continue
+        try:
+            with open(f"/proc/{entry}/cmdline", "rb") as f:
+                cmd = f.read().replace(b"\0", b" ").decode(errors="replace")
+        except OSError:
+            continue
+        if name in cmd and "measure_sim_rtf" not in cmd:
+            pids.append(int(entry))
+    return pids
+
+
+def cpu_seconds(pid: int) -> float | None:
+    """User + system CPU time of a process [s] (fields 14 and 15 of /proc/PID/stat)."""
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            fields = f.read().rsplit(")", 1)[1].split()
+    except OSError:
+        return None
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--seconds", type=float, default=30.0, help="wall seconds to measure [30]")
     parser.add_argument("--warmup", type=float, default=5.0, help="wall seconds to wait before measuring [5]")
     parser.add_argument("--topic", action="append", default=[], help="topic whose rate to measure (repeatable)")
+    parser.add_argument("--process", action="append", default=[],
+                        help="report the CPU use of processes whose command line contains this (repeatable)")
     args = parser.parse_args(rospy.myargv()[1:])
 
     rospy.init_node("measure_sim_rtf", anonymous=True, disable_signals=True)
@@ -71,9 +104,18 @@ def main() -> int:
                          queue_size=100)
 
     time.sleep(args.warmup)
+    pids = {name: find_processes(name) for name in args.process}
+    for name, found in pids.items():
+        if not found:
+            print(f"measure_sim_rtf: no process matches '{name}'", file=sys.stderr)
+            return 1
+    cpu_start = {pid: cpu_seconds(pid) for found in pids.values() for pid in found}
+    wall_start = time.monotonic()
     state["measuring"] = True
     time.sleep(args.seconds)
     state["measuring"] = False
+    cpu_wall = time.monotonic() - wall_start
+    cpu_end = {pid: cpu_seconds(pid) for pid in cpu_start}
     with lock:
         clock = list(state["clock"])
         got = {t: list(v) for t, v in counts.items()}
@@ -91,6 +133,13 @@ def main() -> int:
             entry["total_ms_mean"] = round(sum(totals) / len(totals), 1)
             entry["total_ms_p95"] = round(totals[int(0.95 * (len(totals) - 1))], 1)
         out[t] = entry
+    if pids:
+        cpu: dict[str, float] = {}
+        for name, found in pids.items():
+            used = sum(cpu_end[p] - cpu_start[p] for p in found if cpu_start[p] is not None and cpu_end[p] is not None)
+            cpu[name] = round(100.0 * used / cpu_wall, 1)
+        cpu["total"] = round(sum(cpu.values()), 1)
+        out["cpu_percent_of_one_core"] = cpu
     print(json.dumps(out), flush=True)
     return 0
 
