@@ -1,4 +1,4 @@
-// trav_dataset: rosbags of drives → the training data set (DESIGN.md 2.1–2.5). One bag is one drive.
+// trav_dataset: rosbags of drives → the training data set (launch_docs/method.md §3–§7). One bag is one drive.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>

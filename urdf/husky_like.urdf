@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
 <!-- A Husky-like skid-steer vehicle for trav_costmap's simulator, with the public dimensions of
-     Clearpath's husky_description (DESIGN.md 3): chassis 0.987 x 0.571 x 0.248 m, 46 kg; wheels
+     Clearpath's husky_description (launch_docs/method.md, section 1): chassis 0.987 x 0.571 x 0.248 m, 46 kg; wheels
      r = 0.1651 m, width 0.1143 m, 2.637 kg; wheelbase 0.512 m, track 0.571 m; base_link 0.132 m
      above the ground. The simulator reads geometry and masses from here (sim/vehicle_model.hpp). -->
 <robot name="husky_like">

@@ -61,7 +61,7 @@ CostNetConfig CostNetConfig::fromJson(const std::string& text, const std::string
   // Bounds keep a hostile config from requesting absurd buffers.
   if (c.in_channels < 1 || c.in_channels > 64) bad("in_channels must be in [1, 64]");
   // Scratch grows with patch_size^2 x the chunk of 128 patches; 64 cells (6.4 m) is far above the
-  // 10-cell patches of DESIGN.md and keeps a corrupted config from asking for gigabytes.
+  // 10-cell patches of launch_docs/method.md §5 and keeps a corrupted config from asking for gigabytes.
   if (c.patch_size < 1 || c.patch_size > 64) bad("patch_size must be in [1, 64]");
   if (c.trunk_width < 1 || c.trunk_width > 1024) bad("trunk_width must be in [1, 1024]");
   if (c.fourier_m < 1 || c.fourier_m > 4096) bad("fourier_m must be in [1, 4096]");

@@ -19,7 +19,7 @@ const char* kUsage = R"(usage: trav_bench inference [options]
 
 CostNet on one costmap frame: --patches patches of CxPxP floats (the CNN once per patch) and one
 output per patch whose sequence is the T patches on the straight line from the robot (grid centre)
-towards it, one patch stride apart (DESIGN.md 2.5). Prints one JSON line with patches, threads,
+towards it, one patch stride apart (launch_docs/method.md §5). Prints one JSON line with patches, threads,
 ms_per_frame (median over the repeats; ms_min the fastest), gflops (useful work: valid kernel taps only) and the SIMD
 instruction sets Eigen was compiled for.
 

@@ -18,7 +18,7 @@ FORMAT_VERSION = 1
 
 @dataclass
 class CostNetConfig(JsonConfig):
-    """Hyper-parameters of CostNet (DESIGN.md 2.3, 2.4)."""
+    """Hyper-parameters of CostNet (launch_docs/method.md §6, §7)."""
 
     #: patch channels: semantic colour r, g, b [0..1], slope [deg], flatness [m], height difference [m], valid mask
     in_channels: int = 7
@@ -30,7 +30,7 @@ class CostNetConfig(JsonConfig):
     fourier_m: int = 16
     #: standard deviation sigma of the Fourier frequencies b_i ~ N(0, sigma^2) [1 / normalised velocity]
     fourier_sigma: float = 10.0
-    #: (v, omega) are divided by these before the Fourier features [m/s, rad/s] (robot limits, DESIGN.md 3)
+    #: (v, omega) are divided by these before the Fourier features [m/s, rad/s] (robot limits, launch_docs/method.md §1)
     velocity_scale: List[float] = field(default_factory=lambda: [1.0, 2.0])
     #: False: the ablation "without omega" (Fourier features of the speed only)
     use_omega: bool = True

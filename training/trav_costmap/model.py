@@ -1,4 +1,4 @@
-"""CostNet: ResNet18 patch trunk + velocity Fourier-feature MLP + LSTM + sigmoid head (DESIGN.md 2.4).
+"""CostNet: ResNet18 patch trunk + velocity Fourier-feature MLP + LSTM + sigmoid head (launch_docs/method.md §7).
 
 The state_dict names are what the C++ engine (src/nn/cost_net.cpp) looks up, e.g.
 ``trunk.layer2.0.downsample.0.weight``, ``velocity_mlp.2.bias``, ``lstm.weight_ih_l0``, ``head.weight``.

@@ -36,7 +36,7 @@ IMPASSABLE_IDS: frozenset[int] = frozenset(c.id for c in SEMANTIC_CLASSES if c.p
 
 
 def ground_truth_traversability(class_id: int) -> Optional[float]:
-    """1 for passable classes, 0 for impassable ones, None where there is no surface (DESIGN.md 2.6)."""
+    """1 for passable classes, 0 for impassable ones, None where there is no surface (launch_docs/method.md §2)."""
     if not 0 <= class_id < len(SEMANTIC_CLASSES):
         return None
     p = SEMANTIC_CLASSES[class_id].passability

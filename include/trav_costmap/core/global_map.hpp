@@ -1,6 +1,6 @@
 // GlobalMap: accumulates many semantic clouds, each with the robot's pose, into one voxel map of the
 // world, and answers box queries with the voxels' points. It is what training-data extraction cuts
-// 1 m × 1 m patches from (DESIGN.md 2.2, paper "Costmap Prediction").
+// 1 m × 1 m patches from (launch_docs/method.md §5, paper "Costmap Prediction").
 //
 // Each voxel keeps the centroid of the points that fell into it (not the voxel centre, so geometric
 // features keep sub-voxel detail), their mean colour and a histogram of their classes (the voxel's

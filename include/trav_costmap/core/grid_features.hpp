@@ -1,5 +1,5 @@
 // Filling a LocalGrid from a semantic point cloud: point count, majority class, mean colour, and the
-// paper's slope, flatness and height difference per cell (DESIGN.md 2.2).
+// paper's slope, flatness and height difference per cell (launch_docs/method.md §4).
 //
 // Two implementations compute the same numbers:
 //  - GridFeatureExtractor (fast, O(points + cells)): per-cell moments (count, Σp, Σppᵀ) are summed over

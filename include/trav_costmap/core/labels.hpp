@@ -1,4 +1,4 @@
-// Traversability labels from the IMU (DESIGN.md 2.1, paper "Traversability Labels Generation").
+// Traversability labels from the IMU (launch_docs/method.md §3, paper "Traversability Labels Generation").
 //
 // Ours (risk-aware): the body-z specific force a_z is N(μ·u, σ²) on steady motion, u the up
 // component of the body z axis (cos of the tilt; the IMU's orientation gives it, 1 when level or

@@ -1,5 +1,5 @@
 // LocalGrid: a robot-centred 2-D grid whose cells carry the semantic and geometric features that the
-// traversability network reads (DESIGN.md 2.2).
+// traversability network reads (launch_docs/method.md §1, §4).
 //
 // Geometry follows costmap_2d: `origin` is the corner of cell (0, 0) with the smallest x and y; cell
 // (ix, iy) spans [origin_x + ix*res, origin_x + (ix+1)*res) × [origin_y + iy*res, ...). Storage is

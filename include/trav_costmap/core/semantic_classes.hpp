@@ -90,7 +90,7 @@ constexpr bool isImpassable(std::uint32_t id) {
   return isValidClassId(id) && kSemanticClasses[id].passability == Passability::kImpassable;
 }
 
-/// Ground-truth traversability of a class for evaluation (DESIGN.md 2.6): 1 for passable, 0 for
+/// Ground-truth traversability of a class for evaluation (launch_docs/method.md §2): 1 for passable, 0 for
 /// impassable, std::nullopt where the class has no surface to drive on.
 std::optional<float> groundTruthTraversability(std::uint32_t id);
 

@@ -1,5 +1,5 @@
 // Traversability ⇄ costmap values: the one place that defines how a traversability t ∈ [0, 1]
-// (1 = easy) becomes a costmap_2d cost or an OccupancyGrid value (DESIGN.md 2.5). ROS-free: the
+// (1 = easy) becomes a costmap_2d cost or an OccupancyGrid value (launch_docs/method.md §9). ROS-free: the
 // costmap_2d constants are restated here and checked against costmap_2d's own in the layer's build.
 #pragma once
 

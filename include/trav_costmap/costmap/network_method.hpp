@@ -1,5 +1,5 @@
 // The learned method: the local grid's 1 m patches every 0.2 m through CostNet, batched, and the
-// mean over the patches covering each cell (DESIGN.md 2.5).
+// mean over the patches covering each cell (launch_docs/method.md §5, §8).
 //
 // The LSTM's sequence at inference: the network was trained on T patches met one after another
 // while driving. For each patch p, the sequence is the T patches on the straight line from the

@@ -1,4 +1,4 @@
-// Patches of the local grid, the network's input (DESIGN.md 2.5): 1 m × 1 m patches every 0.2 m
+// Patches of the local grid, the network's input (launch_docs/method.md §5): 1 m × 1 m patches every 0.2 m
 // over the 10 m × 10 m grid (46 × 46 = 2116 patches), and the way their predictions become a
 // traversability per 0.1 m cell (the mean over every patch covering the cell).
 #pragma once
@@ -72,7 +72,7 @@ class PatchLayout {
 /// geometry differs from the layout's or out has the wrong size.
 void extractPatches(const LocalGrid& grid, const PatchLayout& layout, std::vector<float>& out);
 
-/// The costmap of DESIGN.md 2.5: each cell the mean of the predictions (one per patch, in layout
+/// The costmap of launch_docs/method.md §8: each cell the mean of the predictions (one per patch, in layout
 /// order) of every patch covering it; cells without points unknown; cells whose majority class is in
 /// `lethal_classes` lethal; cells covered by no patch unknown. NaN predictions are skipped.
 /// With `patch_valid` (the share of known cells per patch, layout order), a cell averages only the

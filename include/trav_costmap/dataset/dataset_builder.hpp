@@ -1,4 +1,4 @@
-// Training data from drives (paper "Costmap Prediction" and "Training Data"; DESIGN.md 2.1–2.5).
+// Training data from drives (paper "Costmap Prediction" and "Training Data"; launch_docs/method.md §3–§7).
 //
 // Per drive (one trajectory): odometry is sampled every sample_period; at each sample the 1 m × 1 m
 // patch of ground under the robot is cut from the drive's clouds and turned into the network's

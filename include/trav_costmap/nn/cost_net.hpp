@@ -1,4 +1,4 @@
-// CostNet: the traversability network (DESIGN.md 2.4) run by the Eigen engine, built from a weights
+// CostNet: the traversability network (launch_docs/method.md §7) run by the Eigen engine, built from a weights
 // file written by training/trav_costmap/export.py. The file's __metadata__["config"] is the one source
 // of the hyper-parameters; nothing here has defaults of its own.
 #pragma once
