@@ -13,7 +13,8 @@
 //    dropped and counted. Needs each cloud's stamp. Keeps the open drive's clouds in memory until
 //    endTrajectory: 400 clouds of about 56,000 points at 32 bytes, 0.7 GB, for one of our 40 s drives.
 //  - kGlobalMap: from the voxel map of every frame of the drive (dense, aligned with the heading at
-//    the sample); what session-1/2 weights were trained on (launch_docs/labels.md says why it changed).
+//    the sample); what the weights up to commit 866a0ef were trained on (launch_docs/labels.md says why
+//    kFrame is the default).
 // The sample carries (v, ω) and both labels:
 //  - ours: the mean risk level α of the five IMU samples nearest the sample's time, tilt-compensated
 //    with the IMU's orientation; μ is the median a_z on level steady motion (SteadyMotionCriteria:
