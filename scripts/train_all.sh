@@ -6,7 +6,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 quick=()
-epochs=(--epochs 50)  # the paper's; about 4 min for ours on a quiet 2-core machine (session 3)
+epochs=(--epochs 50)  # the paper's; about 4 min for ours on a quiet 2-core machine
 if [[ "${1:-}" == "--quick" ]]; then quick=(--quick); epochs=(--epochs 2); shift; fi
 if [[ "${1:-}" == "--" ]]; then shift; fi
 data=$root/data

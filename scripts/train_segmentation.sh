@@ -4,8 +4,8 @@
 # them (training/train_segmentation.py) in six phases and exported to weights/fastscnn.safetensors
 # (F16), with the held-out metrics in training/runs/fastscnn{,_phase2,...,_phase6}/metrics.{json,md}
 # (copied into weights/MODEL_CARD.md by hand):
-#   1. from scratch, lr 3e-3, 58 min budget;  2. from 1, lr 1e-3, 18 min budget (session 2's time
-#   budgets on a shared machine);  3. from 2, class-aware crops (--rare-crops 0.5: half of the crops
+#   1. from scratch, lr 3e-3, 58 min budget;  2. from 1, lr 1e-3, 18 min budget (time budgets for
+#   a shared machine);  3. from 2, class-aware crops (--rare-crops 0.5: half of the crops
 #   centred on a pixel of a class below 1.5 % of the training pixels: stone, rock, bush,
 #   fallen_trunk, canopy), lr 1e-3, 3000 iterations;  4. from 3, --rare-crops 0.2, lr 3e-4, 1500
 #   iterations (phase 3 alone over-predicted the rare classes);  5. from 4, uniform crops again, lr
@@ -20,8 +20,8 @@
 #   --phase3: phases 3 to 6 only; --phase6: phase 6 only. Both fine-tune --init F (default
 #     weights/fastscnn.safetensors; with --quick the quick chain's) into
 #     training/runs/fastscnn_phase{3,...,6}/; weights/ is left alone (copy the file there by hand if
-#     its metrics beat the model card's). The shipped weights are session 3's phase 5
-#     (git show 35f1109:weights/fastscnn.safetensors) fine-tuned by phase 6 in session 4.
+#     its metrics beat the model card's). The shipped weights are phase 5's
+#     (git show 35f1109:weights/fastscnn.safetensors) fine-tuned by phase 6.
 # Options after -- are passed to every phase and override its own (the last occurrence wins).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)

@@ -53,7 +53,7 @@ TEST(ShippedWeights, ReproducePyTorchOnTheTestSplit) {
   const double mse = sse / sequences;
   EXPECT_NEAR(mse, std::stod(golden.metadata("test_mse")), 1e-5);
   // The weights rank the test split's rough moments below its smooth ones: the Mann–Whitney AUC of
-  // "low cost" against "high cost" (0.882 for the session-3 weights) and the gap between the mean predictions
+  // "low cost" against "high cost" (0.882 for the shipped weights) and the gap between the mean predictions
   // (0.72 against 0.39).
   ASSERT_GT(high.size(), 20u);
   ASSERT_GT(low.size(), 20u);
