@@ -47,6 +47,12 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME python_semantic_table
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_semantic_table.py
             ${PROJECT_SOURCE_DIR})
+  # User-facing text states the present: no file but CHANGELOG.md speaks of a numbered work session.
+  add_test(NAME test_no_session_history
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/check_no_session_history.py
+            ${PROJECT_SOURCE_DIR})
+  add_test(NAME test_no_session_history_self_test
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/check_no_session_history.py --self-test)
 endif()
 
 # Every program answers --help with its usage and exit code 0.
