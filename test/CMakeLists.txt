@@ -53,6 +53,11 @@ if(Python3_Interpreter_FOUND)
             ${PROJECT_SOURCE_DIR})
   add_test(NAME test_no_session_history_self_test
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/check_no_session_history.py --self-test)
+  # launch_docs/architecture.md's rule, read from the CMake links: every part links only lower parts.
+  add_test(NAME architecture_dependencies
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/plot_dependencies.py --check --root ${PROJECT_SOURCE_DIR})
+  add_test(NAME plot_dependencies_help COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/plot_dependencies.py --help)
+  set_tests_properties(plot_dependencies_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: plot_dependencies.py")
 endif()
 
 # Every program answers --help with its usage and exit code 0.

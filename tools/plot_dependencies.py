@@ -9,6 +9,10 @@ exchanges with the C++ side (dashed). Each part is labelled with the external li
 
   /usr/bin/python3 tools/plot_dependencies.py                    # writes launch_docs/images/architecture.png
   /usr/bin/python3 tools/plot_dependencies.py --print            # the edges as text, no picture
+  /usr/bin/python3 tools/plot_dependencies.py --check            # exit 1 if a part links upwards
+
+--check enforces launch_docs/architecture.md's rule: a part links only parts in lower rows of the
+picture (nn and core link no part; only tools links ros).
   /usr/bin/python3 tools/plot_dependencies.py --out /tmp/deps.png --root /path/to/checkout
 """
 from __future__ import annotations
@@ -83,6 +87,19 @@ def reduced(deps: Dict[str, Set[str]]) -> Dict[str, Set[str]]:
     return {a: {c for c in bs if not any(c in reach(b, set()) for b in bs if b != c)} for a, bs in deps.items()}
 
 
+def violations(deps: Dict[str, Set[str]]) -> List[str]:
+    """Links that do not point to a lower row of ROWS."""
+    row = {part: y for y, parts in enumerate(ROWS) for part in parts}
+    bad = []
+    for a, bs in sorted(deps.items()):
+        for b in sorted(bs):
+            if a not in row or b not in row:
+                bad.append(f"{a} -> {b}: a part without a row in ROWS")
+            elif row[b] >= row[a]:
+                bad.append(f"{a} -> {b}: links a part in its own or a higher row")
+    return bad
+
+
 def draw(deps: Dict[str, Set[str]], ext: Dict[str, Set[str]], out: Path) -> None:
     import matplotlib
     matplotlib.use("Agg")
@@ -136,12 +153,17 @@ def main(argv: List[str]) -> int:
     parser.add_argument("--out", type=Path, default=None,
                         help="PNG to write [ROOT/launch_docs/images/architecture.png]")
     parser.add_argument("--print", action="store_true", help="print the edges instead of drawing")
+    parser.add_argument("--check", action="store_true", help="check that every link points downwards; no picture")
     args = parser.parse_args(argv)
     try:
         deps, ext = read_graph(args.root)
     except (OSError, ValueError) as e:
         print(e, file=sys.stderr)
         return 2
+    if args.check:
+        bad = violations(deps)
+        print("\n".join(bad) if bad else f"{sum(map(len, deps.values()))} links, all downwards")
+        return 1 if bad else 0
     if args.print:
         for part in sorted(deps):
             print(f"{part} -> {', '.join(sorted(deps[part])) or '-'}   [{', '.join(sorted(ext[part]))}]")
