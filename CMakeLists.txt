@@ -79,6 +79,20 @@ if(TRAV_COSTMAP_WITH_ROS)
 endif()
 message(STATUS "trav_costmap: ROS targets ${TRAV_HAVE_ROS}, costmap_2d layer ${TRAV_HAVE_COSTMAP_2D}, segmentation node ${TRAV_HAVE_SEG_NODE}")
 
+# --- Where the package config goes ------------------------------------------------------------------
+# The installed tree has one trav_costmapConfig.cmake. A plain build installs it in lib/cmake; a ROS
+# build in the folder where catkin_package() installs its own (share/trav_costmap/cmake, or
+# lib/<arch>/cmake/trav_costmap for a /usr prefix), and writes it over catkin's installspace copy
+# (cmake/TravPackage.cmake), so catkin and plain consumers find the same file.
+if(TRAV_HAVE_ROS)
+  set(TRAV_CMAKE_DIR share/${PROJECT_NAME}/cmake)
+  if(CMAKE_INSTALL_PREFIX STREQUAL "/usr" AND CMAKE_LIBRARY_ARCHITECTURE)  # catkin_package()'s rule
+    set(TRAV_CMAKE_DIR ${CATKIN_GLOBAL_LIB_DESTINATION}/cmake/${PROJECT_NAME})
+  endif()
+else()
+  set(TRAV_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/trav_costmap)
+endif()
+
 # --- Parts: one CMakeLists per part under src/, then the programs ------------------------------------
 add_subdirectory(src/core)
 add_subdirectory(src/nn)
@@ -99,16 +113,18 @@ if(TRAV_COSTMAP_BUILD_TESTS)
 endif()
 
 # --- Install and export ----------------------------------------------------------------------------
-set(TRAV_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/trav_costmap)
-# Each part's CMakeLists installs its targets into the trav_costmapTargets export set.
+# Each part installs its library and its own export set (cmake/TravPart.cmake); the config imports
+# only the parts a consumer asks for (cmake/TravPackage.cmake).
 install(DIRECTORY include/trav_costmap DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES package.xml plugins.xml nodelet_plugins.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/trav_costmap)
 install(DIRECTORY launch_docs weights cfg DESTINATION ${CMAKE_INSTALL_DATADIR}/trav_costmap)
-install(EXPORT trav_costmapTargets NAMESPACE trav_costmap:: DESTINATION ${TRAV_CMAKE_DIR})
 include(CMakePackageConfigHelpers)
-configure_package_config_file(cmake/trav_costmapConfig.cmake.in
-  ${CMAKE_CURRENT_BINARY_DIR}/trav_costmapConfig.cmake INSTALL_DESTINATION ${TRAV_CMAKE_DIR})
-write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/trav_costmapConfigVersion.cmake
-  COMPATIBILITY SameMinorVersion)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/trav_costmapConfig.cmake
-  ${CMAKE_CURRENT_BINARY_DIR}/trav_costmapConfigVersion.cmake DESTINATION ${TRAV_CMAKE_DIR})
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/TravPackage.cmake)
+if(TRAV_HAVE_ROS)
+  set(TRAV_CONFIG_OUT ${PROJECT_BINARY_DIR}/catkin_generated/installspace)  # over catkin_package()'s
+  trav_install_package_config(${TRAV_CMAKE_DIR} ${TRAV_CONFIG_OUT}/trav_costmapConfig.cmake
+    ${TRAV_CONFIG_OUT}/trav_costmapConfig-version.cmake)
+else()
+  trav_install_package_config(${TRAV_CMAKE_DIR} ${PROJECT_BINARY_DIR}/trav_costmapConfig.cmake
+    ${PROJECT_BINARY_DIR}/trav_costmapConfigVersion.cmake)
+endif()
