@@ -77,7 +77,7 @@ def read_graph(root: Path) -> Tuple[Dict[str, Set[str]], Dict[str, Set[str]]]:
 
 
 def reduced(deps: Dict[str, Set[str]]) -> Dict[str, Set[str]]:
-    """The edges that no longer path implies (a → c is dropped when a → b → … → c exists)."""
+    """The edges that a longer path does not already imply (a → c is dropped when a → b → … → c exists)."""
     def reach(a: str, seen: Set[str]) -> Set[str]:
         for b in deps.get(a, ()):
             if b not in seen:
