@@ -30,6 +30,18 @@ if(TRAV_COSTMAP_NATIVE)
   add_compile_options(-march=native)
 endif()
 
+# Sanitizer builds for checking threads and memory, e.g. a separate build directory with
+#   cmake -S . -B build-tsan -DTRAV_COSTMAP_SANITIZE=thread -DCMAKE_BUILD_TYPE=RelWithDebInfo
+# (thread, address or undefined; empty: none). launch_docs/ros.md says what was checked this way.
+set(TRAV_COSTMAP_SANITIZE "" CACHE STRING "Build with -fsanitize=<value>: thread, address or undefined (empty: none)")
+if(TRAV_COSTMAP_SANITIZE)
+  if(NOT TRAV_COSTMAP_SANITIZE MATCHES "^(thread|address|undefined)$")
+    message(FATAL_ERROR "TRAV_COSTMAP_SANITIZE must be thread, address or undefined, got '${TRAV_COSTMAP_SANITIZE}'")
+  endif()
+  add_compile_options(-fsanitize=${TRAV_COSTMAP_SANITIZE} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${TRAV_COSTMAP_SANITIZE})
+endif()
+
 include(GNUInstallDirs)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/TravPart.cmake)
 

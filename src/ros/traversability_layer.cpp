@@ -427,7 +427,10 @@ void TraversabilityLayer::updateBounds(double robot_x, double robot_y, double ro
 }
 
 void TraversabilityLayer::updateCosts(costmap_2d::Costmap2D& master, int min_i, int min_j, int max_i, int max_j) {
-  if (!enabled_ || !usable_) return;
+  {
+    Lock lock(mutex_);  // enabled_ changes from the dynamic_reconfigure thread
+    if (!enabled_ || !usable_) return;
+  }
   try {
     CostmapLock lock(*getMutex());
     const CellBounds bounds{min_i, min_j, max_i, max_j};

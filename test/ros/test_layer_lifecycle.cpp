@@ -430,6 +430,59 @@ TEST(LayerLifecycle, DestructionWithCallbacksInFlight) {
   spam.join();
 }
 
+// Clouds, grids, resets, reconfiguration and costmap updates all at once (the ThreadSanitizer build
+// checks this test for races; here it must end working and consistent).
+TEST(LayerLifecycle, ConcurrentInputResetsAndReconfiguration) {
+  Harness h("concurrent", [](ros::NodeHandle& nh) {
+    nh.setParam("observation_sources", "cloud grid");
+    nh.setParam("cloud/topic", "/concurrent/points");
+    nh.setParam("grid/topic", "/concurrent/grid");
+    nh.setParam("grid/data_type", "TraversabilityMap");
+  });
+  ASSERT_TRUE(h.layer->usable());
+  ros::Publisher clouds = advertiseAndWait<sensor_msgs::PointCloud2>("/concurrent/points");
+  ros::Publisher grids = advertiseAndWait<trav_costmap::TraversabilityMap>("/concurrent/grid");
+  std::atomic<bool> run{true};
+  std::thread input([&] {
+    for (int i = 0; run; ++i) {
+      const ros::Time now = ros::Time::now();
+      h.setTf(now);
+      clouds.publish(groundCloud(now, i % 5 ? semantic::kTrail : 0u));
+      grids.publish(gridMessage(now, -1.5, 0.5f));
+      std::this_thread::sleep_for(std::chrono::milliseconds(15));
+    }
+  });
+  std::thread resets([&] {
+    for (int i = 0; run; ++i) {
+      if (i % 3 == 0) h.layer->reset();
+      reconfigure("concurrent", "lethal_threshold", (i % 4) * 0.1, false);
+      reconfigure("concurrent", "enabled", i % 5 != 0, true);
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  });
+  for (int i = 0; i < 150; ++i) {
+    h.layered.updateMap(0.02 * (i % 10), 0.0, 0.0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  run = false;
+  input.join();
+  resets.join();
+  ASSERT_TRUE(reconfigure("concurrent", "enabled", 1.0, true));
+  ASSERT_TRUE(reconfigure("concurrent", "lethal_threshold", 0.0, false));
+  const auto counts = h.layer->inputCounts();
+  EXPECT_GT(counts.count(ros_glue::CloudOutcome::kPredicted), 0u);
+  EXPECT_GT(counts.count(ros_glue::CloudOutcome::kUnlabelled), 0u);
+  // Still working: a grid after all that is placed where it belongs.
+  bool placed = false;
+  for (int i = 0; i < 50 && !placed; ++i) {
+    grids.publish(gridMessage(ros::Time::now(), -1.5, 0.5f));
+    ros::Duration(0.1).sleep();
+    h.layered.updateMap(0.0, 0.0, 0.0);
+    placed = h.layerCost(-1.5, 0.5) == cost::toCostmapCost(cost::CellState::kTraversable, 0.5f);
+  }
+  EXPECT_TRUE(placed);
+}
+
 // The rolling window follows the robot and keeps what it saw at its world place.
 TEST(LayerLifecycle, RollingWindowKeepsCellsInPlace) {
   Harness h("rolling", [](ros::NodeHandle& nh) { nh.setParam("footprint_clearing_enabled", false); }, true);
