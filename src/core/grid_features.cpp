@@ -114,7 +114,7 @@ GridStats GridFeatureExtractor::compute(const SemanticCloud& cloud, LocalGrid& g
       label = semantic::kUnknown;
     }
     ++class_counts_[c * kNumSemanticClasses + label];
-    const auto rgb = detail::unpackRgb(p.rgba);
+    const auto rgb = detail::classColor(label);
     color_sums_[3 * c] += rgb[0];
     color_sums_[3 * c + 1] += rgb[1];
     color_sums_[3 * c + 2] += rgb[2];

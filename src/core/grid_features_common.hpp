@@ -40,6 +40,15 @@ inline int majorityClass(const std::uint32_t* counts) {
   return best;
 }
 
+/// The colour a point gives its cell's colour layers: the display colour of its class (labels
+/// outside the table count as unknown, black), never the cloud's own rgb. Real clouds carry camera
+/// colour, which the network never saw; simulated and segmented clouds carry exactly this colour, so
+/// for them nothing changes.
+inline std::array<double, 3> classColor(std::uint32_t label) {
+  const SemanticClass& c = kSemanticClasses[isValidClassId(label) ? label : semantic::kUnknown];
+  return {static_cast<double>(c.r), static_cast<double>(c.g), static_cast<double>(c.b)};
+}
+
 /// Unpacks PCL's 0x00RRGGBB.
 inline std::array<double, 3> unpackRgb(std::uint32_t rgba) {
   return {static_cast<double>((rgba >> 16) & 0xff), static_cast<double>((rgba >> 8) & 0xff),

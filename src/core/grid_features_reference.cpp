@@ -98,7 +98,7 @@ GridStats computeGridFeaturesReference(const SemanticCloud& cloud, const GridGeo
       for (int i : cell_idx) {
         const auto& p = (*kept)[i];
         mean += p.getVector3fMap().cast<double>();
-        const auto c = detail::unpackRgb(p.rgba);
+        const auto c = detail::classColor(p.label);
         for (int j = 0; j < 3; ++j) rgb[j] += c[j];
         ++counts[isValidClassId(p.label) ? p.label : semantic::kUnknown];
       }

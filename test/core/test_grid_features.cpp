@@ -286,20 +286,27 @@ TEST(GridFeatures, MajorityClassIgnoresUnknownAndBreaksTiesToSmallerId) {
   EXPECT_EQ(grid.at(GridLayer::kSemantic, ix, iy), semantic::kUnknown);
 }
 
-TEST(GridFeatures, MeanColour) {
+TEST(GridFeatures, ColourIsTheMeanClassColourNotTheCloudsRgb) {
   SemanticCloud cloud;
-  cloud.push_back(point(0.01, 0.01, 0.0));
-  cloud.back().rgba = 0x00ff0000;
-  cloud.push_back(point(0.02, 0.01, 0.0));
-  cloud.back().rgba = 0xff0000ff;  // the alpha byte is ignored
+  cloud.push_back(point(0.01, 0.01, 0.0, semantic::kRock));
+  cloud.back().rgba = 0x00ff0000;  // camera colour: ignored
+  cloud.push_back(point(0.02, 0.01, 0.0, semantic::kBush));
+  cloud.back().rgba = 0xff0000ff;
+  cloud.push_back(point(0.03, 0.01, 0.0, 0));
+  cloud.back().label = 99;  // outside the table: unknown, black
   GridFeatureExtractor ex(smallGrid());
   LocalGrid grid;
   ex.compute(cloud, grid);
   int ix, iy;
   ASSERT_TRUE(grid.cellOf(0.01, 0.01, ix, iy));
-  EXPECT_FLOAT_EQ(grid.at(GridLayer::kRed, ix, iy), 127.5f);
-  EXPECT_FLOAT_EQ(grid.at(GridLayer::kGreen, ix, iy), 0.0f);
-  EXPECT_FLOAT_EQ(grid.at(GridLayer::kBlue, ix, iy), 127.5f);
+  const SemanticClass &rock = semanticClass(semantic::kRock), &bush = semanticClass(semantic::kBush);
+  EXPECT_FLOAT_EQ(grid.at(GridLayer::kRed, ix, iy), (rock.r + bush.r) / 3.0f);
+  EXPECT_FLOAT_EQ(grid.at(GridLayer::kGreen, ix, iy), (rock.g + bush.g) / 3.0f);
+  EXPECT_FLOAT_EQ(grid.at(GridLayer::kBlue, ix, iy), (rock.b + bush.b) / 3.0f);
+  LocalGrid reference;
+  computeGridFeaturesReference(cloud, smallGrid(), {}, reference);
+  EXPECT_FLOAT_EQ(reference.at(GridLayer::kRed, ix, iy), (rock.r + bush.r) / 3.0f);
+  EXPECT_FLOAT_EQ(reference.at(GridLayer::kBlue, ix, iy), (rock.b + bush.b) / 3.0f);
 }
 
 TEST(GridFeatures, FastMatchesReferenceOnTheSyntheticScene) {

@@ -12,6 +12,8 @@
 #include "trav_costmap/core/semantic_classes.hpp"
 #include "trav_costmap/costmap/methods.hpp"
 #include "trav_costmap/costmap/network_method.hpp"
+#include "trav_costmap/costmap/patches.hpp"
+#include "trav_costmap/costmap/pipeline.hpp"
 #include "trav_costmap/nn/safetensors.hpp"
 
 using namespace trav_costmap;
@@ -229,4 +231,46 @@ TEST(NetworkMethod, ShippedWeightsRankTerrain) {
   EXPECT_EQ(out.state(out.index(ix, iy)), CellState::kLethal);
   ASSERT_TRUE(grid.cellOf(-2.0, 0.0, ix, iy));
   EXPECT_EQ(out.state(out.index(ix, iy)), CellState::kUnknown);
+}
+
+// The network reads the class display colour from the labels: a cloud whose rgb is camera colour
+// (anything) gives the same patch tensors and the same costmap as one whose rgb is the display colour.
+TEST(NetworkMethod, CloudsThatDifferOnlyInRgbGiveTheSameCostmap) {
+  std::string weights = std::string(TRAV_SOURCE_DIR) + "/weights/costnet.safetensors";
+  if (!std::filesystem::exists(weights)) weights = kWeights;
+  SemanticCloud display, camera;
+  std::uint32_t state = 12345u;
+  for (double x = 0.02; x < 5.0; x += 0.04) {
+    for (double y = -2.5; y < 2.5; y += 0.04) {
+      SemanticPoint p;
+      p.x = static_cast<float>(x);
+      p.y = static_cast<float>(y);
+      const std::uint8_t cls = y > 0.8 ? semantic::kHighGrass : (x > 3.0 ? semantic::kStone : semantic::kTrail);
+      p.z = static_cast<float>(-0.13 + (cls == semantic::kHighGrass ? 0.5 * std::fmod(13.0 * x + 7.0 * y, 1.0) : 0.0));
+      p.label = cls;
+      p.rgba = packedColor(cls);
+      display.push_back(p);
+      state = state * 1664525u + 1013904223u;  // camera colour: an arbitrary colour per point
+      p.rgba = state >> 8;
+      camera.push_back(p);
+    }
+  }
+  MethodConfig m;
+  m.method = "network";
+  m.weights_path = weights;
+  CostmapPipeline a(PipelineConfig{}, makeMethod(m)), b(PipelineConfig{}, makeMethod(m));
+  const TraversabilityGrid& ta = a.update(display, {0.8, 0.0});
+  const TraversabilityGrid& tb = b.update(camera, {0.8, 0.0});
+  ASSERT_GT(ta.numKnown(), 1000u);
+  for (std::size_t i = 0; i < ta.numCells(); ++i) {
+    ASSERT_EQ(ta.state(i), tb.state(i)) << "cell " << i;
+    if (ta.state(i) == CellState::kTraversable) {
+      ASSERT_EQ(ta.value(i), tb.value(i)) << "cell " << i;
+    }
+  }
+  const PatchLayout layout(a.grid().geometry());
+  std::vector<float> pa, pb;
+  extractPatches(a.grid(), layout, pa);
+  extractPatches(b.grid(), layout, pb);
+  EXPECT_EQ(pa, pb);
 }

@@ -1,4 +1,4 @@
-// Filling a LocalGrid from a semantic point cloud: point count, majority class, mean colour, and the
+// Filling a LocalGrid from a semantic point cloud: point count, majority class, mean class colour, and the
 // paper's slope, flatness and height difference per cell (DESIGN.md 2.2).
 //
 // Two implementations compute the same numbers:
@@ -23,6 +23,11 @@
 //    smallest eigenvalues cannot be told apart (a line or a single point), the normal is e_z (slope 0).
 //  - Majority class: the most frequent valid class id other than 0 (unknown); ties go to the smaller
 //    id; 0 only when every point is unknown. Labels outside the table count as unknown.
+//  - Colour: the mean over the cell's points of their class's display colour (semantic_classes.hpp),
+//    taken from the label, never from the point's rgb: a real cloud's rgb is camera colour, which
+//    the network never saw, so two clouds that differ only in rgb give the same grid. A cloud whose
+//    rgb is the display colour of its label (the simulator's, the segmentation node's) gives the
+//    same colour layers as the rgb would.
 #pragma once
 
 #include <cstddef>

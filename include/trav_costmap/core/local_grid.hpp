@@ -45,7 +45,8 @@ struct GridGeometry {
 enum class GridLayer : int {
   kCount = 0,       ///< number of points in the cell
   kSemantic,        ///< majority semantic class id (0 where every point is unknown)
-  kRed,             ///< mean colour of the cell's points, 0..255
+  kRed,             ///< mean display colour of the classes of the cell's points, 0..255 (from the
+                    ///< labels, never the cloud's rgb; see grid_features.hpp)
   kGreen,
   kBlue,
   kMeanZ,           ///< mean point height [m]

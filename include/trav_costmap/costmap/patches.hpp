@@ -17,7 +17,7 @@ namespace trav_costmap {
 
 /// Channels of one patch cell, in this order. Unknown cells are 0 in every channel.
 enum class PatchChannel : int {
-  kRed = 0,     ///< mean colour / 255, 0..1 (the semantic colour for a segmented cloud)
+  kRed = 0,     ///< mean class display colour / 255, 0..1 (GridLayer::kRed: from the labels)
   kGreen,
   kBlue,
   kSlope,       ///< [deg]
