@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -16,7 +17,47 @@ const double kNaN = std::numeric_limits<double>::quiet_NaN();
 void requireNonNegative(double v, const char* name) {
   if (!(v >= 0.0)) throw std::invalid_argument(std::string("SteadyMotionCriteria: ") + name + " must be ≥ 0");
 }
+
+double medianOf(std::vector<double> w) {
+  const std::size_t h = w.size() / 2;
+  std::nth_element(w.begin(), w.begin() + h, w.end());
+  if (w.size() % 2) return w[h];
+  const double hi = w[h];
+  return 0.5 * (hi + *std::max_element(w.begin(), w.begin() + h));
+}
+
+// Running median over `n` samples centred on each (the window shrinks symmetrically at the ends).
+std::vector<double> runningMedianSpeed(const std::vector<MotionSample>& motion, int n) {
+  std::vector<double> out(motion.size());
+  const std::size_t half = static_cast<std::size_t>(n / 2);
+  std::vector<double> w;
+  for (std::size_t i = 0; i < motion.size(); ++i) {
+    const std::size_t h = std::min({half, i, motion.size() - 1 - i});
+    w.clear();
+    for (std::size_t j = i - h; j <= i + h; ++j) w.push_back(motion[j].speed);
+    out[i] = medianOf(w);
+  }
+  return out;
+}
+
+const char* axisName(int axis, double sign) {
+  static const char* names[3][2] = {{"+x", "-x"}, {"+y", "-y"}, {"+z", "-z"}};
+  return names[axis][sign < 0.0 ? 1 : 0];
+}
 }  // namespace
+
+RiskCalibration::RiskCalibration(double mu_, double sigma_, std::size_t samples_)
+    : mu(mu_), sigma(sigma_), samples(samples_) {
+  validate();
+}
+
+void RiskCalibration::validate() const {
+  if (!std::isfinite(mu)) throw std::invalid_argument("RiskCalibration: mu must be finite, got " + std::to_string(mu));
+  if (!(sigma > 0.0) || !std::isfinite(sigma)) {
+    throw std::invalid_argument("RiskCalibration: sigma must be a positive finite number [m/s²], got " +
+                                std::to_string(sigma));
+  }
+}
 
 std::vector<bool> steadyMotionMask(const std::vector<MotionSample>& motion, const SteadyMotionCriteria& c) {
   requireNonNegative(c.window, "window");
@@ -24,12 +65,17 @@ std::vector<bool> steadyMotionMask(const std::vector<MotionSample>& motion, cons
   requireNonNegative(c.max_speed_change, "max_speed_change");
   requireNonNegative(c.max_yaw_rate, "max_yaw_rate");
   requireNonNegative(c.max_tilt, "max_tilt");
+  if (c.speed_median_samples < 1 || c.speed_median_samples % 2 == 0) {
+    throw std::invalid_argument("SteadyMotionCriteria: speed_median_samples must be odd and ≥ 1, got " +
+                                std::to_string(c.speed_median_samples));
+  }
   for (std::size_t i = 1; i < motion.size(); ++i) {
     if (!(motion[i].t >= motion[i - 1].t)) {
       throw std::invalid_argument("steadyMotionMask: motion samples are not sorted by time at index " +
                                   std::to_string(i) + " (t = " + std::to_string(motion[i].t) + " s)");
     }
   }
+  const std::vector<double> speed = runningMedianSpeed(motion, c.speed_median_samples);
   std::vector<bool> steady(motion.size(), false);
   const double half = 0.5 * c.window;
   std::size_t lo = 0, hi = 0;  // window [lo, hi) around sample i
@@ -41,7 +87,7 @@ std::vector<bool> steadyMotionMask(const std::vector<MotionSample>& motion, cons
     bool ok = true;
     for (std::size_t j = lo; j < hi && ok; ++j) {
       const MotionSample& m = motion[j];
-      ok = m.speed >= c.min_speed && std::abs(m.speed - motion[i].speed) <= c.max_speed_change &&
+      ok = speed[j] >= c.min_speed && std::abs(speed[j] - speed[i]) <= c.max_speed_change &&
            std::abs(m.yaw_rate) <= c.max_yaw_rate && std::abs(m.roll) <= c.max_tilt &&
            std::abs(m.pitch) <= c.max_tilt;
     }
@@ -80,16 +126,9 @@ RiskCalibration calibrateRiskRobust(const std::vector<double>& a_z) {
     throw std::invalid_argument("calibrateRiskRobust: needs at least 2 finite a_z samples of steady motion, got " +
                                 std::to_string(v.size()));
   }
-  auto median = [](std::vector<double> w) {
-    const std::size_t h = w.size() / 2;
-    std::nth_element(w.begin(), w.begin() + h, w.end());
-    if (w.size() % 2) return w[h];
-    const double hi = w[h];
-    return 0.5 * (hi + *std::max_element(w.begin(), w.begin() + h));
-  };
-  const double mu = median(v);
+  const double mu = medianOf(v);
   for (double& x : v) x = std::abs(x - mu);
-  const double sigma = 1.482602218505602 * median(v);
+  const double sigma = 1.482602218505602 * medianOf(v);
   if (!(sigma > 0.0)) throw std::invalid_argument("calibrateRiskRobust: a_z is constant (σ = 0); is the IMU noise-free?");
   return {mu, sigma, v.size()};
 }
@@ -120,6 +159,7 @@ RiskCalibration calibrateRiskOnDriving(const std::vector<double>& a_z_level, con
 }
 
 double riskLevel(double a_z, const RiskCalibration& cal, double up) {
+  cal.validate();
   if (!std::isfinite(a_z) || !std::isfinite(up)) return kNaN;
   return std::erfc(std::abs(a_z - cal.mu * up) / (cal.sigma * std::sqrt(2.0)));
 }
@@ -139,6 +179,12 @@ double riskLabelAt(const std::vector<double>& imu_t, const std::vector<double>& 
   if (imu_t.size() != alpha.size()) {
     throw std::invalid_argument("riskLabelAt: " + std::to_string(imu_t.size()) + " times but " +
                                 std::to_string(alpha.size()) + " risk levels");
+  }
+  const auto unsorted = std::is_sorted_until(imu_t.begin(), imu_t.end());
+  if (unsorted != imu_t.end()) {
+    const auto i = static_cast<std::size_t>(unsorted - imu_t.begin());
+    throw std::invalid_argument("riskLabelAt: IMU stamps are not sorted at index " + std::to_string(i) + " (t = " +
+                                std::to_string(imu_t[i]) + " s after " + std::to_string(imu_t[i - 1]) + " s)");
   }
   if (imu_t.empty() || count == 0 || !std::isfinite(t)) return kNaN;
   const auto it = std::lower_bound(imu_t.begin(), imu_t.end(), t);
@@ -164,7 +210,11 @@ double welchBandpower(const std::vector<double>& signal, double rate, const Band
   if (!(c.f_min >= 0.0 && c.f_max > c.f_min)) {
     throw std::invalid_argument("welchBandpower: the band [f_min, f_max] must be non-empty and f_min ≥ 0");
   }
-  if (c.f_min > 0.5 * rate) throw std::invalid_argument("welchBandpower: f_min is above the Nyquist frequency");
+  if (c.f_max > 0.5 * rate + 1e-9) {
+    throw std::invalid_argument("welchBandpower: the band's f_max (" + std::to_string(c.f_max) +
+                                " Hz) is above the Nyquist frequency of the " + std::to_string(rate) + " Hz signal (" +
+                                std::to_string(0.5 * rate) + " Hz)");
+  }
   const int nseg = static_cast<int>(std::lround(c.segment_seconds * rate));
   if (nseg < 4) throw std::invalid_argument("welchBandpower: segment_seconds × rate gives fewer than 4 samples");
   if (static_cast<int>(signal.size()) < nseg) {
@@ -207,6 +257,56 @@ double welchBandpower(const std::vector<double>& signal, double rate, const Band
     if (f >= c.f_min - 1e-9 && f <= c.f_max + 1e-9) power += psd[k] / segments * df;
   }
   return power;
+}
+
+std::size_t labelWindowSamples(double window, double rate) {
+  if (!(window > 0.0) || !std::isfinite(window)) {
+    throw std::invalid_argument("label window must be a positive finite number [s], got " + std::to_string(window));
+  }
+  if (!(rate > 0.0) || !std::isfinite(rate)) {
+    throw std::invalid_argument("IMU rate must be a positive finite number [Hz], got " + std::to_string(rate));
+  }
+  return std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(window * rate)));
+}
+
+double imuRate(const std::vector<double>& stamps) {
+  if (stamps.size() < 2) return 0.0;
+  std::vector<double> dt;
+  for (std::size_t i = 1; i < stamps.size(); ++i) dt.push_back(stamps[i] - stamps[i - 1]);
+  const double m = medianOf(dt);
+  return m > 0.0 ? 1.0 / m : 0.0;
+}
+
+GravityCheck checkGravityUp(const std::vector<std::array<double, 3>>& f, const std::string& frame,
+                            double tolerance_deg) {
+  GravityCheck g;
+  std::size_t n = 0;
+  for (const auto& a : f) {
+    if (!std::isfinite(a[0]) || !std::isfinite(a[1]) || !std::isfinite(a[2])) continue;
+    for (int k = 0; k < 3; ++k) g.mean[k] += a[k];
+    ++n;
+  }
+  if (n == 0) throw std::invalid_argument("gravity check in frame '" + frame + "': no finite IMU samples");
+  for (double& m : g.mean) m /= double(n);
+  const double norm = std::sqrt(g.mean[0] * g.mean[0] + g.mean[1] * g.mean[1] + g.mean[2] * g.mean[2]);
+  int axis = 0;
+  for (int k = 1; k < 3; ++k)
+    if (std::abs(g.mean[k]) > std::abs(g.mean[axis])) axis = k;
+  g.axis = axisName(axis, g.mean[axis]);
+  g.tilt_deg = norm > 0.0 ? std::acos(std::clamp(g.mean[2] / norm, -1.0, 1.0)) * 180.0 / kPi : 180.0;
+  char mean[96], tilt[32];
+  std::snprintf(mean, sizeof mean, "(%.2f, %.2f, %.2f) m/s^2", g.mean[0], g.mean[1], g.mean[2]);
+  std::snprintf(tilt, sizeof tilt, "%.1f deg", g.tilt_deg);
+  if (norm < 5.0 || norm > 15.0) {
+    throw std::invalid_argument("gravity check in frame '" + frame + "': the mean specific force " + mean +
+                                " is not near g (9.81 m/s^2); are the accelerations in m/s^2?");
+  }
+  if (g.tilt_deg > tolerance_deg) {
+    throw std::invalid_argument("gravity check in frame '" + frame + "': gravity is on the " + g.axis +
+                                " axis, mean specific force " + mean + ", " + tilt +
+                                " from +z; the labels need a_z along the vertical, up");
+  }
+  return g;
 }
 
 HdifNormalization HdifNormalization::fit(const std::vector<double>& b) {

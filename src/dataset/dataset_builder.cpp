@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 #include <stdexcept>
@@ -14,6 +15,17 @@
 
 namespace trav_costmap {
 namespace {
+
+// HDIF's band must fit under the drive's Nyquist frequency, or every window's band power is cut.
+void requireBandBelowNyquist(const BandpowerConfig& band, double rate, const std::string& drive) {
+  if (rate > 0.0 && band.f_max > 0.5 * rate + 1e-9) {
+    char text[160];
+    std::snprintf(text, sizeof text, "the IMU runs at %.1f Hz, so the HDIF band's f_max of %.1f Hz is above its Nyquist frequency (%.1f Hz)",
+                  rate, band.f_max, 0.5 * rate);
+    throw std::invalid_argument("DatasetBuilder: drive '" + drive + "': " + text +
+                                "; lower DatasetConfig::bandpower.f_max (trav_dataset --hdif-band)");
+  }
+}
 
 double median(std::vector<double> v) {
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
@@ -38,7 +50,7 @@ void DatasetConfig::validate() const {
   requirePositive(hdif_window, "DatasetConfig: hdif_window");
   requirePositive(imu_max_gap, "DatasetConfig: imu_max_gap");
   if (sequence_length < 1) throw std::invalid_argument("DatasetConfig: sequence_length must be ≥ 1");
-  if (label_imu_samples < 1) throw std::invalid_argument("DatasetConfig: label_imu_samples must be ≥ 1");
+  requirePositive(label_window, "DatasetConfig: label_window [s]");
   if (!(min_patch_valid >= 0.0 && min_patch_valid <= 1.0))
     throw std::invalid_argument("DatasetConfig: min_patch_valid must be in [0, 1]");
   if (!(view_min_distance >= 0.0) || !(view_max_distance > view_min_distance) || !std::isfinite(view_max_distance))
@@ -278,10 +290,12 @@ Dataset DatasetBuilder::finish() {
     }
     alpha[d] = riskLevels(az, data_.calibration, up);
     if (!dt.empty()) rate[d] = 1.0 / median(dt);
+    requireBandBelowNyquist(config_.bandpower, rate[d], data_.trajectory_names[d]);
   }
   Dataset out;
   out.patch_cells = data_.patch_cells;
   out.trajectory_names = data_.trajectory_names;
+  out.imu_rate = rate;
   out.calibration = data_.calibration;
   out.counts = data_.counts;
   const std::size_t floats = data_.patches.size() / std::max<std::size_t>(1, pending_.size());
@@ -289,8 +303,10 @@ Dataset DatasetBuilder::finish() {
   for (std::size_t i = 0; i < pending_.size(); ++i) {
     const Pending& p = pending_[i];
     const auto& t = imu_t[p.trajectory];
-    const double label = riskLabelAt(t, alpha[p.trajectory], p.t_abs, static_cast<std::size_t>(config_.label_imu_samples),
-                                     config_.imu_max_gap);
+    const double label = rate[p.trajectory] > 0.0
+                             ? riskLabelAt(t, alpha[p.trajectory], p.t_abs,
+                                           labelWindowSamples(config_.label_window, rate[p.trajectory]), config_.imu_max_gap)
+                             : NAN;
     if (std::isnan(label)) {
       out.counts.dropped_no_label++;
       continue;

@@ -48,7 +48,7 @@ void writeDataset(const Dataset& d, const DatasetConfig& config, const std::stri
                         {"normal_window", config.features.window_size},
                         {"max_height", config.features.max_height},
                         {"voxel_size", config.voxel_size},
-                        {"label_imu_samples", config.label_imu_samples},
+                        {"label_window", config.label_window},
                         {"hdif_window", config.hdif_window},
                         {"patch_view", patchViewName(config.patch_view)},
                         {"view_distance", {config.view_min_distance, config.view_max_distance}},
@@ -84,8 +84,11 @@ Dataset readDataset(const std::string& path) {
   for (auto v : f.ints("trajectory")) d.trajectory.push_back(static_cast<std::int32_t>(v));
   for (auto v : f.ints("sequences")) d.sequences.push_back(static_cast<std::int32_t>(v));
   d.trajectory_names = nlohmann::json::parse(f.metadata("trajectories")).get<std::vector<std::string>>();
-  d.calibration.mu = std::stod(f.metadata("calibration_mu"));
-  d.calibration.sigma = std::stod(f.metadata("calibration_sigma"));
+  try {
+    d.calibration = RiskCalibration(std::stod(f.metadata("calibration_mu")), std::stod(f.metadata("calibration_sigma")));
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("data set '" + path + "': " + e.what());
+  }
   d.hdif_normalization.min = std::stod(f.metadata("hdif_min"));
   d.hdif_normalization.max = std::stod(f.metadata("hdif_max"));
   d.counts.samples = d.label.size();

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -128,6 +129,10 @@ std::uint16_t floatToHalf(float f) {
 }
 
 SafetensorsFile SafetensorsFile::load(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    fail(path, "is a directory, not a weights file (give the .safetensors file inside it)");
+  }
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) fail(path, "cannot open weights file");
   const std::streamoff size = in.tellg();

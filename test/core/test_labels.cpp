@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
+#include <string>
 
 #include "trav_costmap/core/labels.hpp"
 
@@ -188,4 +190,124 @@ TEST(HdifLabels, MinMaxNormalisationClips) {
   EXPECT_DOUBLE_EQ(n.traversability(0.2), 1.0);
   EXPECT_THROW(HdifNormalization::fit({}), std::invalid_argument);
   EXPECT_DOUBLE_EQ(HdifNormalization::fit({0.3, 0.3}).cost(0.3), 0.0);
+}
+
+TEST(RiskLabels, CalibrationIsValidatedOnConstruction) {
+  auto message = [](double mu, double sigma) {
+    try {
+      RiskCalibration c(mu, sigma);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no exception");
+  };
+  EXPECT_NE(message(9.81, 0.0).find("sigma"), std::string::npos);
+  EXPECT_NE(message(9.81, -0.1).find("sigma"), std::string::npos);
+  EXPECT_NE(message(9.81, NAN).find("sigma"), std::string::npos);
+  EXPECT_NE(message(9.81, INFINITY).find("sigma"), std::string::npos);
+  EXPECT_NE(message(NAN, 0.1).find("mu"), std::string::npos);
+  EXPECT_EQ(message(9.81, 0.1), "no exception");
+  // A calibration edited after construction is checked where it is used.
+  RiskCalibration c(9.81, 0.1);
+  c.sigma = -0.1;
+  EXPECT_THROW(riskLevel(9.81, c), std::invalid_argument);
+}
+
+TEST(RiskLabels, UnsortedStampsAreRefusedNamingTheIndex) {
+  std::vector<double> t = {0.00, 0.01, 0.02, 0.015, 0.04}, a = {1, 1, 1, 0, 1};
+  try {
+    riskLabelAt(t, a, 0.02, 3);
+    ADD_FAILURE() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("index 3"), std::string::npos) << e.what();
+  }
+}
+
+TEST(RiskLabels, LabelWindowIsATimeSpan) {
+  EXPECT_EQ(labelWindowSamples(0.05, 100.0), 5u);  // the paper's five samples at 100 Hz
+  EXPECT_EQ(labelWindowSamples(0.05, 200.0), 10u);
+  EXPECT_EQ(labelWindowSamples(0.05, 50.0), 3u);   // 2.5 rounds up
+  EXPECT_EQ(labelWindowSamples(0.05, 30.0), 2u);
+  EXPECT_EQ(labelWindowSamples(0.05, 10.0), 1u);   // never fewer than one
+  EXPECT_THROW(labelWindowSamples(0.0, 100.0), std::invalid_argument);
+  EXPECT_THROW(labelWindowSamples(0.05, NAN), std::invalid_argument);
+  std::vector<double> t;
+  for (int i = 0; i < 100; ++i) t.push_back(3.0 + i * 0.02 + (i % 7 == 0 ? 0.004 : 0.0));  // 50 Hz, jitter
+  EXPECT_NEAR(imuRate(t), 50.0, 1e-6);
+  EXPECT_EQ(imuRate({1.0}), 0.0);
+}
+
+TEST(HdifLabels, BandAboveNyquistIsRefused) {
+  const std::vector<double> s = sinusoid(0.5, 5.0, 30.0, 2.0);
+  try {
+    welchBandpower(s, 30.0);  // 1-30 Hz at 30 Hz: Nyquist is 15 Hz
+    ADD_FAILURE() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("Nyquist"), std::string::npos) << e.what();
+  }
+  BandpowerConfig c;
+  c.f_max = 15.0;
+  EXPECT_NEAR(welchBandpower(s, 30.0, c), 0.125, 0.01);  // the band up to Nyquist is fine
+}
+
+TEST(GravityCheck, UpIsAcceptedSidewaysAndDownAreNamed) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.3);
+  auto samples = [&](double x, double y, double z) {
+    std::vector<std::array<double, 3>> f(500);
+    for (auto& a : f) a = {x + noise(rng), y + noise(rng), z + noise(rng)};
+    return f;
+  };
+  const GravityCheck up = checkGravityUp(samples(0.5, -0.3, 9.79), "base_link");
+  EXPECT_EQ(up.axis, "+z");
+  EXPECT_LT(up.tilt_deg, 5.0);
+  EXPECT_NO_THROW(checkGravityUp(samples(0.0, 9.81 * std::sin(0.35), 9.81 * std::cos(0.35)), "base_link"));  // 20°
+  auto message = [&](const std::vector<std::array<double, 3>>& f) {
+    try {
+      checkGravityUp(f, "imu_link");
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no exception");
+  };
+  const std::string side = message(samples(0.0, 9.79, 0.08));  // the Husky: gravity on +y
+  EXPECT_NE(side.find("'imu_link'"), std::string::npos) << side;
+  EXPECT_NE(side.find("+y axis"), std::string::npos) << side;
+  const std::string down = message(samples(0.0, 0.0, -9.81));  // z-down IMU
+  EXPECT_NE(down.find("-z axis"), std::string::npos) << down;
+  EXPECT_NE(message(samples(0.0, 0.0, 1.0)).find("not near g"), std::string::npos);  // in g, not m/s²
+  EXPECT_NE(message({}).find("no finite"), std::string::npos);
+}
+
+// Real wheel odometry: 50 Hz, speed jitter of 3 cm/s (σ) around a constant 1 m/s. With the raw
+// speed the ±5 cm/s criterion fails almost everywhere; the running median of 5 keeps most samples
+// steady, and a real speed change is still seen.
+TEST(RiskLabels, SteadyMotionToleratesNoisyLowRateWheelSpeed) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> jitter(0.0, 0.03);
+  std::vector<MotionSample> m;
+  for (int i = 0; i <= 1000; ++i) {  // 20 s at 50 Hz; from 10 s on, 1.3 m/s
+    const double t = i * 0.02;
+    m.push_back({t, (t < 10.0 ? 1.0 : 1.3) + jitter(rng), 0.0, 0.0, 0.0});
+  }
+  auto share = [&](const std::vector<bool>& s, double t0, double t1) {
+    std::size_t n = 0, k = 0;
+    for (std::size_t i = 0; i < m.size(); ++i) {
+      if (m[i].t < t0 || m[i].t > t1) continue;
+      ++n;
+      k += s[i];
+    }
+    return double(k) / double(n);
+  };
+  SteadyMotionCriteria raw;
+  raw.speed_median_samples = 1;
+  const std::vector<bool> filtered = steadyMotionMask(m), unfiltered = steadyMotionMask(m, raw);
+  std::printf("steady share at constant speed: raw %.2f, running median of 5 %.2f\n", share(unfiltered, 1.0, 9.0),
+              share(filtered, 1.0, 9.0));
+  EXPECT_LT(share(unfiltered, 1.0, 9.0), 0.05);
+  EXPECT_GT(share(filtered, 1.0, 9.0), 0.5);
+  EXPECT_GT(share(filtered, 11.0, 19.0), 0.5);
+  EXPECT_EQ(share(filtered, 9.6, 10.4), 0.0);  // the speed change is inside every window here
+  raw.speed_median_samples = 4;
+  EXPECT_THROW(steadyMotionMask(m, raw), std::invalid_argument);
 }

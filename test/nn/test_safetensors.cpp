@@ -99,4 +99,11 @@ TEST(Safetensors, RejectsEachDefectWithANamedError) {
   expectError(image("{\"__metadata__\":{\"k\":1}}", 0), {"__metadata__"});
   expectError(image(std::string(100, '[') + std::string(100, ']'), 0), {"nested too deeply"});
   EXPECT_THROW(SafetensorsFile::load(dataPath("does_not_exist.safetensors")), WeightsError);
+  // A directory (a weights folder given instead of the file): a named error, not std::bad_alloc.
+  try {
+    SafetensorsFile::load(std::string(TRAV_TEST_DATA_DIR));
+    ADD_FAILURE() << "no exception";
+  } catch (const WeightsError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
+  }
 }

@@ -5,7 +5,9 @@
 // unknown). Each sample's |a_z − μ·u| / σ is taken as a value at risk of the half-normal
 // distribution, and its risk level
 //   α = P[Z > z] = erfc(|a_z − μ·u| / (σ √2))  ∈ (0, 1],  1 = smooth (lowest cost), → 0 = rough,
-// is the label. A trajectory sample's label is the mean α of five consecutive IMU samples there.
+// is the label. A trajectory sample's label is the mean α of the IMU samples in a short window there,
+// a time span (the paper: five samples at 100 Hz, 50 ms; the data set tool's default, 25 ms, is five
+// samples at the simulator's 200 Hz); labelWindowSamples converts the span for the IMU's rate.
 // The tilt term keeps a steady climb from reading as a bump (a 15° slope alone shifts a_z by
 // 0.33 m/s²): the label is about roughness and bumpiness, slope is in the geometric features.
 //
@@ -13,7 +15,9 @@
 // normalised over the data set and clipped to [0, 1]; that is HDIF's cost, its traversability 1 − cost.
 #pragma once
 
+#include <array>
 #include <cstddef>
+#include <string>
 #include <vector>
 
 namespace trav_costmap {
@@ -25,6 +29,12 @@ struct RiskCalibration {
   double mu = 9.81;
   double sigma = 0.05;
   std::size_t samples = 0;  ///< how many samples the calibration used
+
+  RiskCalibration() = default;
+  /// @throw std::invalid_argument naming the value: mu not finite, sigma ≤ 0 or not finite.
+  RiskCalibration(double mu, double sigma, std::size_t samples = 0);
+  /// The same check, for a calibration whose fields were assigned after construction.
+  void validate() const;
 };
 
 /// One odometry sample, for choosing the steady segments.
@@ -40,16 +50,22 @@ struct MotionSample {
 /// when, over the whole window centred on it, the speed stays within max_speed_change of its own
 /// speed and above min_speed, |ω| stays below max_yaw_rate, and roll and pitch stay below max_tilt.
 /// Level ground matters: on a slope a_z = g·cos(slope) shifts μ.
+/// The speed compared is a running median over `speed_median_samples` odometry samples (centred;
+/// 1 = the raw speed): real wheel odometry at 20–50 Hz jitters by a few cm/s from sample to sample,
+/// which alone exceeds max_speed_change with the raw speed, while a median of 5 keeps a real speed
+/// change (it follows a step after 3 samples) and removes the jitter.
 struct SteadyMotionCriteria {
   double window = 1.0;            ///< [s]
   double min_speed = 0.2;         ///< [m/s]
   double max_speed_change = 0.05; ///< [m/s]
   double max_yaw_rate = 0.05;     ///< [rad/s]
   double max_tilt = 0.05;         ///< [rad] (about 3°)
+  int speed_median_samples = 5;   ///< odd, ≥ 1: running median of the speed (1: none)
 };
 
 /// Which motion samples are steady (same order as `motion`, which must be sorted by time).
-/// @throw std::invalid_argument when the times are not sorted or a criterion is negative/NaN.
+/// @throw std::invalid_argument when the times are not sorted, a criterion is negative/NaN or
+///        speed_median_samples is not odd and positive.
 std::vector<bool> steadyMotionMask(const std::vector<MotionSample>& motion,
                                    const SteadyMotionCriteria& criteria = {});
 
@@ -73,6 +89,7 @@ RiskCalibration calibrateRiskOnDriving(const std::vector<double>& a_z_level, con
                                        const std::vector<double>& up_driving);
 
 /// α = erfc(|a_z − μ·up| / (σ √2)); `up` = cos of the tilt (1: level). Non-finite a_z gives NaN.
+/// @throw std::invalid_argument for an invalid calibration (RiskCalibration::validate).
 double riskLevel(double a_z, const RiskCalibration& calibration, double up = 1.0);
 
 /// Risk levels of a sequence of samples (`up` empty: level; otherwise one per sample).
@@ -83,8 +100,36 @@ std::vector<double> riskLevels(const std::vector<double>& a_z, const RiskCalibra
 /// The label at time t: the mean α of `count` consecutive IMU samples centred on the sample nearest
 /// to t (shifted inwards at the ends of the recording; NaN samples are skipped). `imu_t` sorted.
 /// Returns NaN when t lies more than max_gap [s] from every IMU sample (a gap in the recording).
+/// @throw std::invalid_argument when the sizes differ or `imu_t` is not sorted (naming the index).
 double riskLabelAt(const std::vector<double>& imu_t, const std::vector<double>& alpha, double t,
                    std::size_t count = 5, double max_gap = 0.05);
+
+/// How many IMU samples a label window of `window` seconds holds at `rate` Hz: round(window ·
+/// rate), at least 1 (0.05 s: 5 at 100 Hz, 3 at 50 Hz, 2 at 30 Hz).
+/// @throw std::invalid_argument naming the value when either is not a positive finite number.
+std::size_t labelWindowSamples(double window, double rate);
+
+/// The IMU rate [Hz] of sorted stamps: 1 / the median interval; 0 for fewer than 2 stamps.
+double imuRate(const std::vector<double>& stamps);
+
+// --- Gravity sanity check --------------------------------------------------------------------------
+
+/// What checkGravityUp found.
+struct GravityCheck {
+  std::array<double, 3> mean{};  ///< mean specific force [m/s²] in the frame checked
+  double tilt_deg = 0.0;         ///< angle between the mean and +z [deg]
+  std::string axis;              ///< the axis nearest the mean: "+x", "-y", "+z", ...
+};
+
+/// A resting or driving IMU measures the reaction to gravity, pointing up: the mean specific force
+/// over a drive must lie within `tolerance_deg` of +z of the frame the samples are expressed in
+/// (the robot's base frame, z up, REP-103) and have a magnitude near g (5–15 m/s²). A z-down IMU
+/// (gravity on −z) or one mounted on its side (gravity on ±x/±y) without the transform that says
+/// so is rejected: its a_z labels would be wrong without any warning.
+/// @throw std::invalid_argument naming `frame` and the axis that carries gravity, or saying there
+///        are no finite samples.
+GravityCheck checkGravityUp(const std::vector<std::array<double, 3>>& specific_force, const std::string& frame,
+                            double tolerance_deg = 30.0);
 
 // --- HDIF labels -----------------------------------------------------------------------------------
 
@@ -99,7 +144,8 @@ struct BandpowerConfig {
 /// density averaged over segments, summed over the frequency bins inside [f_min, f_max] times the
 /// bin width. Units: signal² (for a_z, (m/s²)²). A sinusoid of amplitude A inside the band gives A²/2.
 /// @throw std::invalid_argument when the signal is shorter than one segment, the rate is not
-///        positive, the band is empty or above Nyquist, or a sample is not finite.
+///        positive, the band is empty, f_max is above the Nyquist frequency (rate / 2; the band
+///        would be cut silently otherwise), or a sample is not finite.
 double welchBandpower(const std::vector<double>& signal, double rate, const BandpowerConfig& config = {});
 
 /// Min–max normalisation of HDIF band powers, fitted on a data set.

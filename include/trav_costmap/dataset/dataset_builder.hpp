@@ -15,7 +15,8 @@
 //  - kGlobalMap: from the voxel map of every frame of the drive (dense, aligned with the heading at
 //    the sample); what session-1/2 weights were trained on (launch_docs/labels.md says why it changed).
 // The sample carries (v, ω) and both labels:
-//  - ours: the mean risk level α of the five IMU samples nearest the sample's time, tilt-compensated
+//  - ours: the mean risk level α of the IMU samples in the label_window (25 ms: five at the
+//    simulator's 200 Hz) around the sample's time (labelWindowSamples), tilt-compensated
 //    with the IMU's orientation; μ is the median a_z on level steady motion (SteadyMotionCriteria:
 //    straight, constant speed, level, judged from odometry) and σ the RMS of the tilt-compensated
 //    residual over all steady driving (the same criteria without the level one), every drive
@@ -55,7 +56,10 @@ struct DatasetConfig {
   double resolution = 0.1;         ///< [m]
   GridFeatureConfig features;      ///< normal window, max height (robot frame)
   double voxel_size = 0.05;        ///< global map voxel [m]
-  int label_imu_samples = 5;       ///< IMU samples averaged into one risk label
+  /// [s] span of the IMU samples averaged into one risk label: 25 ms is five samples at the
+  /// simulator's 200 Hz, what the shipped weights were trained on (the paper's five at 100 Hz are
+  /// 50 ms); at another rate the span, not the count, stays (labelWindowSamples).
+  double label_window = 0.025;
   double imu_max_gap = 0.05;       ///< [s] a sample farther than this from any IMU sample has no label
   double hdif_window = 1.0;        ///< [s]
   BandpowerConfig bandpower;
@@ -117,6 +121,7 @@ struct Dataset {
   std::vector<float> view_distance;         ///< N: kFrame: robot's distance from the patch in its view [m]; 0 for kGlobalMap
   std::vector<std::int32_t> sequences;      ///< M × T sample indices
   std::vector<std::string> trajectory_names;
+  std::vector<double> imu_rate;             ///< per drive: IMU rate [Hz] (1 / median interval), 0 without IMU
   RiskCalibration calibration;
   HdifNormalization hdif_normalization;
   DatasetCounts counts;
