@@ -104,6 +104,7 @@ set(TRAV_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/trav_costmap)
 install(DIRECTORY include/trav_costmap DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES package.xml plugins.xml nodelet_plugins.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/trav_costmap)
 install(DIRECTORY launch_docs weights cfg DESTINATION ${CMAKE_INSTALL_DATADIR}/trav_costmap)
+install(DIRECTORY config/label_maps DESTINATION ${CMAKE_INSTALL_DATADIR}/trav_costmap/config)
 install(EXPORT trav_costmapTargets NAMESPACE trav_costmap:: DESTINATION ${TRAV_CMAKE_DIR})
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/trav_costmapConfig.cmake.in

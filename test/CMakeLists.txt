@@ -20,7 +20,9 @@ trav_add_gtest(test_core
   core/test_grid_features.cpp
   core/test_global_map.cpp
   core/test_synthetic_scene.cpp
-  core/test_labels.cpp)
+  core/test_labels.cpp
+  core/test_label_map.cpp)
+target_compile_definitions(test_core PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 trav_add_gtest(test_eval eval/test_metrics.cpp eval/test_world_costmap.cpp)
 target_link_libraries(test_eval PRIVATE trav_costmap_eval)
@@ -272,6 +274,12 @@ if(TRAV_HAVE_ROS)
   add_test(NAME trav_dataset_faulty_bag
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/ros/test_dataset_bad_bag.py
             $<TARGET_FILE:trav_dataset> ${CMAKE_CURRENT_BINARY_DIR}/dataset_faulty)
+  # Recordings shaped like real robots': a rotated IMU (with and without its tf), a z-down IMU, a
+  # 50 Hz IMU under HDIF's band, a topic of the wrong type, clouds without a transform.
+  add_test(NAME trav_dataset_real_bags
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/ros/test_dataset_real_bag.py
+            $<TARGET_FILE:trav_dataset> ${CMAKE_CURRENT_BINARY_DIR}/dataset_real)
+  set_tests_properties(trav_dataset_real_bags PROPERTIES TIMEOUT 600)
   # The patch-view options are accepted, and a bad one is named.
   add_test(NAME trav_dataset_map_view COMMAND trav_dataset --patch-view map --view-seed 3
     --out ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_map.safetensors ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_test.bag)

@@ -16,6 +16,7 @@ max_points: 3000000             # larger clouds are decimated, with a warning
 num_threads: 2                  # network inference threads
 use_lstm: true                  # network: the sequence path (false: the last step only)
 # weights_path: <package>/weights/costnet.safetensors   # network weights (default: the shipped ones)
+# label_map: <package>/config/label_maps/rellis3d.yaml  # cloud label ids -> class table (default: none, ids are classes)
 tns:                            # the non-learned baseline
   critical_slope: 30.0          # [deg] steepest slope the robot climbs
   critical_step: 0.15           # [m] highest step it climbs

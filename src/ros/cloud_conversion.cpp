@@ -63,7 +63,7 @@ void checkField(const sensor_msgs::PointCloud2& msg, const PointField& f) {
 
 }  // namespace
 
-ConvertedCloud fromPointCloud2(const sensor_msgs::PointCloud2& msg) {
+ConvertedCloud fromPointCloud2(const sensor_msgs::PointCloud2& msg, const LabelMap* label_map) {
   if (msg.is_bigendian) throw std::invalid_argument("PointCloud2: big-endian data is not supported");
   const std::uint64_t points = static_cast<std::uint64_t>(msg.width) * msg.height;
   if (points > 0) {
@@ -122,6 +122,7 @@ ConvertedCloud fromPointCloud2(const sensor_msgs::PointCloud2& msg) {
       }
     }
   }
+  if (label && label_map) out.unmapped_labels = label_map->apply(out.cloud).unmapped;
   return out;
 }
 

@@ -43,6 +43,15 @@ PipelineParams loadPipelineParams(const ros::NodeHandle& nh) {
     throw std::invalid_argument("parameter " + nh.resolveName("expected_update_rate") + " must be ≥ 0 [s]");
   }
 
+  const std::string label_map = param(nh, "label_map", std::string());
+  if (!label_map.empty()) {
+    try {
+      p.label_map = std::make_shared<const LabelMap>(LabelMap::fromYamlFile(label_map));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("parameter " + nh.resolveName("label_map") + ": " + e.what());
+    }
+  }
+
   const double size = positive(nh, "map_size", 10.0);
   const double resolution = positive(nh, "resolution", 0.1);
   p.pipeline.geometry = GridGeometry::centered(size, size, resolution);

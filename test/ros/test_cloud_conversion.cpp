@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <vector>
 
 #include "trav_costmap/core/semantic_classes.hpp"
 #include "trav_costmap/ros/cloud_conversion.hpp"
@@ -122,4 +123,52 @@ TEST(CloudConversion, BadLayoutsThrowNamingTheProblem) {
   m = good;
   m.is_bigendian = true;
   EXPECT_NE(message(m).find("big-endian"), std::string::npos);
+}
+
+// A lidar driver's cloud: x, y, z, intensity, ring, and a label from a point-cloud segmenter; no rgb.
+static sensor_msgs::PointCloud2 lidarCloud(const std::vector<std::uint16_t>& labels) {
+  sensor_msgs::PointCloud2 msg;
+  addField(msg, "x", 0, PointField::FLOAT32);
+  addField(msg, "y", 4, PointField::FLOAT32);
+  addField(msg, "z", 8, PointField::FLOAT32);
+  addField(msg, "intensity", 12, PointField::FLOAT32);
+  addField(msg, "ring", 16, PointField::UINT16);
+  addField(msg, "label", 18, PointField::UINT16);
+  msg.point_step = 20;
+  msg.width = static_cast<std::uint32_t>(labels.size());
+  msg.height = 1;
+  msg.row_step = msg.point_step * msg.width;
+  msg.data.assign(msg.row_step, 0);
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    const float xyzi[4] = {1.0f + i, -0.5f * i, 0.1f, 37.0f};
+    std::memcpy(msg.data.data() + 20 * i, xyzi, 16);
+    std::memcpy(msg.data.data() + 20 * i + 18, &labels[i], 2);
+  }
+  return msg;
+}
+
+TEST(CloudConversion, LidarCloudWithLabelButNoColourIsAccepted) {
+  const auto out = ros_glue::fromPointCloud2(lidarCloud({1, 6, 3}));
+  EXPECT_FALSE(out.has_rgb);
+  EXPECT_TRUE(out.has_label);
+  ASSERT_EQ(out.cloud.size(), 3u);
+  EXPECT_FLOAT_EQ(out.cloud[2].x, 3.0f);
+  EXPECT_FLOAT_EQ(out.cloud[2].y, -1.0f);
+  EXPECT_EQ(out.cloud[1].label, 6u);
+  EXPECT_EQ(out.cloud[1].rgba, 0u);
+}
+
+TEST(CloudConversion, LabelMapRemapsExternalIdsAndCountsTheUnmapped) {
+  // RELLIS-3D-style ids: 19 bush, 3 grass, 2 unused by the ontology.
+  const LabelMap map = LabelMap::fromYamlText("map:\n  19: bush\n  3: low_grass\n");
+  const auto out = ros_glue::fromPointCloud2(lidarCloud({19, 3, 2, 19}), &map);
+  EXPECT_EQ(out.unmapped_labels, 1u);
+  EXPECT_EQ(out.cloud[0].label, semantic::kBush);
+  EXPECT_EQ(out.cloud[1].label, semantic::kLowGrass);
+  EXPECT_EQ(out.cloud[2].label, semantic::kUnknown);
+  // Without a label field the map has nothing to act on.
+  sensor_msgs::PointCloud2 no_label;
+  ros_glue::toPointCloud2(sample(), no_label);
+  no_label.fields.pop_back();
+  EXPECT_EQ(ros_glue::fromPointCloud2(no_label, &map).unmapped_labels, 0u);
 }

@@ -3,10 +3,12 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
 #include <string>
 
 #include <ros/node_handle.h>
 
+#include "trav_costmap/core/label_map.hpp"
 #include "trav_costmap/costmap/methods.hpp"
 #include "trav_costmap/costmap/pipeline.hpp"
 
@@ -23,6 +25,9 @@ struct PipelineParams {
   std::size_t max_points = 3000000;     ///< larger clouds are decimated (with a warning)
   float lethal_threshold = 0.0f;        ///< traversability below this is lethal (0 disables)
   double expected_update_rate = 1.0;    ///< [s] a cloud older than this makes the output stale (0 off)
+  /// From the `label_map` parameter (a YAML file, core/label_map.hpp); null: the cloud's labels are
+  /// already class ids of the table. Pass it to fromPointCloud2.
+  std::shared_ptr<const LabelMap> label_map;
 };
 
 /// Reads every parameter from `nh` (a private or layer namespace), falling back to the defaults.
