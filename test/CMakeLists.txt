@@ -70,6 +70,23 @@ set_tests_properties(trav_demo_runs PROPERTIES PASS_REGULAR_EXPRESSION "picture:
 add_test(NAME trav_demo_synthetic COMMAND trav_demo --source synthetic --points 20000
   --out ${CMAKE_CURRENT_BINARY_DIR}/demo_out_synthetic)
 set_tests_properties(trav_demo_synthetic PROPERTIES PASS_REGULAR_EXPRESSION "picture: .*grid_features.png")
+# The offline runner: the synthetic cloud written as .pcd and as .ply, read back with --source file,
+# gives the same costmap file.
+add_test(NAME trav_demo_save_cloud COMMAND trav_demo --source synthetic --points 20000
+  --out ${CMAKE_CURRENT_BINARY_DIR}/demo_out_file_src --save-cloud ${CMAKE_CURRENT_BINARY_DIR}/demo_out_file_src/cloud.pcd)
+set_tests_properties(trav_demo_save_cloud PROPERTIES FIXTURES_SETUP demo_cloud PASS_REGULAR_EXPRESSION "cloud written to")
+add_test(NAME trav_demo_file COMMAND trav_demo --source file --cloud ${CMAKE_CURRENT_BINARY_DIR}/demo_out_file_src/cloud.pcd
+  --out ${CMAKE_CURRENT_BINARY_DIR}/demo_out_file)
+set_tests_properties(trav_demo_file PROPERTIES FIXTURES_REQUIRED demo_cloud FIXTURES_SETUP demo_file
+  PASS_REGULAR_EXPRESSION "grid: .*costmap.safetensors")
+add_test(NAME trav_demo_file_same_costmap
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_same_costmap.py
+          ${CMAKE_CURRENT_BINARY_DIR}/demo_out_file_src/costmap.safetensors ${CMAKE_CURRENT_BINARY_DIR}/demo_out_file/costmap.safetensors)
+set_tests_properties(trav_demo_file_same_costmap PROPERTIES FIXTURES_REQUIRED "demo_cloud;demo_file"
+  PASS_REGULAR_EXPRESSION "check_same_costmap: ok")
+add_test(NAME trav_demo_file_missing COMMAND trav_demo --source file --cloud /nonexistent/cloud.pcd
+  --out ${CMAKE_CURRENT_BINARY_DIR}/demo_out_missing)
+set_tests_properties(trav_demo_file_missing PROPERTIES PASS_REGULAR_EXPRESSION "/nonexistent/cloud.pcd: cannot read")
 add_test(NAME trav_demo_sim COMMAND trav_demo --drive 2 --out ${CMAKE_CURRENT_BINARY_DIR}/demo_out_sim)
 set_tests_properties(trav_demo_sim PROPERTIES PASS_REGULAR_EXPRESSION "picture: .*camera.png")
 if(TRAV_HAVE_ROS)

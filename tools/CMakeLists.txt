@@ -12,8 +12,13 @@ else()
   set(TRAV_TOOLS_OUTPUT_DIR ${PROJECT_BINARY_DIR}/bin)
   set(TRAV_TOOLS_INSTALL_DIR ${CMAKE_INSTALL_BINDIR})
 endif()
-add_executable(trav_demo trav_demo.cpp)
-target_link_libraries(trav_demo PRIVATE trav_costmap_core trav_costmap_costmap trav_costmap_sim)
+add_executable(trav_demo trav_demo.cpp cloud_file.cpp)
+# PCL's io library only here (.pcd / .ply files for --source file); the library does not need it.
+# Linked by name: find_package(PCL COMPONENTS io) drags in VTK, whose Debian config fails without C.
+find_library(TRAV_PCL_IO_LIBRARY NAMES pcl_io REQUIRED)
+find_library(TRAV_PCL_IO_PLY_LIBRARY NAMES pcl_io_ply REQUIRED)
+target_link_libraries(trav_demo PRIVATE trav_costmap_core trav_costmap_costmap trav_costmap_sim trav_costmap_nn
+  ${TRAV_PCL_IO_LIBRARY} ${TRAV_PCL_IO_PLY_LIBRARY})
 target_compile_definitions(trav_demo PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # trav_bench: one program, one bench_<part>.cpp per part (see bench/bench_registry.hpp).

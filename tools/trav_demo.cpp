@@ -1,7 +1,8 @@
 // trav_demo: the quick-start's main job. By default drives the Husky-like vehicle a few seconds along
 // the trail of the simulator's forest scene, takes one RGB-D frame, writes a PNG of what the camera
 // saw (RGB, depth, semantic) and of the grid computed from its semantic point cloud, and prints a
-// summary. --source synthetic uses the embedded synthetic off-road cloud instead (no simulator).
+// summary. --source synthetic uses the embedded synthetic off-road cloud instead (no simulator);
+// --source file runs on a .pcd / .ply cloud (the offline runner for real data).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -9,6 +10,9 @@
 #include <iostream>
 
 #include "cli.hpp"
+#include "cloud_file.hpp"
+#include "trav_costmap/core/label_map.hpp"
+#include "trav_costmap/nn/safetensors.hpp"
 #include "trav_costmap/costmap/methods.hpp"
 #include "trav_costmap/costmap/traversability_grid.hpp"
 #include "trav_costmap/core/grid_features.hpp"
@@ -37,10 +41,21 @@ semantic point cloud (levelled by the robot's roll and pitch) becomes the 0.1 m 
 are written to grid_features.png.
 --source synthetic: a synthetic 10 m x 10 m off-road point cloud (rolling ground, trail, ramp, step,
 rock, trunk, bush, high grass, stones) becomes the grid instead.
+--source file --cloud F.pcd (or .ply): your own cloud, in the robot's gravity-aligned frame (x
+forward, y left, z up, origin at base_link); x, y, z and a `label` field (class ids of the table, or
+another label set's with --label-map); without a label field the classes come from exact display
+colours where rgb has them, else the cloud is geometry only (launch_docs/real_robot.md).
+Every source also writes the costmap as costmap.png and as costmap.safetensors (tensors
+"traversability" [rows, cols] float32, NaN unknown, 0 lethal, and "state" [rows, cols] int32:
+0 unknown, 1 traversable, 2 lethal; metadata: resolution, origin_x, origin_y, method, v, omega).
 
 options:
   --out DIR        output folder (default: trav_demo_out)
-  --source S       sim or synthetic (default: sim)
+  --source S       sim, synthetic or file (default: sim)
+  --cloud FILE     --source file: the .pcd or .ply cloud
+  --label-map FILE --source file: map the label field's ids onto the class table (config/label_maps/)
+  --velocity V,W   --source file: the robot's v [m/s] and omega [rad/s] (default: 0.8,0)
+  --save-cloud F   also write the input cloud (robot frame) as F (.pcd or .ply)
   --scene NAME     simulator scene: forest or hill (default: forest)
   --drive S        seconds to drive before the frame (default: 4)
   --points N       points in the synthetic cloud (default: 300000)
@@ -144,27 +159,86 @@ SemanticCloud simulatorCloud(const cli::Options& opt, const std::filesystem::pat
   return cloud;
 }
 
+/// The cloud of --source file, its classes mapped or recovered as the file allows.
+SemanticCloud fileCloud(const cli::Options& opt, Velocity& velocity) {
+  if (!opt.has("cloud")) throw std::invalid_argument("--source file needs --cloud FILE (.pcd or .ply)");
+  const std::string path = opt.get("cloud", "");
+  tools::LoadedCloud loaded = tools::loadCloudFile(path);
+  std::printf("trav_demo: %s: %zu points, fields: x y z%s%s\n", path.c_str(), loaded.cloud.size(),
+              loaded.has_label ? " label" : "", loaded.has_rgb ? " rgb" : "");
+  if (opt.has("label-map")) {
+    const LabelMap map = LabelMap::fromYamlFile(opt.get("label-map", ""));
+    if (!loaded.has_label) throw std::invalid_argument(path + " has no 'label' field for --label-map to map");
+    const LabelMapStats s = map.apply(loaded.cloud);
+    std::printf("  label map '%s': %zu of %zu points carried an id it does not map (taken as unknown)\n",
+                map.name().c_str(), s.unmapped, s.points);
+  } else if (!loaded.has_label) {
+    const std::size_t recovered = loaded.has_rgb ? labelFromDisplayColours(loaded.cloud) : 0;
+    std::printf("  no 'label' field: %s\n", loaded.has_rgb ? (std::to_string(recovered) +
+                " points got the class of their exact display colour, the others are unknown").c_str()
+                                                            : "unknown semantics, geometry only");
+  }
+  if (opt.has("velocity")) {
+    const std::string v = opt.get("velocity", "");
+    const auto comma = v.find(',');
+    try {
+      if (comma == std::string::npos) throw std::invalid_argument("no comma");
+      velocity = {std::stod(v.substr(0, comma)), std::stod(v.substr(comma + 1))};
+    } catch (const std::exception&) {
+      throw std::invalid_argument("--velocity: '" + v + "' is not V,OMEGA");
+    }
+  }
+  return std::move(loaded.cloud);
+}
+
+/// costmap.safetensors: the grid as a file (see the usage text).
+void writeCostmapFile(const TraversabilityGrid& costmap, const std::string& method, const Velocity& velocity,
+                      const std::string& path) {
+  nn::TensorToWrite t{"traversability", {costmap.rows(), costmap.cols()}, {}, {}, nn::DType::F32};
+  nn::TensorToWrite s{"state", {costmap.rows(), costmap.cols()}, {}, {}, nn::DType::I32};
+  for (std::size_t i = 0; i < costmap.numCells(); ++i) {
+    t.f32.push_back(costmap.value(i));
+    s.i32.push_back(static_cast<std::int32_t>(costmap.state(i)));
+  }
+  const GridGeometry& g = costmap.geometry();
+  nn::saveSafetensors(path, {t, s},
+                      {{"resolution", std::to_string(g.resolution)}, {"origin_x", std::to_string(g.origin_x)},
+                       {"origin_y", std::to_string(g.origin_y)}, {"method", method},
+                       {"v", std::to_string(velocity.v)}, {"omega", std::to_string(velocity.omega)}});
+}
+
+SemanticCloud inputCloud(const cli::Options& opt, const std::filesystem::path& out, Velocity& velocity) {
+  const std::string source = opt.get("source", "sim");
+  if (source == "sim") return simulatorCloud(opt, out, velocity);
+  if (source == "file") return fileCloud(opt, velocity);
+  if (source != "synthetic")
+    throw std::invalid_argument("--source must be 'sim', 'synthetic' or 'file', got '" + source + "'");
+  SyntheticSceneConfig scene;
+  scene.num_points = static_cast<std::size_t>(std::max(0L, opt.getInt("points", 300000)));
+  scene.seed = static_cast<std::uint32_t>(opt.getInt("seed", 1));
+  return makeSyntheticScene(scene);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   try {
     cli::Options opt(argc, argv, 1, kUsage,
-                     {"out", "points", "seed", "resolution", "window", "source", "scene", "drive", "method", "weights"});
+                     {"out", "points", "seed", "resolution", "window", "source", "scene", "drive", "method", "weights",
+                      "cloud", "label-map", "velocity", "save-cloud"});
     if (opt.helpRequested()) return 0;
-    SyntheticSceneConfig scene;
-    scene.num_points = static_cast<std::size_t>(std::max(0L, opt.getInt("points", 300000)));
-    scene.seed = static_cast<std::uint32_t>(opt.getInt("seed", 1));
     const GridGeometry geometry = GridGeometry::centered(10.0, 10.0, opt.getDouble("resolution", 0.1));
     GridFeatureConfig features;
     features.window_size = opt.getDouble("window", 0.5);
     const std::filesystem::path out = opt.get("out", "trav_demo_out");
     std::filesystem::create_directories(out);
 
-    const std::string source = opt.get("source", "sim");
-    if (source != "sim" && source != "synthetic")
-      throw std::invalid_argument("--source must be 'sim' or 'synthetic', got '" + source + "'");
-    Velocity velocity{0.8, 0.0};  // the synthetic frame: as if driving straight at 0.8 m/s
-    const SemanticCloud cloud = source == "sim" ? simulatorCloud(opt, out, velocity) : makeSyntheticScene(scene);
+    Velocity velocity{0.8, 0.0};  // the synthetic frame and files: as if driving straight at 0.8 m/s
+    const SemanticCloud cloud = inputCloud(opt, out, velocity);
+    if (opt.has("save-cloud")) {
+      tools::saveCloudFile(opt.get("save-cloud", ""), cloud);
+      std::printf("  cloud written to %s\n", opt.get("save-cloud", "").c_str());
+    }
     GridFeatureExtractor extractor(geometry, features);
     LocalGrid grid(geometry);
     const auto t0 = std::chrono::steady_clock::now();
@@ -216,6 +290,9 @@ int main(int argc, char** argv) {
     std::printf("  cells: %zu traversable (mean traversability %.3f), %zu lethal, %zu unknown\n", traversable,
                 traversable ? sum / traversable : NAN, costmap.numLethal(), costmap.numCells() - costmap.numKnown());
     std::printf("  picture: %s\n", costmap_png.c_str());
+    const std::string costmap_file = (out / "costmap.safetensors").string();
+    writeCostmapFile(costmap, method.method, velocity, costmap_file);
+    std::printf("  grid: %s\n", costmap_file.c_str());
     std::printf("%s\n", stats.toJson().c_str());
     return 0;
   } catch (const std::exception& e) {

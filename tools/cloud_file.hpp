@@ -1,0 +1,25 @@
+// Semantic clouds from .pcd / .ply files for the offline runner (trav_demo --source file): the
+// same field rules as the ROS conversion (x, y, z required as any float or integer type; an
+// optional `label` of any numeric type; an optional packed `rgb`/`rgba`), without ROS.
+#pragma once
+
+#include <string>
+
+#include "trav_costmap/core/point_types.hpp"
+
+namespace trav_costmap::tools {
+
+struct LoadedCloud {
+  SemanticCloud cloud;
+  bool has_label = false;
+  bool has_rgb = false;
+};
+
+/// Reads `path` by its extension (.pcd or .ply). @throw std::invalid_argument naming the file and
+/// the problem: unreadable, unknown extension, no x/y/z field, a field that does not fit the point.
+LoadedCloud loadCloudFile(const std::string& path);
+
+/// Writes x, y, z, rgb, label as a binary .pcd (or .ply, by extension). @throw std::invalid_argument.
+void saveCloudFile(const std::string& path, const SemanticCloud& cloud);
+
+}  // namespace trav_costmap::tools
