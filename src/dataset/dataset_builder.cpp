@@ -20,7 +20,9 @@ namespace {
 void requireBandBelowNyquist(const BandpowerConfig& band, double rate, const std::string& drive) {
   if (rate > 0.0 && band.f_max > 0.5 * rate + 1e-9) {
     char text[160];
-    std::snprintf(text, sizeof text, "the IMU runs at %.1f Hz, so the HDIF band's f_max of %.1f Hz is above its Nyquist frequency (%.1f Hz)",
+    std::snprintf(text, sizeof text,
+                  "the IMU runs at %.1f Hz, so the HDIF band's f_max of %.1f Hz is above its Nyquist frequency "
+                  "(%.1f Hz)",
                   rate, band.f_max, 0.5 * rate);
     throw std::invalid_argument("DatasetBuilder: drive '" + drive + "': " + text +
                                 "; lower DatasetConfig::bandpower.f_max (trav_dataset --hdif-band)");
