@@ -20,7 +20,9 @@ trav_add_gtest(test_core
   core/test_grid_features.cpp
   core/test_global_map.cpp
   core/test_synthetic_scene.cpp
-  core/test_labels.cpp)
+  core/test_labels.cpp
+  core/test_label_map.cpp)
+target_compile_definitions(test_core PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 trav_add_gtest(test_eval eval/test_metrics.cpp eval/test_world_costmap.cpp)
 target_link_libraries(test_eval PRIVATE trav_costmap_eval)
@@ -79,6 +81,23 @@ set_tests_properties(trav_demo_runs PROPERTIES PASS_REGULAR_EXPRESSION "picture:
 add_test(NAME trav_demo_synthetic COMMAND trav_demo --source synthetic --points 20000
   --out ${CMAKE_CURRENT_BINARY_DIR}/demo_out_synthetic)
 set_tests_properties(trav_demo_synthetic PROPERTIES PASS_REGULAR_EXPRESSION "picture: .*grid_features.png")
+# The offline runner: the synthetic cloud written as .pcd and as .ply, read back with --source file,
+# gives the same costmap file.
+add_test(NAME trav_demo_save_cloud COMMAND trav_demo --source synthetic --points 20000
+  --out ${CMAKE_CURRENT_BINARY_DIR}/demo_out_file_src --save-cloud ${CMAKE_CURRENT_BINARY_DIR}/demo_out_file_src/cloud.pcd)
+set_tests_properties(trav_demo_save_cloud PROPERTIES FIXTURES_SETUP demo_cloud PASS_REGULAR_EXPRESSION "cloud written to")
+add_test(NAME trav_demo_file COMMAND trav_demo --source file --cloud ${CMAKE_CURRENT_BINARY_DIR}/demo_out_file_src/cloud.pcd
+  --out ${CMAKE_CURRENT_BINARY_DIR}/demo_out_file)
+set_tests_properties(trav_demo_file PROPERTIES FIXTURES_REQUIRED demo_cloud FIXTURES_SETUP demo_file
+  PASS_REGULAR_EXPRESSION "grid: .*costmap.safetensors")
+add_test(NAME trav_demo_file_same_costmap
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_same_costmap.py
+          ${CMAKE_CURRENT_BINARY_DIR}/demo_out_file_src/costmap.safetensors ${CMAKE_CURRENT_BINARY_DIR}/demo_out_file/costmap.safetensors)
+set_tests_properties(trav_demo_file_same_costmap PROPERTIES FIXTURES_REQUIRED "demo_cloud;demo_file"
+  PASS_REGULAR_EXPRESSION "check_same_costmap: ok")
+add_test(NAME trav_demo_file_missing COMMAND trav_demo --source file --cloud /nonexistent/cloud.pcd
+  --out ${CMAKE_CURRENT_BINARY_DIR}/demo_out_missing)
+set_tests_properties(trav_demo_file_missing PROPERTIES PASS_REGULAR_EXPRESSION "/nonexistent/cloud.pcd: cannot read")
 add_test(NAME trav_demo_sim COMMAND trav_demo --drive 2 --out ${CMAKE_CURRENT_BINARY_DIR}/demo_out_sim)
 set_tests_properties(trav_demo_sim PROPERTIES PASS_REGULAR_EXPRESSION "picture: .*camera.png")
 if(TRAV_HAVE_ROS)
@@ -283,6 +302,12 @@ if(TRAV_HAVE_ROS)
   add_test(NAME trav_dataset_faulty_bag
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/ros/test_dataset_bad_bag.py
             $<TARGET_FILE:trav_dataset> ${CMAKE_CURRENT_BINARY_DIR}/dataset_faulty)
+  # Recordings shaped like real robots': a rotated IMU (with and without its tf), a z-down IMU, a
+  # 50 Hz IMU under HDIF's band, a topic of the wrong type, clouds without a transform.
+  add_test(NAME trav_dataset_real_bags
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/ros/test_dataset_real_bag.py
+            $<TARGET_FILE:trav_dataset> ${CMAKE_CURRENT_BINARY_DIR}/dataset_real)
+  set_tests_properties(trav_dataset_real_bags PROPERTIES TIMEOUT 600)
   # The patch-view options are accepted, and a bad one is named.
   add_test(NAME trav_dataset_map_view COMMAND trav_dataset --patch-view map --view-seed 3
     --out ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_map.safetensors ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_test.bag)

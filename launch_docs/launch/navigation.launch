@@ -60,16 +60,14 @@
     <rosparam file="$(arg config)/local_costmap.yaml" command="load" ns="local_costmap"/>
     <rosparam file="$(arg config)/costmap_common.yaml" command="load" ns="global_costmap"/>
     <rosparam file="$(arg config)/global_costmap.yaml" command="load" ns="global_costmap"/>
-    <group if="$(arg per_layer_prediction)">
-      <!-- No observation_sources: each layer predicts from cloud_topic itself. -->
-      <param name="local_costmap/traversability/observation_sources" value=""/>
-      <param name="global_costmap/traversability/observation_sources" value=""/>
-      <param name="local_costmap/traversability/cloud_topic" value="$(arg cloud_topic)"/>
-      <param name="global_costmap/traversability/cloud_topic" value="$(arg cloud_topic)"/>
-      <param name="local_costmap/traversability/method" value="$(arg method)"/>
-      <param name="global_costmap/traversability/method" value="$(arg method)"/>
-      <param name="local_costmap/traversability/num_threads" value="$(arg prediction_threads)"/>
-      <param name="global_costmap/traversability/num_threads" value="$(arg prediction_threads)"/>
-    </group>
+    <!-- per_layer_prediction: no observation_sources, so each layer predicts from cloud_topic itself. -->
+    <param if="$(arg per_layer_prediction)" name="local_costmap/traversability/observation_sources" value=""/>
+    <param if="$(arg per_layer_prediction)" name="global_costmap/traversability/observation_sources" value=""/>
+    <param if="$(arg per_layer_prediction)" name="local_costmap/traversability/cloud_topic" value="$(arg cloud_topic)"/>
+    <param if="$(arg per_layer_prediction)" name="global_costmap/traversability/cloud_topic" value="$(arg cloud_topic)"/>
+    <param if="$(arg per_layer_prediction)" name="local_costmap/traversability/method" value="$(arg method)"/>
+    <param if="$(arg per_layer_prediction)" name="global_costmap/traversability/method" value="$(arg method)"/>
+    <param if="$(arg per_layer_prediction)" name="local_costmap/traversability/num_threads" value="$(arg prediction_threads)"/>
+    <param if="$(arg per_layer_prediction)" name="global_costmap/traversability/num_threads" value="$(arg prediction_threads)"/>
   </node>
 </launch>

@@ -70,6 +70,29 @@ CloudOutcome CloudPredictor::checkPoints(const ConvertedCloud& converted, std::s
   return CloudOutcome::kPredicted;
 }
 
+void CloudPredictor::noteSemantics(ConvertedCloud& converted) {
+  const std::string n = std::to_string(converted.cloud.size());
+  if (!converted.has_label && converted.has_rgb) {
+    // Classes from exact display colours where possible (a cloud coloured by its segmentation).
+    const std::size_t recovered = labelFromDisplayColours(converted.cloud);
+    if (!warned_labels_) {
+      warned_labels_ = true;
+      notice_ = "cloud on " + topic_ + " has no 'label' field: classes taken from exact display colours (" +
+                std::to_string(recovered) + " of " + n +
+                " points), the others are unknown (geometry only; no class can make them lethal)";
+    }
+  } else if (!converted.has_label && !warned_labels_) {
+    warned_labels_ = true;
+    notice_ = "cloud on " + topic_ + " has neither a 'label' nor an 'rgb' field: unknown semantics, geometry only "
+              "(slope, flatness, step); no cell is lethal by class";
+  }
+  if (converted.unmapped_labels > 0 && !warned_unmapped_) {
+    warned_unmapped_ = true;
+    notice_ = "label map '" + params_.label_map->name() + "' does not map the ids of " +
+              std::to_string(converted.unmapped_labels) + " of " + n + " points on " + topic_ + " (taken as unknown)";
+  }
+}
+
 CloudOutcome CloudPredictor::predict(const sensor_msgs::PointCloud2& msg, const tf2_ros::Buffer& tf,
                                      const Velocity& velocity, std::string& error, const std::string& topic) {
   topic_ = topic.empty() ? params_.cloud_topic : topic;
@@ -77,7 +100,7 @@ CloudOutcome CloudPredictor::predict(const sensor_msgs::PointCloud2& msg, const 
   const auto t0 = Clock::now();
   ConvertedCloud converted;
   try {
-    converted = fromPointCloud2(msg);
+    converted = fromPointCloud2(msg, params_.label_map.get());
   } catch (const std::exception& e) {
     error = std::string("malformed cloud on ") + topic_ + " (frame '" + msg.header.frame_id +
             "'): " + e.what();
@@ -85,16 +108,7 @@ CloudOutcome CloudPredictor::predict(const sensor_msgs::PointCloud2& msg, const 
   }
   converted_frame_ = msg.header.frame_id;
   if (const CloudOutcome o = checkPoints(converted, error); o != CloudOutcome::kPredicted) return o;
-  if (!converted.has_label) {
-    // A cloud without labels: recover classes from exact display colours where possible.
-    const std::size_t recovered = labelFromDisplayColours(converted.cloud);
-    if (!warned_labels_) {
-      warned_labels_ = true;
-      notice_ = "cloud on " + topic_ + " has no 'label' field: falling back to colour only (" +
-                std::to_string(recovered) + " of " + std::to_string(converted.cloud.size()) +
-                " points carry a class display colour); impassable classes cannot be detected otherwise";
-    }
-  }
+  noteSemantics(converted);
   cloud_.swap(converted.cloud);
   if (cloud_.size() > params_.max_points) {
     const std::size_t step = (cloud_.size() + params_.max_points - 1) / params_.max_points;

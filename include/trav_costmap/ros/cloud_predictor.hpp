@@ -78,8 +78,10 @@ class CloudPredictor {
   ros::Time stamp_;
   std::string converted_frame_, topic_;
   CloudOutcome checkPoints(const ConvertedCloud& converted, std::string& error);
+  /// Recovers classes from display colours for label-less clouds; one-time notices about semantics.
+  void noteSemantics(ConvertedCloud& converted);
 
-  bool warned_labels_ = false, warned_decimation_ = false;
+  bool warned_labels_ = false, warned_decimation_ = false, warned_unmapped_ = false;
   std::string notice_;
 };
 
