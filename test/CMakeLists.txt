@@ -37,7 +37,7 @@ target_include_directories(test_sim SYSTEM PRIVATE ${BULLET_ROOT_DIR}/${BULLET_I
 target_link_libraries(test_sim PRIVATE trav_costmap_sim BulletDynamics BulletCollision LinearMath)
 
 if(TRAV_HAVE_ROS)
-  trav_add_gtest(test_ros_conversion ros/test_cloud_conversion.cpp)
+  trav_add_gtest(test_ros_conversion ros/test_cloud_conversion.cpp ros/test_grid_message.cpp)
   target_link_libraries(test_ros_conversion PRIVATE trav_costmap_ros)
   trav_add_gtest(test_sim_bag ros/test_sim_bag.cpp)
   target_link_libraries(test_sim_bag PRIVATE trav_costmap_sim_bag)

@@ -68,12 +68,12 @@ ConvertedCloud fromPointCloud2(const sensor_msgs::PointCloud2& msg, const LabelM
   const std::uint64_t points = static_cast<std::uint64_t>(msg.width) * msg.height;
   if (points > 0) {
     if (static_cast<std::uint64_t>(msg.point_step) * msg.width > msg.row_step) {
-      throw std::invalid_argument("PointCloud2: point_step × width (" +
+      throw std::invalid_argument("PointCloud2: point_step x width (" +
                                   std::to_string(static_cast<std::uint64_t>(msg.point_step) * msg.width) +
                                   ") exceeds row_step " + std::to_string(msg.row_step));
     }
     if (static_cast<std::uint64_t>(msg.row_step) * msg.height > msg.data.size()) {
-      throw std::invalid_argument("PointCloud2: row_step × height (" +
+      throw std::invalid_argument("PointCloud2: row_step x height (" +
                                   std::to_string(static_cast<std::uint64_t>(msg.row_step) * msg.height) +
                                   " bytes) exceeds the data size " + std::to_string(msg.data.size()));
     }

@@ -41,7 +41,7 @@ void requireFinitePose(const geometry_msgs::Pose& p) {
     if (i >= 3) norm2 += v[i] * v[i];
   }
   if (std::abs(norm2 - 1.0) > 1e-3) {
-    throw std::invalid_argument("TraversabilityMap: info.origin.orientation is not a unit quaternion (norm² " +
+    throw std::invalid_argument("TraversabilityMap: info.origin.orientation is not a unit quaternion (norm^2 " +
                                 std::to_string(norm2) + ")");
   }
 }
@@ -54,9 +54,9 @@ ReceivedGrid fromGridMessage(const trav_costmap::TraversabilityMap& msg) {
     throw std::invalid_argument("TraversabilityMap: info.resolution must be > 0, got " +
                                 std::to_string(msg.info.resolution));
   }
-  if (n == 0) throw std::invalid_argument("TraversabilityMap: no cells (width × height = 0)");
+  if (n == 0) throw std::invalid_argument("TraversabilityMap: no cells (width x height = 0)");
   if (msg.state.size() != n || msg.traversability.size() != n) {
-    throw std::invalid_argument("TraversabilityMap: " + std::to_string(msg.info.width) + " × " +
+    throw std::invalid_argument("TraversabilityMap: " + std::to_string(msg.info.width) + " x " +
                                 std::to_string(msg.info.height) + " cells but " + std::to_string(msg.state.size()) +
                                 " states and " + std::to_string(msg.traversability.size()) + " values");
   }

@@ -32,7 +32,7 @@ PipelineParams loadPipelineParams(const ros::NodeHandle& nh) {
   p.odom_frame = param(nh, "odom_frame", p.odom_frame);
   p.transform_tolerance = positive(nh, "transform_tolerance", p.transform_tolerance);
   const int max_points = param(nh, "max_points", static_cast<int>(p.max_points));
-  if (max_points < 1) throw std::invalid_argument("parameter " + nh.resolveName("max_points") + " must be ≥ 1");
+  if (max_points < 1) throw std::invalid_argument("parameter " + nh.resolveName("max_points") + " must be >= 1");
   p.max_points = static_cast<std::size_t>(max_points);
   p.lethal_threshold = static_cast<float>(param(nh, "lethal_threshold", static_cast<double>(p.lethal_threshold)));
   if (!(p.lethal_threshold >= 0.0f && p.lethal_threshold <= 1.0f)) {
@@ -40,7 +40,7 @@ PipelineParams loadPipelineParams(const ros::NodeHandle& nh) {
   }
   p.expected_update_rate = param(nh, "expected_update_rate", p.expected_update_rate);
   if (!(p.expected_update_rate >= 0.0)) {
-    throw std::invalid_argument("parameter " + nh.resolveName("expected_update_rate") + " must be ≥ 0 [s]");
+    throw std::invalid_argument("parameter " + nh.resolveName("expected_update_rate") + " must be >= 0 [s]");
   }
 
   const std::string label_map = param(nh, "label_map", std::string());
@@ -68,7 +68,7 @@ PipelineParams loadPipelineParams(const ros::NodeHandle& nh) {
   std::vector<std::string> names;
   if (nh.getParam("impassable_classes", names)) p.method.lethal_classes = classMaskFromNames(names);
   p.method.num_threads = param(nh, "num_threads", p.method.num_threads);
-  if (p.method.num_threads < 1) throw std::invalid_argument("parameter " + nh.resolveName("num_threads") + " must be ≥ 1");
+  if (p.method.num_threads < 1) throw std::invalid_argument("parameter " + nh.resolveName("num_threads") + " must be >= 1");
   p.method.use_lstm = param(nh, "use_lstm", p.method.use_lstm);
   const std::string share = ros::package::getPath("trav_costmap");
   p.method.weights_path = param(nh, "weights_path", share.empty() ? std::string() : share + "/weights/costnet.safetensors");

@@ -14,6 +14,7 @@
 
 #include "trav_costmap/costmap/cost_conversion.hpp"
 #include "trav_costmap/ros/grid_message.hpp"
+#include "trav_costmap/ros/log_text.hpp"
 
 namespace trav_costmap {
 
@@ -64,7 +65,7 @@ void TraversabilityLayer::onInitialize() {
   } catch (const std::exception& e) {
     usable_ = false;
     ROS_ERROR("%s: disabled, it writes nothing and reports itself %s: %s", nh.getNamespace().c_str(),
-              broken_is_current_ ? "current (broken_is_current)" : "not current", e.what());
+              broken_is_current_ ? "current (broken_is_current)" : "not current", ros_glue::asciiLog(e.what()).c_str());
   }
   diagnostics_pub_ = ros::NodeHandle().advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 2);
   timing_pub_ = nh.advertise<std_msgs::String>("timing", 5);
@@ -215,7 +216,7 @@ void TraversabilityLayer::onReconfigure(TraversabilityLayerConfig& config, std::
   try {
     combination_ = static_cast<int>(combinationFromInt(config.combination_method));
   } catch (const std::invalid_argument& e) {
-    ROS_ERROR("%s: %s; keeping %s", name_.c_str(), e.what(), combinationName(Combination(combination_.load())));
+    ROS_ERROR("%s: %s; keeping %s", name_.c_str(), ros_glue::asciiLog(e.what()).c_str(), combinationName(Combination(combination_.load())));
     config.combination_method = combination_;
   }
   {
@@ -302,7 +303,7 @@ void TraversabilityLayer::workerLoop() {
     Lock lock(mutex_);
     source->counts.add(outcome);
     if (outcome != CloudOutcome::kPredicted) {
-      if (error_log_.ready(2.0)) ROS_WARN("%s: %s: %s", name_.c_str(), source->topic.c_str(), error.c_str());
+      if (error_log_.ready(2.0)) ROS_WARN("%s: %s: %s", name_.c_str(), source->topic.c_str(), ros_glue::asciiLog(error).c_str());
       continue;
     }
     if (generation != generation_ || !enabled_) continue;  // reset or disabled while predicting
@@ -317,7 +318,7 @@ ros_glue::CloudOutcome TraversabilityLayer::predictCloud(const Source& source, c
                                                          std::string& error) {
   const CloudOutcome outcome = predictor_->predict(msg, *tf_, velocity, error, source.topic);
   const std::string notice = predictor_->takeNotice();
-  if (!notice.empty()) ROS_WARN("%s: %s", name_.c_str(), notice.c_str());
+  if (!notice.empty()) ROS_WARN("%s: %s", name_.c_str(), ros_glue::asciiLog(notice).c_str());
   if (outcome != CloudOutcome::kPredicted) return outcome;
   frame.grid = predictor_->result();
   frame.world_from_grid = globalFrom(params_.odom_frame, msg.header.stamp) * predictor_->odomFromG();
@@ -422,7 +423,7 @@ void TraversabilityLayer::updateBounds(double robot_x, double robot_y, double ro
     reportInput(now);
   } catch (const std::exception& e) {
     current_ = false;
-    if (error_log_.ready(2.0)) ROS_ERROR("%s: updateBounds failed: %s", name_.c_str(), e.what());
+    if (error_log_.ready(2.0)) ROS_ERROR("%s: updateBounds failed: %s", name_.c_str(), ros_glue::asciiLog(e.what()).c_str());
   }
 }
 
@@ -438,7 +439,7 @@ void TraversabilityLayer::updateCosts(costmap_2d::Costmap2D& master, int min_i, 
     world_.renderCosts(costmap_, bounds, threshold, /*track_unknown=*/true);  // the layer's own view
     world_.combineInto(master.getCharMap(), bounds, Combination(combination_.load()), threshold);
   } catch (const std::exception& e) {
-    if (error_log_.ready(2.0)) ROS_ERROR("%s: updateCosts failed: %s", name_.c_str(), e.what());
+    if (error_log_.ready(2.0)) ROS_ERROR("%s: updateCosts failed: %s", name_.c_str(), ros_glue::asciiLog(e.what()).c_str());
   }
 }
 

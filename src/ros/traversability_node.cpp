@@ -8,6 +8,7 @@
 
 #include "trav_costmap/ros/frames.hpp"
 #include "trav_costmap/ros/grid_message.hpp"
+#include "trav_costmap/ros/log_text.hpp"
 
 namespace trav_costmap::ros_glue {
 
@@ -58,14 +59,14 @@ void TraversabilityNode::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) 
   std::string error;
   const CloudOutcome outcome = predictor_->predict(*msg, tf_, v, error);
   const std::string notice = predictor_->takeNotice();
-  if (!notice.empty()) ROS_WARN("%s: %s", name_.c_str(), notice.c_str());
+  if (!notice.empty()) ROS_WARN("%s: %s", name_.c_str(), asciiLog(notice).c_str());
   {
     std::lock_guard<std::mutex> lock(mutex_);
     counts_.add(outcome);
     if (outcome != CloudOutcome::kPredicted) last_error_ = error;
   }
   if (outcome != CloudOutcome::kPredicted) {
-    ROS_WARN_THROTTLE(2.0, "%s: %s (%s)", name_.c_str(), error.c_str(), counts_.summary().c_str());
+    ROS_WARN_THROTTLE(2.0, "%s: %s (%s)", name_.c_str(), asciiLog(error).c_str(), counts_.summary().c_str());
     return;
   }
   publishResult(*msg, v);
@@ -115,7 +116,7 @@ void TraversabilityNode::publishDiagnostics(const ros::TimerEvent&) {
     if (!last_error_.empty()) {
       diagnostic_msgs::KeyValue kv;
       kv.key = "last_rejection";
-      kv.value = last_error_;
+      kv.value = asciiLog(last_error_);
       status.values.push_back(kv);
     }
   }

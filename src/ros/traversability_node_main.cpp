@@ -4,6 +4,7 @@
 
 #include <ros/ros.h>
 
+#include "trav_costmap/ros/log_text.hpp"
 #include "trav_costmap/ros/traversability_node.hpp"
 
 int main(int argc, char** argv) {
@@ -23,7 +24,7 @@ int main(int argc, char** argv) {
     trav_costmap::ros_glue::TraversabilityNode node(nh, pnh, ros::this_node::getName());
     ros::spin();
   } catch (const std::exception& e) {
-    ROS_FATAL("traversability_node: %s", e.what());
+    ROS_FATAL("traversability_node: %s", trav_costmap::ros_glue::asciiLog(e.what()).c_str());
     return 1;
   }
   return 0;
