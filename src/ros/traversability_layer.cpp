@@ -47,6 +47,16 @@ TraversabilityLayer::~TraversabilityLayer() {
 // --- Set-up ----------------------------------------------------------------------------------------
 
 void TraversabilityLayer::onInitialize() {
+  try {
+    setUp();
+  } catch (const std::exception& e) {  // never into costmap_2d: that would take move_base down
+    usable_ = false;
+    current_ = broken_is_current_;
+    ROS_ERROR("%s: disabled, set-up failed: %s", name_.c_str(), ros_glue::asciiLog(e.what()).c_str());
+  }
+}
+
+void TraversabilityLayer::setUp() {
   ros::NodeHandle nh("~/" + name_);
   current_ = false;
   enabled_ = nh.param("enabled", true);
@@ -500,6 +510,11 @@ WorldCostmap TraversabilityLayer::worldCostmap() {
 void TraversabilityLayer::matchSize() {
   CostmapLock lock(*getMutex());
   CostmapLayer::matchSize();
+  // costmap_2d initialises plugins before it sizes the master (0 x 0 cells): an empty world then.
+  if (size_x_ == 0 || size_y_ == 0 || !(resolution_ > 0.0)) {
+    world_ = WorldCostmap();
+    return;
+  }
   world_ = WorldCostmap(size_x_, size_y_, resolution_, origin_x_, origin_y_);
 }
 

@@ -224,6 +224,18 @@ TEST(WorldCostmap, MovingTheOriginKeepsCellsAtTheirWorldPlace) {
   EXPECT_EQ(far.numKnown(), 0u);
 }
 
+TEST(WorldCostmap, AnUnsizedCostmapDoesNothing) {
+  WorldCostmap empty;
+  EXPECT_EQ(empty.numCells(), 0u);
+  EXPECT_TRUE(empty.place(uniformFrame(0.5f), at(0.0, 0.0), 1.0).empty());
+  EXPECT_TRUE(empty.decay(10.0, 1.0).empty());
+  EXPECT_TRUE(empty.clearArea(0, 0, 5, 5, false).empty());
+  EXPECT_TRUE(empty.clearPolygon({{0.0, 0.0}, {1.0, 0.0}, {1.0, 1.0}}, 1.0).empty());
+  empty.moveOrigin(3.0, 4.0);
+  empty.renderCosts(nullptr, empty.all(), 0.0f, true);
+  EXPECT_EQ(empty.numKnown(), 0u);
+}
+
 TEST(WorldCostmap, RejectsAnEmptyGeometry) {
   EXPECT_THROW(WorldCostmap(0, 10, 0.1, 0.0, 0.0), std::invalid_argument);
   EXPECT_THROW(WorldCostmap(10, 10, 0.0, 0.0, 0.0), std::invalid_argument);

@@ -169,6 +169,35 @@ TEST(LayerLifecycle, BrokenLayerIsNotCurrentUnlessAskedTo) {
   EXPECT_TRUE(opt_in.layer->isCurrent());
 }
 
+// costmap_2d initialises plugins before it sizes the master (0 x 0 cells), as move_base's global
+// costmap does: the layer must survive that (it once threw and took move_base down) and work once sized.
+TEST(LayerLifecycle, InitialisedBeforeTheCostmapIsSized) {
+  tf2_ros::Buffer tf;
+  tf.setUsingDedicatedThread(true);
+  costmap_2d::LayeredCostmap layered("odom", false, true);
+  ros::NodeHandle nh("~/unsized");
+  nh.setParam("method", "tns");
+  nh.setParam("cloud_topic", "/unsized/points");
+  auto layer = boost::make_shared<TraversabilityLayer>();
+  layered.addPlugin(layer);
+  ASSERT_NO_THROW(layer->initialize(&layered, "unsized", &tf));
+  EXPECT_TRUE(layer->usable());
+  ASSERT_NO_THROW(layered.updateMap(0.0, 0.0, 0.0));
+  layered.resizeMap(60, 60, 0.1, -3.0, -3.0);
+  ros::Publisher pub = advertiseAndWait<sensor_msgs::PointCloud2>("/unsized/points");
+  bool placed = false;
+  for (int i = 0; i < 50 && !placed; ++i) {
+    const ros::Time now = ros::Time::now();
+    tf.setTransform(transform("odom", "base_link", now), "test");
+    pub.publish(groundCloud(now));
+    ros::Duration(0.1).sleep();
+    layered.updateMap(0.0, 0.0, 0.0);
+    unsigned mx, my;
+    placed = layer->worldToMap(1.5, 0.0, mx, my) && layer->getCost(mx, my) != costmap_2d::NO_INFORMATION;
+  }
+  EXPECT_TRUE(placed);
+}
+
 // Defect: staleness used the message stamp; costmap_2d's expected_update_rate uses receipt time.
 // Also: the layer was current before any frame arrived.
 TEST(LayerLifecycle, CurrentByReceiptTimeStaleWithoutInputAndReset) {

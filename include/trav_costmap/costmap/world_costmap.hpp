@@ -47,6 +47,7 @@ struct CellBounds {
 
 class WorldCostmap {
  public:
+  /// An empty grid (no cells): every operation is a no-op, as for a costmap not sized yet.
   WorldCostmap() = default;
   /// All cells unknown. @throw std::invalid_argument for a zero size or a resolution ≤ 0.
   WorldCostmap(unsigned cols, unsigned rows, double resolution, double origin_x, double origin_y);

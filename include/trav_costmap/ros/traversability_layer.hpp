@@ -91,6 +91,7 @@ class TraversabilityLayer : public costmap_2d::CostmapLayer {
     bool ready(double period);
   };
 
+  void setUp();
   void readParameters(const ros::NodeHandle& nh);
   void readSources(const ros::NodeHandle& nh, const ros_glue::PipelineParams& params);
   void subscribe();
