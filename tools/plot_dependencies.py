@@ -36,9 +36,10 @@ DATA_EDGES = [("training", "nn", "weights (.safetensors)"), ("dataset", "trainin
 
 def part_of(target: str) -> str:
     """trav_costmap_<part> → <part>; the libraries of src/ros (trav_costmap_ros, _sim_bag, _layer,
-    _segmentation, ...) → ros."""
+    _node, _segmentation, _traversability_nodelet, ...) → ros."""
     name = target[len("trav_costmap_"):] if target.startswith("trav_costmap_") else target
-    return "ros" if name in ("sim_bag", "layer", "layer_impl") or name.startswith(("ros", "segmentation")) else name
+    ros_libraries = ("sim_bag", "layer", "layer_impl", "node", "traversability_nodelet")
+    return "ros" if name in ros_libraries or name.startswith(("ros", "segmentation")) else name
 
 
 def link_calls(text: str) -> List[Tuple[str, List[str]]]:

@@ -12,9 +12,8 @@ namespace {
 const float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr auto kUnknownState = static_cast<std::uint8_t>(cost::CellState::kUnknown);
 
-/// Both the frame bounds and the cells of a polygon: the corners' world bounding box.
-template <typename Points>
-void boxOf(const Points& points, double& lo_x, double& lo_y, double& hi_x, double& hi_y) {
+/// The world bounding box of some points.
+void boxOf(const std::vector<Eigen::Vector2d>& points, double& lo_x, double& lo_y, double& hi_x, double& hi_y) {
   lo_x = lo_y = std::numeric_limits<double>::infinity();
   hi_x = hi_y = -std::numeric_limits<double>::infinity();
   for (const Eigen::Vector2d& p : points) {
@@ -132,6 +131,14 @@ CellBounds WorldCostmap::clip(const CellBounds& b) const {
   return c.empty() ? CellBounds{} : c;
 }
 
+CellBounds WorldCostmap::cellsUnder(const std::vector<Eigen::Vector2d>& points) const {
+  double lo_x, lo_y, hi_x, hi_y;
+  boxOf(points, lo_x, lo_y, hi_x, hi_y);
+  return clip({int(std::floor((lo_x - origin_x_) / resolution_)), int(std::floor((lo_y - origin_y_) / resolution_)),
+               int(std::floor((hi_x - origin_x_) / resolution_)) + 1,
+               int(std::floor((hi_y - origin_y_) / resolution_)) + 1});
+}
+
 CellBounds WorldCostmap::place(const TraversabilityGrid& frame, const Eigen::Isometry3d& world_from_grid,
                                double stamp) {
   const GridGeometry& g = frame.geometry();
@@ -142,12 +149,7 @@ CellBounds WorldCostmap::place(const TraversabilityGrid& frame, const Eigen::Iso
       corners.push_back((world_from_grid * Eigen::Vector3d(cx, cy, 0.0)).head<2>());
     }
   }
-  double lo_x, lo_y, hi_x, hi_y;
-  boxOf(corners, lo_x, lo_y, hi_x, hi_y);
-  const CellBounds box = clip({int(std::floor((lo_x - origin_x_) / resolution_)),
-                               int(std::floor((lo_y - origin_y_) / resolution_)),
-                               int(std::floor((hi_x - origin_x_) / resolution_)) + 1,
-                               int(std::floor((hi_y - origin_y_) / resolution_)) + 1});
+  const CellBounds box = cellsUnder(corners);
   // Only the heading matters for the 2-D placement: the grid frame is level.
   const Eigen::Isometry3d grid_from_world = world_from_grid.inverse();
   const Eigen::Matrix2d R = grid_from_world.linear().topLeftCorner<2, 2>();
@@ -211,12 +213,7 @@ CellBounds WorldCostmap::clearPolygon(const std::vector<Eigen::Vector2d>& polygo
     observed_at_[k] = stamp;
     changed.include(i, j);
   };
-  double lo_x, lo_y, hi_x, hi_y;
-  boxOf(polygon, lo_x, lo_y, hi_x, hi_y);
-  const CellBounds box = clip({int(std::floor((lo_x - origin_x_) / resolution_)),
-                               int(std::floor((lo_y - origin_y_) / resolution_)),
-                               int(std::floor((hi_x - origin_x_) / resolution_)) + 1,
-                               int(std::floor((hi_y - origin_y_) / resolution_)) + 1});
+  const CellBounds box = cellsUnder(polygon);
   for (int j = box.min_j; j < box.max_j; ++j) {
     for (int i = box.min_i; i < box.max_i; ++i) {
       if (insideConvex(polygon, cellCentre(i, j))) mark(i, j);

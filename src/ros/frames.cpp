@@ -24,17 +24,22 @@ void transformCloud(SemanticCloud& cloud, const Eigen::Isometry3f& T) {
   for (auto& p : cloud) p.getVector3fMap() = T * p.getVector3fMap();
 }
 
+void toMapMetaData(const TraversabilityGrid& grid, const Eigen::Isometry3d& frame_from_g, const ros::Time& stamp,
+                   nav_msgs::MapMetaData& info) {
+  info.map_load_time = stamp;
+  info.resolution = static_cast<float>(grid.geometry().resolution);
+  info.width = static_cast<std::uint32_t>(grid.cols());
+  info.height = static_cast<std::uint32_t>(grid.rows());
+  Eigen::Isometry3d corner = frame_from_g;
+  corner.translate(Eigen::Vector3d(grid.geometry().origin_x, grid.geometry().origin_y, 0.0));
+  info.origin = tf2::toMsg(corner);
+}
+
 void toOccupancyGrid(const TraversabilityGrid& grid, const Eigen::Isometry3d& frame_from_g, const std::string& frame,
                      const ros::Time& stamp, float lethal_threshold, nav_msgs::OccupancyGrid& msg) {
   msg.header.frame_id = frame;
   msg.header.stamp = stamp;
-  msg.info.map_load_time = stamp;
-  msg.info.resolution = static_cast<float>(grid.geometry().resolution);
-  msg.info.width = static_cast<std::uint32_t>(grid.cols());
-  msg.info.height = static_cast<std::uint32_t>(grid.rows());
-  Eigen::Isometry3d corner = frame_from_g;
-  corner.translate(Eigen::Vector3d(grid.geometry().origin_x, grid.geometry().origin_y, 0.0));
-  msg.info.origin = tf2::toMsg(corner);
+  toMapMetaData(grid, frame_from_g, stamp, msg.info);
   const auto occ = grid.toOccupancy(lethal_threshold);
   msg.data.assign(occ.begin(), occ.end());
 }

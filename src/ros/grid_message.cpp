@@ -5,6 +5,8 @@
 
 #include <tf2_eigen/tf2_eigen.h>
 
+#include "trav_costmap/ros/frames.hpp"
+
 namespace trav_costmap::ros_glue {
 
 void toGridMessage(const TraversabilityGrid& grid, const Eigen::Isometry3d& frame_from_g, const std::string& frame,
@@ -12,13 +14,7 @@ void toGridMessage(const TraversabilityGrid& grid, const Eigen::Isometry3d& fram
                    trav_costmap::TraversabilityMap& msg) {
   msg.header.frame_id = frame;
   msg.header.stamp = stamp;
-  msg.info.map_load_time = stamp;
-  msg.info.resolution = static_cast<float>(grid.geometry().resolution);
-  msg.info.width = static_cast<std::uint32_t>(grid.cols());
-  msg.info.height = static_cast<std::uint32_t>(grid.rows());
-  Eigen::Isometry3d corner = frame_from_g;
-  corner.translate(Eigen::Vector3d(grid.geometry().origin_x, grid.geometry().origin_y, 0.0));
-  msg.info.origin = tf2::toMsg(corner);
+  toMapMetaData(grid, frame_from_g, stamp, msg.info);
   msg.state.resize(grid.numCells());
   msg.traversability.resize(grid.numCells());
   for (std::size_t k = 0; k < grid.numCells(); ++k) {

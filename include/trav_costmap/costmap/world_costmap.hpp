@@ -114,6 +114,8 @@ class WorldCostmap {
  private:
   void setUnknown(std::size_t k);
   CellBounds clip(const CellBounds& b) const;
+  /// The cells (clipped to the grid) of the bounding box of some world points.
+  CellBounds cellsUnder(const std::vector<Eigen::Vector2d>& points) const;
   void shiftRows(int di, int dj);
   void clearOutsideOverlap(int di, int dj);
 

@@ -33,6 +33,11 @@ PredictionFrames lookupPredictionFrames(const tf2_ros::Buffer& tf, const std::st
 /// Applies T to every point (in place; NaN points stay NaN).
 void transformCloud(SemanticCloud& cloud, const Eigen::Isometry3f& T);
 
+/// The grid's geometry as map metadata in `frame`: resolution, size and the pose of cell (0, 0)'s
+/// outer corner (G's pose `frame_from_g` moved to the grid's corner).
+void toMapMetaData(const TraversabilityGrid& grid, const Eigen::Isometry3d& frame_from_g, const ros::Time& stamp,
+                   nav_msgs::MapMetaData& info);
+
 /// The grid as an OccupancyGrid in `frame` (values 0–100, −1 unknown), rotated by G's yaw.
 void toOccupancyGrid(const TraversabilityGrid& grid, const Eigen::Isometry3d& frame_from_g, const std::string& frame,
                      const ros::Time& stamp, float lethal_threshold, nav_msgs::OccupancyGrid& msg);
