@@ -20,7 +20,8 @@ trav_add_gtest(test_core
   core/test_grid_features.cpp
   core/test_global_map.cpp
   core/test_synthetic_scene.cpp
-  core/test_labels.cpp)
+  core/test_labels.cpp
+  core/test_rollover_risk.cpp)
 
 trav_add_gtest(test_eval eval/test_metrics.cpp eval/test_world_costmap.cpp)
 target_link_libraries(test_eval PRIVATE trav_costmap_eval)

@@ -19,10 +19,13 @@
 #include <tf2_msgs/TFMessage.h>
 
 #include "cli.hpp"
+#include "trav_costmap/core/rollover_risk.hpp"
 #include "trav_costmap/core/semantic_classes.hpp"
 #include "trav_costmap/dataset/dataset_builder.hpp"
 #include "trav_costmap/dataset/dataset_io.hpp"
 #include "trav_costmap/ros/cloud_conversion.hpp"
+#include "trav_costmap/sim/sim_config.hpp"
+#include "trav_costmap/sim/vehicle_model.hpp"
 
 using namespace trav_costmap;
 
@@ -58,6 +61,12 @@ options:
   --balance P=R,...     per scene, keep every high-cost sequence and a seeded random subset of the
                         low-cost ones so that low:high <= R, for the drives whose bag name contains
                         P, e.g. hill=2,forest=5 (the paper's ratios); other drives are kept whole
+  --vehicle URDF         the robot's URDF for the side-slope / rollover term of the label: its
+                        static stability angle from track, wheelbase and centre-of-mass height
+                        (default: the shipped urdf/husky_like.urdf; launch_docs/labels.md)
+  --no-rollover         bumpiness alpha alone, without the rollover term
+  --unbalanced-out FILE also write the data set before --balance to FILE (label statistics:
+                        training/label_stats.py)
   --help                this text
 )";
 
@@ -238,7 +247,9 @@ int main(int argc, char** argv) {
     }
     cli::Options opt(static_cast<int>(args.size()), args.data(), 1, kUsage,
                      {"out", "cloud-topic", "imu-topic", "odom-topic", "odom-frame", "sample-period", "sequence-length",
-                      "high-cost-below", "reference", "balance", "patch-view", "view-distance", "view-seed"});
+                      "high-cost-below", "reference", "balance", "patch-view", "view-distance", "view-seed",
+                      "vehicle", "unbalanced-out"},
+                     {"no-rollover"});
     if (opt.helpRequested()) return 0;
     if (bags.empty()) throw std::invalid_argument("no bag given (see --help)");
     DatasetConfig config;
@@ -260,6 +271,12 @@ int main(int argc, char** argv) {
         throw std::invalid_argument("--view-distance: '" + v + "' is not MIN,MAX in metres");
     }
     config.view_seed = static_cast<std::uint64_t>(opt.getInt("view-seed", static_cast<long>(config.view_seed)));
+    if (!opt.has("no-rollover")) {
+      const std::string urdf = opt.get("vehicle", sim::defaultDataDir() + "/urdf/husky_like.urdf");
+      config.rollover_stability_angle = staticStabilityAngle(sim::loadVehicleModel(urdf).stability());
+      std::fprintf(stderr, "rollover term: static stability angle %.1f deg (%s)\n",
+                   *config.rollover_stability_angle * 180.0 / M_PI, urdf.c_str());
+    }
     config.validate();
     if (opt.has("reference")) {
       const Dataset ref = readDataset(opt.get("reference", ""));
@@ -289,6 +306,7 @@ int main(int argc, char** argv) {
     Dataset data = builder.finish();
     const double high_below = opt.getDouble("high-cost-below", 0.5);
     std::vector<BalanceReport> balance;
+    if (opt.has("unbalanced-out")) writeDataset(data, config, opt.get("unbalanced-out", ""));
     if (opt.has("balance"))
       balance = balanceDataset(data, parseBalance(opt.get("balance", "")), high_below, config.sequence_length);
     const std::string out = opt.get("out", "dataset.safetensors");

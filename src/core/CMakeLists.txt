@@ -7,7 +7,8 @@ trav_add_part(core
   global_map.cpp
   synthetic_scene.cpp
   grid_image.cpp
-  labels.cpp)
+  labels.cpp
+  rollover_risk.cpp)
 # PCL's include directories are added as system headers (they are not warning-clean).
 target_include_directories(trav_costmap_core SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
 target_link_libraries(trav_costmap_core PUBLIC Eigen3::Eigen ${PCL_LIBRARIES} ${OpenCV_LIBS})

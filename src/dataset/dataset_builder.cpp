@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "trav_costmap/core/checks.hpp"
+#include "trav_costmap/core/rollover_risk.hpp"
 
 namespace trav_costmap {
 namespace {
@@ -43,6 +44,8 @@ void DatasetConfig::validate() const {
     throw std::invalid_argument("DatasetConfig: min_patch_valid must be in [0, 1]");
   if (!(view_min_distance >= 0.0) || !(view_max_distance > view_min_distance) || !std::isfinite(view_max_distance))
     throw std::invalid_argument("DatasetConfig: view distances must satisfy 0 <= view_min_distance < view_max_distance < inf");
+  if (rollover_stability_angle && !(*rollover_stability_angle > 0 && *rollover_stability_angle < M_PI / 2))
+    throw std::invalid_argument("DatasetConfig: rollover_stability_angle must lie in (0, pi/2) rad");
   if (view_tries < 1) throw std::invalid_argument("DatasetConfig: view_tries must be ≥ 1");
   features.validate(resolution);
 }
@@ -277,6 +280,7 @@ Dataset DatasetBuilder::finish() {
       if (i > 0) dt.push_back(s.t - drives_[d].imu[i - 1].t);
     }
     alpha[d] = riskLevels(az, data_.calibration, up);
+    if (config_.rollover_stability_angle) alpha[d] = withRolloverRisk(alpha[d], up, *config_.rollover_stability_angle);
     if (!dt.empty()) rate[d] = 1.0 / median(dt);
   }
   Dataset out;

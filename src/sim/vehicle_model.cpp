@@ -40,6 +40,7 @@ VehicleModel parseVehicleModel(const std::string& xml, const std::string& source
   m.chassis_offset = toIso(base->collision->origin).translation();
   if (!base->inertial || !(base->inertial->mass > 0)) fail("link 'base_link' needs an <inertial> with mass > 0");
   m.chassis_mass = base->inertial->mass;
+  m.chassis_com_z = base->inertial->origin.position.z;
   if (!(m.chassis_size.minCoeff() > 0)) fail("link 'base_link': box sizes must be > 0");
 
   const char* names[4] = {"front_left_wheel", "front_right_wheel", "rear_left_wheel", "rear_right_wheel"};
@@ -92,5 +93,13 @@ VehicleModel loadVehicleModel(const std::string& path) {
   ss << in.rdbuf();
   return parseVehicleModel(ss.str(), path);
 }
+
+double VehicleModel::comHeight() const {
+  double moment = chassis_mass * (base_height + chassis_com_z);
+  for (const auto& w : wheel_pos) moment += wheel_mass * (base_height + w.z());
+  return moment / totalMass();
+}
+
+StabilityGeometry VehicleModel::stability() const { return {0.5 * track, 0.5 * wheelbase, comHeight()}; }
 
 }  // namespace trav_costmap::sim

@@ -10,6 +10,7 @@
 #include <numeric>
 #include <sstream>
 
+#include "trav_costmap/core/rollover_risk.hpp"
 #include "trav_costmap/core/semantic_classes.hpp"
 #include "trav_costmap/sim/camera.hpp"
 #include "trav_costmap/sim/ray_caster.hpp"
@@ -702,4 +703,54 @@ TEST(SimCamera, RgbIsNotAColourLookupAndShadowsChangeOnlyColour) {
   RecordProperty("colour_lookup_accuracy_greens", std::to_string(green_acc));
   EXPECT_LT(acc, 0.8) << "a nearest-mean colour lookup labels " << acc << " of the pixels right";
   EXPECT_LT(green_acc, 0.7) << "grass, bush and canopy are separable by colour alone";
+}
+
+TEST(SimVehicle, StabilityGeometryFromTheUrdf) {
+  const VehicleModel m = loadVehicleModel(defaultDataDir() + "/urdf/husky_like.urdf");
+  // Chassis 46.034 kg with its centre of mass 0.062 m above base_link (0.1323 m up), four 2.637 kg
+  // wheels at their axle height (the wheel radius 0.1651 m).
+  const double expected = (46.034 * (0.13228 + 0.062) + 4 * 2.637 * 0.1651) / (46.034 + 4 * 2.637);
+  EXPECT_NEAR(m.comHeight(), expected, 1e-4);
+  const StabilityGeometry g = m.stability();
+  EXPECT_NEAR(g.half_track, 0.2855, 1e-6);
+  EXPECT_NEAR(g.half_wheelbase, 0.256, 1e-6);
+  EXPECT_NEAR(staticStabilityAngle(g) * 180 / M_PI, 53.6, 0.1);
+}
+
+TEST(SimRoutes, DriveVariationChangesSpeedAndTurnsSharplyReproducibly) {
+  DriveVariationConfig c;
+  c.min_speed = 0.2;
+  c.max_speed = 1.0;
+  DriveVariation a(c, 7), b(c, 7), other(c, 8);
+  double lo = 10, hi = 0, turning = 0;
+  int changes = 0, differs = 0;
+  double last = -1;
+  for (int k = 0; k < 6000; ++k) {  // 600 s at 10 Hz
+    const double t = 0.1 * k;
+    const double v = a.speed(t), w = a.turnRate(t);
+    ASSERT_EQ(v, b.speed(t));
+    ASSERT_EQ(w, b.turnRate(t));
+    differs += v != other.speed(t);
+    ASSERT_GE(v, 0.2);
+    ASSERT_LE(v, 1.0);
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+    changes += last >= 0 && v != last;
+    last = v;
+    if (w != 0) {
+      EXPECT_GE(std::abs(w), 1.0);
+      EXPECT_LE(std::abs(w), 2.0);
+      turning += 0.1;
+    }
+  }
+  EXPECT_LT(lo, 0.35);
+  EXPECT_GT(hi, 0.85);
+  EXPECT_GT(changes, 600 / 6 - 10);  // a change every 2-6 s
+  EXPECT_LT(changes, 600 / 2 + 10);
+  EXPECT_GT(differs, 3000);          // another seed, another drive
+  // About 6 turns a minute of 0.45 s on average: 27 s of turning in 600 s.
+  EXPECT_GT(turning, 10.0);
+  EXPECT_LT(turning, 50.0);
+  c.max_speed = 0.1;
+  EXPECT_THROW(DriveVariation(c, 1), std::invalid_argument);
 }

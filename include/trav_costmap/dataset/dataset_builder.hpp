@@ -70,6 +70,9 @@ struct DatasetConfig {
   /// the calibration and the HDIF normalisation fitted on this data.
   std::optional<RiskCalibration> fixed_calibration;
   std::optional<HdifNormalization> fixed_hdif_normalization;
+  /// Side-slope / rollover risk (core/rollover_risk.hpp): when set, the vehicle's static stability
+  /// angle [rad], and every IMU sample's α becomes min(α, rollover margin of its tilt).
+  std::optional<double> rollover_stability_angle;
 
   /// @throw std::invalid_argument naming the parameter.
   void validate() const;

@@ -10,6 +10,8 @@
 
 #include <Eigen/Geometry>
 
+#include "trav_costmap/core/rollover_risk.hpp"
+
 namespace trav_costmap::sim {
 
 struct VehicleModel {
@@ -23,11 +25,17 @@ struct VehicleModel {
   std::array<Eigen::Vector3d, 4> wheel_pos;
   double wheelbase = 0.512;  ///< [m]
   double track = 0.571;      ///< [m]
+  double chassis_com_z = 0.062;  ///< the chassis's centre of mass (URDF <inertial> origin) above base_link [m]
   double base_height = 0.132;  ///< base_link above the ground at rest [m] (= wheel_radius - wheel z)
   Eigen::Isometry3d base_T_camera = Eigen::Isometry3d::Identity();  ///< camera_link in base_link
   Eigen::Isometry3d base_T_imu = Eigen::Isometry3d::Identity();     ///< imu_link in base_link
 
   double totalMass() const { return chassis_mass + 4 * wheel_mass; }
+  /// Centre of mass of chassis and wheels above the ground at rest [m] (from the URDF's masses and
+  /// origins; the simulator's rigid body itself has its centre of mass at base_link, lower).
+  double comHeight() const;
+  /// Track, wheelbase and centre-of-mass height for the static stability angle (labels).
+  StabilityGeometry stability() const;
 };
 
 /// Reads `path`. @throw std::invalid_argument naming the file and the missing or invalid link/joint.
