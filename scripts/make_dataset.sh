@@ -3,7 +3,7 @@
 # `forest` scenes over several seeds (trav_sim → rosbags), then trav_dataset per split. Splits are by
 # drive (seed): no drive feeds two splits, and the evaluation seeds (100 and up) are never used here.
 #   scripts/make_dataset.sh [--quick] [OUT_DIR]      (default OUT_DIR: data/)
-#   --quick: 8 s drives, one seed per split (a smoke test of the chain, minutes instead of ~10)
+#   --quick: 8 s drives, one seed per split (a smoke test of the chain, minutes instead of ~25)
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 quick=0
@@ -12,26 +12,28 @@ out=${1:-$root/data}
 bin=${TRAV_BUILD_DIR:-$root/build}/bin
 "$root/scripts/setup.sh"
 "$root/scripts/build.sh"
-mkdir -p "$out/bags"
+mkdir -p "$out/bags_varied"
 
 duration=40
-# Ten training seeds: the per-scene balance keeps every high-cost sequence and only 2 (hill) or 5
-# (forest) low-cost ones per high-cost one, and high cost is rare on these drives (about 5 %).
-train_seeds=(1 2 3 4 5 6 7 8 9 10)
-# Three validation and two test seeds: one seed gave fewer than 300 sequences after balancing, too few
-# to pick the best epoch on (the validation loss jumped by ±0.01 between epochs).
-val_seeds=(11 13 15)
+speeds=0.2:1.0  # up to the Husky-like vehicle's max_speed (urdf/husky_like.urdf, sim VehicleConfig)
+# Six training, two validation and two test seeds (the roles of the seeds are fixed: 1-10 training,
+# 11, 13, 15 validation, 12, 14 test, 100 and up evaluation); 60 drives of 40 s, about 20 min of
+# simulation on a quiet 2-core machine.
+train_seeds=(1 2 3 4 5 6)
+val_seeds=(11 13)
 test_seeds=(12 14)
 if [[ $quick == 1 ]]; then duration=8; train_seeds=(1); val_seeds=(11); test_seeds=(12); fi
 declare -A routes=([forest]="trail loop cross" [hill]="trail climb traverse")
 
 drive() {  # split scene seed route
-  local bag="$out/bags/$1_$2_s$3_$4.bag"
+  local bag="$out/bags_varied/$1_$2_s$3_$4.bag"
   if [[ ! -s "$bag" ]]; then
     # 320 x 240 at 10 Hz: the global map accumulates every frame, so the training patches are as dense
     # as at 640 x 480 while the simulator runs several times faster.
+    # Speeds and turn rates across the vehicle's range: a new cruise speed in [0.2, 1.0] m/s every
+    # 2-6 s and sharp turns (1-2 rad/s pulses, 6 a minute), seeded per drive (launch_docs/simulator.md).
     "$bin/trav_sim" --scene "$2" --seed "$3" --route "$4" --duration "$duration" --width 320 --height 240 \
-      --no-images --out "$bag" | tail -n 1 >&2
+      --vary-speed "$speeds" --sharp-turns 6 --no-images --out "$bag" | tail -n 1 >&2
   fi
   echo "$bag"
 }
@@ -48,6 +50,8 @@ for split in train val test; do
   done
   echo "== $split: ${#bags[@]} drives"
   reference=()
+  # The training split before balancing too: the label statistics per speed (training/label_stats.py).
+  [[ $split == train ]] && reference=(--unbalanced-out "$out/train_unbalanced.safetensors")
   # Validation and test are labelled with the training split's IMU calibration and HDIF normalisation.
   if [[ $split != train ]]; then reference=(--reference "$out/train.safetensors"); fi
   # The paper's low:high cost ratios (2:1 on the rough hill, 5:1 in the flatter forest), in every split.

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -34,6 +35,11 @@ options:
   --override FILE    YAML file applied over the preset (any parameter)
   --route NAME       route of the preset (default: trail); --list-routes shows them
   --duration S       simulated seconds at most (default: 60; stops earlier at the route's end)
+  --vary-speed LO:HI training drives: instead of the route's one speed, a new cruise speed drawn
+                     uniformly from [LO, HI] m/s every 2-6 s (HI at most the vehicle's max_speed),
+                     and sharp turns (see --sharp-turns); seeded by --seed and the route's name
+  --sharp-turns N    with --vary-speed: sharp turns per minute on average (default: 6; 0: none), each
+                     a 0.3-0.6 s yaw-rate pulse of 1-2 rad/s (clamped to max_yaw_rate), either side
   --out BAG          output bag (default: trav_sim.bag)
   --width W          camera width [px] (default: from the preset, 640)
   --height H         camera height [px] (default: from the preset, 480)
@@ -120,12 +126,43 @@ double runBenchmark(const std::string& data_dir, const std::string& override_fil
   return sim.time() / wall;
 }
 
+/// FNV-1a of a name, so that each route of a seed gets its own drive variation.
+std::uint64_t nameHash(const std::string& name) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char ch : name) h = (h ^ ch) * 1099511628211ull;
+  return h;
+}
+
+/// --vary-speed / --sharp-turns, or nothing when --vary-speed is not given.
+std::optional<DriveVariation> driveVariation(const cli::Options& opt, const SimConfig& c, const std::string& route) {
+  if (!opt.has("vary-speed")) {
+    if (opt.has("sharp-turns")) throw std::invalid_argument("--sharp-turns needs --vary-speed");
+    return std::nullopt;
+  }
+  const std::string range = opt.get("vary-speed", "");
+  const auto colon = range.find(':');
+  DriveVariationConfig v;
+  try {
+    if (colon == std::string::npos) throw std::invalid_argument("no colon");
+    v.min_speed = std::stod(range.substr(0, colon));
+    v.max_speed = std::stod(range.substr(colon + 1));
+  } catch (const std::exception&) {
+    throw std::invalid_argument("--vary-speed needs LO:HI in m/s (e.g. 0.2:1.0), got '" + range + "'");
+  }
+  if (!(v.min_speed > 0) || !(v.max_speed >= v.min_speed) || v.max_speed > c.vehicle.max_speed)
+    throw std::invalid_argument("--vary-speed " + range + ": needs 0 < LO <= HI <= vehicle.max_speed (" +
+                                std::to_string(c.vehicle.max_speed) + " m/s)");
+  v.turns_per_minute = opt.getDouble("sharp-turns", v.turns_per_minute);
+  if (!(v.turns_per_minute >= 0)) throw std::invalid_argument("--sharp-turns must be >= 0");
+  return DriveVariation(v, c.seed ^ nameHash(route));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   try {
     cli::Options opt(argc, argv, 1, kUsage,
-                     {"scene", "seed", "override", "route", "duration", "out", "width", "height", "camera-rate", "threads",
+                     {"scene", "seed", "override", "route", "duration", "vary-speed", "sharp-turns", "out", "width", "height", "camera-rate", "threads",
                       "data-dir", "bench-seconds", "ground-truth", "image-dir", "image-prefix"},
                      {"no-images", "list-routes", "benchmark", "no-bag"});
     if (opt.helpRequested()) return 0;
@@ -188,6 +225,7 @@ int main(int argc, char** argv) {
       sim.resetPose(wps[0].x(), wps[0].y(), std::atan2(dir.y(), dir.x()));
     }
     PurePursuit pp(wps, it->second.speed, it->second.lookahead, c.vehicle.max_yaw_rate);
+    std::optional<DriveVariation> variation = driveVariation(opt, c, route_name);
     ros_glue::SimBagOptions bo;
     bo.images = !opt.has("no-images");
     RecordingSink rec;
@@ -207,8 +245,10 @@ int main(int argc, char** argv) {
     bool left = false;
     while (sim.timeNs() < end && !pp.done() && !left) {
       const VehicleState s = sim.state();
+      if (variation) pp.setSpeed(variation->speed(sim.time()));
       const auto [v, w] = pp.command(s.pose.translation().head<2>(), s.yaw);
-      sim.setCommand(v, w);
+      // A sharp turn only while driving (not during the follower's turns in place or at the end).
+      sim.setCommand(v, w + (variation && v > 0 ? variation->turnRate(sim.time()) : 0.0));
       sim.step();
       left = !sim.events().empty() && sim.events().back().type == EventType::kLeftMap;
       if (sim.timeNs() >= next_report) {

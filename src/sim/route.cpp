@@ -1,9 +1,12 @@
 // Pure pursuit and route waypoints.
 #include "trav_costmap/sim/route.hpp"
 
+#include "random.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace trav_costmap::sim {
 
@@ -19,6 +22,11 @@ double PurePursuit::length() const {
   double l = 0;
   for (std::size_t k = 1; k < wp_.size(); ++k) l += (wp_[k] - wp_[k - 1]).norm();
   return l;
+}
+
+void PurePursuit::setSpeed(double speed) {
+  if (!(speed > 0)) throw std::invalid_argument("PurePursuit: speed must be > 0");
+  speed_ = speed;
 }
 
 std::pair<double, double> PurePursuit::command(const Eigen::Vector2d& pos, double yaw) {
@@ -71,6 +79,62 @@ std::pair<double, double> PurePursuit::command(const Eigen::Vector2d& pos, doubl
   const double to_end = (last - pos).norm();
   if (seg_ + 2 >= wp_.size() && to_end < 1.0) v *= std::max(0.3, to_end);
   return {v, w};
+}
+
+void DriveVariationConfig::validate() const {
+  auto require = [](bool ok, const char* what) {
+    if (!ok) throw std::invalid_argument(std::string("DriveVariationConfig: ") + what);
+  };
+  require(std::isfinite(min_speed) && min_speed > 0, "min_speed must be > 0");
+  require(std::isfinite(max_speed) && max_speed >= min_speed, "max_speed must be >= min_speed");
+  require(std::isfinite(hold_min) && hold_min > 0, "hold_min must be > 0");
+  require(std::isfinite(hold_max) && hold_max >= hold_min, "hold_max must be >= hold_min");
+  require(std::isfinite(turns_per_minute) && turns_per_minute >= 0, "turns_per_minute must be >= 0");
+  require(std::isfinite(turn_yaw_rate_min) && turn_yaw_rate_min > 0, "turn_yaw_rate_min must be > 0");
+  require(std::isfinite(turn_yaw_rate_max) && turn_yaw_rate_max >= turn_yaw_rate_min,
+          "turn_yaw_rate_max must be >= turn_yaw_rate_min");
+  require(std::isfinite(turn_duration_min) && turn_duration_min > 0, "turn_duration_min must be > 0");
+  require(std::isfinite(turn_duration_max) && turn_duration_max >= turn_duration_min,
+          "turn_duration_max must be >= turn_duration_min");
+}
+
+DriveVariation::DriveVariation(const DriveVariationConfig& config, std::uint64_t seed)
+    : cfg_(config), state_(detail::splitmix64(seed ^ 0xD21FE5A7ull)) {
+  cfg_.validate();
+  speed_ = uniform(cfg_.min_speed, cfg_.max_speed);
+  next_change_ = uniform(cfg_.hold_min, cfg_.hold_max);
+  scheduleTurn(0.0);
+}
+
+double DriveVariation::uniform(double lo, double hi) {
+  state_ = detail::splitmix64(state_);
+  return lo + (hi - lo) * detail::toUnit(state_);
+}
+
+void DriveVariation::scheduleTurn(double after) {
+  if (cfg_.turns_per_minute <= 0) {
+    turn_start_ = turn_end_ = INFINITY;
+    return;
+  }
+  // Exponential waiting time: sharp turns come as a Poisson process.
+  const double wait = -std::log(1.0 - uniform(0.0, 1.0)) * 60.0 / cfg_.turns_per_minute;
+  turn_start_ = after + wait;
+  turn_end_ = turn_start_ + uniform(cfg_.turn_duration_min, cfg_.turn_duration_max);
+  const double rate = uniform(cfg_.turn_yaw_rate_min, cfg_.turn_yaw_rate_max);
+  turn_rate_ = uniform(0.0, 1.0) < 0.5 ? -rate : rate;
+}
+
+double DriveVariation::speed(double t) {
+  while (t >= next_change_) {
+    speed_ = uniform(cfg_.min_speed, cfg_.max_speed);
+    next_change_ += uniform(cfg_.hold_min, cfg_.hold_max);
+  }
+  return speed_;
+}
+
+double DriveVariation::turnRate(double t) {
+  while (t >= turn_end_) scheduleTurn(turn_end_);
+  return t >= turn_start_ ? turn_rate_ : 0.0;
 }
 
 std::vector<Eigen::Vector2d> routeWaypoints(const RouteConfig& route, const World& world, const Eigen::Vector2d& start) {

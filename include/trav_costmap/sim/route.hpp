@@ -2,6 +2,7 @@
 // scene (its YAML `routes:`; a route with follow_trail drives the scene's trail).
 #pragma once
 
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -26,12 +27,53 @@ class PurePursuit {
   const std::vector<Eigen::Vector2d>& waypoints() const { return wp_; }
   /// Length of the whole route [m].
   double length() const;
+  /// Changes the cruise speed from the next command on. @throw std::invalid_argument unless > 0.
+  void setSpeed(double speed);
+  double speed() const { return speed_; }
 
  private:
   std::vector<Eigen::Vector2d> wp_;
   double speed_, lookahead_, max_w_;
   std::size_t seg_ = 0;
   bool done_ = false;
+};
+
+/// Seeded variation of a drive for training data: the cruise speed jumps to a new value drawn
+/// uniformly from [min_speed, max_speed] every hold_min..hold_max seconds, and sharp turns (a
+/// yaw-rate pulse of turn_yaw_rate_min..turn_yaw_rate_max rad/s, either sign, for
+/// turn_duration_min..turn_duration_max s) start at random times, turns_per_minute on average;
+/// the route follower steers back afterwards.
+struct DriveVariationConfig {
+  double min_speed = 0.2;          ///< [m/s]
+  double max_speed = 1.0;          ///< [m/s]
+  double hold_min = 2.0;           ///< shortest time at one speed [s]
+  double hold_max = 6.0;           ///< longest time at one speed [s]
+  double turns_per_minute = 6.0;   ///< mean rate of sharp turns; 0: none
+  double turn_yaw_rate_min = 1.0;  ///< [rad/s]
+  double turn_yaw_rate_max = 2.0;  ///< [rad/s] (clamped to the vehicle's limit by the simulator)
+  double turn_duration_min = 0.3;  ///< [s]
+  double turn_duration_max = 0.6;  ///< [s]
+
+  /// @throw std::invalid_argument naming the first impossible field.
+  void validate() const;
+};
+
+class DriveVariation {
+ public:
+  /// @throw std::invalid_argument for an invalid config.
+  DriveVariation(const DriveVariationConfig& config, std::uint64_t seed);
+  /// The cruise speed at simulated time t [s]; t must not decrease between calls.
+  double speed(double t);
+  /// The yaw-rate added to the follower's command at time t [rad/s] (0 outside a sharp turn).
+  double turnRate(double t);
+
+ private:
+  DriveVariationConfig cfg_;
+  std::uint64_t state_;
+  double speed_ = 0, next_change_ = 0;
+  double turn_start_ = 0, turn_end_ = 0, turn_rate_ = 0;
+  double uniform(double lo, double hi);
+  void scheduleTurn(double after);
 };
 
 /// The waypoints of `route` in `world` (the trail's centre line for follow_trail routes, from the
