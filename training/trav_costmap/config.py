@@ -28,9 +28,13 @@ class CostNetConfig(JsonConfig):
     trunk_width: int = 64
     #: number m of Fourier frequencies per velocity component
     fourier_m: int = 16
-    #: standard deviation sigma of the Fourier frequencies b_i ~ N(0, sigma^2) [1 / normalised velocity]
-    fourier_sigma: float = 10.0
-    #: (v, omega) are divided by these before the Fourier features [m/s, rad/s] (robot limits, DESIGN.md 3)
+    #: standard deviation sigma of the Fourier frequencies b_i ~ N(0, sigma^2) [1 / normalised velocity].
+    #: The features are cos/sin(2 pi b_i v / scale): with sigma = 0.5 the typical period 1 / |b_i| is
+    #: about 2.5 scales (the 95 % shortest about 1 scale), so they vary over the robot's whole speed
+    #: range instead of every 0.1 m/s (sigma = 10), and the network's output is smooth in speed.
+    fourier_sigma: float = 0.5
+    #: (v, omega) are divided by these before the Fourier features [m/s, rad/s]: the vehicle's
+    #: max_speed and max_yaw_rate (sim VehicleConfig), so 1 is the limit of each
     velocity_scale: List[float] = field(default_factory=lambda: [1.0, 2.0])
     #: False: the ablation "without omega" (Fourier features of the speed only)
     use_omega: bool = True
