@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The whole training chain: the data set (scripts/make_dataset.sh), the four trainings (ours, ours
-# without ω, ours without LSTM, HDIF), the exported weights under weights/ and Table 3.
+# without ω, ours without LSTM, HDIF), the exported weights under weights/, Table 3, the label
+# statistics per speed and the test fixtures that belong to the shipped weights (test/data/).
 #   scripts/train_all.sh [--quick]      (--quick: the quick data set and 2 epochs, a smoke test)
 # Extra arguments after --: passed to every train.py (e.g. -- --epochs 30 --set trunk_width=32).
 set -euo pipefail
@@ -27,6 +28,23 @@ for variant in ours no_omega no_lstm hdif; do
     --train "$data/train.safetensors" --val "$data/val.safetensors" --test "$data/test.safetensors" \
     --out-dir "$runs/$variant" --export "$weights/$name.safetensors" "$@"
   echo "$variant: $(( $(date +%s) - t0 )) s"
+  if [[ ${#quick[@]} -eq 0 ]]; then
+    mkdir -p "$weights/training_logs/$variant"
+    cp "$runs/$variant/metrics.json" "$runs/$variant/log.csv" "$weights/training_logs/$variant/"
+  fi
 done
 /usr/bin/python3 "$root/training/make_table3.py" --runs "$runs" --out "$weights/TABLE3.md"
+logs=$weights/training_logs
+[[ ${#quick[@]} -gt 0 ]] && logs=$runs
+mkdir -p "$logs"
+/usr/bin/python3 "$root/training/label_stats.py" "$data/train_unbalanced.safetensors" > "$logs/label_stats.json"
+/usr/bin/python3 "$root/training/label_stats.py" --markdown "$data/train_unbalanced.safetensors"
+if [[ ${#quick[@]} -eq 0 ]]; then
+  # The committed test split and PyTorch's predictions on it (test/nn/test_shipped_weights.cpp).
+  cp "$data/test.safetensors" "$root/test/data/test_split.safetensors"
+  /usr/bin/python3 "$root/training/make_weights_fixture.py" --weights "$weights/costnet.safetensors" \
+    --test "$root/test/data/test_split.safetensors" --out "$root/test/data/costnet_shipped_golden.safetensors"
+  /usr/bin/python3 "$root/training/velocity_sweep.py" --weights "$weights/costnet.safetensors" \
+    --data "$data/val.safetensors" > "$logs/velocity_sweep_val.json"
+fi
 echo "whole chain: $(( $(date +%s) - start )) s"

@@ -44,6 +44,8 @@ void DatasetConfig::validate() const {
     throw std::invalid_argument("DatasetConfig: min_patch_valid must be in [0, 1]");
   if (!(view_min_distance >= 0.0) || !(view_max_distance > view_min_distance) || !std::isfinite(view_max_distance))
     throw std::invalid_argument("DatasetConfig: view distances must satisfy 0 <= view_min_distance < view_max_distance < inf");
+  if (!(sigma_min_speed >= 0.0) || !std::isfinite(sigma_min_speed))
+    throw std::invalid_argument("DatasetConfig: sigma_min_speed must be finite and >= 0");
   if (rollover_stability_angle && !(*rollover_stability_angle > 0 && *rollover_stability_angle < M_PI / 2))
     throw std::invalid_argument("DatasetConfig: rollover_stability_angle must lie in (0, pi/2) rad");
   if (view_tries < 1) throw std::invalid_argument("DatasetConfig: view_tries must be ≥ 1");
@@ -234,10 +236,12 @@ void DatasetBuilder::endTrajectory() {
 
 Dataset DatasetBuilder::finish() {
   if (open_) endTrajectory();
-  // μ from the IMU samples on level steady motion, σ from all steady driving (any tilt), every drive.
+  // μ from the IMU samples on level steady motion, σ from all steady driving at cruise speed (any
+  // tilt), every drive.
   std::vector<double> level_az, driving_az, driving_up;
   SteadyMotionCriteria any_tilt = config_.steady;
   any_tilt.max_tilt = std::numeric_limits<double>::infinity();
+  any_tilt.min_speed = std::max(any_tilt.min_speed, config_.sigma_min_speed);
   for (const Drive& d : drives_) {
     if (d.motion.empty()) continue;
     const std::vector<bool> level = steadyMotionMask(d.motion, config_.steady);

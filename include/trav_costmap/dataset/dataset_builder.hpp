@@ -60,6 +60,9 @@ struct DatasetConfig {
   double hdif_window = 1.0;        ///< [s]
   BandpowerConfig bandpower;
   SteadyMotionCriteria steady;
+  /// σ comes from steady driving at this speed or faster [m/s]: the ride at cruise speed is the scale
+  /// (launch_docs/labels.md), so that slower driving over the same ground reads smoother and faster rougher.
+  double sigma_min_speed = 0.8;
   double min_patch_valid = 0.5;    ///< samples whose patch has fewer known cells (fraction) are dropped
   PatchView patch_view = PatchView::kFrame;
   double view_min_distance = 0.5;  ///< [m] kFrame: nearest robot position (horizontal) a view is taken from
