@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 
+#include "trav_costmap/core/rollover_risk.hpp"
 #include "trav_costmap/core/semantic_classes.hpp"
 #include "trav_costmap/dataset/dataset_builder.hpp"
 
@@ -328,4 +329,37 @@ TEST(DatasetBuilder, FrameViewsNeedStampsAndValidDistances) {
   EXPECT_THROW(parsePatchView("grid"), std::invalid_argument);
   EXPECT_EQ(parsePatchView("map"), PatchView::kGlobalMap);
   EXPECT_EQ(patchViewName(parsePatchView("frame")), "frame");
+}
+
+TEST(DatasetBuilder, RolloverTermCapsTheLabelOnSteepGround) {
+  // The same smooth drives with and without the rollover term: on level ground nothing changes, on
+  // a steady 45° tilt (margin 1 − tan 45° / tan 53.6° = 0.26) every label is at most the margin.
+  const double tilt = 45.0 * M_PI / 180.0, crit = 53.6 * M_PI / 180.0;
+  auto build = [&](bool rollover) {
+    DatasetConfig cfg;
+    if (rollover) cfg.rollover_stability_angle = crit;
+    DatasetBuilder b(cfg);
+    drive(b, "flat", 0.05);
+    drive(b, "steep", 0.05, -1, -1, tilt, true);
+    return b.finish();
+  };
+  const Dataset with = build(true), without = build(false);
+  ASSERT_EQ(with.size(), without.size());
+  const double margin = rolloverMargin(tilt, crit);
+  double steep_without = 0;
+  int steep = 0;
+  for (std::size_t i = 0; i < with.size(); ++i) {
+    if (with.trajectory[i] == 0) {
+      EXPECT_FLOAT_EQ(with.label[i], without.label[i]);
+    } else {
+      EXPECT_LE(with.label[i], margin + 1e-6);
+      steep_without += without.label[i];
+      ++steep;
+    }
+  }
+  ASSERT_GT(steep, 50);
+  EXPECT_GT(steep_without / steep, margin + 0.15);  // without the term the slope reads as smooth
+  DatasetConfig bad;
+  bad.rollover_stability_angle = 2.0;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
 }
