@@ -2,13 +2,17 @@
 # The whole training chain: the data set (scripts/make_dataset.sh), the four trainings (ours, ours
 # without ω, ours without LSTM, HDIF), the exported weights under weights/, Table 3, the label
 # statistics per speed and the test fixtures that belong to the shipped weights (test/data/).
-#   scripts/train_all.sh [--quick]      (--quick: the quick data set and 2 epochs, a smoke test)
+#   scripts/train_all.sh [--quick] [--reuse-data]
+#     --quick: the quick data set and 2 epochs, a smoke test
+#     --reuse-data: train on the data set already in data/ (skips scripts/make_dataset.sh)
 # Extra arguments after --: passed to every train.py (e.g. -- --epochs 30 --set trunk_width=32).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 quick=()
-epochs=(--epochs 50)  # the paper's; about 4 min for ours on a quiet 2-core machine (session 3)
+epochs=(--epochs 50)  # the paper's
 if [[ "${1:-}" == "--quick" ]]; then quick=(--quick); epochs=(--epochs 2); shift; fi
+reuse=0
+if [[ "${1:-}" == "--reuse-data" ]]; then reuse=1; shift; fi
 if [[ "${1:-}" == "--" ]]; then shift; fi
 data=$root/data
 runs=$root/training/runs
@@ -17,7 +21,13 @@ weights=$root/weights
 export PATH=/usr/bin:$PATH
 
 start=$(date +%s)
-"$root/scripts/make_dataset.sh" "${quick[@]}" "$data"
+if [[ $reuse == 0 ]]; then
+  "$root/scripts/make_dataset.sh" "${quick[@]}" "$data"
+else
+  for f in train val test train_unbalanced; do
+    [[ -s "$data/$f.safetensors" ]] || { echo "train_all.sh: --reuse-data, but $data/$f.safetensors is missing" >&2; exit 2; }
+  done
+fi
 echo "data set: $(( $(date +%s) - start )) s"
 mkdir -p "$weights"
 for variant in ours no_omega no_lstm hdif; do
