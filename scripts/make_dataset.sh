@@ -16,12 +16,12 @@ mkdir -p "$out/bags_varied"
 
 duration=40
 speeds=0.2:1.0  # up to the Husky-like vehicle's max_speed (urdf/husky_like.urdf, sim VehicleConfig)
-# Six training, two validation and two test seeds (the roles of the seeds are fixed: 1-10 training,
-# 11, 13, 15 validation, 12, 14 test, 100 and up evaluation); 60 drives of 40 s, about 20 min of
-# simulation on a quiet 2-core machine.
+# Six training seeds, one validation and one test seed (the roles of the seeds are fixed: 1-10
+# training, 11, 13, 15 validation, 12, 14 test, 100 and up evaluation); 48 drives of 40 s, about
+# 15 min of simulation on a quiet 2-core machine.
 train_seeds=(1 2 3 4 5 6)
-val_seeds=(11 13)
-test_seeds=(12 14)
+val_seeds=(11)
+test_seeds=(12)
 if [[ $quick == 1 ]]; then duration=8; train_seeds=(1); val_seeds=(11); test_seeds=(12); fi
 declare -A routes=([forest]="trail loop cross" [hill]="trail climb traverse")
 

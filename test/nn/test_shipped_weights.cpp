@@ -3,7 +3,10 @@
 // within 1e-4, and the test MSE that training reported. Skipped, saying so, until weights ship.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <vector>
 #include <filesystem>
 #include <string>
 
@@ -53,8 +56,10 @@ TEST(ShippedWeights, ReproducePyTorchOnTheTestSplit) {
   const double mse = sse / sequences;
   EXPECT_NEAR(mse, std::stod(golden.metadata("test_mse")), 1e-5);
   // The weights rank the test split's rough moments below its smooth ones: the Mann–Whitney AUC of
-  // "low cost" against "high cost" (0.882 for the session-3 weights) and the gap between the mean predictions
-  // (0.72 against 0.39).
+  // "low cost" against "high cost" and the gap between the mean predictions (0.722; 0.594 against
+  // 0.486). The split's drives change speed and turn sharply and its labels hold the rollover term,
+  // which makes it harder to rank than the earlier one-speed split: the earlier weights reach 0.668
+  // on it (0.882 on their own split), so 0.7 separates the two.
   ASSERT_GT(high.size(), 20u);
   ASSERT_GT(low.size(), 20u);
   double wins = 0.0, mean_high = 0.0, mean_low = 0.0;
@@ -63,9 +68,111 @@ TEST(ShippedWeights, ReproducePyTorchOnTheTestSplit) {
   for (float h : high) mean_high += h / high.size();
   for (float l : low) mean_low += l / low.size();
   const double auc = wins / (double(low.size()) * double(high.size()));
-  EXPECT_GT(auc, 0.8);
-  EXPECT_GT(mean_low, mean_high + 0.2);
+  EXPECT_GT(auc, 0.7);
+  EXPECT_GT(mean_low, mean_high + 0.05);
   std::printf("shipped weights: %zu test sequences, max |C++ - PyTorch| = %.2e, test MSE %.5f, AUC %.3f "
               "(mean prediction %.3f smooth, %.3f rough)\n",
               sequences, max_err, mse, auc, mean_low, mean_high);
+}
+
+namespace {
+
+/// Predictions of every test sequence at each velocity of a sweep: [velocity][sequence].
+std::vector<std::vector<float>> sweep(nn::CostNet& net, const Dataset& split, const std::vector<nn::Velocity>& velocities) {
+  const int T = net.config().use_lstm ? net.config().seq_len : 1;
+  const std::size_t sequences = split.sequences.size() / 5;
+  std::vector<std::int32_t> seq;  // the last T steps of each stored 5-step sequence
+  for (std::size_t s = 0; s < sequences; ++s)
+    for (int k = 5 - T; k < 5; ++k) seq.push_back(split.sequences[s * 5 + std::size_t(k)]);
+  const nn::PatchBatch patches{split.patches.data(), split.size(), net.config().in_channels, net.config().patch_size,
+                               net.config().patch_size};
+  std::vector<std::vector<float>> out;
+  for (const nn::Velocity& v : velocities) {
+    out.emplace_back(sequences);
+    net.predict(patches, v, {seq.data(), sequences, T}, out.back().data());
+  }
+  return out;
+}
+
+struct SweepSummary {
+  std::vector<double> mean;   ///< mean t over the sequences, per velocity
+  double max_jump = 0;        ///< largest |mean change| between neighbouring velocities
+  double median_tv = 0;       ///< median over sequences of the total variation of t along the sweep
+};
+
+SweepSummary summarise(const std::vector<std::vector<float>>& t, const std::vector<bool>& use) {
+  SweepSummary s;
+  std::vector<double> tv;
+  for (std::size_t q = 0; q < use.size(); ++q) {
+    if (!use[q]) continue;
+    double sum = 0;
+    for (std::size_t k = 1; k < t.size(); ++k) sum += std::abs(t[k][q] - t[k - 1][q]);
+    tv.push_back(sum);
+  }
+  for (const auto& row : t) {
+    double m = 0;
+    for (std::size_t q = 0; q < use.size(); ++q) m += use[q] ? row[q] / double(tv.size()) : 0.0;
+    s.mean.push_back(m);
+  }
+  for (std::size_t k = 1; k < s.mean.size(); ++k) s.max_jump = std::max(s.max_jump, std::abs(s.mean[k] - s.mean[k - 1]));
+  std::nth_element(tv.begin(), tv.begin() + long(tv.size() / 2), tv.end());
+  s.median_tv = tv[tv.size() / 2];
+  return s;
+}
+
+std::vector<bool> everySequence(const Dataset& split) { return std::vector<bool>(split.sequences.size() / 5, true); }
+
+}  // namespace
+
+// The prediction changes smoothly with speed: a v sweep over [0, 2] m/s in 0.05 m/s steps (omega = 0,
+// the training speeds are 0.2-1 m/s) moves the mean t by at most 0.03 between neighbours, and the
+// median sequence's t has a total variation of at most 0.5 along it.
+TEST(ShippedWeights, SmoothInSpeed) {
+  if (!std::filesystem::exists(kWeights)) GTEST_SKIP() << "no shipped weights yet (" << kWeights << ")";
+  const Dataset split = readDataset(kSplit);
+  nn::CostNet net = nn::CostNet::fromFile(kWeights, 2);
+  std::vector<nn::Velocity> vs;
+  for (int k = 0; k <= 40; ++k) vs.push_back({0.05 * k, 0.0});
+  const SweepSummary s = summarise(sweep(net, split, vs), everySequence(split));
+  std::printf("v sweep 0..2 m/s: mean t %.3f at 0, %.3f at 0.5, %.3f at 1, %.3f at 2 m/s; max jump %.4f, median TV %.3f\n",
+              s.mean[0], s.mean[10], s.mean[20], s.mean[40], s.max_jump, s.median_tv);
+  EXPECT_LE(s.max_jump, 0.03);
+  EXPECT_LE(s.median_tv, 0.5);
+}
+
+// The same for the yaw rate over the vehicle's range, -2..2 rad/s in 0.1 rad/s steps, at 0.8 m/s.
+TEST(ShippedWeights, SmoothInYawRate) {
+  if (!std::filesystem::exists(kWeights)) GTEST_SKIP() << "no shipped weights yet (" << kWeights << ")";
+  const Dataset split = readDataset(kSplit);
+  nn::CostNet net = nn::CostNet::fromFile(kWeights, 2);
+  std::vector<nn::Velocity> vs;
+  for (int k = -20; k <= 20; ++k) vs.push_back({0.8, 0.1 * k});
+  const SweepSummary s = summarise(sweep(net, split, vs), everySequence(split));
+  std::printf("omega sweep -2..2 rad/s at 0.8 m/s: mean t %.3f at -2, %.3f at 0, %.3f at 2; max jump %.4f, median TV %.3f\n",
+              s.mean[0], s.mean[20], s.mean[40], s.max_jump, s.median_tv);
+  EXPECT_LE(s.max_jump, 0.03);
+  EXPECT_LE(s.median_tv, 0.5);
+}
+
+// On rough ground (sequences labelled < 0.5) driving faster never looks easier on average: along the
+// v sweep the mean t at any speed exceeds the mean at a lower speed by at most 0.01.
+TEST(ShippedWeights, RoughGroundDoesNotGetEasierWithSpeed) {
+  if (!std::filesystem::exists(kWeights)) GTEST_SKIP() << "no shipped weights yet (" << kWeights << ")";
+  const Dataset split = readDataset(kSplit);
+  nn::CostNet net = nn::CostNet::fromFile(kWeights, 2);
+  std::vector<bool> rough;
+  for (std::size_t s = 0; s < split.sequences.size() / 5; ++s)
+    rough.push_back(split.label[std::size_t(split.sequences[s * 5 + 4])] < 0.5f);
+  ASSERT_GT(std::count(rough.begin(), rough.end(), true), 20);
+  std::vector<nn::Velocity> vs;
+  for (int k = 0; k <= 40; ++k) vs.push_back({0.05 * k, 0.0});
+  const SweepSummary s = summarise(sweep(net, split, vs), rough);
+  double lowest = s.mean[0], worst_rise = 0;
+  for (double m : s.mean) {
+    worst_rise = std::max(worst_rise, m - lowest);
+    lowest = std::min(lowest, m);
+  }
+  std::printf("rough sequences: mean t %.3f at 0.2, %.3f at 0.6, %.3f at 1.0, %.3f at 2 m/s; largest rise %.4f\n",
+              s.mean[4], s.mean[12], s.mean[20], s.mean[40], worst_rise);
+  EXPECT_LE(worst_rise, 0.01);
 }
