@@ -8,7 +8,8 @@ trav_add_part(core
   synthetic_scene.cpp
   grid_image.cpp
   labels.cpp
-  label_map.cpp)
+  label_map.cpp
+  rollover_risk.cpp)
 # PCL's include directories are added as system headers (they are not warning-clean).
 target_include_directories(trav_costmap_core SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
 find_package(yaml-cpp REQUIRED)

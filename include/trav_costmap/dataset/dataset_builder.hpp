@@ -65,6 +65,9 @@ struct DatasetConfig {
   double hdif_window = 1.0;        ///< [s]
   BandpowerConfig bandpower;
   SteadyMotionCriteria steady;
+  /// σ comes from steady driving at this speed or faster [m/s]: the ride at cruise speed is the scale
+  /// (launch_docs/labels.md), so that slower driving over the same ground reads smoother and faster rougher.
+  double sigma_min_speed = 0.8;
   double min_patch_valid = 0.5;    ///< samples whose patch has fewer known cells (fraction) are dropped
   PatchView patch_view = PatchView::kFrame;
   double view_min_distance = 0.5;  ///< [m] kFrame: nearest robot position (horizontal) a view is taken from
@@ -75,6 +78,9 @@ struct DatasetConfig {
   /// the calibration and the HDIF normalisation fitted on this data.
   std::optional<RiskCalibration> fixed_calibration;
   std::optional<HdifNormalization> fixed_hdif_normalization;
+  /// Side-slope / rollover risk (core/rollover_risk.hpp): when set, the vehicle's static stability
+  /// angle [rad], and every IMU sample's α becomes min(α, rollover margin of its tilt).
+  std::optional<double> rollover_stability_angle;
 
   /// @throw std::invalid_argument naming the parameter.
   void validate() const;
