@@ -66,7 +66,7 @@ void NetworkMethod::predict(const LocalGrid& grid, const Velocity& velocity, Tra
   t0 = Clock::now();
   nn::PatchBatch batch{patches_.data(), layout_->size(), kPatchChannels, layout_->patchCells(), layout_->patchCells()};
   nn::SequenceBatch seq{sequences_.data(), layout_->size(), length_};
-  net_->predict(batch, nn::Velocity{velocity.v, velocity.omega}, seq, predictions_.data());
+  net_->predict(batch, velocity, seq, predictions_.data());
   times.add("inference", msSince(t0));
 
   t0 = Clock::now();

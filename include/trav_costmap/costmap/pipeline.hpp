@@ -13,14 +13,13 @@
 #include "trav_costmap/costmap/patches.hpp"
 #include "trav_costmap/costmap/tns.hpp"
 #include "trav_costmap/costmap/traversability_grid.hpp"
+#include "trav_costmap/nn/cost_net.hpp"
 
 namespace trav_costmap {
 
-/// The robot's motion, the network's second input.
-struct Velocity {
-  double v = 0.0;      ///< ‖(v_x, v_y)‖ [m/s]
-  double omega = 0.0;  ///< yaw rate [rad/s]
-};
+/// The robot's motion, the network's second input: one type from the engine up
+/// (speed ‖(v_x, v_y)‖ [m/s] and yaw rate [rad/s]).
+using Velocity = nn::Velocity;
 
 /// Wall time of each stage of one update [ms], in order.
 struct StageTimes {
