@@ -50,7 +50,8 @@ std::string CloudPredictor::takeNotice() {
   return n;
 }
 
-CloudOutcome CloudPredictor::checkPoints(const ConvertedCloud& converted, std::string& error) {
+CloudOutcome CloudPredictor::checkPoints(const ConvertedCloud& converted, const std::string& frame,
+                                         std::string& error) {
   std::size_t finite = 0, labelled = 0;
   for (const SemanticPoint& p : converted.cloud) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
@@ -58,7 +59,7 @@ CloudOutcome CloudPredictor::checkPoints(const ConvertedCloud& converted, std::s
     labelled += p.label != semantic::kUnknown;
   }
   if (finite == 0) {
-    error = "cloud on " + topic_ + " (frame '" + converted_frame_ + "') has " +
+    error = "cloud on " + topic_ + " (frame '" + frame + "') has " +
             std::to_string(converted.cloud.size()) + " points and none with finite x, y, z: ignored";
     return CloudOutcome::kNoFinitePoints;
   }
@@ -106,8 +107,7 @@ CloudOutcome CloudPredictor::predict(const sensor_msgs::PointCloud2& msg, const 
             "'): " + e.what();
     return CloudOutcome::kMalformed;
   }
-  converted_frame_ = msg.header.frame_id;
-  if (const CloudOutcome o = checkPoints(converted, error); o != CloudOutcome::kPredicted) return o;
+  if (const CloudOutcome o = checkPoints(converted, msg.header.frame_id, error); o != CloudOutcome::kPredicted) return o;
   noteSemantics(converted);
   cloud_.swap(converted.cloud);
   if (cloud_.size() > params_.max_points) {

@@ -61,6 +61,7 @@ void TraversabilityLayer::setUp() {
   current_ = false;
   enabled_ = nh.param("enabled", true);
   global_frame_ = layered_costmap_->getGlobalFrameID();
+  diagnostics_prefix_ = nh.getNamespace() + ": ";
   default_value_ = costmap_2d::NO_INFORMATION;  // the layer's own grid: unknown until observed
   matchSize();
   try {
@@ -98,6 +99,8 @@ void TraversabilityLayer::setUp() {
 
 void TraversabilityLayer::readParameters(const ros::NodeHandle& nh) {
   track_unknown_ = nh.param("track_unknown_space", layered_costmap_->isTrackingUnknown());
+  default_value_ = track_unknown_ ? costmap_2d::NO_INFORMATION : costmap_2d::FREE_SPACE;
+  resetMaps();  // the layer's own grid, in the form renderCosts gives unobserved cells
   broken_is_current_ = nh.param("broken_is_current", false);
   footprint_clearing_ = nh.param("footprint_clearing_enabled", true);
   decay_time_ = std::max(0.0, nh.param("decay_time", 0.0));
@@ -446,7 +449,7 @@ void TraversabilityLayer::updateCosts(costmap_2d::Costmap2D& master, int min_i, 
     CostmapLock lock(*getMutex());
     const CellBounds bounds{min_i, min_j, max_i, max_j};
     const float threshold = lethal_threshold_;
-    world_.renderCosts(costmap_, bounds, threshold, /*track_unknown=*/true);  // the layer's own view
+    world_.renderCosts(costmap_, bounds, threshold, track_unknown_);  // the layer's own view
     world_.combineInto(master.getCharMap(), bounds, Combination(combination_.load()), threshold);
   } catch (const std::exception& e) {
     if (error_log_.ready(2.0)) ROS_ERROR("%s: updateCosts failed: %s", name_.c_str(), ros_glue::asciiLog(e.what()).c_str());
@@ -467,7 +470,7 @@ void TraversabilityLayer::reportInput(const ros::Time& now) {
   Lock lock(mutex_);
   for (const auto& s : sources_) {
     diagnostic_msgs::DiagnosticStatus status;
-    status.name = ros::NodeHandle("~/" + name_).getNamespace() + ": " + s->name;
+    status.name = diagnostics_prefix_ + s->name;
     status.hardware_id = s->topic;
     const double age = s->last_usable.isZero() ? -1.0 : (now - s->last_usable).toSec();
     const bool stale = s->expected_update_rate > 0.0 && (age < 0.0 || age > s->expected_update_rate);
@@ -525,7 +528,7 @@ void TraversabilityLayer::updateOrigin(double new_origin_x, double new_origin_y)
   world_.moveOrigin(new_origin_x, new_origin_y);
   origin_x_ = world_.originX();
   origin_y_ = world_.originY();
-  world_.renderCosts(costmap_, world_.all(), lethal_threshold_, /*track_unknown=*/true);
+  world_.renderCosts(costmap_, world_.all(), lethal_threshold_, track_unknown_);
 }
 
 void TraversabilityLayer::clearArea(int start_x, int start_y, int end_x, int end_y, bool invert_area) {

@@ -76,8 +76,8 @@ class CloudPredictor {
   StageTimes times_;
   Eigen::Isometry3d odom_from_g_ = Eigen::Isometry3d::Identity();
   ros::Time stamp_;
-  std::string converted_frame_, topic_;
-  CloudOutcome checkPoints(const ConvertedCloud& converted, std::string& error);
+  std::string topic_;
+  CloudOutcome checkPoints(const ConvertedCloud& converted, const std::string& frame, std::string& error);
   /// Recovers classes from display colours for label-less clouds; one-time notices about semantics.
   void noteSemantics(ConvertedCloud& converted);
 

@@ -128,8 +128,9 @@ class TraversabilityLayer : public costmap_2d::CostmapLayer {
   // Set once in onInitialize.
   bool usable_ = false;
   bool broken_is_current_ = false;
-  bool track_unknown_ = true;
+  bool track_unknown_ = true;      ///< how the layer's own grid (getCost) shows unobserved cells
   std::string global_frame_;
+  std::string diagnostics_prefix_;  ///< "<layer namespace>: ", each source's status name
   std::unique_ptr<ros_glue::CloudPredictor> predictor_;  // only with a cloud source
   ros_glue::PipelineParams params_;
   std::vector<std::unique_ptr<Source>> sources_;

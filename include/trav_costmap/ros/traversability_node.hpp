@@ -32,8 +32,6 @@ class TraversabilityNode {
   TraversabilityNode(ros::NodeHandle nh, ros::NodeHandle pnh, const std::string& name);
   ~TraversabilityNode();
 
-  const CloudCounts& counts() const { return counts_; }
-
  private:
   void onOdom(const nav_msgs::Odometry::ConstPtr& msg);
   void onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg);
