@@ -35,7 +35,7 @@ target_compile_definitions(test_navigation PRIVATE TRAV_SOURCE_DIR="${PROJECT_SO
 trav_add_gtest(test_sim sim/test_sim.cpp sim/test_bullet_terrain.cpp)
 find_package(Bullet REQUIRED)
 target_include_directories(test_sim SYSTEM PRIVATE ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})
-target_link_libraries(test_sim PRIVATE trav_costmap_sim BulletDynamics BulletCollision LinearMath)
+target_link_libraries(test_sim PRIVATE trav_costmap_sim trav_costmap_costmap BulletDynamics BulletCollision LinearMath)
 
 if(TRAV_HAVE_ROS)
   trav_add_gtest(test_ros_conversion ros/test_cloud_conversion.cpp ros/test_grid_message.cpp)

@@ -1,7 +1,8 @@
 // trav_eval: the paper's experiments in the simulator with one command (launch_docs/evaluation.md).
 // Costmap quality of every method along the scenes' routes against the ground truth (Table 1, ROC
 // curves, side-by-side costmaps) and navigation trials with a planner over each method's real-time
-// costmap (Table 2, trajectory plots), plus the training's ablation table, into one results folder.
+// costmap (Table 2, trajectory plots), each with 95 % intervals, plus the training's ablation table,
+// into one results folder.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -10,7 +11,6 @@
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -34,28 +34,37 @@ const char* kUsage = R"(usage: trav_eval [options]
 
 Runs the paper's experiments in the simulator for every scene and method and writes the results
 folder: table1.md (costmap quality: Trav. accuracy, all-cell accuracy, AUC, MSE on the cells each
-method observed), roc_<scene>.png, costmaps_<scene>.png (camera and the methods' costmaps at one
-place), table2.md (navigation: success rate, normalised trajectory length, time relative to ours,
-mean stability), trajectories_<scene>.png, table3.md (the training's ablation), results.json (every
-number and trial) and README.md (our tables beside the paper's). See launch_docs/evaluation.md.
+method observed, with 95 % bootstrap intervals over the drives), roc_<scene>.png,
+costmaps_<scene>.png (camera and the methods' costmaps at one place), table2.md (navigation:
+success rate with its Wilson interval, normalised trajectory length, time relative to ours, mean
+stability, with bootstrap intervals over the trials), trajectories_<scene>.png, table3.md (the
+training's ablation), results.json (every number and trial) and README.md (our tables beside the
+paper's, and the orderings the intervals support). See launch_docs/evaluation.md.
 
 options:
   --out DIR          results folder (default: results)
   --scenes LIST      comma-separated scene presets (default: forest,hill)
-  --seeds LIST       evaluation seeds, never used in training (default: 100)
-  --methods LIST     ours, tns, hdif, ours_seg (ours on Fast-SCNN's semantics from the RGB image)
-                     (default: ours,tns,hdif)
-  --trials N         navigation trials per scene and seed (default: 8; --quick: 2)
+  --seeds LIST       evaluation seeds (default: 500,501,502, reserved for reported results; see
+                     launch_docs/evaluation.md for which seeds are reserved for what)
+  --methods LIST     ours, tns, hdif, ours_seg (ours on Fast-SCNN's semantics from the RGB image),
+                     ours_no_safety_net, ours_seg_no_safety_net (default: ours,tns,hdif,ours_seg).
+                     Table 1 also scores every method with the safety net as it was before the net.
+  --trials N         navigation trials per scene and seed (default: 10; --quick: 2)
   --routes LIST      costmap-evaluation routes (default: every route of the scene; --quick: trail)
   --route-seconds S  simulated seconds per costmap route at most (default: 60; --quick: 15)
-  --weights-dir DIR  costnet.safetensors and costnet_hdif.safetensors (default: the source tree's weights/)
+  --weights-dir DIR  costnet.safetensors, costnet_hdif.safetensors and fastscnn.safetensors
+                     (default: the source tree's weights/)
   --threads N        inference threads (default: 2)
   --calibration MU,SIGMA  IMU calibration for the stability metric (default: the one stored in
                      the ours weights by training)
-  --quick            2 trials per scene, shorter routes and trials: a smoke test in minutes
+  --quick            2 trials per scene and seed, shorter routes and trials: a smoke test in minutes
   --no-navigation    costmap evaluation only
   --help             this text
 )";
+
+// Seeds reserved for reported results (launch_docs/evaluation.md): nothing is chosen on them.
+const char* kDefaultSeeds = "500,501,502";
+const char* kDefaultMethods = "ours,tns,hdif,ours_seg";
 
 std::vector<std::string> splitList(const std::string& s) {
   std::vector<std::string> out;
@@ -67,15 +76,67 @@ std::vector<std::string> splitList(const std::string& s) {
 }
 
 std::string fmt(const char* f, double v) {
+  if (!std::isfinite(v)) return "–";
   char buf[64];
   std::snprintf(buf, sizeof buf, f, v);
   return buf;
 }
 
-// One line of progress on stderr, rewritten in place.
-void progressLine(const std::string& s) {
-  std::fprintf(stderr, "\r%-110s", s.substr(0, 110).c_str());
-  std::fflush(stderr);
+nlohmann::json jsonNumber(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+nlohmann::json jsonInterval(const Interval& i) { return {jsonNumber(i.lo), jsonNumber(i.hi)}; }
+
+// "0.931 [0.902, 0.955]" with the same format for all three numbers.
+std::string withInterval(const char* f, double v, const Interval& i, double scale = 1.0) {
+  if (!std::isfinite(v)) return "–";
+  return fmt(f, scale * v) + " [" + fmt(f, scale * i.lo) + ", " + fmt(f, scale * i.hi) + "]";
+}
+
+// --- Settings --------------------------------------------------------------------------------------
+
+struct Settings {
+  fs::path out;
+  std::string weights_dir;
+  std::vector<std::string> scenes, method_names, routes;  // routes empty: every route of the scene
+  std::vector<std::uint64_t> seeds;
+  int trials = 10, threads = 2;
+  double route_seconds = 60.0;
+  bool quick = false, navigation = true;
+  std::string seeds_text, scenes_text;
+};
+
+std::vector<std::uint64_t> parseSeeds(const std::string& text) {
+  std::vector<std::uint64_t> seeds;
+  for (const auto& s : splitList(text)) {
+    const long v = std::stol(s);
+    if (v < 0) throw std::invalid_argument("--seeds: " + s + " is negative");
+    if (v < 100) std::fprintf(stderr, "trav_eval: warning: seed %ld < 100 is a training, validation or test seed\n", v);
+    else if (v < 500) std::fprintf(stderr, "trav_eval: note: seed %ld is a development seed, not held out\n", v);
+    seeds.push_back(std::uint64_t(v));
+  }
+  return seeds;
+}
+
+Settings parseSettings(const cli::Options& opt) {
+  Settings s;
+  s.quick = opt.has("quick");
+  s.out = opt.get("out", "results");
+  s.weights_dir = opt.get("weights-dir", (fs::path(TRAV_SOURCE_DIR) / "weights").string());
+  s.scenes_text = opt.get("scenes", "forest,hill");
+  s.scenes = splitList(s.scenes_text);
+  s.method_names = splitList(opt.get("methods", kDefaultMethods));
+  s.seeds_text = opt.get("seeds", kDefaultSeeds);
+  s.seeds = parseSeeds(s.seeds_text);
+  if (opt.has("routes")) s.routes = splitList(opt.get("routes", ""));
+  else if (s.quick) s.routes = {"trail"};
+  s.trials = int(opt.getInt("trials", s.quick ? 2 : 10));
+  s.route_seconds = opt.getDouble("route-seconds", s.quick ? 15.0 : 60.0);
+  s.threads = int(opt.getInt("threads", 2));
+  s.navigation = !opt.has("no-navigation") && s.trials > 0;
+  if (s.scenes.empty() || s.method_names.empty() || s.seeds.empty())
+    throw std::invalid_argument("empty --scenes, --methods or --seeds");
+  if (s.trials < 0 || !(s.route_seconds > 0) || s.threads < 1)
+    throw std::invalid_argument("bad --trials, --route-seconds or --threads");
+  return s;
 }
 
 RiskCalibration calibrationFrom(const cli::Options& opt, const std::string& ours_weights) {
@@ -94,18 +155,308 @@ RiskCalibration calibrationFrom(const cli::Options& opt, const std::string& ours
   return {std::stod(m.at("calibration_mu")), std::stod(m.at("calibration_sigma")), 0};
 }
 
+// --- Progress with an estimate of the time left -------------------------------------------------
+
+class ProgressReport {
+ public:
+  explicit ProgressReport(double total_units) : total_(std::max(1.0, total_units)), start_(Clock::now()) {}
+  // One line on stderr, rewritten in place; `fraction` of the current unit is done.
+  void line(const std::string& what, double fraction = 0.0) const {
+    const double done = done_ + std::clamp(fraction, 0.0, 1.0);
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+    std::string eta;
+    if (done > 0.05) eta = fmt(" | %.0f min left", elapsed / done * (total_ - done) / 60.0);
+    const std::string s = fmt("[%3.0f%%] ", 100.0 * done / total_) + what + eta;
+    std::fprintf(stderr, "\r%-120s", s.substr(0, 120).c_str());
+    std::fflush(stderr);
+  }
+  void finish(const std::string& what) {
+    done_ += 1.0;
+    line(what);
+    std::fprintf(stderr, "\n");
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  double total_, done_ = 0.0;
+  Clock::time_point start_;
+};
+
+std::vector<std::string> routesOf(const Settings& s, const sim::SimConfig& cfg) {
+  if (!s.routes.empty()) return s.routes;
+  std::vector<std::string> routes;
+  for (const auto& [name, r] : cfg.routes) routes.push_back(name);
+  return routes;
+}
+
+// --- Costmap evaluation ---------------------------------------------------------------------------
+
+// One scored costmap: a method as it runs, or a method's predictions before its safety net.
+struct CostmapSeries {
+  std::string method;
+  std::vector<float> prediction;       // every drive's fused cells, concatenated
+  std::vector<CostmapTally> per_drive;  // the same cells per drive, for the bootstrap
+  double update_ms = 0.0;
+};
+
 struct CostmapRow {
   std::string scene, method;
   CostmapScores scores;
-  double update_ms = 0;
+  Interval trav_accuracy, all_accuracy, auc, mse, mean_traversable, mean_obstacle;
+  double update_ms = 0.0;
+  int drives = 0;
 };
+
+void addDrive(CostmapSeries& series, const FusedCostmap& fused, const std::vector<std::uint8_t>& truth, double ms) {
+  const std::vector<float> mean = fused.mean();
+  series.prediction.insert(series.prediction.end(), mean.begin(), mean.end());
+  series.per_drive.emplace_back();
+  series.per_drive.back().add(mean, truth);
+  series.update_ms += ms;
+}
+
+// Bootstrap over drives: each resample re-weights whole drives (a seed's route), so the interval
+// says how much the scores depend on which ground was driven.
+CostmapRow scoreSeries(const std::string& scene, const CostmapSeries& s, const std::vector<std::uint8_t>& truth,
+                       std::uint64_t seed) {
+  CostmapRow row{scene, s.method, scoreCostmap(s.prediction, truth), {}, {}, {}, {}, {}, {}, 0.0, int(s.per_drive.size())};
+  row.update_ms = s.update_ms / std::max<std::size_t>(1, s.per_drive.size());
+  auto interval = [&](double CostmapScores::*field, std::uint64_t salt) {
+    return bootstrapInterval(s.per_drive.size(), [&](const std::vector<int>& counts) {
+      CostmapTally sum;
+      for (std::size_t d = 0; d < counts.size(); ++d)
+        if (counts[d]) sum.addScaled(s.per_drive[d], counts[d]);
+      return sum.scores().*field;
+    }, seed + salt, 1000);
+  };
+  row.trav_accuracy = interval(&CostmapScores::trav_accuracy, 1);
+  row.all_accuracy = interval(&CostmapScores::all_accuracy, 2);
+  row.auc = interval(&CostmapScores::auc, 3);
+  row.mse = interval(&CostmapScores::mse, 4);
+  row.mean_traversable = interval(&CostmapScores::mean_traversable, 5);
+  row.mean_obstacle = interval(&CostmapScores::mean_obstacle, 6);
+  return row;
+}
+
+std::vector<CostmapRow> evaluateCostmaps(const std::string& scene, const Settings& settings,
+                                         std::vector<EvalMethod>& methods, ProgressReport& progress) {
+  std::vector<CostmapSeries> series;
+  for (const EvalMethod& m : methods) series.push_back({m.name, {}, {}, 0.0});
+  for (const EvalMethod& m : methods)
+    if (m.safety_net) series.push_back({m.name + "_no_safety_net", {}, {}, 0.0});
+  std::vector<std::uint8_t> truth;
+  cv::Mat side_by_side;
+  for (std::uint64_t seed : settings.seeds) {
+    const sim::SimConfig cfg = sim::loadSimConfig(scene, seed);
+    for (const std::string& route : routesOf(settings, cfg)) {
+      CostmapDriveConfig dc;
+      dc.duration = settings.route_seconds;
+      dc.snapshot_time = std::min(15.0, 0.6 * settings.route_seconds);
+      const std::string tag = "[costmap] " + scene + " seed " + std::to_string(seed) + " route " + route;
+      const CostmapDriveResult r = runCostmapDrive(cfg, route, methods, dc, [&](double f, const std::string&) {
+        progress.line(tag, f);
+      });
+      std::size_t extra = methods.size();
+      for (std::size_t k = 0; k < methods.size(); ++k) {
+        addDrive(series[k], r.fused[k], r.truth, r.update_ms[k]);
+        if (r.fused_without_net[k]) addDrive(series[extra++], *r.fused_without_net[k], r.truth, r.update_ms[k]);
+      }
+      truth.insert(truth.end(), r.truth.begin(), r.truth.end());
+      if (side_by_side.empty() && !r.snapshots.empty()) {
+        side_by_side = sideBySide(r.camera, r.snapshots,
+                                  scene + " (seed " + std::to_string(seed) + ", route " + route +
+                                      "): camera, then each method's costmap; rainbow: red = 0 (impassable) .. purple = 1");
+      }
+      progress.finish(tag + ": done, " + std::to_string(r.frames) + " frames");
+    }
+  }
+  std::vector<CostmapRow> rows;
+  std::vector<std::pair<std::string, CostmapScores>> curves;
+  for (const CostmapSeries& s : series) {
+    rows.push_back(scoreSeries(scene, s, truth, 7 * rows.size() + 11));
+    if (rows.size() <= methods.size()) curves.emplace_back(s.method, rows.back().scores);
+  }
+  writePng(plotRoc(curves, "ROC, " + scene + " (traversable = positive)"), (settings.out / ("roc_" + scene + ".png")).string(), "trav_eval");
+  if (!side_by_side.empty()) writePng(side_by_side, (settings.out / ("costmaps_" + scene + ".png")).string(), "trav_eval");
+  return rows;
+}
+
+// --- Navigation -----------------------------------------------------------------------------------
 
 struct NavRow {
   std::string scene, method;
   int trials = 0, successes = 0;
   double norm_length = NAN, rel_time = NAN, stability = NAN;
+  Interval success_rate, norm_length_ci, rel_time_ci, stability_ci;
   std::map<std::string, int> outcomes;
 };
+
+nlohmann::json trialJson(const std::string& scene, std::uint64_t seed, std::size_t index, const Trial& trial,
+                         const TrialResult& r) {
+  return {{"scene", scene},          {"seed", seed},
+          {"trial", index + 1},      {"method", r.method},
+          {"start", {trial.start.x(), trial.start.y()}},
+          {"goal", {trial.goal.x(), trial.goal.y()}},
+          {"outcome", r.outcome},    {"success", r.success},
+          {"time", r.time},          {"length", r.length},
+          {"straight", r.straight},  {"stability", r.stability},
+          {"imu_samples", r.imu_samples}, {"replans", r.replans},
+          {"update_ms", r.update_ms}, {"closest_obstacle", jsonNumber(r.closest_obstacle)}};
+}
+
+// Every method's trials on every seed of the scene, in the same order for every method.
+std::map<std::string, std::vector<TrialResult>> runNavigation(const std::string& scene, const Settings& settings,
+                                                              std::vector<EvalMethod>& methods,
+                                                              const RiskCalibration& calibration,
+                                                              ProgressReport& progress, nlohmann::json& trials_json) {
+  std::map<std::string, std::vector<TrialResult>> by_method;
+  for (std::uint64_t seed : settings.seeds) {
+    const sim::SimConfig cfg = sim::loadSimConfig(scene, seed);
+    const sim::World world = sim::World::generate(cfg);
+    const auto gt = sim::groundTruthGrid(world);
+    TrialSelection sel;
+    sel.count = settings.trials;
+    if (settings.quick) sel.min_distance = 8.0, sel.max_distance = 11.0;
+    NavigationConfig nav;
+    if (settings.quick) nav.timeout_min = 40.0;
+    const auto trials = makeTrials(world, gt, seed, sel, nav.planner);
+    std::vector<TrajectorySet> sets;
+    for (EvalMethod& m : methods) {
+      TrajectorySet set{m.name, {}, {}};
+      for (std::size_t i = 0; i < trials.size(); ++i) {
+        const std::string tag = "[navigation] " + scene + " seed " + std::to_string(seed) + " trial " +
+                                std::to_string(i + 1) + "/" + std::to_string(trials.size()) + " " + m.name;
+        progress.line(tag + " ...");
+        TrialResult r = runTrial(cfg, world, trials[i], m, nav, calibration);
+        progress.finish(tag + ": " + r.outcome + fmt(" after %.1f s", r.time) + fmt(", %.1f m", r.length) +
+                        fmt(" (straight %.1f m)", r.straight));
+        set.paths.push_back(r.trajectory);
+        set.success.push_back(r.success);
+        trials_json.push_back(trialJson(scene, seed, i, trials[i], r));
+        by_method[m.name].push_back(std::move(r));
+      }
+      sets.push_back(std::move(set));
+    }
+    if (seed == settings.seeds.front()) {
+      writePng(plotTrajectories(gt, trials, sets, "navigation, " + scene + " seed " + std::to_string(seed)),
+               (settings.out / ("trajectories_" + scene + ".png")).string(), "trav_eval");
+    }
+  }
+  return by_method;
+}
+
+// Ratio of weighted sums over the resampled units; NaN when the denominator is empty.
+double ratioOfSums(const std::vector<double>& num, const std::vector<double>& den, const std::vector<int>& counts) {
+  double n = 0, d = 0;
+  for (std::size_t i = 0; i < counts.size(); ++i) {
+    n += counts[i] * num[i];
+    d += counts[i] * den[i];
+  }
+  return d > 0 ? n / d : std::nan("");
+}
+
+NavRow summariseMethod(const std::string& scene, const std::string& method, const std::vector<TrialResult>& rs,
+                       const std::vector<TrialResult>* ours, std::uint64_t seed) {
+  NavRow row;
+  row.scene = scene;
+  row.method = method;
+  row.trials = int(rs.size());
+  std::vector<double> length_ratio, stab_sum, stab_n, time_m, time_o;
+  for (std::size_t i = 0; i < rs.size(); ++i) {
+    const TrialResult& r = rs[i];
+    row.outcomes[r.outcome]++;
+    row.successes += r.success;
+    length_ratio.push_back(r.success ? r.length / r.straight : NAN);
+    stab_sum.push_back(r.stability * double(r.imu_samples));
+    stab_n.push_back(double(r.imu_samples));
+    const bool both = ours && i < ours->size() && r.success && (*ours)[i].success;
+    time_m.push_back(both ? r.time : 0.0);
+    time_o.push_back(both ? (*ours)[i].time : 0.0);
+  }
+  const std::vector<int> all(rs.size(), 1);
+  row.success_rate = wilsonInterval(row.successes, row.trials);
+  double sum = 0;
+  int n = 0;
+  for (double v : length_ratio)
+    if (std::isfinite(v)) sum += v, ++n;
+  row.norm_length = n ? sum / n : NAN;
+  row.norm_length_ci = bootstrapMean(length_ratio, seed + 1);
+  row.stability = ratioOfSums(stab_sum, stab_n, all);
+  row.stability_ci = bootstrapInterval(rs.size(), [&](const std::vector<int>& c) { return ratioOfSums(stab_sum, stab_n, c); }, seed + 2);
+  if (ours) {
+    row.rel_time = ratioOfSums(time_m, time_o, all);
+    row.rel_time_ci = bootstrapInterval(rs.size(), [&](const std::vector<int>& c) { return ratioOfSums(time_m, time_o, c); }, seed + 3);
+  }
+  return row;
+}
+
+// --- Tables, orderings and the README -----------------------------------------------------------
+
+std::string costmapTable(const std::vector<CostmapRow>& rows) {
+  std::ostringstream t;
+  t << "| Scene | Method | Trav. Acc (%) ↑ | aAcc (%) ↑ | AUC ↑ | MSE ↓ | mean t, traversable | mean t, obstacle | cells (obstacle) | update (ms) |\n"
+    << "|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const CostmapRow& r : rows) {
+    t << "| " << r.scene << " | " << r.method << " | " << withInterval("%.1f", r.scores.trav_accuracy, r.trav_accuracy, 100)
+      << " | " << withInterval("%.1f", r.scores.all_accuracy, r.all_accuracy, 100) << " | "
+      << withInterval("%.3f", r.scores.auc, r.auc) << " | " << withInterval("%.3f", r.scores.mse, r.mse) << " | "
+      << withInterval("%.3f", r.scores.mean_traversable, r.mean_traversable) << " | "
+      << withInterval("%.3f", r.scores.mean_obstacle, r.mean_obstacle) << " | " << r.scores.cells << " ("
+      << (r.scores.cells - r.scores.traversable) << ") | " << fmt("%.1f", r.update_ms) << " |\n";
+  }
+  return t.str();
+}
+
+std::string navigationTable(const std::vector<NavRow>& rows) {
+  std::ostringstream t;
+  t << "| Scene | Method | trials | R_success (%) ↑ | L̄ (→1) | t_rel ↓ | S̄ ↑ | outcomes |\n|---|---|---|---|---|---|---|---|\n";
+  for (const NavRow& r : rows) {
+    std::string outcomes;
+    for (const auto& [k, v] : r.outcomes) outcomes += (outcomes.empty() ? "" : ", ") + k + " " + std::to_string(v);
+    const double rate = r.trials ? double(r.successes) / r.trials : NAN;
+    t << "| " << r.scene << " | " << r.method << " | " << r.trials << " | " << withInterval("%.1f", rate, r.success_rate, 100)
+      << " | " << withInterval("%.3f", r.norm_length, r.norm_length_ci) << " | "
+      << withInterval("%.3f", r.rel_time, r.rel_time_ci) << " | " << withInterval("%.3f", r.stability, r.stability_ci)
+      << " | " << outcomes << " |\n";
+  }
+  return t.str();
+}
+
+// "a > b" for every pair of rows of one scene whose intervals do not overlap.
+template <typename Row>
+std::vector<std::string> supportedOrderings(const std::vector<Row>& rows, const std::string& metric,
+                                            double (*value)(const Row&), Interval (*interval)(const Row&),
+                                            bool higher_is_better) {
+  std::vector<std::string> out;
+  for (const Row& a : rows) {
+    for (const Row& b : rows) {
+      if (a.scene != b.scene || &a == &b) continue;
+      const Interval ia = interval(a), ib = interval(b);
+      if (!(std::isfinite(ia.lo) && std::isfinite(ib.lo))) continue;
+      const bool better = higher_is_better ? ia.lo > ib.hi : ia.hi < ib.lo;
+      if (better) {
+        out.push_back(a.scene + ", " + metric + ": " + a.method + fmt(" (%.3f)", value(a)) + " better than " + b.method +
+                      fmt(" (%.3f)", value(b)));
+      }
+    }
+  }
+  return out;
+}
+
+std::string orderingsSection(const std::vector<CostmapRow>& costmap, const std::vector<NavRow>& nav) {
+  std::vector<std::string> lines = supportedOrderings<CostmapRow>(
+      costmap, "AUC", [](const CostmapRow& r) { return r.scores.auc; }, [](const CostmapRow& r) { return r.auc; }, true);
+  const auto success = supportedOrderings<NavRow>(
+      nav, "success rate", [](const NavRow& r) { return r.trials ? double(r.successes) / r.trials : NAN; },
+      [](const NavRow& r) { return r.success_rate; }, true);
+  lines.insert(lines.end(), success.begin(), success.end());
+  std::ostringstream o;
+  o << "## Orderings the intervals support (this run)\n\nPairs of methods whose 95 % intervals do not overlap "
+       "(a conservative test); any other pair of this run cannot be ordered.\n\n";
+  if (lines.empty()) o << "- none\n";
+  for (const auto& l : lines) o << "- " << l << "\n";
+  return o.str() + "\n";
+}
 
 // The paper's Tables 1 and 2, for the README's side-by-side comparison.
 const char* kPaperTables = R"(| Scene | Method | Trav. Acc ↑ | aAcc ↑ | AUC ↑ | MSE ↓ |
@@ -134,6 +485,119 @@ std::string readText(const fs::path& p) {
   return ss.str();
 }
 
+nlohmann::json costmapJson(const CostmapRow& r) {
+  return {{"scene", r.scene},
+          {"method", r.method},
+          {"drives", r.drives},
+          {"trav_accuracy", r.scores.trav_accuracy},
+          {"trav_accuracy_ci", jsonInterval(r.trav_accuracy)},
+          {"all_accuracy", r.scores.all_accuracy},
+          {"all_accuracy_ci", jsonInterval(r.all_accuracy)},
+          {"auc", r.scores.auc},
+          {"auc_ci", jsonInterval(r.auc)},
+          {"mse", r.scores.mse},
+          {"mse_ci", jsonInterval(r.mse)},
+          {"mean_traversable", r.scores.mean_traversable},
+          {"mean_traversable_ci", jsonInterval(r.mean_traversable)},
+          {"mean_obstacle", r.scores.mean_obstacle},
+          {"mean_obstacle_ci", jsonInterval(r.mean_obstacle)},
+          {"cells", r.scores.cells},
+          {"traversable_cells", r.scores.traversable},
+          {"update_ms", r.update_ms}};
+}
+
+nlohmann::json navigationJson(const NavRow& r) {
+  return {{"scene", r.scene},
+          {"method", r.method},
+          {"trials", r.trials},
+          {"successes", r.successes},
+          {"success_rate", r.trials ? double(r.successes) / r.trials : 0.0},
+          {"success_rate_ci", jsonInterval(r.success_rate)},
+          {"norm_length", jsonNumber(r.norm_length)},
+          {"norm_length_ci", jsonInterval(r.norm_length_ci)},
+          {"rel_time", jsonNumber(r.rel_time)},
+          {"rel_time_ci", jsonInterval(r.rel_time_ci)},
+          {"stability", jsonNumber(r.stability)},
+          {"stability_ci", jsonInterval(r.stability_ci)},
+          {"outcomes", r.outcomes}};
+}
+
+void writeReadme(const Settings& s, double minutes, const std::string& t1, const std::string& t2,
+                 const std::string& orderings) {
+  std::ofstream readme(s.out / "README.md");
+  readme << "# Evaluation results\n\n"
+         << "Written by `trav_eval" << (s.quick ? " --quick" : "") << "` in " << fmt("%.1f", minutes)
+         << " minutes (scenes " << s.scenes_text << ", seeds " << s.seeds_text << ", " << s.trials
+         << " trials per scene and seed). How every number is computed: launch_docs/evaluation.md. "
+         << "Every number and trial: results.json. Brackets are 95 % intervals: Wilson for success "
+         << "rates, percentile bootstrap over the trials for the other navigation metrics and over the "
+         << "drives (a seed's route) for the costmap metrics.\n\n"
+         << "## Table 1: costmap quality (this run)\n\n" << t1
+         << "\nRows named `_no_safety_net` are the same predictions before the geometric safety net. "
+         << "ROC curves: roc_<scene>.png; the methods at one place: costmaps_<scene>.png.\n\n";
+  if (!t2.empty()) readme << "## Table 2: navigation (this run)\n\n" << t2 << "\nTrajectories (first seed): trajectories_<scene>.png.\n\n";
+  readme << orderings;
+  if (fs::exists(s.out / "table3.md")) readme << "## Table 3: ablation (from training)\n\n" << readText(s.out / "table3.md") << "\n";
+  readme << "## The paper's Tables 1 and 2\n\n" << kPaperTables << "\n";
+  const fs::path findings = fs::path(TRAV_SOURCE_DIR) / "launch_docs" / "evaluation_findings.md";
+  if (fs::exists(findings)) readme << readText(findings);
+}
+
+int run(const cli::Options& opt) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const Settings settings = parseSettings(opt);
+  std::vector<EvalMethod> methods;
+  for (const auto& m : settings.method_names) methods.push_back(makeEvalMethod(m, settings.weights_dir, settings.threads));
+  const bool has_ours = std::find(settings.method_names.begin(), settings.method_names.end(), "ours") != settings.method_names.end();
+  const RiskCalibration calibration = calibrationFrom(opt, settings.weights_dir + "/costnet.safetensors");
+  fs::create_directories(settings.out);
+  std::fprintf(stderr, "trav_eval: scenes %s, seeds %s, methods %s, %d trials per scene and seed%s -> %s\n",
+               settings.scenes_text.c_str(), settings.seeds_text.c_str(), opt.get("methods", kDefaultMethods).c_str(),
+               settings.trials, settings.quick ? " (quick)" : "", settings.out.c_str());
+
+  // Progress units: one per costmap drive, one per trial.
+  double units = 0;
+  for (const auto& scene : settings.scenes) {
+    for (std::uint64_t seed : settings.seeds) units += double(routesOf(settings, sim::loadSimConfig(scene, seed)).size());
+  }
+  if (settings.navigation) units += double(settings.scenes.size() * settings.seeds.size() * methods.size()) * settings.trials;
+  ProgressReport progress(units);
+
+  nlohmann::json results = {{"quick", settings.quick},
+                            {"seeds", settings.seeds},
+                            {"methods", settings.method_names},
+                            {"calibration", {{"mu", calibration.mu}, {"sigma", calibration.sigma}}},
+                            {"trials", nlohmann::json::array()}};
+  std::vector<CostmapRow> costmap_rows;
+  std::vector<NavRow> nav_rows;
+  for (const std::string& scene : settings.scenes) {
+    const auto rows = evaluateCostmaps(scene, settings, methods, progress);
+    costmap_rows.insert(costmap_rows.end(), rows.begin(), rows.end());
+    if (!settings.navigation) continue;
+    const auto by_method = runNavigation(scene, settings, methods, calibration, progress, results["trials"]);
+    for (const EvalMethod& m : methods) {
+      const std::vector<TrialResult>* ours = has_ours ? &by_method.at("ours") : nullptr;
+      nav_rows.push_back(summariseMethod(scene, m.name, by_method.at(m.name), ours, 101 + nav_rows.size()));
+    }
+  }
+
+  for (const CostmapRow& r : costmap_rows) results["costmap"].push_back(costmapJson(r));
+  for (const NavRow& r : nav_rows) results["navigation"].push_back(navigationJson(r));
+  const std::string t1 = costmapTable(costmap_rows), t2 = nav_rows.empty() ? "" : navigationTable(nav_rows);
+  const std::string orderings = orderingsSection(costmap_rows, nav_rows);
+  std::ofstream(settings.out / "table1.md") << t1;
+  if (!t2.empty()) std::ofstream(settings.out / "table2.md") << t2;
+  const fs::path table3 = fs::path(settings.weights_dir) / "TABLE3.md";
+  if (fs::exists(table3)) fs::copy_file(table3, settings.out / "table3.md", fs::copy_options::overwrite_existing);
+  const double minutes = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count() / 60.0;
+  results["minutes"] = minutes;
+  std::ofstream(settings.out / "results.json") << results.dump(2) << "\n";
+  writeReadme(settings, minutes, t1, t2, orderings);
+  std::fprintf(stderr, "trav_eval: done in %.1f min; results in %s\n", minutes, settings.out.c_str());
+  std::printf("%s\n%s\n%s", t1.c_str(), t2.c_str(), orderings.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -143,236 +607,7 @@ int main(int argc, char** argv) {
                       "calibration"},
                      {"quick", "no-navigation"});
     if (opt.helpRequested()) return 0;
-    const auto t_start = std::chrono::steady_clock::now();
-    const bool quick = opt.has("quick");
-    const fs::path out = opt.get("out", "results");
-    const fs::path source = TRAV_SOURCE_DIR;
-    const std::string weights_dir = opt.get("weights-dir", (source / "weights").string());
-    const auto scenes = splitList(opt.get("scenes", "forest,hill"));
-    const auto method_names = splitList(opt.get("methods", "ours,tns,hdif"));
-    std::vector<std::uint64_t> seeds;
-    for (const auto& s : splitList(opt.get("seeds", "100"))) {
-      const long v = std::stol(s);
-      if (v < 0) throw std::invalid_argument("--seeds: " + s + " is negative");
-      if (v < 100) std::fprintf(stderr, "trav_eval: warning: seed %ld < 100 may have been used in training\n", v);
-      seeds.push_back(std::uint64_t(v));
-    }
-    const int trials_per = int(opt.getInt("trials", quick ? 2 : 8));
-    const double route_seconds = opt.getDouble("route-seconds", quick ? 15.0 : 60.0);
-    const int threads = int(opt.getInt("threads", 2));
-    if (scenes.empty() || method_names.empty() || seeds.empty()) throw std::invalid_argument("empty --scenes, --methods or --seeds");
-    if (trials_per < 0 || !(route_seconds > 0) || threads < 1) throw std::invalid_argument("bad --trials, --route-seconds or --threads");
-    std::vector<EvalMethod> methods;
-    for (const auto& m : method_names) methods.push_back(makeEvalMethod(m, weights_dir, threads));
-    const bool has_ours = std::find(method_names.begin(), method_names.end(), "ours") != method_names.end();
-    const RiskCalibration calibration = calibrationFrom(opt, weights_dir + "/costnet.safetensors");
-    fs::create_directories(out);
-    std::fprintf(stderr, "trav_eval: scenes %s, seeds %s, methods %s, %d trials per scene and seed%s -> %s\n",
-                 opt.get("scenes", "forest,hill").c_str(), opt.get("seeds", "100").c_str(),
-                 opt.get("methods", "ours,tns,hdif").c_str(), trials_per, quick ? " (quick)" : "", out.c_str());
-
-    nlohmann::json results = {{"quick", quick},
-                              {"seeds", seeds},
-                              {"methods", method_names},
-                              {"calibration", {{"mu", calibration.mu}, {"sigma", calibration.sigma}}}};
-    std::vector<CostmapRow> costmap_rows;
-    std::vector<NavRow> nav_rows;
-
-    for (const std::string& scene : scenes) {
-      // --- Costmap evaluation: every route of every seed, predictions fused per method. -----------
-      std::vector<std::vector<float>> pred(methods.size());
-      std::vector<std::uint8_t> truth;
-      std::vector<double> update_ms(methods.size(), 0.0);
-      int drives = 0;
-      cv::Mat side_by_side;
-      for (std::uint64_t seed : seeds) {
-        const sim::SimConfig cfg = sim::loadSimConfig(scene, seed);
-        std::vector<std::string> routes;
-        if (opt.has("routes")) routes = splitList(opt.get("routes", ""));
-        else if (quick) routes = {"trail"};
-        else for (const auto& [name, r] : cfg.routes) routes.push_back(name);
-        for (const std::string& route : routes) {
-          CostmapDriveConfig dc;
-          dc.duration = route_seconds;
-          dc.snapshot_time = std::min(15.0, 0.6 * route_seconds);
-          const std::string tag = scene + " seed " + std::to_string(seed) + " route " + route;
-          const CostmapDriveResult r = runCostmapDrive(cfg, route, methods, dc, [&](double f, const std::string&) {
-            progressLine("[costmap] " + tag + fmt(" %3.0f%%", 100 * std::min(1.0, f)));
-          });
-          for (std::size_t k = 0; k < methods.size(); ++k) {
-            const auto m = r.fused[k].mean();
-            pred[k].insert(pred[k].end(), m.begin(), m.end());
-            update_ms[k] += r.update_ms[k];
-          }
-          truth.insert(truth.end(), r.truth.begin(), r.truth.end());
-          if (side_by_side.empty() && !r.snapshots.empty()) {
-            side_by_side = sideBySide(r.camera, r.snapshots,
-                                      scene + " (seed " + std::to_string(seed) + ", route " + route +
-                                          "): camera, then each method's costmap; rainbow: red = 0 (impassable) .. purple = 1");
-          }
-          ++drives;
-          progressLine("[costmap] " + tag + ": done, " + std::to_string(r.frames) + " frames");
-          std::fprintf(stderr, "\n");
-        }
-      }
-      std::vector<std::pair<std::string, CostmapScores>> curves;
-      for (std::size_t k = 0; k < methods.size(); ++k) {
-        CostmapRow row{scene, methods[k].name, scoreCostmap(pred[k], truth), update_ms[k] / std::max(1, drives)};
-        curves.emplace_back(row.method, row.scores);
-        costmap_rows.push_back(row);
-      }
-      writePng(plotRoc(curves, "ROC, " + scene + " (traversable = positive)"), (out / ("roc_" + scene + ".png")).string(), "trav_eval");
-      if (!side_by_side.empty()) writePng(side_by_side, (out / ("costmaps_" + scene + ".png")).string(), "trav_eval");
-
-      // --- Navigation trials. -------------------------------------------------------------------
-      if (opt.has("no-navigation") || trials_per == 0) continue;
-      std::map<std::string, std::vector<TrialResult>> by_method;
-      for (std::uint64_t seed : seeds) {
-        const sim::SimConfig cfg = sim::loadSimConfig(scene, seed);
-        const sim::World world = sim::World::generate(cfg);
-        const auto gt = sim::groundTruthGrid(world);
-        TrialSelection sel;
-        sel.count = trials_per;
-        if (quick) sel.min_distance = 8.0, sel.max_distance = 11.0;
-        NavigationConfig nav;
-        if (quick) nav.timeout_min = 40.0;
-        const auto trials = makeTrials(world, gt, seed, sel, nav.planner);
-        std::vector<TrajectorySet> sets;
-        for (EvalMethod& m : methods) {
-          TrajectorySet set{m.name, {}, {}};
-          for (std::size_t i = 0; i < trials.size(); ++i) {
-            progressLine("[navigation] " + scene + " seed " + std::to_string(seed) + " trial " + std::to_string(i + 1) +
-                         "/" + std::to_string(trials.size()) + " " + m.name + " ...");
-            TrialResult r = runTrial(cfg, world, trials[i], m, nav, calibration);
-            progressLine("[navigation] " + scene + " seed " + std::to_string(seed) + " trial " + std::to_string(i + 1) +
-                         "/" + std::to_string(trials.size()) + " " + m.name + ": " + r.outcome + fmt(" after %.1f s", r.time) +
-                         fmt(", %.1f m", r.length) + fmt(" (straight %.1f m)", r.straight));
-            std::fprintf(stderr, "\n");
-            set.paths.push_back(r.trajectory);
-            set.success.push_back(r.success);
-            results["trials"].push_back({{"scene", scene},
-                                         {"seed", seed},
-                                         {"trial", i + 1},
-                                         {"method", m.name},
-                                         {"start", {trials[i].start.x(), trials[i].start.y()}},
-                                         {"goal", {trials[i].goal.x(), trials[i].goal.y()}},
-                                         {"outcome", r.outcome},
-                                         {"success", r.success},
-                                         {"time", r.time},
-                                         {"length", r.length},
-                                         {"straight", r.straight},
-                                         {"stability", r.stability},
-                                         {"imu_samples", r.imu_samples},
-                                         {"replans", r.replans},
-                                         {"update_ms", r.update_ms}});
-            by_method[m.name].push_back(std::move(r));
-          }
-          sets.push_back(std::move(set));
-        }
-        if (seed == seeds.front()) {
-          writePng(plotTrajectories(gt, trials, sets, "navigation, " + scene + " seed " + std::to_string(seed)),
-                   (out / ("trajectories_" + scene + ".png")).string(), "trav_eval");
-        }
-      }
-      // Metrics per method; trials are in the same order for every method.
-      for (const EvalMethod& m : methods) {
-        const auto& rs = by_method[m.name];
-        NavRow row;
-        row.scene = scene;
-        row.method = m.name;
-        row.trials = int(rs.size());
-        double len = 0, stab = 0;
-        std::size_t imu = 0;
-        for (const TrialResult& r : rs) {
-          row.outcomes[r.outcome]++;
-          stab += r.stability * double(r.imu_samples);
-          imu += r.imu_samples;
-          if (!r.success) continue;
-          row.successes++;
-          len += r.length / r.straight;
-        }
-        if (row.successes) row.norm_length = len / row.successes;
-        if (imu) row.stability = stab / double(imu);
-        if (has_ours) {
-          const auto& ours = by_method["ours"];
-          double tm = 0, to = 0;
-          for (std::size_t i = 0; i < rs.size() && i < ours.size(); ++i) {
-            if (rs[i].success && ours[i].success) {
-              tm += rs[i].time;
-              to += ours[i].time;
-            }
-          }
-          if (to > 0) row.rel_time = tm / to;
-        }
-        nav_rows.push_back(row);
-      }
-    }
-
-    // --- Tables. -------------------------------------------------------------------------------------
-    std::ostringstream t1, t2;
-    t1 << "| Scene | Method | Trav. Acc (%) ↑ | aAcc (%) ↑ | AUC ↑ | MSE ↓ | mean t: traversable / obstacle | cells (obstacle) | costmap update (ms) |\n"
-       << "|---|---|---|---|---|---|---|---|---|\n";
-    for (const CostmapRow& r : costmap_rows) {
-      t1 << "| " << r.scene << " | " << r.method << " | " << fmt("%.2f", 100 * r.scores.trav_accuracy) << " | "
-         << fmt("%.2f", 100 * r.scores.all_accuracy) << " | " << fmt("%.3f", r.scores.auc) << " | "
-         << fmt("%.4f", r.scores.mse) << " | " << fmt("%.3f", r.scores.mean_traversable) << " / "
-         << fmt("%.3f", r.scores.mean_obstacle) << " | " << r.scores.cells << " ("
-         << (r.scores.cells - r.scores.traversable) << ") | " << fmt("%.1f", r.update_ms) << " |\n";
-      results["costmap"].push_back({{"scene", r.scene},
-                                    {"method", r.method},
-                                    {"trav_accuracy", r.scores.trav_accuracy},
-                                    {"all_accuracy", r.scores.all_accuracy},
-                                    {"auc", r.scores.auc},
-                                    {"mse", r.scores.mse},
-                                    {"mean_traversable", r.scores.mean_traversable},
-                                    {"mean_obstacle", r.scores.mean_obstacle},
-                                    {"cells", r.scores.cells},
-                                    {"traversable_cells", r.scores.traversable},
-                                    {"update_ms", r.update_ms}});
-    }
-    t2 << "| Scene | Method | R_success (%) ↑ | L̄ (→1) | t_rel ↓ | S̄ ↑ | outcomes |\n|---|---|---|---|---|---|---|\n";
-    auto num = [](double v, const char* f) { return std::isfinite(v) ? fmt(f, v) : std::string("–"); };
-    for (const NavRow& r : nav_rows) {
-      std::string outcomes;
-      for (const auto& [k, v] : r.outcomes) outcomes += (outcomes.empty() ? "" : ", ") + k + " " + std::to_string(v);
-      t2 << "| " << r.scene << " | " << r.method << " | "
-         << fmt("%.1f", r.trials ? 100.0 * r.successes / r.trials : 0.0) << " | " << num(r.norm_length, "%.3f") << " | "
-         << num(r.rel_time, "%.3f") << " | " << num(r.stability, "%.3f") << " | " << outcomes << " |\n";
-      results["navigation"].push_back({{"scene", r.scene},
-                                       {"method", r.method},
-                                       {"trials", r.trials},
-                                       {"successes", r.successes},
-                                       {"success_rate", r.trials ? double(r.successes) / r.trials : 0.0},
-                                       {"norm_length", std::isfinite(r.norm_length) ? nlohmann::json(r.norm_length) : nlohmann::json()},
-                                       {"rel_time", std::isfinite(r.rel_time) ? nlohmann::json(r.rel_time) : nlohmann::json()},
-                                       {"stability", std::isfinite(r.stability) ? nlohmann::json(r.stability) : nlohmann::json()},
-                                       {"outcomes", r.outcomes}});
-    }
-    std::ofstream(out / "table1.md") << t1.str();
-    if (!nav_rows.empty()) std::ofstream(out / "table2.md") << t2.str();
-    const fs::path table3 = fs::path(weights_dir) / "TABLE3.md";
-    if (fs::exists(table3)) fs::copy_file(table3, out / "table3.md", fs::copy_options::overwrite_existing);
-    const double minutes = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count() / 60.0;
-    results["minutes"] = minutes;
-    std::ofstream(out / "results.json") << results.dump(2) << "\n";
-
-    // --- README: our tables beside the paper's, and what we found. -------------------------------
-    std::ofstream readme(out / "README.md");
-    readme << "# Evaluation results\n\n"
-           << "Written by `trav_eval" << (quick ? " --quick" : "") << "` in " << fmt("%.1f", minutes)
-           << " minutes (scenes " << opt.get("scenes", "forest,hill") << ", seeds " << opt.get("seeds", "100")
-           << ", " << trials_per << " trials per scene and seed). How every number is computed: "
-           << "launch_docs/evaluation.md. Every number and trial: results.json.\n\n"
-           << "## Table 1: costmap quality (this run)\n\n" << t1.str() << "\nROC curves: "
-           << "roc_<scene>.png; the methods at one place: costmaps_<scene>.png.\n\n";
-    if (!nav_rows.empty()) readme << "## Table 2: navigation (this run)\n\n" << t2.str() << "\nTrajectories: trajectories_<scene>.png.\n\n";
-    if (fs::exists(out / "table3.md")) readme << "## Table 3: ablation (from training)\n\n" << readText(out / "table3.md") << "\n";
-    readme << "## The paper's Tables 1 and 2\n\n" << kPaperTables << "\n";
-    const fs::path findings = source / "launch_docs" / "evaluation_findings.md";
-    if (fs::exists(findings)) readme << readText(findings);
-    std::fprintf(stderr, "trav_eval: done in %.1f min; results in %s\n", minutes, out.c_str());
-    std::printf("%s\n%s", t1.str().c_str(), nav_rows.empty() ? "" : t2.str().c_str());
-    return 0;
+    return run(opt);
   } catch (const std::exception& e) {
     std::cerr << "\ntrav_eval: " << e.what() << "\n";
     return 2;

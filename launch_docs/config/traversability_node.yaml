@@ -21,3 +21,8 @@ tns:                            # the non-learned baseline
   critical_slope: 30.0          # [deg] steepest slope the robot climbs
   critical_step: 0.15           # [m] highest step it climbs
   critical_flatness: 0.10       # [m] roughest cell it crosses
+safety_net:                     # steps beyond the robot's reach are lethal whatever their class
+  enabled: true                 # false: the method's prediction as it is
+  max_step: 0.13                # [m] the smaller of wheel radius and ground clearance (Husky-like: 0.13)
+  pushable_classes: [high_grass]  # vegetation the robot pushes through: not judged by its height
+  min_points: 3                 # cells with fewer points are not judged

@@ -5,6 +5,7 @@ trav_add_part(costmap
   patches.cpp
   tns.cpp
   pipeline.cpp
+  safety_net.cpp
   methods.cpp
   network_method.cpp
   world_costmap.cpp)

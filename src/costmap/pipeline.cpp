@@ -43,6 +43,7 @@ CostmapPipeline::CostmapPipeline(const PipelineConfig& config, std::unique_ptr<T
     : config_(config), method_(std::move(method)), extractor_(config.geometry, config.features),
       grid_(config.geometry), result_(config.geometry) {
   if (!method_) throw std::invalid_argument("CostmapPipeline: no traversability method given");
+  config_.safety_net.validate();
 }
 
 const TraversabilityGrid& CostmapPipeline::update(const SemanticCloud& cloud, const Velocity& velocity) {
@@ -51,6 +52,13 @@ const TraversabilityGrid& CostmapPipeline::update(const SemanticCloud& cloud, co
   stats_ = extractor_.compute(cloud, grid_);
   times_.add("grid", msSince(t0));
   method_->predict(grid_, velocity, result_, times_);
+  if (config_.safety_net.enabled) {
+    const auto t1 = Clock::now();
+    safety_net_cells_ = applySafetyNet(grid_, config_.safety_net, result_);
+    times_.add("safety_net", msSince(t1));
+  } else {
+    safety_net_cells_ = 0;
+  }
   return result_;
 }
 

@@ -97,29 +97,59 @@ const char* outcomeOf(sim::EventType t) {
   return "event";
 }
 
+// Distance of every ground-truth cell to the nearest solid obstacle [cells].
+cv::Mat obstacleDistance(const sim::GroundTruthGrid& gt) {
+  cv::Mat free(gt.rows, gt.cols, CV_8U);
+  for (int r = 0; r < gt.rows; ++r)
+    for (int c = 0; c < gt.cols; ++c) free.at<std::uint8_t>(r, c) = gt.traversable[std::size_t(r) * gt.cols + c] ? 255 : 0;
+  cv::Mat dist;
+  cv::distanceTransform(free, dist, cv::DIST_L2, 5);
+  return dist;
+}
+
+// Clearance of a world point [m]; 0 outside the map.
+double clearanceAt(const WorldGrid& wg, const cv::Mat& dist, const Eigen::Vector2d& p) {
+  int c, r;
+  if (!wg.cellOf(p.x(), p.y(), c, r)) return 0.0;
+  return double(dist.at<float>(r, c)) * wg.resolution;
+}
+
 }  // namespace
 
 EvalMethod makeEvalMethod(const std::string& name, const std::string& weights_dir, int threads) {
+  const std::string kNoNet = "_no_safety_net";
+  const bool no_net = name.size() > kNoNet.size() && name.compare(name.size() - kNoNet.size(), kNoNet.size(), kNoNet) == 0;
+  const std::string base = no_net ? name.substr(0, name.size() - kNoNet.size()) : name;
   EvalMethod m;
   m.name = name;
   m.config.num_threads = threads;
-  if (name == "tns") {
+  if (base == "tns" && !no_net) {
     m.config.method = "tns";
-  } else if (name == "ours") {
+    m.safety_net = false;  // TNS as published has its own step rule
+  } else if (base == "ours") {
     m.config.method = "network";
     m.config.weights_path = weights_dir + "/costnet.safetensors";
-  } else if (name == "hdif") {
+  } else if (base == "hdif" && !no_net) {
     m.config.method = "network";
     m.config.weights_path = weights_dir + "/costnet_hdif.safetensors";
     m.config.lethal_classes = ClassMask{};
-  } else if (name == "ours_seg") {
+    m.safety_net = false;  // HDIF as published: the IMU-trained network alone
+  } else if (base == "ours_seg") {
     m.config.method = "network";
     m.config.weights_path = weights_dir + "/costnet.safetensors";
     m.segmenter_weights = weights_dir + "/fastscnn.safetensors";
   } else {
-    throw std::invalid_argument("unknown evaluation method '" + name + "' (expected ours, tns, hdif or ours_seg)");
+    throw std::invalid_argument("unknown evaluation method '" + name +
+                                "' (expected ours, tns, hdif, ours_seg, ours_no_safety_net or ours_seg_no_safety_net)");
   }
+  if (no_net) m.safety_net = false;
   return m;
+}
+
+PipelineConfig pipelineConfigOf(const EvalMethod& method) {
+  PipelineConfig p;
+  p.safety_net.enabled = method.safety_net;
+  return p;
 }
 
 void configureEvalCamera(sim::SimConfig& config, double rate) {
@@ -152,15 +182,22 @@ CostmapDriveResult runCostmapDrive(const sim::SimConfig& config, const std::stri
   const WorldGrid wg = worldGridOf(gt);
   CostmapDriveResult out;
   out.truth = std::move(gt.traversable);
+  // The pipelines run without the net; it is applied here to a copy, so that one prediction gives
+  // both the shipped costmap and the one before the net (the same applySafetyNet the pipeline calls).
   std::vector<std::unique_ptr<CostmapPipeline>> pipelines;
   std::vector<MethodInput> inputs(methods.size());
   for (std::size_t k = 0; k < methods.size(); ++k) {
     const EvalMethod& m = methods[k];
     out.methods.push_back(m.name);
     out.fused.emplace_back(wg);
-    pipelines.push_back(std::make_unique<CostmapPipeline>(PipelineConfig{}, makeMethod(m.config)));
+    out.fused_without_net.emplace_back(m.safety_net ? std::optional<FusedCostmap>(FusedCostmap(wg)) : std::nullopt);
+    PipelineConfig without_net = pipelineConfigOf(m);
+    without_net.safety_net.enabled = false;
+    pipelines.push_back(std::make_unique<CostmapPipeline>(without_net, makeMethod(m.config)));
     inputs[k].segmenter = makeSegmenter(m);
   }
+  const SafetyNetConfig net = PipelineConfig{}.safety_net;
+  TraversabilityGrid with_net;
   out.update_ms.assign(methods.size(), 0.0);
   double next_report = 0.0, next_sample = 0.0;
   while (simulator.time() < drive.duration && !pp.done()) {
@@ -180,14 +217,20 @@ CostmapDriveResult runCostmapDrive(const sim::SimConfig& config, const std::stri
     const bool snap = out.snapshots.empty() && simulator.time() >= drive.snapshot_time;
     for (std::size_t k = 0; k < pipelines.size(); ++k) {
       const auto t0 = Clock::now();
-      const TraversabilityGrid& g = pipelines[k]->update(inputs[k].cloud(rec.frame, cloud), vel);
+      const TraversabilityGrid* g = &pipelines[k]->update(inputs[k].cloud(rec.frame, cloud), vel);
+      if (out.fused_without_net[k]) {
+        out.fused_without_net[k]->add(*g, level);
+        with_net = *g;
+        applySafetyNet(pipelines[k]->grid(), net, with_net);
+        g = &with_net;
+      }
       out.update_ms[k] += msSince(t0);
-      out.fused[k].add(g, level);
+      out.fused[k].add(*g, level);
       if (snap) {
         CostmapImageConfig ic;
         ic.pixels_per_cell = 3;
         ic.title = methods[k].name;
-        out.snapshots.push_back(renderTraversability(g, ic));
+        out.snapshots.push_back(renderTraversability(*g, ic));
       }
     }
     if (snap) out.camera = cameraImage(rec.frame);
@@ -206,17 +249,8 @@ std::vector<Trial> makeTrials(const sim::World& world, const sim::GroundTruthGri
   if (sel.count < 0 || !(sel.min_distance > 0) || !(sel.max_distance >= sel.min_distance))
     throw std::invalid_argument("makeTrials: need count ≥ 0 and 0 < min_distance ≤ max_distance");
   const WorldGrid wg = worldGridOf(gt);
-  // Distance of every cell to the nearest solid obstacle [m].
-  cv::Mat free(gt.rows, gt.cols, CV_8U);
-  for (int r = 0; r < gt.rows; ++r)
-    for (int c = 0; c < gt.cols; ++c) free.at<std::uint8_t>(r, c) = gt.traversable[std::size_t(r) * gt.cols + c] ? 255 : 0;
-  cv::Mat dist;
-  cv::distanceTransform(free, dist, cv::DIST_L2, 5);
-  auto clearance = [&](const Eigen::Vector2d& p) {
-    int c, r;
-    if (!wg.cellOf(p.x(), p.y(), c, r)) return 0.0;
-    return double(dist.at<float>(r, c)) * gt.resolution;
-  };
+  const cv::Mat dist = obstacleDistance(gt);
+  auto clearance = [&](const Eigen::Vector2d& p) { return clearanceAt(wg, dist, p); };
   auto label = [&](const Eigen::Vector2d& p) {
     int c, r;
     return wg.cellOf(p.x(), p.y(), c, r) ? gt.label[std::size_t(r) * gt.cols + c] : std::uint8_t(0);
@@ -278,8 +312,10 @@ TrialResult runTrial(const sim::SimConfig& config, const sim::World& world, cons
   simulator.resetPose(trial.start.x(), trial.start.y(), trial.yaw);
   Recorder rec;
   simulator.setSink(&rec);
-  const WorldGrid wg = worldGridOf(sim::groundTruthGrid(simulator.world()));
-  CostmapPipeline pipeline(PipelineConfig{}, makeMethod(method.config));
+  const sim::GroundTruthGrid gt = sim::groundTruthGrid(simulator.world());
+  const WorldGrid wg = worldGridOf(gt);
+  const cv::Mat obstacle_distance = obstacleDistance(gt);
+  CostmapPipeline pipeline(pipelineConfigOf(method), makeMethod(method.config));
   MethodInput input;
   input.segmenter = makeSegmenter(method);
   FusedCostmap fused(wg);
@@ -288,6 +324,7 @@ TrialResult runTrial(const sim::SimConfig& config, const sim::World& world, cons
   TrialResult r;
   r.method = method.name;
   r.straight = (trial.goal - trial.start).norm();
+  r.closest_obstacle = clearanceAt(wg, obstacle_distance, trial.start);
   const double timeout = std::max(nav.timeout_min, nav.timeout_per_metre * r.straight / nav.speed);
   std::optional<sim::PurePursuit> follower;
   double next_replan = 0.0, next_sample = 0.0, update_ms = 0.0;
@@ -333,6 +370,7 @@ TrialResult runTrial(const sim::SimConfig& config, const sim::World& world, cons
       r.length += (p - last).norm();
       last = p;
       r.trajectory.push_back(p);
+      r.closest_obstacle = std::min(r.closest_obstacle, clearanceAt(wg, obstacle_distance, p));
       next_sample += 0.1;
     }
   }

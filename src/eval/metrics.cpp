@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <stdexcept>
 
 namespace trav_costmap::eval {
@@ -68,6 +69,104 @@ CostmapScores scoreCostmap(const std::vector<float>& prediction, const std::vect
     const double tp = double(pos_above[k]), fp = double(scored.size() - k) - tp;
     s.roc.push_back({thr, negatives ? fp / double(negatives) : 0.0, s.traversable ? tp / double(s.traversable) : 0.0});
   }
+  return s;
+}
+
+Interval wilsonInterval(int k, int n, double z) {
+  if (k < 0 || n < 0 || k > n) throw std::invalid_argument("wilsonInterval: need 0 <= successes <= trials");
+  if (n == 0) return {0.0, 1.0};
+  const double p = double(k) / n, z2 = z * z;
+  const double centre = (p + z2 / (2 * n)) / (1 + z2 / n);
+  const double half = z / (1 + z2 / n) * std::sqrt(p * (1 - p) / n + z2 / (4.0 * n * n));
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+Interval bootstrapInterval(std::size_t units, const std::function<double(const std::vector<int>&)>& statistic,
+                           std::uint64_t seed, int resamples, double level) {
+  const double nan = std::nan("");
+  if (units == 0 || resamples < 1) return {nan, nan};
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<std::size_t> pick(0, units - 1);
+  std::vector<double> stats;
+  std::vector<int> counts(units);
+  for (int r = 0; r < resamples; ++r) {
+    std::fill(counts.begin(), counts.end(), 0);
+    for (std::size_t i = 0; i < units; ++i) ++counts[pick(rng)];
+    const double v = statistic(counts);
+    if (std::isfinite(v)) stats.push_back(v);
+  }
+  if (stats.empty()) return {nan, nan};
+  std::sort(stats.begin(), stats.end());
+  auto quantile = [&](double q) {
+    const double pos = q * double(stats.size() - 1);
+    const std::size_t i = std::size_t(pos);
+    const double f = pos - double(i);
+    return i + 1 < stats.size() ? stats[i] * (1 - f) + stats[i + 1] * f : stats[i];
+  };
+  return {quantile((1 - level) / 2), quantile((1 + level) / 2)};
+}
+
+Interval bootstrapMean(const std::vector<double>& values, std::uint64_t seed, int resamples) {
+  return bootstrapInterval(values.size(), [&](const std::vector<int>& counts) {
+    double sum = 0, n = 0;
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      if (!std::isfinite(values[i])) continue;
+      sum += counts[i] * values[i];
+      n += counts[i];
+    }
+    return n > 0 ? sum / n : std::nan("");
+  }, seed, resamples);
+}
+
+void CostmapTally::add(const std::vector<float>& prediction, const std::vector<std::uint8_t>& truth) {
+  if (prediction.size() != truth.size()) throw std::invalid_argument("CostmapTally: prediction and truth sizes differ");
+  for (std::size_t i = 0; i < prediction.size(); ++i) {
+    const float t = prediction[i];
+    if (std::isnan(t) || truth[i] > 1) continue;
+    if (!(t >= 0.0f && t <= 1.0f)) throw std::invalid_argument("CostmapTally: prediction outside [0, 1]");
+    const int bin = std::min(kBins - 1, int(std::floor(double(t) * (kBins - 1) + 1e-9)));
+    const bool positive = truth[i] == 1;
+    (positive ? pos_ : neg_)[std::size_t(bin)] += 1;
+    cells_ += 1;
+    traversable_ += positive;
+    se_ += (t - double(truth[i])) * (t - double(truth[i]));
+    (positive ? sum_pos_ : sum_neg_) += t;
+  }
+}
+
+void CostmapTally::addScaled(const CostmapTally& o, double w) {
+  for (int b = 0; b < kBins; ++b) {
+    pos_[std::size_t(b)] += w * o.pos_[std::size_t(b)];
+    neg_[std::size_t(b)] += w * o.neg_[std::size_t(b)];
+  }
+  cells_ += w * o.cells_;
+  traversable_ += w * o.traversable_;
+  se_ += w * o.se_;
+  sum_pos_ += w * o.sum_pos_;
+  sum_neg_ += w * o.sum_neg_;
+}
+
+CostmapScores CostmapTally::scores(double threshold) const {
+  CostmapScores s;
+  s.cells = std::size_t(std::llround(cells_));
+  s.traversable = std::size_t(std::llround(traversable_));
+  if (cells_ <= 0) return s;
+  const double negatives = cells_ - traversable_;
+  const int split = int(std::ceil(threshold * (kBins - 1) - 1e-9));  // bins ≥ split are called traversable
+  double hit = 0, correct_neg = 0, neg_below = 0, pairs = 0;
+  for (int b = 0; b < kBins; ++b) {
+    const double p = pos_[std::size_t(b)], n = neg_[std::size_t(b)];
+    if (b >= split) hit += p;
+    else correct_neg += n;
+    pairs += p * (neg_below + 0.5 * n);  // positives above the negatives of lower bins, ties half
+    neg_below += n;
+  }
+  s.trav_accuracy = traversable_ > 0 ? hit / traversable_ : 0.0;
+  s.all_accuracy = (hit + correct_neg) / cells_;
+  s.mse = se_ / cells_;
+  s.mean_traversable = traversable_ > 0 ? sum_pos_ / traversable_ : 0.0;
+  s.mean_obstacle = negatives > 0 ? sum_neg_ / negatives : 0.0;
+  s.auc = (traversable_ > 0 && negatives > 0) ? pairs / (traversable_ * negatives) : 0.5;
   return s;
 }
 

@@ -76,6 +76,15 @@ PipelineParams loadPipelineParams(const ros::NodeHandle& nh) {
   p.method.tns.critical_step = positive(nh, "tns/critical_step", p.method.tns.critical_step);
   p.method.tns.critical_flatness = positive(nh, "tns/critical_flatness", p.method.tns.critical_flatness);
   p.method.tns.validate();
+
+  // The geometric safety net (costmap/safety_net.hpp), after whichever method.
+  SafetyNetConfig& net = p.pipeline.safety_net;
+  net.enabled = param(nh, "safety_net/enabled", net.enabled);
+  net.max_step = positive(nh, "safety_net/max_step", net.max_step);
+  net.min_points = param(nh, "safety_net/min_points", net.min_points);
+  if (net.min_points < 1) throw std::invalid_argument("parameter " + nh.resolveName("safety_net/min_points") + " must be >= 1");
+  names.clear();
+  if (nh.getParam("safety_net/pushable_classes", names)) net.pushable_classes = classMaskFromNames(names);
   return p;
 }
 

@@ -12,6 +12,7 @@
 #include "trav_costmap/costmap/cost_conversion.hpp"
 #include "trav_costmap/costmap/patches.hpp"
 #include "trav_costmap/costmap/pipeline.hpp"
+#include "trav_costmap/costmap/safety_net.hpp"
 #include "trav_costmap/costmap/tns.hpp"
 #include "trav_costmap/costmap/traversability_grid.hpp"
 
@@ -257,9 +258,100 @@ TEST(Pipeline, TnsEndToEndOnASyntheticFrame) {
   ASSERT_TRUE(pipeline.grid().cellOf(1.02, -1.02, ix, iy));
   EXPECT_EQ(out.state(out.index(ix, iy)), CellState::kLethal);
   EXPECT_EQ(out.state(out.index(ix + 3, iy)), CellState::kTraversable);
-  ASSERT_EQ(pipeline.times().stages.size(), 2u);
+  ASSERT_EQ(pipeline.times().stages.size(), 3u);
   EXPECT_EQ(pipeline.times().stages[0].first, "grid");
+  EXPECT_EQ(pipeline.times().stages[2].first, "safety_net");
   EXPECT_NE(pipeline.times().toJson().find("\"tns_ms\""), std::string::npos);
   EXPECT_EQ(pipeline.gridStats().used_points, cloud.size());
   EXPECT_THROW(CostmapPipeline(PipelineConfig{}, nullptr), std::invalid_argument);
+}
+
+namespace {
+// Predicts t = 0.9 on every known cell: what a method that misses an obstacle says.
+class ConstantMethod : public TraversabilityMethod {
+ public:
+  std::string name() const override { return "constant"; }
+  void predict(const LocalGrid& grid, const Velocity&, TraversabilityGrid& out, StageTimes&) override {
+    out = TraversabilityGrid(grid.geometry());
+    for (std::size_t i = 0; i < grid.numCells(); ++i)
+      if (grid.layer(GridLayer::kCount)[i] > 0) out.set(i, 0.9f);
+  }
+};
+
+// Flat ground with, all labelled ground (the semantics missed them): a 0.3 m box (a rock), a
+// 0.1 m kerb (climbable), stones of 6 cm, and a 0.6 m high-grass patch labelled high grass.
+SemanticCloud missedObstacleScene() {
+  SemanticCloud cloud;
+  for (double x = -4.975; x < 5.0; x += 0.05) {
+    for (double y = -4.975; y < 5.0; y += 0.05) {
+      double z = 0.0;
+      std::uint8_t cls = semantic::kGround;
+      if (std::abs(x - 2.0) < 0.3 && std::abs(y - 2.0) < 0.3) z = 0.3;          // rock, seen as ground
+      else if (x > -2.0 && x < -1.0 && y > -3.0 && y < 3.0) z = 0.1;            // kerb
+      else if (std::abs(x - 3.0) < 0.5 && std::abs(y + 3.0) < 0.5) {           // stones
+        z = 0.06 * ((int(std::floor(x * 20)) + int(std::floor(y * 20))) % 2);
+        cls = semantic::kStone;
+      } else if (x > 0.5 && x < 1.5 && y > -4.0 && y < -3.0) {                   // high grass
+        for (int k = 0; k < 6; ++k) cloud.push_back(point(x, y, 0.1 * k, semantic::kHighGrass));
+        continue;
+      }
+      cloud.push_back(point(x, y, z, cls));
+    }
+  }
+  return cloud;
+}
+}  // namespace
+
+TEST(SafetyNet, StepsBeyondTheVehicleAreLethalWhateverTheClass) {
+  CostmapPipeline pipeline(PipelineConfig{}, std::make_unique<ConstantMethod>());
+  const TraversabilityGrid& out = pipeline.update(missedObstacleScene(), {0.8, 0.0});
+  auto state = [&](double x, double y) {
+    int ix, iy;
+    EXPECT_TRUE(pipeline.grid().cellOf(x, y, ix, iy));
+    return out.state(out.index(ix, iy));
+  };
+  // The rock's top edge cells rise 0.3 m over the ground beside them: lethal although labelled ground.
+  EXPECT_EQ(state(2.25, 2.0), CellState::kLethal);
+  EXPECT_EQ(state(1.75, 2.25), CellState::kLethal);
+  // The ground right beside the rock keeps its prediction: only the upper side of a step is marked.
+  EXPECT_EQ(state(1.65, 2.0), CellState::kTraversable);
+  EXPECT_EQ(state(2.0, 2.0), CellState::kTraversable) << "the rock's flat top is no step";
+  // A 0.1 m kerb, stones and the high grass (pushable) stay as predicted, and so does flat ground.
+  EXPECT_EQ(state(-1.05, 0.0), CellState::kTraversable);
+  EXPECT_EQ(state(3.0, -3.0), CellState::kTraversable);
+  EXPECT_EQ(state(0.55, -3.5), CellState::kTraversable) << "the grass's edge rises 0.25 m, but grass is pushable";
+  EXPECT_EQ(state(-4.0, 4.0), CellState::kTraversable);
+  // The rock's whole border ring (0.6 m square: 6 × 6 cells, border 20) is what was added.
+  EXPECT_EQ(pipeline.safetyNetCells(), out.numLethal());
+  EXPECT_GE(out.numLethal(), 20u);
+  EXPECT_LE(out.numLethal(), 36u);
+}
+
+TEST(SafetyNet, OffSwitchMaxStepPushableClassesAndValidation) {
+  PipelineConfig off;
+  off.safety_net.enabled = false;
+  CostmapPipeline plain(off, std::make_unique<ConstantMethod>());
+  EXPECT_EQ(plain.update(missedObstacleScene(), {0.8, 0.0}).numLethal(), 0u);
+  EXPECT_EQ(plain.times().stages.size(), 1u) << "the disabled net adds no stage";
+
+  PipelineConfig low;
+  low.safety_net.max_step = 0.05;  // a small robot: the kerb is a wall now
+  CostmapPipeline small(low, std::make_unique<ConstantMethod>());
+  const TraversabilityGrid& s = small.update(missedObstacleScene(), {0.8, 0.0});
+  int ix, iy;
+  ASSERT_TRUE(small.grid().cellOf(-1.05, 0.0, ix, iy));
+  EXPECT_EQ(s.state(s.index(ix, iy)), CellState::kLethal);
+
+  PipelineConfig grass_too;
+  grass_too.safety_net.pushable_classes = ClassMask{};
+  CostmapPipeline strict(grass_too, std::make_unique<ConstantMethod>());
+  const TraversabilityGrid& g = strict.update(missedObstacleScene(), {0.8, 0.0});
+  ASSERT_TRUE(strict.grid().cellOf(0.55, -3.5, ix, iy));
+  EXPECT_EQ(g.state(g.index(ix, iy)), CellState::kLethal) << "the grass's edge is a step when grass is not pushable";
+
+  PipelineConfig bad;
+  bad.safety_net.max_step = 0.0;
+  EXPECT_THROW(CostmapPipeline(bad, std::make_unique<ConstantMethod>()), std::invalid_argument);
+  bad.safety_net.max_step = NAN;
+  EXPECT_THROW(CostmapPipeline(bad, std::make_unique<ConstantMethod>()), std::invalid_argument);
 }

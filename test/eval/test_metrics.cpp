@@ -81,3 +81,77 @@ TEST(CostmapMetrics, BadInputIsNamed) {
   const CostmapScores empty = scoreCostmap({NAN}, {1});
   EXPECT_EQ(empty.cells, 0u);
 }
+
+TEST(Intervals, WilsonMatchesTheTextbookValues) {
+  const Interval seven_of_eight = wilsonInterval(7, 8);
+  EXPECT_NEAR(seven_of_eight.lo, 0.529, 1e-3);
+  EXPECT_NEAR(seven_of_eight.hi, 0.978, 1e-3);
+  const Interval none = wilsonInterval(0, 10), all = wilsonInterval(10, 10);
+  EXPECT_DOUBLE_EQ(none.lo, 0.0);
+  EXPECT_NEAR(none.hi, 0.278, 1e-3);
+  EXPECT_NEAR(all.lo, 0.722, 1e-3);
+  EXPECT_DOUBLE_EQ(all.hi, 1.0);
+  // More trials at the same rate: a narrower interval that still holds the rate.
+  const Interval many = wilsonInterval(70, 80);
+  EXPECT_LT(many.hi - many.lo, seven_of_eight.hi - seven_of_eight.lo);
+  EXPECT_TRUE(many.contains(0.875));
+  EXPECT_DOUBLE_EQ(wilsonInterval(0, 0).hi, 1.0);
+  EXPECT_THROW(wilsonInterval(3, 2), std::invalid_argument);
+  EXPECT_THROW(wilsonInterval(-1, 2), std::invalid_argument);
+}
+
+TEST(Intervals, BootstrapMeanIsSeededAndShrinksWithTheSample) {
+  std::vector<double> small, large;
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(10.0, 2.0);
+  for (int i = 0; i < 10; ++i) small.push_back(noise(rng));
+  for (int i = 0; i < 400; ++i) large.push_back(noise(rng));
+  const Interval a = bootstrapMean(small, 1), b = bootstrapMean(small, 1), c = bootstrapMean(large, 1);
+  EXPECT_DOUBLE_EQ(a.lo, b.lo);
+  EXPECT_DOUBLE_EQ(a.hi, b.hi);
+  EXPECT_LT(a.lo, a.hi);
+  EXPECT_LT(c.hi - c.lo, 0.5 * (a.hi - a.lo));
+  EXPECT_TRUE(c.contains(10.0)) << c.lo << " .. " << c.hi;
+  // The 95 % interval of a mean of 400 draws with σ = 2 is about ±1.96 · 2 / 20 = ±0.2.
+  EXPECT_NEAR(c.hi - c.lo, 0.39, 0.08);
+  const Interval constant = bootstrapMean({4.0, 4.0, 4.0, NAN}, 2);
+  EXPECT_DOUBLE_EQ(constant.lo, 4.0);
+  EXPECT_DOUBLE_EQ(constant.hi, 4.0);
+  EXPECT_TRUE(std::isnan(bootstrapMean({}, 1).lo));
+}
+
+TEST(Intervals, TallyScoresMatchTheExactScores) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  std::vector<float> p1, p2;
+  std::vector<std::uint8_t> t1, t2;
+  for (int i = 0; i < 3000; ++i) {
+    const bool pos = u(rng) < 0.7f;
+    const float t = pos ? std::sqrt(u(rng)) : u(rng) * u(rng);
+    (i % 3 ? p1 : p2).push_back(i % 97 == 0 ? NAN : t);
+    (i % 3 ? t1 : t2).push_back(pos);
+  }
+  CostmapTally one, two, both;
+  one.add(p1, t1);
+  two.add(p2, t2);
+  both.addScaled(one, 1.0);
+  both.addScaled(two, 1.0);
+  std::vector<float> p = p1;
+  p.insert(p.end(), p2.begin(), p2.end());
+  std::vector<std::uint8_t> t = t1;
+  t.insert(t.end(), t2.begin(), t2.end());
+  const CostmapScores exact = scoreCostmap(p, t), binned = both.scores();
+  EXPECT_EQ(binned.cells, exact.cells);
+  EXPECT_EQ(binned.traversable, exact.traversable);
+  EXPECT_NEAR(binned.trav_accuracy, exact.trav_accuracy, 1e-12);
+  EXPECT_NEAR(binned.all_accuracy, exact.all_accuracy, 1e-12);
+  EXPECT_NEAR(binned.mse, exact.mse, 1e-9);
+  EXPECT_NEAR(binned.mean_obstacle, exact.mean_obstacle, 1e-6);
+  EXPECT_NEAR(binned.auc, exact.auc, 2e-3);
+  // Weights are multiplicities: twice the same drive scores like once.
+  CostmapTally twice;
+  twice.addScaled(one, 2.0);
+  EXPECT_NEAR(twice.scores().auc, one.scores().auc, 1e-12);
+  EXPECT_EQ(twice.scores().cells, 2 * one.scores().cells);
+  EXPECT_THROW(one.add({1.5f}, {1}), std::invalid_argument);
+}

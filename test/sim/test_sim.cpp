@@ -12,6 +12,7 @@
 
 #include "trav_costmap/core/rollover_risk.hpp"
 #include "trav_costmap/core/semantic_classes.hpp"
+#include "trav_costmap/costmap/safety_net.hpp"
 #include "trav_costmap/sim/camera.hpp"
 #include "trav_costmap/sim/ray_caster.hpp"
 #include "trav_costmap/sim/route.hpp"
@@ -715,6 +716,19 @@ TEST(SimVehicle, StabilityGeometryFromTheUrdf) {
   EXPECT_NEAR(g.half_track, 0.2855, 1e-6);
   EXPECT_NEAR(g.half_wheelbase, 0.256, 1e-6);
   EXPECT_NEAR(staticStabilityAngle(g) * 180 / M_PI, 53.6, 0.1);
+}
+
+TEST(SimVehicle, ClimbableStepFromTheUrdfIsTheSafetyNetDefault) {
+  const VehicleModel m = loadVehicleModel(defaultDataDir() + "/urdf/husky_like.urdf");
+  // The chassis box's bottom is at base_link, 0.1323 m above the ground: the clearance is below
+  // the wheel radius, so it limits the step.
+  EXPECT_NEAR(m.groundClearance(), 0.13228, 1e-4);
+  EXPECT_NEAR(m.climbableStep(), m.groundClearance(), 1e-12);
+  VehicleModel high = m;
+  high.base_height = 0.3;
+  EXPECT_NEAR(high.climbableStep(), high.wheel_radius, 1e-12) << "a high chassis: the wheel limits the step";
+  // The costmap's default is this vehicle's step, rounded down to the centimetre.
+  EXPECT_NEAR(SafetyNetConfig{}.max_step, std::floor(100 * m.climbableStep()) / 100, 1e-9);
 }
 
 TEST(SimRoutes, DriveVariationChangesSpeedAndTurnsSharplyReproducibly) {

@@ -11,6 +11,7 @@
 #include "trav_costmap/core/grid_features.hpp"
 #include "trav_costmap/core/local_grid.hpp"
 #include "trav_costmap/costmap/patches.hpp"
+#include "trav_costmap/costmap/safety_net.hpp"
 #include "trav_costmap/costmap/tns.hpp"
 #include "trav_costmap/costmap/traversability_grid.hpp"
 #include "trav_costmap/nn/cost_net.hpp"
@@ -55,11 +56,12 @@ class TnsMethod : public TraversabilityMethod {
 struct PipelineConfig {
   GridGeometry geometry = GridGeometry::centered(10.0, 10.0, 0.1);
   GridFeatureConfig features;
+  SafetyNetConfig safety_net;  ///< steps beyond the vehicle's reach are lethal after the method (on by default)
 };
 
 class CostmapPipeline {
  public:
-  /// @throw std::invalid_argument for an invalid config or a null method.
+  /// @throw std::invalid_argument for an invalid config (grid, features, safety net) or a null method.
   CostmapPipeline(const PipelineConfig& config, std::unique_ptr<TraversabilityMethod> method);
 
   /// One update; the result stays valid until the next call.
@@ -71,6 +73,8 @@ class CostmapPipeline {
   const GridStats& gridStats() const { return stats_; }
   const StageTimes& times() const { return times_; }
   const TraversabilityGrid& result() const { return result_; }
+  /// Cells the safety net made lethal in the last update (that the method had not).
+  std::size_t safetyNetCells() const { return safety_net_cells_; }
 
  private:
   PipelineConfig config_;
@@ -80,6 +84,7 @@ class CostmapPipeline {
   GridStats stats_;
   StageTimes times_;
   TraversabilityGrid result_;
+  std::size_t safety_net_cells_ = 0;
 };
 
 }  // namespace trav_costmap

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@
 
 #include "trav_costmap/core/labels.hpp"
 #include "trav_costmap/costmap/methods.hpp"
+#include "trav_costmap/costmap/pipeline.hpp"
 #include "trav_costmap/eval/metrics.hpp"
 #include "trav_costmap/eval/world_costmap.hpp"
 #include "trav_costmap/sim/sim_config.hpp"
@@ -27,14 +29,22 @@ struct EvalMethod {
   /// Non-empty: the method sees the semantic cloud built from the camera's RGB by this Fast-SCNN
   /// (seg::segmentToCloud) instead of the simulator's true semantics.
   std::string segmenter_weights;
+  /// The geometric safety net after the method (costmap/safety_net.hpp): on for ours as shipped,
+  /// off for the baselines as published and for the "_no_safety_net" variants.
+  bool safety_net = true;
 };
 
 /// "ours" (CostNet with <weights_dir>/costnet.safetensors and the impassable-class rule), "tns"
 /// (the non-learned baseline), "hdif" (CostNet trained on HDIF's band-power labels,
 /// <weights_dir>/costnet_hdif.safetensors, without LSTM and without the semantic rule: HDIF as
 /// published learns from the IMU alone), "ours_seg" (ours on the cloud segmented from the RGB
-/// image by <weights_dir>/fastscnn.safetensors). @throw std::invalid_argument for another name.
+/// image by <weights_dir>/fastscnn.safetensors). "ours_no_safety_net" and "ours_seg_no_safety_net" are
+/// ours and ours_seg without the geometric safety net, for measuring what it does.
+/// @throw std::invalid_argument for another name.
 EvalMethod makeEvalMethod(const std::string& name, const std::string& weights_dir, int threads = 2);
+
+/// The pipeline configuration the method runs with (the layer's defaults, safety net as the method says).
+PipelineConfig pipelineConfigOf(const EvalMethod& method);
 
 /// The camera the experiments use (320 × 240 at `rate`, the training data's resolution).
 void configureEvalCamera(sim::SimConfig& config, double rate);
@@ -54,7 +64,10 @@ struct CostmapDriveConfig {
 
 struct CostmapDriveResult {
   std::vector<std::string> methods;
-  std::vector<FusedCostmap> fused;   ///< per method
+  std::vector<FusedCostmap> fused;   ///< per method, as it runs (safety net included where it has one)
+  /// Per method with a safety net: the same predictions before the net (what the net changes);
+  /// nullopt for methods without one.
+  std::vector<std::optional<FusedCostmap>> fused_without_net;
   std::vector<std::uint8_t> truth;   ///< the world's ground truth, 0/1 per cell of the fused grids
   std::vector<cv::Mat> snapshots;    ///< per method: the local costmap picture at snapshot_time
   cv::Mat camera;                    ///< the RGB frame at snapshot_time
@@ -112,6 +125,8 @@ struct TrialResult {
   double stability = 0.0;     ///< mean α over the trial's IMU samples (tilt-compensated)
   std::size_t imu_samples = 0, replans = 0, frames = 0;
   double update_ms = 0.0;     ///< mean costmap update wall time
+  /// Closest the robot's centre came to a solid obstacle of the ground truth [m] (cell centres).
+  double closest_obstacle = 0.0;
   std::vector<Eigen::Vector2d> trajectory;
 };
 

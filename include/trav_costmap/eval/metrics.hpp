@@ -10,8 +10,10 @@
 //  - MSE: mean (t − truth)² over the observed cells.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -40,5 +42,46 @@ struct CostmapScores {
 /// outside [0, 1].
 CostmapScores scoreCostmap(const std::vector<float>& prediction, const std::vector<std::uint8_t>& truth,
                            double threshold = 0.5, int roc_points = 101);
+
+// --- Intervals ------------------------------------------------------------------------------------
+//
+// The experiments report 95 % intervals so that a table only orders what its trials can tell apart
+// (launch_docs/evaluation.md, "Intervals").
+
+struct Interval {
+  double lo = 0.0, hi = 0.0;
+  bool contains(double v) const { return v >= lo && v <= hi; }
+};
+
+/// Wilson score interval of a success rate k / n at the normal quantile z (1.96: 95 %); [0, 1] for
+/// n = 0. @throw std::invalid_argument unless 0 ≤ k ≤ n.
+Interval wilsonInterval(int successes, int trials, double z = 1.96);
+
+/// Percentile bootstrap: `units` independent units (trials, or drives) are resampled with
+/// replacement `resamples` times; `statistic` gets each resample as a multiplicity per unit and
+/// returns the statistic (NaN results are skipped). Returns the (1 − level)/2 and (1 + level)/2
+/// quantiles; NaN bounds when no resample gave a number. Seeded: the same seed, the same interval.
+Interval bootstrapInterval(std::size_t units, const std::function<double(const std::vector<int>&)>& statistic,
+                           std::uint64_t seed, int resamples = 2000, double level = 0.95);
+
+/// Bootstrap interval of the mean of `values` (NaN entries are left out of every resample).
+Interval bootstrapMean(const std::vector<double>& values, std::uint64_t seed, int resamples = 2000);
+
+/// A costmap's cells in summable form, for bootstrapping the costmap metrics over drives: t binned
+/// at 1/1000 per class (AUC with ties inside a bin), exact sums for MSE and the mean t.
+class CostmapTally {
+ public:
+  static constexpr int kBins = 1001;
+  /// Same arguments and checks as scoreCostmap.
+  void add(const std::vector<float>& prediction, const std::vector<std::uint8_t>& truth);
+  /// this += weight · other.
+  void addScaled(const CostmapTally& other, double weight);
+  /// Metrics from the bins (AUC to within the bin width; no ROC points).
+  CostmapScores scores(double threshold = 0.5) const;
+
+ private:
+  std::array<double, kBins> pos_{}, neg_{};
+  double cells_ = 0, traversable_ = 0, se_ = 0, sum_pos_ = 0, sum_neg_ = 0;
+};
 
 }  // namespace trav_costmap::eval

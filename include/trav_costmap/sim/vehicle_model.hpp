@@ -5,6 +5,8 @@
 // imu_link for the sensor mounts.
 #pragma once
 
+#include <algorithm>
+
 #include <array>
 #include <string>
 
@@ -34,6 +36,11 @@ struct VehicleModel {
   /// Centre of mass of chassis and wheels above the ground at rest [m] (from the URDF's masses and
   /// origins; the simulator's rigid body itself has its centre of mass at base_link, lower).
   double comHeight() const;
+  /// The chassis's lowest point above the ground at rest [m].
+  double groundClearance() const { return base_height + chassis_offset.z() - 0.5 * chassis_size.z(); }
+  /// The highest step it can climb [m]: the smaller of the wheel radius and the ground clearance
+  /// (the safety net's max_step, costmap/safety_net.hpp).
+  double climbableStep() const { return std::min(wheel_radius, groundClearance()); }
   /// Track, wheelbase and centre-of-mass height for the static stability angle (labels).
   StabilityGeometry stability() const;
 };

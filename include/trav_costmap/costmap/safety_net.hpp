@@ -1,0 +1,49 @@
+// The geometric safety net: cells that rise above a neighbour, or within themselves, by more than the
+// vehicle can climb are lethal whatever their class and whatever the method predicted
+// (launch_docs/method.md §9a). It catches obstacles the semantics miss: a rock that the segmentation
+// calls ground is still a 0.4 m step. Applied by CostmapPipeline after the method, on by default.
+//
+// Per known cell i (at least min_points points), with z̄ the mean point height and h the height
+// difference of the cell's own points (grid_features.hpp):
+//
+//   step_i = max(h_i, max over the known 8-neighbours j of (z̄_i − z̄_j))
+//   lethal   if step_i > max_step and the cell's class is not pushable
+//
+// Only the upper side of a step is marked (z̄_i − z̄_j is signed), so the ground beside a rock keeps
+// its prediction and obstacles do not grow by a cell; a drop-off marks its upper edge.
+//
+// max_step is derived from the vehicle: the smaller of its wheel radius (a wheel cannot roll onto a
+// step higher than its axle) and its ground clearance (a higher step between the axles hits the
+// belly). The Husky-like vehicle of urdf/husky_like.urdf has a 0.1651 m wheel radius and a 0.132 m
+// clearance, hence 0.13 m; sim::VehicleModel::climbableStep() computes it from a URDF.
+//
+// Pushable classes (high grass by default) are tall and porous: their points spread over the grass
+// height, which is not a step the wheels must climb. They keep the method's prediction; a rock that
+// the segmentation labels high grass is therefore not caught (the net's known gap).
+#pragma once
+
+#include "trav_costmap/core/local_grid.hpp"
+#include "trav_costmap/costmap/patches.hpp"
+#include "trav_costmap/costmap/traversability_grid.hpp"
+
+namespace trav_costmap {
+
+/// High grass only: the class table's one deformable class.
+ClassMask pushableClassesDefault();
+
+struct SafetyNetConfig {
+  bool enabled = true;
+  double max_step = 0.13;   ///< highest step the vehicle can climb [m] (see above)
+  int min_points = 3;       ///< cells with fewer points are not judged (a lone point's height is noise)
+  ClassMask pushable_classes = pushableClassesDefault();
+
+  /// @throw std::invalid_argument naming the parameter: max_step not finite and > 0, min_points < 1.
+  void validate() const;
+};
+
+/// Marks the cells of `out` (same geometry as `grid`) that fail the step rule as lethal. Returns how
+/// many cells it made lethal that were not before. Does nothing when disabled.
+/// @throw std::invalid_argument when the geometries differ.
+std::size_t applySafetyNet(const LocalGrid& grid, const SafetyNetConfig& config, TraversabilityGrid& out);
+
+}  // namespace trav_costmap
