@@ -57,14 +57,18 @@ options:
   --threads N        inference threads (default: 2)
   --calibration MU,SIGMA  IMU calibration for the stability metric (default: the one stored in
                      the ours weights by training)
-  --quick            2 trials per scene and seed, shorter routes and trials: a smoke test in minutes
+  --quick            one development seed (104), 2 trials per scene, shorter routes and trials: a
+                     smoke test in minutes
   --no-navigation    costmap evaluation only
+  --no-footprint-guard  navigation: send the path follower's commands unchecked (for measuring
+                     what the footprint check does; launch_docs/evaluation.md)
   --help             this text
 )";
 
 // Seeds reserved for reported results (launch_docs/evaluation.md): nothing is chosen on them.
 const char* kDefaultSeeds = "500,501,502";
 const char* kDefaultMethods = "ours,tns,hdif,ours_seg";
+const char* kQuickSeeds = "104";
 
 std::vector<std::string> splitList(const std::string& s) {
   std::vector<std::string> out;
@@ -100,7 +104,7 @@ struct Settings {
   std::vector<std::uint64_t> seeds;
   int trials = 10, threads = 2;
   double route_seconds = 60.0;
-  bool quick = false, navigation = true;
+  bool quick = false, navigation = true, footprint_guard = true;
   std::string seeds_text, scenes_text;
 };
 
@@ -124,7 +128,8 @@ Settings parseSettings(const cli::Options& opt) {
   s.scenes_text = opt.get("scenes", "forest,hill");
   s.scenes = splitList(s.scenes_text);
   s.method_names = splitList(opt.get("methods", kDefaultMethods));
-  s.seeds_text = opt.get("seeds", kDefaultSeeds);
+  // The smoke test runs on a development seed: its numbers are looked at by every CI run.
+  s.seeds_text = opt.get("seeds", s.quick ? kQuickSeeds : kDefaultSeeds);
   s.seeds = parseSeeds(s.seeds_text);
   if (opt.has("routes")) s.routes = splitList(opt.get("routes", ""));
   else if (s.quick) s.routes = {"trail"};
@@ -132,6 +137,7 @@ Settings parseSettings(const cli::Options& opt) {
   s.route_seconds = opt.getDouble("route-seconds", s.quick ? 15.0 : 60.0);
   s.threads = int(opt.getInt("threads", 2));
   s.navigation = !opt.has("no-navigation") && s.trials > 0;
+  s.footprint_guard = !opt.has("no-footprint-guard");
   if (s.scenes.empty() || s.method_names.empty() || s.seeds.empty())
     throw std::invalid_argument("empty --scenes, --methods or --seeds");
   if (s.trials < 0 || !(s.route_seconds > 0) || s.threads < 1)
@@ -301,7 +307,8 @@ nlohmann::json trialJson(const std::string& scene, std::uint64_t seed, std::size
           {"time", r.time},          {"length", r.length},
           {"straight", r.straight},  {"stability", r.stability},
           {"imu_samples", r.imu_samples}, {"replans", r.replans},
-          {"update_ms", r.update_ms}, {"closest_obstacle", jsonNumber(r.closest_obstacle)}};
+          {"update_ms", r.update_ms}, {"closest_obstacle", jsonNumber(r.closest_obstacle)},
+          {"guarded_steps", r.guarded_steps}};
 }
 
 // Every method's trials on every seed of the scene, in the same order for every method.
@@ -319,6 +326,7 @@ std::map<std::string, std::vector<TrialResult>> runNavigation(const std::string&
     if (settings.quick) sel.min_distance = 8.0, sel.max_distance = 11.0;
     NavigationConfig nav;
     if (settings.quick) nav.timeout_min = 40.0;
+    nav.footprint_guard = settings.footprint_guard;
     const auto trials = makeTrials(world, gt, seed, sel, nav.planner);
     std::vector<TrajectorySet> sets;
     for (EvalMethod& m : methods) {
@@ -564,6 +572,7 @@ int run(const cli::Options& opt) {
   ProgressReport progress(units);
 
   nlohmann::json results = {{"quick", settings.quick},
+                            {"footprint_guard", settings.footprint_guard},
                             {"seeds", settings.seeds},
                             {"methods", settings.method_names},
                             {"calibration", {{"mu", calibration.mu}, {"sigma", calibration.sigma}}},
@@ -605,7 +614,7 @@ int main(int argc, char** argv) {
     cli::Options opt(argc, argv, 1, kUsage,
                      {"out", "scenes", "seeds", "methods", "trials", "routes", "route-seconds", "weights-dir", "threads",
                       "calibration"},
-                     {"quick", "no-navigation"});
+                     {"quick", "no-navigation", "no-footprint-guard"});
     if (opt.helpRequested()) return 0;
     return run(opt);
   } catch (const std::exception& e) {

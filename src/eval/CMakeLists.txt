@@ -3,6 +3,7 @@
 trav_add_part(eval
   metrics.cpp
   world_costmap.cpp
+  footprint_guard.cpp
   experiments.cpp
   figures.cpp)
 target_link_libraries(trav_costmap_eval PUBLIC trav_costmap_costmap trav_costmap_sim PRIVATE trav_costmap_seg)

@@ -320,6 +320,7 @@ TrialResult runTrial(const sim::SimConfig& config, const sim::World& world, cons
   input.segmenter = makeSegmenter(method);
   FusedCostmap fused(wg);
   GridPlanner planner(wg, nav.planner);
+  FootprintGuard guard(wg, nav.guard);
 
   TrialResult r;
   r.method = method.name;
@@ -352,6 +353,7 @@ TrialResult runTrial(const sim::SimConfig& config, const sim::World& world, cons
       const TraversabilityGrid& g = pipeline.update(input.cloud(rec.frame, levelledCloud(rec.frame)), velocityOf(s));
       update_ms += msSince(t0);
       fused.add(g, levelledPose(rec.frame.world_T_base), simulator.time());
+      if (nav.footprint_guard) guard.setLethal(fused.latestLethal());
       ++r.frames;
     }
     if (simulator.time() >= next_replan) {
@@ -363,6 +365,10 @@ TrialResult runTrial(const sim::SimConfig& config, const sim::World& world, cons
     }
     double v = 0.0, w = 0.5;  // no path yet: turn in place and look for one
     if (follower) std::tie(v, w) = follower->command(pos, s.yaw);
+    if (nav.footprint_guard) {
+      std::tie(v, w) = guard.command(pos, s.yaw, {v, w});
+      r.guarded_steps += guard.replaced();
+    }
     simulator.setCommand(v, w);
     simulator.step();
     if (simulator.time() >= next_sample) {

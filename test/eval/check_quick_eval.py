@@ -39,21 +39,34 @@ def main():
             fail(f"missing {name}")
     res = json.load(open(os.path.join(out, "results.json")))
     rows = res.get("costmap", [])
-    if len(rows) != 6:
-        fail(f"expected 6 costmap rows (2 scenes x 3 methods), got {len(rows)}")
+    methods = res["methods"]
+    with_net = [m for m in methods if m in ("ours", "ours_seg")]
+    expected = 2 * (len(methods) + len(with_net))
+    if len(rows) != expected:
+        fail(f"expected {expected} costmap rows (2 scenes x {len(methods)} methods and {len(with_net)} before the safety net), got {len(rows)}")
+    names = {r["method"] for r in rows}
+    for m in with_net:
+        if m + "_no_safety_net" not in names:
+            fail(f"no row for {m} before the safety net")
     for r in rows:
         for k in ("trav_accuracy", "all_accuracy", "auc", "mse"):
             v = r[k]
             if not (isinstance(v, (int, float)) and math.isfinite(v) and 0.0 <= v <= 1.0):
                 fail(f"costmap {r['scene']}/{r['method']}: {k} = {v!r} not in [0, 1]")
+            lo, hi = r[k + "_ci"]
+            if not (0.0 <= lo <= hi <= 1.0):
+                fail(f"costmap {r['scene']}/{r['method']}: {k} interval [{lo}, {hi}] is not inside [0, 1]")
         if r["cells"] < 1000:
             fail(f"costmap {r['scene']}/{r['method']}: only {r['cells']} cells observed")
     nav = res.get("navigation", [])
-    if len(nav) != 6:
-        fail(f"expected 6 navigation rows, got {len(nav)}")
+    if len(nav) != 2 * len(methods):
+        fail(f"expected {2 * len(methods)} navigation rows, got {len(nav)}")
     for r in nav:
         if r["trials"] != 2 or not 0.0 <= r["success_rate"] <= 1.0:
             fail(f"navigation {r['scene']}/{r['method']}: {r['trials']} trials, success rate {r['success_rate']}")
+        lo, hi = r["success_rate_ci"]
+        if not (0.0 <= lo <= r["success_rate"] <= hi <= 1.0) or hi - lo < 0.3:
+            fail(f"navigation {r['scene']}/{r['method']}: Wilson interval [{lo}, {hi}] of {r['success_rate']} over 2 trials")
         s = r["stability"]
         if s is None or not (math.isfinite(s) and 0.0 < s <= 1.0):
             fail(f"navigation {r['scene']}/{r['method']}: stability {s!r} not in (0, 1]")
@@ -64,11 +77,14 @@ def main():
         if r["norm_length"] is not None and r["norm_length"] < 0.9:
             fail(f"navigation {r['scene']}/{r['method']}: trajectory shorter than the straight line ({r['norm_length']})")
     trials = res.get("trials", [])
-    if len(trials) != 12:
-        fail(f"expected 12 trials, got {len(trials)}")
+    if len(trials) != 2 * 2 * len(methods):
+        fail(f"expected {4 * len(methods)} trials, got {len(trials)}")
     for t in trials:
         if t["success"] != (t["outcome"] == "goal"):
             fail(f"trial {t}: success and outcome disagree")
+    readme = open(os.path.join(out, "README.md")).read()
+    if "## Orderings the intervals support" not in readme:
+        fail("README.md has no section on the orderings the intervals support")
     print(f"check_quick_eval: ok ({res['minutes']:.1f} min)")
     return 0
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "trav_costmap/eval/footprint_guard.hpp"
 #include "trav_costmap/eval/world_costmap.hpp"
 
 using namespace trav_costmap;
@@ -107,4 +108,43 @@ TEST(GridPlanner, PrefersACheapDetourOverRoughGroundAndPlansThroughUnknown) {
   EXPECT_NEAR(pathLength(straight), 8.0, 0.3);
   EXPECT_THROW(planner.setMap({1.0f}, lethal), std::invalid_argument);
   EXPECT_TRUE(planner.plan({-40.0, 0.0}, {4.0, 0.0}).empty());  // start off the map
+}
+
+TEST(FootprintGuard, KeepsClearCommandsAndSteersAroundAWall) {
+  const WorldGrid grid{100, 100, 0.1, 0.0, 0.0};  // 10 m × 10 m
+  std::vector<std::uint8_t> lethal(grid.size(), 0);
+  // A wall across x = 6.0 .. 6.2 for y in 3 .. 7: straight ahead of a robot at (5, 5) facing +x.
+  for (int r = 30; r < 70; ++r)
+    for (int c = 60; c < 62; ++c) lethal[std::size_t(r) * grid.cols + c] = 1;
+  FootprintGuard guard(grid);
+  guard.setLethal(lethal);
+  const Eigen::Vector2d at(5.0, 5.0);
+  // Facing away from the wall: the wanted command is kept.
+  const auto away = guard.command(at, M_PI, {0.8, 0.1});
+  EXPECT_FALSE(guard.replaced());
+  EXPECT_DOUBLE_EQ(away.first, 0.8);
+  EXPECT_DOUBLE_EQ(away.second, 0.1);
+  // Facing the wall 1 m away: straight on would touch it within the horizon; the replacement is
+  // clear: half the speed (0.48 m in the horizon) leaves 2 cm.
+  EXPECT_FALSE(guard.rolloutClear(at, 0.0, 0.8, 0.0));
+  const auto [v, w] = guard.command(at, 0.0, {0.8, 0.0});
+  EXPECT_TRUE(guard.replaced());
+  EXPECT_TRUE(guard.rolloutClear(at, 0.0, v, w));
+  EXPECT_DOUBLE_EQ(v, 0.4);
+  EXPECT_DOUBLE_EQ(w, 0.0);
+  // 0.2 m closer, half speed straight on touches too: it turns away at half speed.
+  const Eigen::Vector2d nearer(5.2, 5.0);
+  const auto [v2, w2] = guard.command(nearer, 0.0, {0.8, 0.0});
+  EXPECT_TRUE(guard.replaced());
+  EXPECT_TRUE(guard.rolloutClear(nearer, 0.0, v2, w2));
+  EXPECT_GT(std::abs(w2), 0.3);
+  // Nose against the wall (0.1 m of air): no forward candidate is clear; turning in place is.
+  const Eigen::Vector2d close(5.4, 5.0);
+  ASSERT_TRUE(guard.footprintClear(close, 0.0));
+  const auto turn = guard.command(close, 0.0, {0.8, 0.0});
+  EXPECT_TRUE(guard.replaced());
+  EXPECT_DOUBLE_EQ(turn.first, 0.0);
+  EXPECT_NE(turn.second, 0.0);
+  EXPECT_THROW(FootprintGuard(grid, FootprintGuardConfig{0.0}), std::invalid_argument);
+  EXPECT_THROW(guard.setLethal(std::vector<std::uint8_t>(3)), std::invalid_argument);
 }

@@ -15,6 +15,7 @@
 #include "trav_costmap/core/labels.hpp"
 #include "trav_costmap/costmap/methods.hpp"
 #include "trav_costmap/costmap/pipeline.hpp"
+#include "trav_costmap/eval/footprint_guard.hpp"
 #include "trav_costmap/eval/metrics.hpp"
 #include "trav_costmap/eval/world_costmap.hpp"
 #include "trav_costmap/sim/sim_config.hpp"
@@ -113,6 +114,10 @@ struct NavigationConfig {
   double timeout_min = 60.0;    ///< [s]
   double timeout_per_metre = 4.0;  ///< timeout = max(min, per_metre · straight distance / speed) [s]
   PlannerConfig planner;
+  /// Checks each follower command's footprint rollout against the method's lethal cells
+  /// (footprint_guard.hpp); false: the follower's command as it is.
+  bool footprint_guard = true;
+  FootprintGuardConfig guard;
 };
 
 struct TrialResult {
@@ -124,6 +129,7 @@ struct TrialResult {
   double straight = 0.0;      ///< start–goal [m]
   double stability = 0.0;     ///< mean α over the trial's IMU samples (tilt-compensated)
   std::size_t imu_samples = 0, replans = 0, frames = 0;
+  std::size_t guarded_steps = 0;  ///< control steps whose command the footprint guard replaced
   double update_ms = 0.0;     ///< mean costmap update wall time
   /// Closest the robot's centre came to a solid obstacle of the ground truth [m] (cell centres).
   double closest_obstacle = 0.0;
