@@ -7,6 +7,9 @@
 #include <std_msgs/String.h>
 
 #include "trav_costmap/ros/frames.hpp"
+#ifdef TRAV_COSTMAP_HAVE_GRID_MAP
+#include "trav_costmap/ros/grid_map_message.hpp"
+#endif
 #include "trav_costmap/ros/grid_message.hpp"
 #include "trav_costmap/ros/log_text.hpp"
 
@@ -20,6 +23,7 @@ TraversabilityNode::TraversabilityNode(ros::NodeHandle nh, ros::NodeHandle pnh, 
   occupancy_pub_ = pnh.advertise<nav_msgs::OccupancyGrid>("traversability", 1);
   cloud_pub_ = pnh.advertise<sensor_msgs::PointCloud2>("cost_cloud", 1);
   timing_pub_ = pnh.advertise<std_msgs::String>("timing", 5);
+  advertiseGridMap(pnh);
   diagnostics_pub_ = nh.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 2);
   diagnostics_timer_ = nh.createTimer(ros::Duration(1.0), &TraversabilityNode::publishDiagnostics, this);
   // Queue of 2: a cloud that arrives while the previous one is predicted waits instead of being lost,
@@ -29,6 +33,28 @@ TraversabilityNode::TraversabilityNode(ros::NodeHandle nh, ros::NodeHandle pnh, 
   ROS_INFO("%s: method '%s', cloud '%s', odom '%s', %.1f m grid at %.2f m; publishing %s", name_.c_str(),
            params.method.method.c_str(), cloud_sub_.getTopic().c_str(), odom_sub_.getTopic().c_str(),
            params.pipeline.geometry.size_x, params.pipeline.geometry.resolution, grid_pub_.getTopic().c_str());
+}
+
+void TraversabilityNode::advertiseGridMap(ros::NodeHandle& pnh) {
+#ifdef TRAV_COSTMAP_HAVE_GRID_MAP
+  if (pnh.param("publish_grid_map", true)) grid_map_pub_ = pnh.advertise<grid_map_msgs::GridMap>("grid_map", 1);
+#else
+  if (pnh.param("publish_grid_map", false)) {
+    ROS_WARN("%s: publish_grid_map is set, but this build has no grid_map_msgs (see launch_docs/ros.md): "
+             "~grid_map is not published", name_.c_str());
+  }
+#endif
+}
+
+void TraversabilityNode::publishGridMap(const ros::Time& stamp) {
+#ifdef TRAV_COSTMAP_HAVE_GRID_MAP
+  if (!grid_map_pub_ || grid_map_pub_.getNumSubscribers() == 0) return;
+  grid_map_msgs::GridMap map;
+  toGridMapMessage(predictor_->result(), predictor_->odomFromG(), predictor_->params().odom_frame, stamp, map);
+  grid_map_pub_.publish(map);
+#else
+  (void)stamp;
+#endif
 }
 
 TraversabilityNode::~TraversabilityNode() {
@@ -94,6 +120,7 @@ void TraversabilityNode::publishResult(const sensor_msgs::PointCloud2& msg, cons
                 msg.header.stamp, cloud);
     cloud_pub_.publish(cloud);
   }
+  publishGridMap(msg.header.stamp);
   std_msgs::String timing;
   timing.data = predictor_->times().toJson();
   timing_pub_.publish(timing);

@@ -6,6 +6,8 @@
 // Subscribes: the semantic cloud (~cloud_topic, sensor_msgs/PointCloud2) and odometry (~odom_topic,
 // nav_msgs/Odometry, for v and ω). Publishes, in the odom frame with the cloud's stamp:
 //   ~grid            trav_costmap/TraversabilityMap  float traversability, lossless
+//   ~grid_map        grid_map_msgs/GridMap            layers traversability, state (where built with
+//                                                     grid_map_msgs; ~publish_grid_map, default true)
 //   ~traversability  nav_msgs/OccupancyGrid           0–100, −1 unknown (rviz, simple planners)
 //   ~cost_cloud      sensor_msgs/PointCloud2          known cells, intensity = traversability
 //   ~timing          std_msgs/String                  one JSON line of stage times per frame
@@ -36,6 +38,8 @@ class TraversabilityNode {
   void onOdom(const nav_msgs::Odometry::ConstPtr& msg);
   void onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg);
   void publishResult(const sensor_msgs::PointCloud2& msg, const Velocity& velocity);
+  void advertiseGridMap(ros::NodeHandle& pnh);
+  void publishGridMap(const ros::Time& stamp);
   void publishDiagnostics(const ros::TimerEvent&);
 
   std::string name_;
@@ -51,6 +55,7 @@ class TraversabilityNode {
   tf2_ros::Buffer tf_;
   tf2_ros::TransformListener listener_;
   ros::Publisher grid_pub_, occupancy_pub_, cloud_pub_, timing_pub_, diagnostics_pub_;
+  ros::Publisher grid_map_pub_;  ///< empty unless built with grid_map_msgs and ~publish_grid_map
   ros::Timer diagnostics_timer_;
   ros::Subscriber cloud_sub_, odom_sub_;
 };
