@@ -45,20 +45,22 @@ def layer(msg, name: str) -> np.ndarray:
     return data.reshape(size_y, size_x).T  # column-major: element j * size_x + i
 
 
-def expected_from_grid(grid, centres_x: np.ndarray, centres_y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The ~grid cell under each point (odom frame): its traversability and state (NaN, 0 outside)."""
+def expected_from_grid(grid, centres_x: np.ndarray, centres_y: np.ndarray) -> tuple[np.ndarray, ...]:
+    """The ~grid cell under each point (odom frame): its traversability and state (NaN, 0 outside),
+    and whether the point lies on a cell edge (within 1e-6 cells: either neighbour is right)."""
     o = grid.info.origin
     yaw = 2 * math.atan2(o.orientation.z, o.orientation.w)
     dx, dy = centres_x - o.position.x, centres_y - o.position.y
     lx = math.cos(yaw) * dx + math.sin(yaw) * dy
     ly = -math.sin(yaw) * dx + math.cos(yaw) * dy
-    ix = np.floor(lx / grid.info.resolution).astype(int)
-    iy = np.floor(ly / grid.info.resolution).astype(int)
+    ux, uy = lx / grid.info.resolution, ly / grid.info.resolution
+    ix, iy = np.floor(ux).astype(int), np.floor(uy).astype(int)
+    on_edge = (np.abs(ux - np.round(ux)) < 1e-6) | (np.abs(uy - np.round(uy)) < 1e-6)
     inside = (ix >= 0) & (iy >= 0) & (ix < grid.info.width) & (iy < grid.info.height)
     k = np.where(inside, iy * grid.info.width + ix, 0)
     t = np.asarray(grid.traversability, dtype=np.float32)
     state = np.frombuffer(bytes(grid.state), dtype=np.uint8) if isinstance(grid.state, bytes) else np.array(grid.state)
-    return np.where(inside, t[k], np.nan), np.where(inside, state[k], 0).astype(np.float32)
+    return np.where(inside, t[k], np.nan), np.where(inside, state[k], 0).astype(np.float32), on_edge
 
 
 class GridMapOutputTest(unittest.TestCase):
@@ -111,10 +113,14 @@ class GridMapOutputTest(unittest.TestCase):
         i, j = np.meshgrid(np.arange(size_x), np.arange(size_y), indexing="ij")
         cx = info.pose.position.x + 0.5 * info.length_x - (i + 0.5) * info.resolution
         cy = info.pose.position.y + 0.5 * info.length_y - (j + 0.5) * info.resolution
-        want_t, want_state = expected_from_grid(grid, cx, cy)
+        want_t, want_state, on_edge = expected_from_grid(grid, cx, cy)
+        # Centres on a cell edge (at 30°, some of the middle row and column) are left out.
+        self.assertLess(int(np.count_nonzero(on_edge)), t.size // 100)
+        t, state, want_t, want_state = t[~on_edge], state[~on_edge], want_t[~on_edge], want_state[~on_edge]
         np.testing.assert_array_equal(state, want_state)
         np.testing.assert_array_equal(np.isnan(t), np.isnan(want_t))
         np.testing.assert_array_equal(t[~np.isnan(t)], want_t[~np.isnan(want_t)])
+        t, state = layer(grid_map, "traversability"), layer(grid_map, "state")
         self.assertGreater(int(np.count_nonzero(state == 2)), 0, "no lethal cell (the trunk)")
         self.assertGreater(int(np.count_nonzero(~np.isnan(t))), 2000, "the observed half-window is missing")
         return t, state
