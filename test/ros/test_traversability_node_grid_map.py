@@ -3,7 +3,8 @@
 +y and turned by 30°, every cell of each layer, read with grid_map's layout (column-major, index 0 at
 the maximum x and y corner, cell centre = pose + length / 2 − (index + 0.5) × resolution), has the
 traversability and state of the ~grid cell (trav_costmap/TraversabilityMap, row-major, turned by its
-origin) under its centre, with the same stamp and frame."""
+origin) under its centre, with the same stamp and frame; with ~publish_grid_map false there is no
+~grid_map."""
 from __future__ import annotations
 
 import math
@@ -140,6 +141,11 @@ class GridMapOutputTest(unittest.TestCase):
         grid, grid_map = self.predict(math.radians(30))
         self.check_cells(grid, grid_map)
         self.assertGreater(grid_map.info.length_x, grid.info.width * grid.info.resolution + 1.0)
+        # ~publish_grid_map false: that node advertises ~grid but no ~grid_map.
+        topics = {name for name, _ in rospy.get_published_topics()}
+        self.assertIn("/traversability_node_no_grid_map/grid", topics)
+        self.assertNotIn("/traversability_node_no_grid_map/grid_map", topics)
+        self.assertIn("/traversability_node/grid_map", topics)
 
 
 if __name__ == "__main__":
