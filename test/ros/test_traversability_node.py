@@ -94,8 +94,10 @@ class TraversabilityNodeTest(unittest.TestCase):
 
     def reject(self, msg: PointCloud2, reason: str) -> None:
         """Sends one bad cloud and waits until the node counts it under `reason`, publishing nothing."""
+        # Wait for diagnostics (1 Hz) that count every grid received so far, so that a prediction
+        # from before is not taken for one of this cloud.
         deadline = time.time() + 10
-        while not self.counts and time.time() < deadline:
+        while (not self.counts or self.counts.get("predicted", 0) < len(self.float_grids)) and time.time() < deadline:
             time.sleep(0.1)
         before, grids = dict(self.counts), len(self.float_grids)
         self.publish_tf(msg.header.stamp)
