@@ -76,6 +76,7 @@ class TraversabilityNodeTest(unittest.TestCase):
         self.grids: list[OccupancyGrid] = []
         self.float_grids: list = []
         self.counts: dict[str, int] = {}
+        self.diagnostics_seen = 0
         rospy.Subscriber("/traversability_node/traversability", OccupancyGrid, self.grids.append)
         rospy.Subscriber("/traversability_node/grid", TraversabilityMap, self.float_grids.append)
         rospy.Subscriber("/diagnostics", DiagnosticArray, self.on_diagnostics)
@@ -91,14 +92,26 @@ class TraversabilityNodeTest(unittest.TestCase):
         for status in msg.status:
             if status.name.startswith("/traversability_node"):
                 self.counts = {kv.key: int(kv.value) for kv in status.values if kv.value.isdigit()}
+                self.diagnostics_seen += 1
+
+    def wait_until_idle(self) -> None:
+        """Waits for two diagnostics (1 Hz) in a row with the same counts and every received cloud
+        accounted for, so that no cloud of an earlier send() is still queued or being predicted
+        (its prediction would be taken for the next cloud's)."""
+        deadline = time.time() + 30
+        last, seq = None, self.diagnostics_seen
+        while time.time() < deadline:
+            if self.diagnostics_seen != seq:
+                seq, counts = self.diagnostics_seen, dict(self.counts)
+                outcomes = sum(n for key, n in counts.items() if key != "received")
+                if counts and counts.get("received") == outcomes and counts == last:
+                    return
+                last = counts
+            time.sleep(0.05)
 
     def reject(self, msg: PointCloud2, reason: str) -> None:
         """Sends one bad cloud and waits until the node counts it under `reason`, publishing nothing."""
-        # Wait for diagnostics (1 Hz) that count every grid received so far, so that a prediction
-        # from before is not taken for one of this cloud.
-        deadline = time.time() + 10
-        while (not self.counts or self.counts.get("predicted", 0) < len(self.float_grids)) and time.time() < deadline:
-            time.sleep(0.1)
+        self.wait_until_idle()
         before, grids = dict(self.counts), len(self.float_grids)
         self.publish_tf(msg.header.stamp)
         self.cloud_pub.publish(msg)
