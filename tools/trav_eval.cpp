@@ -10,9 +10,13 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <exception>
+#include <functional>
 #include <map>
+#include <mutex>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -54,7 +58,9 @@ options:
   --route-seconds S  simulated seconds per costmap route at most (default: 60; --quick: 15)
   --weights-dir DIR  costnet.safetensors, costnet_hdif.safetensors and fastscnn.safetensors
                      (default: the source tree's weights/)
-  --threads N        inference threads (default: 2)
+  --jobs N           drives and trials run in parallel, each in its own simulator (default: 2);
+                     the results do not depend on it
+  --threads N        inference threads per job (default: 1)
   --calibration MU,SIGMA  IMU calibration for the stability metric (default: the one stored in
                      the ours weights by training)
   --quick            one development seed (104), 2 trials per scene, shorter routes and trials: a
@@ -102,7 +108,7 @@ struct Settings {
   std::string weights_dir;
   std::vector<std::string> scenes, method_names, routes;  // routes empty: every route of the scene
   std::vector<std::uint64_t> seeds;
-  int trials = 10, threads = 2;
+  int trials = 10, threads = 1, jobs = 2;
   double route_seconds = 60.0;
   bool quick = false, navigation = true, footprint_guard = true;
   std::string seeds_text, scenes_text;
@@ -135,13 +141,14 @@ Settings parseSettings(const cli::Options& opt) {
   else if (s.quick) s.routes = {"trail"};
   s.trials = int(opt.getInt("trials", s.quick ? 2 : 10));
   s.route_seconds = opt.getDouble("route-seconds", s.quick ? 15.0 : 60.0);
-  s.threads = int(opt.getInt("threads", 2));
+  s.threads = int(opt.getInt("threads", 1));
+  s.jobs = int(opt.getInt("jobs", 2));
   s.navigation = !opt.has("no-navigation") && s.trials > 0;
   s.footprint_guard = !opt.has("no-footprint-guard");
   if (s.scenes.empty() || s.method_names.empty() || s.seeds.empty())
     throw std::invalid_argument("empty --scenes, --methods or --seeds");
-  if (s.trials < 0 || !(s.route_seconds > 0) || s.threads < 1)
-    throw std::invalid_argument("bad --trials, --route-seconds or --threads");
+  if (s.trials < 0 || !(s.route_seconds > 0) || s.threads < 1 || s.jobs < 1)
+    throw std::invalid_argument("bad --trials, --route-seconds, --threads or --jobs");
   return s;
 }
 
@@ -166,8 +173,21 @@ RiskCalibration calibrationFrom(const cli::Options& opt, const std::string& ours
 class ProgressReport {
  public:
   explicit ProgressReport(double total_units) : total_(std::max(1.0, total_units)), start_(Clock::now()) {}
-  // One line on stderr, rewritten in place; `fraction` of the current unit is done.
-  void line(const std::string& what, double fraction = 0.0) const {
+  // One line on stderr, rewritten in place; `fraction` of the current unit is done. Thread-safe.
+  void line(const std::string& what, double fraction = 0.0) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    print(what, fraction);
+  }
+  void finish(const std::string& what) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    done_ += 1.0;
+    print(what, 0.0);
+    std::fprintf(stderr, "\n");
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  void print(const std::string& what, double fraction) const {
     const double done = done_ + std::clamp(fraction, 0.0, 1.0);
     const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
     std::string eta;
@@ -176,17 +196,38 @@ class ProgressReport {
     std::fprintf(stderr, "\r%-120s", s.substr(0, 120).c_str());
     std::fflush(stderr);
   }
-  void finish(const std::string& what) {
-    done_ += 1.0;
-    line(what);
-    std::fprintf(stderr, "\n");
-  }
-
- private:
-  using Clock = std::chrono::steady_clock;
   double total_, done_ = 0.0;
   Clock::time_point start_;
+  std::mutex mutex_;
 };
+
+// fn(0), ..., fn(n − 1) on `jobs` threads; the first exception is rethrown once all have stopped.
+void parallelFor(std::size_t n, int jobs, const std::function<void(std::size_t)>& fn) {
+  std::mutex mutex;
+  std::size_t next = 0;
+  std::exception_ptr error;
+  auto worker = [&] {
+    while (true) {
+      std::size_t i;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (next >= n || error) return;
+        i = next++;
+      }
+      try {
+        fn(i);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!error) error = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 1; j < std::min<int>(jobs, int(n)); ++j) threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+  if (error) std::rethrow_exception(error);
+}
 
 std::vector<std::string> routesOf(const Settings& s, const sim::SimConfig& cfg) {
   if (!s.routes.empty()) return s.routes;
@@ -213,8 +254,7 @@ struct CostmapRow {
   int drives = 0;
 };
 
-void addDrive(CostmapSeries& series, const FusedCostmap& fused, const std::vector<std::uint8_t>& truth, double ms) {
-  const std::vector<float> mean = fused.mean();
+void addDrive(CostmapSeries& series, const std::vector<float>& mean, const std::vector<std::uint8_t>& truth, double ms) {
   series.prediction.insert(series.prediction.end(), mean.begin(), mean.end());
   series.per_drive.emplace_back();
   series.per_drive.back().add(mean, truth);
@@ -244,37 +284,60 @@ CostmapRow scoreSeries(const std::string& scene, const CostmapSeries& s, const s
   return row;
 }
 
+// One drive's scored maps: per series (methods, then the before-the-net variants) the fused mean.
+struct DriveMaps {
+  std::vector<std::vector<float>> mean;
+  std::vector<double> update_ms;
+  std::vector<std::uint8_t> truth;
+  cv::Mat side_by_side;
+};
+
+DriveMaps runDrive(const std::string& scene, std::uint64_t seed, const std::string& route, const Settings& settings,
+                   std::vector<EvalMethod> methods, ProgressReport& progress) {
+  const sim::SimConfig cfg = sim::loadSimConfig(scene, seed);
+  CostmapDriveConfig dc;
+  dc.duration = settings.route_seconds;
+  dc.snapshot_time = std::min(15.0, 0.6 * settings.route_seconds);
+  const std::string tag = "[costmap] " + scene + " seed " + std::to_string(seed) + " route " + route;
+  const CostmapDriveResult r =
+      runCostmapDrive(cfg, route, methods, dc, [&](double f, const std::string&) { progress.line(tag, f); });
+  DriveMaps d;
+  for (std::size_t k = 0; k < methods.size(); ++k) {
+    d.mean.push_back(r.fused[k].mean());
+    d.update_ms.push_back(r.update_ms[k]);
+  }
+  for (std::size_t k = 0; k < methods.size(); ++k) {
+    if (!r.fused_without_net[k]) continue;
+    d.mean.push_back(r.fused_without_net[k]->mean());
+    d.update_ms.push_back(r.update_ms[k]);
+  }
+  d.truth = r.truth;
+  if (!r.snapshots.empty()) {
+    d.side_by_side = sideBySide(r.camera, r.snapshots,
+                                scene + " (seed " + std::to_string(seed) + ", route " + route +
+                                    "): camera, then each method's costmap; rainbow: red = 0 (impassable) .. purple = 1");
+  }
+  progress.finish(tag + ": done, " + std::to_string(r.frames) + " frames");
+  return d;
+}
+
 std::vector<CostmapRow> evaluateCostmaps(const std::string& scene, const Settings& settings,
-                                         std::vector<EvalMethod>& methods, ProgressReport& progress) {
+                                         const std::vector<EvalMethod>& methods, ProgressReport& progress) {
+  std::vector<std::pair<std::uint64_t, std::string>> drives;
+  for (std::uint64_t seed : settings.seeds)
+    for (const std::string& route : routesOf(settings, sim::loadSimConfig(scene, seed))) drives.emplace_back(seed, route);
+  std::vector<DriveMaps> maps(drives.size());
+  parallelFor(drives.size(), settings.jobs, [&](std::size_t i) {
+    maps[i] = runDrive(scene, drives[i].first, drives[i].second, settings, methods, progress);
+  });
   std::vector<CostmapSeries> series;
   for (const EvalMethod& m : methods) series.push_back({m.name, {}, {}, 0.0});
   for (const EvalMethod& m : methods)
     if (m.safety_net) series.push_back({m.name + "_no_safety_net", {}, {}, 0.0});
   std::vector<std::uint8_t> truth;
-  cv::Mat side_by_side;
-  for (std::uint64_t seed : settings.seeds) {
-    const sim::SimConfig cfg = sim::loadSimConfig(scene, seed);
-    for (const std::string& route : routesOf(settings, cfg)) {
-      CostmapDriveConfig dc;
-      dc.duration = settings.route_seconds;
-      dc.snapshot_time = std::min(15.0, 0.6 * settings.route_seconds);
-      const std::string tag = "[costmap] " + scene + " seed " + std::to_string(seed) + " route " + route;
-      const CostmapDriveResult r = runCostmapDrive(cfg, route, methods, dc, [&](double f, const std::string&) {
-        progress.line(tag, f);
-      });
-      std::size_t extra = methods.size();
-      for (std::size_t k = 0; k < methods.size(); ++k) {
-        addDrive(series[k], r.fused[k], r.truth, r.update_ms[k]);
-        if (r.fused_without_net[k]) addDrive(series[extra++], *r.fused_without_net[k], r.truth, r.update_ms[k]);
-      }
-      truth.insert(truth.end(), r.truth.begin(), r.truth.end());
-      if (side_by_side.empty() && !r.snapshots.empty()) {
-        side_by_side = sideBySide(r.camera, r.snapshots,
-                                  scene + " (seed " + std::to_string(seed) + ", route " + route +
-                                      "): camera, then each method's costmap; rainbow: red = 0 (impassable) .. purple = 1");
-      }
-      progress.finish(tag + ": done, " + std::to_string(r.frames) + " frames");
-    }
+  for (const DriveMaps& d : maps) {  // in drive order, whatever order they finished in
+    for (std::size_t k = 0; k < series.size(); ++k) addDrive(series[k], d.mean[k], d.truth, d.update_ms[k]);
+    truth.insert(truth.end(), d.truth.begin(), d.truth.end());
   }
   std::vector<CostmapRow> rows;
   std::vector<std::pair<std::string, CostmapScores>> curves;
@@ -283,7 +346,8 @@ std::vector<CostmapRow> evaluateCostmaps(const std::string& scene, const Setting
     if (rows.size() <= methods.size()) curves.emplace_back(s.method, rows.back().scores);
   }
   writePng(plotRoc(curves, "ROC, " + scene + " (traversable = positive)"), (settings.out / ("roc_" + scene + ".png")).string(), "trav_eval");
-  if (!side_by_side.empty()) writePng(side_by_side, (settings.out / ("costmaps_" + scene + ".png")).string(), "trav_eval");
+  if (!maps.empty() && !maps.front().side_by_side.empty())
+    writePng(maps.front().side_by_side, (settings.out / ("costmaps_" + scene + ".png")).string(), "trav_eval");
   return rows;
 }
 
@@ -313,7 +377,7 @@ nlohmann::json trialJson(const std::string& scene, std::uint64_t seed, std::size
 
 // Every method's trials on every seed of the scene, in the same order for every method.
 std::map<std::string, std::vector<TrialResult>> runNavigation(const std::string& scene, const Settings& settings,
-                                                              std::vector<EvalMethod>& methods,
+                                                              const std::vector<EvalMethod>& methods,
                                                               const RiskCalibration& calibration,
                                                               ProgressReport& progress, nlohmann::json& trials_json) {
   std::map<std::string, std::vector<TrialResult>> by_method;
@@ -328,20 +392,28 @@ std::map<std::string, std::vector<TrialResult>> runNavigation(const std::string&
     if (settings.quick) nav.timeout_min = 40.0;
     nav.footprint_guard = settings.footprint_guard;
     const auto trials = makeTrials(world, gt, seed, sel, nav.planner);
+    // Task k · trials + i: method k on trial i, each in its own simulator.
+    std::vector<TrialResult> results(methods.size() * trials.size());
+    parallelFor(results.size(), settings.jobs, [&](std::size_t task) {
+      const std::size_t k = task / trials.size(), i = task % trials.size();
+      EvalMethod method = methods[k];
+      const std::string tag = "[navigation] " + scene + " seed " + std::to_string(seed) + " trial " +
+                              std::to_string(i + 1) + "/" + std::to_string(trials.size()) + " " + method.name;
+      progress.line(tag + " ...");
+      results[task] = runTrial(cfg, world, trials[i], method, nav, calibration);
+      const TrialResult& r = results[task];
+      progress.finish(tag + ": " + r.outcome + fmt(" after %.1f s", r.time) + fmt(", %.1f m", r.length) +
+                      fmt(" (straight %.1f m)", r.straight));
+    });
     std::vector<TrajectorySet> sets;
-    for (EvalMethod& m : methods) {
-      TrajectorySet set{m.name, {}, {}};
+    for (std::size_t k = 0; k < methods.size(); ++k) {
+      TrajectorySet set{methods[k].name, {}, {}};
       for (std::size_t i = 0; i < trials.size(); ++i) {
-        const std::string tag = "[navigation] " + scene + " seed " + std::to_string(seed) + " trial " +
-                                std::to_string(i + 1) + "/" + std::to_string(trials.size()) + " " + m.name;
-        progress.line(tag + " ...");
-        TrialResult r = runTrial(cfg, world, trials[i], m, nav, calibration);
-        progress.finish(tag + ": " + r.outcome + fmt(" after %.1f s", r.time) + fmt(", %.1f m", r.length) +
-                        fmt(" (straight %.1f m)", r.straight));
+        TrialResult& r = results[k * trials.size() + i];
         set.paths.push_back(r.trajectory);
         set.success.push_back(r.success);
         trials_json.push_back(trialJson(scene, seed, i, trials[i], r));
-        by_method[m.name].push_back(std::move(r));
+        by_method[methods[k].name].push_back(std::move(r));
       }
       sets.push_back(std::move(set));
     }
@@ -559,9 +631,9 @@ int run(const cli::Options& opt) {
   const bool has_ours = std::find(settings.method_names.begin(), settings.method_names.end(), "ours") != settings.method_names.end();
   const RiskCalibration calibration = calibrationFrom(opt, settings.weights_dir + "/costnet.safetensors");
   fs::create_directories(settings.out);
-  std::fprintf(stderr, "trav_eval: scenes %s, seeds %s, methods %s, %d trials per scene and seed%s -> %s\n",
+  std::fprintf(stderr, "trav_eval: scenes %s, seeds %s, methods %s, %d trials per scene and seed%s, %d jobs -> %s\n",
                settings.scenes_text.c_str(), settings.seeds_text.c_str(), opt.get("methods", kDefaultMethods).c_str(),
-               settings.trials, settings.quick ? " (quick)" : "", settings.out.c_str());
+               settings.trials, settings.quick ? " (quick)" : "", settings.jobs, settings.out.c_str());
 
   // Progress units: one per costmap drive, one per trial.
   double units = 0;
@@ -573,6 +645,8 @@ int run(const cli::Options& opt) {
 
   nlohmann::json results = {{"quick", settings.quick},
                             {"footprint_guard", settings.footprint_guard},
+                            {"jobs", settings.jobs},
+                            {"threads_per_job", settings.threads},
                             {"seeds", settings.seeds},
                             {"methods", settings.method_names},
                             {"calibration", {{"mu", calibration.mu}, {"sigma", calibration.sigma}}},
@@ -613,7 +687,7 @@ int main(int argc, char** argv) {
   try {
     cli::Options opt(argc, argv, 1, kUsage,
                      {"out", "scenes", "seeds", "methods", "trials", "routes", "route-seconds", "weights-dir", "threads",
-                      "calibration"},
+                      "jobs", "calibration"},
                      {"quick", "no-navigation", "no-footprint-guard"});
     if (opt.helpRequested()) return 0;
     return run(opt);
