@@ -17,6 +17,7 @@ num_threads: 2                  # network inference threads
 use_lstm: true                  # network: the sequence path (false: the last step only)
 # weights_path: <package>/weights/costnet.safetensors   # network weights (default: the shipped ones)
 # label_map: <package>/config/label_maps/rellis3d.yaml  # cloud label ids -> class table (default: none, ids are classes)
+# publish_grid_map: true      # node only: also ~grid_map (grid_map_msgs/GridMap) when built with grid_map_msgs
 tns:                            # the non-learned baseline
   critical_slope: 30.0          # [deg] steepest slope the robot climbs
   critical_step: 0.15           # [m] highest step it climbs
