@@ -61,28 +61,43 @@ GridFeatureExtractor::GridFeatureExtractor(const GridGeometry& geometry,
   normals_.resize(cells * 3);
 }
 
+struct GridFeatureExtractor::FeatureLayers {
+  explicit FeatureLayers(LocalGrid& grid)
+      : count(grid.layer(GridLayer::kCount)), semantic(grid.layer(GridLayer::kSemantic)),
+        red(grid.layer(GridLayer::kRed)), green(grid.layer(GridLayer::kGreen)), blue(grid.layer(GridLayer::kBlue)),
+        mean_z(grid.layer(GridLayer::kMeanZ)), slope(grid.layer(GridLayer::kSlope)),
+        flatness(grid.layer(GridLayer::kFlatness)), normal_x(grid.layer(GridLayer::kNormalX)),
+        normal_y(grid.layer(GridLayer::kNormalY)), normal_z(grid.layer(GridLayer::kNormalZ)) {}
+  float *count, *semantic, *red, *green, *blue, *mean_z, *slope, *flatness, *normal_x, *normal_y, *normal_z;
+};
+
 GridStats GridFeatureExtractor::compute(const SemanticCloud& cloud, LocalGrid& grid) {
   if (!grid.geometry().sameCells(geometry_)) {
     grid = LocalGrid(geometry_);
   } else {
     grid.clear();
   }
-  const std::size_t cells = grid.numCells();
   const double res = geometry_.resolution;
   // Moments are taken about the grid centre, so coordinates stay small and Σppᵀ/N − μμᵀ keeps its
   // precision in double.
   const double cx = geometry_.origin_x + 0.5 * cols_ * res;
   const double cy = geometry_.origin_y + 0.5 * rows_ * res;
+  GridStats stats;
+  stats.input_points = cloud.size();
+  binPoints(cloud, grid, cx, cy, stats);
+  const int k = config_.halfWindowCells(res);
+  sumRowWindows(k);
+  computeCellFeatures(k, grid, stats);
+  computeHeightDifferences(cloud, cx, cy, grid);
+  return stats;
+}
 
+void GridFeatureExtractor::binPoints(const SemanticCloud& cloud, const LocalGrid& grid, double cx, double cy,
+                                     GridStats& stats) {
   std::fill(cell_moments_.begin(), cell_moments_.end(), Moments{});
   std::fill(class_counts_.begin(), class_counts_.end(), 0u);
   std::fill(color_sums_.begin(), color_sums_.end(), 0.0);
   point_cell_.resize(cloud.size());
-
-  GridStats stats;
-  stats.input_points = cloud.size();
-
-  // Pass 1: bin the points, accumulate per-cell moments, colour and class counts.
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const SemanticPoint& p = cloud[i];
     point_cell_[i] = -1;
@@ -119,38 +134,25 @@ GridStats GridFeatureExtractor::compute(const SemanticCloud& cloud, LocalGrid& g
     color_sums_[3 * c + 1] += rgb[1];
     color_sums_[3 * c + 2] += rgb[2];
   }
+}
 
-  // Pass 2a: window sums along x (clipped at the border), then along y inside the cell loop.
-  const int k = config_.halfWindowCells(res);
-  auto add = [](Moments& a, const Moments& b) {
-    a.n += b.n; a.sx += b.sx; a.sy += b.sy; a.sz += b.sz;
-    a.sxx += b.sxx; a.sxy += b.sxy; a.sxz += b.sxz; a.syy += b.syy; a.syz += b.syz; a.szz += b.szz;
-  };
+void GridFeatureExtractor::sumRowWindows(int half_window) {
+  const int k = half_window;
   for (int iy = 0; iy < rows_; ++iy) {
     const Moments* row = &cell_moments_[static_cast<std::size_t>(iy) * cols_];
     Moments* out = &row_sums_[static_cast<std::size_t>(iy) * cols_];
     for (int ix = 0; ix < cols_; ++ix) {
       Moments s{};
       const int x0 = std::max(0, ix - k), x1 = std::min(cols_ - 1, ix + k);
-      for (int x = x0; x <= x1; ++x) add(s, row[x]);
+      for (int x = x0; x <= x1; ++x) s.add(row[x]);
       out[ix] = s;
     }
   }
+}
 
-  float* count_l = grid.layer(GridLayer::kCount);
-  float* sem_l = grid.layer(GridLayer::kSemantic);
-  float* r_l = grid.layer(GridLayer::kRed);
-  float* g_l = grid.layer(GridLayer::kGreen);
-  float* b_l = grid.layer(GridLayer::kBlue);
-  float* z_l = grid.layer(GridLayer::kMeanZ);
-  float* slope_l = grid.layer(GridLayer::kSlope);
-  float* flat_l = grid.layer(GridLayer::kFlatness);
-  float* nx_l = grid.layer(GridLayer::kNormalX);
-  float* ny_l = grid.layer(GridLayer::kNormalY);
-  float* nz_l = grid.layer(GridLayer::kNormalZ);
-
-  // Pass 2b: per known cell, the window normal, flatness, colour, class.
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+void GridFeatureExtractor::computeCellFeatures(int half_window, LocalGrid& grid, GridStats& stats) {
+  const int k = half_window;
+  const FeatureLayers out(grid);
   for (int iy = 0; iy < rows_; ++iy) {
     const int y0 = std::max(0, iy - k), y1 = std::min(rows_ - 1, iy + k);
     for (int ix = 0; ix < cols_; ++ix) {
@@ -159,48 +161,56 @@ GridStats GridFeatureExtractor::compute(const SemanticCloud& cloud, LocalGrid& g
       if (cm.n == 0.0) continue;
       ++stats.known_cells;
       Moments w{};
-      for (int y = y0; y <= y1; ++y) add(w, row_sums_[static_cast<std::size_t>(y) * cols_ + ix]);
-
-      Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
-      if (w.n >= config_.min_normal_points) {
-        const double inv = 1.0 / w.n;
-        const Eigen::Vector3d mu(w.sx * inv, w.sy * inv, w.sz * inv);
-        Eigen::Matrix3d cov;
-        cov << w.sxx * inv, w.sxy * inv, w.sxz * inv,
-               w.sxy * inv, w.syy * inv, w.syz * inv,
-               w.sxz * inv, w.syz * inv, w.szz * inv;
-        cov -= mu * mu.transpose();
-        eig.computeDirect(cov);
-        if (!detail::degenerateSpread(eig.eigenvalues())) n = detail::orientUp(eig.eigenvectors().col(0));
-      }
-
-      // Σ (n·(p − p̄))² = nᵀ S n − (n·Σp)² / N over the cell's own points.
-      const Eigen::Vector3d sp(cm.sx, cm.sy, cm.sz);
-      Eigen::Matrix3d S;
-      S << cm.sxx, cm.sxy, cm.sxz, cm.sxy, cm.syy, cm.syz, cm.sxz, cm.syz, cm.szz;
-      const double proj_sum = n.dot(sp);
-      const double ss = std::max(0.0, n.dot(S * n) - proj_sum * proj_sum / cm.n);
-
-      count_l[c] = static_cast<float>(cm.n);
-      sem_l[c] = static_cast<float>(detail::majorityClass(&class_counts_[c * kNumSemanticClasses]));
-      r_l[c] = static_cast<float>(color_sums_[3 * c] / cm.n);
-      g_l[c] = static_cast<float>(color_sums_[3 * c + 1] / cm.n);
-      b_l[c] = static_cast<float>(color_sums_[3 * c + 2] / cm.n);
-      z_l[c] = static_cast<float>(cm.sz / cm.n);
-      slope_l[c] = static_cast<float>(detail::slopeDegrees(n));
-      flat_l[c] = static_cast<float>(std::sqrt(ss / (cm.n + 1.0)));
-      normals_[3 * c] = n.x();
-      normals_[3 * c + 1] = n.y();
-      normals_[3 * c + 2] = n.z();
-      nx_l[c] = static_cast<float>(n.x());
-      ny_l[c] = static_cast<float>(n.y());
-      nz_l[c] = static_cast<float>(n.z());
-      proj_min_[c] = std::numeric_limits<double>::infinity();
-      proj_max_[c] = -std::numeric_limits<double>::infinity();
+      for (int y = y0; y <= y1; ++y) w.add(row_sums_[static_cast<std::size_t>(y) * cols_ + ix]);
+      writeCellFeatures(c, cm, windowNormal(w), out);
     }
   }
+}
 
-  // Pass 3: extremes of n·p per cell give the height difference (p̄ cancels in max − min).
+Eigen::Vector3d GridFeatureExtractor::windowNormal(const Moments& w) const {
+  if (!(w.n >= config_.min_normal_points)) return Eigen::Vector3d::UnitZ();
+  const double inv = 1.0 / w.n;
+  const Eigen::Vector3d mu(w.sx * inv, w.sy * inv, w.sz * inv);
+  Eigen::Matrix3d cov;
+  cov << w.sxx * inv, w.sxy * inv, w.sxz * inv,
+         w.sxy * inv, w.syy * inv, w.syz * inv,
+         w.sxz * inv, w.syz * inv, w.szz * inv;
+  cov -= mu * mu.transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(cov);
+  if (detail::degenerateSpread(eig.eigenvalues())) return Eigen::Vector3d::UnitZ();
+  return detail::orientUp(eig.eigenvectors().col(0));
+}
+
+void GridFeatureExtractor::writeCellFeatures(std::size_t c, const Moments& cm, const Eigen::Vector3d& n,
+                                             const FeatureLayers& out) {
+  // Σ (n·(p − p̄))² = nᵀ S n − (n·Σp)² / N over the cell's own points.
+  const Eigen::Vector3d sp(cm.sx, cm.sy, cm.sz);
+  Eigen::Matrix3d S;
+  S << cm.sxx, cm.sxy, cm.sxz, cm.sxy, cm.syy, cm.syz, cm.sxz, cm.syz, cm.szz;
+  const double proj_sum = n.dot(sp);
+  const double ss = std::max(0.0, n.dot(S * n) - proj_sum * proj_sum / cm.n);
+
+  out.count[c] = static_cast<float>(cm.n);
+  out.semantic[c] = static_cast<float>(detail::majorityClass(&class_counts_[c * kNumSemanticClasses]));
+  out.red[c] = static_cast<float>(color_sums_[3 * c] / cm.n);
+  out.green[c] = static_cast<float>(color_sums_[3 * c + 1] / cm.n);
+  out.blue[c] = static_cast<float>(color_sums_[3 * c + 2] / cm.n);
+  out.mean_z[c] = static_cast<float>(cm.sz / cm.n);
+  out.slope[c] = static_cast<float>(detail::slopeDegrees(n));
+  out.flatness[c] = static_cast<float>(std::sqrt(ss / (cm.n + 1.0)));
+  normals_[3 * c] = n.x();
+  normals_[3 * c + 1] = n.y();
+  normals_[3 * c + 2] = n.z();
+  out.normal_x[c] = static_cast<float>(n.x());
+  out.normal_y[c] = static_cast<float>(n.y());
+  out.normal_z[c] = static_cast<float>(n.z());
+  proj_min_[c] = std::numeric_limits<double>::infinity();
+  proj_max_[c] = -std::numeric_limits<double>::infinity();
+}
+
+void GridFeatureExtractor::computeHeightDifferences(const SemanticCloud& cloud, double cx, double cy,
+                                                    LocalGrid& grid) {
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const std::int32_t c = point_cell_[i];
     if (c < 0) continue;
@@ -210,11 +220,11 @@ GridStats GridFeatureExtractor::compute(const SemanticCloud& cloud, LocalGrid& g
     proj_min_[c] = std::min(proj_min_[c], d);
     proj_max_[c] = std::max(proj_max_[c], d);
   }
-  float* h_l = grid.layer(GridLayer::kHeightDiff);
-  for (std::size_t c = 0; c < cells; ++c) {
-    if (count_l[c] > 0.0f) h_l[c] = static_cast<float>(proj_max_[c] - proj_min_[c]);
+  const float* count = grid.layer(GridLayer::kCount);
+  float* height_diff = grid.layer(GridLayer::kHeightDiff);
+  for (std::size_t c = 0; c < grid.numCells(); ++c) {
+    if (count[c] > 0.0f) height_diff[c] = static_cast<float>(proj_max_[c] - proj_min_[c]);
   }
-  return stats;
 }
 
 }  // namespace trav_costmap

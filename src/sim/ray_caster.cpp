@@ -12,133 +12,193 @@ namespace trav_costmap::sim {
 
 RayCaster::RayCaster(const World& world) : world_(world) {}
 
-bool RayCaster::castTerrain(const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t_min, float t_max,
-                            float& t_out) const {
-  const Terrain& T = world_.terrain();
-  const float dxy = std::sqrt(d.x() * d.x() + d.y() * d.y());
-  const float top = T.maxHeight();
-  const float x0 = float(T.x0()), y0 = float(T.y0()), ts = T.tileSize(), inv_ts = 1.0f / ts;
-  const float xmax = float(T.xMax()), ymax = float(T.yMax());
-  const float inv_dx = std::abs(d.x()) > 1e-9f ? 1.0f / d.x() : std::numeric_limits<float>::infinity();
-  const float inv_dy = std::abs(d.y()) > 1e-9f ? 1.0f / d.y() : std::numeric_limits<float>::infinity();
-  auto f = [&](float t) { return o.z() + t * d.z() - T.height(o.x() + t * d.x(), o.y() + t * d.y()); };
-  constexpr float kEps = 2e-3f, kMinStep = 0.01f;
-  const float cell_len = dxy > 1e-6f ? float(T.resolution()) / dxy : 1e9f;
-  float t = t_min;
-  float ft = f(t);
-  bool ft_valid = true;  // ft is f(t); false after a skip moved t without sampling
-  if (ft <= 0) {
-    t_out = t;
-    return true;
-  }
-  const float ss = T.superTileSize(), inv_ss = 1.0f / ss;
-  // Exit distance of the ray from the square cell of size `size` holding (px, py).
-  auto cellExit = [&](float px, float py, float size, float inv_size) {
-    const int ci = int((px - x0) * inv_size), cj = int((py - y0) * inv_size);
-    const float bx = x0 + float(d.x() > 0 ? ci + 1 : ci) * size, by = y0 + float(d.y() > 0 ? cj + 1 : cj) * size;
-    return std::min((bx - o.x()) * inv_dx, (by - o.y()) * inv_dy);
-  };
+namespace {
+
+// One ray's march over the terrain (RayCaster::castTerrain): the ray, the terrain and the constants
+// every step uses.
+class TerrainMarch {
+ public:
+  TerrainMarch(const Terrain& terrain, const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t_max)
+      : T_(terrain), o_(o), d_(d), t_max_(t_max),
+        x0_(float(terrain.x0())), y0_(float(terrain.y0())),
+        xmax_(float(terrain.xMax())), ymax_(float(terrain.yMax())),
+        ts_(terrain.tileSize()), inv_ts_(1.0f / ts_), ss_(terrain.superTileSize()), inv_ss_(1.0f / ss_),
+        inv_dx_(std::abs(d.x()) > 1e-9f ? 1.0f / d.x() : std::numeric_limits<float>::infinity()),
+        inv_dy_(std::abs(d.y()) > 1e-9f ? 1.0f / d.y() : std::numeric_limits<float>::infinity()),
+        dxy_(std::sqrt(d.x() * d.x() + d.y() * d.y())),
+        cell_len_(dxy_ > 1e-6f ? float(terrain.resolution()) / dxy_ : 1e9f) {}
+
   // Tile by tile: skip a tile the ray passes above; inside a tile, steps bounded by the tile's
   // gradient never overshoot the surface (a Lipschitz march), so they converge in a few steps.
-  for (int tiles = 0; tiles < 100000 && t < t_max; ++tiles) {
-    const float px = o.x() + t * d.x(), py = o.y() + t * d.y(), z = o.z() + t * d.z();
-    if (px < x0 || py < y0 || px > xmax || py > ymax) return false;
-    if (d.z() >= 0 && z > top) return false;
-    {
-      const int si = std::min(int((px - x0) * inv_ss), T.superTilesX() - 1);
-      const int sj = std::min(int((py - y0) * inv_ss), T.superTilesY() - 1);
-      const float smax = T.superMaxHeight(si, sj);
-      if (z > smax) {
-        float s_exit = cellExit(px, py, ss, inv_ss);
-        if (!(s_exit > t)) s_exit = t;
-        s_exit = s_exit + 1e-4f;
-        const float t_down = d.z() < 0 ? t + (z - smax) / -d.z() : std::numeric_limits<float>::infinity();
-        const float t_next = std::min(s_exit, t_down);
-        if (t_next > t + 1e-3f) {  // skip above the whole super tile (or down to its top)
-          t = t_next;
-          ft_valid = false;
-          continue;
-        }
-      }
+  bool firstHit(float t_min, float& t_out) const {
+    float t = t_min;
+    float ft = heightAbove(t);
+    bool ft_valid = true;  // ft is heightAbove(t); false after a skip moved t without sampling
+    if (ft <= 0) {
+      t_out = t;
+      return true;
     }
-    const int ti = std::min(int((px - x0) * inv_ts), T.tilesX() - 1);
-    const int tj = std::min(int((py - y0) * inv_ts), T.tilesY() - 1);
-    const float bx = x0 + (d.x() > 0 ? ti + 1 : ti) * ts, by = y0 + (d.y() > 0 ? tj + 1 : tj) * ts;
-    float t_exit = std::min((bx - o.x()) * inv_dx, (by - o.y()) * inv_dy);
+    for (int tiles = 0; tiles < 100000 && t < t_max_; ++tiles) {
+      const float px = o_.x() + t * d_.x(), py = o_.y() + t * d_.y(), z = o_.z() + t * d_.z();
+      if (px < x0_ || py < y0_ || px > xmax_ || py > ymax_) return false;
+      if (d_.z() >= 0 && z > T_.maxHeight()) return false;
+      float t_next;
+      TileSpan span;
+      if (skipAboveSuperTile(t, px, py, z, t_next)) {
+        t = t_next;
+        ft_valid = false;
+        continue;
+      }
+      if (!tileSpan(t, px, py, z, span)) {
+        t = span.t_exit;
+        ft_valid = false;
+        continue;
+      }
+      float t_end, f_end;
+      if (marchTile(span, t, ft, ft_valid, t_out, t_end, f_end)) return true;
+      if (t_end >= t_max_) return false;
+      t = t_end;
+      ft = f_end;
+      ft_valid = true;
+    }
+    return false;
+  }
+
+ private:
+  static constexpr float kEps = 2e-3f, kMinStep = 0.01f;
+
+  // The tile the march is in and the ray's part in it that may reach the ground.
+  struct TileSpan {
+    int ti = 0, tj = 0;
+    float t_enter = 0, t_exit = 0;
+  };
+
+  // Height of the ray above the ground at t (<= 0: at or below the surface).
+  float heightAbove(float t) const {
+    return o_.z() + t * d_.z() - T_.height(o_.x() + t * d_.x(), o_.y() + t * d_.y());
+  }
+
+  // Exit distance of the ray from the square cell of size `size` holding (px, py).
+  float cellExit(float px, float py, float size, float inv_size) const {
+    const int ci = int((px - x0_) * inv_size), cj = int((py - y0_) * inv_size);
+    const float bx = x0_ + float(d_.x() > 0 ? ci + 1 : ci) * size, by = y0_ + float(d_.y() > 0 ? cj + 1 : cj) * size;
+    return std::min((bx - o_.x()) * inv_dx_, (by - o_.y()) * inv_dy_);
+  }
+
+  // True when the ray at t, (px, py, z), is above its super tile's highest point and `t_next`
+  // (where it leaves the super tile or comes down to that height) is a real step on.
+  bool skipAboveSuperTile(float t, float px, float py, float z, float& t_next) const {
+    const int si = std::min(int((px - x0_) * inv_ss_), T_.superTilesX() - 1);
+    const int sj = std::min(int((py - y0_) * inv_ss_), T_.superTilesY() - 1);
+    const float smax = T_.superMaxHeight(si, sj);
+    if (!(z > smax)) return false;
+    float s_exit = cellExit(px, py, ss_, inv_ss_);
+    if (!(s_exit > t)) s_exit = t;
+    s_exit = s_exit + 1e-4f;
+    const float t_down = d_.z() < 0 ? t + (z - smax) / -d_.z() : std::numeric_limits<float>::infinity();
+    t_next = std::min(s_exit, t_down);
+    return t_next > t + 1e-3f;
+  }
+
+  // The tile under (px, py) and where the ray leaves it; false when the ray stays above the tile's
+  // highest point up to there, else the span starts where the ray first comes down to that point.
+  bool tileSpan(float t, float px, float py, float z, TileSpan& span) const {
+    span.ti = std::min(int((px - x0_) * inv_ts_), T_.tilesX() - 1);
+    span.tj = std::min(int((py - y0_) * inv_ts_), T_.tilesY() - 1);
+    const float bx = x0_ + (d_.x() > 0 ? span.ti + 1 : span.ti) * ts_, by = y0_ + (d_.y() > 0 ? span.tj + 1 : span.tj) * ts_;
+    float t_exit = std::min((bx - o_.x()) * inv_dx_, (by - o_.y()) * inv_dy_);
     if (!(t_exit > t)) t_exit = t;  // on the boundary: the nudge below moves on
-    t_exit = std::min(t_exit + 1e-4f, t_max);
-    const float hmax = T.tileMaxHeight(ti, tj);
-    float ts0 = t;
+    span.t_exit = std::min(t_exit + 1e-4f, t_max_);
+    const float hmax = T_.tileMaxHeight(span.ti, span.tj);
+    span.t_enter = t;
     if (z > hmax) {
-      if (d.z() >= 0) {
-        t = t_exit;
-        ft_valid = false;
-        continue;
-      }
-      ts0 = t + (z - hmax) / -d.z();
-      if (ts0 >= t_exit) {
-        t = t_exit;
-        ft_valid = false;
-        continue;
-      }
+      if (d_.z() >= 0) return false;
+      span.t_enter = t + (z - hmax) / -d_.z();
+      if (span.t_enter >= span.t_exit) return false;
     }
-    const float rate = T.tileGradient(ti, tj) * dxy - d.z();
-    float tc = ts0, fc = (tc == t && ft_valid) ? ft : f(tc);
+    return true;
+  }
+
+  // The Lipschitz march through one tile, from span.t_enter (ft is heightAbove(t) when ft_valid).
+  // True with `t_hit` at a hit; else false with the last sample (t_end, f_end) at the tile's exit.
+  bool marchTile(const TileSpan& span, float t, float ft, bool ft_valid, float& t_hit, float& t_end,
+                 float& f_end) const {
+    const float rate = T_.tileGradient(span.ti, span.tj) * dxy_ - d_.z();
+    float tc = span.t_enter, fc = (tc == t && ft_valid) ? ft : heightAbove(tc);
     float tp = -1, fp = 0;  // previous sample in this tile
     bool next_tile = false;
     while (!next_tile) {
       if (fc < kEps) {
-        t_out = tc;
+        t_hit = tc;
         return true;
       }
-      float step = rate > 0 ? std::max(fc / rate, kMinStep) : (t_exit - tc);
+      float step = rate > 0 ? std::max(fc / rate, kMinStep) : (span.t_exit - tc);
       // Where the ground approaches steadily, jump to the secant's root, at most one cell ahead:
       // within one cell the surface is two planes, so nothing is skipped but a sliver of a ridge,
       // and an overshoot is caught by the sign change below.
       if (tp >= 0 && fp > fc) {
         const float secant = fc * (tc - tp) / (fp - fc);
-        step = std::max(step, std::min(secant, cell_len));
+        step = std::max(step, std::min(secant, cell_len_));
       }
       tp = tc;
       fp = fc;
       float tn = tc + step;
-      if (tn >= t_exit) {
-        tn = t_exit;
+      if (tn >= span.t_exit) {
+        tn = span.t_exit;
         next_tile = true;
       }
-      const float fn = f(tn);
+      const float fn = heightAbove(tn);
       if (fn <= 0) {
-        // The surface lies between tc and tn: regula falsi (Illinois) until the bracket is small.
-        float a = tc, fa = fc, b = tn, fb = fn;
-        int side = 0;
-        for (int k = 0; k < 20 && b - a > 2e-3f; ++k) {
-          const float m = a + (b - a) * fa / (fa - fb);
-          const float fm = f(m);
-          if (fm > 0) {
-            a = m;
-            fa = fm;
-            if (side == -1) fb *= 0.5f;
-            side = -1;
-          } else {
-            b = m;
-            fb = fm;
-            if (side == 1) fa *= 0.5f;
-            side = 1;
-          }
-          if (std::abs(fm) < 5e-4f) break;
-        }
-        t_out = a + (b - a) * fa / (fa - fb);
+        t_hit = surfaceBetween(tc, fc, tn, fn);
         return true;
       }
       tc = tn;
       fc = fn;
     }
-    if (tc >= t_max) return false;
-    t = tc;
-    ft = fc;
-    ft_valid = true;
+    t_end = tc;
+    f_end = fc;
+    return false;
   }
-  return false;
+
+  // The surface lies between a (above it, fa > 0) and b (fb <= 0): regula falsi (Illinois) until
+  // the bracket is small.
+  float surfaceBetween(float a, float fa, float b, float fb) const {
+    int side = 0;
+    for (int k = 0; k < 20 && b - a > 2e-3f; ++k) {
+      const float m = a + (b - a) * fa / (fa - fb);
+      const float fm = heightAbove(m);
+      if (fm > 0) {
+        a = m;
+        fa = fm;
+        if (side == -1) fb *= 0.5f;
+        side = -1;
+      } else {
+        b = m;
+        fb = fm;
+        if (side == 1) fa *= 0.5f;
+        side = 1;
+      }
+      if (std::abs(fm) < 5e-4f) break;
+    }
+    return a + (b - a) * fa / (fa - fb);
+  }
+
+  const Terrain& T_;
+  const Eigen::Vector3f& o_;
+  const Eigen::Vector3f& d_;
+  const float t_max_;
+  const float x0_, y0_, xmax_, ymax_;
+  const float ts_, inv_ts_, ss_, inv_ss_;  // tile and super-tile sizes [m]
+  const float inv_dx_, inv_dy_;
+  const float dxy_;       // horizontal length of the (unit) direction
+  const float cell_len_;  // ray length across one terrain cell horizontally
+};
+
+}  // namespace
+
+bool RayCaster::castTerrain(const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t_min, float t_max,
+                            float& t_out) const {
+  return TerrainMarch(world_.terrain(), o, d, t_max).firstHit(t_min, t_out);
 }
 
 namespace {
@@ -186,135 +246,152 @@ bool cylinderEntry(const SceneObject& c, const Eigen::Vector3f& o, const Eigen::
   return true;
 }
 
+bool hitCylinder(const SceneObject& ob, const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t_min, float t_best,
+                 RayHit& hit) {
+  float t_in, t_out;
+  Eigen::Vector3f n;
+  if (!cylinderEntry(ob, o, d, t_in, t_out, n)) return false;
+  if (t_in < t_min || t_in >= t_best) return false;
+  hit.t = t_in;
+  hit.normal = n;
+  return true;
+}
+
+bool hitEllipsoid(const SceneObject& ob, const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t_min, float t_best,
+                  RayHit& hit) {
+  const Eigen::Vector3f inv = ob.size.cwiseInverse();
+  const Eigen::Vector3f oo = (o - ob.center).cwiseProduct(inv), dd = d.cwiseProduct(inv);
+  const float a = dd.squaredNorm(), b = oo.dot(dd), c = oo.squaredNorm() - 1.0f;
+  const float disc = b * b - a * c;
+  if (disc < 0) return false;
+  const float t = (-b - std::sqrt(disc)) / a;
+  if (t < t_min || t >= t_best) return false;
+  hit.t = t;
+  hit.normal = ((o + t * d - ob.center).cwiseProduct(inv.cwiseProduct(inv))).normalized();
+  return true;
+}
+
+// Entry distance of the unit ray into a sphere of radius r (oc: the ray's origin minus the centre),
+// -1 if missed.
+float sphereEntry(const Eigen::Vector3f& oc, const Eigen::Vector3f& d, float r) {
+  const float bb = d.dot(oc), cc = oc.dot(oc) - r * r;
+  const float h = bb * bb - cc;
+  return h > 0 ? -bb - std::sqrt(h) : -1;
+}
+
+// Ray–capsule (segment pa–pb, radius r), after Inigo Quilez's formulation.
+bool hitCapsule(const SceneObject& ob, const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t_min, float t_best,
+                RayHit& hit) {
+  const float r = ob.size.x();
+  const Eigen::Vector3f axis(std::cos(ob.yaw), std::sin(ob.yaw), 0.0f);
+  const Eigen::Vector3f pa = ob.center - ob.size.y() * axis, pb = ob.center + ob.size.y() * axis;
+  const Eigen::Vector3f ba = pb - pa, oa = o - pa;
+  const float baba = ba.dot(ba), bard = ba.dot(d), baoa = ba.dot(oa), rdoa = d.dot(oa), oaoa = oa.dot(oa);
+  const float a = baba - bard * bard;
+  const float b = baba * rdoa - baoa * bard;
+  const float c = baba * oaoa - baoa * baoa - r * r * baba;
+  const float h = b * b - a * c;
+  float t = -1;
+  if (h >= 0 && a > 1e-12f) {
+    t = (-b - std::sqrt(h)) / a;
+    const float y = baoa + t * bard;
+    if (y <= 0 || y >= baba) t = sphereEntry((y <= 0) ? oa : Eigen::Vector3f(o - pb), d, r);  // an end cap
+  } else if (a <= 1e-12f) {
+    t = sphereEntry(oa, d, r);  // along the axis
+  }
+  if (t < t_min || t >= t_best) return false;
+  const Eigen::Vector3f p = o + t * d;
+  const float s = std::clamp((p - pa).dot(ba) / baba, 0.0f, 1.0f);
+  hit.t = t;
+  hit.normal = (p - (pa + s * ba)).normalized();
+  return true;
+}
+
+// Slabs in the box's own frame (turned by yaw about z).
+bool hitBox(const SceneObject& ob, const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t_min, float t_best,
+            RayHit& hit) {
+  const float c = std::cos(ob.yaw), s = std::sin(ob.yaw);
+  const Eigen::Vector3f rel = o - ob.center;
+  const Eigen::Vector3f lo(c * rel.x() + s * rel.y(), -s * rel.x() + c * rel.y(), rel.z());
+  const Eigen::Vector3f ld(c * d.x() + s * d.y(), -s * d.x() + c * d.y(), d.z());
+  float t0 = -std::numeric_limits<float>::infinity(), t1 = std::numeric_limits<float>::infinity();
+  int axis = -1;
+  float sign = 1;
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(ld[k]) < 1e-12f) {
+      if (std::abs(lo[k]) > ob.size[k]) return false;
+      continue;
+    }
+    float a = (-ob.size[k] - lo[k]) / ld[k], b = (ob.size[k] - lo[k]) / ld[k];
+    float sg = -1;
+    if (a > b) {
+      std::swap(a, b);
+      sg = 1;
+    }
+    if (a > t0) {
+      t0 = a;
+      axis = k;
+      sign = sg;
+    }
+    t1 = std::min(t1, b);
+  }
+  if (t0 > t1 || axis < 0 || t0 < t_min || t0 >= t_best) return false;
+  Eigen::Vector3f ln(0, 0, 0);
+  ln[axis] = sign;
+  hit.t = t0;
+  hit.normal = Eigen::Vector3f(c * ln.x() - s * ln.y(), s * ln.x() + c * ln.y(), ln.z());
+  return true;
+}
+
+// Blades are spread through the grass volume: the free path to the first blade is exponential
+// (`key` and `index` seed it).
+bool hitGrass(const SceneObject& ob, const World& world, const Eigen::Vector3f& o, const Eigen::Vector3f& d,
+              float t_min, float t_best, std::uint64_t key, std::uint32_t index, RayHit& hit) {
+  float t_in, t_out;
+  Eigen::Vector3f n;
+  if (!cylinderEntry(ob, o, d, t_in, t_out, n)) return false;
+  t_in = std::max(t_in, t_min);
+  t_out = std::min(t_out, t_best);
+  if (t_in >= t_out) return false;
+  const float density = ob.grass_height > 0 ? float(world.grassDensity()) : 1.0f;
+  const Terrain& T = world.terrain();
+  std::uint64_t h = detail::hash3(key, index, 0x67726173ull);
+  float t = t_in;
+  // Samples above the blades (the volume's top follows the highest ground) are skipped; the cap
+  // only bounds the work of a ray skimming a large patch.
+  for (int k = 0; k < 32; ++k) {
+    h = detail::splitmix64(h);
+    const double u = std::max(detail::toUnit(h), 1e-12);
+    t += float(-std::log(u) / density);
+    if (t >= t_out) return false;
+    const Eigen::Vector3f p = o + t * d;
+    const float above = p.z() - T.height(p.x(), p.y());
+    // Blades of uneven length: a ragged top instead of a flat lid.
+    const float top = ob.grass_height * (0.7f + 0.3f * float(detail::toUnit(detail::splitmix64(h ^ 0x746f70ull))));
+    if (above > 0 && above < top) {
+      hit.t = t;
+      h = detail::splitmix64(h);
+      const float jx = float(detail::toUnit(h)) - 0.5f, jy = float(detail::toUnit(detail::splitmix64(h))) - 0.5f;
+      hit.normal = Eigen::Vector3f(jx, jy, 0.6f).normalized();
+      return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 bool RayCaster::castObject(const SceneObject& ob, const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t_min,
                            float t_best, std::uint64_t key, std::uint32_t index, RayHit& hit) const {
+  bool hit_shape = false;
   switch (ob.shape) {
-    case ShapeType::kCylinder: {
-      float t_in, t_out;
-      Eigen::Vector3f n;
-      if (!cylinderEntry(ob, o, d, t_in, t_out, n)) return false;
-      if (t_in < t_min || t_in >= t_best) return false;
-      hit.t = t_in;
-      hit.normal = n;
-      break;
-    }
-    case ShapeType::kEllipsoid: {
-      const Eigen::Vector3f inv = ob.size.cwiseInverse();
-      const Eigen::Vector3f oo = (o - ob.center).cwiseProduct(inv), dd = d.cwiseProduct(inv);
-      const float a = dd.squaredNorm(), b = oo.dot(dd), c = oo.squaredNorm() - 1.0f;
-      const float disc = b * b - a * c;
-      if (disc < 0) return false;
-      const float t = (-b - std::sqrt(disc)) / a;
-      if (t < t_min || t >= t_best) return false;
-      hit.t = t;
-      hit.normal = ((o + t * d - ob.center).cwiseProduct(inv.cwiseProduct(inv))).normalized();
-      break;
-    }
-    case ShapeType::kCapsule: {
-      // Ray–capsule (segment pa–pb, radius r), after Inigo Quilez's formulation.
-      const float r = ob.size.x();
-      const Eigen::Vector3f axis(std::cos(ob.yaw), std::sin(ob.yaw), 0.0f);
-      const Eigen::Vector3f pa = ob.center - ob.size.y() * axis, pb = ob.center + ob.size.y() * axis;
-      const Eigen::Vector3f ba = pb - pa, oa = o - pa;
-      const float baba = ba.dot(ba), bard = ba.dot(d), baoa = ba.dot(oa), rdoa = d.dot(oa), oaoa = oa.dot(oa);
-      const float a = baba - bard * bard;
-      const float b = baba * rdoa - baoa * bard;
-      const float c = baba * oaoa - baoa * baoa - r * r * baba;
-      float h = b * b - a * c;
-      float t = -1;
-      if (h >= 0 && a > 1e-12f) {
-        t = (-b - std::sqrt(h)) / a;
-        const float y = baoa + t * bard;
-        if (y <= 0 || y >= baba) {
-          const Eigen::Vector3f oc = (y <= 0) ? oa : Eigen::Vector3f(o - pb);
-          const float bb = d.dot(oc), cc = oc.dot(oc) - r * r;
-          h = bb * bb - cc;
-          t = h > 0 ? -bb - std::sqrt(h) : -1;
-        }
-      } else if (a <= 1e-12f) {
-        const Eigen::Vector3f oc = oa;
-        const float bb = d.dot(oc), cc = oc.dot(oc) - r * r;
-        h = bb * bb - cc;
-        t = h > 0 ? -bb - std::sqrt(h) : -1;
-      }
-      if (t < t_min || t >= t_best) return false;
-      const Eigen::Vector3f p = o + t * d;
-      const float s = std::clamp((p - pa).dot(ba) / baba, 0.0f, 1.0f);
-      hit.t = t;
-      hit.normal = (p - (pa + s * ba)).normalized();
-      break;
-    }
-    case ShapeType::kBox: {
-      const float c = std::cos(ob.yaw), s = std::sin(ob.yaw);
-      const Eigen::Vector3f rel = o - ob.center;
-      const Eigen::Vector3f lo(c * rel.x() + s * rel.y(), -s * rel.x() + c * rel.y(), rel.z());
-      const Eigen::Vector3f ld(c * d.x() + s * d.y(), -s * d.x() + c * d.y(), d.z());
-      float t0 = -std::numeric_limits<float>::infinity(), t1 = std::numeric_limits<float>::infinity();
-      int axis = -1;
-      float sign = 1;
-      for (int k = 0; k < 3; ++k) {
-        if (std::abs(ld[k]) < 1e-12f) {
-          if (std::abs(lo[k]) > ob.size[k]) return false;
-          continue;
-        }
-        float a = (-ob.size[k] - lo[k]) / ld[k], b = (ob.size[k] - lo[k]) / ld[k];
-        float sg = -1;
-        if (a > b) {
-          std::swap(a, b);
-          sg = 1;
-        }
-        if (a > t0) {
-          t0 = a;
-          axis = k;
-          sign = sg;
-        }
-        t1 = std::min(t1, b);
-      }
-      if (t0 > t1 || axis < 0 || t0 < t_min || t0 >= t_best) return false;
-      Eigen::Vector3f ln(0, 0, 0);
-      ln[axis] = sign;
-      hit.t = t0;
-      hit.normal = Eigen::Vector3f(c * ln.x() - s * ln.y(), s * ln.x() + c * ln.y(), ln.z());
-      break;
-    }
-    case ShapeType::kGrass: {
-      float t_in, t_out;
-      Eigen::Vector3f n;
-      if (!cylinderEntry(ob, o, d, t_in, t_out, n)) return false;
-      t_in = std::max(t_in, t_min);
-      t_out = std::min(t_out, t_best);
-      if (t_in >= t_out) return false;
-      // Blades are spread through the volume: the free path to the first blade is exponential.
-      const float density = ob.grass_height > 0 ? float(world_.grassDensity()) : 1.0f;
-      const Terrain& T = world_.terrain();
-      std::uint64_t h = detail::hash3(key, index, 0x67726173ull);
-      float t = t_in;
-      bool blade = false;
-      // Samples above the blades (the volume's top follows the highest ground) are skipped; the
-      // cap only bounds the work of a ray skimming a large patch.
-      for (int k = 0; k < 32 && !blade; ++k) {
-        h = detail::splitmix64(h);
-        const double u = std::max(detail::toUnit(h), 1e-12);
-        t += float(-std::log(u) / density);
-        if (t >= t_out) return false;
-        const Eigen::Vector3f p = o + t * d;
-        const float above = p.z() - T.height(p.x(), p.y());
-        // Blades of uneven length: a ragged top instead of a flat lid.
-        const float top = ob.grass_height * (0.7f + 0.3f * float(detail::toUnit(detail::splitmix64(h ^ 0x746f70ull))));
-        if (above > 0 && above < top) {
-          hit.t = t;
-          h = detail::splitmix64(h);
-          const float jx = float(detail::toUnit(h)) - 0.5f, jy = float(detail::toUnit(detail::splitmix64(h))) - 0.5f;
-          hit.normal = Eigen::Vector3f(jx, jy, 0.6f).normalized();
-          blade = true;
-        }
-      }
-      if (!blade) return false;
-      break;
-    }
+    case ShapeType::kCylinder: hit_shape = hitCylinder(ob, o, d, t_min, t_best, hit); break;
+    case ShapeType::kEllipsoid: hit_shape = hitEllipsoid(ob, o, d, t_min, t_best, hit); break;
+    case ShapeType::kCapsule: hit_shape = hitCapsule(ob, o, d, t_min, t_best, hit); break;
+    case ShapeType::kBox: hit_shape = hitBox(ob, o, d, t_min, t_best, hit); break;
+    case ShapeType::kGrass: hit_shape = hitGrass(ob, world_, o, d, t_min, t_best, key, index, hit); break;
   }
+  if (!hit_shape) return false;
   hit.label = ob.label;
   hit.object = std::int32_t(index);
   return true;

@@ -75,6 +75,127 @@ void readKind(KeyReader& parent, const std::string& key, ObjectKindConfig& k, co
   r.finish();
 }
 
+void readTerrain(KeyReader& t, TerrainConfig& T) {
+  t.get("size_x", T.size_x);
+  t.get("size_y", T.size_y);
+  t.get("resolution", T.resolution);
+  t.get("amplitude", T.amplitude);
+  t.get("wavelength", T.wavelength);
+  t.get("octaves", T.octaves);
+  t.get("persistence", T.persistence);
+  t.get("tilt_deg", T.tilt_deg);
+  t.get("trail_width", T.trail_width);
+  t.get("trail_meander", T.trail_meander);
+  t.get("trail_wavelength", T.trail_wavelength);
+  t.get("trail_smoothing", T.trail_smoothing);
+  t.get("low_grass_fraction", T.low_grass_fraction);
+}
+
+void readObjects(KeyReader& o, ObjectsConfig& O, const std::string& source) {
+  readKind(o, "trees", O.trees, source);
+  readKind(o, "bushes", O.bushes, source);
+  readKind(o, "rocks", O.rocks, source);
+  readKind(o, "stones", O.stones, source);
+  readKind(o, "fallen_trunks", O.fallen_trunks, source);
+  readKind(o, "high_grass", O.high_grass, source);
+  o.get("canopy_radius_ratio", O.canopy_radius_ratio);
+  o.get("canopy_base", O.canopy_base);
+  o.get("trail_clearance", O.trail_clearance);
+  o.get("spawn_clearance", O.spawn_clearance);
+  o.get("route_clearance", O.route_clearance);
+  o.get("grass_density", O.grass_density);
+}
+
+void readVehicle(KeyReader& v, VehicleConfig& V) {
+  v.get("urdf", V.urdf);
+  v.get("max_speed", V.max_speed);
+  v.get("max_yaw_rate", V.max_yaw_rate);
+  v.get("max_accel", V.max_accel);
+  v.get("max_yaw_accel", V.max_yaw_accel);
+  v.get("suspension_stiffness", V.suspension_stiffness);
+  v.get("suspension_damping", V.suspension_damping);
+  v.get("suspension_travel", V.suspension_travel);
+  v.get("friction_long", V.friction_long);
+  v.get("friction_lat", V.friction_lat);
+  v.get("slip_stiffness", V.slip_stiffness);
+  v.get("motor_force", V.motor_force);
+  v.get("yaw_gain", V.yaw_gain);
+  v.get("grass_drag", V.grass_drag);
+  v.get("grass_drag_const", V.grass_drag_const);
+}
+
+void readCamera(KeyReader& v, CameraConfig& C) {
+  v.get("enabled", C.enabled);
+  v.get("width", C.width);
+  v.get("height", C.height);
+  v.get("hfov_deg", C.hfov_deg);
+  v.get("vfov_deg", C.vfov_deg);
+  v.get("rate", C.rate);
+  v.get("min_range", C.min_range);
+  v.get("max_range", C.max_range);
+  v.get("noise_subpixel", C.noise_subpixel);
+  v.get("baseline", C.baseline);
+  v.get("threads", C.threads);
+  v.get("shadows", C.shadows);
+}
+
+void readImu(KeyReader& v, ImuConfig& imu) {
+  v.get("rate", imu.rate);
+  v.get("accel_noise_density", imu.accel_noise_density);
+  v.get("gyro_noise_density", imu.gyro_noise_density);
+  v.get("accel_bias_sigma", imu.accel_bias_sigma);
+  v.get("gyro_bias_sigma", imu.gyro_bias_sigma);
+}
+
+void readEvents(KeyReader& v, EventConfig& events) {
+  v.get("rollover_deg", events.rollover_deg);
+  v.get("stuck_time", events.stuck_time);
+  v.get("stuck_distance", events.stuck_distance);
+}
+
+// The map `key` of `parent`, when present, read by `read(reader)`; every key it holds must be read.
+template <typename Read>
+void readSection(KeyReader& parent, const std::string& key, const std::string& source, Read&& read) {
+  const YAML::Node n = parent.child(key);
+  if (!n) return;
+  KeyReader r(n, parent.path(key), source);
+  read(r);
+  r.finish();
+}
+
+void readWaypoints(KeyReader& v, RouteConfig& route) {
+  const YAML::Node w = v.child("waypoints");
+  if (!w) return;
+  if (!w.IsSequence()) v.fail("waypoints", "must be a list of [x, y] pairs");
+  route.waypoints.clear();
+  for (const auto& p : w) {
+    if (!p.IsSequence() || p.size() != 2) v.fail("waypoints", "must be a list of [x, y] pairs");
+    try {
+      route.waypoints.emplace_back(p[0].as<double>(), p[1].as<double>());
+    } catch (const YAML::Exception&) {
+      v.fail("waypoints", "holds a non-numeric coordinate");
+    }
+  }
+}
+
+// `routes:` maps names to routes; a route named again changes the earlier one's keys it names.
+void readRoutes(KeyReader& r, std::map<std::string, RouteConfig>& routes, const std::string& source) {
+  const YAML::Node n = r.child("routes");
+  if (!n) return;
+  if (!n.IsMap()) r.fail("routes", "must be a map of route names");
+  for (const auto& kv : n) {
+    const std::string name = kv.first.as<std::string>();
+    KeyReader v(kv.second, "routes." + name, source);
+    RouteConfig route = routes.count(name) ? routes[name] : RouteConfig{};
+    v.get("speed", route.speed);
+    v.get("lookahead", route.lookahead);
+    v.get("follow_trail", route.follow_trail);
+    readWaypoints(v, route);
+    v.finish();
+    routes[name] = route;
+  }
+}
+
 void applyNode(const YAML::Node& root, const std::string& source, SimConfig& c) {
   if (!root || root.IsNull()) return;
   KeyReader r(root, "", source);
@@ -83,124 +204,14 @@ void applyNode(const YAML::Node& root, const std::string& source, SimConfig& c) 
   r.get("start_x", c.start_x);
   r.get("start_y", c.start_y);
   r.get("start_yaw", c.start_yaw);
-  if (const YAML::Node n = r.child("terrain")) {
-    KeyReader t(n, "terrain", source);
-    auto& T = c.terrain;
-    t.get("size_x", T.size_x);
-    t.get("size_y", T.size_y);
-    t.get("resolution", T.resolution);
-    t.get("amplitude", T.amplitude);
-    t.get("wavelength", T.wavelength);
-    t.get("octaves", T.octaves);
-    t.get("persistence", T.persistence);
-    t.get("tilt_deg", T.tilt_deg);
-    t.get("trail_width", T.trail_width);
-    t.get("trail_meander", T.trail_meander);
-    t.get("trail_wavelength", T.trail_wavelength);
-    t.get("trail_smoothing", T.trail_smoothing);
-    t.get("low_grass_fraction", T.low_grass_fraction);
-    t.finish();
-  }
-  if (const YAML::Node n = r.child("objects")) {
-    KeyReader o(n, "objects", source);
-    auto& O = c.objects;
-    readKind(o, "trees", O.trees, source);
-    readKind(o, "bushes", O.bushes, source);
-    readKind(o, "rocks", O.rocks, source);
-    readKind(o, "stones", O.stones, source);
-    readKind(o, "fallen_trunks", O.fallen_trunks, source);
-    readKind(o, "high_grass", O.high_grass, source);
-    o.get("canopy_radius_ratio", O.canopy_radius_ratio);
-    o.get("canopy_base", O.canopy_base);
-    o.get("trail_clearance", O.trail_clearance);
-    o.get("spawn_clearance", O.spawn_clearance);
-    o.get("route_clearance", O.route_clearance);
-    o.get("grass_density", O.grass_density);
-    o.finish();
-  }
-  if (const YAML::Node n = r.child("vehicle")) {
-    KeyReader v(n, "vehicle", source);
-    auto& V = c.vehicle;
-    v.get("urdf", V.urdf);
-    v.get("max_speed", V.max_speed);
-    v.get("max_yaw_rate", V.max_yaw_rate);
-    v.get("max_accel", V.max_accel);
-    v.get("max_yaw_accel", V.max_yaw_accel);
-    v.get("suspension_stiffness", V.suspension_stiffness);
-    v.get("suspension_damping", V.suspension_damping);
-    v.get("suspension_travel", V.suspension_travel);
-    v.get("friction_long", V.friction_long);
-    v.get("friction_lat", V.friction_lat);
-    v.get("slip_stiffness", V.slip_stiffness);
-    v.get("motor_force", V.motor_force);
-    v.get("yaw_gain", V.yaw_gain);
-    v.get("grass_drag", V.grass_drag);
-    v.get("grass_drag_const", V.grass_drag_const);
-    v.finish();
-  }
-  if (const YAML::Node n = r.child("camera")) {
-    KeyReader v(n, "camera", source);
-    auto& C = c.camera;
-    v.get("enabled", C.enabled);
-    v.get("width", C.width);
-    v.get("height", C.height);
-    v.get("hfov_deg", C.hfov_deg);
-    v.get("vfov_deg", C.vfov_deg);
-    v.get("rate", C.rate);
-    v.get("min_range", C.min_range);
-    v.get("max_range", C.max_range);
-    v.get("noise_subpixel", C.noise_subpixel);
-    v.get("baseline", C.baseline);
-    v.get("threads", C.threads);
-    v.get("shadows", C.shadows);
-    v.finish();
-  }
-  if (const YAML::Node n = r.child("imu")) {
-    KeyReader v(n, "imu", source);
-    v.get("rate", c.imu.rate);
-    v.get("accel_noise_density", c.imu.accel_noise_density);
-    v.get("gyro_noise_density", c.imu.gyro_noise_density);
-    v.get("accel_bias_sigma", c.imu.accel_bias_sigma);
-    v.get("gyro_bias_sigma", c.imu.gyro_bias_sigma);
-    v.finish();
-  }
-  if (const YAML::Node n = r.child("odometry")) {
-    KeyReader v(n, "odometry", source);
-    v.get("rate", c.odometry.rate);
-    v.finish();
-  }
-  if (const YAML::Node n = r.child("events")) {
-    KeyReader v(n, "events", source);
-    v.get("rollover_deg", c.events.rollover_deg);
-    v.get("stuck_time", c.events.stuck_time);
-    v.get("stuck_distance", c.events.stuck_distance);
-    v.finish();
-  }
-  if (const YAML::Node n = r.child("routes")) {
-    if (!n.IsMap()) r.fail("routes", "must be a map of route names");
-    for (const auto& kv : n) {
-      const std::string name = kv.first.as<std::string>();
-      KeyReader v(kv.second, "routes." + name, source);
-      RouteConfig route = c.routes.count(name) ? c.routes[name] : RouteConfig{};
-      v.get("speed", route.speed);
-      v.get("lookahead", route.lookahead);
-      v.get("follow_trail", route.follow_trail);
-      if (const YAML::Node w = v.child("waypoints")) {
-        if (!w.IsSequence()) v.fail("waypoints", "must be a list of [x, y] pairs");
-        route.waypoints.clear();
-        for (const auto& p : w) {
-          if (!p.IsSequence() || p.size() != 2) v.fail("waypoints", "must be a list of [x, y] pairs");
-          try {
-            route.waypoints.emplace_back(p[0].as<double>(), p[1].as<double>());
-          } catch (const YAML::Exception&) {
-            v.fail("waypoints", "holds a non-numeric coordinate");
-          }
-        }
-      }
-      v.finish();
-      c.routes[name] = route;
-    }
-  }
+  readSection(r, "terrain", source, [&](KeyReader& t) { readTerrain(t, c.terrain); });
+  readSection(r, "objects", source, [&](KeyReader& o) { readObjects(o, c.objects, source); });
+  readSection(r, "vehicle", source, [&](KeyReader& v) { readVehicle(v, c.vehicle); });
+  readSection(r, "camera", source, [&](KeyReader& v) { readCamera(v, c.camera); });
+  readSection(r, "imu", source, [&](KeyReader& v) { readImu(v, c.imu); });
+  readSection(r, "odometry", source, [&](KeyReader& v) { v.get("rate", c.odometry.rate); });
+  readSection(r, "events", source, [&](KeyReader& v) { readEvents(v, c.events); });
+  readRoutes(r, c.routes, source);
   r.finish();
 }
 
@@ -226,10 +237,8 @@ void checkKind(const ObjectKindConfig& k, const std::string& name, bool uses_hei
   }
 }
 
-}  // namespace
 
-void SimConfig::validate() const {
-  const auto& T = terrain;
+void validateTerrain(const TerrainConfig& T) {
   require(fin(T.size_x) && T.size_x > 1, "terrain.size_x", "must be > 1 m");
   require(fin(T.size_y) && T.size_y > 1, "terrain.size_y", "must be > 1 m");
   require(fin(T.resolution) && T.resolution >= 0.01 && T.resolution <= 1.0, "terrain.resolution",
@@ -249,7 +258,9 @@ void SimConfig::validate() const {
           "terrain.trail_smoothing", "must be in [0, 1]");
   require(fin(T.low_grass_fraction) && T.low_grass_fraction >= 0 && T.low_grass_fraction <= 1,
           "terrain.low_grass_fraction", "must be in [0, 1]");
-  const auto& O = objects;
+}
+
+void validateObjects(const ObjectsConfig& O) {
   checkKind(O.trees, "trees", true, false);
   checkKind(O.bushes, "bushes", true, false);
   checkKind(O.rocks, "rocks", true, false);
@@ -262,7 +273,9 @@ void SimConfig::validate() const {
   require(fin(O.spawn_clearance) && O.spawn_clearance >= 0, "objects.spawn_clearance", "must be >= 0");
   require(fin(O.route_clearance) && O.route_clearance >= 0, "objects.route_clearance", "must be >= 0");
   require(fin(O.grass_density) && O.grass_density > 0, "objects.grass_density", "must be > 0");
-  const auto& V = vehicle;
+}
+
+void validateVehicle(const VehicleConfig& V) {
   for (auto [v, n] : {std::pair{V.max_speed, "max_speed"}, {V.max_yaw_rate, "max_yaw_rate"},
                       {V.max_accel, "max_accel"}, {V.max_yaw_accel, "max_yaw_accel"},
                       {V.suspension_stiffness, "suspension_stiffness"}, {V.suspension_travel, "suspension_travel"},
@@ -272,7 +285,9 @@ void SimConfig::validate() const {
   for (auto [v, n] : {std::pair{V.suspension_damping, "suspension_damping"}, {V.yaw_gain, "yaw_gain"},
                       {V.grass_drag, "grass_drag"}, {V.grass_drag_const, "grass_drag_const"}})
     require(fin(v) && v >= 0, std::string("vehicle.") + n, "must be >= 0");
-  const auto& C = camera;
+}
+
+void validateCamera(const CameraConfig& C, double physics_rate) {
   require(C.width >= 1 && C.width <= 4096, "camera.width", "must be in [1, 4096] px (a camera needs rays)");
   require(C.height >= 1 && C.height <= 4096, "camera.height", "must be in [1, 4096] px (a camera needs rays)");
   require(fin(C.hfov_deg) && C.hfov_deg > 1 && C.hfov_deg < 170, "camera.hfov_deg", "must be in (1, 170) deg");
@@ -283,25 +298,44 @@ void SimConfig::validate() const {
   require(fin(C.noise_subpixel) && C.noise_subpixel >= 0, "camera.noise_subpixel", "must be >= 0");
   require(fin(C.baseline) && C.baseline > 0, "camera.baseline", "must be > 0");
   require(C.threads >= 1 && C.threads <= 256, "camera.threads", "must be in [1, 256]");
-  require(fin(physics_rate) && physics_rate >= 50 && physics_rate <= 5000, "physics_rate", "must be in [50, 5000] Hz");
-  require(fin(imu.rate) && imu.rate > 0 && imu.rate <= physics_rate, "imu.rate", "must be in (0, physics_rate] Hz");
-  require(fin(imu.accel_noise_density) && imu.accel_noise_density >= 0, "imu.accel_noise_density", "must be >= 0");
-  require(fin(imu.gyro_noise_density) && imu.gyro_noise_density >= 0, "imu.gyro_noise_density", "must be >= 0");
-  require(fin(imu.accel_bias_sigma) && imu.accel_bias_sigma >= 0, "imu.accel_bias_sigma", "must be >= 0");
-  require(fin(imu.gyro_bias_sigma) && imu.gyro_bias_sigma >= 0, "imu.gyro_bias_sigma", "must be >= 0");
-  require(fin(odometry.rate) && odometry.rate > 0 && odometry.rate <= physics_rate, "odometry.rate",
+}
+
+void validateRatesAndEvents(const SimConfig& c) {
+  require(fin(c.physics_rate) && c.physics_rate >= 50 && c.physics_rate <= 5000, "physics_rate",
+          "must be in [50, 5000] Hz");
+  require(fin(c.imu.rate) && c.imu.rate > 0 && c.imu.rate <= c.physics_rate, "imu.rate",
           "must be in (0, physics_rate] Hz");
-  require(fin(events.rollover_deg) && events.rollover_deg > 0 && events.rollover_deg <= 180, "events.rollover_deg",
-          "must be in (0, 180] deg");
-  require(fin(events.stuck_time) && events.stuck_time > 0, "events.stuck_time", "must be > 0");
-  require(fin(events.stuck_distance) && events.stuck_distance > 0, "events.stuck_distance", "must be > 0");
-  require(fin(start_x) && fin(start_y) && fin(start_yaw), "start_x/start_y/start_yaw", "must be finite");
+  require(fin(c.imu.accel_noise_density) && c.imu.accel_noise_density >= 0, "imu.accel_noise_density", "must be >= 0");
+  require(fin(c.imu.gyro_noise_density) && c.imu.gyro_noise_density >= 0, "imu.gyro_noise_density", "must be >= 0");
+  require(fin(c.imu.accel_bias_sigma) && c.imu.accel_bias_sigma >= 0, "imu.accel_bias_sigma", "must be >= 0");
+  require(fin(c.imu.gyro_bias_sigma) && c.imu.gyro_bias_sigma >= 0, "imu.gyro_bias_sigma", "must be >= 0");
+  require(fin(c.odometry.rate) && c.odometry.rate > 0 && c.odometry.rate <= c.physics_rate, "odometry.rate",
+          "must be in (0, physics_rate] Hz");
+  require(fin(c.events.rollover_deg) && c.events.rollover_deg > 0 && c.events.rollover_deg <= 180,
+          "events.rollover_deg", "must be in (0, 180] deg");
+  require(fin(c.events.stuck_time) && c.events.stuck_time > 0, "events.stuck_time", "must be > 0");
+  require(fin(c.events.stuck_distance) && c.events.stuck_distance > 0, "events.stuck_distance", "must be > 0");
+}
+
+void validateRoutes(const std::map<std::string, RouteConfig>& routes, double trail_width) {
   for (const auto& [name, r] : routes) {
     require(fin(r.speed) && r.speed > 0, "routes." + name + ".speed", "must be > 0");
     require(fin(r.lookahead) && r.lookahead > 0, "routes." + name + ".lookahead", "must be > 0");
     require(r.follow_trail || !r.waypoints.empty(), "routes." + name, "needs waypoints or follow_trail: true");
-    if (r.follow_trail) require(terrain.trail_width > 0, "routes." + name + ".follow_trail", "needs a trail (terrain.trail_width > 0)");
+    if (r.follow_trail) require(trail_width > 0, "routes." + name + ".follow_trail", "needs a trail (terrain.trail_width > 0)");
   }
+}
+
+}  // namespace
+
+void SimConfig::validate() const {
+  validateTerrain(terrain);
+  validateObjects(objects);
+  validateVehicle(vehicle);
+  validateCamera(camera, physics_rate);
+  validateRatesAndEvents(*this);
+  require(fin(start_x) && fin(start_y) && fin(start_yaw), "start_x/start_y/start_yaw", "must be finite");
+  validateRoutes(routes, terrain.trail_width);
 }
 
 std::string defaultDataDir() {

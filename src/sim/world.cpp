@@ -233,17 +233,9 @@ float minHeightOnDisc(const Terrain& t, double x, double y, double r, float* max
   return lo;
 }
 
-}  // namespace
-
-World World::generate(const SimConfig& config) {
-  config.validate();
-  const TerrainConfig& tc = config.terrain;
-  const int nx = int(std::round(tc.size_x / tc.resolution)) + 1;
-  const int ny = int(std::round(tc.size_y / tc.resolution)) + 1;
-  Terrain terrain(nx, ny, tc.resolution, -tc.size_x / 2, -tc.size_y / 2);
-  const std::uint64_t seed = config.seed;
-
-  // Trail: a meander along x through the map, offset so the start lies near it.
+// The trail: a meander along x through the map (its phase drawn from the seed); no centre line
+// without a trail width.
+Trail makeTrail(const TerrainConfig& tc, const Terrain& terrain, std::uint64_t seed) {
   Trail trail;
   trail.width = tc.trail_width;
   Rng trng(detail::hash3(seed, 11, 0));
@@ -252,7 +244,13 @@ World World::generate(const SimConfig& config) {
     for (double x = terrain.x0(); x <= terrain.xMax() + 1e-9; x += 0.5)
       trail.centre.emplace_back(x, tc.trail_meander * std::sin(2 * M_PI * x / tc.trail_wavelength + phase));
   }
+  return trail;
+}
 
+// Every vertex's height (fractal value noise, smoothed towards its coarsest octave near the trail,
+// then tilted) and the trail's label; returns each vertex's low-grass cover noise.
+std::vector<float> shapeTerrain(const TerrainConfig& tc, std::uint64_t seed, const Trail& trail, Terrain& terrain) {
+  const int nx = terrain.nx(), ny = terrain.ny();
   const double tilt = std::tan(tc.tilt_deg * M_PI / 180.0);
   std::vector<float> cover(std::size_t(nx) * ny);
   for (int j = 0; j < ny; ++j) {
@@ -276,155 +274,251 @@ World World::generate(const SimConfig& config) {
       cover[std::size_t(j) * nx + i] = float(detail::valueNoise(x / 3.0, y / 3.0, detail::hash3(seed, 2, 0)));
     }
   }
-  // Low grass on the requested share of the non-trail ground: threshold at that quantile.
-  if (tc.low_grass_fraction > 0) {
-    std::vector<float> sorted = cover;
-    const std::size_t k = std::min(sorted.size() - 1, std::size_t((1.0 - tc.low_grass_fraction) * sorted.size()));
-    std::nth_element(sorted.begin(), sorted.begin() + k, sorted.end());
-    const float thr = sorted[k];
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i)
-        if (terrain.label(i, j) == semantic::kGround && cover[std::size_t(j) * nx + i] >= thr)
-          terrain.label(i, j) = semantic::kLowGrass;
-  }
-  terrain.finalize();
+  return cover;
+}
 
-  // Objects, largest first so the small ones fill the gaps.
-  const ObjectsConfig& oc = config.objects;
-  // Corridors of the scripted waypoint routes stay free of solid objects, so they can be driven.
+// Low grass on `fraction` of the non-trail ground: the ground vertices whose cover noise reaches
+// that quantile.
+void labelLowGrass(double fraction, const std::vector<float>& cover, Terrain& terrain) {
+  std::vector<float> sorted = cover;
+  const std::size_t k = std::min(sorted.size() - 1, std::size_t((1.0 - fraction) * sorted.size()));
+  std::nth_element(sorted.begin(), sorted.begin() + k, sorted.end());
+  const float threshold = sorted[k];
+  const int nx = terrain.nx();
+  for (int j = 0; j < terrain.ny(); ++j)
+    for (int i = 0; i < nx; ++i)
+      if (terrain.label(i, j) == semantic::kGround && cover[std::size_t(j) * nx + i] >= threshold)
+        terrain.label(i, j) = semantic::kLowGrass;
+}
+
+// The corridors of the scripted waypoint routes, which stay free of solid objects so that they can
+// be driven (none when route_clearance is 0).
+std::vector<Trail> routeCorridors(const SimConfig& config) {
   std::vector<Trail> corridors;
-  if (oc.route_clearance > 0) {
-    for (const auto& [name, route] : config.routes) {
-      if (route.follow_trail || route.waypoints.empty()) continue;
-      Trail c;
-      c.width = 2 * oc.route_clearance;
-      for (const auto& [x, y] : route.waypoints) c.centre.emplace_back(x, y);
-      if (c.centre.size() == 1) c.centre.push_back(c.centre.front());
-      corridors.push_back(std::move(c));
-    }
+  if (!(config.objects.route_clearance > 0)) return corridors;
+  for (const auto& [name, route] : config.routes) {
+    if (route.follow_trail || route.waypoints.empty()) continue;
+    Trail c;
+    c.width = 2 * config.objects.route_clearance;
+    for (const auto& [x, y] : route.waypoints) c.centre.emplace_back(x, y);
+    if (c.centre.size() == 1) c.centre.push_back(c.centre.front());
+    corridors.push_back(std::move(c));
   }
+  return corridors;
+}
 
-  std::vector<SceneObject> objects;
-  Placement placement(terrain.x0(), terrain.y0(), terrain.xMax(), terrain.yMax());
-  const double area = tc.size_x * tc.size_y / 100.0;
-  const double margin = 1.0;  // keep objects off the map's edge
-  // `blocks` marks the impassable kinds: they keep clear of the start, the trail and the routes'
-  // corridors. Stones are physics bodies too, but passable: they may lie on a route (that is where
-  // the drives meet the bumps the risk labels are about), only the trail itself stays smooth.
-  auto place = [&](const ObjectKindConfig& kind, int kind_id, bool blocks, auto&& make) {
-    Rng rng(detail::hash3(seed, 100 + kind_id, 0));
+// Each object kind draws from its own random stream, hash3(seed, kStreamBase + kind, 0).
+enum ObjectKindStream : int {
+  kTreeStream = 0,
+  kBushStream = 1,
+  kRockStream = 2,
+  kStoneStream = 3,
+  kFallenTrunkStream = 4,
+  kHighGrassStream = 5,
+};
+constexpr int kStreamBase = 100;
+
+// One candidate object: position, radius, height, length, yaw and a spare uniform in [0, 1) for
+// the kind's own variation.
+struct ObjectDraw {
+  double x, y, r, h, len, yaw, extra;
+};
+
+// Draws candidate objects of one kind and keeps those whose discs are free of the objects placed
+// before and keep their clearances: every kind keeps off the trail and the start; the impassable
+// kinds (`blocks`) keep the full spawn clearance and stay off the routes' corridors. Stones are
+// physics bodies too, but passable: they may lie on a route (that is where the drives meet the
+// bumps the risk labels are about), only the trail itself stays smooth.
+class ObjectPlacer {
+ public:
+  ObjectPlacer(const SimConfig& config, const Terrain& terrain, const Trail& trail)
+      : config_(config), terrain_(terrain), trail_(trail), corridors_(routeCorridors(config)),
+        placement_(terrain.x0(), terrain.y0(), terrain.xMax(), terrain.yMax()) {}
+
+  // density × area objects of `kind`, each tried up to 30 times; `make(draw)` adds a kept one.
+  template <typename Make>
+  void place(const ObjectKindConfig& kind, ObjectKindStream stream, bool blocks, Make&& make) {
+    Rng rng(detail::hash3(config_.seed, kStreamBase + stream, 0));
+    const double area = config_.terrain.size_x * config_.terrain.size_y / 100.0;
     const int count = int(std::round(kind.density * area));
     for (int n = 0; n < count; ++n) {
       for (int attempt = 0; attempt < 30; ++attempt) {
-        const double x = rng.uniform(terrain.x0() + margin, terrain.xMax() - margin);
-        const double y = rng.uniform(terrain.y0() + margin, terrain.yMax() - margin);
-        const double r = rng.uniform(kind.radius_min, kind.radius_max);
-        const double h = rng.uniform(kind.height_min, kind.height_max);
-        const double len = rng.uniform(kind.length_min, kind.length_max);
-        const double yaw = rng.uniform(0, M_PI);
-        const double extra = rng.uniform();
-        std::vector<Disc> discs;
-        if (kind_id == 4) {  // fallen trunk: discs along its axis
-          const int k = std::max(1, int(std::ceil(len / (2 * r))));
-          for (int s = 0; s <= k; ++s) {
-            const double t = -len / 2 + len * s / k;
-            discs.push_back({x + t * std::cos(yaw), y + t * std::sin(yaw), r + 0.05});
-          }
-        } else {
-          discs.push_back({x, y, std::min(r + 0.05, 2.5)});
-        }
-        bool ok = placement.free(discs);
-        for (const auto& d : discs) {
-          if (!ok) break;
-          if (std::hypot(d.x - config.start_x, d.y - config.start_y) < d.r + (blocks ? oc.spawn_clearance : 1.0)) ok = false;
-          if (trail.centre.size() > 1 && trail.distance(d.x, d.y) < tc.trail_width / 2 + d.r + oc.trail_clearance) ok = false;
-          if (blocks)
-            for (const auto& c : corridors)
-              if (ok && c.distance(d.x, d.y) < c.width / 2 + d.r) ok = false;
-        }
-        if (!ok) continue;
-        placement.add(discs);
-        make(x, y, r, h, len, yaw, extra);
+        const ObjectDraw draw = drawObject(kind, rng);
+        const std::vector<Disc> discs = footprint(draw, stream == kFallenTrunkStream);
+        if (!placement_.free(discs)) continue;
+        if (!std::all_of(discs.begin(), discs.end(), [&](const Disc& d) { return keepsClear(d, blocks); })) continue;
+        placement_.add(discs);
+        make(draw);
         break;
       }
     }
-  };
+  }
 
-  place(oc.fallen_trunks, 4, true, [&](double x, double y, double r, double, double len, double yaw, double) {
-    SceneObject o;
-    o.shape = ShapeType::kCapsule;
-    o.label = semantic::kFallenTrunk;
-    float hmax = 0;
-    minHeightOnDisc(terrain, x, y, len / 2, &hmax);
-    o.center = Eigen::Vector3f(float(x), float(y), float(hmax + 0.8 * r));
-    o.size = Eigen::Vector3f(float(r), float(len / 2), float(r));
-    o.yaw = float(yaw);
-    objects.push_back(o);
-  });
-  place(oc.trees, 0, true, [&](double x, double y, double r, double h, double, double, double extra) {
-    const float base = minHeightOnDisc(terrain, x, y, r);
-    SceneObject trunk;
-    trunk.shape = ShapeType::kCylinder;
-    trunk.label = semantic::kTrunk;
-    const float top = float(base + h);
-    const float bottom = base - 0.3f;
-    trunk.center = Eigen::Vector3f(float(x), float(y), 0.5f * (top + bottom));
-    trunk.size = Eigen::Vector3f(float(r), float(r), 0.5f * (top - bottom));
-    objects.push_back(trunk);
-    const double rc = std::max(0.5, oc.canopy_radius_ratio * h * (0.8 + 0.4 * extra));
-    if (oc.canopy_radius_ratio > 0) {
-      SceneObject canopy;
-      canopy.shape = ShapeType::kEllipsoid;
-      canopy.label = semantic::kCanopy;
-      canopy.solid = false;
-      const double rz = 0.7 * rc;
-      const double cz = std::max(base + oc.canopy_base + rz, top - 0.3 * rz);
-      canopy.center = Eigen::Vector3f(float(x), float(y), float(cz));
-      canopy.size = Eigen::Vector3f(float(rc), float(rc), float(rz));
-      objects.push_back(canopy);
+ private:
+  static constexpr double kMargin = 1.0;  // objects keep off the map's edge [m]
+
+  ObjectDraw drawObject(const ObjectKindConfig& kind, Rng& rng) const {
+    ObjectDraw d;
+    d.x = rng.uniform(terrain_.x0() + kMargin, terrain_.xMax() - kMargin);
+    d.y = rng.uniform(terrain_.y0() + kMargin, terrain_.yMax() - kMargin);
+    d.r = rng.uniform(kind.radius_min, kind.radius_max);
+    d.h = rng.uniform(kind.height_min, kind.height_max);
+    d.len = rng.uniform(kind.length_min, kind.length_max);
+    d.yaw = rng.uniform(0, M_PI);
+    d.extra = rng.uniform();
+    return d;
+  }
+
+  // The discs an object occupies: one, or a fallen trunk's row of discs along its axis.
+  static std::vector<Disc> footprint(const ObjectDraw& d, bool fallen_trunk) {
+    std::vector<Disc> discs;
+    if (!fallen_trunk) {
+      discs.push_back({d.x, d.y, std::min(d.r + 0.05, 2.5)});
+      return discs;
     }
-  });
-  place(oc.rocks, 2, true, [&](double x, double y, double r, double h, double, double, double extra) {
-    SceneObject o;
-    o.shape = ShapeType::kEllipsoid;
-    o.label = semantic::kRock;
-    const float base = minHeightOnDisc(terrain, x, y, r);
-    o.size = Eigen::Vector3f(float(r), float(r * (0.7 + 0.3 * extra)), float(h / 2 + 0.15));
-    o.center = Eigen::Vector3f(float(x), float(y), float(base + h - o.size.z()));
-    objects.push_back(o);
-  });
-  place(oc.bushes, 1, true, [&](double x, double y, double r, double h, double, double, double) {
-    SceneObject o;
-    o.shape = ShapeType::kEllipsoid;
-    o.label = semantic::kBush;
-    const float base = minHeightOnDisc(terrain, x, y, r);
-    o.size = Eigen::Vector3f(float(r), float(r), float(h / 2 + 0.1));
-    o.center = Eigen::Vector3f(float(x), float(y), float(base + h - o.size.z()));
-    objects.push_back(o);
-  });
-  place(oc.high_grass, 5, false, [&](double x, double y, double r, double h, double, double, double) {
-    SceneObject o;
-    o.shape = ShapeType::kGrass;
-    o.label = semantic::kHighGrass;
-    o.solid = false;
-    float hmax = 0;
-    const float hmin = minHeightOnDisc(terrain, x, y, r, &hmax);
-    const float z0 = hmin - 0.1f, z1 = float(hmax + h);
-    o.center = Eigen::Vector3f(float(x), float(y), 0.5f * (z0 + z1));
-    o.size = Eigen::Vector3f(float(r), float(r), 0.5f * (z1 - z0));
-    o.grass_height = float(h);
-    objects.push_back(o);
-  });
-  place(oc.stones, 3, false, [&](double x, double y, double r, double h, double, double, double) {
-    SceneObject o;
-    o.shape = ShapeType::kEllipsoid;
-    o.label = semantic::kStone;
-    o.center = Eigen::Vector3f(float(x), float(y), terrain.height(float(x), float(y)));
-    o.size = Eigen::Vector3f(float(r), float(r), float(h));
-    objects.push_back(o);
-  });
+    const int k = std::max(1, int(std::ceil(d.len / (2 * d.r))));
+    for (int s = 0; s <= k; ++s) {
+      const double t = -d.len / 2 + d.len * s / k;
+      discs.push_back({d.x + t * std::cos(d.yaw), d.y + t * std::sin(d.yaw), d.r + 0.05});
+    }
+    return discs;
+  }
+
+  bool keepsClear(const Disc& d, bool blocks) const {
+    const ObjectsConfig& oc = config_.objects;
+    const double start_clearance = blocks ? oc.spawn_clearance : 1.0;
+    if (std::hypot(d.x - config_.start_x, d.y - config_.start_y) < d.r + start_clearance) return false;
+    if (trail_.centre.size() > 1 &&
+        trail_.distance(d.x, d.y) < config_.terrain.trail_width / 2 + d.r + oc.trail_clearance)
+      return false;
+    if (!blocks) return true;
+    for (const auto& c : corridors_)
+      if (c.distance(d.x, d.y) < c.width / 2 + d.r) return false;
+    return true;
+  }
+
+  const SimConfig& config_;
+  const Terrain& terrain_;
+  const Trail& trail_;
+  const std::vector<Trail> corridors_;
+  Placement placement_;
+};
+
+// A fallen trunk: a capsule along `yaw`, resting on the highest ground under its length.
+void addFallenTrunk(const Terrain& terrain, const ObjectDraw& d, std::vector<SceneObject>& objects) {
+  SceneObject o;
+  o.shape = ShapeType::kCapsule;
+  o.label = semantic::kFallenTrunk;
+  float hmax = 0;
+  minHeightOnDisc(terrain, d.x, d.y, d.len / 2, &hmax);
+  o.center = Eigen::Vector3f(float(d.x), float(d.y), float(hmax + 0.8 * d.r));
+  o.size = Eigen::Vector3f(float(d.r), float(d.len / 2), float(d.r));
+  o.yaw = float(d.yaw);
+  objects.push_back(o);
+}
+
+// A tree: a trunk cylinder sunk 0.3 m into the lowest ground under it and, when canopies are on, a
+// canopy ellipsoid (not solid) around its top.
+void addTree(const Terrain& terrain, const ObjectsConfig& oc, const ObjectDraw& d, std::vector<SceneObject>& objects) {
+  const float base = minHeightOnDisc(terrain, d.x, d.y, d.r);
+  SceneObject trunk;
+  trunk.shape = ShapeType::kCylinder;
+  trunk.label = semantic::kTrunk;
+  const float top = float(base + d.h);
+  const float bottom = base - 0.3f;
+  trunk.center = Eigen::Vector3f(float(d.x), float(d.y), 0.5f * (top + bottom));
+  trunk.size = Eigen::Vector3f(float(d.r), float(d.r), 0.5f * (top - bottom));
+  objects.push_back(trunk);
+  const double rc = std::max(0.5, oc.canopy_radius_ratio * d.h * (0.8 + 0.4 * d.extra));
+  if (oc.canopy_radius_ratio > 0) {
+    SceneObject canopy;
+    canopy.shape = ShapeType::kEllipsoid;
+    canopy.label = semantic::kCanopy;
+    canopy.solid = false;
+    const double rz = 0.7 * rc;
+    const double cz = std::max(base + oc.canopy_base + rz, top - 0.3 * rz);
+    canopy.center = Eigen::Vector3f(float(d.x), float(d.y), float(cz));
+    canopy.size = Eigen::Vector3f(float(rc), float(rc), float(rz));
+    objects.push_back(canopy);
+  }
+}
+
+// A rock: an ellipsoid, slightly flattened in y, its top `h` above the lowest ground under it.
+void addRock(const Terrain& terrain, const ObjectDraw& d, std::vector<SceneObject>& objects) {
+  SceneObject o;
+  o.shape = ShapeType::kEllipsoid;
+  o.label = semantic::kRock;
+  const float base = minHeightOnDisc(terrain, d.x, d.y, d.r);
+  o.size = Eigen::Vector3f(float(d.r), float(d.r * (0.7 + 0.3 * d.extra)), float(d.h / 2 + 0.15));
+  o.center = Eigen::Vector3f(float(d.x), float(d.y), float(base + d.h - o.size.z()));
+  objects.push_back(o);
+}
+
+// A bush: a round ellipsoid, its top `h` above the lowest ground under it.
+void addBush(const Terrain& terrain, const ObjectDraw& d, std::vector<SceneObject>& objects) {
+  SceneObject o;
+  o.shape = ShapeType::kEllipsoid;
+  o.label = semantic::kBush;
+  const float base = minHeightOnDisc(terrain, d.x, d.y, d.r);
+  o.size = Eigen::Vector3f(float(d.r), float(d.r), float(d.h / 2 + 0.1));
+  o.center = Eigen::Vector3f(float(d.x), float(d.y), float(base + d.h - o.size.z()));
+  objects.push_back(o);
+}
+
+// High grass: a grass volume from below the lowest ground to `h` above the highest under it.
+void addHighGrass(const Terrain& terrain, const ObjectDraw& d, std::vector<SceneObject>& objects) {
+  SceneObject o;
+  o.shape = ShapeType::kGrass;
+  o.label = semantic::kHighGrass;
+  o.solid = false;
+  float hmax = 0;
+  const float hmin = minHeightOnDisc(terrain, d.x, d.y, d.r, &hmax);
+  const float z0 = hmin - 0.1f, z1 = float(hmax + d.h);
+  o.center = Eigen::Vector3f(float(d.x), float(d.y), 0.5f * (z0 + z1));
+  o.size = Eigen::Vector3f(float(d.r), float(d.r), 0.5f * (z1 - z0));
+  o.grass_height = float(d.h);
+  objects.push_back(o);
+}
+
+// A stone: a small ellipsoid centred on the ground, half of it buried.
+void addStone(const Terrain& terrain, const ObjectDraw& d, std::vector<SceneObject>& objects) {
+  SceneObject o;
+  o.shape = ShapeType::kEllipsoid;
+  o.label = semantic::kStone;
+  o.center = Eigen::Vector3f(float(d.x), float(d.y), terrain.height(float(d.x), float(d.y)));
+  o.size = Eigen::Vector3f(float(d.r), float(d.r), float(d.h));
+  objects.push_back(o);
+}
+
+// The objects, largest first so that the small ones fill the gaps.
+std::vector<SceneObject> placeObjects(const SimConfig& config, const Terrain& terrain, const Trail& trail) {
+  const ObjectsConfig& oc = config.objects;
+  ObjectPlacer placer(config, terrain, trail);
+  std::vector<SceneObject> objects;
+  placer.place(oc.fallen_trunks, kFallenTrunkStream, true, [&](const ObjectDraw& d) { addFallenTrunk(terrain, d, objects); });
+  placer.place(oc.trees, kTreeStream, true, [&](const ObjectDraw& d) { addTree(terrain, oc, d, objects); });
+  placer.place(oc.rocks, kRockStream, true, [&](const ObjectDraw& d) { addRock(terrain, d, objects); });
+  placer.place(oc.bushes, kBushStream, true, [&](const ObjectDraw& d) { addBush(terrain, d, objects); });
+  placer.place(oc.high_grass, kHighGrassStream, false, [&](const ObjectDraw& d) { addHighGrass(terrain, d, objects); });
+  placer.place(oc.stones, kStoneStream, false, [&](const ObjectDraw& d) { addStone(terrain, d, objects); });
+  return objects;
+}
+
+}  // namespace
+
+World World::generate(const SimConfig& config) {
+  config.validate();
+  const TerrainConfig& tc = config.terrain;
+  const int nx = int(std::round(tc.size_x / tc.resolution)) + 1;
+  const int ny = int(std::round(tc.size_y / tc.resolution)) + 1;
+  Terrain terrain(nx, ny, tc.resolution, -tc.size_x / 2, -tc.size_y / 2);
+  Trail trail = makeTrail(tc, terrain, config.seed);
+  const std::vector<float> cover = shapeTerrain(tc, config.seed, trail, terrain);
+  if (tc.low_grass_fraction > 0) labelLowGrass(tc.low_grass_fraction, cover, terrain);
+  terrain.finalize();
+  std::vector<SceneObject> objects = placeObjects(config, terrain, trail);
   World world(std::move(terrain), std::move(objects), std::move(trail));
-  world.setGrassDensity(oc.grass_density);
+  world.setGrassDensity(config.objects.grass_density);
   return world;
 }
 

@@ -81,7 +81,24 @@ class GridFeatureExtractor {
  private:
   struct Moments {
     double n, sx, sy, sz, sxx, sxy, sxz, syy, syz, szz;
+    void add(const Moments& b) {
+      n += b.n; sx += b.sx; sy += b.sy; sz += b.sz;
+      sxx += b.sxx; sxy += b.sxy; sxz += b.sxz; syy += b.syy; syz += b.syz; szz += b.szz;
+    }
   };
+  struct FeatureLayers;  // the output layers' pointers (grid_features.cpp)
+  /// Pass 1: bins the points; each cell's moments about (cx, cy), class counts and colour sums.
+  void binPoints(const SemanticCloud& cloud, const LocalGrid& grid, double cx, double cy, GridStats& stats);
+  /// Pass 2a: window sums along x (clipped at the border) of `half_window` cells each side.
+  void sumRowWindows(int half_window);
+  /// Pass 2b: per known cell, the window normal (window sums along y of the row sums), then the
+  /// cell's features.
+  void computeCellFeatures(int half_window, LocalGrid& grid, GridStats& stats);
+  /// The window's plane normal (up), e_z when the window is too sparse or degenerate.
+  Eigen::Vector3d windowNormal(const Moments& window) const;
+  void writeCellFeatures(std::size_t c, const Moments& cell, const Eigen::Vector3d& n, const FeatureLayers& out);
+  /// Pass 3: extremes of n·p per cell give the height difference (p̄ cancels in max − min).
+  void computeHeightDifferences(const SemanticCloud& cloud, double cx, double cy, LocalGrid& grid);
   GridGeometry geometry_;
   GridFeatureConfig config_;
   int cols_, rows_;
