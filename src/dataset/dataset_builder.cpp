@@ -35,6 +35,38 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// The odometry sample nearest to t (`hint`: where the search starts, moved on for increasing t).
+const OdometrySample& nearestOdometry(const std::vector<OdometrySample>& odom, double t, std::size_t& hint) {
+  while (hint + 1 < odom.size() && std::abs(odom[hint + 1].t - t) <= std::abs(odom[hint].t - t)) ++hint;
+  return odom[hint];
+}
+
+// A drive's motion at one odometry sample: speed, yaw rate, roll and pitch.
+MotionSample motionOf(const OdometrySample& o) {
+  const Eigen::Matrix3d R = o.pose.linear();
+  return {o.t, o.v, o.omega, std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0))};
+}
+
+// The grid a sample's patch is cut from: the patch with one normal half-window of margin on each
+// side, so that every patch cell has the full window it has inside the 10 m local grid at
+// prediction time.
+int marginCells(const DatasetConfig& config) { return config.features.halfWindowCells(config.resolution); }
+
+GridGeometry patchGridGeometry(const DatasetConfig& config) {
+  const double margin = marginCells(config) * config.resolution;
+  return GridGeometry::centered(config.patch_size + 2 * margin, config.patch_size + 2 * margin, config.resolution);
+}
+
+// 3 × 3 patches over that grid (or 1 without a margin): the middle one is the sample's.
+PatchConfig patchGridPatches(const DatasetConfig& config) {
+  const int k = marginCells(config);
+  const double margin = k * config.resolution;
+  PatchConfig pc;
+  pc.patch_size = config.patch_size;
+  pc.stride = k > 0 ? margin : config.resolution;
+  return pc;
+}
+
 }  // namespace
 
 PatchView parsePatchView(const std::string& name) {
@@ -82,7 +114,7 @@ void DatasetBuilder::beginTrajectory(const std::string& name) {
   map_.clear();
   odom_.clear();
   imu_.clear();
-  frames_.clear();
+  clouds_.clear();
   open_ = true;
 }
 
@@ -99,7 +131,7 @@ void DatasetBuilder::addCloud(const SemanticCloud& cloud, const Eigen::Isometry3
   }
   if (!open_) beginTrajectory("drive" + std::to_string(drives_.size()));
   data_.counts.clouds++;
-  Frame f{stamp, {}};
+  CloudInOdom f{stamp, {}};
   f.points.reserve(cloud.size());
   const Eigen::Isometry3f T = odom_from_cloud.cast<float>();
   for (auto p : cloud) {
@@ -108,7 +140,7 @@ void DatasetBuilder::addCloud(const SemanticCloud& cloud, const Eigen::Isometry3
     f.points.push_back(p);
   }
   data_.counts.cloud_points += f.points.size();
-  frames_.push_back(std::move(f));
+  clouds_.push_back(std::move(f));
 }
 
 void DatasetBuilder::addOdometry(const OdometrySample& s) {
@@ -131,121 +163,145 @@ void DatasetBuilder::addImu(const ImuSample& s) {
   imu_.push_back(s);
 }
 
+// Cuts the patches of one drive's samples, from the global map or from one earlier cloud
+// (PatchView); the grid, extractor and buffers are reused from sample to sample.
+class DatasetBuilder::DriveSampler {
+ public:
+  DriveSampler(DatasetBuilder& builder, int trajectory)
+      : b_(builder), geometry_(patchGridGeometry(builder.config_)), layout_(geometry_, patchGridPatches(builder.config_)),
+        centre_(layout_.size() / 2), floats_(layout_.patchFloats()),
+        plane_(static_cast<std::size_t>(layout_.patchCells()) * layout_.patchCells()),
+        reach_((0.5 * geometry_.size_x) * std::sqrt(2.0) + builder.config_.voxel_size),
+        extractor_(geometry_, builder.config_.features), grid_(geometry_),
+        rng_(builder.config_.view_seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(trajectory)) {
+    if (b_.config_.patch_view == PatchView::kFrame) levelCloudPoses();
+  }
+
+  // The patch of the sample at the robot's odometry `o`, time t; false (and counted) when none is
+  // known enough. `view_distance`: kFrame: the robot's distance from the patch in the view.
+  bool cutPatch(const OdometrySample& o, double t, double& view_distance) {
+    view_distance = 0.0;
+    if (b_.config_.patch_view == PatchView::kGlobalMap) return cutFromGlobalMap(o);
+    return cutFromEarlierCloud(o.pose.translation(), t, view_distance);
+  }
+  const float* centrePatch() const { return patches_.data() + centre_ * floats_; }
+  std::size_t patchFloats() const { return floats_; }
+
+ private:
+  // kFrame: the clouds in time order, each with its levelled robot pose (the frame the costmap
+  // would see it in).
+  void levelCloudPoses() {
+    std::vector<CloudInOdom>& clouds = b_.clouds_;
+    std::sort(clouds.begin(), clouds.end(), [](const CloudInOdom& a, const CloudInOdom& b) { return a.t < b.t; });
+    std::size_t hint = 0;
+    for (const CloudInOdom& c : clouds) cloud_poses_.push_back(levelledPose(nearestOdometry(b_.odom_, c.t, hint).pose));
+  }
+
+  // The centre patch of the grid over `points` moved into a frame whose origin is the patch centre
+  // (`view_from_odom`, then `shift` without turning; points beyond `reach_` skipped); its known share.
+  double cut(const SemanticCloud& points, const Eigen::Isometry3f& view_from_odom, const Eigen::Vector3f& shift) {
+    const float r = static_cast<float>(reach_);
+    local_.clear();
+    for (auto p : points) {
+      const Eigen::Vector3f v = view_from_odom * p.getVector3fMap() - shift;
+      if (std::abs(v.x()) > r || std::abs(v.y()) > r) continue;
+      p.getVector3fMap() = v;
+      local_.push_back(p);
+    }
+    extractor_.compute(local_, grid_);
+    extractPatches(grid_, layout_, patches_);
+    const float* patch = centrePatch();
+    double valid = 0.0;
+    for (std::size_t i = 0; i < plane_; ++i) valid += patch[static_cast<int>(PatchChannel::kValid) * plane_ + i];
+    return valid / static_cast<double>(plane_);
+  }
+
+  bool cutFromGlobalMap(const OdometrySample& o) {
+    const Eigen::Vector3d c = o.pose.translation();
+    const SemanticCloud box =
+        b_.map_.queryBox(c - Eigen::Vector3d(reach_, reach_, 20.0), c + Eigen::Vector3d(reach_, reach_, 20.0));
+    const bool found = cut(box, levelledPose(o.pose).inverse().cast<float>(), Eigen::Vector3f::Zero()) >=
+                       b_.config_.min_patch_valid;
+    if (!found) b_.data_.counts.dropped_sparse_patch++;
+    return found;
+  }
+
+  // A seeded random choice among the clouds taken before time t from within the distance range of
+  // the robot's position c: the first whose patch is known enough wins (up to view_tries).
+  bool cutFromEarlierCloud(const Eigen::Vector3d& c, double t, double& view_distance) {
+    const DatasetConfig& config = b_.config_;
+    candidates_.clear();  // cloud, its distance
+    for (std::size_t k = 0; k < b_.clouds_.size() && b_.clouds_[k].t <= t + 1e-9; ++k) {
+      const double d = (cloud_poses_[k].translation() - c).head<2>().norm();
+      if (d >= config.view_min_distance && d <= config.view_max_distance) candidates_.push_back({k, d});
+    }
+    if (candidates_.empty()) {
+      b_.data_.counts.dropped_no_view++;
+      return false;
+    }
+    std::shuffle(candidates_.begin(), candidates_.end(), rng_);
+    const std::size_t tries = std::min<std::size_t>(candidates_.size(), static_cast<std::size_t>(config.view_tries));
+    for (std::size_t n = 0; n < tries; ++n) {
+      const auto [k, d] = candidates_[n];
+      // Into the cloud's levelled robot frame, then shifted (not turned) so the patch centre is the origin.
+      const Eigen::Isometry3f view_from_odom = cloud_poses_[k].inverse().cast<float>();
+      const Eigen::Vector3f q = view_from_odom * c.cast<float>();
+      if (cut(b_.clouds_[k].points, view_from_odom, Eigen::Vector3f(q.x(), q.y(), 0.0f)) >= config.min_patch_valid) {
+        view_distance = d;
+        return true;
+      }
+    }
+    b_.data_.counts.dropped_sparse_patch++;
+    return false;
+  }
+
+  DatasetBuilder& b_;
+  const GridGeometry geometry_;
+  const PatchLayout layout_;
+  const std::size_t centre_, floats_, plane_;  // the middle patch; floats of a patch, cells of a plane
+  const double reach_;                          // points farther from the patch centre (x or y) are skipped
+  GridFeatureExtractor extractor_;
+  LocalGrid grid_;
+  std::vector<float> patches_;
+  SemanticCloud local_;
+  std::vector<Eigen::Isometry3d> cloud_poses_;  // kFrame: levelled robot pose of each of b_.clouds_
+  std::mt19937_64 rng_;
+  std::vector<std::pair<std::size_t, double>> candidates_;
+};
+
 void DatasetBuilder::endTrajectory() {
   if (!open_) return;
   open_ = false;
   const int traj = static_cast<int>(drives_.size()) - 1;
   Drive& drive = drives_.back();
   drive.imu = imu_;
-  for (const auto& o : odom_) {
-    const Eigen::Matrix3d R = o.pose.linear();
-    drive.motion.push_back({o.t, o.v, o.omega, std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0))});
-  }
+  for (const auto& o : odom_) drive.motion.push_back(motionOf(o));
   if (odom_.empty()) {
-    frames_.clear();
+    clouds_.clear();
     return;
   }
-
-  // The grid around the patch: one normal half-window of margin on each side, so every patch cell
-  // has the full window it has inside the 10 m local grid at prediction time.
-  const double res = config_.resolution;
-  const int k = config_.features.halfWindowCells(res);
-  const double margin = k * res;
-  const GridGeometry geometry = GridGeometry::centered(config_.patch_size + 2 * margin, config_.patch_size + 2 * margin, res);
-  PatchConfig pc;
-  pc.patch_size = config_.patch_size;
-  pc.stride = k > 0 ? margin : res;
-  const PatchLayout layout(geometry, pc);
-  const std::size_t centre = layout.size() / 2;  // 3 × 3 patches (or 1): the middle one
-  GridFeatureExtractor extractor(geometry, config_.features);
-  LocalGrid grid(geometry);
-  std::vector<float> patches;
-  const std::size_t floats = layout.patchFloats();
-  const std::size_t plane = static_cast<std::size_t>(layout.patchCells()) * layout.patchCells();
-  const double reach = (0.5 * geometry.size_x) * std::sqrt(2.0) + config_.voxel_size;
-
-  // The centre patch of the grid over `points` moved into a frame whose origin is the patch centre
-  // (g_inv, then `shift` without turning; points beyond `reach` skipped); its known share.
-  SemanticCloud local;
-  auto cut = [&](const SemanticCloud& points, const Eigen::Isometry3f& g_inv, const Eigen::Vector3f& shift) -> double {
-    const float r = static_cast<float>(reach);
-    local.clear();
-    for (auto p : points) {
-      const Eigen::Vector3f v = g_inv * p.getVector3fMap() - shift;
-      if (std::abs(v.x()) > r || std::abs(v.y()) > r) continue;
-      p.getVector3fMap() = v;
-      local.push_back(p);
-    }
-    extractor.compute(local, grid);
-    extractPatches(grid, layout, patches);
-    const float* patch = patches.data() + centre * floats;
-    double valid = 0.0;
-    for (std::size_t i = 0; i < plane; ++i) valid += patch[static_cast<int>(PatchChannel::kValid) * plane + i];
-    return valid / static_cast<double>(plane);
-  };
-  // The odometry sample nearest to t (j: a running hint for increasing t).
-  auto nearestOdom = [&](double t, std::size_t& j) -> const OdometrySample& {
-    while (j + 1 < odom_.size() && std::abs(odom_[j + 1].t - t) <= std::abs(odom_[j].t - t)) ++j;
-    return odom_[j];
-  };
-  // kFrame: each frame's levelled robot pose (the frame the costmap would see it in).
-  std::vector<Eigen::Isometry3d> frame_pose;
-  std::sort(frames_.begin(), frames_.end(), [](const Frame& a, const Frame& b) { return a.t < b.t; });
-  {
-    std::size_t jf = 0;
-    for (const Frame& f : frames_) frame_pose.push_back(levelledPose(nearestOdom(f.t, jf).pose));
-  }
-  std::mt19937_64 rng(config_.view_seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(traj));
-
+  DriveSampler sampler(*this, traj);
   const double t0 = odom_.front().t;
-  std::size_t j = 0;
-  std::vector<std::pair<std::size_t, double>> candidates;  // frame, its distance
+  std::size_t hint = 0;
   for (double t = t0; t <= odom_.back().t + 1e-9; t += config_.sample_period) {
-    const OdometrySample& o = nearestOdom(t, j);
-    const Eigen::Vector3d c = o.pose.translation();
+    const OdometrySample& o = nearestOdometry(odom_, t, hint);
     double view_distance = 0.0;
-    bool found = false;
-    if (config_.patch_view == PatchView::kGlobalMap) {
-      const SemanticCloud box = map_.queryBox(c - Eigen::Vector3d(reach, reach, 20.0), c + Eigen::Vector3d(reach, reach, 20.0));
-      found = cut(box, levelledPose(o.pose).inverse().cast<float>(), Eigen::Vector3f::Zero()) >= config_.min_patch_valid;
-      if (!found) data_.counts.dropped_sparse_patch++;
-    } else {
-      // Frames taken before the robot got here, from within the distance range.
-      candidates.clear();
-      for (std::size_t k = 0; k < frames_.size() && frames_[k].t <= t + 1e-9; ++k) {
-        const double d = (frame_pose[k].translation() - c).head<2>().norm();
-        if (d >= config_.view_min_distance && d <= config_.view_max_distance) candidates.push_back({k, d});
-      }
-      if (candidates.empty()) {
-        data_.counts.dropped_no_view++;
-        continue;
-      }
-      std::shuffle(candidates.begin(), candidates.end(), rng);
-      const std::size_t tries = std::min<std::size_t>(candidates.size(), static_cast<std::size_t>(config_.view_tries));
-      for (std::size_t n = 0; n < tries && !found; ++n) {
-        const auto [k, d] = candidates[n];
-        // Into the frame's levelled robot frame, then shifted (not turned) so the patch centre is the origin.
-        const Eigen::Isometry3f g_inv = frame_pose[k].inverse().cast<float>();
-        const Eigen::Vector3f q = g_inv * c.cast<float>();
-        if (cut(frames_[k].points, g_inv, Eigen::Vector3f(q.x(), q.y(), 0.0f)) >= config_.min_patch_valid) {
-          found = true;
-          view_distance = d;
-        }
-      }
-      if (!found) data_.counts.dropped_sparse_patch++;
-    }
-    if (!found) continue;
-    const float* patch = patches.data() + centre * floats;
-    data_.patches.insert(data_.patches.end(), patch, patch + floats);
-    data_.velocity.push_back(static_cast<float>(o.v));
-    data_.velocity.push_back(static_cast<float>(o.omega));
-    data_.trajectory.push_back(traj);
-    data_.time.push_back(static_cast<float>(t - t0));
-    data_.view_distance.push_back(static_cast<float>(view_distance));
-    pending_.push_back({static_cast<float>(t - t0), t, traj});
+    if (!sampler.cutPatch(o, t, view_distance)) continue;
+    appendSample(sampler.centrePatch(), sampler.patchFloats(), o, t, t0, traj, view_distance);
   }
-  frames_.clear();
-  frames_.shrink_to_fit();
+  clouds_.clear();
+  clouds_.shrink_to_fit();
+}
+
+void DatasetBuilder::appendSample(const float* patch, std::size_t floats, const OdometrySample& o, double t, double t0,
+                                  int traj, double view_distance) {
+  data_.patches.insert(data_.patches.end(), patch, patch + floats);
+  data_.velocity.push_back(static_cast<float>(o.v));
+  data_.velocity.push_back(static_cast<float>(o.omega));
+  data_.trajectory.push_back(traj);
+  data_.time.push_back(static_cast<float>(t - t0));
+  data_.view_distance.push_back(static_cast<float>(view_distance));
+  pending_.push_back({static_cast<float>(t - t0), t, traj});
 }
 
 Dataset DatasetBuilder::finish() {

@@ -408,6 +408,51 @@ bool RayCaster::occluded(const Eigen::Vector3f& o, const Eigen::Vector3f& d, flo
   return castImpl(o, d, t_min, t_max, key, hit, true);
 }
 
+namespace {
+
+// A 2D DDA over the world's object grid: the cells a ray crosses, in ray order, from t_min on.
+struct ObjectGridWalk {
+  ObjectGridWalk(const World& world, const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t_min)
+      : cols(world.gridCols()), rows(world.gridRows()), sx(d.x() > 0 ? 1 : -1), sy(d.y() > 0 ? 1 : -1),
+        t_cell(t_min) {
+    const double cs = world.cellSize();
+    const double gx0 = world.gridX0(), gy0 = world.gridY0();
+    const double px = o.x() + t_min * d.x(), py = o.y() + t_min * d.y();
+    cx = int(std::floor((px - gx0) / cs));
+    cy = int(std::floor((py - gy0) / cs));
+    const double inf = std::numeric_limits<double>::infinity();
+    tdx = std::abs(d.x()) > 1e-12 ? cs / std::abs(d.x()) : inf;
+    tdy = std::abs(d.y()) > 1e-12 ? cs / std::abs(d.y()) : inf;
+    tnx = std::abs(d.x()) > 1e-12 ? t_min + ((gx0 + (cx + (sx > 0 ? 1 : 0)) * cs) - px) / d.x() : inf;
+    tny = std::abs(d.y()) > 1e-12 ? t_min + ((gy0 + (cy + (sy > 0 ? 1 : 0)) * cs) - py) / d.y() : inf;
+  }
+  bool inGrid() const { return cx >= 0 && cy >= 0 && cx < cols && cy < rows; }
+  // Outside the grid and moving away from it.
+  bool leaving() const {
+    return (cx < 0 && sx < 0) || (cy < 0 && sy < 0) || (cx >= cols && sx > 0) || (cy >= rows && sy > 0);
+  }
+  // Where the ray leaves the current cell.
+  double cellExit() const { return std::min(tnx, tny); }
+  void next() {
+    if (tnx < tny) {
+      t_cell = tnx;
+      tnx += tdx;
+      cx += sx;
+    } else {
+      t_cell = tny;
+      tny += tdy;
+      cy += sy;
+    }
+  }
+
+  const int cols, rows, sx, sy;
+  int cx = 0, cy = 0;
+  double tdx = 0, tdy = 0, tnx = 0, tny = 0;  // cell size along the ray; next x and y boundaries
+  double t_cell;                              // where the ray entered the current cell
+};
+
+}  // namespace
+
 bool RayCaster::castImpl(const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t_min, float t_max, std::uint64_t key,
                          RayHit& hit, bool occlusion) const {
   // Terrain first (a few samples per ray), then the objects only up to the terrain's hit.
@@ -421,55 +466,33 @@ bool RayCaster::castImpl(const Eigen::Vector3f& o, const Eigen::Vector3f& d, flo
     hit.t = tt;
     hit.object = -1;
   }
-  // 2D DDA over the object grid, from t_min to the best hit so far.
-  const double cs = world_.cellSize();
-  const int cols = world_.gridCols(), rows = world_.gridRows();
-  const double gx0 = world_.gridX0(), gy0 = world_.gridY0();
-  const double px = o.x() + t_min * d.x(), py = o.y() + t_min * d.y();
-  int cx = int(std::floor((px - gx0) / cs)), cy = int(std::floor((py - gy0) / cs));
-  const int sx = d.x() > 0 ? 1 : -1, sy = d.y() > 0 ? 1 : -1;
-  const double inf = std::numeric_limits<double>::infinity();
-  const double tdx = std::abs(d.x()) > 1e-12 ? cs / std::abs(d.x()) : inf;
-  const double tdy = std::abs(d.y()) > 1e-12 ? cs / std::abs(d.y()) : inf;
-  double tnx = std::abs(d.x()) > 1e-12 ? t_min + ((gx0 + (cx + (sx > 0 ? 1 : 0)) * cs) - px) / d.x() : inf;
-  double tny = std::abs(d.y()) > 1e-12 ? t_min + ((gy0 + (cy + (sy > 0 ? 1 : 0)) * cs) - py) / d.y() : inf;
-  double t_cell = t_min;
   const auto& bounds = world_.bounds();
   const float dxy2 = d.x() * d.x() + d.y() * d.y();
-  for (int it = 0; it < 4096; ++it) {
-    if (t_cell >= t_best) break;
-    if (cx >= 0 && cy >= 0 && cx < cols && cy < rows) {
-      // The ray's z range within this cell, for culling by height.
-      const float t_out = float(std::min(std::min(tnx, tny), double(t_best)));
-      const float za = o.z() + float(t_cell) * d.z(), zb = o.z() + t_out * d.z();
-      const float zlo = std::min(za, zb), zhi = std::max(za, zb);
-      for (const std::uint32_t* p = world_.cellBegin(cx, cy); p != world_.cellEnd(cx, cy); ++p) {
-        const World::ObjectBounds& b = bounds[*p];
-        if (b.zmin > zhi) break;  // sorted by zmin: the rest of the cell starts higher still
-        if (b.zmax < zlo) continue;
-        // Horizontal distance from the object's axis to the ray's line.
-        const float rx = b.cx - o.x(), ry = b.cy - o.y();
-        const float cross = rx * d.y() - ry * d.x();
-        if (cross * cross > b.radius * b.radius * dxy2) continue;
-        RayHit h;
-        if (castObject(world_.objects()[*p], o, d, t_min, t_best, key, *p, h)) {
-          if (occlusion) return true;
-          hit = h;
-          t_best = h.t;
-          found = true;
-        }
-      }
-    } else if ((cx < 0 && sx < 0) || (cy < 0 && sy < 0) || (cx >= cols && sx > 0) || (cy >= rows && sy > 0)) {
-      break;
+  ObjectGridWalk walk(world_, o, d, t_min);
+  for (int it = 0; it < 4096 && !(walk.t_cell >= t_best); ++it, walk.next()) {
+    if (!walk.inGrid()) {
+      if (walk.leaving()) break;
+      continue;
     }
-    if (tnx < tny) {
-      t_cell = tnx;
-      tnx += tdx;
-      cx += sx;
-    } else {
-      t_cell = tny;
-      tny += tdy;
-      cy += sy;
+    // The ray's z range within this cell, for culling by height.
+    const float t_out = float(std::min(walk.cellExit(), double(t_best)));
+    const float za = o.z() + float(walk.t_cell) * d.z(), zb = o.z() + t_out * d.z();
+    const float zlo = std::min(za, zb), zhi = std::max(za, zb);
+    for (const std::uint32_t* p = world_.cellBegin(walk.cx, walk.cy); p != world_.cellEnd(walk.cx, walk.cy); ++p) {
+      const World::ObjectBounds& b = bounds[*p];
+      if (b.zmin > zhi) break;  // sorted by zmin: the rest of the cell starts higher still
+      if (b.zmax < zlo) continue;
+      // Horizontal distance from the object's axis to the ray's line.
+      const float rx = b.cx - o.x(), ry = b.cy - o.y();
+      const float cross = rx * d.y() - ry * d.x();
+      if (cross * cross > b.radius * b.radius * dxy2) continue;
+      RayHit h;
+      if (castObject(world_.objects()[*p], o, d, t_min, t_best, key, *p, h)) {
+        if (occlusion) return true;
+        hit = h;
+        t_best = h.t;
+        found = true;
+      }
     }
   }
   if (found && hit.object < 0) {

@@ -188,7 +188,7 @@ class DatasetBuilder {
     double t_abs;
     int trajectory;
   };
-  struct Frame {  // kFrame: one cloud, its points in odom
+  struct CloudInOdom {  // kFrame: one cloud's points moved into odom, and its stamp
     double t;
     SemanticCloud points;
   };
@@ -196,6 +196,9 @@ class DatasetBuilder {
     std::vector<ImuSample> imu;
     std::vector<MotionSample> motion;
   };
+  class DriveSampler;  // cuts the open drive's patches (dataset_builder.cpp)
+  void appendSample(const float* patch, std::size_t floats, const OdometrySample& o, double t, double t0, int traj,
+                    double view_distance);
   DatasetConfig config_;
   Dataset data_;
   std::vector<Pending> pending_;
@@ -204,7 +207,7 @@ class DatasetBuilder {
   GlobalMap map_;
   std::vector<OdometrySample> odom_;
   std::vector<ImuSample> imu_;
-  std::vector<Frame> frames_;
+  std::vector<CloudInOdom> clouds_;
 };
 
 }  // namespace trav_costmap
