@@ -44,9 +44,9 @@ std::string CloudCounts::summary() const {
 CloudPredictor::CloudPredictor(const PipelineParams& params)
     : params_(params), pipeline_(std::make_unique<CostmapPipeline>(params.pipeline, makeMethod(params.method))) {}
 
-std::string CloudPredictor::takeNotice() {
+std::string CloudPredictor::takeOneTimeWarning() {
   std::string n;
-  n.swap(notice_);
+  n.swap(one_time_warning_);
   return n;
 }
 
@@ -78,18 +78,18 @@ void CloudPredictor::noteSemantics(ConvertedCloud& converted) {
     const std::size_t recovered = labelFromDisplayColours(converted.cloud);
     if (!warned_labels_) {
       warned_labels_ = true;
-      notice_ = "cloud on " + topic_ + " has no 'label' field: classes taken from exact display colours (" +
+      one_time_warning_ = "cloud on " + topic_ + " has no 'label' field: classes taken from exact display colours (" +
                 std::to_string(recovered) + " of " + n +
                 " points), the others are unknown (geometry only; no class can make them lethal)";
     }
   } else if (!converted.has_label && !warned_labels_) {
     warned_labels_ = true;
-    notice_ = "cloud on " + topic_ + " has neither a 'label' nor an 'rgb' field: unknown semantics, geometry only "
+    one_time_warning_ = "cloud on " + topic_ + " has neither a 'label' nor an 'rgb' field: unknown semantics, geometry only "
               "(slope, flatness, step); no cell is lethal by class";
   }
   if (converted.unmapped_labels > 0 && !warned_unmapped_) {
     warned_unmapped_ = true;
-    notice_ = "label map '" + params_.label_map->name() + "' does not map the ids of " +
+    one_time_warning_ = "label map '" + params_.label_map->name() + "' does not map the ids of " +
               std::to_string(converted.unmapped_labels) + " of " + n + " points on " + topic_ + " (taken as unknown)";
   }
 }
@@ -114,7 +114,7 @@ CloudOutcome CloudPredictor::predict(const sensor_msgs::PointCloud2& msg, const 
     const std::size_t step = (cloud_.size() + params_.max_points - 1) / params_.max_points;
     if (!warned_decimation_) {
       warned_decimation_ = true;
-      notice_ = "cloud on " + topic_ + " has " + std::to_string(cloud_.size()) +
+      one_time_warning_ = "cloud on " + topic_ + " has " + std::to_string(cloud_.size()) +
                 " points, more than max_points = " + std::to_string(params_.max_points) + ": keeping one point in " +
                 std::to_string(step);
     }
@@ -131,7 +131,7 @@ CloudOutcome CloudPredictor::predict(const sensor_msgs::PointCloud2& msg, const 
             std::to_string(msg.header.stamp.toSec()) + ": " + e.what();
     return CloudOutcome::kNoTransform;
   }
-  transformCloud(cloud_, frames.g_from_cloud.cast<float>());
+  transformCloud(cloud_, frames.levelled_from_cloud.cast<float>());
   const double prepare_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   try {
     pipeline_->update(cloud_, velocity);
@@ -147,7 +147,7 @@ CloudOutcome CloudPredictor::predict(const sensor_msgs::PointCloud2& msg, const 
   times_.clear();
   times_.add("prepare", prepare_ms);
   for (const auto& s : pipeline_->times().stages) times_.add(s.first, s.second);
-  odom_from_g_ = frames.odom_from_g;
+  odom_from_levelled_ = frames.odom_from_levelled;
   stamp_ = msg.header.stamp;
   return CloudOutcome::kPredicted;
 }

@@ -15,8 +15,8 @@ PredictionFrames lookupPredictionFrames(const tf2_ros::Buffer& tf, const std::st
   const Eigen::Isometry3d odom_from_cloud = tf2::transformToEigen(tf.lookupTransform(odom_frame, cloud_frame, stamp, timeout));
   const Eigen::Isometry3d odom_from_robot = tf2::transformToEigen(tf.lookupTransform(odom_frame, robot_frame, stamp, timeout));
   PredictionFrames f;
-  f.odom_from_g = levelledPose(odom_from_robot);
-  f.g_from_cloud = f.odom_from_g.inverse() * odom_from_cloud;
+  f.odom_from_levelled = levelledPose(odom_from_robot);
+  f.levelled_from_cloud = f.odom_from_levelled.inverse() * odom_from_cloud;
   return f;
 }
 
@@ -24,27 +24,27 @@ void transformCloud(SemanticCloud& cloud, const Eigen::Isometry3f& T) {
   for (auto& p : cloud) p.getVector3fMap() = T * p.getVector3fMap();
 }
 
-void toMapMetaData(const TraversabilityGrid& grid, const Eigen::Isometry3d& frame_from_g, const ros::Time& stamp,
+void toMapMetaData(const TraversabilityGrid& grid, const Eigen::Isometry3d& frame_from_levelled, const ros::Time& stamp,
                    nav_msgs::MapMetaData& info) {
   info.map_load_time = stamp;
   info.resolution = static_cast<float>(grid.geometry().resolution);
   info.width = static_cast<std::uint32_t>(grid.cols());
   info.height = static_cast<std::uint32_t>(grid.rows());
-  Eigen::Isometry3d corner = frame_from_g;
+  Eigen::Isometry3d corner = frame_from_levelled;
   corner.translate(Eigen::Vector3d(grid.geometry().origin_x, grid.geometry().origin_y, 0.0));
   info.origin = tf2::toMsg(corner);
 }
 
-void toOccupancyGrid(const TraversabilityGrid& grid, const Eigen::Isometry3d& frame_from_g, const std::string& frame,
+void toOccupancyGrid(const TraversabilityGrid& grid, const Eigen::Isometry3d& frame_from_levelled, const std::string& frame,
                      const ros::Time& stamp, float lethal_threshold, nav_msgs::OccupancyGrid& msg) {
   msg.header.frame_id = frame;
   msg.header.stamp = stamp;
-  toMapMetaData(grid, frame_from_g, stamp, msg.info);
+  toMapMetaData(grid, frame_from_levelled, stamp, msg.info);
   const auto occ = grid.toOccupancy(lethal_threshold);
   msg.data.assign(occ.begin(), occ.end());
 }
 
-void toCostCloud(const TraversabilityGrid& grid, const LocalGrid& features, const Eigen::Isometry3d& frame_from_g,
+void toCostCloud(const TraversabilityGrid& grid, const LocalGrid& features, const Eigen::Isometry3d& frame_from_levelled,
                  const std::string& frame, const ros::Time& stamp, sensor_msgs::PointCloud2& msg) {
   msg.header.frame_id = frame;
   msg.header.stamp = stamp;
@@ -68,7 +68,7 @@ void toCostCloud(const TraversabilityGrid& grid, const LocalGrid& features, cons
       const std::size_t i = grid.index(ix, iy);
       if (grid.state(i) == cost::CellState::kUnknown) continue;
       const Eigen::Vector2d c = features.cellCenter(ix, iy);
-      const Eigen::Vector3f p = (frame_from_g * Eigen::Vector3d(c.x(), c.y(), z[i])).cast<float>();
+      const Eigen::Vector3f p = (frame_from_levelled * Eigen::Vector3d(c.x(), c.y(), z[i])).cast<float>();
       const float v[4] = {p.x(), p.y(), p.z(), grid.value(i)};
       const auto* bytes = reinterpret_cast<const std::uint8_t*>(v);
       msg.data.insert(msg.data.end(), bytes, bytes + 16);

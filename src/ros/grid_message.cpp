@@ -9,12 +9,12 @@
 
 namespace trav_costmap::ros_glue {
 
-void toGridMessage(const TraversabilityGrid& grid, const Eigen::Isometry3d& frame_from_g, const std::string& frame,
+void toGridMessage(const TraversabilityGrid& grid, const Eigen::Isometry3d& frame_from_levelled, const std::string& frame,
                    const ros::Time& stamp, const Velocity& velocity, const std::string& method,
                    trav_costmap::TraversabilityMap& msg) {
   msg.header.frame_id = frame;
   msg.header.stamp = stamp;
-  toMapMetaData(grid, frame_from_g, stamp, msg.info);
+  toMapMetaData(grid, frame_from_levelled, stamp, msg.info);
   msg.state.resize(grid.numCells());
   msg.traversability.resize(grid.numCells());
   for (std::size_t k = 0; k < grid.numCells(); ++k) {

@@ -299,11 +299,11 @@ void TraversabilityLayer::workerLoop() {
   Velocity velocity;
   std::uint64_t generation = 0;
   while (takeWaiting(source, cloud, grid, received, velocity, generation)) {
-    PlacedFrame frame;
+    GridToPlace to_place;
     std::string error;
     CloudOutcome outcome = CloudOutcome::kFailed;
     try {
-      outcome = cloud ? predictCloud(*source, *cloud, velocity, frame, error) : readGrid(*grid, frame, error);
+      outcome = cloud ? predictCloud(*source, *cloud, velocity, to_place, error) : readGrid(*grid, to_place, error);
     } catch (const tf2::TransformException& e) {
       outcome = CloudOutcome::kNoTransform;
       error = "no transform to " + global_frame_ + ": " + e.what();
@@ -321,21 +321,21 @@ void TraversabilityLayer::workerLoop() {
     }
     if (generation != generation_ || !enabled_) continue;  // reset or disabled while predicting
     source->last_usable = received;
-    frame.stamp = received.toSec();  // decay counts from receipt, like the staleness check
-    pending_.push_back(std::move(frame));
+    to_place.stamp = received.toSec();  // decay counts from receipt, like the staleness check
+    pending_.push_back(std::move(to_place));
   }
 }
 
 ros_glue::CloudOutcome TraversabilityLayer::predictCloud(const Source& source, const sensor_msgs::PointCloud2& msg,
-                                                         const Velocity& velocity, PlacedFrame& frame,
+                                                         const Velocity& velocity, GridToPlace& out,
                                                          std::string& error) {
   const CloudOutcome outcome = predictor_->predict(msg, *tf_, velocity, error, source.topic);
-  const std::string notice = predictor_->takeNotice();
-  if (!notice.empty()) ROS_WARN("%s: %s", name_.c_str(), ros_glue::asciiLog(notice).c_str());
+  const std::string warning = predictor_->takeOneTimeWarning();
+  if (!warning.empty()) ROS_WARN("%s: %s", name_.c_str(), ros_glue::asciiLog(warning).c_str());
   if (outcome != CloudOutcome::kPredicted) return outcome;
-  frame.grid = predictor_->result();
-  frame.world_from_grid = globalFrom(params_.odom_frame, msg.header.stamp) * predictor_->odomFromG();
-  frame.stamp = msg.header.stamp.toSec();
+  out.grid = predictor_->result();
+  out.world_from_grid = globalFrom(params_.odom_frame, msg.header.stamp) * predictor_->odomFromLevelled();
+  out.stamp = msg.header.stamp.toSec();
   if (timing_pub_.getNumSubscribers() > 0) {
     std_msgs::String timing;
     timing.data = predictor_->times().toJson();
@@ -345,7 +345,7 @@ ros_glue::CloudOutcome TraversabilityLayer::predictCloud(const Source& source, c
 }
 
 ros_glue::CloudOutcome TraversabilityLayer::readGrid(const trav_costmap::TraversabilityMap& msg,
-                                                     PlacedFrame& frame, std::string& error) {
+                                                     GridToPlace& out, std::string& error) {
   ros_glue::ReceivedGrid received;
   try {
     received = ros_glue::fromGridMessage(msg);
@@ -357,9 +357,9 @@ ros_glue::CloudOutcome TraversabilityLayer::readGrid(const trav_costmap::Travers
     error = "a TraversabilityMap without any observed cell: ignored";
     return CloudOutcome::kNothingObserved;
   }
-  frame.world_from_grid = globalFrom(msg.header.frame_id, msg.header.stamp) * received.frame_from_grid;
-  frame.grid = std::move(received.grid);
-  frame.stamp = msg.header.stamp.toSec();
+  out.world_from_grid = globalFrom(msg.header.frame_id, msg.header.stamp) * received.frame_from_grid;
+  out.grid = std::move(received.grid);
+  out.stamp = msg.header.stamp.toSec();
   return CloudOutcome::kPredicted;
 }
 
@@ -378,13 +378,13 @@ void TraversabilityLayer::touchCells(const CellBounds& cells, double* min_x, dou
   touch(origin_x_ + cells.max_i * resolution_, origin_y_ + cells.max_j * resolution_, min_x, min_y, max_x, max_y);
 }
 
-void TraversabilityLayer::placePendingFrames(double* min_x, double* min_y, double* max_x, double* max_y) {
-  std::deque<PlacedFrame> frames;
+void TraversabilityLayer::placePendingGrids(double* min_x, double* min_y, double* max_x, double* max_y) {
+  std::deque<GridToPlace> grids;
   {
     Lock lock(mutex_);
-    frames.swap(pending_);
+    grids.swap(pending_);
   }
-  for (const PlacedFrame& f : frames) touchCells(world_.place(f.grid, f.world_from_grid, f.stamp), min_x, min_y, max_x, max_y);
+  for (const GridToPlace& g : grids) touchCells(world_.place(g.grid, g.world_from_grid, g.stamp), min_x, min_y, max_x, max_y);
 }
 
 void TraversabilityLayer::clearFootprint(double robot_x, double robot_y, double robot_yaw, double* min_x,
@@ -429,7 +429,7 @@ void TraversabilityLayer::updateBounds(double robot_x, double robot_y, double ro
       return;
     }
     const ros::Time now = ros::Time::now();
-    placePendingFrames(min_x, min_y, max_x, max_y);
+    placePendingGrids(min_x, min_y, max_x, max_y);
     touchCells(world_.decay(now.toSec(), decay_time_), min_x, min_y, max_x, max_y);
     clearFootprint(robot_x, robot_y, robot_yaw, min_x, min_y, max_x, max_y);
     current_ = sourcesCurrent(now);

@@ -58,8 +58,8 @@ void TraversabilityNode::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) 
   }
   std::string error;
   const CloudOutcome outcome = predictor_->predict(*msg, tf_, v, error);
-  const std::string notice = predictor_->takeNotice();
-  if (!notice.empty()) ROS_WARN("%s: %s", name_.c_str(), asciiLog(notice).c_str());
+  const std::string warning = predictor_->takeOneTimeWarning();
+  if (!warning.empty()) ROS_WARN("%s: %s", name_.c_str(), asciiLog(warning).c_str());
   {
     std::lock_guard<std::mutex> lock(mutex_);
     counts_.add(outcome);
@@ -79,18 +79,18 @@ void TraversabilityNode::publishResult(const sensor_msgs::PointCloud2& msg, cons
     last_predicted_ = ros::Time::now();
   }
   trav_costmap::TraversabilityMap grid;
-  toGridMessage(predictor_->result(), predictor_->odomFromG(), params.odom_frame, msg.header.stamp, velocity,
+  toGridMessage(predictor_->result(), predictor_->odomFromLevelled(), params.odom_frame, msg.header.stamp, velocity,
                 params.method.method, grid);
   grid_pub_.publish(grid);
   if (occupancy_pub_.getNumSubscribers() > 0) {
     nav_msgs::OccupancyGrid occupancy;
-    toOccupancyGrid(predictor_->result(), predictor_->odomFromG(), params.odom_frame, msg.header.stamp,
+    toOccupancyGrid(predictor_->result(), predictor_->odomFromLevelled(), params.odom_frame, msg.header.stamp,
                     params.lethal_threshold, occupancy);
     occupancy_pub_.publish(occupancy);
   }
   if (cloud_pub_.getNumSubscribers() > 0) {
     sensor_msgs::PointCloud2 cloud;
-    toCostCloud(predictor_->result(), predictor_->grid(), predictor_->odomFromG(), params.odom_frame,
+    toCostCloud(predictor_->result(), predictor_->grid(), predictor_->odomFromLevelled(), params.odom_frame,
                 msg.header.stamp, cloud);
     cloud_pub_.publish(cloud);
   }

@@ -63,26 +63,27 @@ class CloudPredictor {
   const LocalGrid& grid() const { return pipeline_->grid(); }
   const StageTimes& times() const { return times_; }
   const GridStats& gridStats() const { return pipeline_->gridStats(); }
-  /// G → odom frame for the last result.
-  const Eigen::Isometry3d& odomFromG() const { return odom_from_g_; }
+  /// The levelled prediction frame → odom frame, for the last result.
+  const Eigen::Isometry3d& odomFromLevelled() const { return odom_from_levelled_; }
   const ros::Time& stamp() const { return stamp_; }
-  /// One-time notices (a cloud without labels, a decimated cloud); empty when nothing new.
-  std::string takeNotice();
+  /// The newest one-time warning (a cloud without labels, a decimated cloud), cleared by the call;
+  /// empty when nothing new.
+  std::string takeOneTimeWarning();
 
  private:
   PipelineParams params_;
   std::unique_ptr<CostmapPipeline> pipeline_;
   SemanticCloud cloud_;
   StageTimes times_;
-  Eigen::Isometry3d odom_from_g_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d odom_from_levelled_ = Eigen::Isometry3d::Identity();
   ros::Time stamp_;
   std::string topic_;
   CloudOutcome checkPoints(const ConvertedCloud& converted, const std::string& frame, std::string& error);
-  /// Recovers classes from display colours for label-less clouds; one-time notices about semantics.
+  /// Recovers classes from display colours for label-less clouds; one-time warnings about semantics.
   void noteSemantics(ConvertedCloud& converted);
 
   bool warned_labels_ = false, warned_decimation_ = false, warned_unmapped_ = false;
-  std::string notice_;
+  std::string one_time_warning_;
 };
 
 }  // namespace trav_costmap::ros_glue

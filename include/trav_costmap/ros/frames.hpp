@@ -1,8 +1,9 @@
 // The gravity-aligned robot frame the pipeline works in, and moving results into a global frame.
 //
-// The grid must be level even when the robot pitches on a slope, so the prediction frame G has the
-// robot's position and yaw in `odom_frame` (whose z axis is up) but no roll or pitch. It is not a tf
-// frame: results carry G's pose in the global frame with them.
+// The grid must be level even when the robot pitches on a slope, so the prediction frame, the
+// levelled frame, has the robot's position and yaw in `odom_frame` (whose z axis is up) but no roll
+// or pitch (launch_docs/method.md §1). It is not a tf frame: results carry its pose in the global
+// frame with them.
 #pragma once
 
 #include <string>
@@ -21,8 +22,8 @@ namespace trav_costmap::ros_glue {
 
 /// Poses needed to predict from one cloud.
 struct PredictionFrames {
-  Eigen::Isometry3d g_from_cloud;   ///< points of the cloud → G
-  Eigen::Isometry3d odom_from_g;    ///< G → odom frame
+  Eigen::Isometry3d levelled_from_cloud;  ///< points of the cloud → the levelled frame
+  Eigen::Isometry3d odom_from_levelled;   ///< the levelled frame → odom frame
 };
 
 /// Looks both transforms up at `stamp`. @throw tf2::TransformException (from tf2) on failure.
@@ -34,16 +35,16 @@ PredictionFrames lookupPredictionFrames(const tf2_ros::Buffer& tf, const std::st
 void transformCloud(SemanticCloud& cloud, const Eigen::Isometry3f& T);
 
 /// The grid's geometry as map metadata in `frame`: resolution, size and the pose of cell (0, 0)'s
-/// outer corner (G's pose `frame_from_g` moved to the grid's corner).
-void toMapMetaData(const TraversabilityGrid& grid, const Eigen::Isometry3d& frame_from_g, const ros::Time& stamp,
+/// outer corner (the levelled frame's pose `frame_from_levelled` moved to the grid's corner).
+void toMapMetaData(const TraversabilityGrid& grid, const Eigen::Isometry3d& frame_from_levelled, const ros::Time& stamp,
                    nav_msgs::MapMetaData& info);
 
-/// The grid as an OccupancyGrid in `frame` (values 0–100, −1 unknown), rotated by G's yaw.
-void toOccupancyGrid(const TraversabilityGrid& grid, const Eigen::Isometry3d& frame_from_g, const std::string& frame,
+/// The grid as an OccupancyGrid in `frame` (values 0–100, −1 unknown), rotated by the levelled frame's yaw.
+void toOccupancyGrid(const TraversabilityGrid& grid, const Eigen::Isometry3d& frame_from_levelled, const std::string& frame,
                      const ros::Time& stamp, float lethal_threshold, nav_msgs::OccupancyGrid& msg);
 
 /// Known cells as points (x, y, z = the cell's mean height, intensity = traversability) in `frame`.
-void toCostCloud(const TraversabilityGrid& grid, const LocalGrid& features, const Eigen::Isometry3d& frame_from_g,
+void toCostCloud(const TraversabilityGrid& grid, const LocalGrid& features, const Eigen::Isometry3d& frame_from_levelled,
                  const std::string& frame, const ros::Time& stamp, sensor_msgs::PointCloud2& msg);
 
 }  // namespace trav_costmap::ros_glue

@@ -13,8 +13,8 @@
 
 namespace trav_costmap::ros_glue {
 
-/// The grid in `frame` (G's pose `frame_from_g` goes into info.origin with the grid's corner).
-void toGridMessage(const TraversabilityGrid& grid, const Eigen::Isometry3d& frame_from_g, const std::string& frame,
+/// The grid in `frame` (the levelled frame's pose `frame_from_levelled` goes into info.origin with the grid's corner).
+void toGridMessage(const TraversabilityGrid& grid, const Eigen::Isometry3d& frame_from_levelled, const std::string& frame,
                    const ros::Time& stamp, const Velocity& velocity, const std::string& method,
                    trav_costmap::TraversabilityMap& msg);
 

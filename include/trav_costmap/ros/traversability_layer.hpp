@@ -79,8 +79,8 @@ class TraversabilityLayer : public costmap_2d::CostmapLayer {
     ros::Time last_usable;        ///< receipt time of the newest message that became a frame
     ros_glue::CloudCounts counts;
   };
-  /// One frame ready to be placed in the world costmap.
-  struct PlacedFrame {
+  /// One grid (predicted from a cloud or received) with its pose, ready to be placed in the world costmap.
+  struct GridToPlace {
     TraversabilityGrid grid;
     Eigen::Isometry3d world_from_grid = Eigen::Isometry3d::Identity();
     double stamp = 0.0;
@@ -108,13 +108,13 @@ class TraversabilityLayer : public costmap_2d::CostmapLayer {
                    trav_costmap::TraversabilityMap::ConstPtr& grid, ros::Time& received, Velocity& velocity,
                    std::uint64_t& generation);
   ros_glue::CloudOutcome predictCloud(const Source& source, const sensor_msgs::PointCloud2& msg,
-                                      const Velocity& velocity, PlacedFrame& frame, std::string& error);
-  ros_glue::CloudOutcome readGrid(const trav_costmap::TraversabilityMap& msg, PlacedFrame& frame,
+                                      const Velocity& velocity, GridToPlace& out, std::string& error);
+  ros_glue::CloudOutcome readGrid(const trav_costmap::TraversabilityMap& msg, GridToPlace& out,
                                   std::string& error);
   Eigen::Isometry3d globalFrom(const std::string& frame, const ros::Time& stamp) const;
   void dropWaiting();
   void touchCells(const CellBounds& cells, double* min_x, double* min_y, double* max_x, double* max_y);
-  void placePendingFrames(double* min_x, double* min_y, double* max_x, double* max_y);
+  void placePendingGrids(double* min_x, double* min_y, double* max_x, double* max_y);
   void clearFootprint(double robot_x, double robot_y, double robot_yaw, double* min_x, double* min_y,
                       double* max_x, double* max_y);
   bool sourcesCurrent(const ros::Time& now);
@@ -136,7 +136,7 @@ class TraversabilityLayer : public costmap_2d::CostmapLayer {
   std::vector<std::unique_ptr<Source>> sources_;
 
   // Guarded by mutex_.
-  std::deque<PlacedFrame> pending_;
+  std::deque<GridToPlace> pending_;
   Velocity velocity_;
   bool have_odom_ = false;
   std::uint64_t generation_ = 0;  ///< bumped by reset(): a frame predicted before it is dropped
