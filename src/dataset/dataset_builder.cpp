@@ -67,6 +67,80 @@ PatchConfig patchGridPatches(const DatasetConfig& config) {
   return pc;
 }
 
+// The IMU samples of one drive within 0.1 s of an odometry sample of steady motion: a_z of those
+// on level steady motion (`level`, for μ), a_z and `up` of those on steady driving at any tilt
+// (`driving`, for σ).
+void collectSteadyImu(const std::vector<ImuSample>& imu, const std::vector<MotionSample>& motion,
+                      const std::vector<bool>& level, const std::vector<bool>& driving, std::vector<double>& level_az,
+                      std::vector<double>& driving_az, std::vector<double>& driving_up) {
+  std::size_t m = 0;
+  for (const ImuSample& s : imu) {
+    while (m + 1 < motion.size() && std::abs(motion[m + 1].t - s.t) <= std::abs(motion[m].t - s.t)) ++m;
+    if (std::abs(motion[m].t - s.t) >= 0.1) continue;
+    if (level[m]) level_az.push_back(s.a_z);
+    if (driving[m]) {
+      driving_az.push_back(s.a_z);
+      driving_up.push_back(s.up);
+    }
+  }
+}
+
+// One drive's IMU as labels come from it: stamps, risk level α of each sample, rate.
+struct DriveRisk {
+  std::vector<double> t, alpha;
+  double rate = 0.0;  ///< [Hz] 1 / median interval; 0 with fewer than two samples
+};
+
+DriveRisk driveRisk(const std::vector<ImuSample>& imu, const RiskCalibration& calibration, const DatasetConfig& config,
+                    std::size_t& without_orientation) {
+  DriveRisk r;
+  std::vector<double> az, up, dt;
+  for (std::size_t i = 0; i < imu.size(); ++i) {
+    const ImuSample& s = imu[i];
+    r.t.push_back(s.t);
+    az.push_back(s.a_z);
+    up.push_back(s.up);
+    if (!s.has_orientation) without_orientation++;
+    if (i > 0) dt.push_back(s.t - imu[i - 1].t);
+  }
+  r.alpha = riskLevels(az, calibration, up);
+  if (config.rollover_stability_angle) r.alpha = withRolloverRisk(r.alpha, up, *config.rollover_stability_angle);
+  if (!dt.empty()) r.rate = 1.0 / median(dt);
+  return r;
+}
+
+// Our label at time t: the mean α of the label window around it; NaN without IMU near.
+double riskLabel(const DriveRisk& r, double t, const DatasetConfig& config) {
+  if (!(r.rate > 0.0)) return NAN;
+  return riskLabelAt(r.t, r.alpha, t, labelWindowSamples(config.label_window, r.rate), config.imu_max_gap);
+}
+
+// HDIF's band power of a_z over the hdif_window centred on t; NaN without 90 % of the window's
+// samples or when the band power cannot be taken.
+double hdifBandpower(const DriveRisk& r, const std::vector<ImuSample>& imu, double t, const DatasetConfig& config) {
+  const auto lo = std::lower_bound(r.t.begin(), r.t.end(), t - 0.5 * config.hdif_window);
+  const auto hi = std::upper_bound(r.t.begin(), r.t.end(), t + 0.5 * config.hdif_window);
+  const double expected = config.hdif_window * r.rate;
+  if (!(r.rate > 0.0 && (hi - lo) >= 0.9 * expected)) return NAN;
+  std::vector<double> window;
+  for (auto it = lo; it != hi; ++it) window.push_back(imu[it - r.t.begin()].a_z);
+  try {
+    return welchBandpower(window, r.rate, config.bandpower);
+  } catch (const std::invalid_argument&) {
+    return NAN;
+  }
+}
+
+// Sequences of T consecutive samples of one drive (no dropped sample inside).
+void appendSequences(Dataset& out, int T, double sample_period) {
+  for (std::size_t i = static_cast<std::size_t>(T) - 1; i < out.size(); ++i) {
+    const std::size_t first = i + 1 - T;
+    if (out.trajectory[first] != out.trajectory[i]) continue;
+    if (std::abs((out.time[i] - out.time[first]) - (T - 1) * sample_period) > 0.5 * sample_period) continue;
+    for (std::size_t s = first; s <= i; ++s) out.sequences.push_back(static_cast<std::int32_t>(s));
+  }
+}
+
 }  // namespace
 
 PatchView parsePatchView(const std::string& name) {
@@ -306,6 +380,46 @@ void DatasetBuilder::appendSample(const float* patch, std::size_t floats, const 
 
 Dataset DatasetBuilder::finish() {
   if (open_) endTrajectory();
+  calibrateRisk();
+  // Labels per sample; samples without them are dropped (and counted).
+  std::vector<DriveRisk> risk;
+  for (std::size_t d = 0; d < drives_.size(); ++d) {
+    risk.push_back(driveRisk(drives_[d].imu, data_.calibration, config_, data_.counts.imu_without_orientation));
+    requireBandBelowNyquist(config_.bandpower, risk[d].rate, data_.trajectory_names[d]);
+  }
+  Dataset out;
+  out.patch_cells = data_.patch_cells;
+  out.trajectory_names = data_.trajectory_names;
+  for (const DriveRisk& r : risk) out.imu_rate.push_back(r.rate);
+  out.calibration = data_.calibration;
+  out.counts = data_.counts;
+  std::vector<double> bandpowers;
+  for (std::size_t i = 0; i < pending_.size(); ++i) {
+    const Pending& p = pending_[i];
+    const double label = riskLabel(risk[p.trajectory], p.t_abs, config_);
+    if (std::isnan(label)) {
+      out.counts.dropped_no_label++;
+      continue;
+    }
+    const double bandpower = hdifBandpower(risk[p.trajectory], drives_[p.trajectory].imu, p.t_abs, config_);
+    if (std::isnan(bandpower)) {
+      out.counts.dropped_no_hdif++;
+      continue;
+    }
+    appendLabelledSample(i, label, bandpower, out);
+    bandpowers.push_back(bandpower);
+  }
+  out.counts.samples = out.size();
+  if (!bandpowers.empty()) {
+    out.hdif_normalization = config_.fixed_hdif_normalization ? *config_.fixed_hdif_normalization
+                                                              : HdifNormalization::fit(bandpowers);
+    for (double b : bandpowers) out.hdif_cost.push_back(static_cast<float>(out.hdif_normalization.cost(b)));
+  }
+  appendSequences(out, config_.sequence_length, config_.sample_period);
+  return out;
+}
+
+void DatasetBuilder::calibrateRisk() {
   // μ from the IMU samples on level steady motion, σ from all steady driving at cruise speed (any
   // tilt), every drive.
   std::vector<double> level_az, driving_az, driving_up;
@@ -314,18 +428,8 @@ Dataset DatasetBuilder::finish() {
   any_tilt.min_speed = std::max(any_tilt.min_speed, config_.sigma_min_speed);
   for (const Drive& d : drives_) {
     if (d.motion.empty()) continue;
-    const std::vector<bool> level = steadyMotionMask(d.motion, config_.steady);
-    const std::vector<bool> driving = steadyMotionMask(d.motion, any_tilt);
-    std::size_t m = 0;
-    for (const ImuSample& s : d.imu) {
-      while (m + 1 < d.motion.size() && std::abs(d.motion[m + 1].t - s.t) <= std::abs(d.motion[m].t - s.t)) ++m;
-      if (std::abs(d.motion[m].t - s.t) >= 0.1) continue;
-      if (level[m]) level_az.push_back(s.a_z);
-      if (driving[m]) {
-        driving_az.push_back(s.a_z);
-        driving_up.push_back(s.up);
-      }
-    }
+    collectSteadyImu(d.imu, d.motion, steadyMotionMask(d.motion, config_.steady), steadyMotionMask(d.motion, any_tilt),
+                     level_az, driving_az, driving_up);
   }
   data_.counts.steady_imu = level_az.size();
   data_.counts.driving_imu = driving_az.size();
@@ -339,90 +443,23 @@ Dataset DatasetBuilder::finish() {
   } else {
     data_.calibration = calibrateRiskOnDriving(level_az, driving_az, driving_up);
   }
-
-  // Labels per sample; samples without them are dropped (and counted).
-  std::vector<std::vector<double>> imu_t(drives_.size()), alpha(drives_.size());
-  std::vector<double> rate(drives_.size(), 0.0);
-  for (std::size_t d = 0; d < drives_.size(); ++d) {
-    std::vector<double> az, up, dt;
-    for (std::size_t i = 0; i < drives_[d].imu.size(); ++i) {
-      const ImuSample& s = drives_[d].imu[i];
-      imu_t[d].push_back(s.t);
-      az.push_back(s.a_z);
-      up.push_back(s.up);
-      if (!s.has_orientation) data_.counts.imu_without_orientation++;
-      if (i > 0) dt.push_back(s.t - drives_[d].imu[i - 1].t);
-    }
-    alpha[d] = riskLevels(az, data_.calibration, up);
-    if (config_.rollover_stability_angle) alpha[d] = withRolloverRisk(alpha[d], up, *config_.rollover_stability_angle);
-    if (!dt.empty()) rate[d] = 1.0 / median(dt);
-    requireBandBelowNyquist(config_.bandpower, rate[d], data_.trajectory_names[d]);
-  }
-  Dataset out;
-  out.patch_cells = data_.patch_cells;
-  out.trajectory_names = data_.trajectory_names;
-  out.imu_rate = rate;
-  out.calibration = data_.calibration;
-  out.counts = data_.counts;
-  const std::size_t floats = data_.patches.size() / std::max<std::size_t>(1, pending_.size());
-  std::vector<double> bandpowers;
-  for (std::size_t i = 0; i < pending_.size(); ++i) {
-    const Pending& p = pending_[i];
-    const auto& t = imu_t[p.trajectory];
-    const double label = rate[p.trajectory] > 0.0
-                             ? riskLabelAt(t, alpha[p.trajectory], p.t_abs,
-                                           labelWindowSamples(config_.label_window, rate[p.trajectory]), config_.imu_max_gap)
-                             : NAN;
-    if (std::isnan(label)) {
-      out.counts.dropped_no_label++;
-      continue;
-    }
-    const auto lo = std::lower_bound(t.begin(), t.end(), p.t_abs - 0.5 * config_.hdif_window);
-    const auto hi = std::upper_bound(t.begin(), t.end(), p.t_abs + 0.5 * config_.hdif_window);
-    const double expected = config_.hdif_window * rate[p.trajectory];
-    double bandpower = NAN;
-    if (rate[p.trajectory] > 0.0 && (hi - lo) >= 0.9 * expected) {
-      std::vector<double> window;
-      for (auto it = lo; it != hi; ++it) window.push_back(drives_[p.trajectory].imu[it - t.begin()].a_z);
-      try {
-        bandpower = welchBandpower(window, rate[p.trajectory], config_.bandpower);
-      } catch (const std::invalid_argument&) {
-        bandpower = NAN;
-      }
-    }
-    if (std::isnan(bandpower)) {
-      out.counts.dropped_no_hdif++;
-      continue;
-    }
-    out.patches.insert(out.patches.end(), data_.patches.begin() + i * floats, data_.patches.begin() + (i + 1) * floats);
-    out.velocity.push_back(data_.velocity[2 * i]);
-    out.velocity.push_back(data_.velocity[2 * i + 1]);
-    out.label.push_back(static_cast<float>(label));
-    out.hdif_bandpower.push_back(static_cast<float>(bandpower));
-    out.trajectory.push_back(p.trajectory);
-    out.time.push_back(p.t);
-    out.view_distance.push_back(data_.view_distance[i]);
-    bandpowers.push_back(bandpower);
-  }
-  out.counts.samples = out.size();
-  if (!bandpowers.empty()) {
-    out.hdif_normalization = config_.fixed_hdif_normalization ? *config_.fixed_hdif_normalization
-                                                              : HdifNormalization::fit(bandpowers);
-    for (double b : bandpowers) out.hdif_cost.push_back(static_cast<float>(out.hdif_normalization.cost(b)));
-  }
-  // Sequences of T consecutive samples of one drive (no dropped sample inside).
-  const int T = config_.sequence_length;
-  for (std::size_t i = static_cast<std::size_t>(T) - 1; i < out.size(); ++i) {
-    const std::size_t first = i + 1 - T;
-    if (out.trajectory[first] != out.trajectory[i]) continue;
-    if (std::abs((out.time[i] - out.time[first]) - (T - 1) * config_.sample_period) > 0.5 * config_.sample_period) continue;
-    for (std::size_t s = first; s <= i; ++s) out.sequences.push_back(static_cast<std::int32_t>(s));
-  }
-  return out;
 }
 
-std::vector<BalanceReport> balanceDataset(Dataset& data, const std::vector<BalanceRule>& rules, double high_below,
-                                          int sequence_length, std::uint64_t seed) {
+void DatasetBuilder::appendLabelledSample(std::size_t i, double label, double bandpower, Dataset& out) const {
+  const std::size_t floats = data_.patches.size() / std::max<std::size_t>(1, pending_.size());
+  out.patches.insert(out.patches.end(), data_.patches.begin() + i * floats, data_.patches.begin() + (i + 1) * floats);
+  out.velocity.push_back(data_.velocity[2 * i]);
+  out.velocity.push_back(data_.velocity[2 * i + 1]);
+  out.label.push_back(static_cast<float>(label));
+  out.hdif_bandpower.push_back(static_cast<float>(bandpower));
+  out.trajectory.push_back(pending_[i].trajectory);
+  out.time.push_back(pending_[i].t);
+  out.view_distance.push_back(data_.view_distance[i]);
+}
+
+namespace {
+
+void checkBalanceRules(const std::vector<BalanceRule>& rules) {
   for (const BalanceRule& r : rules) {
     if (r.pattern.empty()) throw std::invalid_argument("balanceDataset: empty drive-name pattern");
     if (!(r.low_per_high > 0.0) || !std::isfinite(r.low_per_high)) {
@@ -430,9 +467,11 @@ std::vector<BalanceReport> balanceDataset(Dataset& data, const std::vector<Balan
                                   std::to_string(r.low_per_high));
     }
   }
-  std::vector<BalanceReport> reports(rules.size());
-  for (std::size_t k = 0; k < rules.size(); ++k) reports[k].pattern = rules[k].pattern;
-  // Which rule each drive falls under (-1: none).
+}
+
+// Which rule each drive falls under (-1: none; the first matching rule), counted in `reports`.
+std::vector<int> ruleOfEachDrive(const Dataset& data, const std::vector<BalanceRule>& rules,
+                                 std::vector<BalanceReport>& reports) {
   std::vector<int> rule_of(data.trajectory_names.size(), -1);
   for (std::size_t d = 0; d < data.trajectory_names.size(); ++d) {
     for (std::size_t k = 0; k < rules.size() && rule_of[d] < 0; ++k) {
@@ -442,12 +481,17 @@ std::vector<BalanceReport> balanceDataset(Dataset& data, const std::vector<Balan
       }
     }
   }
+  return rule_of;
+}
+
+// Every sequence must be T consecutive samples of one drive.
+void checkSequences(const Dataset& data, int sequence_length) {
   if (sequence_length < 1 || data.sequences.size() % std::size_t(sequence_length) != 0) {
     throw std::invalid_argument("balanceDataset: sequence length " + std::to_string(sequence_length) +
                                 " does not divide the " + std::to_string(data.sequences.size()) + " sequence indices");
   }
   const std::size_t T = std::size_t(sequence_length), M = data.sequences.size() / T;
-  for (std::size_t m = 0; m < M; ++m) {  // T consecutive samples of one drive each
+  for (std::size_t m = 0; m < M; ++m) {
     for (std::size_t t = 1; t < T; ++t) {
       const std::int32_t a = data.sequences[m * T + t - 1], b = data.sequences[m * T + t];
       if (a < 0 || b != a + 1 || std::size_t(b) >= data.size() ||
@@ -458,7 +502,14 @@ std::vector<BalanceReport> balanceDataset(Dataset& data, const std::vector<Balan
       }
     }
   }
-  // Low-cost sequences per rule, in a seeded random order; keep the first low_per_high · high.
+}
+
+// Which of the M sequences of T samples stay: per rule every high-cost one and the first
+// low_per_high · high of its low-cost ones in a seeded random order.
+std::vector<bool> keptSequences(const Dataset& data, const std::vector<BalanceRule>& rules, const std::vector<int>& rule_of,
+                                double high_below, std::size_t T, std::uint64_t seed,
+                                std::vector<BalanceReport>& reports) {
+  const std::size_t M = data.sequences.size() / T;
   std::vector<std::vector<std::size_t>> low(rules.size());
   std::vector<bool> keep(M, true);
   for (std::size_t m = 0; m < M; ++m) {
@@ -479,7 +530,12 @@ std::vector<BalanceReport> balanceDataset(Dataset& data, const std::vector<Balan
     reports[k].low_kept = std::min(quota, low[k].size());
     for (std::size_t i = reports[k].low_kept; i < low[k].size(); ++i) keep[low[k][i]] = false;
   }
-  // Keep the samples the kept sequences use, in their order, and renumber the sequences.
+  return keep;
+}
+
+// The samples the kept sequences use, in their order, and the kept sequences renumbered.
+Dataset keepSequences(const Dataset& data, const std::vector<bool>& keep, std::size_t T) {
+  const std::size_t M = keep.size();
   std::vector<std::int32_t> new_index(data.size(), -1);
   for (std::size_t m = 0; m < M; ++m)
     if (keep[m])
@@ -506,6 +562,21 @@ std::vector<BalanceReport> balanceDataset(Dataset& data, const std::vector<Balan
   for (std::size_t m = 0; m < M; ++m)
     if (keep[m])
       for (std::size_t t = 0; t < T; ++t) out.sequences.push_back(new_index[std::size_t(data.sequences[m * T + t])]);
+  return out;
+}
+
+}  // namespace
+
+std::vector<BalanceReport> balanceDataset(Dataset& data, const std::vector<BalanceRule>& rules, double high_below,
+                                          int sequence_length, std::uint64_t seed) {
+  checkBalanceRules(rules);
+  std::vector<BalanceReport> reports(rules.size());
+  for (std::size_t k = 0; k < rules.size(); ++k) reports[k].pattern = rules[k].pattern;
+  const std::vector<int> rule_of = ruleOfEachDrive(data, rules, reports);
+  checkSequences(data, sequence_length);
+  const std::size_t T = std::size_t(sequence_length);
+  const std::vector<bool> keep = keptSequences(data, rules, rule_of, high_below, T, seed, reports);
+  Dataset out = keepSequences(data, keep, T);
   out.counts.dropped_balance = data.counts.dropped_balance + (data.size() - out.size());
   out.counts.samples = out.size();
   data = std::move(out);

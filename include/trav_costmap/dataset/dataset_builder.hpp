@@ -199,6 +199,10 @@ class DatasetBuilder {
   class DriveSampler;  // cuts the open drive's patches (dataset_builder.cpp)
   void appendSample(const float* patch, std::size_t floats, const OdometrySample& o, double t, double t0, int traj,
                     double view_distance);
+  /// μ and σ of the risk levels from every drive's steady motion (or the fixed calibration).
+  void calibrateRisk();
+  /// Sample i of the drives' samples into `out` with its labels.
+  void appendLabelledSample(std::size_t i, double label, double bandpower, Dataset& out) const;
   DatasetConfig config_;
   Dataset data_;
   std::vector<Pending> pending_;
