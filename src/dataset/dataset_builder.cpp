@@ -35,6 +35,112 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// The odometry sample nearest to t (`hint`: where the search starts, moved on for increasing t).
+const OdometrySample& nearestOdometry(const std::vector<OdometrySample>& odom, double t, std::size_t& hint) {
+  while (hint + 1 < odom.size() && std::abs(odom[hint + 1].t - t) <= std::abs(odom[hint].t - t)) ++hint;
+  return odom[hint];
+}
+
+// A drive's motion at one odometry sample: speed, yaw rate, roll and pitch.
+MotionSample motionOf(const OdometrySample& o) {
+  const Eigen::Matrix3d R = o.pose.linear();
+  return {o.t, o.v, o.omega, std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0))};
+}
+
+// The grid a sample's patch is cut from: the patch with one normal half-window of margin on each
+// side, so that every patch cell has the full window it has inside the 10 m local grid at
+// prediction time.
+int marginCells(const DatasetConfig& config) { return config.features.halfWindowCells(config.resolution); }
+
+GridGeometry patchGridGeometry(const DatasetConfig& config) {
+  const double margin = marginCells(config) * config.resolution;
+  return GridGeometry::centered(config.patch_size + 2 * margin, config.patch_size + 2 * margin, config.resolution);
+}
+
+// 3 × 3 patches over that grid (or 1 without a margin): the middle one is the sample's.
+PatchConfig patchGridPatches(const DatasetConfig& config) {
+  const int k = marginCells(config);
+  const double margin = k * config.resolution;
+  PatchConfig pc;
+  pc.patch_size = config.patch_size;
+  pc.stride = k > 0 ? margin : config.resolution;
+  return pc;
+}
+
+// The IMU samples of one drive within 0.1 s of an odometry sample of steady motion: a_z of those
+// on level steady motion (`level`, for μ), a_z and `up` of those on steady driving at any tilt
+// (`driving`, for σ).
+void collectSteadyImu(const std::vector<ImuSample>& imu, const std::vector<MotionSample>& motion,
+                      const std::vector<bool>& level, const std::vector<bool>& driving, std::vector<double>& level_az,
+                      std::vector<double>& driving_az, std::vector<double>& driving_up) {
+  std::size_t m = 0;
+  for (const ImuSample& s : imu) {
+    while (m + 1 < motion.size() && std::abs(motion[m + 1].t - s.t) <= std::abs(motion[m].t - s.t)) ++m;
+    if (std::abs(motion[m].t - s.t) >= 0.1) continue;
+    if (level[m]) level_az.push_back(s.a_z);
+    if (driving[m]) {
+      driving_az.push_back(s.a_z);
+      driving_up.push_back(s.up);
+    }
+  }
+}
+
+// One drive's IMU as labels come from it: stamps, risk level α of each sample, rate.
+struct DriveRisk {
+  std::vector<double> t, alpha;
+  double rate = 0.0;  ///< [Hz] 1 / median interval; 0 with fewer than two samples
+};
+
+DriveRisk driveRisk(const std::vector<ImuSample>& imu, const RiskCalibration& calibration, const DatasetConfig& config,
+                    std::size_t& without_orientation) {
+  DriveRisk r;
+  std::vector<double> az, up, dt;
+  for (std::size_t i = 0; i < imu.size(); ++i) {
+    const ImuSample& s = imu[i];
+    r.t.push_back(s.t);
+    az.push_back(s.a_z);
+    up.push_back(s.up);
+    if (!s.has_orientation) without_orientation++;
+    if (i > 0) dt.push_back(s.t - imu[i - 1].t);
+  }
+  r.alpha = riskLevels(az, calibration, up);
+  if (config.rollover_stability_angle) r.alpha = withRolloverRisk(r.alpha, up, *config.rollover_stability_angle);
+  if (!dt.empty()) r.rate = 1.0 / median(dt);
+  return r;
+}
+
+// Our label at time t: the mean α of the label window around it; NaN without IMU near.
+double riskLabel(const DriveRisk& r, double t, const DatasetConfig& config) {
+  if (!(r.rate > 0.0)) return NAN;
+  return riskLabelAt(r.t, r.alpha, t, labelWindowSamples(config.label_window, r.rate), config.imu_max_gap);
+}
+
+// HDIF's band power of a_z over the hdif_window centred on t; NaN without 90 % of the window's
+// samples or when the band power cannot be taken.
+double hdifBandpower(const DriveRisk& r, const std::vector<ImuSample>& imu, double t, const DatasetConfig& config) {
+  const auto lo = std::lower_bound(r.t.begin(), r.t.end(), t - 0.5 * config.hdif_window);
+  const auto hi = std::upper_bound(r.t.begin(), r.t.end(), t + 0.5 * config.hdif_window);
+  const double expected = config.hdif_window * r.rate;
+  if (!(r.rate > 0.0 && (hi - lo) >= 0.9 * expected)) return NAN;
+  std::vector<double> window;
+  for (auto it = lo; it != hi; ++it) window.push_back(imu[it - r.t.begin()].a_z);
+  try {
+    return welchBandpower(window, r.rate, config.bandpower);
+  } catch (const std::invalid_argument&) {
+    return NAN;
+  }
+}
+
+// Sequences of T consecutive samples of one drive (no dropped sample inside).
+void appendSequences(Dataset& out, int T, double sample_period) {
+  for (std::size_t i = static_cast<std::size_t>(T) - 1; i < out.size(); ++i) {
+    const std::size_t first = i + 1 - T;
+    if (out.trajectory[first] != out.trajectory[i]) continue;
+    if (std::abs((out.time[i] - out.time[first]) - (T - 1) * sample_period) > 0.5 * sample_period) continue;
+    for (std::size_t s = first; s <= i; ++s) out.sequences.push_back(static_cast<std::int32_t>(s));
+  }
+}
+
 }  // namespace
 
 PatchView parsePatchView(const std::string& name) {
@@ -82,7 +188,7 @@ void DatasetBuilder::beginTrajectory(const std::string& name) {
   map_.clear();
   odom_.clear();
   imu_.clear();
-  frames_.clear();
+  clouds_.clear();
   open_ = true;
 }
 
@@ -99,7 +205,7 @@ void DatasetBuilder::addCloud(const SemanticCloud& cloud, const Eigen::Isometry3
   }
   if (!open_) beginTrajectory("drive" + std::to_string(drives_.size()));
   data_.counts.clouds++;
-  Frame f{stamp, {}};
+  CloudInOdom f{stamp, {}};
   f.points.reserve(cloud.size());
   const Eigen::Isometry3f T = odom_from_cloud.cast<float>();
   for (auto p : cloud) {
@@ -108,7 +214,7 @@ void DatasetBuilder::addCloud(const SemanticCloud& cloud, const Eigen::Isometry3
     f.points.push_back(p);
   }
   data_.counts.cloud_points += f.points.size();
-  frames_.push_back(std::move(f));
+  clouds_.push_back(std::move(f));
 }
 
 void DatasetBuilder::addOdometry(const OdometrySample& s) {
@@ -131,125 +237,189 @@ void DatasetBuilder::addImu(const ImuSample& s) {
   imu_.push_back(s);
 }
 
+// Cuts the patches of one drive's samples, from the global map or from one earlier cloud
+// (PatchView); the grid, extractor and buffers are reused from sample to sample.
+class DatasetBuilder::DriveSampler {
+ public:
+  DriveSampler(DatasetBuilder& builder, int trajectory)
+      : b_(builder), geometry_(patchGridGeometry(builder.config_)), layout_(geometry_, patchGridPatches(builder.config_)),
+        centre_(layout_.size() / 2), floats_(layout_.patchFloats()),
+        plane_(static_cast<std::size_t>(layout_.patchCells()) * layout_.patchCells()),
+        reach_((0.5 * geometry_.size_x) * std::sqrt(2.0) + builder.config_.voxel_size),
+        extractor_(geometry_, builder.config_.features), grid_(geometry_),
+        rng_(builder.config_.view_seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(trajectory)) {
+    if (b_.config_.patch_view == PatchView::kFrame) levelCloudPoses();
+  }
+
+  // The patch of the sample at the robot's odometry `o`, time t; false (and counted) when none is
+  // known enough. `view_distance`: kFrame: the robot's distance from the patch in the view.
+  bool cutPatch(const OdometrySample& o, double t, double& view_distance) {
+    view_distance = 0.0;
+    if (b_.config_.patch_view == PatchView::kGlobalMap) return cutFromGlobalMap(o);
+    return cutFromEarlierCloud(o.pose.translation(), t, view_distance);
+  }
+  const float* centrePatch() const { return patches_.data() + centre_ * floats_; }
+  std::size_t patchFloats() const { return floats_; }
+
+ private:
+  // kFrame: the clouds in time order, each with its levelled robot pose (the frame the costmap
+  // would see it in).
+  void levelCloudPoses() {
+    std::vector<CloudInOdom>& clouds = b_.clouds_;
+    std::sort(clouds.begin(), clouds.end(), [](const CloudInOdom& a, const CloudInOdom& b) { return a.t < b.t; });
+    std::size_t hint = 0;
+    for (const CloudInOdom& c : clouds) cloud_poses_.push_back(levelledPose(nearestOdometry(b_.odom_, c.t, hint).pose));
+  }
+
+  // The centre patch of the grid over `points` moved into a frame whose origin is the patch centre
+  // (`view_from_odom`, then `shift` without turning; points beyond `reach_` skipped); its known share.
+  double cut(const SemanticCloud& points, const Eigen::Isometry3f& view_from_odom, const Eigen::Vector3f& shift) {
+    const float r = static_cast<float>(reach_);
+    local_.clear();
+    for (auto p : points) {
+      const Eigen::Vector3f v = view_from_odom * p.getVector3fMap() - shift;
+      if (std::abs(v.x()) > r || std::abs(v.y()) > r) continue;
+      p.getVector3fMap() = v;
+      local_.push_back(p);
+    }
+    extractor_.compute(local_, grid_);
+    extractPatches(grid_, layout_, patches_);
+    const float* patch = centrePatch();
+    double valid = 0.0;
+    for (std::size_t i = 0; i < plane_; ++i) valid += patch[static_cast<int>(PatchChannel::kValid) * plane_ + i];
+    return valid / static_cast<double>(plane_);
+  }
+
+  bool cutFromGlobalMap(const OdometrySample& o) {
+    const Eigen::Vector3d c = o.pose.translation();
+    const SemanticCloud box =
+        b_.map_.queryBox(c - Eigen::Vector3d(reach_, reach_, 20.0), c + Eigen::Vector3d(reach_, reach_, 20.0));
+    const bool found = cut(box, levelledPose(o.pose).inverse().cast<float>(), Eigen::Vector3f::Zero()) >=
+                       b_.config_.min_patch_valid;
+    if (!found) b_.data_.counts.dropped_sparse_patch++;
+    return found;
+  }
+
+  // A seeded random choice among the clouds taken before time t from within the distance range of
+  // the robot's position c: the first whose patch is known enough wins (up to view_tries).
+  bool cutFromEarlierCloud(const Eigen::Vector3d& c, double t, double& view_distance) {
+    const DatasetConfig& config = b_.config_;
+    candidates_.clear();  // cloud, its distance
+    for (std::size_t k = 0; k < b_.clouds_.size() && b_.clouds_[k].t <= t + 1e-9; ++k) {
+      const double d = (cloud_poses_[k].translation() - c).head<2>().norm();
+      if (d >= config.view_min_distance && d <= config.view_max_distance) candidates_.push_back({k, d});
+    }
+    if (candidates_.empty()) {
+      b_.data_.counts.dropped_no_view++;
+      return false;
+    }
+    std::shuffle(candidates_.begin(), candidates_.end(), rng_);
+    const std::size_t tries = std::min<std::size_t>(candidates_.size(), static_cast<std::size_t>(config.view_tries));
+    for (std::size_t n = 0; n < tries; ++n) {
+      const auto [k, d] = candidates_[n];
+      // Into the cloud's levelled robot frame, then shifted (not turned) so the patch centre is the origin.
+      const Eigen::Isometry3f view_from_odom = cloud_poses_[k].inverse().cast<float>();
+      const Eigen::Vector3f q = view_from_odom * c.cast<float>();
+      if (cut(b_.clouds_[k].points, view_from_odom, Eigen::Vector3f(q.x(), q.y(), 0.0f)) >= config.min_patch_valid) {
+        view_distance = d;
+        return true;
+      }
+    }
+    b_.data_.counts.dropped_sparse_patch++;
+    return false;
+  }
+
+  DatasetBuilder& b_;
+  const GridGeometry geometry_;
+  const PatchLayout layout_;
+  const std::size_t centre_, floats_, plane_;  // the middle patch; floats of a patch, cells of a plane
+  const double reach_;                          // points farther from the patch centre (x or y) are skipped
+  GridFeatureExtractor extractor_;
+  LocalGrid grid_;
+  std::vector<float> patches_;
+  SemanticCloud local_;
+  std::vector<Eigen::Isometry3d> cloud_poses_;  // kFrame: levelled robot pose of each of b_.clouds_
+  std::mt19937_64 rng_;
+  std::vector<std::pair<std::size_t, double>> candidates_;
+};
+
 void DatasetBuilder::endTrajectory() {
   if (!open_) return;
   open_ = false;
   const int traj = static_cast<int>(drives_.size()) - 1;
   Drive& drive = drives_.back();
   drive.imu = imu_;
-  for (const auto& o : odom_) {
-    const Eigen::Matrix3d R = o.pose.linear();
-    drive.motion.push_back({o.t, o.v, o.omega, std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0))});
-  }
+  for (const auto& o : odom_) drive.motion.push_back(motionOf(o));
   if (odom_.empty()) {
-    frames_.clear();
+    clouds_.clear();
     return;
   }
-
-  // The grid around the patch: one normal half-window of margin on each side, so every patch cell
-  // has the full window it has inside the 10 m local grid at prediction time.
-  const double res = config_.resolution;
-  const int k = config_.features.halfWindowCells(res);
-  const double margin = k * res;
-  const GridGeometry geometry = GridGeometry::centered(config_.patch_size + 2 * margin, config_.patch_size + 2 * margin, res);
-  PatchConfig pc;
-  pc.patch_size = config_.patch_size;
-  pc.stride = k > 0 ? margin : res;
-  const PatchLayout layout(geometry, pc);
-  const std::size_t centre = layout.size() / 2;  // 3 × 3 patches (or 1): the middle one
-  GridFeatureExtractor extractor(geometry, config_.features);
-  LocalGrid grid(geometry);
-  std::vector<float> patches;
-  const std::size_t floats = layout.patchFloats();
-  const std::size_t plane = static_cast<std::size_t>(layout.patchCells()) * layout.patchCells();
-  const double reach = (0.5 * geometry.size_x) * std::sqrt(2.0) + config_.voxel_size;
-
-  // The centre patch of the grid over `points` moved into a frame whose origin is the patch centre
-  // (g_inv, then `shift` without turning; points beyond `reach` skipped); its known share.
-  SemanticCloud local;
-  auto cut = [&](const SemanticCloud& points, const Eigen::Isometry3f& g_inv, const Eigen::Vector3f& shift) -> double {
-    const float r = static_cast<float>(reach);
-    local.clear();
-    for (auto p : points) {
-      const Eigen::Vector3f v = g_inv * p.getVector3fMap() - shift;
-      if (std::abs(v.x()) > r || std::abs(v.y()) > r) continue;
-      p.getVector3fMap() = v;
-      local.push_back(p);
-    }
-    extractor.compute(local, grid);
-    extractPatches(grid, layout, patches);
-    const float* patch = patches.data() + centre * floats;
-    double valid = 0.0;
-    for (std::size_t i = 0; i < plane; ++i) valid += patch[static_cast<int>(PatchChannel::kValid) * plane + i];
-    return valid / static_cast<double>(plane);
-  };
-  // The odometry sample nearest to t (j: a running hint for increasing t).
-  auto nearestOdom = [&](double t, std::size_t& j) -> const OdometrySample& {
-    while (j + 1 < odom_.size() && std::abs(odom_[j + 1].t - t) <= std::abs(odom_[j].t - t)) ++j;
-    return odom_[j];
-  };
-  // kFrame: each frame's levelled robot pose (the frame the costmap would see it in).
-  std::vector<Eigen::Isometry3d> frame_pose;
-  std::sort(frames_.begin(), frames_.end(), [](const Frame& a, const Frame& b) { return a.t < b.t; });
-  {
-    std::size_t jf = 0;
-    for (const Frame& f : frames_) frame_pose.push_back(levelledPose(nearestOdom(f.t, jf).pose));
-  }
-  std::mt19937_64 rng(config_.view_seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(traj));
-
+  DriveSampler sampler(*this, traj);
   const double t0 = odom_.front().t;
-  std::size_t j = 0;
-  std::vector<std::pair<std::size_t, double>> candidates;  // frame, its distance
+  std::size_t hint = 0;
   for (double t = t0; t <= odom_.back().t + 1e-9; t += config_.sample_period) {
-    const OdometrySample& o = nearestOdom(t, j);
-    const Eigen::Vector3d c = o.pose.translation();
+    const OdometrySample& o = nearestOdometry(odom_, t, hint);
     double view_distance = 0.0;
-    bool found = false;
-    if (config_.patch_view == PatchView::kGlobalMap) {
-      const SemanticCloud box = map_.queryBox(c - Eigen::Vector3d(reach, reach, 20.0), c + Eigen::Vector3d(reach, reach, 20.0));
-      found = cut(box, levelledPose(o.pose).inverse().cast<float>(), Eigen::Vector3f::Zero()) >= config_.min_patch_valid;
-      if (!found) data_.counts.dropped_sparse_patch++;
-    } else {
-      // Frames taken before the robot got here, from within the distance range.
-      candidates.clear();
-      for (std::size_t k = 0; k < frames_.size() && frames_[k].t <= t + 1e-9; ++k) {
-        const double d = (frame_pose[k].translation() - c).head<2>().norm();
-        if (d >= config_.view_min_distance && d <= config_.view_max_distance) candidates.push_back({k, d});
-      }
-      if (candidates.empty()) {
-        data_.counts.dropped_no_view++;
-        continue;
-      }
-      std::shuffle(candidates.begin(), candidates.end(), rng);
-      const std::size_t tries = std::min<std::size_t>(candidates.size(), static_cast<std::size_t>(config_.view_tries));
-      for (std::size_t n = 0; n < tries && !found; ++n) {
-        const auto [k, d] = candidates[n];
-        // Into the frame's levelled robot frame, then shifted (not turned) so the patch centre is the origin.
-        const Eigen::Isometry3f g_inv = frame_pose[k].inverse().cast<float>();
-        const Eigen::Vector3f q = g_inv * c.cast<float>();
-        if (cut(frames_[k].points, g_inv, Eigen::Vector3f(q.x(), q.y(), 0.0f)) >= config_.min_patch_valid) {
-          found = true;
-          view_distance = d;
-        }
-      }
-      if (!found) data_.counts.dropped_sparse_patch++;
-    }
-    if (!found) continue;
-    const float* patch = patches.data() + centre * floats;
-    data_.patches.insert(data_.patches.end(), patch, patch + floats);
-    data_.velocity.push_back(static_cast<float>(o.v));
-    data_.velocity.push_back(static_cast<float>(o.omega));
-    data_.trajectory.push_back(traj);
-    data_.time.push_back(static_cast<float>(t - t0));
-    data_.view_distance.push_back(static_cast<float>(view_distance));
-    pending_.push_back({static_cast<float>(t - t0), t, traj});
+    if (!sampler.cutPatch(o, t, view_distance)) continue;
+    appendSample(sampler.centrePatch(), sampler.patchFloats(), o, t, t0, traj, view_distance);
   }
-  frames_.clear();
-  frames_.shrink_to_fit();
+  clouds_.clear();
+  clouds_.shrink_to_fit();
+}
+
+void DatasetBuilder::appendSample(const float* patch, std::size_t floats, const OdometrySample& o, double t, double t0,
+                                  int traj, double view_distance) {
+  data_.patches.insert(data_.patches.end(), patch, patch + floats);
+  data_.velocity.push_back(static_cast<float>(o.v));
+  data_.velocity.push_back(static_cast<float>(o.omega));
+  data_.trajectory.push_back(traj);
+  data_.time.push_back(static_cast<float>(t - t0));
+  data_.view_distance.push_back(static_cast<float>(view_distance));
+  pending_.push_back({static_cast<float>(t - t0), t, traj});
 }
 
 Dataset DatasetBuilder::finish() {
   if (open_) endTrajectory();
+  calibrateRisk();
+  // Labels per sample; samples without them are dropped (and counted).
+  std::vector<DriveRisk> risk;
+  for (std::size_t d = 0; d < drives_.size(); ++d) {
+    risk.push_back(driveRisk(drives_[d].imu, data_.calibration, config_, data_.counts.imu_without_orientation));
+    requireBandBelowNyquist(config_.bandpower, risk[d].rate, data_.trajectory_names[d]);
+  }
+  Dataset out;
+  out.patch_cells = data_.patch_cells;
+  out.trajectory_names = data_.trajectory_names;
+  for (const DriveRisk& r : risk) out.imu_rate.push_back(r.rate);
+  out.calibration = data_.calibration;
+  out.counts = data_.counts;
+  std::vector<double> bandpowers;
+  for (std::size_t i = 0; i < pending_.size(); ++i) {
+    const Pending& p = pending_[i];
+    const double label = riskLabel(risk[p.trajectory], p.t_abs, config_);
+    if (std::isnan(label)) {
+      out.counts.dropped_no_label++;
+      continue;
+    }
+    const double bandpower = hdifBandpower(risk[p.trajectory], drives_[p.trajectory].imu, p.t_abs, config_);
+    if (std::isnan(bandpower)) {
+      out.counts.dropped_no_hdif++;
+      continue;
+    }
+    appendLabelledSample(i, label, bandpower, out);
+    bandpowers.push_back(bandpower);
+  }
+  out.counts.samples = out.size();
+  if (!bandpowers.empty()) {
+    out.hdif_normalization = config_.fixed_hdif_normalization ? *config_.fixed_hdif_normalization
+                                                              : HdifNormalization::fit(bandpowers);
+    for (double b : bandpowers) out.hdif_cost.push_back(static_cast<float>(out.hdif_normalization.cost(b)));
+  }
+  appendSequences(out, config_.sequence_length, config_.sample_period);
+  return out;
+}
+
+void DatasetBuilder::calibrateRisk() {
   // μ from the IMU samples on level steady motion, σ from all steady driving at cruise speed (any
   // tilt), every drive.
   std::vector<double> level_az, driving_az, driving_up;
@@ -258,18 +428,8 @@ Dataset DatasetBuilder::finish() {
   any_tilt.min_speed = std::max(any_tilt.min_speed, config_.sigma_min_speed);
   for (const Drive& d : drives_) {
     if (d.motion.empty()) continue;
-    const std::vector<bool> level = steadyMotionMask(d.motion, config_.steady);
-    const std::vector<bool> driving = steadyMotionMask(d.motion, any_tilt);
-    std::size_t m = 0;
-    for (const ImuSample& s : d.imu) {
-      while (m + 1 < d.motion.size() && std::abs(d.motion[m + 1].t - s.t) <= std::abs(d.motion[m].t - s.t)) ++m;
-      if (std::abs(d.motion[m].t - s.t) >= 0.1) continue;
-      if (level[m]) level_az.push_back(s.a_z);
-      if (driving[m]) {
-        driving_az.push_back(s.a_z);
-        driving_up.push_back(s.up);
-      }
-    }
+    collectSteadyImu(d.imu, d.motion, steadyMotionMask(d.motion, config_.steady), steadyMotionMask(d.motion, any_tilt),
+                     level_az, driving_az, driving_up);
   }
   data_.counts.steady_imu = level_az.size();
   data_.counts.driving_imu = driving_az.size();
@@ -283,90 +443,23 @@ Dataset DatasetBuilder::finish() {
   } else {
     data_.calibration = calibrateRiskOnDriving(level_az, driving_az, driving_up);
   }
-
-  // Labels per sample; samples without them are dropped (and counted).
-  std::vector<std::vector<double>> imu_t(drives_.size()), alpha(drives_.size());
-  std::vector<double> rate(drives_.size(), 0.0);
-  for (std::size_t d = 0; d < drives_.size(); ++d) {
-    std::vector<double> az, up, dt;
-    for (std::size_t i = 0; i < drives_[d].imu.size(); ++i) {
-      const ImuSample& s = drives_[d].imu[i];
-      imu_t[d].push_back(s.t);
-      az.push_back(s.a_z);
-      up.push_back(s.up);
-      if (!s.has_orientation) data_.counts.imu_without_orientation++;
-      if (i > 0) dt.push_back(s.t - drives_[d].imu[i - 1].t);
-    }
-    alpha[d] = riskLevels(az, data_.calibration, up);
-    if (config_.rollover_stability_angle) alpha[d] = withRolloverRisk(alpha[d], up, *config_.rollover_stability_angle);
-    if (!dt.empty()) rate[d] = 1.0 / median(dt);
-    requireBandBelowNyquist(config_.bandpower, rate[d], data_.trajectory_names[d]);
-  }
-  Dataset out;
-  out.patch_cells = data_.patch_cells;
-  out.trajectory_names = data_.trajectory_names;
-  out.imu_rate = rate;
-  out.calibration = data_.calibration;
-  out.counts = data_.counts;
-  const std::size_t floats = data_.patches.size() / std::max<std::size_t>(1, pending_.size());
-  std::vector<double> bandpowers;
-  for (std::size_t i = 0; i < pending_.size(); ++i) {
-    const Pending& p = pending_[i];
-    const auto& t = imu_t[p.trajectory];
-    const double label = rate[p.trajectory] > 0.0
-                             ? riskLabelAt(t, alpha[p.trajectory], p.t_abs,
-                                           labelWindowSamples(config_.label_window, rate[p.trajectory]), config_.imu_max_gap)
-                             : NAN;
-    if (std::isnan(label)) {
-      out.counts.dropped_no_label++;
-      continue;
-    }
-    const auto lo = std::lower_bound(t.begin(), t.end(), p.t_abs - 0.5 * config_.hdif_window);
-    const auto hi = std::upper_bound(t.begin(), t.end(), p.t_abs + 0.5 * config_.hdif_window);
-    const double expected = config_.hdif_window * rate[p.trajectory];
-    double bandpower = NAN;
-    if (rate[p.trajectory] > 0.0 && (hi - lo) >= 0.9 * expected) {
-      std::vector<double> window;
-      for (auto it = lo; it != hi; ++it) window.push_back(drives_[p.trajectory].imu[it - t.begin()].a_z);
-      try {
-        bandpower = welchBandpower(window, rate[p.trajectory], config_.bandpower);
-      } catch (const std::invalid_argument&) {
-        bandpower = NAN;
-      }
-    }
-    if (std::isnan(bandpower)) {
-      out.counts.dropped_no_hdif++;
-      continue;
-    }
-    out.patches.insert(out.patches.end(), data_.patches.begin() + i * floats, data_.patches.begin() + (i + 1) * floats);
-    out.velocity.push_back(data_.velocity[2 * i]);
-    out.velocity.push_back(data_.velocity[2 * i + 1]);
-    out.label.push_back(static_cast<float>(label));
-    out.hdif_bandpower.push_back(static_cast<float>(bandpower));
-    out.trajectory.push_back(p.trajectory);
-    out.time.push_back(p.t);
-    out.view_distance.push_back(data_.view_distance[i]);
-    bandpowers.push_back(bandpower);
-  }
-  out.counts.samples = out.size();
-  if (!bandpowers.empty()) {
-    out.hdif_normalization = config_.fixed_hdif_normalization ? *config_.fixed_hdif_normalization
-                                                              : HdifNormalization::fit(bandpowers);
-    for (double b : bandpowers) out.hdif_cost.push_back(static_cast<float>(out.hdif_normalization.cost(b)));
-  }
-  // Sequences of T consecutive samples of one drive (no dropped sample inside).
-  const int T = config_.sequence_length;
-  for (std::size_t i = static_cast<std::size_t>(T) - 1; i < out.size(); ++i) {
-    const std::size_t first = i + 1 - T;
-    if (out.trajectory[first] != out.trajectory[i]) continue;
-    if (std::abs((out.time[i] - out.time[first]) - (T - 1) * config_.sample_period) > 0.5 * config_.sample_period) continue;
-    for (std::size_t s = first; s <= i; ++s) out.sequences.push_back(static_cast<std::int32_t>(s));
-  }
-  return out;
 }
 
-std::vector<BalanceReport> balanceDataset(Dataset& data, const std::vector<BalanceRule>& rules, double high_below,
-                                          int sequence_length, std::uint64_t seed) {
+void DatasetBuilder::appendLabelledSample(std::size_t i, double label, double bandpower, Dataset& out) const {
+  const std::size_t floats = data_.patches.size() / std::max<std::size_t>(1, pending_.size());
+  out.patches.insert(out.patches.end(), data_.patches.begin() + i * floats, data_.patches.begin() + (i + 1) * floats);
+  out.velocity.push_back(data_.velocity[2 * i]);
+  out.velocity.push_back(data_.velocity[2 * i + 1]);
+  out.label.push_back(static_cast<float>(label));
+  out.hdif_bandpower.push_back(static_cast<float>(bandpower));
+  out.trajectory.push_back(pending_[i].trajectory);
+  out.time.push_back(pending_[i].t);
+  out.view_distance.push_back(data_.view_distance[i]);
+}
+
+namespace {
+
+void checkBalanceRules(const std::vector<BalanceRule>& rules) {
   for (const BalanceRule& r : rules) {
     if (r.pattern.empty()) throw std::invalid_argument("balanceDataset: empty drive-name pattern");
     if (!(r.low_per_high > 0.0) || !std::isfinite(r.low_per_high)) {
@@ -374,9 +467,11 @@ std::vector<BalanceReport> balanceDataset(Dataset& data, const std::vector<Balan
                                   std::to_string(r.low_per_high));
     }
   }
-  std::vector<BalanceReport> reports(rules.size());
-  for (std::size_t k = 0; k < rules.size(); ++k) reports[k].pattern = rules[k].pattern;
-  // Which rule each drive falls under (-1: none).
+}
+
+// Which rule each drive falls under (-1: none; the first matching rule), counted in `reports`.
+std::vector<int> ruleOfEachDrive(const Dataset& data, const std::vector<BalanceRule>& rules,
+                                 std::vector<BalanceReport>& reports) {
   std::vector<int> rule_of(data.trajectory_names.size(), -1);
   for (std::size_t d = 0; d < data.trajectory_names.size(); ++d) {
     for (std::size_t k = 0; k < rules.size() && rule_of[d] < 0; ++k) {
@@ -386,12 +481,17 @@ std::vector<BalanceReport> balanceDataset(Dataset& data, const std::vector<Balan
       }
     }
   }
+  return rule_of;
+}
+
+// Every sequence must be T consecutive samples of one drive.
+void checkSequences(const Dataset& data, int sequence_length) {
   if (sequence_length < 1 || data.sequences.size() % std::size_t(sequence_length) != 0) {
     throw std::invalid_argument("balanceDataset: sequence length " + std::to_string(sequence_length) +
                                 " does not divide the " + std::to_string(data.sequences.size()) + " sequence indices");
   }
   const std::size_t T = std::size_t(sequence_length), M = data.sequences.size() / T;
-  for (std::size_t m = 0; m < M; ++m) {  // T consecutive samples of one drive each
+  for (std::size_t m = 0; m < M; ++m) {
     for (std::size_t t = 1; t < T; ++t) {
       const std::int32_t a = data.sequences[m * T + t - 1], b = data.sequences[m * T + t];
       if (a < 0 || b != a + 1 || std::size_t(b) >= data.size() ||
@@ -402,7 +502,14 @@ std::vector<BalanceReport> balanceDataset(Dataset& data, const std::vector<Balan
       }
     }
   }
-  // Low-cost sequences per rule, in a seeded random order; keep the first low_per_high · high.
+}
+
+// Which of the M sequences of T samples stay: per rule every high-cost one and the first
+// low_per_high · high of its low-cost ones in a seeded random order.
+std::vector<bool> keptSequences(const Dataset& data, const std::vector<BalanceRule>& rules, const std::vector<int>& rule_of,
+                                double high_below, std::size_t T, std::uint64_t seed,
+                                std::vector<BalanceReport>& reports) {
+  const std::size_t M = data.sequences.size() / T;
   std::vector<std::vector<std::size_t>> low(rules.size());
   std::vector<bool> keep(M, true);
   for (std::size_t m = 0; m < M; ++m) {
@@ -423,7 +530,12 @@ std::vector<BalanceReport> balanceDataset(Dataset& data, const std::vector<Balan
     reports[k].low_kept = std::min(quota, low[k].size());
     for (std::size_t i = reports[k].low_kept; i < low[k].size(); ++i) keep[low[k][i]] = false;
   }
-  // Keep the samples the kept sequences use, in their order, and renumber the sequences.
+  return keep;
+}
+
+// The samples the kept sequences use, in their order, and the kept sequences renumbered.
+Dataset keepSequences(const Dataset& data, const std::vector<bool>& keep, std::size_t T) {
+  const std::size_t M = keep.size();
   std::vector<std::int32_t> new_index(data.size(), -1);
   for (std::size_t m = 0; m < M; ++m)
     if (keep[m])
@@ -450,6 +562,21 @@ std::vector<BalanceReport> balanceDataset(Dataset& data, const std::vector<Balan
   for (std::size_t m = 0; m < M; ++m)
     if (keep[m])
       for (std::size_t t = 0; t < T; ++t) out.sequences.push_back(new_index[std::size_t(data.sequences[m * T + t])]);
+  return out;
+}
+
+}  // namespace
+
+std::vector<BalanceReport> balanceDataset(Dataset& data, const std::vector<BalanceRule>& rules, double high_below,
+                                          int sequence_length, std::uint64_t seed) {
+  checkBalanceRules(rules);
+  std::vector<BalanceReport> reports(rules.size());
+  for (std::size_t k = 0; k < rules.size(); ++k) reports[k].pattern = rules[k].pattern;
+  const std::vector<int> rule_of = ruleOfEachDrive(data, rules, reports);
+  checkSequences(data, sequence_length);
+  const std::size_t T = std::size_t(sequence_length);
+  const std::vector<bool> keep = keptSequences(data, rules, rule_of, high_below, T, seed, reports);
+  Dataset out = keepSequences(data, keep, T);
   out.counts.dropped_balance = data.counts.dropped_balance + (data.size() - out.size());
   out.counts.samples = out.size();
   data = std::move(out);
