@@ -331,6 +331,11 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME python_training
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/run_pytest.py ${PROJECT_SOURCE_DIR}/training/tests)
   set_tests_properties(python_training PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
+  # Two data-parallel CPU processes (gloo) end with the weights of one process on the same batches.
+  add_test(NAME python_training_ddp
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/run_pytest.py
+            ${CMAKE_CURRENT_SOURCE_DIR}/python/test_ddp_training.py)
+  set_tests_properties(python_training_ddp PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 endif()
 
 # The shipped weights reproduce PyTorch on the committed test split (skipped until weights ship).

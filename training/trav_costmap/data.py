@@ -4,6 +4,7 @@ No ROS needed: the file is safetensors, read with safetensors_io.
 """
 from __future__ import annotations
 
+import dataclasses
 import json
 from dataclasses import dataclass
 from pathlib import Path
@@ -36,6 +37,12 @@ class TrajectoryData:
     def target(self, variant: str) -> torch.Tensor:
         """Per-sample training target of a variant: HDIF's traversability or our risk label."""
         return 1.0 - self.hdif_cost if variant == "hdif" else self.label
+
+    def to(self, device: torch.device) -> "TrajectoryData":
+        """The same data with every tensor on `device` (itself when they are there already)."""
+        moved = {f: getattr(self, f).to(device) for f in ("patches", "velocity", "label", "hdif_cost",
+                                                          "trajectory", "sequences")}
+        return dataclasses.replace(self, **moved)
 
 
 def load(paths: Sequence[str]) -> TrajectoryData:
