@@ -44,6 +44,7 @@ from torch.nn.parallel import DistributedDataParallel
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from trav_costmap import data as dataset  # noqa: E402
 from trav_costmap.config import CostNetConfig  # noqa: E402
+from trav_costmap.device import DEVICES, pick_device  # noqa: E402
 from trav_costmap.export import export  # noqa: E402
 from trav_costmap.model import CostNet  # noqa: E402
 
@@ -82,23 +83,6 @@ class Processes:
     def writes(self) -> bool:
         """Only rank 0 writes files, logs and progress."""
         return self.rank == 0
-
-
-def pick_device(name: str, local_rank: int = 0) -> torch.device:
-    """--device: cpu, cuda (this process's GPU under torchrun) or auto (cuda when available)."""
-    if name == "auto":
-        name = "cuda" if torch.cuda.is_available() else "cpu"
-    if name == "cpu":
-        return torch.device("cpu")
-    if name != "cuda":
-        raise SystemExit(f"train.py: --device must be auto, cpu or cuda, got {name!r}")
-    if not torch.cuda.is_available():
-        raise SystemExit("train.py: --device cuda, but PyTorch sees no CUDA device (use --device cpu or auto)")
-    if local_rank >= torch.cuda.device_count():
-        raise SystemExit(f"train.py: process {local_rank} on this machine, but only "
-                         f"{torch.cuda.device_count()} CUDA devices")
-    torch.cuda.set_device(local_rank)
-    return torch.device("cuda", local_rank)
 
 
 def start_processes(device_name: str) -> Processes:
@@ -250,7 +234,7 @@ def parse_args(argv: Optional[List[str]] = None) -> argparse.Namespace:
     ap.add_argument("--weight-decay", type=float, default=1e-7)
     ap.add_argument("--gamma", type=float, default=0.99, help="ExponentialLR factor per epoch")
     ap.add_argument("--threads", type=int, default=2, help="CPU threads per process")
-    ap.add_argument("--device", choices=("auto", "cpu", "cuda"), default="cpu",
+    ap.add_argument("--device", choices=DEVICES, default="cpu",
                     help="cpu (default: reproducible bit for bit), cuda (under torchrun: each process its own "
                          "GPU, LOCAL_RANK), auto (cuda when available)")
     ap.add_argument("--seed", type=int, default=1)

@@ -42,6 +42,7 @@ import torch.nn.functional as F
 from PIL import Image
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from trav_costmap.device import DEVICES, pick_device  # noqa: E402
 from trav_costmap.fastscnn import FastSCNN, FastScnnConfig, export  # noqa: E402
 from trav_costmap.semantic_classes import SEMANTIC_CLASSES  # noqa: E402
 
@@ -192,14 +193,15 @@ def sample_batch(images: np.ndarray, labels: np.ndarray, batch: int, crop: Tuple
 
 def confusion(model: FastSCNN, images: np.ndarray, labels: np.ndarray, classes: int, desc: str) -> np.ndarray:
     model.eval()
+    device = next(model.parameters()).device
     cm = np.zeros((classes, classes), np.int64)
     with torch.no_grad():
         # Traced and frozen for the evaluation: several times faster on the CPU than eager mode.
-        first = torch.from_numpy(images[0:1]).permute(0, 3, 1, 2).float().div_(255.0)
+        first = torch.from_numpy(images[0:1]).permute(0, 3, 1, 2).float().div_(255.0).to(device)
         net = torch.jit.freeze(torch.jit.trace(model, first))
         for k in tqdm(range(len(images)), desc=desc, leave=False):
-            x = torch.from_numpy(images[k:k + 1]).permute(0, 3, 1, 2).float().div_(255.0)
-            pred = net(x).argmax(1)[0].numpy()
+            x = torch.from_numpy(images[k:k + 1]).permute(0, 3, 1, 2).float().div_(255.0).to(device)
+            pred = net(x).argmax(1)[0].cpu().numpy()
             cm += np.bincount(labels[k].reshape(-1).astype(np.int64) * classes + pred.reshape(-1),
                               minlength=classes * classes).reshape(classes, classes)
     return cm
@@ -250,6 +252,9 @@ def main(argv: List[str] | None = None) -> int:
     p.add_argument("--lr", type=float, default=3e-3)
     p.add_argument("--weight-decay", type=float, default=1e-5)
     p.add_argument("--threads", type=int, default=2)
+    p.add_argument("--device", choices=DEVICES, default="cpu",
+                   help="cpu (default: deterministic per seed), cuda, auto (cuda when available); the crops and "
+                        "their augmentation are drawn on the CPU either way")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--eval-every", type=int, default=0, help="evaluate on a subset every N iterations (0: end only)")
     p.add_argument("--init", default=None, help="start from these weights (a file written by --export) instead of "
@@ -271,6 +276,7 @@ def main(argv: List[str] | None = None) -> int:
     p.add_argument("--export", default=None, help="write the trained weights here")
     p.add_argument("--dtype", choices=("F32", "F16"), default="F16")
     a = p.parse_args(argv)
+    device = pick_device(a.device)
     torch.set_num_threads(a.threads)
     torch.manual_seed(a.seed)
     rng = np.random.default_rng(a.seed)
@@ -315,6 +321,7 @@ def main(argv: List[str] | None = None) -> int:
         print(f"starting from {a.init}", file=sys.stderr)
     else:
         model = FastSCNN(FastScnnConfig())
+    model.to(device)
     opt = torch.optim.Adam(model.parameters(), lr=a.lr, weight_decay=a.weight_decay)
     budget_s = 60.0 * a.time_budget
 
@@ -323,7 +330,7 @@ def main(argv: List[str] | None = None) -> int:
         if budget_s > 0:
             frac = max(frac, (time.time() - t_train) / budget_s)
         return min(1.0, frac)
-    loss_fn = torch.nn.CrossEntropyLoss(weight=torch.tensor(weight, dtype=torch.float32))
+    loss_fn = torch.nn.CrossEntropyLoss(weight=torch.tensor(weight, dtype=torch.float32, device=device))
     log = []
     bar = tqdm(range(a.iterations), desc="train")
     t_train = time.time()
@@ -336,7 +343,7 @@ def main(argv: List[str] | None = None) -> int:
         model.train()
         x, y = sample_batch(tr_x, tr_y, a.batch, crop, rng, rare, a.rare_crops)
         x = augment(x, gen)
-        loss = loss_fn(model(x), y)
+        loss = loss_fn(model(x.to(device)), y.to(device))
         opt.zero_grad()
         loss.backward()
         opt.step()
@@ -374,7 +381,7 @@ def main(argv: List[str] | None = None) -> int:
               "rare_classes": [SEMANTIC_CLASSES[c].name for c in rare_ids], "rare_share": a.rare_share,
               "class_weight_power": a.class_weight_power, "class_weights": [round(float(v), 4) for v in weight],
               "batch": a.batch, "crop": list(crop), "lr": a.lr, "seed": a.seed,
-              "threads": a.threads, "train_seconds": round(train_s, 1), "total_seconds": round(time.time() - t_start, 1),
+              "threads": a.threads, "device": device.type, "train_seconds": round(train_s, 1), "total_seconds": round(time.time() - t_start, 1),
               "final_loss": round(float(np.mean(log[-50:])), 4), "dtype": a.dtype, **m,
               "confusion": cm.tolist(), "train_drives": sorted({s.rsplit('_', 1)[0] for s in tr_stems}),
               "eval_drives": sorted({s.rsplit('_', 1)[0] for s in ev_stems}), **test}
