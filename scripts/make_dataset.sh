@@ -4,12 +4,14 @@
 # drive (seed): no drive feeds two splits, and the evaluation seeds (100 and up) are never used here.
 #   scripts/make_dataset.sh [--quick] [OUT_DIR]      (default OUT_DIR: data/)
 #   --quick: 8 s drives, one seed per split (a smoke test of the chain, minutes instead of ~25)
+# TRAV_DATASET_JOBS=N: trav_dataset reads N bags at once (--jobs; the same data set, N times the memory).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 quick=0
 if [[ "${1:-}" == "--quick" ]]; then quick=1; shift; fi
 out=${1:-$root/data}
 bin=${TRAV_BUILD_DIR:-$root/build}/bin
+jobs=${TRAV_DATASET_JOBS:-1}
 "$root/scripts/setup.sh"
 "$root/scripts/build.sh"
 mkdir -p "$out/bags_varied"
@@ -55,6 +57,6 @@ for split in train val test; do
   # Validation and test are labelled with the training split's IMU calibration and HDIF normalisation.
   if [[ $split != train ]]; then reference=(--reference "$out/train.safetensors"); fi
   # The paper's low:high cost ratios (2:1 on the rough hill, 5:1 in the flatter forest), in every split.
-  "$bin/trav_dataset" "${reference[@]}" --balance hill=2,forest=5 --out "$out/$split.safetensors" "${bags[@]}" 2> "$out/$split.log" | tee "$out/$split.txt"
+  "$bin/trav_dataset" --jobs "$jobs" "${reference[@]}" --balance hill=2,forest=5 --out "$out/$split.safetensors" "${bags[@]}" 2> "$out/$split.log" | tee "$out/$split.txt"
 done
 echo "data set in $out: train.safetensors, val.safetensors, test.safetensors (summaries in *.txt, messages in *.log)"

@@ -5,7 +5,9 @@
 #   scripts/train_all.sh [--quick] [--reuse-data]
 #     --quick: the quick data set and 2 epochs, a smoke test
 #     --reuse-data: train on the data set already in data/ (skips scripts/make_dataset.sh)
-# Extra arguments after --: passed to every train.py (e.g. -- --epochs 30 --set trunk_width=32).
+# Extra arguments after --: passed to every train.py (e.g. -- --epochs 30 --set trunk_width=32, or
+# -- --device cuda). TRAV_TRAIN_PROCS=N: each training runs as N data-parallel processes under
+# torchrun (launch_docs/real_robot.md, "Training"); TRAV_DATASET_JOBS=N: trav_dataset reads N bags at once.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 quick=()
@@ -19,6 +21,11 @@ runs=$root/training/runs
 weights=$root/weights
 [[ ${#quick[@]} -gt 0 ]] && { data=$root/data_quick; runs=$root/training/runs_quick; weights=$runs/weights; }
 export PATH=/usr/bin:$PATH
+procs=${TRAV_TRAIN_PROCS:-1}
+[[ $procs =~ ^[1-9][0-9]*$ ]] || { echo "train_all.sh: TRAV_TRAIN_PROCS must be a positive integer, got '$procs'" >&2; exit 2; }
+trainer=(/usr/bin/python3)
+# --redirects 1 --tee 1: torchrun of PyTorch 1.13 under Python 3.11 fails with its default redirection.
+[[ $procs -gt 1 ]] && trainer=(/usr/bin/python3 -m torch.distributed.run --standalone --nproc_per_node "$procs" --redirects 1 --tee 1)
 
 start=$(date +%s)
 if [[ $reuse == 0 ]]; then
@@ -34,7 +41,7 @@ for variant in ours no_omega no_lstm hdif; do
   t0=$(date +%s)
   name=costnet
   [[ $variant != ours ]] && name=costnet_$variant
-  /usr/bin/python3 "$root/training/train.py" --variant "$variant" "${epochs[@]}" \
+  "${trainer[@]}" "$root/training/train.py" --variant "$variant" "${epochs[@]}" \
     --train "$data/train.safetensors" --val "$data/val.safetensors" --test "$data/test.safetensors" \
     --out-dir "$runs/$variant" --export "$weights/$name.safetensors" "$@"
   echo "$variant: $(( $(date +%s) - t0 )) s"

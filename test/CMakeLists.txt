@@ -321,6 +321,23 @@ if(TRAV_HAVE_ROS)
   add_test(NAME trav_dataset_bad_view COMMAND trav_dataset --patch-view grid ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_test.bag)
   set_tests_properties(trav_dataset_bad_view PROPERTIES FIXTURES_REQUIRED dataset_bag
     PASS_REGULAR_EXPRESSION "patch view 'grid' is not one of: frame, map")
+  # --jobs 2 writes the same file as --jobs 1 (two drives, each one's views seeded by its place).
+  add_test(NAME trav_dataset_second_bag COMMAND trav_sim --scene hill --route climb --seed 2 --duration 8 --width 160
+    --height 120 --no-images --out ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_test2.bag)
+  set_tests_properties(trav_dataset_second_bag PROPERTIES FIXTURES_SETUP dataset_bag2 PASS_REGULAR_EXPRESSION "8.0 s simulated")
+  foreach(jobs 1 2)
+    add_test(NAME trav_dataset_jobs${jobs} COMMAND trav_dataset --jobs ${jobs}
+      --out ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_jobs${jobs}.safetensors
+      ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_test.bag ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_test2.bag)
+    set_tests_properties(trav_dataset_jobs${jobs} PROPERTIES FIXTURES_REQUIRED "dataset_bag;dataset_bag2"
+      FIXTURES_SETUP dataset_jobs${jobs} PASS_REGULAR_EXPRESSION "sequences of 5 from 2 drives")
+  endforeach()
+  set_tests_properties(trav_dataset_jobs2 PROPERTIES PASS_REGULAR_EXPRESSION "\\[2/2 done\\].*from 2 drives")
+  add_test(NAME trav_dataset_jobs_same_file COMMAND ${CMAKE_COMMAND} -E compare_files
+    ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_jobs1.safetensors ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_jobs2.safetensors)
+  set_tests_properties(trav_dataset_jobs_same_file PROPERTIES FIXTURES_REQUIRED "dataset_jobs1;dataset_jobs2")
+  add_test(NAME trav_dataset_bad_jobs COMMAND trav_dataset --jobs 0 ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_test.bag)
+  set_tests_properties(trav_dataset_bad_jobs PROPERTIES PASS_REGULAR_EXPRESSION "--jobs must be at least 1, got 0")
   add_test(NAME trav_dataset_help COMMAND trav_dataset --help)
   set_tests_properties(trav_dataset_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: trav_dataset")
 endif()

@@ -1,13 +1,21 @@
 // trav_dataset: rosbags of drives → the training data set (launch_docs/method.md §3–§7). One bag is one drive.
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <iostream>
-#include <map>
+#include <memory>
+#include <mutex>
 #include <optional>
+#include <set>
+#include <sstream>
 #include <string>
+#include <thread>
+#include <tuple>
 #include <vector>
 
 #include <nav_msgs/Odometry.h>
@@ -83,6 +91,11 @@ options:
   --no-rollover         bumpiness alpha alone, without the rollover term
   --unbalanced-out FILE also write the data set before --balance to FILE (label statistics:
                         training/label_stats.py)
+  --jobs N              read and cut N bags at once, one thread each (default: 1); the data set is
+                        the same for every N. Each bag being read holds its drive's clouds in memory
+                        (--patch-view frame: about 0.7 GB for a 40 s drive of trav_sim's), so N bags
+                        need N times that. With N > 1 a line reports each finished bag, followed by
+                        its messages
   --help                this text
 )";
 
@@ -159,7 +172,7 @@ Eigen::Matrix3d imuMounting(const std::string& imu_frame, const std::string& bas
 // Rotates the drive's IMU samples into the base frame, checks that gravity is up there, and hands
 // them to the builder in order.
 void addImuSamples(const std::vector<RawImu>& raw, const std::string& imu_frame, const std::string& drive,
-                   const tf2::BufferCore& tf, const cli::Options& opt, DatasetBuilder& builder) {
+                   const tf2::BufferCore& tf, const cli::Options& opt, DatasetBuilder& builder, std::ostream& log) {
   if (raw.empty()) return;
   const std::string base_frame = opt.get("base-frame", "base_link");
   std::string how;
@@ -171,9 +184,10 @@ void addImuSamples(const std::vector<RawImu>& raw, const std::string& imu_frame,
   }
   try {
     const GravityCheck g = checkGravityUp(f, base_frame);
-    std::fprintf(stderr, "  %s: IMU frame '%s' -> %s (%s): mean specific force (%.2f, %.2f, %.2f) m/s^2, %.1f deg from up\n",
-                 drive.c_str(), imu_frame.c_str(), base_frame.c_str(), how.c_str(), g.mean[0], g.mean[1], g.mean[2],
-                 g.tilt_deg);
+    char line[160];
+    std::snprintf(line, sizeof line, "mean specific force (%.2f, %.2f, %.2f) m/s^2, %.1f deg from up", g.mean[0],
+                  g.mean[1], g.mean[2], g.tilt_deg);
+    log << "  " << drive << ": IMU frame '" << imu_frame << "' -> " << base_frame << " (" << how << "): " << line << "\n";
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(drive + ": IMU frame '" + imu_frame + "' (" + how + "): " + e.what() +
                                 "; fix the IMU's transform to " + base_frame + " (or --imu-rotation)");
@@ -223,74 +237,103 @@ struct BagReport {
 struct StampWatch {
   std::string drive, topic;
   double max_gap;  // [s]
+  std::ostream& log;
   double last = NAN;
   std::size_t gaps = 0;
 
   void check(double t) {
     if (!std::isnan(last) && t - last > max_gap && gaps++ < 5) {  // every gap counted, five named
-      std::cerr << "\ntrav_dataset: " << drive << ": gap of " << t - last << " s on " << topic << " at t = " << last << "\n";
+      log << "\ntrav_dataset: " << drive << ": gap of " << t - last << " s on " << topic << " at t = " << last << "\n";
     }
     if (!std::isnan(last) && !(t > last)) {
-      std::cerr << "\ntrav_dataset: " << drive << ": out-of-order stamp on " << topic << " at t = " << t << " (skipped)\n";
+      log << "\ntrav_dataset: " << drive << ": out-of-order stamp on " << topic << " at t = " << t << " (skipped)\n";
     }
     last = std::isnan(last) ? t : std::max(last, t);
   }
 };
 
-void progress(const std::string& bag, std::size_t i, std::size_t n, const char* phase) {
-  if (n == 0 || (i % 200 != 0 && i + 1 != n)) return;
+// Where one drive's messages go: the terminal, with progress, when bags are read one at a time;
+// a buffer printed when the drive is done when they are read in parallel (so lines do not mix).
+struct DriveLog {
+  std::ostream& out;
+  bool live;
+};
+
+void progress(const DriveLog& log, const std::string& bag, std::size_t i, std::size_t n, const char* phase) {
+  if (!log.live || n == 0 || (i % 200 != 0 && i + 1 != n)) return;
   std::fprintf(stderr, "\r  %s: %s %3.0f%% (%zu/%zu messages)", bag.c_str(), phase, 100.0 * (i + 1) / n, i + 1, n);
   if (i + 1 == n) std::fprintf(stderr, "\n");
 }
 
-// Reads one bag into the builder; returns false (with a message) when a needed topic is missing.
-bool readBag(const std::string& path, const cli::Options& opt, const LabelMap* label_map, DatasetBuilder& builder,
-             BagReport& r) {
-  const std::string cloud_topic = opt.get("cloud-topic", "/camera/depth/points");
-  const std::string imu_topic = opt.get("imu-topic", "/imu/data");
-  const std::string odom_topic = opt.get("odom-topic", "/odom");
-  const std::string odom_frame = opt.get("odom-frame", "odom");
-  const std::string name = std::filesystem::path(path).stem().string();
-  rosbag::Bag bag(path, rosbag::bagmode::Read);
-  checkTopicTypes(bag, path, {{cloud_topic, "sensor_msgs/PointCloud2"}, {imu_topic, "sensor_msgs/Imu"},
-                              {odom_topic, "nav_msgs/Odometry"}});
-  {
+struct Topics {
+  std::string cloud, imu, odom, odom_frame;
+};
+
+Topics topicsFrom(const cli::Options& opt) {
+  return {opt.get("cloud-topic", "/camera/depth/points"), opt.get("imu-topic", "/imu/data"), opt.get("odom-topic", "/odom"),
+          opt.get("odom-frame", "odom")};
+}
+
+// What every drive is read with.
+struct Context {
+  const cli::Options& opt;
+  Topics topics;
+  DatasetConfig config;
+  const LabelMap* label_map;
+};
+
+// Whether a bag opens and has every needed topic; else a message says why and the bag is skipped.
+// @throw std::invalid_argument for a topic of the wrong type.
+bool bagUsable(const std::string& path, const Topics& topics) {
+  try {
+    rosbag::Bag bag(path, rosbag::bagmode::Read);
+    checkTopicTypes(bag, path, {{topics.cloud, "sensor_msgs/PointCloud2"}, {topics.imu, "sensor_msgs/Imu"},
+                                {topics.odom, "nav_msgs/Odometry"}});
     rosbag::View all(bag);
-    std::map<std::string, std::size_t> per_topic;
-    for (const auto* c : all.getConnections()) per_topic[c->topic] = 0;
-    for (const char* needed : {cloud_topic.c_str(), imu_topic.c_str(), odom_topic.c_str()}) {
-      if (!per_topic.count(needed)) {
+    std::set<std::string> present;
+    for (const auto* c : all.getConnections()) present.insert(c->topic);
+    for (const std::string& needed : {topics.cloud, topics.imu, topics.odom}) {
+      if (!present.count(needed)) {
         std::cerr << "trav_dataset: " << path << " has no messages on " << needed << "; skipping this bag\n";
         return false;
       }
     }
+    return true;
+  } catch (const rosbag::BagException& e) {
+    std::cerr << "trav_dataset: cannot read " << path << ": " << e.what() << "; skipping this bag\n";
+    return false;
   }
-  builder.beginTrajectory(name);
-  // Pass 1: tf, odometry, IMU (clouds need the whole tf history of the drive).
-  tf2::BufferCore tf(ros::Duration(1e6));
-  rosbag::View pass1(bag, rosbag::TopicQuery({"/tf", "/tf_static", imu_topic, odom_topic}));
+}
+
+void addTransforms(const rosbag::MessageInstance& m, const std::string& name, tf2::BufferCore& tf, std::ostream& log) {
+  auto msg = m.instantiate<tf2_msgs::TFMessage>();
+  if (!msg) return;
+  for (const auto& t : msg->transforms) {
+    try {
+      tf.setTransform(t, "bag", m.getTopic() == "/tf_static");
+    } catch (const std::exception& e) {
+      log << "\ntrav_dataset: " << name << ": bad transform on " << m.getTopic() << " at t = " << t.header.stamp.toSec()
+          << ": " << e.what() << "\n";
+    }
+  }
+}
+
+// Pass 1: tf, odometry (into the builder) and the raw IMU messages (clouds need the whole tf
+// history of the drive, the IMU its mounting from tf).
+void readMotion(rosbag::Bag& bag, const Topics& topics, const std::string& name, tf2::BufferCore& tf,
+                DatasetBuilder& builder, BagReport& r, const DriveLog& log, std::vector<RawImu>& raw_imu,
+                std::string& imu_frame) {
+  rosbag::View pass1(bag, rosbag::TopicQuery({"/tf", "/tf_static", topics.imu, topics.odom}));
   std::size_t i = 0;
   const std::size_t n1 = pass1.size();
-  StampWatch imu_watch{name, imu_topic, 0.1}, odom_watch{name, odom_topic, 0.2};
-  std::vector<RawImu> raw_imu;
-  std::string imu_frame;
+  StampWatch imu_watch{name, topics.imu, 0.1, log.out}, odom_watch{name, topics.odom, 0.2, log.out};
   for (const rosbag::MessageInstance& m : pass1) {
-    progress(name, i++, n1, "tf/odom/imu");
+    progress(log, name, i++, n1, "tf/odom/imu");
     if (m.getTopic() == "/tf" || m.getTopic() == "/tf_static") {
-      if (auto msg = m.instantiate<tf2_msgs::TFMessage>()) {
-        for (const auto& t : msg->transforms) {
-          try {
-            tf.setTransform(t, "bag", m.getTopic() == "/tf_static");
-          } catch (const std::exception& e) {
-            std::cerr << "\ntrav_dataset: " << name << ": bad transform on " << m.getTopic() << " at t = "
-                      << t.header.stamp.toSec() << ": " << e.what() << "\n";
-          }
-        }
-      }
-    } else if (m.getTopic() == imu_topic) {
+      addTransforms(m, name, tf, log.out);
+    } else if (m.getTopic() == topics.imu) {
       if (auto msg = m.instantiate<sensor_msgs::Imu>()) {
-        const double t = msg->header.stamp.toSec();
-        imu_watch.check(t);
+        imu_watch.check(msg->header.stamp.toSec());
         if (raw_imu.empty()) imu_frame = msg->header.frame_id;
         raw_imu.push_back(rawImu(*msg));
         ++r.imu;
@@ -305,57 +348,307 @@ bool readBag(const std::string& path, const cli::Options& opt, const LabelMap* l
       ++r.odom;
     }
   }
-  addImuSamples(raw_imu, imu_frame, name, tf, opt, builder);
   r.imu_gaps = imu_watch.gaps;
   r.odom_gaps = odom_watch.gaps;
-  // Pass 2: clouds, placed through tf.
-  rosbag::View pass2(bag, rosbag::TopicQuery(cloud_topic));
-  i = 0;
+}
+
+// One cloud message as the builder takes it (labels mapped, or from display colours); nullopt
+// (with a message) for a malformed one.
+std::optional<ros_glue::ConvertedCloud> convertCloud(const sensor_msgs::PointCloud2& msg, const Context& ctx,
+                                                     const std::string& name, BagReport& r, std::ostream& log) {
+  ros_glue::ConvertedCloud c;
+  try {
+    c = ros_glue::fromPointCloud2(msg, ctx.label_map);
+  } catch (const std::exception& e) {
+    log << "\ntrav_dataset: " << name << ": malformed cloud on " << ctx.topics.cloud << " at t = "
+        << msg.header.stamp.toSec() << ": " << e.what() << " (skipped)\n";
+    return std::nullopt;
+  }
+  if (c.unmapped_labels > 0 && r.unmapped_points == 0) {
+    log << "\ntrav_dataset: " << name << ": the label map '" << ctx.label_map->name() << "' does not map the ids of "
+        << c.unmapped_labels << " points of the cloud at t = " << msg.header.stamp.toSec()
+        << " (taken as unknown; the summary counts them all)\n";
+  }
+  r.unmapped_points += c.unmapped_labels;
+  if (!c.has_label) {
+    if (r.unlabelled_clouds++ == 0) {
+      log << "\ntrav_dataset: " << name << ": cloud on " << ctx.topics.cloud << " at t = " << msg.header.stamp.toSec()
+          << (c.has_rgb ? " has no 'label' field: classes taken from exact display colours only, other points unknown\n"
+                        : " has neither a 'label' nor an 'rgb' field: unknown semantics, geometry only\n");
+    }
+    if (c.has_rgb) labelFromDisplayColours(c.cloud);
+  }
+  return c;
+}
+
+// Pass 2: the clouds, placed in the odometry frame through tf.
+void readClouds(rosbag::Bag& bag, const Context& ctx, const std::string& name, const tf2::BufferCore& tf,
+                DatasetBuilder& builder, BagReport& r, const DriveLog& log) {
+  rosbag::View pass2(bag, rosbag::TopicQuery(ctx.topics.cloud));
+  std::size_t i = 0;
   const std::size_t n2 = pass2.size();
+  const std::string& odom_frame = ctx.topics.odom_frame;
   for (const rosbag::MessageInstance& m : pass2) {
-    progress(name, i++, n2, "clouds     ");
+    progress(log, name, i++, n2, "clouds     ");
     auto msg = m.instantiate<sensor_msgs::PointCloud2>();
     if (!msg) continue;
-    ros_glue::ConvertedCloud c;
-    try {
-      c = ros_glue::fromPointCloud2(*msg, label_map);
-    } catch (const std::exception& e) {
-      std::cerr << "\ntrav_dataset: " << name << ": malformed cloud on " << cloud_topic << " at t = "
-                << msg->header.stamp.toSec() << ": " << e.what() << " (skipped)\n";
-      continue;
-    }
-    if (c.unmapped_labels > 0 && r.unmapped_points == 0) {
-      std::cerr << "\ntrav_dataset: " << name << ": the label map '" << label_map->name() << "' does not map the ids of "
-                << c.unmapped_labels << " points of the cloud at t = " << msg->header.stamp.toSec()
-                << " (taken as unknown; the summary counts them all)\n";
-    }
-    r.unmapped_points += c.unmapped_labels;
-    if (!c.has_label) {
-      if (r.unlabelled_clouds++ == 0) {
-        std::cerr << "\ntrav_dataset: " << name << ": cloud on " << cloud_topic << " at t = " << msg->header.stamp.toSec()
-                  << (c.has_rgb ? " has no 'label' field: classes taken from exact display colours only, other points unknown\n"
-                                : " has neither a 'label' nor an 'rgb' field: unknown semantics, geometry only\n");
-      }
-      if (c.has_rgb) labelFromDisplayColours(c.cloud);
-    }
+    const std::optional<ros_glue::ConvertedCloud> c = convertCloud(*msg, ctx, name, r, log.out);
+    if (!c) continue;
     try {
       const auto T = tf.lookupTransform(odom_frame, msg->header.frame_id, msg->header.stamp);
-      builder.addCloud(c.cloud, tf2::transformToEigen(T), msg->header.stamp.toSec());
+      builder.addCloud(c->cloud, tf2::transformToEigen(T), msg->header.stamp.toSec());
       ++r.clouds;
     } catch (const tf2::TransformException& e) {
       if (r.tf_failures++ < 5) {
-        std::cerr << "\ntrav_dataset: " << name << ": no transform " << odom_frame << " <- " << msg->header.frame_id
-                  << " for the cloud at t = " << msg->header.stamp.toSec() << ": " << e.what() << " (skipped)\n";
+        log.out << "\ntrav_dataset: " << name << ": no transform " << odom_frame << " <- " << msg->header.frame_id
+                << " for the cloud at t = " << msg->header.stamp.toSec() << ": " << e.what() << " (skipped)\n";
       }
     }
   }
   if (r.clouds == 0 && r.tf_failures > 0) {
-    std::cerr << "trav_dataset: " << name << ": none of the " << r.tf_failures << " clouds on " << cloud_topic
-              << " could be placed: the bag has no transform from their frame to " << odom_frame
-              << " (--odom-frame) on /tf or /tf_static\n";
+    log.out << "trav_dataset: " << name << ": none of the " << r.tf_failures << " clouds on " << ctx.topics.cloud
+            << " could be placed: the bag has no transform from their frame to " << odom_frame
+            << " (--odom-frame) on /tf or /tf_static\n";
   }
+}
+
+// Reads one bag (one drive) into the builder and cuts its samples.
+void readBag(const std::string& path, const Context& ctx, DatasetBuilder& builder, BagReport& r, const DriveLog& log) {
+  const std::string name = std::filesystem::path(path).stem().string();
+  rosbag::Bag bag(path, rosbag::bagmode::Read);
+  builder.beginTrajectory(name);
+  tf2::BufferCore tf(ros::Duration(1e6));
+  std::vector<RawImu> raw_imu;
+  std::string imu_frame;
+  readMotion(bag, ctx.topics, name, tf, builder, r, log, raw_imu, imu_frame);
+  addImuSamples(raw_imu, imu_frame, name, tf, ctx.opt, builder, log.out);
+  readClouds(bag, ctx, name, tf, builder, r, log);
   builder.endTrajectory();
-  return true;
+}
+
+// A usable bag and the index its drive gets in the data set (it seeds the drive's choice of views).
+struct DriveJob {
+  std::string path;
+  int trajectory;
+};
+
+// One drive, built in a builder of its own.
+struct DriveResult {
+  std::unique_ptr<DatasetBuilder> builder;
+  BagReport report;
+  bool read_failed = false;  // rosbag failed while reading: what was read is kept, the bag counts as skipped
+  std::exception_ptr error;  // any other failure: the program stops with it
+  std::string log;           // the drive's messages when bags are read in parallel
+  double seconds = 0.0;
+};
+
+DriveResult buildDrive(const DriveJob& job, const Context& ctx, bool live) {
+  const auto start = std::chrono::steady_clock::now();
+  DriveResult result;
+  std::ostringstream buffer;
+  const DriveLog log{live ? std::cerr : buffer, live};
+  try {
+    result.builder = std::make_unique<DatasetBuilder>(ctx.config, job.trajectory);
+    readBag(job.path, ctx, *result.builder, result.report, log);
+  } catch (const rosbag::BagException& e) {
+    log.out << "trav_dataset: cannot read " << job.path << ": " << e.what() << "; skipping this bag\n";
+    result.read_failed = true;
+  } catch (...) {
+    result.error = std::current_exception();
+  }
+  result.log = buffer.str();
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+// The drives, --jobs at a time; results in bag order. After a failure no further bag is started.
+std::vector<DriveResult> buildDrives(const std::vector<DriveJob>& jobs, const Context& ctx, std::size_t threads) {
+  std::vector<DriveResult> results(jobs.size());
+  if (threads <= 1) {
+    for (std::size_t i = 0; i < jobs.size(); ++i) {
+      std::fprintf(stderr, "[%zu/%zu] %s\n", i + 1, jobs.size(), jobs[i].path.c_str());
+      results[i] = buildDrive(jobs[i], ctx, true);
+      if (results[i].error) break;
+    }
+    return results;
+  }
+  std::atomic<std::size_t> next{0}, done{0};
+  std::atomic<bool> failed{false};
+  std::mutex print;
+  auto work = [&] {
+    for (std::size_t i; !failed && (i = next++) < jobs.size();) {
+      results[i] = buildDrive(jobs[i], ctx, false);
+      if (results[i].error) failed = true;
+      const BagReport& r = results[i].report;
+      std::lock_guard<std::mutex> lock(print);
+      std::fprintf(stderr, "[%zu/%zu done] %s: %zu clouds, %zu IMU and %zu odometry messages (%.1f s)\n", ++done,
+                   jobs.size(), jobs[i].path.c_str(), r.clouds, r.imu, r.odom, results[i].seconds);
+      std::cerr << results[i].log << std::flush;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t k = 0; k < std::min(threads, jobs.size()); ++k) pool.emplace_back(work);
+  for (std::thread& t : pool) t.join();
+  return results;
+}
+
+// The drives appended in bag order (the first failure rethrown); the bags' reports summed.
+BagReport mergeDrives(std::vector<DriveResult>& results, DatasetBuilder& builder, std::size_t& skipped) {
+  BagReport total;
+  for (DriveResult& d : results) {
+    if (d.error) std::rethrow_exception(d.error);
+    if (d.read_failed) ++skipped;
+    if (d.builder) builder.appendDrives(std::move(*d.builder));
+    total.tf_failures += d.report.tf_failures;
+    total.unlabelled_clouds += d.report.unlabelled_clouds;
+    total.unmapped_points += d.report.unmapped_points;
+    total.imu_gaps += d.report.imu_gaps;
+    total.odom_gaps += d.report.odom_gaps;
+  }
+  return total;
+}
+
+// The bags that can be read, numbered as drives; the others counted in `skipped`.
+std::vector<DriveJob> usableBags(const std::vector<std::string>& bags, const Topics& topics, std::size_t& skipped) {
+  std::vector<DriveJob> jobs;
+  for (const std::string& path : bags) {
+    if (bagUsable(path, topics))
+      jobs.push_back({path, static_cast<int>(jobs.size())});
+    else
+      ++skipped;
+  }
+  return jobs;
+}
+
+// "A,B": two numbers. @throw std::invalid_argument "--<option>: '<text>' is not MIN,MAX in <unit>".
+std::pair<double, double> parsePair(const std::string& text, const std::string& option, const std::string& unit) {
+  const std::invalid_argument bad("--" + option + ": '" + text + "' is not MIN,MAX in " + unit);
+  const auto comma = text.find(',');
+  if (comma == std::string::npos) throw bad;
+  std::size_t used_a = 0, used_b = 0;
+  std::pair<double, double> v;
+  try {
+    v = {std::stod(text.substr(0, comma), &used_a), std::stod(text.substr(comma + 1), &used_b)};
+  } catch (const std::exception&) {
+    throw bad;
+  }
+  if (used_a != comma || used_b != text.size() - comma - 1) throw bad;
+  return v;
+}
+
+// The vehicle's static stability angle for the rollover term (--vehicle), unless --no-rollover.
+void setRollover(const cli::Options& opt, DatasetConfig& config) {
+  if (opt.has("no-rollover")) return;
+  const std::string urdf = opt.get("vehicle", sim::defaultDataDir() + "/urdf/husky_like.urdf");
+  config.rollover_stability_angle = staticStabilityAngle(sim::loadVehicleModel(urdf).stability());
+  std::fprintf(stderr, "rollover term: static stability angle %.1f deg (%s)\n",
+               *config.rollover_stability_angle * 180.0 / M_PI, urdf.c_str());
+}
+
+// --reference: label like the training split (its IMU calibration and HDIF normalisation).
+void setReference(const cli::Options& opt, DatasetConfig& config) {
+  if (!opt.has("reference")) return;
+  const Dataset ref = readDataset(opt.get("reference", ""));
+  config.fixed_calibration = ref.calibration;
+  config.fixed_hdif_normalization = ref.hdif_normalization;
+  std::fprintf(stderr, "labelling like %s: mu = %.4f, sigma = %.4f, HDIF band power %.4g..%.4g\n",
+               opt.get("reference", "").c_str(), ref.calibration.mu, ref.calibration.sigma, ref.hdif_normalization.min,
+               ref.hdif_normalization.max);
+}
+
+DatasetConfig datasetConfig(const cli::Options& opt) {
+  DatasetConfig config;
+  config.sample_period = opt.getDouble("sample-period", config.sample_period);
+  config.label_window = opt.getDouble("label-window", config.label_window);
+  config.sequence_length = static_cast<int>(opt.getInt("sequence-length", config.sequence_length));
+  config.patch_view = parsePatchView(opt.get("patch-view", patchViewName(config.patch_view)));
+  if (opt.has("view-distance"))
+    std::tie(config.view_min_distance, config.view_max_distance) = parsePair(opt.get("view-distance", ""), "view-distance", "metres");
+  if (opt.has("hdif-band"))
+    std::tie(config.bandpower.f_min, config.bandpower.f_max) = parsePair(opt.get("hdif-band", ""), "hdif-band", "Hz");
+  config.view_seed = static_cast<std::uint64_t>(opt.getInt("view-seed", static_cast<long>(config.view_seed)));
+  setRollover(opt, config);
+  config.validate();
+  setReference(opt, config);
+  return config;
+}
+
+std::size_t jobCount(const cli::Options& opt) {
+  const long jobs = opt.getInt("jobs", 1);
+  if (jobs < 1) throw std::invalid_argument("--jobs must be at least 1, got " + std::to_string(jobs));
+  return static_cast<std::size_t>(jobs);
+}
+
+void printLabels(const Dataset& data, const cli::Options& opt, double high_below,
+                 const std::vector<BalanceReport>& balance) {
+  if (opt.has("reference")) {
+    std::printf("  IMU calibration from %s: mu = %.4f, sigma = %.4f m/s^2\n", opt.get("reference", "").c_str(),
+                data.calibration.mu, data.calibration.sigma);
+  } else {
+    std::printf("  IMU calibration: mu = %.4f m/s^2 on %zu level steady samples, sigma = %.4f m/s^2 on %zu steady driving samples\n",
+                data.calibration.mu, data.counts.steady_imu, data.calibration.sigma, data.counts.driving_imu);
+  }
+  if (data.counts.imu_without_orientation)
+    std::printf("  %zu IMU samples had no orientation: labelled as if level (no tilt compensation)\n",
+                data.counts.imu_without_orientation);
+  for (const BalanceReport& b : balance) {
+    std::printf("  balance '%s': %zu drives, %zu high-cost sequences, %zu of %zu low-cost kept -> low:high = %.2f:1\n",
+                b.pattern.c_str(), b.drives, b.high, b.low_kept, b.low_before,
+                b.high ? double(b.low_kept) / double(b.high) : INFINITY);
+  }
+  std::size_t hist[10] = {}, high = 0;
+  for (float l : data.label) {
+    ++hist[std::min(9, static_cast<int>(l * 10))];
+    high += l < high_below;
+  }
+  std::printf("  label histogram (alpha, 0 = rough .. 1 = smooth):\n");
+  for (int b = 0; b < 10; ++b) {
+    const int bar = data.size() ? static_cast<int>(50.0 * hist[b] / data.size()) : 0;
+    std::printf("    %.1f-%.1f %6zu %s\n", b / 10.0, (b + 1) / 10.0, hist[b], std::string(bar, '#').c_str());
+  }
+  std::printf("  low:high cost = %.2f:1 (high cost: label < %.2f, %zu samples)\n",
+              high ? double(data.size() - high) / high : INFINITY, high_below, high);
+}
+
+void printCounts(const Dataset& data, const DatasetConfig& config, const BagReport& total, const LabelMap* label_map) {
+  std::printf("  dropped: %zu without a risk label (IMU gap), %zu without a full HDIF window, %zu sparse patches, %zu without an earlier view, %zu out-of-order stamps, %zu by balancing\n",
+              data.counts.dropped_no_label, data.counts.dropped_no_hdif, data.counts.dropped_sparse_patch,
+              data.counts.dropped_no_view, data.counts.out_of_order, data.counts.dropped_balance);
+  if (config.patch_view == PatchView::kFrame && data.size()) {
+    std::vector<float> d = data.view_distance;
+    std::sort(d.begin(), d.end());
+    std::printf("  patch views: one frame each, from %.1f / %.1f / %.1f m away (10th / 50th / 90th percentile)\n",
+                d[d.size() / 10], d[d.size() / 2], d[d.size() * 9 / 10]);
+  }
+  std::printf("  clouds: %zu placed, %zu without transform, %zu without labels; gaps: %zu IMU, %zu odometry\n",
+              data.counts.clouds, total.tf_failures, total.unlabelled_clouds, total.imu_gaps, total.odom_gaps);
+  for (std::size_t d = 0; d < data.imu_rate.size() && d < data.trajectory_names.size(); ++d) {
+    const double rate = data.imu_rate[d];
+    std::printf("  IMU rate %s: %.1f Hz, risk label over %.3f s = %zu samples\n", data.trajectory_names[d].c_str(), rate,
+                config.label_window, rate > 0.0 ? labelWindowSamples(config.label_window, rate) : std::size_t{0});
+  }
+  if (label_map) {
+    std::printf("  label map '%s': %zu ids mapped; %zu points carried an id it does not map (taken as unknown)\n",
+                label_map->name().c_str(), label_map->size(), total.unmapped_points);
+  }
+  std::printf("%s\n", countsJson(data.counts).c_str());
+}
+
+// Splits the command line into options (for cli::Options) and bag paths.
+std::vector<char*> optionArguments(int argc, char** argv, std::vector<std::string>& bags) {
+  std::vector<char*> args{argv[0]};
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a.rfind("--", 0) == 0 && a != "--help") {
+      args.push_back(argv[i]);
+      if (i + 1 < argc) args.push_back(argv[++i]);
+    } else if (a == "--help" || a == "-h") {
+      args.push_back(argv[i]);
+    } else {
+      bags.push_back(a);
+    }
+  }
+  return args;
 }
 
 }  // namespace
@@ -363,92 +656,25 @@ bool readBag(const std::string& path, const cli::Options& opt, const LabelMap* l
 int main(int argc, char** argv) {
   try {
     std::vector<std::string> bags;
-    std::vector<char*> args{argv[0]};
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      if (a.rfind("--", 0) == 0 && a != "--help") {
-        args.push_back(argv[i]);
-        if (i + 1 < argc) args.push_back(argv[++i]);
-      } else if (a == "--help" || a == "-h") {
-        args.push_back(argv[i]);
-      } else {
-        bags.push_back(a);
-      }
-    }
-    cli::Options opt(static_cast<int>(args.size()), args.data(), 1, kUsage,
-                     {"out", "cloud-topic", "imu-topic", "odom-topic", "odom-frame", "sample-period", "sequence-length",
-                      "high-cost-below", "reference", "balance", "patch-view", "view-distance", "view-seed",
-                      "label-map", "base-frame", "imu-rotation", "hdif-band", "label-window", "vehicle",
-                      "unbalanced-out"},
-                     {"no-rollover"});
+    std::vector<char*> args = optionArguments(argc, argv, bags);
+    const cli::Options opt(static_cast<int>(args.size()), args.data(), 1, kUsage,
+                           {"out", "cloud-topic", "imu-topic", "odom-topic", "odom-frame", "sample-period",
+                            "sequence-length", "high-cost-below", "reference", "balance", "patch-view", "view-distance",
+                            "view-seed", "label-map", "base-frame", "imu-rotation", "hdif-band", "label-window",
+                            "vehicle", "unbalanced-out", "jobs"},
+                           {"no-rollover"});
     if (opt.helpRequested()) return 0;
     if (bags.empty()) throw std::invalid_argument("no bag given (see --help)");
-    DatasetConfig config;
-    config.sample_period = opt.getDouble("sample-period", config.sample_period);
-    config.label_window = opt.getDouble("label-window", config.label_window);
-    config.sequence_length = static_cast<int>(opt.getInt("sequence-length", config.sequence_length));
-    config.patch_view = parsePatchView(opt.get("patch-view", patchViewName(config.patch_view)));
-    if (opt.has("view-distance")) {
-      const std::string v = opt.get("view-distance", "");
-      const auto comma = v.find(',');
-      std::size_t used_a = 0, used_b = 0;
-      try {
-        if (comma == std::string::npos) throw std::invalid_argument("no comma");
-        config.view_min_distance = std::stod(v.substr(0, comma), &used_a);
-        config.view_max_distance = std::stod(v.substr(comma + 1), &used_b);
-      } catch (const std::exception&) {
-        throw std::invalid_argument("--view-distance: '" + v + "' is not MIN,MAX in metres");
-      }
-      if (used_a != comma || used_b != v.size() - comma - 1)
-        throw std::invalid_argument("--view-distance: '" + v + "' is not MIN,MAX in metres");
-    }
-    if (opt.has("hdif-band")) {
-      const std::string v = opt.get("hdif-band", "");
-      const auto comma = v.find(',');
-      try {
-        if (comma == std::string::npos) throw std::invalid_argument("no comma");
-        config.bandpower.f_min = std::stod(v.substr(0, comma));
-        config.bandpower.f_max = std::stod(v.substr(comma + 1));
-      } catch (const std::exception&) {
-        throw std::invalid_argument("--hdif-band: '" + v + "' is not MIN,MAX in Hz");
-      }
-    }
-    config.view_seed = static_cast<std::uint64_t>(opt.getInt("view-seed", static_cast<long>(config.view_seed)));
-    if (!opt.has("no-rollover")) {
-      const std::string urdf = opt.get("vehicle", sim::defaultDataDir() + "/urdf/husky_like.urdf");
-      config.rollover_stability_angle = staticStabilityAngle(sim::loadVehicleModel(urdf).stability());
-      std::fprintf(stderr, "rollover term: static stability angle %.1f deg (%s)\n",
-                   *config.rollover_stability_angle * 180.0 / M_PI, urdf.c_str());
-    }
-    config.validate();
-    if (opt.has("reference")) {
-      const Dataset ref = readDataset(opt.get("reference", ""));
-      config.fixed_calibration = ref.calibration;
-      config.fixed_hdif_normalization = ref.hdif_normalization;
-      std::fprintf(stderr, "labelling like %s: mu = %.4f, sigma = %.4f, HDIF band power %.4g..%.4g\n",
-                   opt.get("reference", "").c_str(), ref.calibration.mu, ref.calibration.sigma,
-                   ref.hdif_normalization.min, ref.hdif_normalization.max);
-    }
+    const std::size_t jobs = jobCount(opt);
+    const DatasetConfig config = datasetConfig(opt);
     std::optional<LabelMap> label_map;
     if (opt.has("label-map")) label_map = LabelMap::fromYamlFile(opt.get("label-map", ""));
-    DatasetBuilder builder(config);
+    const Context ctx{opt, topicsFrom(opt), config, label_map ? &*label_map : nullptr};
     std::size_t skipped = 0;
-    BagReport total;
-    for (std::size_t b = 0; b < bags.size(); ++b) {
-      std::fprintf(stderr, "[%zu/%zu] %s\n", b + 1, bags.size(), bags[b].c_str());
-      BagReport r;
-      try {
-        if (!readBag(bags[b], opt, label_map ? &*label_map : nullptr, builder, r)) ++skipped;
-      } catch (const rosbag::BagException& e) {
-        std::cerr << "trav_dataset: cannot read " << bags[b] << ": " << e.what() << "; skipping this bag\n";
-        ++skipped;
-      }
-      total.tf_failures += r.tf_failures;
-      total.unlabelled_clouds += r.unlabelled_clouds;
-      total.unmapped_points += r.unmapped_points;
-      total.imu_gaps += r.imu_gaps;
-      total.odom_gaps += r.odom_gaps;
-    }
+    std::vector<DriveResult> drives = buildDrives(usableBags(bags, ctx.topics, skipped), ctx, jobs);
+    DatasetBuilder builder(config);
+    const BagReport total = mergeDrives(drives, builder, skipped);
+    drives.clear();
     Dataset data = builder.finish();
     const double high_below = opt.getDouble("high-cost-below", 0.5);
     std::vector<BalanceReport> balance;
@@ -457,59 +683,11 @@ int main(int argc, char** argv) {
       balance = balanceDataset(data, parseBalance(opt.get("balance", "")), high_below, config.sequence_length);
     const std::string out = opt.get("out", "dataset.safetensors");
     writeDataset(data, config, out);
-
-    std::size_t hist[10] = {}, high = 0;
-    for (float l : data.label) {
-      ++hist[std::min(9, static_cast<int>(l * 10))];
-      high += l < high_below;
-    }
     std::printf("trav_dataset: %zu samples, %zu sequences of %d from %zu drives (%zu bags skipped) -> %s\n", data.size(),
                 data.sequences.size() / std::max(1, config.sequence_length), config.sequence_length,
                 data.trajectory_names.size(), skipped, out.c_str());
-    if (opt.has("reference")) {
-      std::printf("  IMU calibration from %s: mu = %.4f, sigma = %.4f m/s^2\n", opt.get("reference", "").c_str(),
-                  data.calibration.mu, data.calibration.sigma);
-    } else {
-      std::printf("  IMU calibration: mu = %.4f m/s^2 on %zu level steady samples, sigma = %.4f m/s^2 on %zu steady driving samples\n",
-                  data.calibration.mu, data.counts.steady_imu, data.calibration.sigma, data.counts.driving_imu);
-    }
-    if (data.counts.imu_without_orientation)
-      std::printf("  %zu IMU samples had no orientation: labelled as if level (no tilt compensation)\n",
-                  data.counts.imu_without_orientation);
-    for (const BalanceReport& b : balance) {
-      std::printf("  balance '%s': %zu drives, %zu high-cost sequences, %zu of %zu low-cost kept -> low:high = %.2f:1\n",
-                  b.pattern.c_str(), b.drives, b.high, b.low_kept, b.low_before,
-                  b.high ? double(b.low_kept) / double(b.high) : INFINITY);
-    }
-    std::printf("  label histogram (alpha, 0 = rough .. 1 = smooth):\n");
-    for (int b = 0; b < 10; ++b) {
-      const int bar = data.size() ? static_cast<int>(50.0 * hist[b] / data.size()) : 0;
-      std::printf("    %.1f-%.1f %6zu %s\n", b / 10.0, (b + 1) / 10.0, hist[b], std::string(bar, '#').c_str());
-    }
-    std::printf("  low:high cost = %.2f:1 (high cost: label < %.2f, %zu samples)\n",
-                high ? double(data.size() - high) / high : INFINITY, high_below, high);
-    std::printf("  dropped: %zu without a risk label (IMU gap), %zu without a full HDIF window, %zu sparse patches, %zu without an earlier view, %zu out-of-order stamps, %zu by balancing\n",
-                data.counts.dropped_no_label, data.counts.dropped_no_hdif, data.counts.dropped_sparse_patch,
-                data.counts.dropped_no_view, data.counts.out_of_order, data.counts.dropped_balance);
-    if (config.patch_view == PatchView::kFrame && data.size()) {
-      std::vector<float> d = data.view_distance;
-      std::sort(d.begin(), d.end());
-      std::printf("  patch views: one frame each, from %.1f / %.1f / %.1f m away (10th / 50th / 90th percentile)\n",
-                  d[d.size() / 10], d[d.size() / 2], d[d.size() * 9 / 10]);
-    }
-    std::printf("  clouds: %zu placed, %zu without transform, %zu without labels; gaps: %zu IMU, %zu odometry\n",
-                data.counts.clouds, total.tf_failures, total.unlabelled_clouds, total.imu_gaps,
-                total.odom_gaps);
-    for (std::size_t d = 0; d < data.imu_rate.size() && d < data.trajectory_names.size(); ++d) {
-      const double rate = data.imu_rate[d];
-      std::printf("  IMU rate %s: %.1f Hz, risk label over %.3f s = %zu samples\n", data.trajectory_names[d].c_str(), rate,
-                  config.label_window, rate > 0.0 ? labelWindowSamples(config.label_window, rate) : std::size_t{0});
-    }
-    if (label_map) {
-      std::printf("  label map '%s': %zu ids mapped; %zu points carried an id it does not map (taken as unknown)\n",
-                  label_map->name().c_str(), label_map->size(), total.unmapped_points);
-    }
-    std::printf("%s\n", countsJson(data.counts).c_str());
+    printLabels(data, opt, high_below, balance);
+    printCounts(data, config, total, ctx.label_map);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "trav_dataset: " << e.what() << "\n";

@@ -66,8 +66,10 @@ void DatasetConfig::validate() const {
   features.validate(resolution);
 }
 
-DatasetBuilder::DatasetBuilder(const DatasetConfig& config) : config_(config), map_([&] {
+DatasetBuilder::DatasetBuilder(const DatasetConfig& config, int first_trajectory)
+    : config_(config), first_trajectory_(first_trajectory), map_([&] {
   config.validate();
+  if (first_trajectory < 0) throw std::invalid_argument("DatasetBuilder: first_trajectory must be >= 0");
   GlobalMapConfig m;
   m.voxel_size = config.voxel_size;
   return m;
@@ -88,7 +90,7 @@ void DatasetBuilder::beginTrajectory(const std::string& name) {
 
 void DatasetBuilder::addCloud(const SemanticCloud& cloud, const Eigen::Isometry3d& odom_from_cloud, double stamp) {
   if (config_.patch_view == PatchView::kGlobalMap) {
-    if (!open_) beginTrajectory("drive" + std::to_string(drives_.size()));
+    if (!open_) beginTrajectory("drive" + std::to_string(first_trajectory_ + trajectoryCount()));
     data_.counts.clouds++;
     data_.counts.cloud_points += map_.insert(cloud, odom_from_cloud);
     return;
@@ -97,7 +99,7 @@ void DatasetBuilder::addCloud(const SemanticCloud& cloud, const Eigen::Isometry3
     throw std::invalid_argument("DatasetBuilder::addCloud: patch view 'frame' needs each cloud's stamp, got " +
                                 std::to_string(stamp));
   }
-  if (!open_) beginTrajectory("drive" + std::to_string(drives_.size()));
+  if (!open_) beginTrajectory("drive" + std::to_string(first_trajectory_ + trajectoryCount()));
   data_.counts.clouds++;
   Frame f{stamp, {}};
   f.points.reserve(cloud.size());
@@ -112,7 +114,7 @@ void DatasetBuilder::addCloud(const SemanticCloud& cloud, const Eigen::Isometry3
 }
 
 void DatasetBuilder::addOdometry(const OdometrySample& s) {
-  if (!open_) beginTrajectory("drive" + std::to_string(drives_.size()));
+  if (!open_) beginTrajectory("drive" + std::to_string(first_trajectory_ + trajectoryCount()));
   if (!odom_.empty() && !(s.t > odom_.back().t)) {
     data_.counts.out_of_order++;
     return;
@@ -122,7 +124,7 @@ void DatasetBuilder::addOdometry(const OdometrySample& s) {
 }
 
 void DatasetBuilder::addImu(const ImuSample& s) {
-  if (!open_) beginTrajectory("drive" + std::to_string(drives_.size()));
+  if (!open_) beginTrajectory("drive" + std::to_string(first_trajectory_ + trajectoryCount()));
   if (!imu_.empty() && !(s.t > imu_.back().t)) {
     data_.counts.out_of_order++;
     return;
@@ -195,7 +197,7 @@ void DatasetBuilder::endTrajectory() {
     std::size_t jf = 0;
     for (const Frame& f : frames_) frame_pose.push_back(levelledPose(nearestOdom(f.t, jf).pose));
   }
-  std::mt19937_64 rng(config_.view_seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(traj));
+  std::mt19937_64 rng(config_.view_seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(first_trajectory_ + traj));
 
   const double t0 = odom_.front().t;
   std::size_t j = 0;
@@ -246,6 +248,60 @@ void DatasetBuilder::endTrajectory() {
   }
   frames_.clear();
   frames_.shrink_to_fit();
+}
+
+namespace {
+
+void addCounts(DatasetCounts& a, const DatasetCounts& b) {
+  a.clouds += b.clouds;
+  a.cloud_points += b.cloud_points;
+  a.odometry += b.odometry;
+  a.imu += b.imu;
+  a.samples += b.samples;
+  a.dropped_no_label += b.dropped_no_label;
+  a.dropped_no_hdif += b.dropped_no_hdif;
+  a.dropped_sparse_patch += b.dropped_sparse_patch;
+  a.dropped_no_view += b.dropped_no_view;
+  a.out_of_order += b.out_of_order;
+  a.steady_imu += b.steady_imu;
+  a.driving_imu += b.driving_imu;
+  a.imu_without_orientation += b.imu_without_orientation;
+  a.dropped_balance += b.dropped_balance;
+}
+
+template <typename T>
+void append(std::vector<T>& to, const std::vector<T>& from) {
+  to.insert(to.end(), from.begin(), from.end());
+}
+
+}  // namespace
+
+void DatasetBuilder::appendDrives(DatasetBuilder&& other) {
+  endTrajectory();
+  other.endTrajectory();
+  const int offset = trajectoryCount();
+  if (other.first_trajectory_ != first_trajectory_ + offset) {
+    throw std::invalid_argument("DatasetBuilder::appendDrives: the drives were built as from trajectory " +
+                                std::to_string(other.first_trajectory_) + ", but they would be trajectory " +
+                                std::to_string(first_trajectory_ + offset) + " on");
+  }
+  if (other.data_.patch_cells != data_.patch_cells)
+    throw std::invalid_argument("DatasetBuilder::appendDrives: the builders' patch sizes differ");
+  append(data_.patches, other.data_.patches);
+  append(data_.velocity, other.data_.velocity);
+  append(data_.time, other.data_.time);
+  append(data_.view_distance, other.data_.view_distance);
+  append(data_.trajectory_names, other.data_.trajectory_names);
+  for (std::int32_t t : other.data_.trajectory) data_.trajectory.push_back(t + offset);
+  for (Pending p : other.pending_) {
+    p.trajectory += offset;
+    pending_.push_back(p);
+  }
+  for (Drive& d : other.drives_) drives_.push_back(std::move(d));
+  addCounts(data_.counts, other.data_.counts);
+  other.drives_.clear();
+  other.pending_.clear();
+  other.data_ = Dataset{};
 }
 
 Dataset DatasetBuilder::finish() {

@@ -363,3 +363,37 @@ TEST(DatasetBuilder, RolloverTermCapsTheLabelOnSteepGround) {
   bad.rollover_stability_angle = 2.0;
   EXPECT_THROW(bad.validate(), std::invalid_argument);
 }
+
+TEST(DatasetBuilder, DrivesBuiltApartAndAppendedEqualOneBuilder) {
+  // Frame views are drawn per drive from a seed and the drive's index: the second drive, built in
+  // its own builder as trajectory 1, must draw the views it draws in one builder of both drives.
+  DatasetBuilder whole;
+  drive(whole, "a", 0.8);
+  drive(whole, "b", 1.2, -1, -1, 0.0, true, 0.5);
+  const Dataset one = whole.finish();
+
+  DatasetBuilder first, second(DatasetConfig{}, 1);
+  drive(first, "a", 0.8);
+  drive(second, "b", 1.2, -1, -1, 0.0, true, 0.5);
+  first.appendDrives(std::move(second));
+  EXPECT_EQ(first.trajectoryCount(), 2);
+  const Dataset apart = first.finish();
+  ASSERT_GT(one.size(), 300u);
+  EXPECT_EQ(apart.trajectory_names, one.trajectory_names);
+  EXPECT_EQ(apart.patches, one.patches);
+  EXPECT_EQ(apart.view_distance, one.view_distance);
+  EXPECT_EQ(apart.label, one.label);
+  EXPECT_EQ(apart.hdif_cost, one.hdif_cost);
+  EXPECT_EQ(apart.trajectory, one.trajectory);
+  EXPECT_EQ(apart.sequences, one.sequences);
+  EXPECT_EQ(apart.calibration.mu, one.calibration.mu);
+  EXPECT_EQ(apart.counts.cloud_points, one.counts.cloud_points);
+  EXPECT_EQ(apart.counts.steady_imu, one.counts.steady_imu);
+
+  // A drive built as trajectory 0 appended as trajectory 1 would draw other views: refused.
+  DatasetBuilder base, misplaced;
+  drive(base, "a", 0.8);
+  drive(misplaced, "b", 1.2);
+  EXPECT_THROW(base.appendDrives(std::move(misplaced)), std::invalid_argument);
+  EXPECT_THROW(DatasetBuilder(DatasetConfig{}, -1), std::invalid_argument);
+}

@@ -160,8 +160,11 @@ std::vector<BalanceReport> balanceDataset(Dataset& data, const std::vector<Balan
 
 class DatasetBuilder {
  public:
-  /// @throw std::invalid_argument for an invalid config.
-  explicit DatasetBuilder(const DatasetConfig& config = {});
+  /// `first_trajectory`: the index this builder's first drive will have in the data set it is
+  /// appended to (appendDrives). It seeds that drive's choice of views, so drives built in
+  /// separate builders (in parallel) and appended in order give the data set of one builder.
+  /// @throw std::invalid_argument for an invalid config or a negative first_trajectory.
+  explicit DatasetBuilder(const DatasetConfig& config = {}, int first_trajectory = 0);
 
   /// Starts a new drive (its own global map and time base).
   void beginTrajectory(const std::string& name);
@@ -175,6 +178,14 @@ class DatasetBuilder {
   /// Cuts the drive's samples (patches, velocities, raw IMU windows). Called by beginTrajectory and
   /// finish for the open drive.
   void endTrajectory();
+
+  /// Moves `other`'s drives (its open one closed first) after this builder's (whose open drive is
+  /// closed too), as if they had been added here. Both must have the same config. @throw
+  /// std::invalid_argument when `other` was not made for this place (its first_trajectory is not
+  /// this builder's first_trajectory + trajectoryCount()) or its patch size differs.
+  void appendDrives(DatasetBuilder&& other);
+  /// Drives begun so far.
+  int trajectoryCount() const { return static_cast<int>(drives_.size()); }
 
   /// Calibrates, labels every drive, builds sequences. @throw std::invalid_argument when no
   /// steady motion was found to calibrate on (the message says what was searched).
@@ -197,6 +208,7 @@ class DatasetBuilder {
     std::vector<MotionSample> motion;
   };
   DatasetConfig config_;
+  int first_trajectory_ = 0;
   Dataset data_;
   std::vector<Pending> pending_;
   std::vector<Drive> drives_;
