@@ -281,9 +281,10 @@ void DatasetBuilder::appendDrives(DatasetBuilder&& other) {
   other.endTrajectory();
   const int offset = trajectoryCount();
   if (other.first_trajectory_ != first_trajectory_ + offset) {
-    throw std::invalid_argument("DatasetBuilder::appendDrives: the drives were built as from trajectory " +
-                                std::to_string(other.first_trajectory_) + ", but they would be trajectory " +
-                                std::to_string(first_trajectory_ + offset) + " on");
+    throw std::invalid_argument("DatasetBuilder::appendDrives: the drives were built to start at trajectory " +
+                                std::to_string(other.first_trajectory_) + ", but here they would start at " +
+                                std::to_string(first_trajectory_ + offset) +
+                                " (their views would differ from those of one builder)");
   }
   if (other.data_.patch_cells != data_.patch_cells)
     throw std::invalid_argument("DatasetBuilder::appendDrives: the builders' patch sizes differ");
