@@ -155,7 +155,8 @@ def train_epoch(net: nn.Module, opt: torch.optim.Optimizer, d: dataset.Trajector
     contiguous share of every batch. The loss is this share's squared error over the global batch
     size (times the process count, which DistributedDataParallel's gradient averaging divides out),
     so every step's gradient is that of the global batch's mean squared error. Returns the mean
-    training loss over all processes."""
+    training loss over all processes. (Not torch's DistributedSampler: it deals out every
+    world-th index, which would split the windows whose consecutive sequences share patches.)"""
     net.train()
     total = torch.zeros((), dtype=torch.float64, device=procs.device)
     steps = range(0, len(order), batch)
