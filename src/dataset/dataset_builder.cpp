@@ -172,8 +172,10 @@ void DatasetConfig::validate() const {
   features.validate(resolution);
 }
 
-DatasetBuilder::DatasetBuilder(const DatasetConfig& config) : config_(config), map_([&] {
+DatasetBuilder::DatasetBuilder(const DatasetConfig& config, int first_trajectory)
+    : config_(config), first_trajectory_(first_trajectory), map_([&] {
   config.validate();
+  if (first_trajectory < 0) throw std::invalid_argument("DatasetBuilder: first_trajectory must be >= 0");
   GlobalMapConfig m;
   m.voxel_size = config.voxel_size;
   return m;
@@ -194,7 +196,7 @@ void DatasetBuilder::beginTrajectory(const std::string& name) {
 
 void DatasetBuilder::addCloud(const SemanticCloud& cloud, const Eigen::Isometry3d& odom_from_cloud, double stamp) {
   if (config_.patch_view == PatchView::kGlobalMap) {
-    if (!open_) beginTrajectory("drive" + std::to_string(drives_.size()));
+    if (!open_) beginTrajectory("drive" + std::to_string(first_trajectory_ + trajectoryCount()));
     data_.counts.clouds++;
     data_.counts.cloud_points += map_.insert(cloud, odom_from_cloud);
     return;
@@ -203,7 +205,7 @@ void DatasetBuilder::addCloud(const SemanticCloud& cloud, const Eigen::Isometry3
     throw std::invalid_argument("DatasetBuilder::addCloud: patch view 'frame' needs each cloud's stamp, got " +
                                 std::to_string(stamp));
   }
-  if (!open_) beginTrajectory("drive" + std::to_string(drives_.size()));
+  if (!open_) beginTrajectory("drive" + std::to_string(first_trajectory_ + trajectoryCount()));
   data_.counts.clouds++;
   CloudInOdom f{stamp, {}};
   f.points.reserve(cloud.size());
@@ -218,7 +220,7 @@ void DatasetBuilder::addCloud(const SemanticCloud& cloud, const Eigen::Isometry3
 }
 
 void DatasetBuilder::addOdometry(const OdometrySample& s) {
-  if (!open_) beginTrajectory("drive" + std::to_string(drives_.size()));
+  if (!open_) beginTrajectory("drive" + std::to_string(first_trajectory_ + trajectoryCount()));
   if (!odom_.empty() && !(s.t > odom_.back().t)) {
     data_.counts.out_of_order++;
     return;
@@ -228,7 +230,7 @@ void DatasetBuilder::addOdometry(const OdometrySample& s) {
 }
 
 void DatasetBuilder::addImu(const ImuSample& s) {
-  if (!open_) beginTrajectory("drive" + std::to_string(drives_.size()));
+  if (!open_) beginTrajectory("drive" + std::to_string(first_trajectory_ + trajectoryCount()));
   if (!imu_.empty() && !(s.t > imu_.back().t)) {
     data_.counts.out_of_order++;
     return;
@@ -247,7 +249,8 @@ class DatasetBuilder::DriveSampler {
         plane_(static_cast<std::size_t>(layout_.patchCells()) * layout_.patchCells()),
         reach_((0.5 * geometry_.size_x) * std::sqrt(2.0) + builder.config_.voxel_size),
         extractor_(geometry_, builder.config_.features), grid_(geometry_),
-        rng_(builder.config_.view_seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(trajectory)) {
+        rng_(builder.config_.view_seed * 0x9E3779B97F4A7C15ull +
+             static_cast<std::uint64_t>(builder.first_trajectory_ + trajectory)) {
     if (b_.config_.patch_view == PatchView::kFrame) levelCloudPoses();
   }
 
@@ -376,6 +379,61 @@ void DatasetBuilder::appendSample(const float* patch, std::size_t floats, const 
   data_.time.push_back(static_cast<float>(t - t0));
   data_.view_distance.push_back(static_cast<float>(view_distance));
   pending_.push_back({static_cast<float>(t - t0), t, traj});
+}
+
+namespace {
+
+void addCounts(DatasetCounts& a, const DatasetCounts& b) {
+  a.clouds += b.clouds;
+  a.cloud_points += b.cloud_points;
+  a.odometry += b.odometry;
+  a.imu += b.imu;
+  a.samples += b.samples;
+  a.dropped_no_label += b.dropped_no_label;
+  a.dropped_no_hdif += b.dropped_no_hdif;
+  a.dropped_sparse_patch += b.dropped_sparse_patch;
+  a.dropped_no_view += b.dropped_no_view;
+  a.out_of_order += b.out_of_order;
+  a.steady_imu += b.steady_imu;
+  a.driving_imu += b.driving_imu;
+  a.imu_without_orientation += b.imu_without_orientation;
+  a.dropped_balance += b.dropped_balance;
+}
+
+template <typename T>
+void append(std::vector<T>& to, const std::vector<T>& from) {
+  to.insert(to.end(), from.begin(), from.end());
+}
+
+}  // namespace
+
+void DatasetBuilder::appendDrives(DatasetBuilder&& other) {
+  endTrajectory();
+  other.endTrajectory();
+  const int offset = trajectoryCount();
+  if (other.first_trajectory_ != first_trajectory_ + offset) {
+    throw std::invalid_argument("DatasetBuilder::appendDrives: the drives were built to start at trajectory " +
+                                std::to_string(other.first_trajectory_) + ", but here they would start at " +
+                                std::to_string(first_trajectory_ + offset) +
+                                " (their views would differ from those of one builder)");
+  }
+  if (other.data_.patch_cells != data_.patch_cells)
+    throw std::invalid_argument("DatasetBuilder::appendDrives: the builders' patch sizes differ");
+  append(data_.patches, other.data_.patches);
+  append(data_.velocity, other.data_.velocity);
+  append(data_.time, other.data_.time);
+  append(data_.view_distance, other.data_.view_distance);
+  append(data_.trajectory_names, other.data_.trajectory_names);
+  for (std::int32_t t : other.data_.trajectory) data_.trajectory.push_back(t + offset);
+  for (Pending p : other.pending_) {
+    p.trajectory += offset;
+    pending_.push_back(p);
+  }
+  for (Drive& d : other.drives_) drives_.push_back(std::move(d));
+  addCounts(data_.counts, other.data_.counts);
+  other.drives_.clear();
+  other.pending_.clear();
+  other.data_ = Dataset{};
 }
 
 Dataset DatasetBuilder::finish() {
