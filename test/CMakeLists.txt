@@ -64,7 +64,7 @@ if(Python3_Interpreter_FOUND)
 endif()
 
 # Every program answers --help with its usage and exit code 0.
-foreach(tool trav_demo trav_bench trav_eval)
+foreach(tool trav_demo trav_costmap trav_bench trav_eval)
   add_test(NAME ${tool}_help COMMAND ${tool} --help)
   set_tests_properties(${tool}_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: ${tool}")
 endforeach()
@@ -96,6 +96,20 @@ add_test(NAME trav_demo_file_same_costmap
           ${CMAKE_CURRENT_BINARY_DIR}/demo_out_file_src/costmap.safetensors ${CMAKE_CURRENT_BINARY_DIR}/demo_out_file/costmap.safetensors)
 set_tests_properties(trav_demo_file_same_costmap PROPERTIES FIXTURES_REQUIRED "demo_cloud;demo_file"
   PASS_REGULAR_EXPRESSION "check_same_costmap: ok")
+# trav_costmap file on the same cloud gives trav_demo --source file's costmap.
+add_test(NAME trav_costmap_file COMMAND trav_costmap file ${CMAKE_CURRENT_BINARY_DIR}/demo_out_file_src/cloud.pcd
+  --out ${CMAKE_CURRENT_BINARY_DIR}/trav_costmap_file)
+set_tests_properties(trav_costmap_file PROPERTIES FIXTURES_REQUIRED demo_cloud FIXTURES_SETUP costmap_file
+  PASS_REGULAR_EXPRESSION "grid: .*costmap.safetensors")
+add_test(NAME trav_costmap_file_same_as_demo
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_same_costmap.py
+          ${CMAKE_CURRENT_BINARY_DIR}/demo_out_file_src/costmap.safetensors ${CMAKE_CURRENT_BINARY_DIR}/trav_costmap_file/costmap.safetensors)
+set_tests_properties(trav_costmap_file_same_as_demo PROPERTIES FIXTURES_REQUIRED "demo_cloud;costmap_file"
+  PASS_REGULAR_EXPRESSION "check_same_costmap: ok")
+add_test(NAME trav_costmap_bad_subcommand COMMAND trav_costmap play x.bag)
+set_tests_properties(trav_costmap_bad_subcommand PROPERTIES PASS_REGULAR_EXPRESSION "unknown subcommand 'play'")
+add_test(NAME trav_costmap_bad_velocity COMMAND trav_costmap file x.pcd --velocity fast)
+set_tests_properties(trav_costmap_bad_velocity PROPERTIES PASS_REGULAR_EXPRESSION "--velocity: 'fast' is not V,OMEGA")
 add_test(NAME trav_demo_file_missing COMMAND trav_demo --source file --cloud /nonexistent/cloud.pcd
   --out ${CMAKE_CURRENT_BINARY_DIR}/demo_out_missing)
 set_tests_properties(trav_demo_file_missing PROPERTIES PASS_REGULAR_EXPRESSION "/nonexistent/cloud.pcd: cannot read")
@@ -109,6 +123,12 @@ if(TRAV_HAVE_ROS)
   add_test(NAME trav_sim_records COMMAND trav_sim --scene hill --route climb --duration 2 --width 80 --height 60
     --out ${CMAKE_CURRENT_BINARY_DIR}/trav_sim_test.bag)
   set_tests_properties(trav_sim_records PROPERTIES PASS_REGULAR_EXPRESSION "2.0 s simulated")
+  # The offline runner on a bag written by the test: one grid per cloud, the occupancy bag, the same
+  # grid as the file mode, and wrong-type / missing topics and a missing transform named.
+  add_test(NAME trav_costmap_bag
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_costmap_bag.py
+            $<TARGET_FILE:trav_costmap> ${CMAKE_CURRENT_BINARY_DIR}/trav_costmap_bag)
+  set_tests_properties(trav_costmap_bag PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "test_costmap_bag: ok")
   # The benchmark path (short here; the real numbers come from a 20 s run, see simulator.md).
   add_test(NAME trav_sim_benchmark COMMAND trav_sim --benchmark --bench-seconds 0.5)
   set_tests_properties(trav_sim_benchmark PROPERTIES

@@ -12,7 +12,7 @@ else()
   set(TRAV_TOOLS_OUTPUT_DIR ${PROJECT_BINARY_DIR}/bin)
   set(TRAV_TOOLS_INSTALL_DIR ${CMAKE_INSTALL_BINDIR})
 endif()
-add_executable(trav_demo trav_demo.cpp cloud_file.cpp)
+add_executable(trav_demo trav_demo.cpp cloud_file.cpp offline_runner.cpp)
 # PCL's io library only here (.pcd / .ply files for --source file); the library does not need it.
 # Linked by name: find_package(PCL COMPONENTS io) drags in VTK, whose Debian config fails without C.
 find_library(TRAV_PCL_IO_LIBRARY NAMES pcl_io REQUIRED)
@@ -20,6 +20,18 @@ find_library(TRAV_PCL_IO_PLY_LIBRARY NAMES pcl_io_ply REQUIRED)
 target_link_libraries(trav_demo PRIVATE trav_costmap_core trav_costmap_costmap trav_costmap_sim trav_costmap_nn
   ${TRAV_PCL_IO_LIBRARY} ${TRAV_PCL_IO_PLY_LIBRARY})
 target_compile_definitions(trav_demo PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# trav_costmap: the offline runner (`file`; `bag` where ROS is found: rosbag, tf2 and the node's
+# CloudPredictor, so a bag gives what traversability_node would publish).
+add_executable(trav_costmap trav_costmap.cpp cloud_file.cpp offline_runner.cpp)
+target_link_libraries(trav_costmap PRIVATE trav_costmap_core trav_costmap_costmap trav_costmap_nn
+  ${TRAV_PCL_IO_LIBRARY} ${TRAV_PCL_IO_PLY_LIBRARY})
+target_compile_definitions(trav_costmap PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(TRAV_HAVE_ROS)
+  target_sources(trav_costmap PRIVATE costmap_bag.cpp)
+  target_link_libraries(trav_costmap PRIVATE trav_costmap_ros)
+  target_compile_definitions(trav_costmap PRIVATE TRAV_COSTMAP_HAVE_BAG)
+endif()
 
 # trav_bench: one program, one bench_<part>.cpp per part (see bench/bench_registry.hpp).
 add_executable(trav_bench
@@ -46,7 +58,7 @@ target_compile_definitions(trav_eval PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_D
 add_executable(trav_segment trav_segment.cpp)
 target_link_libraries(trav_segment PRIVATE trav_costmap_seg)
 
-set(TRAV_TOOLS trav_demo trav_bench trav_infer trav_eval trav_segment)
+set(TRAV_TOOLS trav_demo trav_costmap trav_bench trav_infer trav_eval trav_segment)
 # trav_sim writes rosbags, so it needs the ROS message libraries (not a running ROS).
 if(TRAV_HAVE_ROS)
   add_executable(trav_sim trav_sim.cpp)

@@ -1,5 +1,6 @@
 #include "cloud_file.hpp"
 
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <optional>
@@ -97,6 +98,24 @@ LoadedCloud loadCloudFile(const std::string& path) {
     p.label = (l >= 0.0 && l < 4294967295.0) ? static_cast<std::uint32_t>(l) : 0u;
   }
   return out;
+}
+
+SemanticCloud loadLabelledCloud(const std::string& path, const LabelMap* label_map, const std::string& program) {
+  LoadedCloud loaded = loadCloudFile(path);
+  std::printf("%s: %s: %zu points, fields: x y z%s%s\n", program.c_str(), path.c_str(), loaded.cloud.size(),
+              loaded.has_label ? " label" : "", loaded.has_rgb ? " rgb" : "");
+  if (label_map) {
+    if (!loaded.has_label) throw std::invalid_argument(path + " has no 'label' field for --label-map to map");
+    const LabelMapStats s = label_map->apply(loaded.cloud);
+    std::printf("  label map '%s': %zu of %zu points carried an id it does not map (taken as unknown)\n",
+                label_map->name().c_str(), s.unmapped, s.points);
+  } else if (!loaded.has_label) {
+    const std::size_t recovered = loaded.has_rgb ? labelFromDisplayColours(loaded.cloud) : 0;
+    std::printf("  no 'label' field: %s\n", loaded.has_rgb ? (std::to_string(recovered) +
+                " points got the class of their exact display colour, the others are unknown").c_str()
+                                                            : "unknown semantics, geometry only");
+  }
+  return std::move(loaded.cloud);
 }
 
 void saveCloudFile(const std::string& path, const SemanticCloud& cloud) {

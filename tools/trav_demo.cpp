@@ -2,17 +2,18 @@
 // the trail of the simulator's forest scene, takes one RGB-D frame, writes a PNG of what the camera
 // saw (RGB, depth, semantic) and of the grid computed from its semantic point cloud, and prints a
 // summary. --source synthetic uses the embedded synthetic off-road cloud instead (no simulator);
-// --source file runs on a .pcd / .ply cloud (the offline runner for real data).
+// --source file runs on a .pcd / .ply cloud (as `trav_costmap file` does; trav_costmap also runs bags).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 
 #include "cli.hpp"
 #include "cloud_file.hpp"
+#include "offline_runner.hpp"
 #include "trav_costmap/core/label_map.hpp"
-#include "trav_costmap/nn/safetensors.hpp"
 #include "trav_costmap/costmap/methods.hpp"
 #include "trav_costmap/costmap/traversability_grid.hpp"
 #include "trav_costmap/core/grid_features.hpp"
@@ -162,49 +163,11 @@ SemanticCloud simulatorCloud(const cli::Options& opt, const std::filesystem::pat
 /// The cloud of --source file, its classes mapped or recovered as the file allows.
 SemanticCloud fileCloud(const cli::Options& opt, Velocity& velocity) {
   if (!opt.has("cloud")) throw std::invalid_argument("--source file needs --cloud FILE (.pcd or .ply)");
-  const std::string path = opt.get("cloud", "");
-  tools::LoadedCloud loaded = tools::loadCloudFile(path);
-  std::printf("trav_demo: %s: %zu points, fields: x y z%s%s\n", path.c_str(), loaded.cloud.size(),
-              loaded.has_label ? " label" : "", loaded.has_rgb ? " rgb" : "");
-  if (opt.has("label-map")) {
-    const LabelMap map = LabelMap::fromYamlFile(opt.get("label-map", ""));
-    if (!loaded.has_label) throw std::invalid_argument(path + " has no 'label' field for --label-map to map");
-    const LabelMapStats s = map.apply(loaded.cloud);
-    std::printf("  label map '%s': %zu of %zu points carried an id it does not map (taken as unknown)\n",
-                map.name().c_str(), s.unmapped, s.points);
-  } else if (!loaded.has_label) {
-    const std::size_t recovered = loaded.has_rgb ? labelFromDisplayColours(loaded.cloud) : 0;
-    std::printf("  no 'label' field: %s\n", loaded.has_rgb ? (std::to_string(recovered) +
-                " points got the class of their exact display colour, the others are unknown").c_str()
-                                                            : "unknown semantics, geometry only");
-  }
-  if (opt.has("velocity")) {
-    const std::string v = opt.get("velocity", "");
-    const auto comma = v.find(',');
-    try {
-      if (comma == std::string::npos) throw std::invalid_argument("no comma");
-      velocity = {std::stod(v.substr(0, comma)), std::stod(v.substr(comma + 1))};
-    } catch (const std::exception&) {
-      throw std::invalid_argument("--velocity: '" + v + "' is not V,OMEGA");
-    }
-  }
-  return std::move(loaded.cloud);
-}
-
-/// costmap.safetensors: the grid as a file (see the usage text).
-void writeCostmapFile(const TraversabilityGrid& costmap, const std::string& method, const Velocity& velocity,
-                      const std::string& path) {
-  nn::TensorToWrite t{"traversability", {costmap.rows(), costmap.cols()}, {}, {}, nn::DType::F32};
-  nn::TensorToWrite s{"state", {costmap.rows(), costmap.cols()}, {}, {}, nn::DType::I32};
-  for (std::size_t i = 0; i < costmap.numCells(); ++i) {
-    t.f32.push_back(costmap.value(i));
-    s.i32.push_back(static_cast<std::int32_t>(costmap.state(i)));
-  }
-  const GridGeometry& g = costmap.geometry();
-  nn::saveSafetensors(path, {t, s},
-                      {{"resolution", std::to_string(g.resolution)}, {"origin_x", std::to_string(g.origin_x)},
-                       {"origin_y", std::to_string(g.origin_y)}, {"method", method},
-                       {"v", std::to_string(velocity.v)}, {"omega", std::to_string(velocity.omega)}});
+  std::unique_ptr<LabelMap> map;
+  if (opt.has("label-map")) map = std::make_unique<LabelMap>(LabelMap::fromYamlFile(opt.get("label-map", "")));
+  SemanticCloud cloud = tools::loadLabelledCloud(opt.get("cloud", ""), map.get(), "trav_demo");
+  if (opt.has("velocity")) velocity = tools::parseVelocity(opt.get("velocity", ""), "--velocity");
+  return cloud;
 }
 
 SemanticCloud inputCloud(const cli::Options& opt, const std::filesystem::path& out, Velocity& velocity) {
@@ -291,7 +254,7 @@ int main(int argc, char** argv) {
                 traversable ? sum / traversable : NAN, costmap.numLethal(), costmap.numCells() - costmap.numKnown());
     std::printf("  picture: %s\n", costmap_png.c_str());
     const std::string costmap_file = (out / "costmap.safetensors").string();
-    writeCostmapFile(costmap, method.method, velocity, costmap_file);
+    tools::writeCostmapFile(costmap, method.method, velocity, costmap_file);
     std::printf("  grid: %s\n", costmap_file.c_str());
     std::printf("%s\n", stats.toJson().c_str());
     return 0;

@@ -1,0 +1,130 @@
+// trav_costmap: the offline runner. `file` computes the costmap of one .pcd / .ply cloud; `bag` of
+// every cloud of a rosbag, as traversability_node would publish it (launch_docs/real_robot.md).
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "cli.hpp"
+#include "cloud_file.hpp"
+#include "offline_runner.hpp"
+#ifdef TRAV_COSTMAP_HAVE_BAG
+#include "costmap_bag.hpp"
+#endif
+
+using namespace trav_costmap;
+
+namespace {
+
+const char* kShippedWeights = TRAV_SOURCE_DIR "/weights/costnet.safetensors";
+
+const char* kUsage = R"(usage: trav_costmap file CLOUD.pcd|CLOUD.ply [options]
+       trav_costmap bag IN.bag [options]
+
+Computes traversability costmaps offline, with the pipeline of the layer and traversability_node.
+
+file: one cloud in the robot's gravity-aligned frame (x forward, y left, z up, origin at base_link):
+  x, y, z and a `label` field (class ids of the table, or another label set's with --label-map);
+  without a label field the classes come from exact display colours where rgb has them, else the
+  cloud is geometry only. Writes OUT/costmap.png and OUT/costmap.safetensors: "traversability"
+  [rows, cols] float32 (NaN unknown, 0 lethal), "state" [rows, cols] int32 (0 unknown,
+  1 traversable, 2 lethal); metadata resolution, origin_x, origin_y, method, v, omega.
+bag: every cloud of a PointCloud2 topic (--cloud-topic), placed and levelled through the bag's /tf
+  and /tf_static (cloud frame -> --robot-frame -> --odom-frame) with v and omega from the latest
+  nav_msgs/Odometry (--odom-topic), as traversability_node computes them. Writes, in OUT:
+  costmap_<sec>.<nsec>.png per computed grid (stamp of its cloud), and grids.safetensors:
+  "traversability" and "state" [N, rows, cols] as above, "stamp" [N, 2] int32 (sec, nsec),
+  "pose" [N, 3] float32 (x, y, yaw of the grid's centre in the odom frame), "velocity" [N, 2]
+  float32 (v, omega). --occupancy-bag writes each grid as a nav_msgs/OccupancyGrid (0-100, -1
+  unknown) and a trav_costmap/TraversabilityMap, in the odom frame with the cloud's stamp, on the
+  node's topics. Needs a build with ROS.
+
+options (both):
+  --out DIR              output folder (default: trav_costmap_out)
+  --method M             network or tns (default: network when the weights exist, else tns)
+  --weights FILE         network weights (default: the shipped weights/costnet.safetensors)
+  --label-map FILE       map the label field's ids onto the class table (config/label_maps/)
+  --map-size S           grid edge [m] (default: 10)
+  --resolution R         cell size [m] (default: 0.1)
+  --window W             slope window edge [m] (default: 0.5)
+  --max-height H         points above H [m, robot frame] are dropped (default: 2)
+  --threads N            inference threads (default: 2)
+  --velocity V,W         v [m/s] and omega [rad/s] (file default: 0.8,0; bag: instead of odometry)
+options (bag):
+  --cloud-topic T        sensor_msgs/PointCloud2 topic (default: /camera/depth/points)
+  --odom-topic T         nav_msgs/Odometry topic (default: /odom)
+  --robot-frame F        the robot's frame (default: base_link)
+  --odom-frame F         the gravity-aligned odom frame (default: odom)
+  --every N              every Nth cloud of the time range (default: 1)
+  --start S, --end S     only clouds from S to E seconds after the bag's first message
+  --max-points N         larger clouds are decimated (default: 3000000)
+  --no-pictures          no PNGs
+  --occupancy-bag FILE   also write the grids as a bag
+  --occupancy-topic T    its OccupancyGrid topic (default: /traversability_node/traversability)
+  --grid-topic T         its TraversabilityMap topic (default: /traversability_node/grid)
+  --lethal-threshold X   OccupancyGrid: traversability below X is 100 (default: 0, off)
+  --help                 this text
+)";
+
+int runFile(const std::string& path, const cli::Options& opt) {
+  const tools::OfflineConfig config = tools::offlineConfig(opt, kShippedWeights);
+  const SemanticCloud cloud = tools::loadLabelledCloud(path, config.label_map.get(), "trav_costmap");
+  const Velocity velocity = opt.has("velocity") ? tools::parseVelocity(opt.get("velocity", ""), "--velocity")
+                                                : Velocity{0.8, 0.0};
+  CostmapPipeline pipeline(config.pipeline, makeMethod(config.method));
+  const TraversabilityGrid& costmap = pipeline.update(cloud, velocity);
+  const std::filesystem::path out = opt.get("out", "trav_costmap_out");
+  std::filesystem::create_directories(out);
+  CostmapImageConfig image;
+  image.title = config.method.method + ": red 0 .. purple 1, grey unknown";
+  writeTraversabilityPng(costmap, (out / "costmap.png").string(), image);
+  tools::writeCostmapFile(costmap, config.method.method, velocity, (out / "costmap.safetensors").string());
+  std::printf("trav_costmap: costmap by '%s' at v = %.2f m/s, omega = %.2f rad/s in %.1f ms\n",
+              config.method.method.c_str(), velocity.v, velocity.omega, pipeline.times().total());
+  std::printf("  cells: %zu known, %zu lethal of %zu; points: %zu used\n", costmap.numKnown(), costmap.numLethal(),
+              costmap.numCells(), pipeline.gridStats().used_points);
+  std::printf("  picture: %s\n  grid: %s\n", (out / "costmap.png").c_str(), (out / "costmap.safetensors").c_str());
+  return costmap.numKnown() > 0 ? 0 : 1;
+}
+
+int runBag(const std::string& path, const cli::Options& opt) {
+#ifdef TRAV_COSTMAP_HAVE_BAG
+  return tools::runCostmapBag(path, opt, tools::offlineConfig(opt, kShippedWeights));
+#else
+  (void)opt;
+  throw std::invalid_argument("bag " + path + ": this build has no ROS; the bag mode needs rosbag (a build with "
+                              "catkin and the ROS packages, scripts/setup.sh)");
+#endif
+}
+
+std::vector<std::string> optionNames() {
+  std::vector<std::string> names = tools::offlineConfigOptions();
+  for (const char* n : {"out", "velocity", "cloud-topic", "odom-topic", "robot-frame", "odom-frame", "every", "start",
+                        "end", "occupancy-bag", "occupancy-topic", "grid-topic", "max-points"})
+    names.emplace_back(n);
+  return names;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const std::string command = argc > 1 ? argv[1] : "";
+    if (command.empty() || command == "--help" || command == "-h") {
+      std::cout << kUsage;
+      return command.empty() ? 2 : 0;
+    }
+    if (command != "file" && command != "bag")
+      throw std::invalid_argument("unknown subcommand '" + command + "' (file or bag; see --help)");
+    const bool has_input = argc > 2 && std::string(argv[2]).rfind("--", 0) != 0;
+    const cli::Options opt(argc, argv, has_input ? 3 : 2, kUsage, optionNames(), {"no-pictures"});
+    if (opt.helpRequested()) return 0;
+    if (!has_input)
+      throw std::invalid_argument(command + " needs its input: trav_costmap " + command +
+                                  (command == "file" ? " CLOUD.pcd" : " IN.bag") + " [options]");
+    return command == "file" ? runFile(argv[2], opt) : runBag(argv[2], opt);
+  } catch (const std::exception& e) {
+    std::cerr << "trav_costmap: " << e.what() << "\n";
+    return 2;
+  }
+}
