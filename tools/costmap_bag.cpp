@@ -79,7 +79,7 @@ void requireTopic(const std::map<std::string, std::string>& types, const std::st
 // Every transform of /tf and /tf_static into `tf`; returns how many.
 std::size_t loadTransforms(const rosbag::Bag& bag, tf2_ros::Buffer& tf) {
   std::size_t n = 0;
-  rosbag::View view(bag, rosbag::TopicQuery({"/tf", "/tf_static"}));
+  rosbag::View view(bag, rosbag::TopicQuery(std::vector<std::string>{"/tf", "/tf_static"}));
   for (const rosbag::MessageInstance& m : view) {
     const auto msg = m.instantiate<tf2_msgs::TFMessage>();
     if (!msg) continue;

@@ -108,6 +108,7 @@ std::vector<std::string> optionNames() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // keeps the summary in order with the progress on stderr
   try {
     const std::string command = argc > 1 ? argv[1] : "";
     if (command.empty() || command == "--help" || command == "-h") {
