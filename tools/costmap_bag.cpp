@@ -136,7 +136,9 @@ class Outputs {
                       float(pose.translation().x()), float(pose.translation().y()), float(yaw), v});
     if (b_.pictures) {
       CostmapImageConfig image;
-      image.title = config_.method.method + " t = " + stampName(stamp.sec, stamp.nsec);
+      char title[64];
+      std::snprintf(title, sizeof title, " t = %.3f s", stamp.toSec());
+      image.title = config_.method.method + title;
       writeTraversabilityPng(grid, (dir_ / ("costmap_" + stampName(stamp.sec, stamp.nsec) + ".png")).string(), image);
     }
     if (bag_) writeMessages(p, v, record_time);

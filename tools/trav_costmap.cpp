@@ -68,9 +68,9 @@ options (bag):
 
 int runFile(const std::string& path, const cli::Options& opt) {
   const tools::OfflineConfig config = tools::offlineConfig(opt, kShippedWeights);
-  const SemanticCloud cloud = tools::loadLabelledCloud(path, config.label_map.get(), "trav_costmap");
   const Velocity velocity = opt.has("velocity") ? tools::parseVelocity(opt.get("velocity", ""), "--velocity")
                                                 : Velocity{0.8, 0.0};
+  const SemanticCloud cloud = tools::loadLabelledCloud(path, config.label_map.get(), "trav_costmap");
   CostmapPipeline pipeline(config.pipeline, makeMethod(config.method));
   const TraversabilityGrid& costmap = pipeline.update(cloud, velocity);
   const std::filesystem::path out = opt.get("out", "trav_costmap_out");
