@@ -3,7 +3,7 @@
 its camera mounted by /tf_static, four labelled clouds in the camera's frame, odometry, and a
 NavSatFix topic. Checks one picture and one grid per cloud with the clouds' stamps, the occupancy
 bag (one OccupancyGrid and one TraversabilityMap per cloud, frame odom, the cloud's stamp, the grid's
-size), --every and --start/--end, that the first cloud's grid equals `trav_costmap file` on the same
+size), --every, --start/--end and --label-map, that the first cloud's grid equals `trav_costmap file` on the same
 points levelled into the robot's frame, and that a wrong-type topic, a missing topic and a missing
 transform fail with a message naming them.
 
@@ -183,6 +183,15 @@ def check_same_as_file(tool: str, work: Path, grids: dict[str, np.ndarray]) -> N
           f"{'equal' if same_state else 'DIFFER'}, max difference {diff:.2g})")
 
 
+def check_label_map(tool: str, bag: str, work: Path) -> None:
+    """A label map that maps the trail's id only: the rock's points become unknown (and are counted)."""
+    (work / "trail_only.yaml").write_text("name: trail_only\nmap:\n  2: trail\n")
+    r = run(tool, "bag", bag, "--label-map", str(work / "trail_only.yaml"), "--no-pictures", "--out", str(work / "map"))
+    grids = safetensors(work / "map" / "grids.safetensors")[0] if r.returncode == 0 else None
+    check(grids is not None and grids["state"].shape[0] == 4 and not (grids["state"] == 2).any()
+          and "does not map the ids of 256 of 7456 points" in r.stderr, "--label-map: unmapped rock ids unknown, named")
+
+
 def check_failures(tool: str, bag: str, work: Path) -> None:
     out = ["--out", str(work / "bad"), "--method", "tns"]
     r = run(tool, "bag", bag, "--cloud-topic", "/gps/fix", *out)
@@ -219,6 +228,7 @@ def main() -> int:
             "--out", str(work / "range"))
     check(r.returncode == 0 and safetensors(work / "range" / "grids.safetensors")[0]["state"].shape[0] == 2,
           "--start 0.4 --end 1.2: the clouds at 0.51 and 1.01 s")
+    check_label_map(args.trav_costmap, str(bag), work)
     check_failures(args.trav_costmap, str(bag), work)
     if FAILURES:
         print(f"test_costmap_bag: {len(FAILURES)} failed")
