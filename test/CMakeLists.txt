@@ -128,7 +128,13 @@ if(TRAV_HAVE_ROS)
   add_test(NAME trav_costmap_bag
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_costmap_bag.py
             $<TARGET_FILE:trav_costmap> ${CMAKE_CURRENT_BINARY_DIR}/trav_costmap_bag)
-  set_tests_properties(trav_costmap_bag PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "test_costmap_bag: ok")
+  set_tests_properties(trav_costmap_bag PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "test_costmap_bag: ok"
+    FIXTURES_SETUP costmap_bag)
+  # The same bag played with --clock into traversability_node: the node publishes the same grids.
+  add_test(NAME rostest_costmap_bag_vs_node
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
+            rostest ${CMAKE_CURRENT_SOURCE_DIR}/tools/costmap_bag_vs_node.test workdir:=${CMAKE_CURRENT_BINARY_DIR}/trav_costmap_bag)
+  set_tests_properties(rostest_costmap_bag_vs_node PROPERTIES FIXTURES_REQUIRED costmap_bag RUN_SERIAL TRUE TIMEOUT 300)
   # The benchmark path (short here; the real numbers come from a 20 s run, see simulator.md).
   add_test(NAME trav_sim_benchmark COMMAND trav_sim --benchmark --bench-seconds 0.5)
   set_tests_properties(trav_sim_benchmark PROPERTIES
