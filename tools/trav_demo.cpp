@@ -45,7 +45,8 @@ rock, trunk, bush, high grass, stones) becomes the grid instead.
 --source file --cloud F.pcd (or .ply): your own cloud, in the robot's gravity-aligned frame (x
 forward, y left, z up, origin at base_link); x, y, z and a `label` field (class ids of the table, or
 another label set's with --label-map); without a label field the classes come from exact display
-colours where rgb has them, else the cloud is geometry only (launch_docs/real_robot.md).
+colours where rgb has them, else the cloud is geometry only (launch_docs/real_robot.md;
+`trav_costmap file` gives the same costmap, `trav_costmap bag` one per cloud of a rosbag).
 Every source also writes the costmap as costmap.png and as costmap.safetensors (tensors
 "traversability" [rows, cols] float32, NaN unknown, 0 lethal, and "state" [rows, cols] int32:
 0 unknown, 1 traversable, 2 lethal; metadata: resolution, origin_x, origin_y, method, v, omega).
