@@ -272,8 +272,9 @@ int runCostmapBag(const std::string& path, const cli::Options& opt, const Offlin
                                                     ros_glue::cloudOutcomeName(outcome));
   }
   progress.finish();
+  const int rc = finish(rejections, params, path);
   out.close(path, params.odom_frame);
-  return finish(rejections, params, path);
+  return rc;
 }
 
 }  // namespace trav_costmap::tools
