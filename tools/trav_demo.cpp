@@ -15,6 +15,7 @@
 #include "offline_runner.hpp"
 #include "trav_costmap/core/label_map.hpp"
 #include "trav_costmap/costmap/methods.hpp"
+#include "trav_costmap/costmap/safety_net.hpp"
 #include "trav_costmap/costmap/traversability_grid.hpp"
 #include "trav_costmap/core/grid_features.hpp"
 #include "trav_costmap/core/pose.hpp"
@@ -237,6 +238,9 @@ int main(int argc, char** argv) {
     TraversabilityGrid costmap(geometry);
     StageTimes times;
     predictor->predict(grid, velocity, costmap, times);
+    // As CostmapPipeline (the node, the layer, trav_costmap) does after every method.
+    const SafetyNetConfig safety_net;
+    const std::size_t net_cells = safety_net.enabled ? applySafetyNet(grid, safety_net, costmap) : 0;
     double sum = 0;
     std::size_t traversable = 0;
     for (std::size_t i = 0; i < costmap.numCells(); ++i) {
@@ -251,8 +255,9 @@ int main(int argc, char** argv) {
     std::printf("trav_demo: costmap by '%s'%s at v = %.2f m/s, omega = %.2f rad/s in %.1f ms\n", method.method.c_str(),
                 method.method == "tns" ? " (no trained weights found; --weights FILE to use some)" : "",
                 velocity.v, velocity.omega, times.total());
-    std::printf("  cells: %zu traversable (mean traversability %.3f), %zu lethal, %zu unknown\n", traversable,
-                traversable ? sum / traversable : NAN, costmap.numLethal(), costmap.numCells() - costmap.numKnown());
+    std::printf("  cells: %zu traversable (mean traversability %.3f), %zu lethal (%zu by the safety net), %zu unknown\n",
+                traversable, traversable ? sum / traversable : NAN, costmap.numLethal(), net_cells,
+                costmap.numCells() - costmap.numKnown());
     std::printf("  picture: %s\n", costmap_png.c_str());
     const std::string costmap_file = (out / "costmap.safetensors").string();
     tools::writeCostmapFile(costmap, method.method, velocity, costmap_file);

@@ -57,12 +57,13 @@ def robot_pose(t: float) -> tuple[np.ndarray, np.ndarray]:
 
 
 def world_points(robot_x: float) -> tuple[np.ndarray, np.ndarray]:
-    """Level ground (trail) ahead of the robot and a 0.3 m rock block, in odom; off the cell edges."""
+    """Level ground (trail) ahead of the robot and a rock block, in odom; off the cell edges. The block is
+    lower than the safety net's step (0.13 m), so only its class makes it lethal."""
     g = np.arange(-0.5, 4.0, 0.05) + 0.0137
     gx, gy = np.meshgrid(robot_x + g, np.arange(-2.0, 2.0, 0.05) + 0.0137)
     ground = np.stack([gx.ravel(), gy.ravel(), np.zeros(gx.size)], axis=1)
     bx, by = np.meshgrid(robot_x + 2.0137 + np.arange(0, 0.4, 0.025), np.arange(-0.3, 0.1, 0.025) + 0.0137)
-    rock = np.stack([bx.ravel(), by.ravel(), np.full(bx.size, 0.3)], axis=1)
+    rock = np.stack([bx.ravel(), by.ravel(), np.full(bx.size, 0.08)], axis=1)
     labels = np.concatenate([np.full(len(ground), TRAIL), np.full(len(rock), ROCK)]).astype(np.uint32)
     return np.concatenate([ground, rock]), labels
 
@@ -188,8 +189,12 @@ def check_label_map(tool: str, bag: str, work: Path) -> None:
     (work / "trail_only.yaml").write_text("name: trail_only\nmap:\n  2: trail\n")
     r = run(tool, "bag", bag, "--label-map", str(work / "trail_only.yaml"), "--no-pictures", "--out", str(work / "map"))
     grids = safetensors(work / "map" / "grids.safetensors")[0] if r.returncode == 0 else None
-    check(grids is not None and grids["state"].shape[0] == 4 and not (grids["state"] == 2).any()
-          and "does not map the ids of 256 of 7456 points" in r.stderr, "--label-map: unmapped rock ids unknown, named")
+    # Without its class the low rock is not lethal.
+    mapped = [int((s == 2).sum()) for s in grids["state"]] if grids is not None else []
+    plain = [int((s == 2).sum()) for s in safetensors(work / "all" / "grids.safetensors")[0]["state"]]
+    check(len(mapped) == 4 and all(m == 0 < p for m, p in zip(mapped, plain))
+          and "does not map the ids of 256 of 7456 points" in r.stderr,
+          f"--label-map: unmapped rock ids unknown and named (lethal cells {mapped}, without the map {plain})")
 
 
 def check_failures(tool: str, bag: str, work: Path) -> None:
