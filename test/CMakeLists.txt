@@ -243,7 +243,7 @@ trav_add_gtest(test_nn
   nn/test_bad_input.cpp
   nn/test_fast_scnn.cpp
   nn/test_thread_pool.cpp)
-target_link_libraries(test_nn PRIVATE trav_costmap_nn nlohmann_json::nlohmann_json)
+target_link_libraries(test_nn PRIVATE trav_costmap_nn trav_costmap_nn_testing nlohmann_json::nlohmann_json)
 target_compile_definitions(test_nn PRIVATE
   TRAV_FASTSCNN_DEFAULT_CONFIG="${TRAV_TEST_DATA_DIR}/fastscnn_default_config.json")
 trav_add_gtest(test_nn_fuzz nn/test_fuzz_safetensors.cpp)

@@ -3,6 +3,7 @@ find_package(Threads REQUIRED)
 trav_add_part(nn
   safetensors.cpp
   layers.cpp
+  layer_chain.cpp
   thread_pool.cpp
   cost_net.cpp
   image_layers.cpp
@@ -16,3 +17,11 @@ if(TRAV_COSTMAP_NATIVE)
   # GCC 12 reports false "maybe uninitialized" warnings inside its own AVX-512 intrinsics headers.
   target_compile_options(trav_costmap_nn PRIVATE -Wno-maybe-uninitialized)
 endif()
+
+# Random weights files for tests and tools (testing/random_weights.hpp): not part of the engine, not
+# installed; the engine's loaders only load.
+add_library(trav_costmap_nn_testing STATIC testing/random_weights.cpp)
+target_include_directories(trav_costmap_nn_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(trav_costmap_nn_testing PRIVATE ${TRAV_WARNINGS})
+set_target_properties(trav_costmap_nn_testing PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(trav_costmap_nn_testing PUBLIC trav_costmap_nn)

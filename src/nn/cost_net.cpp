@@ -7,7 +7,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <random>
+#include <functional>
 #include <set>
 #include <stdexcept>
 
@@ -24,8 +24,9 @@ using json = nlohmann::json;
 using CMap = Eigen::Map<const Eigen::MatrixXf>;
 using MMap = Eigen::Map<Eigen::MatrixXf>;
 
-constexpr const char* kArchitecture = "trav_costmap.CostNet";
-constexpr int kFormatVersion = 1;
+/// ResNet18's trunk: stages of basic blocks.
+constexpr int kStages = 4;
+constexpr int kBlocksPerStage = 2;
 /// Most patches per trunk task. Wider GEMMs amortise Eigen's packing of the weight matrix (measured:
 /// 128 beats 64 by ~15 % on a 2116-patch frame; 256 no longer fits a task's activations in L2).
 constexpr int kChunk = 128;
@@ -123,145 +124,124 @@ struct CostNet::Impl {
   std::atomic<bool> nonfinite{false};
 
   // ---- loading -----------------------------------------------------------------------------------
+  std::function<std::vector<float>(const TensorSpec&)> source;  ///< the file's tensors while loading
   std::set<std::string> used;
-  const SafetensorsFile* file = nullptr;
 
-  /// Set by randomWeights(): tensors are drawn instead of read, and recorded.
-  std::mt19937* rng = nullptr;
-  std::vector<TensorToWrite>* record = nullptr;
-
-  std::vector<float> draw(const std::string& name, const std::vector<std::int64_t>& shape) {
-    std::size_t n = 1;
-    for (auto d : shape) n *= static_cast<std::size_t>(d);
-    const std::size_t fan_in = shape.size() > 1 ? n / static_cast<std::size_t>(shape[0]) : 1;
-    std::vector<float> v(n);
-    std::normal_distribution<float> normal(0.f, 1.f);
-    std::uniform_real_distribution<float> uni(0.5f, 1.5f);
-    auto ends = [&](const char* suffix) {
-      const std::string s(suffix);
-      return name.size() >= s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0;
-    };
-    const bool bn = name.find(".bn") != std::string::npos || name.find("downsample.1") != std::string::npos;
-    for (auto& x : v) {
-      if (name == "fourier_b") x = normal(*rng) * static_cast<float>(cfg.fourier_sigma);
-      else if (bn && (ends(".weight") || ends(".running_var"))) x = uni(*rng);
-      else if (bn || ends("bias")) x = 0.1f * normal(*rng);
-      else x = normal(*rng) * std::sqrt(2.0f / static_cast<float>(fan_in));  // He init
-    }
-    record->push_back({name, shape, v, {}, DType::F32});
-    return v;
-  }
-
-  std::vector<float> tensor(const std::string& name, const std::vector<std::int64_t>& shape) {
+  std::vector<float> tensor(const std::string& name, std::vector<std::int64_t> shape, TensorRole role) {
     used.insert(name);
-    if (rng) return draw(name, shape);
-    return detail::finiteTensor(*file, name, shape);
+    return source({name, std::move(shape), role});
   }
 
-  Conv2d conv(const std::string& prefix, int in_ch, int out_ch, int k, int stride, int pad, int in_h, int in_w) {
-    return Conv2d(prefix, tensor(prefix + ".weight", {out_ch, in_ch, k, k}), {}, in_ch, out_ch, k, stride, pad, in_h, in_w);
-  }
-  void foldBn(Conv2d& c, const std::string& bn) {
-    const std::int64_t n = c.outChannels();
-    c.foldBatchNorm(tensor(bn + ".weight", {n}), tensor(bn + ".bias", {n}), tensor(bn + ".running_mean", {n}),
-                    tensor(bn + ".running_var", {n}), cfg.bn_eps);
+  /// Convolution `conv` (no bias) with batch norm `bn` folded in, on `in`-shaped patches.
+  Conv2d convBn(const std::string& conv, const std::string& bn, int out_ch, int kernel, int stride, const Shape& in,
+                Activation act) {
+    const int in_ch = in.channels, pad = kernel / 2;
+    Conv2d c(conv, tensor(conv + ".weight", {out_ch, in_ch, kernel, kernel}, TensorRole::Weight), {}, in_ch, out_ch,
+             kernel, stride, pad, in.map.h, in.map.w);
+    std::vector<float> gamma = tensor(bn + ".weight", {out_ch}, TensorRole::NormScale);
+    std::vector<float> beta = tensor(bn + ".bias", {out_ch}, TensorRole::NormShift);
+    std::vector<float> mean = tensor(bn + ".running_mean", {out_ch}, TensorRole::NormMean);
+    std::vector<float> var = tensor(bn + ".running_var", {out_ch}, TensorRole::NormVariance);
+    c.foldBatchNorm(gamma, beta, mean, var, cfg.bn_eps);
     used.insert(bn + ".num_batches_tracked");  // training counter; tolerated, unused
-  }
-
-  std::vector<std::uint8_t> randomWeights(const CostNetConfig& c, std::uint32_t seed) {
-    cfg = c;
-    std::mt19937 gen(seed);
-    std::vector<TensorToWrite> tensors;
-    rng = &gen;
-    record = &tensors;
-    build();
-    rng = nullptr;
-    record = nullptr;
-    return writeSafetensors(tensors, {{"architecture", kArchitecture}, {"format_version", std::to_string(kFormatVersion)},
-                                      {"config", c.toJson()}});
+    c.setActivation(act);
+    return c;
   }
 
   void load(const SafetensorsFile& f) {
-    file = &f;
     origin = f.origin();
-    detail::checkArchitecture(f, kArchitecture, kFormatVersion);
+    detail::checkArchitecture(f, CostNet::kArchitecture, CostNet::kFormatVersion);
     cfg = CostNetConfig::fromJson(f.metadata("config"), origin);
+    source = [&](const TensorSpec& t) { return detail::finiteTensor(f, t.name, t.shape); };
     try {
       build();
     } catch (const std::invalid_argument& e) {
       throw WeightsError(origin + ": " + e.what());
     }
     detail::refuseUnused(f, used, "CostNet");
-    file = nullptr;
+    source = nullptr;
   }
 
-  void build() {
+  /// ResNet18's trunk (launch_docs/method.md §7): 7x7/2 stem and 3x3/2 max pool, then four stages of
+  /// two basic blocks (3x3, 3x3 + identity); stage k has trunk_width * 2^k channels and its first
+  /// block halves the map (but in the first stage), its identity through a 1x1 convolution then.
+  void buildTrunk() {
     const int w = cfg.trunk_width;
-    int h = cfg.patch_size, wd = cfg.patch_size;
-    stem.emplace(conv("trunk.conv1", cfg.in_channels, w, 7, 2, 3, h, wd));
-    foldBn(*stem, "trunk.bn1");
+    Shape shape{cfg.in_channels, {cfg.patch_size, cfg.patch_size}, 1};
+    stem.emplace(convBn("trunk.conv1", "trunk.bn1", w, 7, 2, shape, Activation::Relu));
     stem->setPatchMajorInput(true);
-    act_floats = std::max<std::size_t>(static_cast<std::size_t>(cfg.in_channels) * h * wd, static_cast<std::size_t>(w) * stem->outH() * stem->outW());
-    col_floats = stem->colFloats(1);
-    h = stem->outH();
-    wd = stem->outW();
-    pool.emplace(w, 3, 2, 1, h, wd);
-    h = pool->outH();
-    wd = pool->outW();
-    int in_ch = w;
-    for (int layer = 0; layer < 4; ++layer) {
-      const int out_ch = w << layer;
-      for (int b = 0; b < 2; ++b) {
-        const std::string p = "trunk.layer" + std::to_string(layer + 1) + "." + std::to_string(b);
-        const int stride = (layer > 0 && b == 0) ? 2 : 1;
-        Conv2d c1 = conv(p + ".conv1", in_ch, out_ch, 3, stride, 1, h, wd);
-        foldBn(c1, p + ".bn1");
-        Conv2d c2 = conv(p + ".conv2", out_ch, out_ch, 3, 1, 1, c1.outH(), c1.outW());
-        foldBn(c2, p + ".bn2");
+    sizeScratch(*stem, shape);
+    shape = stem->outShape(shape);
+    pool.emplace(w, 3, 2, 1, shape.map.h, shape.map.w);
+    sizeScratch(*pool, shape);
+    shape = pool->outShape(shape);
+    blocks.clear();
+    for (int stage = 0; stage < kStages; ++stage) {
+      for (int b = 0; b < kBlocksPerStage; ++b) {
+        const std::string p = "trunk.layer" + std::to_string(stage + 1) + "." + std::to_string(b);
+        const int out_ch = w << stage, stride = (stage > 0 && b == 0) ? 2 : 1;
+        Conv2d c1 = convBn(p + ".conv1", p + ".bn1", out_ch, 3, stride, shape, Activation::Relu);
+        const Shape mid = c1.outShape(shape);
+        Conv2d c2 = convBn(p + ".conv2", p + ".bn2", out_ch, 3, 1, mid, Activation::Relu);
         Block blk{std::move(c1), std::move(c2), {}};
-        if (stride != 1 || in_ch != out_ch) {
-          blk.down.emplace(conv(p + ".downsample.0", in_ch, out_ch, 1, stride, 0, h, wd));
-          foldBn(*blk.down, p + ".downsample.1");
-        }
-        for (const Conv2d* c : {&blk.conv1, &blk.conv2}) {
-          act_floats = std::max(act_floats, static_cast<std::size_t>(c->outChannels()) * c->outH() * c->outW());
-          col_floats = std::max(col_floats, c->colFloats(1));
-        }
-        act_floats = std::max(act_floats, static_cast<std::size_t>(in_ch) * h * wd);
-        h = blk.conv1.outH();
-        wd = blk.conv1.outW();
-        in_ch = out_ch;
+        if (stride != 1 || shape.channels != out_ch)
+          blk.down.emplace(convBn(p + ".downsample.0", p + ".downsample.1", out_ch, 1, stride, shape, Activation::None));
+        sizeScratch(blk.conv1, shape);
+        sizeScratch(blk.conv2, mid);
+        if (blk.down) sizeScratch(*blk.down, shape);
+        shape = mid;
         blocks.push_back(std::move(blk));
       }
     }
-    const int fdim = cfg.featureDim();
-    fourier_b = tensor("fourier_b", {cfg.fourier_m});
+  }
+
+  /// Grows the per-patch activation and im2col sizes to what `layer` needs on `in`.
+  void sizeScratch(const Layer& layer, const Shape& in) {
+    act_floats = std::max({act_floats, in.floats(), layer.outShape(in).floats()});
+    col_floats = std::max(col_floats, layer.scratchFloats(in, 1));
+  }
+
+  /// Velocity MLP (Linear + ReLU each) and the LSTM with its head, or the head alone.
+  void buildHead() {
+    const int features_dim = cfg.featureDim();
+    fourier_b = tensor("fourier_b", {cfg.fourier_m}, TensorRole::Frequencies);
     int width = cfg.fourierDim();
+    mlp.clear();
     for (std::size_t i = 0; i < cfg.mlp_widths.size(); ++i) {
       const std::string p = "velocity_mlp." + std::to_string(2 * i);  // Linear, ReLU, Linear, ...
       const int out = cfg.mlp_widths[i];
-      mlp.emplace_back(p, tensor(p + ".weight", {out, width}), tensor(p + ".bias", {out}), width, out);
+      std::vector<float> weight = tensor(p + ".weight", {out, width}, TensorRole::Weight);
+      mlp.emplace_back(p, weight, tensor(p + ".bias", {out}, TensorRole::Bias), width, out);
       width = out;
     }
-    const int step = fdim + width;
+    const int step = features_dim + width;
+    Eigen::RowVectorXf head_row;
     if (cfg.use_lstm) {
       const int hd = cfg.lstm_hidden;
-      lstm = Lstm("lstm", tensor("lstm.weight_ih_l0", {4 * hd, step}), tensor("lstm.weight_hh_l0", {4 * hd, hd}),
-                  tensor("lstm.bias_ih_l0", {4 * hd}), tensor("lstm.bias_hh_l0", {4 * hd}), step, hd);
-      w_feat = lstm.weightIh().leftCols(fdim);
+      std::vector<float> w_ih = tensor("lstm.weight_ih_l0", {4 * hd, step}, TensorRole::Weight);
+      std::vector<float> w_hh = tensor("lstm.weight_hh_l0", {4 * hd, hd}, TensorRole::Weight);
+      std::vector<float> b_ih = tensor("lstm.bias_ih_l0", {4 * hd}, TensorRole::Bias);
+      lstm = Lstm("lstm", w_ih, w_hh, b_ih, tensor("lstm.bias_hh_l0", {4 * hd}, TensorRole::Bias), step, hd);
+      w_feat = lstm.weightIh().leftCols(features_dim);
       w_vel = lstm.weightIh().rightCols(width);
       lstm_b = lstm.bias();
-      const std::vector<float> hw = tensor("head.weight", {1, hd});
+      const std::vector<float> hw = tensor("head.weight", {1, hd}, TensorRole::Weight);
       head_w = Eigen::Map<const Eigen::VectorXf>(hw.data(), hd);
-      head_b = tensor("head.bias", {1})[0];
+      head_b = tensor("head.bias", {1}, TensorRole::Bias)[0];
     } else {
-      const std::vector<float> hw = tensor("head.weight", {1, step});
+      const std::vector<float> hw = tensor("head.weight", {1, step}, TensorRole::Weight);
       const Eigen::Map<const Eigen::RowVectorXf> row(hw.data(), step);
-      w_feat = row.leftCols(fdim);
+      w_feat = row.leftCols(features_dim);
       w_vel = row.rightCols(width);
-      head_b = tensor("head.bias", {1})[0];
+      head_b = tensor("head.bias", {1}, TensorRole::Bias)[0];
       lstm_b = Eigen::VectorXf::Constant(1, head_b);
     }
+  }
+
+  void build() {
+    act_floats = col_floats = 0;
+    buildTrunk();
+    buildHead();
   }
 
   void setThreads(int threads) {
@@ -337,27 +317,33 @@ struct CostNet::Impl {
       }
     }
     if (bad) nonfinite.store(true, std::memory_order_relaxed);
-    auto keep = [&](const float* buf, int ch, int h, int w) {
+    auto keep = [&](const float* buf, const Shape& sh) {
       if (!stages) return;
-      std::vector<float> out(static_cast<std::size_t>(ch) * h * w * n);
-      fromCPN(buf, n, ch, h, w, out.data());
+      std::vector<float> out(sh.floats());
+      fromCPN(buf, n, sh.channels, sh.map.h, sh.map.w, out.data());
       stages->push_back(std::move(out));
     };
-    stem->forward(in, n, s.t.data(), s.col.data(), nullptr, true);
-    keep(s.t.data(), stem->outChannels(), stem->outH(), stem->outW());
-    pool->forward(s.t.data(), n, s.x.data());
-    keep(s.x.data(), stem->outChannels(), pool->outH(), pool->outW());
+    const LayerContext plain{s.col.data(), nullptr, nullptr};
+    Shape shape{c, {cfg.patch_size, cfg.patch_size}, n};
+    stem->forward(in, shape, s.t.data(), plain);
+    shape = stem->outShape(shape);
+    keep(s.t.data(), shape);
+    pool->forward(s.t.data(), shape, s.x.data(), plain);
+    shape = pool->outShape(shape);
+    keep(s.x.data(), shape);
     for (std::size_t b = 0; b < blocks.size(); ++b) {
       const Block& blk = blocks[b];
-      blk.conv1.forward(s.x.data(), n, s.t.data(), s.col.data(), nullptr, true);
+      blk.conv1.forward(s.x.data(), shape, s.t.data(), plain);
       const float* identity = s.x.data();
       if (blk.down) {
-        blk.down->forward(s.x.data(), n, s.d.data(), s.col.data(), nullptr, false);
+        blk.down->forward(s.x.data(), shape, s.d.data(), plain);
         identity = s.d.data();
       }
-      blk.conv2.forward(s.t.data(), n, s.y.data(), s.col.data(), identity, true);
+      const Shape mid = blk.conv1.outShape(shape);
+      blk.conv2.forward(s.t.data(), mid, s.y.data(), LayerContext{s.col.data(), nullptr, identity});
       std::swap(s.x, s.y);
-      if (b % 2 == 1) keep(s.x.data(), blk.conv2.outChannels(), blk.conv2.outH(), blk.conv2.outW());
+      shape = mid;
+      if (b % kBlocksPerStage == kBlocksPerStage - 1) keep(s.x.data(), shape);
     }
     return s.x.data();
   }
@@ -577,10 +563,13 @@ std::vector<float> CostNet::velocityFeatures(Velocity velocity) const {
   return std::vector<float>(u.data(), u.data() + u.size());
 }
 
-std::vector<std::uint8_t> CostNet::randomWeights(const CostNetConfig& config, std::uint32_t seed) {
-  CostNetConfig checked = CostNetConfig::fromJson(config.toJson(), "randomWeights");
+std::vector<TensorSpec> CostNet::tensorSpecs(const CostNetConfig& config) {
   Impl impl;
-  return impl.randomWeights(checked, seed);
+  impl.cfg = CostNetConfig::fromJson(config.toJson(), "CostNet::tensorSpecs");  // the loader's bounds
+  std::vector<TensorSpec> specs;
+  impl.source = [&](const TensorSpec& t) { return detail::recordSpec(t, specs); };
+  impl.build();
+  return specs;
 }
 
 double CostNet::flops(std::size_t patches, std::size_t outputs, int seq_len) const {

@@ -1,14 +1,17 @@
 // FastScnn in C++: weights loading with full shape checks, batch-norm folding, and the forward pass
-// over the full-image layers (image_layers.hpp) with buffers planned once per image size.
+// over the full-image layers (image_layers.hpp). The sequential parts (learning to downsample and the
+// bottlenecks; the classifier) are LayerChains built from the config's list of blocks, with their
+// buffers planned once per image size; pyramid pooling and feature fusion, which combine several
+// maps, are wired here.
 #include "trav_costmap/nn/fast_scnn.hpp"
 
 #include <cmath>
 #include <functional>
 #include <nlohmann/json.hpp>
-#include <random>
 #include <set>
 #include <stdexcept>
 
+#include "layer_chain.hpp"
 #include "thread_pool.hpp"
 #include "trav_costmap/nn/image_layers.hpp"
 #include "weights_util.hpp"
@@ -18,9 +21,6 @@ namespace trav_costmap::nn {
 namespace {
 
 using json = nlohmann::json;
-constexpr const char* kArchitecture = "trav_costmap.FastSCNN";
-constexpr int kFormatVersion = 1;
-
 using detail::getKey;
 
 /// NCHW copy of an HWC map (one image).
@@ -89,141 +89,165 @@ std::string FastScnnConfig::toJson() const {
 }
 
 struct FastScnn::Impl {
-  struct DS {
-    DepthwiseConv dw;
-    PointwiseConv pw;
-  };
-  struct Bottleneck {
-    PointwiseConv expand;
-    DepthwiseConv dw;
-    PointwiseConv project;
-    bool residual = false;
-  };
-  using Source = std::function<std::vector<float>(const std::string&, const std::vector<std::int64_t>&)>;
-
   FastScnnConfig cfg;
   std::string origin;
-  DenseConv conv1;
-  DS ds1, ds2, cls1, cls2;
-  std::vector<Bottleneck> blocks;
+  /// Learning to downsample (conv1, two depthwise-separable convolutions) and the global feature
+  /// extractor (the bottlenecks): 1/8 of the input, then 1/32 (with the default strides).
+  LayerChain features;
+  int conv1_step = 0, ds1_step = 0, ds2_step = 0;  ///< kept steps of `features` (stages, high branch)
   std::vector<PointwiseConv> ppm_levels;
   PointwiseConv ppm_out;
   DepthwiseConv ffm_dw;
-  PointwiseConv ffm_low, ffm_high, head;
+  PointwiseConv ffm_low, ffm_high;
+  LayerChain classifier;  ///< two depthwise-separable convolutions and the 1x1 head, at 1/8
+  int cls2_step = 0, head_step = 0;
   std::unique_ptr<ThreadPool> pool;
 
   // ---- per image size ---------------------------------------------------------------------------
-  MapSize in_size, s1, s2, s3, low;  ///< input, 1/2, 1/4, 1/8 (high-resolution branch), 1/32
-  std::vector<MapSize> block_in;     ///< input size of each bottleneck
-  std::vector<float> x, col, tmp, s_conv1, s_ds1, s_ds2, s_ppm, s_fusion, s_cls2, s_logits, exp_buf, dw_buf;
-  std::vector<std::vector<float>> s_blocks, pooled, level, level_up;
-  std::vector<float> cat, up, fdw, flow, cls_mid, full;
+  MapSize in_size, eighth, low;  ///< input, 1/8 (high-resolution branch), the feature extractor's output
+  std::vector<float> x;
+  std::vector<std::vector<float>> pooled, level, level_up;
+  std::vector<float> cat, s_ppm, up, fusion_dw, fusion_low, s_fusion, full;
 
   // ---- loading ----------------------------------------------------------------------------------
-  Source source;
+  std::function<std::vector<float>(const TensorSpec&)> source;
   std::set<std::string> used;
 
-  std::vector<float> tensor(const std::string& name, const std::vector<std::int64_t>& shape) {
+  std::vector<float> tensor(const std::string& name, std::vector<std::int64_t> shape, TensorRole role) {
     used.insert(name);
-    return source(name, shape);
+    return source({name, std::move(shape), role});
   }
-  void bn(const std::string& prefix, std::int64_t n, const std::function<void(const std::vector<float>&, const std::vector<float>&,
-                                                                               const std::vector<float>&, const std::vector<float>&)>& fold) {
-    fold(tensor(prefix + ".weight", {n}), tensor(prefix + ".bias", {n}), tensor(prefix + ".running_mean", {n}),
-         tensor(prefix + ".running_var", {n}));
+  template <typename L>
+  void foldBn(L& layer, const std::string& prefix, std::int64_t n) {
+    layer.foldBatchNorm(tensor(prefix + ".weight", {n}, TensorRole::NormScale),
+                        tensor(prefix + ".bias", {n}, TensorRole::NormShift),
+                        tensor(prefix + ".running_mean", {n}, TensorRole::NormMean),
+                        tensor(prefix + ".running_var", {n}, TensorRole::NormVariance), cfg.bn_eps);
     used.insert(prefix + ".num_batches_tracked");  // training counter; tolerated, unused
   }
-  PointwiseConv pw(const std::string& p, int cin, int cout, bool with_bn = true) {
-    PointwiseConv c(p, tensor(p + (with_bn ? ".0.weight" : ".weight"), {cout, cin, 1, 1}), {}, cin, cout);
-    if (with_bn)
-      bn(p + ".1", cout, [&](const auto& g, const auto& b, const auto& m, const auto& v) { c.foldBatchNorm(g, b, m, v, cfg.bn_eps); });
+  /// `p`.0 = 1x1 convolution, `p`.1 = its batch norm.
+  PointwiseConv pointwise(const std::string& p, int cin, int cout, Activation act) {
+    PointwiseConv c(p, tensor(p + ".0.weight", {cout, cin, 1, 1}, TensorRole::Weight), {}, cin, cout);
+    foldBn(c, p + ".1", cout);
+    c.setActivation(act);
     return c;
   }
-  DepthwiseConv dw(const std::string& p, int ch, int stride) {
-    DepthwiseConv c(p, tensor(p + ".0.weight", {ch, 1, 3, 3}), {}, ch, 3, stride);
-    bn(p + ".1", ch, [&](const auto& g, const auto& b, const auto& m, const auto& v) { c.foldBatchNorm(g, b, m, v, cfg.bn_eps); });
+  /// `p`.0 = 3x3 depthwise convolution, `p`.1 = its batch norm; ReLU.
+  DepthwiseConv depthwise(const std::string& p, int channels, int stride) {
+    DepthwiseConv c(p, tensor(p + ".0.weight", {channels, 1, 3, 3}, TensorRole::Weight), {}, channels, 3, stride);
+    foldBn(c, p + ".1", channels);
+    c.setActivation(Activation::Relu);
     return c;
   }
-  DS ds(const std::string& p, int cin, int cout, int stride) { return {dw(p + ".dw", cin, stride), pw(p + ".pw", cin, cout)}; }
+  /// Depthwise 3x3 then pointwise 1x1, each with batch norm and ReLU (`p`.dw, `p`.pw). Returns the
+  /// pointwise step.
+  static int addDepthwiseSeparable(Impl& m, LayerChain& chain, const std::string& p, int cin, int cout, int stride,
+                                   bool keep) {
+    chain.add(std::make_unique<DepthwiseConv>(m.depthwise(p + ".dw", cin, stride)));
+    const int step = chain.next();
+    chain.add(std::make_unique<PointwiseConv>(m.pointwise(p + ".pw", cin, cout, Activation::Relu)), keep);
+    return step;
+  }
+  /// MobileNetV2 bottleneck: 1x1 expand (ReLU), 3x3 depthwise (ReLU), 1x1 project (linear), plus
+  /// the block's input when stride 1 keeps the shape.
+  void addBottleneck(const std::string& p, int cin, int cout, int stride) {
+    const int e = cin * cfg.expansion, expand_step = features.next();
+    features.add(std::make_unique<PointwiseConv>(pointwise(p + ".expand", cin, e, Activation::Relu)));
+    features.add(std::make_unique<DepthwiseConv>(depthwise(p + ".dw", e, stride)));
+    const bool residual = stride == 1 && cin == cout;
+    features.add(std::make_unique<PointwiseConv>(pointwise(p + ".project", e, cout, Activation::None)), true,
+                 residual ? expand_step : LayerChain::kNoResidual);
+  }
 
   void build() {
     const auto& d = cfg.downsample_channels;
-    conv1 = DenseConv("conv1", tensor("conv1.0.weight", {d[0], 3, 3, 3}), {}, 3, d[0], 3, 2);
-    bn("conv1.1", d[0], [&](const auto& g, const auto& b, const auto& m, const auto& v) { conv1.foldBatchNorm(g, b, m, v, cfg.bn_eps); });
-    ds1 = ds("ds1", d[0], d[1], 2);
-    ds2 = ds("ds2", d[1], d[2], 2);
+    features = LayerChain();
+    DenseConv conv1("conv1", tensor("conv1.0.weight", {d[0], 3, 3, 3}, TensorRole::Weight), {}, 3, d[0], 3, 2);
+    foldBn(conv1, "conv1.1", d[0]);
+    conv1.setActivation(Activation::Relu);
+    conv1_step = features.next();
+    features.add(std::make_unique<DenseConv>(std::move(conv1)), true);
+    ds1_step = addDepthwiseSeparable(*this, features, "ds1", d[0], d[1], 2, true);
+    ds2_step = addDepthwiseSeparable(*this, features, "ds2", d[1], d[2], 2, true);
     int cin = d[2], index = 0;
-    blocks.clear();
-    for (std::size_t g = 0; g < cfg.block_channels.size(); ++g) {
+    for (std::size_t g = 0; g < cfg.block_channels.size(); ++g)
       for (int r = 0; r < cfg.block_repeats[g]; ++r, ++index) {
-        const int cout = cfg.block_channels[g], stride = r == 0 ? cfg.block_strides[g] : 1, e = cin * cfg.expansion;
-        const std::string p = "blocks." + std::to_string(index);
-        Bottleneck b{pw(p + ".expand", cin, e), dw(p + ".dw", e, stride), pw(p + ".project", e, cout), stride == 1 && cin == cout};
-        blocks.push_back(std::move(b));
-        cin = cout;
+        addBottleneck("blocks." + std::to_string(index), cin, cfg.block_channels[g], r == 0 ? cfg.block_strides[g] : 1);
+        cin = cfg.block_channels[g];
       }
-    }
-    const int f = cfg.fusion_channels, lv = cin / static_cast<int>(cfg.pyramid_bins.size());
+    const int f = cfg.fusion_channels, per_level = cin / static_cast<int>(cfg.pyramid_bins.size());
     ppm_levels.clear();
-    for (std::size_t j = 0; j < cfg.pyramid_bins.size(); ++j) ppm_levels.push_back(pw("ppm.levels." + std::to_string(j), cin, lv));
-    ppm_out = pw("ppm.out", 2 * cin, f);
-    ffm_dw = dw("ffm_dw", f, 1);
-    ffm_low = pw("ffm_low", f, f);
-    ffm_high = pw("ffm_high", d[2], f);
-    cls1 = ds("cls1", f, f, 1);
-    cls2 = ds("cls2", f, f, 1);
-    head = PointwiseConv("head", tensor("head.weight", {cfg.num_classes, f, 1, 1}), tensor("head.bias", {cfg.num_classes}), f,
-                         cfg.num_classes);
+    for (std::size_t j = 0; j < cfg.pyramid_bins.size(); ++j)
+      ppm_levels.push_back(pointwise("ppm.levels." + std::to_string(j), cin, per_level, Activation::Relu));
+    ppm_out = pointwise("ppm.out", 2 * cin, f, Activation::Relu);
+    ffm_dw = depthwise("ffm_dw", f, 1);
+    ffm_low = pointwise("ffm_low", f, f, Activation::None);
+    ffm_high = pointwise("ffm_high", d[2], f, Activation::Relu);
+    classifier = LayerChain();
+    addDepthwiseSeparable(*this, classifier, "cls1", f, f, 1, false);
+    cls2_step = addDepthwiseSeparable(*this, classifier, "cls2", f, f, 1, true);
+    head_step = classifier.next();
+    classifier.add(std::make_unique<PointwiseConv>("head", tensor("head.weight", {cfg.num_classes, f, 1, 1}, TensorRole::Weight),
+                                                   tensor("head.bias", {cfg.num_classes}, TensorRole::Bias), f,
+                                                   cfg.num_classes),
+                   true);
   }
 
   void plan(int width, int height) {
     if (in_size == MapSize{height, width}) return;
-    in_size = {height, width};
-    s1 = conv1.outSize(in_size);
-    s2 = ds1.dw.outSize(s1);
-    s3 = ds2.dw.outSize(s2);
-    MapSize m = s3;
-    block_in.clear();
-    std::size_t exp_max = 0, dw_max = 0;
-    s_blocks.resize(blocks.size());
-    for (std::size_t i = 0; i < blocks.size(); ++i) {
-      block_in.push_back(m);
-      const MapSize o = blocks[i].dw.outSize(m);
-      exp_max = std::max(exp_max, static_cast<std::size_t>(blocks[i].expand.outChannels()) * m.pixels());
-      dw_max = std::max(dw_max, static_cast<std::size_t>(blocks[i].dw.channels()) * o.pixels());
-      s_blocks[i].assign(static_cast<std::size_t>(blocks[i].project.outChannels()) * o.pixels(), 0.f);
-      m = o;
-    }
-    low = m;
-    const auto& d = cfg.downsample_channels;
-    const int f = cfg.fusion_channels, cin = cfg.block_channels.back(), lv = ppm_levels.front().outChannels();
-    const std::size_t workers = static_cast<std::size_t>(pool->size());
-    x.assign(3 * static_cast<std::size_t>(in_size.pixels()), 0.f);
-    col.assign(workers * conv1.colFloats(in_size), 0.f);
-    s_conv1.assign(static_cast<std::size_t>(d[0]) * s1.pixels(), 0.f);
-    tmp.assign(std::max(static_cast<std::size_t>(d[0]) * s2.pixels(), static_cast<std::size_t>(d[1]) * s3.pixels()), 0.f);
-    s_ds1.assign(static_cast<std::size_t>(d[1]) * s2.pixels(), 0.f);
-    s_ds2.assign(static_cast<std::size_t>(d[2]) * s3.pixels(), 0.f);
-    exp_buf.assign(exp_max, 0.f);
-    dw_buf.assign(dw_max, 0.f);
+    const int workers = pool->size();
+    features.plan({3, {height, width}, 1}, workers);
+    eighth = features.outputShape(ds2_step).map;
+    low = features.outputShape(features.next() - 1).map;
+    const int f = cfg.fusion_channels, cin = cfg.block_channels.back();
+    x.assign(3 * static_cast<std::size_t>(width) * height, 0.f);
     pooled.resize(cfg.pyramid_bins.size());
     level.resize(cfg.pyramid_bins.size());
     level_up.resize(cfg.pyramid_bins.size());
     for (std::size_t j = 0; j < cfg.pyramid_bins.size(); ++j) {
-      const std::size_t bb = static_cast<std::size_t>(cfg.pyramid_bins[j]) * cfg.pyramid_bins[j];
-      pooled[j].assign(static_cast<std::size_t>(cin) * bb, 0.f);
-      level[j].assign(static_cast<std::size_t>(lv) * bb, 0.f);
-      level_up[j].assign(static_cast<std::size_t>(lv) * low.pixels(), 0.f);
+      const std::size_t bins = static_cast<std::size_t>(cfg.pyramid_bins[j]) * cfg.pyramid_bins[j];
+      const std::size_t lv = static_cast<std::size_t>(ppm_levels[j].outChannels());
+      pooled[j].assign(static_cast<std::size_t>(cin) * bins, 0.f);
+      level[j].assign(lv * bins, 0.f);
+      level_up[j].assign(lv * low.pixels(), 0.f);
     }
     cat.assign(2 * static_cast<std::size_t>(cin) * low.pixels(), 0.f);
     s_ppm.assign(static_cast<std::size_t>(f) * low.pixels(), 0.f);
-    up.assign(static_cast<std::size_t>(f) * s3.pixels(), 0.f);
-    fdw.assign(up.size(), 0.f);
-    flow.assign(up.size(), 0.f);
+    up.assign(static_cast<std::size_t>(f) * eighth.pixels(), 0.f);
+    fusion_dw.assign(up.size(), 0.f);
+    fusion_low.assign(up.size(), 0.f);
     s_fusion.assign(up.size(), 0.f);
-    cls_mid.assign(up.size(), 0.f);
-    s_cls2.assign(up.size(), 0.f);
-    s_logits.assign(static_cast<std::size_t>(cfg.num_classes) * s3.pixels(), 0.f);
+    classifier.plan({f, eighth, 1}, workers);
+    in_size = {height, width};
+  }
+
+  /// Pyramid pooling: [x, up(conv(pool_b(x))) for each b] -> 1x1 conv, into s_ppm.
+  void pyramidPooling(const float* x_low, ThreadPool* p) {
+    const int cin = cfg.block_channels.back();
+    const float* parts[17];
+    int part_ch[17];
+    parts[0] = x_low;
+    part_ch[0] = cin;
+    for (std::size_t j = 0; j < ppm_levels.size(); ++j) {
+      const MapSize bins{cfg.pyramid_bins[j], cfg.pyramid_bins[j]};
+      adaptiveAvgPool(x_low, cin, low, pooled[j].data(), bins);
+      ppm_levels[j].forward(pooled[j].data(), {cin, bins, 1}, level[j].data(), LayerContext{});
+      upsampleBilinear(level[j].data(), ppm_levels[j].outChannels(), bins, level_up[j].data(), low, p);
+      parts[j + 1] = level_up[j].data();
+      part_ch[j + 1] = ppm_levels[j].outChannels();
+    }
+    concatChannels(parts, part_ch, static_cast<int>(ppm_levels.size()) + 1, low.pixels(), cat.data());
+    ppm_out.forward(cat.data(), {2 * cin, low, 1}, s_ppm.data(), LayerContext{nullptr, p, nullptr});
+  }
+
+  /// Feature fusion: relu(bn(conv1x1(relu(bn(dw(up(low)))))) + bn(conv1x1(high))), into s_fusion.
+  void featureFusion(const float* high, ThreadPool* p) {
+    const int f = cfg.fusion_channels;
+    upsampleBilinear(s_ppm.data(), f, low, up.data(), eighth, p);
+    ffm_dw.forward(up.data(), {f, eighth, 1}, fusion_dw.data(), LayerContext{nullptr, p, nullptr});
+    ffm_low.forward(fusion_dw.data(), {f, eighth, 1}, fusion_low.data(), LayerContext{nullptr, p, nullptr});
+    ffm_high.forward(high, {cfg.downsample_channels[2], eighth, 1}, s_fusion.data(),
+                     LayerContext{nullptr, p, fusion_low.data()});
   }
 
   void run(const std::uint8_t* rgb, int width, int height, std::size_t row_bytes) {
@@ -237,67 +261,23 @@ struct FastScnn::Impl {
     plan(width, height);
     ThreadPool* p = pool.get();
     normalizeRgb8(rgb, width, height, row_bytes, cfg.input_mean.data(), cfg.input_std.data(), x.data());
-    // learning to downsample
-    conv1.forward(x.data(), in_size, s_conv1.data(), true, col.data(), p);
-    ds1.dw.forward(s_conv1.data(), s1, tmp.data(), true, p);
-    ds1.pw.forward(tmp.data(), s2.pixels(), s_ds1.data(), nullptr, true, p);
-    ds2.dw.forward(s_ds1.data(), s2, tmp.data(), true, p);
-    ds2.pw.forward(tmp.data(), s3.pixels(), s_ds2.data(), nullptr, true, p);
-    // global feature extractor
-    const float* cur = s_ds2.data();
-    for (std::size_t i = 0; i < blocks.size(); ++i) {
-      const Bottleneck& b = blocks[i];
-      const MapSize mi = block_in[i], mo = b.dw.outSize(mi);
-      b.expand.forward(cur, mi.pixels(), exp_buf.data(), nullptr, true, p);
-      b.dw.forward(exp_buf.data(), mi, dw_buf.data(), true, p);
-      b.project.forward(dw_buf.data(), mo.pixels(), s_blocks[i].data(), b.residual ? cur : nullptr, false, p);
-      cur = s_blocks[i].data();
-    }
-    // pyramid pooling: [x, up(conv(pool_b(x))) for each b] -> 1x1 conv
-    const int cin = cfg.block_channels.back();
-    const float* parts[17];
-    int part_ch[17];
-    parts[0] = cur;
-    part_ch[0] = cin;
-    for (std::size_t j = 0; j < ppm_levels.size(); ++j) {
-      const MapSize bs{cfg.pyramid_bins[j], cfg.pyramid_bins[j]};
-      adaptiveAvgPool(cur, cin, low, pooled[j].data(), bs);
-      ppm_levels[j].forward(pooled[j].data(), bs.pixels(), level[j].data(), nullptr, true, nullptr);
-      upsampleBilinear(level[j].data(), ppm_levels[j].outChannels(), bs, level_up[j].data(), low, p);
-      parts[j + 1] = level_up[j].data();
-      part_ch[j + 1] = ppm_levels[j].outChannels();
-    }
-    concatChannels(parts, part_ch, static_cast<int>(ppm_levels.size()) + 1, low.pixels(), cat.data());
-    ppm_out.forward(cat.data(), low.pixels(), s_ppm.data(), nullptr, true, p);
-    // feature fusion: relu(bn(conv1x1(relu(bn(dw(up(low)))))) + bn(conv1x1(high)))
-    const int f = cfg.fusion_channels;
-    upsampleBilinear(s_ppm.data(), f, low, up.data(), s3, p);
-    ffm_dw.forward(up.data(), s3, fdw.data(), true, p);
-    ffm_low.forward(fdw.data(), s3.pixels(), flow.data(), nullptr, false, p);
-    ffm_high.forward(s_ds2.data(), s3.pixels(), s_fusion.data(), flow.data(), true, p);
-    // classifier
-    cls1.dw.forward(s_fusion.data(), s3, fdw.data(), true, p);
-    cls1.pw.forward(fdw.data(), s3.pixels(), cls_mid.data(), nullptr, true, p);
-    cls2.dw.forward(cls_mid.data(), s3, fdw.data(), true, p);
-    cls2.pw.forward(fdw.data(), s3.pixels(), s_cls2.data(), nullptr, true, p);
-    head.forward(s_cls2.data(), s3.pixels(), s_logits.data(), nullptr, false, p);
+    pyramidPooling(features.run(x.data(), p), p);
+    featureFusion(features.output(ds2_step).data(), p);
+    classifier.run(s_fusion.data(), p);
   }
 
+  const std::vector<float>& lowResolutionLogits() const { return classifier.output(head_step); }
+
   double flops(MapSize in) const {
-    double m = conv1.macs(in);
-    const MapSize a = conv1.outSize(in), b = ds1.dw.outSize(a), c = ds2.dw.outSize(b);
-    m += ds1.dw.macs(a) + ds1.pw.macs(b.pixels()) + ds2.dw.macs(b) + ds2.pw.macs(c.pixels());
-    MapSize s = c;
-    for (const auto& bl : blocks) {
-      const MapSize o = bl.dw.outSize(s);
-      m += bl.expand.macs(s.pixels()) + bl.dw.macs(s) + bl.project.macs(o.pixels());
-      s = o;
-    }
-    for (std::size_t j = 0; j < ppm_levels.size(); ++j) m += ppm_levels[j].macs(cfg.pyramid_bins[j] * cfg.pyramid_bins[j]);
-    m += ppm_out.macs(s.pixels());
-    m += ffm_dw.macs(c) + ffm_low.macs(c.pixels()) + ffm_high.macs(c.pixels());
-    m += cls1.dw.macs(c) + cls1.pw.macs(c.pixels()) + cls2.dw.macs(c) + cls2.pw.macs(c.pixels()) + head.macs(c.pixels());
-    return 2.0 * m;
+    const Shape image{3, in, 1};
+    const MapSize lo = features.outShape(image).map, high = features.outShape(image, ds2_step).map;
+    const int f = cfg.fusion_channels, cin = cfg.block_channels.back();
+    double m = features.macs(image);
+    for (std::size_t j = 0; j < ppm_levels.size(); ++j)
+      m += ppm_levels[j].macs({cin, {cfg.pyramid_bins[j], cfg.pyramid_bins[j]}, 1});
+    m += ppm_out.macs({2 * cin, lo, 1});
+    m += ffm_dw.macs({f, high, 1}) + ffm_low.macs({f, high, 1}) + ffm_high.macs({cfg.downsample_channels[2], high, 1});
+    return 2.0 * (m + classifier.macs({f, high, 1}));
   }
 };
 
@@ -307,9 +287,7 @@ FastScnn::FastScnn(const SafetensorsFile& w, int threads) : impl_(std::make_uniq
   m.origin = w.origin();
   detail::checkArchitecture(w, kArchitecture, kFormatVersion);
   m.cfg = FastScnnConfig::fromJson(w.metadata("config"), m.origin);
-  m.source = [&](const std::string& name, const std::vector<std::int64_t>& shape) {
-    return detail::finiteTensor(w, name, shape);
-  };
+  m.source = [&](const TensorSpec& t) { return detail::finiteTensor(w, t.name, t.shape); };
   try {
     m.build();
   } catch (const std::invalid_argument& e) {
@@ -318,6 +296,15 @@ FastScnn::FastScnn(const SafetensorsFile& w, int threads) : impl_(std::make_uniq
   detail::refuseUnused(w, m.used, "Fast-SCNN");
   m.source = nullptr;
   m.pool = std::make_unique<ThreadPool>(threads);
+}
+
+std::vector<TensorSpec> FastScnn::tensorSpecs(const FastScnnConfig& config) {
+  Impl m;
+  m.cfg = FastScnnConfig::fromJson(config.toJson(), "FastScnn::tensorSpecs");  // the loader's bounds
+  std::vector<TensorSpec> specs;
+  m.source = [&](const TensorSpec& t) { return detail::recordSpec(t, specs); };
+  m.build();
+  return specs;
 }
 
 FastScnn FastScnn::fromFile(const std::string& path, int threads) { return FastScnn(SafetensorsFile::load(path), threads); }
@@ -338,14 +325,14 @@ void FastScnn::labels(const std::uint8_t* rgb, int width, int height, std::size_
   if (labels == nullptr) throw std::invalid_argument("FastScnn: null label buffer");
   Impl& m = *impl_;
   m.run(rgb, width, height, row_bytes);
-  upsampleBilinearArgmax(m.s_logits.data(), m.cfg.num_classes, m.s3, labels, m.in_size, m.pool.get());
+  upsampleBilinearArgmax(m.lowResolutionLogits().data(), m.cfg.num_classes, m.eighth, labels, m.in_size, m.pool.get());
 }
 
 std::vector<float> FastScnn::logits(const std::uint8_t* rgb, int width, int height, std::size_t row_bytes) {
   Impl& m = *impl_;
   m.run(rgb, width, height, row_bytes);
   m.full.resize(static_cast<std::size_t>(m.cfg.num_classes) * m.in_size.pixels());
-  upsampleBilinear(m.s_logits.data(), m.cfg.num_classes, m.s3, m.full.data(), m.in_size, m.pool.get());
+  upsampleBilinear(m.lowResolutionLogits().data(), m.cfg.num_classes, m.eighth, m.full.data(), m.in_size, m.pool.get());
   return toNchw(m.full, m.cfg.num_classes, m.in_size);
 }
 
@@ -356,43 +343,16 @@ std::vector<std::string> FastScnn::stageNames() {
 std::vector<std::vector<float>> FastScnn::stages() const {
   const Impl& m = *impl_;
   if (m.in_size.pixels() == 0) return {};
-  const auto& d = m.cfg.downsample_channels;
-  const int f = m.cfg.fusion_channels;
-  return {toNchw(m.s_conv1, d[0], m.s1), toNchw(m.s_ds1, d[1], m.s2), toNchw(m.s_ds2, d[2], m.s3),
-          toNchw(m.s_blocks.back(), m.cfg.block_channels.back(), m.low), toNchw(m.s_ppm, f, m.low),
-          toNchw(m.s_fusion, f, m.s3), toNchw(m.s_cls2, f, m.s3), toNchw(m.s_logits, m.cfg.num_classes, m.s3)};
+  auto kept = [](const LayerChain& chain, int step) {
+    const Shape s = chain.outputShape(step);
+    return toNchw(chain.output(step), s.channels, s.map);
+  };
+  const int f = m.cfg.fusion_channels, last = m.features.next() - 1;
+  return {kept(m.features, m.conv1_step), kept(m.features, m.ds1_step), kept(m.features, m.ds2_step),
+          kept(m.features, last), toNchw(m.s_ppm, f, m.low), toNchw(m.s_fusion, f, m.eighth),
+          kept(m.classifier, m.cls2_step), kept(m.classifier, m.head_step)};
 }
 
 double FastScnn::flops(int width, int height) const { return impl_->flops({height, width}); }
-
-std::vector<std::uint8_t> FastScnn::randomWeights(const FastScnnConfig& config, std::uint32_t seed) {
-  // Validate through the parser, so random files obey the same bounds as loaded ones.
-  const FastScnnConfig cfg = FastScnnConfig::fromJson(config.toJson(), "randomWeights");
-  Impl m;
-  m.cfg = cfg;
-  std::mt19937 rng(seed);
-  std::vector<TensorToWrite> tensors;
-  m.source = [&](const std::string& name, const std::vector<std::int64_t>& shape) {
-    std::size_t n = 1;
-    for (auto d : shape) n *= static_cast<std::size_t>(d);
-    const std::size_t fan_in = shape.size() > 1 ? n / static_cast<std::size_t>(shape[0]) : 1;
-    std::vector<float> v(n);
-    std::normal_distribution<float> normal(0.f, 1.f);
-    std::uniform_real_distribution<float> uni(0.5f, 1.5f);
-    const bool is_bn = shape.size() == 1 && name != "head.bias";
-    const bool scale = name.size() > 7 && (name.compare(name.size() - 7, 7, ".weight") == 0 ||
-                                           (name.size() > 12 && name.compare(name.size() - 12, 12, ".running_var") == 0));
-    for (auto& x : v) {
-      if (is_bn && scale) x = uni(rng);
-      else if (shape.size() == 1) x = 0.1f * normal(rng);
-      else x = normal(rng) * std::sqrt(2.0f / static_cast<float>(fan_in));  // He init
-    }
-    tensors.push_back({name, shape, v, {}, DType::F32});
-    return v;
-  };
-  m.build();
-  return writeSafetensors(tensors, {{"architecture", kArchitecture}, {"format_version", std::to_string(kFormatVersion)},
-                                    {"config", cfg.toJson()}});
-}
 
 }  // namespace trav_costmap::nn

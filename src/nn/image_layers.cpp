@@ -43,7 +43,7 @@ using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::Row
 
 ImageConv::ImageConv(const char* kind, std::string name, const std::vector<float>& weight, const std::vector<float>& bias,
                      int out_ch, int cols)
-    : name_(std::string(kind) + " " + std::move(name)) {
+    : Layer(std::string(kind) + " " + std::move(name)) {
   const std::size_t expect = static_cast<std::size_t>(out_ch) * cols;
   if (weight.size() != expect)
     throw std::invalid_argument(name_ + ": weight has " + std::to_string(weight.size()) + " values, expected " +
@@ -209,6 +209,14 @@ void ImageConv::gemmWindows(const float* x, Index stride, Index run, Index run_s
   gemmTiles({x, stride, run, run_stride}, w_.cols(), w_.rows(), pixels, panel_, bias_pad_, out, nullptr, relu);
 }
 
+Shape ImageConv::imageOutShape(const Shape& in, int in_ch, int out_ch, int kernel, int stride) const {
+  if (in.channels != in_ch || in.batch != 1 || in.map.h < 1 || in.map.w < 1)
+    throw std::invalid_argument(name_ + ": takes one image of " + std::to_string(in_ch) + " channels, got " +
+                                std::to_string(in.batch) + " of " + std::to_string(in.channels) + " channels, " +
+                                std::to_string(in.map.h) + " x " + std::to_string(in.map.w));
+  return {out_ch, convOutSize(in.map, kernel, stride), 1};
+}
+
 // ---- PointwiseConv --------------------------------------------------------------------------------
 
 namespace {
@@ -235,6 +243,17 @@ void PointwiseConv::forward(const float* in, int pixels, float* out, const float
     const Index p0 = static_cast<Index>(b0) * kBlock, p1 = std::min<Index>(static_cast<Index>(b1) * kBlock, pixels);
     gemm(in + p0 * ci, p1 - p0, out + p0 * co, residual ? residual + p0 * co : nullptr, relu);
   });
+}
+
+Shape PointwiseConv::outShape(const Shape& in) const {
+  if (in.channels != inChannels() || in.columns() < 1)
+    throw std::invalid_argument(name_ + ": takes " + std::to_string(inChannels()) + " channels, got " +
+                                std::to_string(in.channels) + " on " + std::to_string(in.columns()) + " pixels");
+  return {outChannels(), in.map, in.batch};
+}
+
+void PointwiseConv::forward(const float* in, const Shape& in_shape, float* out, const LayerContext& ctx) const {
+  forward(in, in_shape.columns(), out, ctx.residual, relu(), ctx.pool);
 }
 
 // ---- DepthwiseConv --------------------------------------------------------------------------------
@@ -388,6 +407,14 @@ void DepthwiseConv::forward(const float* in, MapSize in_size, float* out, bool r
   });
 }
 
+Shape DepthwiseConv::outShape(const Shape& in) const {
+  return imageOutShape(in, channels(), channels(), kernel_, stride_);
+}
+
+void DepthwiseConv::forward(const float* in, const Shape& in_shape, float* out, const LayerContext& ctx) const {
+  forward(in, in_shape.map, out, relu(), ctx.pool);
+}
+
 // ---- DenseConv ------------------------------------------------------------------------------------
 
 DenseConv::DenseConv(std::string name, const std::vector<float>& weight, const std::vector<float>& bias, int in_ch,
@@ -458,6 +485,12 @@ void DenseConv::forward(const float* in, MapSize in_size, float* out, bool relu,
       viaColumns(x_hi, os.w);
     }
   });
+}
+
+Shape DenseConv::outShape(const Shape& in) const { return imageOutShape(in, in_ch_, outChannels(), kernel_, stride_); }
+
+void DenseConv::forward(const float* in, const Shape& in_shape, float* out, const LayerContext& ctx) const {
+  forward(in, in_shape.map, out, relu(), ctx.scratch, ctx.pool);
 }
 
 // ---- resizing, pooling, concatenation -------------------------------------------------------------

@@ -13,6 +13,12 @@ using Eigen::Index;
 using CMap = Eigen::Map<const Eigen::MatrixXf>;
 using MMap = Eigen::Map<Eigen::MatrixXf>;
 
+namespace {
+std::string shapeText(const Shape& s) {
+  return std::to_string(s.channels) + " x " + std::to_string(s.map.h) + " x " + std::to_string(s.map.w);
+}
+}  // namespace
+
 void toCPN(const float* nchw, int n, int c, int h, int w, float* dst) {
   const int hw = h * w;
   for (int j = 0; j < n; ++j)
@@ -29,7 +35,7 @@ void fromCPN(const float* cpn, int n, int c, int h, int w, float* nchw) {
 
 Conv2d::Conv2d(std::string name, const std::vector<float>& weight, const std::vector<float>& bias, int in_ch,
                int out_ch, int kernel, int stride, int padding, int in_h, int in_w)
-    : name_(std::move(name)), in_ch_(in_ch), out_ch_(out_ch), kernel_(kernel), stride_(stride), padding_(padding),
+    : Layer(std::move(name)), in_ch_(in_ch), out_ch_(out_ch), kernel_(kernel), stride_(stride), padding_(padding),
       in_h_(in_h), in_w_(in_w) {
   if (in_ch < 1 || out_ch < 1 || kernel < 1 || stride < 1 || padding < 0 || in_h < 1 || in_w < 1)
     throw std::invalid_argument("Conv2d " + name_ + ": channels, kernel, stride and input size must be positive");
@@ -170,8 +176,21 @@ void Conv2d::forward(const float* in, int n, float* out, float* col, const float
   }
 }
 
+Shape Conv2d::outShape(const Shape& in) const {
+  if (in.channels != in_ch_ || !(in.map == MapSize{in_h_, in_w_}) || in.batch < 1)
+    throw std::invalid_argument("Conv2d " + name_ + ": built for " + shapeText({in_ch_, {in_h_, in_w_}}) +
+                                " (C x H x W) inputs, got " + shapeText(in));
+  return {out_ch_, {out_h_, out_w_}, in.batch};
+}
+
+std::size_t Conv2d::scratchFloats(const Shape& in, int) const { return colFloats(in.batch); }
+
+void Conv2d::forward(const float* in, const Shape& in_shape, float* out, const LayerContext& ctx) const {
+  forward(in, in_shape.batch, out, ctx.scratch, ctx.residual, relu());
+}
+
 MaxPool2d::MaxPool2d(int channels, int kernel, int stride, int padding, int in_h, int in_w)
-    : c_(channels), kernel_(kernel), stride_(stride), padding_(padding), in_h_(in_h), in_w_(in_w) {
+    : Layer("max pool"), c_(channels), kernel_(kernel), stride_(stride), padding_(padding), in_h_(in_h), in_w_(in_w) {
   if (channels < 1 || kernel < 1 || stride < 1 || padding < 0 || 2 * padding > kernel)
     throw std::invalid_argument("MaxPool2d: invalid kernel/stride/padding");
   out_h_ = (in_h + 2 * padding - kernel) / stride + 1;
@@ -203,6 +222,17 @@ void MaxPool2d::forward(const float* in, int n, float* out) const {
       }
     }
   }
+}
+
+Shape MaxPool2d::outShape(const Shape& in) const {
+  if (in.channels != c_ || !(in.map == MapSize{in_h_, in_w_}) || in.batch < 1)
+    throw std::invalid_argument("MaxPool2d: built for " + shapeText({c_, {in_h_, in_w_}}) + " (C x H x W) inputs, got " +
+                                shapeText(in));
+  return {c_, {out_h_, out_w_}, in.batch};
+}
+
+void MaxPool2d::forward(const float* in, const Shape& in_shape, float* out, const LayerContext&) const {
+  forward(in, in_shape.batch, out);
 }
 
 void globalAveragePool(const float* in, int n, int c, int hw, float* out) {

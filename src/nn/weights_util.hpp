@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "trav_costmap/nn/layer.hpp"
 #include "trav_costmap/nn/safetensors.hpp"
 
 namespace trav_costmap::nn::detail {
@@ -71,6 +72,15 @@ inline std::vector<float> finiteTensor(const SafetensorsFile& f, const std::stri
   for (float x : v)
     if (!std::isfinite(x)) throw WeightsError(f.origin() + ": tensor '" + name + "' holds non-finite values");
   return v;
+}
+
+/// For a network's tensorSpecs(): appends `spec` to `specs` and returns a stand-in tensor of ones
+/// (the network is built once to list what it reads; ones are valid for every role).
+inline std::vector<float> recordSpec(const TensorSpec& spec, std::vector<TensorSpec>& specs) {
+  std::size_t n = 1;
+  for (auto d : spec.shape) n *= static_cast<std::size_t>(d);
+  specs.push_back(spec);
+  return std::vector<float>(n, 1.f);
 }
 
 /// @throw WeightsError naming the first tensor of `f` not in `used`

@@ -14,6 +14,7 @@
 #include "golden.hpp"
 #include "trav_costmap/nn/fast_scnn.hpp"
 #include "trav_costmap/nn/image_layers.hpp"
+#include "testing/random_weights.hpp"
 #include "trav_costmap/nn/safetensors.hpp"
 
 using namespace trav_costmap::nn;
@@ -485,7 +486,7 @@ TEST(FastScnn, RandomWeightsOfTheDefaultConfigAreThePublishedNetwork) {
   ASSERT_TRUE(f) << TRAV_FASTSCNN_DEFAULT_CONFIG;
   const std::string json((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   const FastScnnConfig cfg = FastScnnConfig::fromJson(json, "default config");
-  FastScnn net(SafetensorsFile::fromBytes(FastScnn::randomWeights(cfg, 7), "random"), 2);
+  FastScnn net(SafetensorsFile::fromBytes(synthetic::randomFastScnnWeights(cfg, 7), "random"), 2);
   EXPECT_EQ(net.config().toJson(), cfg.toJson());
   // The published network at 640 x 480: about 0.95 G multiply-adds (counted from the layer table).
   const double gflop = net.flops(640, 480) * 1e-9;

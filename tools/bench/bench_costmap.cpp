@@ -12,6 +12,7 @@
 #include "trav_costmap/core/synthetic_scene.hpp"
 #include "trav_costmap/costmap/methods.hpp"
 #include "trav_costmap/costmap/pipeline.hpp"
+#include "testing/random_weights.hpp"
 #include "trav_costmap/nn/cost_net.hpp"
 
 namespace trav_costmap::bench {
@@ -57,7 +58,7 @@ int run(int argc, char** argv, int first) {
   if (method.method == "network" && method.weights_path.empty()) {
     std::ifstream in(TRAV_DEFAULT_CONFIG);
     const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    const auto bytes = nn::CostNet::randomWeights(nn::CostNetConfig::fromJson(json, TRAV_DEFAULT_CONFIG), 1);
+    const auto bytes = nn::synthetic::randomCostNetWeights(nn::CostNetConfig::fromJson(json, TRAV_DEFAULT_CONFIG), 1);
     method.weights_path = (std::filesystem::temp_directory_path() / "trav_bench_costmap_random.safetensors").string();
     std::ofstream(method.weights_path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()),
                                                                static_cast<std::streamsize>(bytes.size()));

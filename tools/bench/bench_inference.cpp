@@ -10,6 +10,7 @@
 #include "../cli.hpp"
 #include "bench_registry.hpp"
 #include "bench_util.hpp"
+#include "testing/random_weights.hpp"
 #include "trav_costmap/nn/cost_net.hpp"
 
 namespace trav_costmap::bench {
@@ -47,7 +48,7 @@ int run(int argc, char** argv, int first) {
       opt.has("weights")
           ? nn::SafetensorsFile::load(opt.get("weights", ""))
           : nn::SafetensorsFile::fromBytes(
-                nn::CostNet::randomWeights(nn::CostNetConfig::fromJson(readTextFile(opt.get("config", TRAV_DEFAULT_CONFIG), "config (pass --config or --weights)"), "config"), seed),
+                nn::synthetic::randomCostNetWeights(nn::CostNetConfig::fromJson(readTextFile(opt.get("config", TRAV_DEFAULT_CONFIG), "config (pass --config or --weights)"), "config"), seed),
                 "random weights");
   nn::CostNet net(file, static_cast<int>(threads));
   const auto& c = net.config();

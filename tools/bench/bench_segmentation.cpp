@@ -11,6 +11,7 @@
 #include "../cli.hpp"
 #include "bench_registry.hpp"
 #include "bench_util.hpp"
+#include "testing/random_weights.hpp"
 #include "trav_costmap/nn/fast_scnn.hpp"
 
 namespace trav_costmap::bench {
@@ -50,7 +51,7 @@ int run(int argc, char** argv, int first) {
   const bool random = opt.has("random") || (!opt.has("weights") && !std::filesystem::exists(weights));
   nn::SafetensorsFile file =
       random ? nn::SafetensorsFile::fromBytes(
-                   nn::FastScnn::randomWeights(
+                   nn::synthetic::randomFastScnnWeights(
                        nn::FastScnnConfig::fromJson(readTextFile(opt.get("config", TRAV_FASTSCNN_DEFAULT_CONFIG), "config"), "config"),
                        seed),
                    "random weights")

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "trav_costmap/nn/layer.hpp"
 #include "trav_costmap/nn/safetensors.hpp"
 
 namespace trav_costmap::nn {
@@ -69,6 +70,10 @@ struct SequenceBatch {
 
 class CostNet {
  public:
+  /// __metadata__ "architecture" and "format_version" of the files this build reads.
+  static constexpr const char* kArchitecture = "trav_costmap.CostNet";
+  static constexpr int kFormatVersion = 1;
+
   /// Builds the network from a validated weights file. Every tensor's presence and shape is
   /// checked against the file's config; unknown tensors are refused (another architecture).
   /// @param threads  worker threads of predict() (>= 1; the caller's thread is one of them)
@@ -112,10 +117,10 @@ class CostNet {
   /// Output of the velocity MLP (velocityDim() values).
   std::vector<float> velocityFeatures(Velocity velocity) const;
 
-  /// A weights file image with random weights (He init, non-trivial batch norms) for `config`, for
-  /// benchmarks and tests; load it with SafetensorsFile::fromBytes.
+  /// The tensors a weights file for `config` holds, in the order the loader reads them (tests and
+  /// tools make random weights files from it: nn/testing/random_weights.hpp).
   /// @throw WeightsError when the config is invalid
-  static std::vector<std::uint8_t> randomWeights(const CostNetConfig& config, std::uint32_t seed);
+  static std::vector<TensorSpec> tensorSpecs(const CostNetConfig& config);
 
   /// Useful floating-point operations of one predict() call (multiply-adds on valid kernel taps
   /// count 2; padding taps the engine skips are not counted) [FLOP].

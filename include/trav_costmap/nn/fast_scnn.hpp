@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "trav_costmap/nn/layer.hpp"
 #include "trav_costmap/nn/safetensors.hpp"
 
 namespace trav_costmap::nn {
@@ -36,6 +37,10 @@ struct FastScnnConfig {
 
 class FastScnn {
  public:
+  /// __metadata__ "architecture" and "format_version" of the files this build reads.
+  static constexpr const char* kArchitecture = "trav_costmap.FastSCNN";
+  static constexpr int kFormatVersion = 1;
+
   /// Builds the network from a validated weights file (architecture "trav_costmap.FastSCNN"). Every
   /// tensor's presence and shape is checked against the config; unknown tensors are refused.
   /// @param threads  worker threads of run() (>= 1; the caller's thread is one of them)
@@ -76,9 +81,10 @@ class FastScnn {
   /// Multiply-adds x 2 of one image of this size [FLOP] (the convolutions; resizing not counted).
   double flops(int width, int height) const;
 
-  /// A weights file image with random weights (non-trivial batch norms) for `config`, for
-  /// benchmarks and tests; load it with SafetensorsFile::fromBytes. @throw WeightsError
-  static std::vector<std::uint8_t> randomWeights(const FastScnnConfig& config, std::uint32_t seed);
+  /// The tensors a weights file for `config` holds, in the order the loader reads them (tests and
+  /// tools make random weights files from it: nn/testing/random_weights.hpp).
+  /// @throw WeightsError when the config is invalid
+  static std::vector<TensorSpec> tensorSpecs(const FastScnnConfig& config);
 
  private:
   struct Impl;

@@ -2,7 +2,7 @@
 //
 // Layout ("HWC"): an image's activations with C channels on an H x W map are one column-major
 // C x (H*W) float matrix; column y * W + x holds the C channels of pixel (x, y). It is the CPN layout
-// of layers.hpp with one patch, so a 1x1 convolution is one GEMM (W [C_out x C_in] times the image),
+// of nn/layer.hpp with one patch (Shape::batch = 1), so a 1x1 convolution is one GEMM (W [C_out x C_in] times the image),
 // and a depthwise convolution runs over contiguous channel vectors (SIMD over channels). Rows of
 // the output are split over a ThreadPool (nullptr: the caller's thread only); every layer gives the
 // same result for any number of threads.
@@ -14,28 +14,21 @@
 #include <string>
 #include <vector>
 
+#include "trav_costmap/nn/layer.hpp"
+
 namespace trav_costmap::nn {
-
-class ThreadPool;
-
-/// Size of a feature map [pixels].
-struct MapSize {
-  int h = 0, w = 0;
-  int pixels() const { return h * w; }
-  bool operator==(const MapSize& o) const { return h == o.h && w == o.w; }
-};
 
 /// Output size of a k x k convolution with padding k / 2 and `stride` (PyTorch's formula).
 MapSize convOutSize(MapSize in, int kernel, int stride);
 
 /// What the image convolutions share: a weight matrix whose rows are the output channels, a bias,
-/// a name for error messages, and batch-norm folding.
-class ImageConv {
+/// and batch-norm folding. They are Layers (nn/layer.hpp) over one image (Shape::batch = 1) of any
+/// size; the typed forward() of each is the same computation with the activation passed in.
+class ImageConv : public Layer {
  public:
   /// See foldBatchNorm() in layers.hpp. @throw std::invalid_argument naming the layer
   void foldBatchNorm(const std::vector<float>& gamma, const std::vector<float>& beta, const std::vector<float>& mean,
                      const std::vector<float>& var, double eps);
-  const std::string& name() const { return name_; }
 
  protected:
   ImageConv() = default;
@@ -43,6 +36,10 @@ class ImageConv {
   /// @throw std::invalid_argument naming the layer when weight/bias sizes differ from out_ch x cols
   ImageConv(const char* kind, std::string name, const std::vector<float>& weight, const std::vector<float>& bias,
             int out_ch, int cols);
+  /// The output shape of a `kernel` x `kernel` convolution with `stride` (padding kernel / 2) and
+  /// `out_ch` channels; @throw std::invalid_argument naming the layer when `in` has other than
+  /// `in_ch` channels, an empty map, or batch > 1
+  Shape imageOutShape(const Shape& in, int in_ch, int out_ch, int kernel, int stride) const;
   /// Copies w_ and b_ into the panels of gemm() (the layers that multiply by w_ call it after
   /// every change of w_; foldBatchNorm() repacks when panels exist).
   void packPanels();
@@ -56,7 +53,6 @@ class ImageConv {
   /// lies: one run per kernel row).
   void gemmWindows(const float* x, Eigen::Index stride, Eigen::Index run, Eigen::Index run_stride, Eigen::Index pixels,
                    float* out, bool relu) const;
-  std::string name_;
   Eigen::MatrixXf w_;  ///< out_ch x cols
   Eigen::VectorXf b_;
   std::vector<float> panel_;     ///< w_ by tiles of output channels (see packPanels())
@@ -70,12 +66,18 @@ class PointwiseConv : public ImageConv {
   /// @param weight  [out_ch, in_ch, 1, 1] (PyTorch layout); @param bias  out_ch values or empty
   /// @throw std::invalid_argument naming `name` on size mismatch
   PointwiseConv(std::string name, const std::vector<float>& weight, const std::vector<float>& bias, int in_ch,
-                int out_ch);  /// out = W in + b [+ residual], then ReLU if `relu`; in: in_ch x pixels, out/residual: out_ch x
+                int out_ch);
+  /// out = W in + b [+ residual], then ReLU if `relu`; in: in_ch x pixels, out/residual: out_ch x
   /// pixels. `out` must not alias `in`; it may alias `residual`.
   void forward(const float* in, int pixels, float* out, const float* residual, bool relu, ThreadPool* pool) const;
   int inChannels() const { return static_cast<int>(w_.cols()); }
   int outChannels() const { return static_cast<int>(w_.rows()); }
-  double macs(int pixels) const { return static_cast<double>(w_.size()) * pixels; }
+
+  // Layer (per column, so any batch); takes a residual.
+  Shape outShape(const Shape& in) const override;
+  double macs(const Shape& in) const override { return static_cast<double>(w_.size()) * in.columns(); }
+  bool takesResidual() const override { return true; }
+  void forward(const float* in, const Shape& in_shape, float* out, const LayerContext& ctx) const override;
 };
 
 /// Depthwise k x k convolution (groups = channels), padding k / 2, stride 1 or 2, folded batch norm.
@@ -89,7 +91,11 @@ class DepthwiseConv : public ImageConv {
   /// in: channels x in.pixels(); out: channels x outSize(in).pixels(); out must not alias in.
   void forward(const float* in, MapSize in_size, float* out, bool relu, ThreadPool* pool) const;
   int channels() const { return static_cast<int>(w_.rows()); }
-  double macs(MapSize in) const { return static_cast<double>(w_.size()) * outSize(in).pixels(); }
+
+  // Layer
+  Shape outShape(const Shape& in) const override;
+  double macs(const Shape& in) const override { return static_cast<double>(w_.size()) * outSize(in.map).pixels(); }
+  void forward(const float* in, const Shape& in_shape, float* out, const LayerContext& ctx) const override;
 
  private:
   int kernel_ = 3, stride_ = 1;  ///< w_: channels x (k*k), column ky * k + kx
@@ -110,7 +116,14 @@ class DenseConv : public ImageConv {
   void forward(const float* in, MapSize in_size, float* out, bool relu, float* col, ThreadPool* pool) const;
   int inChannels() const { return in_ch_; }
   int outChannels() const { return static_cast<int>(w_.rows()); }
-  double macs(MapSize in) const { return static_cast<double>(w_.size()) * outSize(in).pixels(); }
+
+  // Layer: scratch workers x colFloats(in)
+  Shape outShape(const Shape& in) const override;
+  std::size_t scratchFloats(const Shape& in, int workers) const override {
+    return static_cast<std::size_t>(workers) * colFloats(in.map);
+  }
+  double macs(const Shape& in) const override { return static_cast<double>(w_.size()) * outSize(in.map).pixels(); }
+  void forward(const float* in, const Shape& in_shape, float* out, const LayerContext& ctx) const override;
 
  private:
   int in_ch_ = 0, kernel_ = 3, stride_ = 1;  ///< w_: out_ch x (k*k*in_ch), column (ky * k + kx) * in_ch + c

@@ -1,16 +1,21 @@
 // The inference engine's layers, batched over many patches.
 //
-// Activation layout ("CPN"): the activations of n patches with C channels on an H x W map are one
-// column-major C x (H*W*n) float matrix; column (pos * n + j) holds the C channels of patch j at map
-// position pos = y * W + x. A channel vector is contiguous (the GEMM's K dimension), and the n
-// patches at one position are n adjacent columns, so one output position of a convolution is one
-// GEMM over the whole batch. toCPN/fromCPN convert from/to PyTorch's NCHW.
+// Activation layout ("CPN", nn/layer.hpp): the activations of n patches with C channels on an H x W
+// map are one column-major C x (H*W*n) float matrix; column (pos * n + j) holds the C channels of
+// patch j at map position pos = y * W + x. A channel vector is contiguous (the GEMM's K dimension),
+// and the n patches at one position are n adjacent columns, so one output position of a convolution
+// is one GEMM over the whole batch. toCPN/fromCPN convert from/to PyTorch's NCHW.
+//
+// Conv2d and MaxPool2d are Layers (nn/layer.hpp; Shape::batch = n); Linear and Lstm are the
+// per-frame and per-sequence parts of CostNet, used as matrices by its loader and LSTM step.
 #pragma once
 
 #include <Eigen/Core>
 #include <cstddef>
 #include <string>
 #include <vector>
+
+#include "trav_costmap/nn/layer.hpp"
 
 namespace trav_costmap::nn {
 
@@ -35,7 +40,7 @@ void foldBatchNorm(const std::string& what, std::vector<float>& weight, std::vec
 /// a weight matrix restricted to them (positions with the same tap set share it), and the input
 /// columns of those taps are gathered into one K = taps * C_in block: out = W_taps * col, one GEMM
 /// per position, no multiplications by padding. The result is the exact convolution.
-class Conv2d {
+class Conv2d : public Layer {
  public:
   /// @param weight  OIHW [out_ch, in_ch, kernel, kernel] (PyTorch layout)
   /// @param bias    out_ch values, or empty for none
@@ -60,6 +65,13 @@ class Conv2d {
   /// `out` must not alias `in`, `col` or `residual`.
   void forward(const float* in, int n, float* out, float* col, const float* residual, bool relu) const;
 
+  // Layer: in = in_ch x (in_h x in_w) x n patches; scratch colFloats(n); takes a residual.
+  Shape outShape(const Shape& in) const override;
+  std::size_t scratchFloats(const Shape& in, int workers) const override;
+  double macs(const Shape& in) const override { return macsPerPatch() * in.batch; }
+  bool takesResidual() const override { return true; }
+  void forward(const float* in, const Shape& in_shape, float* out, const LayerContext& ctx) const override;
+
   int inChannels() const { return in_ch_; }
   int outChannels() const { return out_ch_; }
   int outH() const { return out_h_; }
@@ -67,7 +79,6 @@ class Conv2d {
   std::size_t colFloats(int n) const { return max_taps_ * static_cast<std::size_t>(in_ch_) * static_cast<std::size_t>(n); }
   /// Multiply-adds per patch actually performed (valid taps only).
   double macsPerPatch() const;
-  const std::string& name() const { return name_; }
 
  private:
   struct Position {
@@ -77,7 +88,6 @@ class Conv2d {
     std::vector<std::pair<int, int>> runs;  ///< (first input position, taps) of consecutive taps
   };
   void buildTaps();
-  std::string name_;
   int in_ch_, out_ch_, kernel_, stride_, padding_, in_h_, in_w_, out_h_, out_w_;
   std::vector<float> weight_oihw_;  ///< the (folded) full kernel, kept to rebuild the tap matrices
   Eigen::VectorXf bias_;
@@ -89,13 +99,18 @@ class Conv2d {
 };
 
 /// Max pooling (square window, stride, padding that never wins: PyTorch's -inf padding).
-class MaxPool2d {
+class MaxPool2d : public Layer {
  public:
   /// @throw std::invalid_argument when the window does not fit
   MaxPool2d(int channels, int kernel, int stride, int padding, int in_h, int in_w);
   void forward(const float* in, int n, float* out) const;
   int outH() const { return out_h_; }
   int outW() const { return out_w_; }
+
+  // Layer: in = channels x (in_h x in_w) x n patches; no activation (the maximum of ReLU outputs).
+  Shape outShape(const Shape& in) const override;
+  double macs(const Shape&) const override { return 0; }
+  void forward(const float* in, const Shape& in_shape, float* out, const LayerContext& ctx) const override;
 
  private:
   int c_, kernel_, stride_, padding_, in_h_, in_w_, out_h_, out_w_;
