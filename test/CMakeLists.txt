@@ -239,6 +239,7 @@ target_link_libraries(test_dataset PRIVATE trav_costmap_dataset)
 trav_add_gtest(test_nn
   nn/test_safetensors.cpp
   nn/test_layers.cpp
+  nn/test_layer_chain.cpp
   nn/test_cost_net.cpp
   nn/test_bad_input.cpp
   nn/test_fast_scnn.cpp

@@ -196,7 +196,7 @@ def bench_fastscnn(a: argparse.Namespace) -> int:
     if weights:
         model = load_fastscnn(weights)
     else:
-        # He init and non-trivial batch norms, as FastScnn::randomWeights in C++ (PyTorch's default
+        # He init and non-trivial batch norms, as nn::synthetic::randomFastScnnWeights in C++ (PyTorch's default
         # init shrinks the activations into denormals, which would time something else).
         model = FastSCNN(FastScnnConfig())
         for m in model.modules():

@@ -102,24 +102,24 @@ struct CostNet::Impl {
   CostNetConfig cfg;
   std::string origin;
   std::optional<Conv2d> stem;
-  std::optional<MaxPool2d> pool;
+  std::optional<MaxPool2d> max_pool;
   std::vector<Block> blocks;
   std::vector<float> fourier_b;
   std::vector<Linear> mlp;
   Lstm lstm;
-  Eigen::MatrixXf w_feat;  ///< LSTM: W_ih's CNN-feature columns [4H x F]; no LSTM: head's [1 x F]
-  Eigen::MatrixXf w_vel;   ///< the velocity columns [4H x U] or [1 x U]
+  Eigen::MatrixXf w_features;  ///< LSTM: W_ih's CNN-feature columns [4H x F]; no LSTM: head's [1 x F]
+  Eigen::MatrixXf w_velocity;   ///< the velocity columns [4H x U] or [1 x U]
   Eigen::VectorXf head_w;  ///< LSTM head [H]
   float head_b = 0;
   Eigen::VectorXf lstm_b;  ///< b_ih + b_hh
   std::size_t act_floats = 0, col_floats = 0;  ///< per-patch scratch sizes
 
-  std::unique_ptr<ThreadPool> pool_threads;
-  std::vector<Workspace> ws;
+  std::unique_ptr<ThreadPool> thread_pool;
+  std::vector<Workspace> workspaces;
   Eigen::MatrixXf features;  ///< F x patches
   Eigen::MatrixXf proj;      ///< 4H x patches (LSTM) or 1 x patches (no LSTM)
   Eigen::VectorXf frame_bias;
-  std::vector<double> four_buf;     ///< per-frame scratch of the velocity path
+  std::vector<double> fourier_buf;     ///< per-frame scratch of the velocity path
   std::vector<float> vel_a, vel_b;
   std::atomic<bool> nonfinite{false};
 
@@ -172,9 +172,9 @@ struct CostNet::Impl {
     stem->setPatchMajorInput(true);
     sizeScratch(*stem, shape);
     shape = stem->outShape(shape);
-    pool.emplace(w, 3, 2, 1, shape.map.h, shape.map.w);
-    sizeScratch(*pool, shape);
-    shape = pool->outShape(shape);
+    max_pool.emplace(w, 3, 2, 1, shape.map.h, shape.map.w);
+    sizeScratch(*max_pool, shape);
+    shape = max_pool->outShape(shape);
     blocks.clear();
     for (int stage = 0; stage < kStages; ++stage) {
       for (int b = 0; b < kBlocksPerStage; ++b) {
@@ -222,8 +222,8 @@ struct CostNet::Impl {
       std::vector<float> w_hh = tensor("lstm.weight_hh_l0", {4 * hd, hd}, TensorRole::Weight);
       std::vector<float> b_ih = tensor("lstm.bias_ih_l0", {4 * hd}, TensorRole::Bias);
       lstm = Lstm("lstm", w_ih, w_hh, b_ih, tensor("lstm.bias_hh_l0", {4 * hd}, TensorRole::Bias), step, hd);
-      w_feat = lstm.weightIh().leftCols(features_dim);
-      w_vel = lstm.weightIh().rightCols(width);
+      w_features = lstm.weightIh().leftCols(features_dim);
+      w_velocity = lstm.weightIh().rightCols(width);
       lstm_b = lstm.bias();
       const std::vector<float> hw = tensor("head.weight", {1, hd}, TensorRole::Weight);
       head_w = Eigen::Map<const Eigen::VectorXf>(hw.data(), hd);
@@ -231,8 +231,8 @@ struct CostNet::Impl {
     } else {
       const std::vector<float> hw = tensor("head.weight", {1, step}, TensorRole::Weight);
       const Eigen::Map<const Eigen::RowVectorXf> row(hw.data(), step);
-      w_feat = row.leftCols(features_dim);
-      w_vel = row.rightCols(width);
+      w_features = row.leftCols(features_dim);
+      w_velocity = row.rightCols(width);
       head_b = tensor("head.bias", {1}, TensorRole::Bias)[0];
       lstm_b = Eigen::VectorXf::Constant(1, head_b);
     }
@@ -246,13 +246,13 @@ struct CostNet::Impl {
 
   void setThreads(int threads) {
     if (threads < 1) throw std::invalid_argument("CostNet: threads must be >= 1, got " + std::to_string(threads));
-    pool_threads = std::make_unique<ThreadPool>(threads);
-    four_buf.reserve(static_cast<std::size_t>(cfg.fourierDim()));
+    thread_pool = std::make_unique<ThreadPool>(threads);
+    fourier_buf.reserve(static_cast<std::size_t>(cfg.fourierDim()));
     vel_a.assign(maxVelocityWidth(), 0.f);
     vel_b.assign(maxVelocityWidth(), 0.f);
-    frame_bias.setZero(w_vel.rows());
-    ws.assign(static_cast<std::size_t>(threads), Workspace{});
-    for (auto& s : ws) {
+    frame_bias.setZero(w_velocity.rows());
+    workspaces.assign(static_cast<std::size_t>(threads), Workspace{});
+    for (auto& s : workspaces) {
       s.x.assign(act_floats * kChunk, 0.f);
       s.t = s.d = s.y = s.x;
       s.col.assign(col_floats * kChunk, 0.f);
@@ -266,7 +266,7 @@ struct CostNet::Impl {
   void reserve(std::size_t patches) {
     if (static_cast<std::size_t>(features.cols()) < patches) {
       features.resize(cfg.featureDim(), static_cast<Index>(patches));
-      proj.resize(w_feat.rows(), static_cast<Index>(patches));
+      proj.resize(w_features.rows(), static_cast<Index>(patches));
     }
   }
 
@@ -296,7 +296,7 @@ struct CostNet::Impl {
     throw std::invalid_argument(std::string("CostNet::") + fn + ": non-finite input");
   }
 
-  /// Normalises patches [first, first + n) into ws.x (CPN) and runs the trunk; stage outputs are
+  /// Normalises patches [first, first + n) into workspaces.x (CPN) and runs the trunk; stage outputs are
   /// left in the workspace. Returns a pointer to the final map (C_last x (hw * n)).
   const float* trunk(const float* patches, int n, Workspace& s, std::vector<std::vector<float>>* stages) {
     const int c = cfg.in_channels, hw = cfg.patch_size * cfg.patch_size;
@@ -328,8 +328,8 @@ struct CostNet::Impl {
     stem->forward(in, shape, s.t.data(), plain);
     shape = stem->outShape(shape);
     keep(s.t.data(), shape);
-    pool->forward(s.t.data(), shape, s.x.data(), plain);
-    shape = pool->outShape(shape);
+    max_pool->forward(s.t.data(), shape, s.x.data(), plain);
+    shape = max_pool->outShape(shape);
     keep(s.x.data(), shape);
     for (std::size_t b = 0; b < blocks.size(); ++b) {
       const Block& blk = blocks[b];
@@ -351,7 +351,7 @@ struct CostNet::Impl {
   /// Patches per task: at most kChunk, and a task count that is a multiple of the thread count so no
   /// thread idles at the end of a frame. Depends on the batch size and thread count only.
   std::size_t chunkSize(std::size_t count) const {
-    const std::size_t threads = static_cast<std::size_t>(pool_threads->size());
+    const std::size_t threads = static_cast<std::size_t>(thread_pool->size());
     std::size_t tasks = (count + kChunk - 1) / kChunk;
     tasks = (tasks + threads - 1) / threads * threads;
     return std::max<std::size_t>(1, (count + tasks - 1) / tasks);
@@ -361,13 +361,13 @@ struct CostNet::Impl {
     const std::size_t first = static_cast<std::size_t>(task) * chunk;
     if (first >= p.count) return;
     const int n = static_cast<int>(std::min<std::size_t>(chunk, p.count - first));
-    Workspace& s = ws[static_cast<std::size_t>(worker)];
+    Workspace& s = workspaces[static_cast<std::size_t>(worker)];
     const float* last = trunk(p.data + first * cfg.patchFloats(), n, s, nullptr);
     const Conv2d& lc = blocks.back().conv2;
     MMap f(features.data() + first * features.rows(), features.rows(), n);
     globalAveragePool(last, n, lc.outChannels(), lc.outH() * lc.outW(), f.data());
     // The CNN part of the LSTM input projection (or of the head), once per patch.
-    MMap(proj.data() + first * proj.rows(), proj.rows(), n).noalias() = w_feat * f;
+    MMap(proj.data() + first * proj.rows(), proj.rows(), n).noalias() = w_features * f;
   }
 
   void computeFeatures(const PatchBatch& p, const char* fn) {
@@ -377,7 +377,7 @@ struct CostNet::Impl {
     const std::size_t chunk = chunkSize(p.count);
     const int tasks = static_cast<int>((p.count + chunk - 1) / chunk);
     auto task_fn = [&](int task, int worker) { featuresChunk(p, chunk, task, worker); };
-    pool_threads->run(tasks, task_fn);
+    thread_pool->run(tasks, task_fn);
     if (nonfinite.load()) throwNonfinite(p, fn);
   }
 
@@ -446,7 +446,7 @@ struct CostNet::Impl {
       }
       return;
     }
-    Workspace& s = ws[static_cast<std::size_t>(worker)];
+    Workspace& s = workspaces[static_cast<std::size_t>(worker)];
     auto gates = s.gates.leftCols(n);
     auto h = s.h.leftCols(n);
     auto c = s.c.leftCols(n);
@@ -471,21 +471,21 @@ struct CostNet::Impl {
           throw std::invalid_argument("CostNet::predict: output " + std::to_string(k) + ", step " + std::to_string(t) +
                                       ": patch index " + std::to_string(i) + " outside the batch of " + std::to_string(p.count));
       }
-    const Eigen::Map<const Eigen::VectorXf> u = velocityFeaturesInto(v, four_buf, vel_a, vel_b);  // validates v before any work
+    const Eigen::Map<const Eigen::VectorXf> u = velocityFeaturesInto(v, fourier_buf, vel_a, vel_b);  // validates v before any work
     computeFeatures(p, "predict");
     // The velocity part of the LSTM input projection plus both biases, once per frame.
     // (Two statements: a product inside a sum would be evaluated into a heap temporary.)
-    frame_bias.noalias() = w_vel * u;
+    frame_bias.noalias() = w_velocity * u;
     frame_bias += lstm_b;  // no LSTM: lstm_b holds the head's bias
     const int tasks = static_cast<int>((sq.count + kSeqChunk - 1) / kSeqChunk);
     auto fn = [&](int task, int worker) { sequencesChunk(sq, task, worker, out); };
-    pool_threads->run(tasks, fn);
+    thread_pool->run(tasks, fn);
   }
 
   double flops(std::size_t patches, std::size_t outputs, int len) const {
     double macs = stem->macsPerPatch();
     for (const auto& b : blocks) macs += b.conv1.macsPerPatch() + b.conv2.macsPerPatch() + (b.down ? b.down->macsPerPatch() : 0.0);
-    macs += static_cast<double>(w_feat.size());
+    macs += static_cast<double>(w_features.size());
     double total = 2.0 * macs * static_cast<double>(patches);
     if (cfg.use_lstm) {
       const double hd = cfg.lstm_hidden;
@@ -506,7 +506,7 @@ CostNet& CostNet::operator=(CostNet&&) noexcept = default;
 CostNet::~CostNet() = default;
 
 const CostNetConfig& CostNet::config() const { return impl_->cfg; }
-int CostNet::threads() const { return impl_->pool_threads->size(); }
+int CostNet::threads() const { return impl_->thread_pool->size(); }
 void CostNet::setThreads(int threads) { impl_->setThreads(threads); }
 void CostNet::reserve(std::size_t patches, std::size_t) { impl_->reserve(patches); }
 
@@ -545,7 +545,7 @@ std::vector<std::vector<float>> CostNet::trunkStages(const PatchBatch& patches) 
     const int n = static_cast<int>(std::min<std::size_t>(kChunk, patches.count - first));
     std::vector<std::vector<float>> st;
     impl_->nonfinite.store(false);
-    impl_->trunk(patches.data + first * impl_->cfg.patchFloats(), n, impl_->ws[0], &st);
+    impl_->trunk(patches.data + first * impl_->cfg.patchFloats(), n, impl_->workspaces[0], &st);
     if (impl_->nonfinite.load()) impl_->throwNonfinite(patches, "trunkStages");
     if (all.empty()) all.resize(st.size());
     for (std::size_t i = 0; i < st.size(); ++i) all[i].insert(all[i].end(), st[i].begin(), st[i].end());

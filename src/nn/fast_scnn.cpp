@@ -117,12 +117,13 @@ struct FastScnn::Impl {
     used.insert(name);
     return source({name, std::move(shape), role});
   }
-  template <typename L>
-  void foldBn(L& layer, const std::string& prefix, std::int64_t n) {
-    layer.foldBatchNorm(tensor(prefix + ".weight", {n}, TensorRole::NormScale),
-                        tensor(prefix + ".bias", {n}, TensorRole::NormShift),
-                        tensor(prefix + ".running_mean", {n}, TensorRole::NormMean),
-                        tensor(prefix + ".running_var", {n}, TensorRole::NormVariance), cfg.bn_eps);
+  /// Folds batch norm `prefix` (read in this order: weight, bias, running mean, running variance).
+  void foldBn(ImageConv& layer, const std::string& prefix, std::int64_t n) {
+    const std::vector<float> gamma = tensor(prefix + ".weight", {n}, TensorRole::NormScale);
+    const std::vector<float> beta = tensor(prefix + ".bias", {n}, TensorRole::NormShift);
+    const std::vector<float> mean = tensor(prefix + ".running_mean", {n}, TensorRole::NormMean);
+    const std::vector<float> var = tensor(prefix + ".running_var", {n}, TensorRole::NormVariance);
+    layer.foldBatchNorm(gamma, beta, mean, var, cfg.bn_eps);
     used.insert(prefix + ".num_batches_tracked");  // training counter; tolerated, unused
   }
   /// `p`.0 = 1x1 convolution, `p`.1 = its batch norm.
@@ -141,11 +142,10 @@ struct FastScnn::Impl {
   }
   /// Depthwise 3x3 then pointwise 1x1, each with batch norm and ReLU (`p`.dw, `p`.pw). Returns the
   /// pointwise step.
-  static int addDepthwiseSeparable(Impl& m, LayerChain& chain, const std::string& p, int cin, int cout, int stride,
-                                   bool keep) {
-    chain.add(std::make_unique<DepthwiseConv>(m.depthwise(p + ".dw", cin, stride)));
+  int addDepthwiseSeparable(LayerChain& chain, const std::string& p, int cin, int cout, int stride, bool keep) {
+    chain.add(std::make_unique<DepthwiseConv>(depthwise(p + ".dw", cin, stride)));
     const int step = chain.next();
-    chain.add(std::make_unique<PointwiseConv>(m.pointwise(p + ".pw", cin, cout, Activation::Relu)), keep);
+    chain.add(std::make_unique<PointwiseConv>(pointwise(p + ".pw", cin, cout, Activation::Relu)), keep);
     return step;
   }
   /// MobileNetV2 bottleneck: 1x1 expand (ReLU), 3x3 depthwise (ReLU), 1x1 project (linear), plus
@@ -167,8 +167,8 @@ struct FastScnn::Impl {
     conv1.setActivation(Activation::Relu);
     conv1_step = features.next();
     features.add(std::make_unique<DenseConv>(std::move(conv1)), true);
-    ds1_step = addDepthwiseSeparable(*this, features, "ds1", d[0], d[1], 2, true);
-    ds2_step = addDepthwiseSeparable(*this, features, "ds2", d[1], d[2], 2, true);
+    ds1_step = addDepthwiseSeparable(features, "ds1", d[0], d[1], 2, true);
+    ds2_step = addDepthwiseSeparable(features, "ds2", d[1], d[2], 2, true);
     int cin = d[2], index = 0;
     for (std::size_t g = 0; g < cfg.block_channels.size(); ++g)
       for (int r = 0; r < cfg.block_repeats[g]; ++r, ++index) {
@@ -184,13 +184,12 @@ struct FastScnn::Impl {
     ffm_low = pointwise("ffm_low", f, f, Activation::None);
     ffm_high = pointwise("ffm_high", d[2], f, Activation::Relu);
     classifier = LayerChain();
-    addDepthwiseSeparable(*this, classifier, "cls1", f, f, 1, false);
-    cls2_step = addDepthwiseSeparable(*this, classifier, "cls2", f, f, 1, true);
+    addDepthwiseSeparable(classifier, "cls1", f, f, 1, false);
+    cls2_step = addDepthwiseSeparable(classifier, "cls2", f, f, 1, true);
+    const std::vector<float> head_w = tensor("head.weight", {cfg.num_classes, f, 1, 1}, TensorRole::Weight);
+    const std::vector<float> head_b = tensor("head.bias", {cfg.num_classes}, TensorRole::Bias);
     head_step = classifier.next();
-    classifier.add(std::make_unique<PointwiseConv>("head", tensor("head.weight", {cfg.num_classes, f, 1, 1}, TensorRole::Weight),
-                                                   tensor("head.bias", {cfg.num_classes}, TensorRole::Bias), f,
-                                                   cfg.num_classes),
-                   true);
+    classifier.add(std::make_unique<PointwiseConv>("head", head_w, head_b, f, cfg.num_classes), true);
   }
 
   void plan(int width, int height) {

@@ -20,8 +20,8 @@ void LayerChain::add(std::unique_ptr<Layer> layer, bool keep, int residual_input
       throw std::invalid_argument("LayerChain: step " + std::to_string(index) + " (" + layer->name() + "): " + why);
     };
     if (!layer->takesResidual()) refuse("this layer adds no residual");
-    if (residual_input_of < 0 || residual_input_of >= index) refuse("the residual must be the input of an earlier step");
-    if (residual_input_of > 0 && !steps_[static_cast<std::size_t>(residual_input_of - 1)].keep)
+    if (residual_input_of < 0 || residual_input_of > index) refuse("the residual must be the input of this or an earlier step");
+    if (residual_input_of > 0 && residual_input_of < index && !steps_[static_cast<std::size_t>(residual_input_of - 1)].keep)
       refuse("the residual's step " + std::to_string(residual_input_of - 1) + " is not kept");
   }
   Step s;

@@ -18,8 +18,8 @@ class LayerChain {
   static constexpr int kNoResidual = -1;
 
   /// Appends `layer`. `keep`: its output stays readable (a stage, another branch's input).
-  /// `residual_input_of`: add the input of that earlier step (it must be step 0, the chain's input,
-  /// or follow a kept step), or kNoResidual.
+  /// `residual_input_of`: add the input of that step (this one or an earlier one, which must be
+  /// step 0, reading the chain's input, or follow a kept step), or kNoResidual.
   /// @throw std::invalid_argument naming the layer when the residual cannot be read or the layer
   ///        takes none
   void add(std::unique_ptr<Layer> layer, bool keep = false, int residual_input_of = kNoResidual);
