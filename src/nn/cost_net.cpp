@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <functional>
 #include <set>
 #include <stdexcept>
 
@@ -108,8 +108,8 @@ struct CostNet::Impl {
   std::vector<Linear> mlp;
   Lstm lstm;
   Eigen::MatrixXf w_features;  ///< LSTM: W_ih's CNN-feature columns [4H x F]; no LSTM: head's [1 x F]
-  Eigen::MatrixXf w_velocity;   ///< the velocity columns [4H x U] or [1 x U]
-  Eigen::VectorXf head_w;  ///< LSTM head [H]
+  Eigen::MatrixXf w_velocity;  ///< the velocity columns [4H x U] or [1 x U]
+  Eigen::VectorXf head_w;      ///< LSTM head [H]
   float head_b = 0;
   Eigen::VectorXf lstm_b;  ///< b_ih + b_hh
   std::size_t act_floats = 0, col_floats = 0;  ///< per-patch scratch sizes
@@ -119,7 +119,7 @@ struct CostNet::Impl {
   Eigen::MatrixXf features;  ///< F x patches
   Eigen::MatrixXf proj;      ///< 4H x patches (LSTM) or 1 x patches (no LSTM)
   Eigen::VectorXf frame_bias;
-  std::vector<double> fourier_buf;     ///< per-frame scratch of the velocity path
+  std::vector<double> fourier_buf;  ///< per-frame scratch of the velocity path
   std::vector<float> vel_a, vel_b;
   std::atomic<bool> nonfinite{false};
 

@@ -2,8 +2,9 @@
 //
 // Layout ("HWC"): an image's activations with C channels on an H x W map are one column-major
 // C x (H*W) float matrix; column y * W + x holds the C channels of pixel (x, y). It is the CPN layout
-// of nn/layer.hpp with one patch (Shape::batch = 1), so a 1x1 convolution is one GEMM (W [C_out x C_in] times the image),
-// and a depthwise convolution runs over contiguous channel vectors (SIMD over channels). Rows of
+// of nn/layer.hpp with one patch (Shape::batch = 1), so a 1x1 convolution is one GEMM (W [C_out x
+// C_in] times the image), and a depthwise convolution runs over contiguous channel vectors (SIMD
+// over channels). Rows of
 // the output are split over a ThreadPool (nullptr: the caller's thread only); every layer gives the
 // same result for any number of threads.
 #pragma once
