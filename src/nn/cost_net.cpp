@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <random>
 #include <set>
 #include <stdexcept>
 
@@ -24,8 +24,9 @@ using json = nlohmann::json;
 using CMap = Eigen::Map<const Eigen::MatrixXf>;
 using MMap = Eigen::Map<Eigen::MatrixXf>;
 
-constexpr const char* kArchitecture = "trav_costmap.CostNet";
-constexpr int kFormatVersion = 1;
+/// ResNet18's trunk: stages of basic blocks.
+constexpr int kStages = 4;
+constexpr int kBlocksPerStage = 2;
 /// Most patches per trunk task. Wider GEMMs amortise Eigen's packing of the weight matrix (measured:
 /// 128 beats 64 by ~15 % on a 2116-patch frame; 256 no longer fits a task's activations in L2).
 constexpr int kChunk = 128;
@@ -101,178 +102,157 @@ struct CostNet::Impl {
   CostNetConfig cfg;
   std::string origin;
   std::optional<Conv2d> stem;
-  std::optional<MaxPool2d> pool;
+  std::optional<MaxPool2d> max_pool;
   std::vector<Block> blocks;
   std::vector<float> fourier_b;
   std::vector<Linear> mlp;
   Lstm lstm;
-  Eigen::MatrixXf w_feat;  ///< LSTM: W_ih's CNN-feature columns [4H x F]; no LSTM: head's [1 x F]
-  Eigen::MatrixXf w_vel;   ///< the velocity columns [4H x U] or [1 x U]
-  Eigen::VectorXf head_w;  ///< LSTM head [H]
+  Eigen::MatrixXf w_features;  ///< LSTM: W_ih's CNN-feature columns [4H x F]; no LSTM: head's [1 x F]
+  Eigen::MatrixXf w_velocity;  ///< the velocity columns [4H x U] or [1 x U]
+  Eigen::VectorXf head_w;      ///< LSTM head [H]
   float head_b = 0;
   Eigen::VectorXf lstm_b;  ///< b_ih + b_hh
   std::size_t act_floats = 0, col_floats = 0;  ///< per-patch scratch sizes
 
-  std::unique_ptr<ThreadPool> pool_threads;
-  std::vector<Workspace> ws;
+  std::unique_ptr<ThreadPool> thread_pool;
+  std::vector<Workspace> workspaces;
   Eigen::MatrixXf features;  ///< F x patches
   Eigen::MatrixXf proj;      ///< 4H x patches (LSTM) or 1 x patches (no LSTM)
   Eigen::VectorXf frame_bias;
-  std::vector<double> four_buf;     ///< per-frame scratch of the velocity path
+  std::vector<double> fourier_buf;  ///< per-frame scratch of the velocity path
   std::vector<float> vel_a, vel_b;
   std::atomic<bool> nonfinite{false};
 
   // ---- loading -----------------------------------------------------------------------------------
+  std::function<std::vector<float>(const TensorSpec&)> source;  ///< the file's tensors while loading
   std::set<std::string> used;
-  const SafetensorsFile* file = nullptr;
 
-  /// Set by randomWeights(): tensors are drawn instead of read, and recorded.
-  std::mt19937* rng = nullptr;
-  std::vector<TensorToWrite>* record = nullptr;
-
-  std::vector<float> draw(const std::string& name, const std::vector<std::int64_t>& shape) {
-    std::size_t n = 1;
-    for (auto d : shape) n *= static_cast<std::size_t>(d);
-    const std::size_t fan_in = shape.size() > 1 ? n / static_cast<std::size_t>(shape[0]) : 1;
-    std::vector<float> v(n);
-    std::normal_distribution<float> normal(0.f, 1.f);
-    std::uniform_real_distribution<float> uni(0.5f, 1.5f);
-    auto ends = [&](const char* suffix) {
-      const std::string s(suffix);
-      return name.size() >= s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0;
-    };
-    const bool bn = name.find(".bn") != std::string::npos || name.find("downsample.1") != std::string::npos;
-    for (auto& x : v) {
-      if (name == "fourier_b") x = normal(*rng) * static_cast<float>(cfg.fourier_sigma);
-      else if (bn && (ends(".weight") || ends(".running_var"))) x = uni(*rng);
-      else if (bn || ends("bias")) x = 0.1f * normal(*rng);
-      else x = normal(*rng) * std::sqrt(2.0f / static_cast<float>(fan_in));  // He init
-    }
-    record->push_back({name, shape, v, {}, DType::F32});
-    return v;
-  }
-
-  std::vector<float> tensor(const std::string& name, const std::vector<std::int64_t>& shape) {
+  std::vector<float> tensor(const std::string& name, std::vector<std::int64_t> shape, TensorRole role) {
     used.insert(name);
-    if (rng) return draw(name, shape);
-    return detail::finiteTensor(*file, name, shape);
+    return source({name, std::move(shape), role});
   }
 
-  Conv2d conv(const std::string& prefix, int in_ch, int out_ch, int k, int stride, int pad, int in_h, int in_w) {
-    return Conv2d(prefix, tensor(prefix + ".weight", {out_ch, in_ch, k, k}), {}, in_ch, out_ch, k, stride, pad, in_h, in_w);
-  }
-  void foldBn(Conv2d& c, const std::string& bn) {
-    const std::int64_t n = c.outChannels();
-    c.foldBatchNorm(tensor(bn + ".weight", {n}), tensor(bn + ".bias", {n}), tensor(bn + ".running_mean", {n}),
-                    tensor(bn + ".running_var", {n}), cfg.bn_eps);
+  /// Convolution `conv` (no bias) with batch norm `bn` folded in, on `in`-shaped patches.
+  Conv2d convBn(const std::string& conv, const std::string& bn, int out_ch, int kernel, int stride, const Shape& in,
+                Activation act) {
+    const int in_ch = in.channels, pad = kernel / 2;
+    Conv2d c(conv, tensor(conv + ".weight", {out_ch, in_ch, kernel, kernel}, TensorRole::Weight), {}, in_ch, out_ch,
+             kernel, stride, pad, in.map.h, in.map.w);
+    std::vector<float> gamma = tensor(bn + ".weight", {out_ch}, TensorRole::NormScale);
+    std::vector<float> beta = tensor(bn + ".bias", {out_ch}, TensorRole::NormShift);
+    std::vector<float> mean = tensor(bn + ".running_mean", {out_ch}, TensorRole::NormMean);
+    std::vector<float> var = tensor(bn + ".running_var", {out_ch}, TensorRole::NormVariance);
+    c.foldBatchNorm(gamma, beta, mean, var, cfg.bn_eps);
     used.insert(bn + ".num_batches_tracked");  // training counter; tolerated, unused
-  }
-
-  std::vector<std::uint8_t> randomWeights(const CostNetConfig& c, std::uint32_t seed) {
-    cfg = c;
-    std::mt19937 gen(seed);
-    std::vector<TensorToWrite> tensors;
-    rng = &gen;
-    record = &tensors;
-    build();
-    rng = nullptr;
-    record = nullptr;
-    return writeSafetensors(tensors, {{"architecture", kArchitecture}, {"format_version", std::to_string(kFormatVersion)},
-                                      {"config", c.toJson()}});
+    c.setActivation(act);
+    return c;
   }
 
   void load(const SafetensorsFile& f) {
-    file = &f;
     origin = f.origin();
-    detail::checkArchitecture(f, kArchitecture, kFormatVersion);
+    detail::checkArchitecture(f, CostNet::kArchitecture, CostNet::kFormatVersion);
     cfg = CostNetConfig::fromJson(f.metadata("config"), origin);
+    source = [&](const TensorSpec& t) { return detail::finiteTensor(f, t.name, t.shape); };
     try {
       build();
     } catch (const std::invalid_argument& e) {
       throw WeightsError(origin + ": " + e.what());
     }
     detail::refuseUnused(f, used, "CostNet");
-    file = nullptr;
+    source = nullptr;
   }
 
-  void build() {
+  /// ResNet18's trunk (launch_docs/method.md §7): 7x7/2 stem and 3x3/2 max pool, then four stages of
+  /// two basic blocks (3x3, 3x3 + identity); stage k has trunk_width * 2^k channels and its first
+  /// block halves the map (but in the first stage), its identity through a 1x1 convolution then.
+  void buildTrunk() {
     const int w = cfg.trunk_width;
-    int h = cfg.patch_size, wd = cfg.patch_size;
-    stem.emplace(conv("trunk.conv1", cfg.in_channels, w, 7, 2, 3, h, wd));
-    foldBn(*stem, "trunk.bn1");
+    Shape shape{cfg.in_channels, {cfg.patch_size, cfg.patch_size}, 1};
+    stem.emplace(convBn("trunk.conv1", "trunk.bn1", w, 7, 2, shape, Activation::Relu));
     stem->setPatchMajorInput(true);
-    act_floats = std::max<std::size_t>(static_cast<std::size_t>(cfg.in_channels) * h * wd, static_cast<std::size_t>(w) * stem->outH() * stem->outW());
-    col_floats = stem->colFloats(1);
-    h = stem->outH();
-    wd = stem->outW();
-    pool.emplace(w, 3, 2, 1, h, wd);
-    h = pool->outH();
-    wd = pool->outW();
-    int in_ch = w;
-    for (int layer = 0; layer < 4; ++layer) {
-      const int out_ch = w << layer;
-      for (int b = 0; b < 2; ++b) {
-        const std::string p = "trunk.layer" + std::to_string(layer + 1) + "." + std::to_string(b);
-        const int stride = (layer > 0 && b == 0) ? 2 : 1;
-        Conv2d c1 = conv(p + ".conv1", in_ch, out_ch, 3, stride, 1, h, wd);
-        foldBn(c1, p + ".bn1");
-        Conv2d c2 = conv(p + ".conv2", out_ch, out_ch, 3, 1, 1, c1.outH(), c1.outW());
-        foldBn(c2, p + ".bn2");
+    sizeScratch(*stem, shape);
+    shape = stem->outShape(shape);
+    max_pool.emplace(w, 3, 2, 1, shape.map.h, shape.map.w);
+    sizeScratch(*max_pool, shape);
+    shape = max_pool->outShape(shape);
+    blocks.clear();
+    for (int stage = 0; stage < kStages; ++stage) {
+      for (int b = 0; b < kBlocksPerStage; ++b) {
+        const std::string p = "trunk.layer" + std::to_string(stage + 1) + "." + std::to_string(b);
+        const int out_ch = w << stage, stride = (stage > 0 && b == 0) ? 2 : 1;
+        Conv2d c1 = convBn(p + ".conv1", p + ".bn1", out_ch, 3, stride, shape, Activation::Relu);
+        const Shape mid = c1.outShape(shape);
+        Conv2d c2 = convBn(p + ".conv2", p + ".bn2", out_ch, 3, 1, mid, Activation::Relu);
         Block blk{std::move(c1), std::move(c2), {}};
-        if (stride != 1 || in_ch != out_ch) {
-          blk.down.emplace(conv(p + ".downsample.0", in_ch, out_ch, 1, stride, 0, h, wd));
-          foldBn(*blk.down, p + ".downsample.1");
-        }
-        for (const Conv2d* c : {&blk.conv1, &blk.conv2}) {
-          act_floats = std::max(act_floats, static_cast<std::size_t>(c->outChannels()) * c->outH() * c->outW());
-          col_floats = std::max(col_floats, c->colFloats(1));
-        }
-        act_floats = std::max(act_floats, static_cast<std::size_t>(in_ch) * h * wd);
-        h = blk.conv1.outH();
-        wd = blk.conv1.outW();
-        in_ch = out_ch;
+        if (stride != 1 || shape.channels != out_ch)
+          blk.down.emplace(convBn(p + ".downsample.0", p + ".downsample.1", out_ch, 1, stride, shape, Activation::None));
+        sizeScratch(blk.conv1, shape);
+        sizeScratch(blk.conv2, mid);
+        if (blk.down) sizeScratch(*blk.down, shape);
+        shape = mid;
         blocks.push_back(std::move(blk));
       }
     }
-    const int fdim = cfg.featureDim();
-    fourier_b = tensor("fourier_b", {cfg.fourier_m});
+  }
+
+  /// Grows the per-patch activation and im2col sizes to what `layer` needs on `in`.
+  void sizeScratch(const Layer& layer, const Shape& in) {
+    act_floats = std::max({act_floats, in.floats(), layer.outShape(in).floats()});
+    col_floats = std::max(col_floats, layer.scratchFloats(in, 1));
+  }
+
+  /// Velocity MLP (Linear + ReLU each) and the LSTM with its head, or the head alone.
+  void buildHead() {
+    const int features_dim = cfg.featureDim();
+    fourier_b = tensor("fourier_b", {cfg.fourier_m}, TensorRole::Frequencies);
     int width = cfg.fourierDim();
+    mlp.clear();
     for (std::size_t i = 0; i < cfg.mlp_widths.size(); ++i) {
       const std::string p = "velocity_mlp." + std::to_string(2 * i);  // Linear, ReLU, Linear, ...
       const int out = cfg.mlp_widths[i];
-      mlp.emplace_back(p, tensor(p + ".weight", {out, width}), tensor(p + ".bias", {out}), width, out);
+      std::vector<float> weight = tensor(p + ".weight", {out, width}, TensorRole::Weight);
+      mlp.emplace_back(p, weight, tensor(p + ".bias", {out}, TensorRole::Bias), width, out);
       width = out;
     }
-    const int step = fdim + width;
+    const int step = features_dim + width;
+    Eigen::RowVectorXf head_row;
     if (cfg.use_lstm) {
       const int hd = cfg.lstm_hidden;
-      lstm = Lstm("lstm", tensor("lstm.weight_ih_l0", {4 * hd, step}), tensor("lstm.weight_hh_l0", {4 * hd, hd}),
-                  tensor("lstm.bias_ih_l0", {4 * hd}), tensor("lstm.bias_hh_l0", {4 * hd}), step, hd);
-      w_feat = lstm.weightIh().leftCols(fdim);
-      w_vel = lstm.weightIh().rightCols(width);
+      std::vector<float> w_ih = tensor("lstm.weight_ih_l0", {4 * hd, step}, TensorRole::Weight);
+      std::vector<float> w_hh = tensor("lstm.weight_hh_l0", {4 * hd, hd}, TensorRole::Weight);
+      std::vector<float> b_ih = tensor("lstm.bias_ih_l0", {4 * hd}, TensorRole::Bias);
+      lstm = Lstm("lstm", w_ih, w_hh, b_ih, tensor("lstm.bias_hh_l0", {4 * hd}, TensorRole::Bias), step, hd);
+      w_features = lstm.weightIh().leftCols(features_dim);
+      w_velocity = lstm.weightIh().rightCols(width);
       lstm_b = lstm.bias();
-      const std::vector<float> hw = tensor("head.weight", {1, hd});
+      const std::vector<float> hw = tensor("head.weight", {1, hd}, TensorRole::Weight);
       head_w = Eigen::Map<const Eigen::VectorXf>(hw.data(), hd);
-      head_b = tensor("head.bias", {1})[0];
+      head_b = tensor("head.bias", {1}, TensorRole::Bias)[0];
     } else {
-      const std::vector<float> hw = tensor("head.weight", {1, step});
+      const std::vector<float> hw = tensor("head.weight", {1, step}, TensorRole::Weight);
       const Eigen::Map<const Eigen::RowVectorXf> row(hw.data(), step);
-      w_feat = row.leftCols(fdim);
-      w_vel = row.rightCols(width);
-      head_b = tensor("head.bias", {1})[0];
+      w_features = row.leftCols(features_dim);
+      w_velocity = row.rightCols(width);
+      head_b = tensor("head.bias", {1}, TensorRole::Bias)[0];
       lstm_b = Eigen::VectorXf::Constant(1, head_b);
     }
   }
 
+  void build() {
+    act_floats = col_floats = 0;
+    buildTrunk();
+    buildHead();
+  }
+
   void setThreads(int threads) {
     if (threads < 1) throw std::invalid_argument("CostNet: threads must be >= 1, got " + std::to_string(threads));
-    pool_threads = std::make_unique<ThreadPool>(threads);
-    four_buf.reserve(static_cast<std::size_t>(cfg.fourierDim()));
+    thread_pool = std::make_unique<ThreadPool>(threads);
+    fourier_buf.reserve(static_cast<std::size_t>(cfg.fourierDim()));
     vel_a.assign(maxVelocityWidth(), 0.f);
     vel_b.assign(maxVelocityWidth(), 0.f);
-    frame_bias.setZero(w_vel.rows());
-    ws.assign(static_cast<std::size_t>(threads), Workspace{});
-    for (auto& s : ws) {
+    frame_bias.setZero(w_velocity.rows());
+    workspaces.assign(static_cast<std::size_t>(threads), Workspace{});
+    for (auto& s : workspaces) {
       s.x.assign(act_floats * kChunk, 0.f);
       s.t = s.d = s.y = s.x;
       s.col.assign(col_floats * kChunk, 0.f);
@@ -286,7 +266,7 @@ struct CostNet::Impl {
   void reserve(std::size_t patches) {
     if (static_cast<std::size_t>(features.cols()) < patches) {
       features.resize(cfg.featureDim(), static_cast<Index>(patches));
-      proj.resize(w_feat.rows(), static_cast<Index>(patches));
+      proj.resize(w_features.rows(), static_cast<Index>(patches));
     }
   }
 
@@ -316,7 +296,7 @@ struct CostNet::Impl {
     throw std::invalid_argument(std::string("CostNet::") + fn + ": non-finite input");
   }
 
-  /// Normalises patches [first, first + n) into ws.x (CPN) and runs the trunk; stage outputs are
+  /// Normalises patches [first, first + n) into workspaces.x (CPN) and runs the trunk; stage outputs are
   /// left in the workspace. Returns a pointer to the final map (C_last x (hw * n)).
   const float* trunk(const float* patches, int n, Workspace& s, std::vector<std::vector<float>>* stages) {
     const int c = cfg.in_channels, hw = cfg.patch_size * cfg.patch_size;
@@ -337,27 +317,33 @@ struct CostNet::Impl {
       }
     }
     if (bad) nonfinite.store(true, std::memory_order_relaxed);
-    auto keep = [&](const float* buf, int ch, int h, int w) {
+    auto keep = [&](const float* buf, const Shape& sh) {
       if (!stages) return;
-      std::vector<float> out(static_cast<std::size_t>(ch) * h * w * n);
-      fromCPN(buf, n, ch, h, w, out.data());
+      std::vector<float> out(sh.floats());
+      fromCPN(buf, n, sh.channels, sh.map.h, sh.map.w, out.data());
       stages->push_back(std::move(out));
     };
-    stem->forward(in, n, s.t.data(), s.col.data(), nullptr, true);
-    keep(s.t.data(), stem->outChannels(), stem->outH(), stem->outW());
-    pool->forward(s.t.data(), n, s.x.data());
-    keep(s.x.data(), stem->outChannels(), pool->outH(), pool->outW());
+    const LayerContext plain{s.col.data(), nullptr, nullptr};
+    Shape shape{c, {cfg.patch_size, cfg.patch_size}, n};
+    stem->forward(in, shape, s.t.data(), plain);
+    shape = stem->outShape(shape);
+    keep(s.t.data(), shape);
+    max_pool->forward(s.t.data(), shape, s.x.data(), plain);
+    shape = max_pool->outShape(shape);
+    keep(s.x.data(), shape);
     for (std::size_t b = 0; b < blocks.size(); ++b) {
       const Block& blk = blocks[b];
-      blk.conv1.forward(s.x.data(), n, s.t.data(), s.col.data(), nullptr, true);
+      blk.conv1.forward(s.x.data(), shape, s.t.data(), plain);
       const float* identity = s.x.data();
       if (blk.down) {
-        blk.down->forward(s.x.data(), n, s.d.data(), s.col.data(), nullptr, false);
+        blk.down->forward(s.x.data(), shape, s.d.data(), plain);
         identity = s.d.data();
       }
-      blk.conv2.forward(s.t.data(), n, s.y.data(), s.col.data(), identity, true);
+      const Shape mid = blk.conv1.outShape(shape);
+      blk.conv2.forward(s.t.data(), mid, s.y.data(), LayerContext{s.col.data(), nullptr, identity});
       std::swap(s.x, s.y);
-      if (b % 2 == 1) keep(s.x.data(), blk.conv2.outChannels(), blk.conv2.outH(), blk.conv2.outW());
+      shape = mid;
+      if (b % kBlocksPerStage == kBlocksPerStage - 1) keep(s.x.data(), shape);
     }
     return s.x.data();
   }
@@ -365,7 +351,7 @@ struct CostNet::Impl {
   /// Patches per task: at most kChunk, and a task count that is a multiple of the thread count so no
   /// thread idles at the end of a frame. Depends on the batch size and thread count only.
   std::size_t chunkSize(std::size_t count) const {
-    const std::size_t threads = static_cast<std::size_t>(pool_threads->size());
+    const std::size_t threads = static_cast<std::size_t>(thread_pool->size());
     std::size_t tasks = (count + kChunk - 1) / kChunk;
     tasks = (tasks + threads - 1) / threads * threads;
     return std::max<std::size_t>(1, (count + tasks - 1) / tasks);
@@ -375,13 +361,13 @@ struct CostNet::Impl {
     const std::size_t first = static_cast<std::size_t>(task) * chunk;
     if (first >= p.count) return;
     const int n = static_cast<int>(std::min<std::size_t>(chunk, p.count - first));
-    Workspace& s = ws[static_cast<std::size_t>(worker)];
+    Workspace& s = workspaces[static_cast<std::size_t>(worker)];
     const float* last = trunk(p.data + first * cfg.patchFloats(), n, s, nullptr);
     const Conv2d& lc = blocks.back().conv2;
     MMap f(features.data() + first * features.rows(), features.rows(), n);
     globalAveragePool(last, n, lc.outChannels(), lc.outH() * lc.outW(), f.data());
     // The CNN part of the LSTM input projection (or of the head), once per patch.
-    MMap(proj.data() + first * proj.rows(), proj.rows(), n).noalias() = w_feat * f;
+    MMap(proj.data() + first * proj.rows(), proj.rows(), n).noalias() = w_features * f;
   }
 
   void computeFeatures(const PatchBatch& p, const char* fn) {
@@ -391,7 +377,7 @@ struct CostNet::Impl {
     const std::size_t chunk = chunkSize(p.count);
     const int tasks = static_cast<int>((p.count + chunk - 1) / chunk);
     auto task_fn = [&](int task, int worker) { featuresChunk(p, chunk, task, worker); };
-    pool_threads->run(tasks, task_fn);
+    thread_pool->run(tasks, task_fn);
     if (nonfinite.load()) throwNonfinite(p, fn);
   }
 
@@ -460,7 +446,7 @@ struct CostNet::Impl {
       }
       return;
     }
-    Workspace& s = ws[static_cast<std::size_t>(worker)];
+    Workspace& s = workspaces[static_cast<std::size_t>(worker)];
     auto gates = s.gates.leftCols(n);
     auto h = s.h.leftCols(n);
     auto c = s.c.leftCols(n);
@@ -485,21 +471,21 @@ struct CostNet::Impl {
           throw std::invalid_argument("CostNet::predict: output " + std::to_string(k) + ", step " + std::to_string(t) +
                                       ": patch index " + std::to_string(i) + " outside the batch of " + std::to_string(p.count));
       }
-    const Eigen::Map<const Eigen::VectorXf> u = velocityFeaturesInto(v, four_buf, vel_a, vel_b);  // validates v before any work
+    const Eigen::Map<const Eigen::VectorXf> u = velocityFeaturesInto(v, fourier_buf, vel_a, vel_b);  // validates v before any work
     computeFeatures(p, "predict");
     // The velocity part of the LSTM input projection plus both biases, once per frame.
     // (Two statements: a product inside a sum would be evaluated into a heap temporary.)
-    frame_bias.noalias() = w_vel * u;
+    frame_bias.noalias() = w_velocity * u;
     frame_bias += lstm_b;  // no LSTM: lstm_b holds the head's bias
     const int tasks = static_cast<int>((sq.count + kSeqChunk - 1) / kSeqChunk);
     auto fn = [&](int task, int worker) { sequencesChunk(sq, task, worker, out); };
-    pool_threads->run(tasks, fn);
+    thread_pool->run(tasks, fn);
   }
 
   double flops(std::size_t patches, std::size_t outputs, int len) const {
     double macs = stem->macsPerPatch();
     for (const auto& b : blocks) macs += b.conv1.macsPerPatch() + b.conv2.macsPerPatch() + (b.down ? b.down->macsPerPatch() : 0.0);
-    macs += static_cast<double>(w_feat.size());
+    macs += static_cast<double>(w_features.size());
     double total = 2.0 * macs * static_cast<double>(patches);
     if (cfg.use_lstm) {
       const double hd = cfg.lstm_hidden;
@@ -520,7 +506,7 @@ CostNet& CostNet::operator=(CostNet&&) noexcept = default;
 CostNet::~CostNet() = default;
 
 const CostNetConfig& CostNet::config() const { return impl_->cfg; }
-int CostNet::threads() const { return impl_->pool_threads->size(); }
+int CostNet::threads() const { return impl_->thread_pool->size(); }
 void CostNet::setThreads(int threads) { impl_->setThreads(threads); }
 void CostNet::reserve(std::size_t patches, std::size_t) { impl_->reserve(patches); }
 
@@ -559,7 +545,7 @@ std::vector<std::vector<float>> CostNet::trunkStages(const PatchBatch& patches) 
     const int n = static_cast<int>(std::min<std::size_t>(kChunk, patches.count - first));
     std::vector<std::vector<float>> st;
     impl_->nonfinite.store(false);
-    impl_->trunk(patches.data + first * impl_->cfg.patchFloats(), n, impl_->ws[0], &st);
+    impl_->trunk(patches.data + first * impl_->cfg.patchFloats(), n, impl_->workspaces[0], &st);
     if (impl_->nonfinite.load()) impl_->throwNonfinite(patches, "trunkStages");
     if (all.empty()) all.resize(st.size());
     for (std::size_t i = 0; i < st.size(); ++i) all[i].insert(all[i].end(), st[i].begin(), st[i].end());
@@ -577,10 +563,13 @@ std::vector<float> CostNet::velocityFeatures(Velocity velocity) const {
   return std::vector<float>(u.data(), u.data() + u.size());
 }
 
-std::vector<std::uint8_t> CostNet::randomWeights(const CostNetConfig& config, std::uint32_t seed) {
-  CostNetConfig checked = CostNetConfig::fromJson(config.toJson(), "randomWeights");
+std::vector<TensorSpec> CostNet::tensorSpecs(const CostNetConfig& config) {
   Impl impl;
-  return impl.randomWeights(checked, seed);
+  impl.cfg = CostNetConfig::fromJson(config.toJson(), "CostNet::tensorSpecs");  // the loader's bounds
+  std::vector<TensorSpec> specs;
+  impl.source = [&](const TensorSpec& t) { return detail::recordSpec(t, specs); };
+  impl.build();
+  return specs;
 }
 
 double CostNet::flops(std::size_t patches, std::size_t outputs, int seq_len) const {
