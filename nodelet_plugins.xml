@@ -1,6 +1,6 @@
 <!-- Nodelets of trav_costmap. -->
 <library path="lib/libtrav_costmap_traversability_nodelet">
-  <class name="trav_costmap/TraversabilityNodelet" type="trav_costmap::ros_glue::TraversabilityNodelet"
+  <class name="trav_costmap/TraversabilityNodelet" type="trav_costmap::ros_adapter::TraversabilityNodelet"
          base_class_type="nodelet::Nodelet">
     <description>
       traversability_node in a nodelet manager: predicts the traversability grid once per semantic
@@ -9,7 +9,7 @@
   </class>
 </library>
 <library path="lib/libtrav_costmap_segmentation_nodelet">
-  <class name="trav_costmap/SegmentationNodelet" type="trav_costmap::ros_glue::SegmentationNodelet"
+  <class name="trav_costmap/SegmentationNodelet" type="trav_costmap::ros_adapter::SegmentationNodelet"
          base_class_type="nodelet::Nodelet">
     <description>
       Fast-SCNN segmentation of an RGB-D camera's colour image into the semantic point cloud the

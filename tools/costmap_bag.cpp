@@ -25,7 +25,7 @@
 namespace trav_costmap::tools {
 namespace {
 
-using ros_glue::CloudOutcome;
+using ros_adapter::CloudOutcome;
 
 struct BagOptions {
   std::string cloud_topic, odom_topic, occupancy_topic, grid_topic;
@@ -127,7 +127,7 @@ class Outputs {
     }
   }
 
-  void add(const ros_glue::CloudPredictor& p, const Velocity& v, const ros::Time& record_time) {
+  void add(const ros_adapter::CloudPredictor& p, const Velocity& v, const ros::Time& record_time) {
     const TraversabilityGrid& grid = p.result();
     const ros::Time stamp = p.stamp();
     const Eigen::Isometry3d& pose = p.odomFromG();
@@ -158,13 +158,13 @@ class Outputs {
   }
 
  private:
-  void writeMessages(const ros_glue::CloudPredictor& p, const Velocity& v, const ros::Time& record_time) {
+  void writeMessages(const ros_adapter::CloudPredictor& p, const Velocity& v, const ros::Time& record_time) {
     const std::string& frame = p.params().odom_frame;
     nav_msgs::OccupancyGrid occupancy;
-    ros_glue::toOccupancyGrid(p.result(), p.odomFromG(), frame, p.stamp(), config_.lethal_threshold, occupancy);
+    ros_adapter::toOccupancyGrid(p.result(), p.odomFromG(), frame, p.stamp(), config_.lethal_threshold, occupancy);
     bag_->write(b_.occupancy_topic, record_time, occupancy);
     trav_costmap::TraversabilityMap map;
-    ros_glue::toGridMessage(p.result(), p.odomFromG(), frame, p.stamp(), v, config_.method.method, map);
+    ros_adapter::toGridMessage(p.result(), p.odomFromG(), frame, p.stamp(), v, config_.method.method, map);
     bag_->write(b_.grid_topic, record_time, map);
   }
 
@@ -176,8 +176,8 @@ class Outputs {
   std::unique_ptr<rosbag::Bag> bag_;
 };
 
-ros_glue::PipelineParams predictorParams(const cli::Options& opt, const OfflineConfig& c, const BagOptions& b) {
-  ros_glue::PipelineParams p;
+ros_adapter::PipelineParams predictorParams(const cli::Options& opt, const OfflineConfig& c, const BagOptions& b) {
+  ros_adapter::PipelineParams p;
   p.pipeline = c.pipeline;
   p.method = c.method;
   p.label_map = c.label_map;
@@ -196,7 +196,7 @@ ros_glue::PipelineParams predictorParams(const cli::Options& opt, const OfflineC
 
 // Counts and names (the first few) clouds that gave no grid.
 struct Rejections {
-  ros_glue::CloudCounts counts;
+  ros_adapter::CloudCounts counts;
   std::size_t before_odom = 0;
   void report(CloudOutcome outcome, const std::string& error) {
     counts.add(outcome);
@@ -204,7 +204,7 @@ struct Rejections {
   }
 };
 
-int finish(const Rejections& r, const ros_glue::PipelineParams& p, const std::string& path) {
+int finish(const Rejections& r, const ros_adapter::PipelineParams& p, const std::string& path) {
   std::printf("trav_costmap: %s: %s\n", path.c_str(), r.counts.summary().c_str());
   if (r.before_odom > 0) {
     std::printf("  %zu clouds came before the first odometry on %s: computed with v = 0, omega = 0\n", r.before_odom,
@@ -236,8 +236,8 @@ int runCostmapBag(const std::string& path, const cli::Options& opt, const Offlin
   const auto types = topicTypes(bag);
   requireTopic(types, path, b.cloud_topic, "sensor_msgs/PointCloud2", "--cloud-topic");
   if (!b.fixed_velocity) requireTopic(types, path, b.odom_topic, "nav_msgs/Odometry", "--odom-topic (or --velocity V,W)");
-  const ros_glue::PipelineParams params = predictorParams(opt, config, b);
-  ros_glue::CloudPredictor predictor(params);
+  const ros_adapter::PipelineParams params = predictorParams(opt, config, b);
+  ros_adapter::CloudPredictor predictor(params);
   tf2_ros::Buffer tf(ros::Duration(1e6));
   tf.setUsingDedicatedThread(true);  // all of the bag's tf is in before the first lookup
   const std::size_t transforms = loadTransforms(bag, tf);
@@ -269,7 +269,7 @@ int runCostmapBag(const std::string& path, const cli::Options& opt, const Offlin
     rejections.report(outcome, error);
     if (outcome == CloudOutcome::kPredicted) out.add(predictor, v, m.getTime());
     progress.update(rejections.counts.received, "t = " + std::to_string(cloud->header.stamp.toSec()) + " s: " +
-                                                    ros_glue::cloudOutcomeName(outcome));
+                                                    ros_adapter::cloudOutcomeName(outcome));
   }
   progress.finish();
   const int rc = finish(rejections, params, path);

@@ -354,11 +354,11 @@ void readMotion(rosbag::Bag& bag, const Topics& topics, const std::string& name,
 
 // One cloud message as the builder takes it (labels mapped, or from display colours); nullopt
 // (with a message) for a malformed one.
-std::optional<ros_glue::ConvertedCloud> convertCloud(const sensor_msgs::PointCloud2& msg, const Context& ctx,
+std::optional<ros_adapter::ConvertedCloud> convertCloud(const sensor_msgs::PointCloud2& msg, const Context& ctx,
                                                      const std::string& name, BagReport& r, std::ostream& log) {
-  ros_glue::ConvertedCloud c;
+  ros_adapter::ConvertedCloud c;
   try {
-    c = ros_glue::fromPointCloud2(msg, ctx.label_map);
+    c = ros_adapter::fromPointCloud2(msg, ctx.label_map);
   } catch (const std::exception& e) {
     log << "\ntrav_dataset: " << name << ": malformed cloud on " << ctx.topics.cloud << " at t = "
         << msg.header.stamp.toSec() << ": " << e.what() << " (skipped)\n";
@@ -392,7 +392,7 @@ void readClouds(rosbag::Bag& bag, const Context& ctx, const std::string& name, c
     progress(log, name, i++, n2, "clouds     ");
     auto msg = m.instantiate<sensor_msgs::PointCloud2>();
     if (!msg) continue;
-    const std::optional<ros_glue::ConvertedCloud> c = convertCloud(*msg, ctx, name, r, log.out);
+    const std::optional<ros_adapter::ConvertedCloud> c = convertCloud(*msg, ctx, name, r, log.out);
     if (!c) continue;
     try {
       const auto T = tf.lookupTransform(odom_frame, msg->header.frame_id, msg->header.stamp);

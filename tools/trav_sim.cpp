@@ -226,15 +226,15 @@ int main(int argc, char** argv) {
     }
     PurePursuit pp(wps, it->second.speed, it->second.lookahead, c.vehicle.max_yaw_rate);
     std::optional<DriveVariation> variation = driveVariation(opt, c, route_name);
-    ros_glue::SimBagOptions bo;
+    ros_adapter::SimBagOptions bo;
     bo.images = !opt.has("no-images");
     RecordingSink rec;
     rec.image_dir = opt.get("image-dir", "");
     rec.prefix = opt.get("image-prefix", c.preset + "_s" + std::to_string(seed) + "_" + route_name);
     if (opt.has("no-bag") && rec.image_dir.empty()) throw std::invalid_argument("--no-bag without --image-dir records nothing");
     if (!rec.image_dir.empty()) std::filesystem::create_directories(rec.image_dir);
-    std::unique_ptr<ros_glue::SimBagWriter> bag;
-    if (!opt.has("no-bag")) bag = std::make_unique<ros_glue::SimBagWriter>(out, sim.vehicle(), bo);
+    std::unique_ptr<ros_adapter::SimBagWriter> bag;
+    if (!opt.has("no-bag")) bag = std::make_unique<ros_adapter::SimBagWriter>(out, sim.vehicle(), bo);
     rec.bag = bag.get();
     sim.setSink(&rec);
     std::fprintf(stderr, "trav_sim: route '%s' (%.1f m), up to %.0f s, writing %s\n", route_name.c_str(), pp.length(),

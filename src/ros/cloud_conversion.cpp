@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace trav_costmap::ros_glue {
+namespace trav_costmap::ros_adapter {
 namespace {
 
 using sensor_msgs::PointField;
@@ -160,4 +160,4 @@ void toPointCloud2(const SemanticCloud& cloud, sensor_msgs::PointCloud2& msg) {
   }
 }
 
-}  // namespace trav_costmap::ros_glue
+}  // namespace trav_costmap::ros_adapter

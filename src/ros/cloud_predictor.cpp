@@ -8,7 +8,7 @@
 
 #include "trav_costmap/core/semantic_classes.hpp"
 
-namespace trav_costmap::ros_glue {
+namespace trav_costmap::ros_adapter {
 
 const char* cloudOutcomeName(CloudOutcome outcome) {
   switch (outcome) {
@@ -152,4 +152,4 @@ CloudOutcome CloudPredictor::predict(const sensor_msgs::PointCloud2& msg, const 
   return CloudOutcome::kPredicted;
 }
 
-}  // namespace trav_costmap::ros_glue
+}  // namespace trav_costmap::ros_adapter

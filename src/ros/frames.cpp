@@ -7,7 +7,7 @@
 
 #include "trav_costmap/core/pose.hpp"
 
-namespace trav_costmap::ros_glue {
+namespace trav_costmap::ros_adapter {
 
 PredictionFrames lookupPredictionFrames(const tf2_ros::Buffer& tf, const std::string& cloud_frame,
                                         const std::string& robot_frame, const std::string& odom_frame,
@@ -78,4 +78,4 @@ void toCostCloud(const TraversabilityGrid& grid, const LocalGrid& features, cons
   msg.row_step = static_cast<std::uint32_t>(msg.data.size());
 }
 
-}  // namespace trav_costmap::ros_glue
+}  // namespace trav_costmap::ros_adapter

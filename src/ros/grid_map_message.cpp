@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-namespace trav_costmap::ros_glue {
+namespace trav_costmap::ros_adapter {
 
 namespace {
 
@@ -99,4 +99,4 @@ void toGridMapMessage(const TraversabilityGrid& grid, const Eigen::Isometry3d& f
   }
 }
 
-}  // namespace trav_costmap::ros_glue
+}  // namespace trav_costmap::ros_adapter

@@ -7,7 +7,7 @@
 
 #include "trav_costmap/ros/frames.hpp"
 
-namespace trav_costmap::ros_glue {
+namespace trav_costmap::ros_adapter {
 
 void toGridMessage(const TraversabilityGrid& grid, const Eigen::Isometry3d& frame_from_levelled, const std::string& frame,
                    const ros::Time& stamp, const Velocity& velocity, const std::string& method,
@@ -82,4 +82,4 @@ ReceivedGrid fromGridMessage(const trav_costmap::TraversabilityMap& msg) {
   return out;
 }
 
-}  // namespace trav_costmap::ros_glue
+}  // namespace trav_costmap::ros_adapter

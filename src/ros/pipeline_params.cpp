@@ -5,7 +5,7 @@
 
 #include <ros/package.h>
 
-namespace trav_costmap::ros_glue {
+namespace trav_costmap::ros_adapter {
 namespace {
 
 template <typename T>
@@ -88,4 +88,4 @@ PipelineParams loadPipelineParams(const ros::NodeHandle& nh) {
   return p;
 }
 
-}  // namespace trav_costmap::ros_glue
+}  // namespace trav_costmap::ros_adapter

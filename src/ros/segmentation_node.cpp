@@ -25,7 +25,7 @@
 #include "trav_costmap/seg/segmenter.hpp"
 #include "trav_costmap/seg/semantic_cloud.hpp"
 
-namespace trav_costmap::ros_glue {
+namespace trav_costmap::ros_adapter {
 
 namespace enc = sensor_msgs::image_encodings;
 using sensor_msgs::CameraInfo;
@@ -174,4 +174,4 @@ SegmentationNode::SegmentationNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : 
 
 SegmentationNode::~SegmentationNode() = default;
 
-}  // namespace trav_costmap::ros_glue
+}  // namespace trav_costmap::ros_adapter

@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
   ros::init(argc, argv, "segmentation_node");
   ros::NodeHandle nh, pnh("~");
   try {
-    trav_costmap::ros_glue::SegmentationNode node(nh, pnh);
+    trav_costmap::ros_adapter::SegmentationNode node(nh, pnh);
     ros::spin();
   } catch (const std::exception& e) {
     ROS_FATAL("segmentation_node: %s", e.what());

@@ -7,7 +7,7 @@
 
 #include "trav_costmap/ros/segmentation_node.hpp"
 
-namespace trav_costmap::ros_glue {
+namespace trav_costmap::ros_adapter {
 
 class SegmentationNodelet : public nodelet::Nodelet {
  private:
@@ -22,6 +22,6 @@ class SegmentationNodelet : public nodelet::Nodelet {
   std::unique_ptr<SegmentationNode> node_;
 };
 
-}  // namespace trav_costmap::ros_glue
+}  // namespace trav_costmap::ros_adapter
 
-PLUGINLIB_EXPORT_CLASS(trav_costmap::ros_glue::SegmentationNodelet, nodelet::Nodelet)
+PLUGINLIB_EXPORT_CLASS(trav_costmap::ros_adapter::SegmentationNodelet, nodelet::Nodelet)

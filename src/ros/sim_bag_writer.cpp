@@ -8,7 +8,7 @@
 
 #include "trav_costmap/ros/sim_messages.hpp"
 
-namespace trav_costmap::ros_glue {
+namespace trav_costmap::ros_adapter {
 
 struct SimBagWriter::Impl {
   rosbag::Bag bag;
@@ -104,4 +104,4 @@ void SimBagWriter::onEvent(const sim::SimEvent& e) {
   impl_->write(sim_ros::kEventsTopic, sim_ros::stamp(e.stamp_ns), m);
 }
 
-}  // namespace trav_costmap::ros_glue
+}  // namespace trav_costmap::ros_adapter

@@ -6,7 +6,7 @@
 
 #include "trav_costmap/ros/cloud_conversion.hpp"
 
-namespace trav_costmap::ros_glue::sim_ros {
+namespace trav_costmap::ros_adapter::sim_ros {
 
 ros::Time stamp(std::int64_t ns) {
   ros::Time t;
@@ -148,4 +148,4 @@ void toOccupancyGrid(const sim::GroundTruthGrid& g, const ros::Time& t, nav_msgs
   for (std::size_t k = 0; k < g.traversable.size(); ++k) msg.data[k] = g.traversable[k] ? 0 : 100;
 }
 
-}  // namespace trav_costmap::ros_glue::sim_ros
+}  // namespace trav_costmap::ros_adapter::sim_ros

@@ -32,7 +32,7 @@
 #include "trav_costmap/ros/sim_messages.hpp"
 #include "trav_costmap/sim/simulator.hpp"
 
-namespace trav_costmap::ros_glue {
+namespace trav_costmap::ros_adapter {
 namespace {
 
 constexpr const char* kUsage = R"(usage: rosrun trav_costmap trav_sim_node [_param:=value ...]
@@ -414,22 +414,22 @@ class SimNode : public sim::SensorSink {
   ros::ServiceServer reset_srv_;
 };
 
-}  // namespace trav_costmap::ros_glue
+}  // namespace trav_costmap::ros_adapter
 
 int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
-      std::cout << trav_costmap::ros_glue::kUsage;
+      std::cout << trav_costmap::ros_adapter::kUsage;
       return 0;
     }
   }
   ros::init(argc, argv, "trav_sim_node");
   ros::NodeHandle nh, pnh("~");
   try {
-    trav_costmap::ros_glue::NodeParams params;
-    const auto config = trav_costmap::ros_glue::loadConfig(pnh, params);
-    trav_costmap::ros_glue::SimNode node(nh, pnh, config, params);
+    trav_costmap::ros_adapter::NodeParams params;
+    const auto config = trav_costmap::ros_adapter::loadConfig(pnh, params);
+    trav_costmap::ros_adapter::SimNode node(nh, pnh, config, params);
     ros::AsyncSpinner spinner(1);
     spinner.start();
     node.run();

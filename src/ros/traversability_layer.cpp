@@ -24,8 +24,8 @@ static_assert(cost::kNoInformation == costmap_2d::NO_INFORMATION);
 static_assert(cost::kInscribed == costmap_2d::INSCRIBED_INFLATED_OBSTACLE);
 static_assert(cost::kFreeSpace == costmap_2d::FREE_SPACE);
 
-using ros_glue::CloudCounts;
-using ros_glue::CloudOutcome;
+using ros_adapter::CloudCounts;
+using ros_adapter::CloudOutcome;
 using Lock = std::lock_guard<std::mutex>;
 using CostmapLock = std::lock_guard<costmap_2d::Costmap2D::mutex_t>;
 
@@ -52,7 +52,7 @@ void TraversabilityLayer::onInitialize() {
   } catch (const std::exception& e) {  // never into costmap_2d: that would take move_base down
     usable_ = false;
     current_ = broken_is_current_;
-    ROS_ERROR("%s: disabled, set-up failed: %s", name_.c_str(), ros_glue::asciiLog(e.what()).c_str());
+    ROS_ERROR("%s: disabled, set-up failed: %s", name_.c_str(), ros_adapter::asciiLog(e.what()).c_str());
   }
 }
 
@@ -66,17 +66,17 @@ void TraversabilityLayer::setUp() {
   matchSize();
   try {
     readParameters(nh);
-    params_ = ros_glue::loadPipelineParams(nh);
+    params_ = ros_adapter::loadPipelineParams(nh);
     lethal_threshold_ = params_.lethal_threshold;
     readSources(nh, params_);
     const bool any_cloud = std::any_of(sources_.begin(), sources_.end(),
                                        [](const auto& s) { return s->type == SourceType::kCloud; });
-    if (any_cloud) predictor_ = std::make_unique<ros_glue::CloudPredictor>(params_);
+    if (any_cloud) predictor_ = std::make_unique<ros_adapter::CloudPredictor>(params_);
     usable_ = true;
   } catch (const std::exception& e) {
     usable_ = false;
     ROS_ERROR("%s: disabled, it writes nothing and reports itself %s: %s", nh.getNamespace().c_str(),
-              broken_is_current_ ? "current (broken_is_current)" : "not current", ros_glue::asciiLog(e.what()).c_str());
+              broken_is_current_ ? "current (broken_is_current)" : "not current", ros_adapter::asciiLog(e.what()).c_str());
   }
   diagnostics_pub_ = ros::NodeHandle().advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 2);
   timing_pub_ = nh.advertise<std_msgs::String>("timing", 5);
@@ -116,7 +116,7 @@ void TraversabilityLayer::readParameters(const ros::NodeHandle& nh) {
   }
 }
 
-void TraversabilityLayer::readSources(const ros::NodeHandle& nh, const ros_glue::PipelineParams& params) {
+void TraversabilityLayer::readSources(const ros::NodeHandle& nh, const ros_adapter::PipelineParams& params) {
   std::string names;
   if (!nh.getParam("observation_sources", names)) names = "";
   std::istringstream in(names);
@@ -229,7 +229,7 @@ void TraversabilityLayer::onReconfigure(TraversabilityLayerConfig& config, std::
   try {
     combination_ = static_cast<int>(combinationFromInt(config.combination_method));
   } catch (const std::invalid_argument& e) {
-    ROS_ERROR("%s: %s; keeping %s", name_.c_str(), ros_glue::asciiLog(e.what()).c_str(), combinationName(Combination(combination_.load())));
+    ROS_ERROR("%s: %s; keeping %s", name_.c_str(), ros_adapter::asciiLog(e.what()).c_str(), combinationName(Combination(combination_.load())));
     config.combination_method = combination_;
   }
   {
@@ -316,7 +316,7 @@ void TraversabilityLayer::workerLoop() {
     Lock lock(mutex_);
     source->counts.add(outcome);
     if (outcome != CloudOutcome::kPredicted) {
-      if (error_log_.ready(2.0)) ROS_WARN("%s: %s: %s", name_.c_str(), source->topic.c_str(), ros_glue::asciiLog(error).c_str());
+      if (error_log_.ready(2.0)) ROS_WARN("%s: %s: %s", name_.c_str(), source->topic.c_str(), ros_adapter::asciiLog(error).c_str());
       continue;
     }
     if (generation != generation_ || !enabled_) continue;  // reset or disabled while predicting
@@ -326,12 +326,12 @@ void TraversabilityLayer::workerLoop() {
   }
 }
 
-ros_glue::CloudOutcome TraversabilityLayer::predictCloud(const Source& source, const sensor_msgs::PointCloud2& msg,
+ros_adapter::CloudOutcome TraversabilityLayer::predictCloud(const Source& source, const sensor_msgs::PointCloud2& msg,
                                                          const Velocity& velocity, GridToPlace& out,
                                                          std::string& error) {
   const CloudOutcome outcome = predictor_->predict(msg, *tf_, velocity, error, source.topic);
   const std::string warning = predictor_->takeOneTimeWarning();
-  if (!warning.empty()) ROS_WARN("%s: %s", name_.c_str(), ros_glue::asciiLog(warning).c_str());
+  if (!warning.empty()) ROS_WARN("%s: %s", name_.c_str(), ros_adapter::asciiLog(warning).c_str());
   if (outcome != CloudOutcome::kPredicted) return outcome;
   out.grid = predictor_->result();
   out.world_from_grid = globalFrom(params_.odom_frame, msg.header.stamp) * predictor_->odomFromLevelled();
@@ -344,11 +344,11 @@ ros_glue::CloudOutcome TraversabilityLayer::predictCloud(const Source& source, c
   return outcome;
 }
 
-ros_glue::CloudOutcome TraversabilityLayer::readGrid(const trav_costmap::TraversabilityMap& msg,
+ros_adapter::CloudOutcome TraversabilityLayer::readGrid(const trav_costmap::TraversabilityMap& msg,
                                                      GridToPlace& out, std::string& error) {
-  ros_glue::ReceivedGrid received;
+  ros_adapter::ReceivedGrid received;
   try {
-    received = ros_glue::fromGridMessage(msg);
+    received = ros_adapter::fromGridMessage(msg);
   } catch (const std::invalid_argument& e) {
     error = e.what();
     return CloudOutcome::kMalformed;
@@ -436,7 +436,7 @@ void TraversabilityLayer::updateBounds(double robot_x, double robot_y, double ro
     reportInput(now);
   } catch (const std::exception& e) {
     current_ = false;
-    if (error_log_.ready(2.0)) ROS_ERROR("%s: updateBounds failed: %s", name_.c_str(), ros_glue::asciiLog(e.what()).c_str());
+    if (error_log_.ready(2.0)) ROS_ERROR("%s: updateBounds failed: %s", name_.c_str(), ros_adapter::asciiLog(e.what()).c_str());
   }
 }
 
@@ -452,7 +452,7 @@ void TraversabilityLayer::updateCosts(costmap_2d::Costmap2D& master, int min_i, 
     world_.renderCosts(costmap_, bounds, threshold, track_unknown_);  // the layer's own view
     world_.combineInto(master.getCharMap(), bounds, Combination(combination_.load()), threshold);
   } catch (const std::exception& e) {
-    if (error_log_.ready(2.0)) ROS_ERROR("%s: updateCosts failed: %s", name_.c_str(), ros_glue::asciiLog(e.what()).c_str());
+    if (error_log_.ready(2.0)) ROS_ERROR("%s: updateCosts failed: %s", name_.c_str(), ros_adapter::asciiLog(e.what()).c_str());
   }
 }
 
@@ -484,8 +484,8 @@ void TraversabilityLayer::reportInput(const ros::Time& now) {
     };
     value("received", std::to_string(s->counts.received));
     value("superseded", std::to_string(s->counts.superseded));
-    for (int i = 0; i < ros_glue::kNumCloudOutcomes; ++i) {
-      value(ros_glue::cloudOutcomeName(static_cast<CloudOutcome>(i)), std::to_string(s->counts.by_outcome[i]));
+    for (int i = 0; i < ros_adapter::kNumCloudOutcomes; ++i) {
+      value(ros_adapter::cloudOutcomeName(static_cast<CloudOutcome>(i)), std::to_string(s->counts.by_outcome[i]));
     }
     value("age_of_last_frame_s", age < 0.0 ? "none" : std::to_string(age));
     array.status.push_back(status);
@@ -493,11 +493,11 @@ void TraversabilityLayer::reportInput(const ros::Time& now) {
   diagnostics_pub_.publish(array);
 }
 
-ros_glue::CloudCounts TraversabilityLayer::inputCounts() const {
+ros_adapter::CloudCounts TraversabilityLayer::inputCounts() const {
   CloudCounts total;
   Lock lock(mutex_);
   for (const auto& s : sources_) {
-    for (int i = 0; i < ros_glue::kNumCloudOutcomes; ++i) total.by_outcome[i] += s->counts.by_outcome[i];
+    for (int i = 0; i < ros_adapter::kNumCloudOutcomes; ++i) total.by_outcome[i] += s->counts.by_outcome[i];
     total.received += s->counts.received;
     total.superseded += s->counts.superseded;
     total.disabled += s->counts.disabled;

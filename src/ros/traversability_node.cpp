@@ -13,7 +13,7 @@
 #include "trav_costmap/ros/grid_message.hpp"
 #include "trav_costmap/ros/log_text.hpp"
 
-namespace trav_costmap::ros_glue {
+namespace trav_costmap::ros_adapter {
 
 TraversabilityNode::TraversabilityNode(ros::NodeHandle nh, ros::NodeHandle pnh, const std::string& name)
     : name_(name), listener_(tf_) {
@@ -161,4 +161,4 @@ void TraversabilityNode::publishDiagnostics(const ros::TimerEvent&) {
   diagnostics_pub_.publish(array);
 }
 
-}  // namespace trav_costmap::ros_glue
+}  // namespace trav_costmap::ros_adapter

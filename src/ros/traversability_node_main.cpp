@@ -21,10 +21,10 @@ int main(int argc, char** argv) {
   ros::init(argc, argv, "traversability_node");
   ros::NodeHandle nh, pnh("~");
   try {
-    trav_costmap::ros_glue::TraversabilityNode node(nh, pnh, ros::this_node::getName());
+    trav_costmap::ros_adapter::TraversabilityNode node(nh, pnh, ros::this_node::getName());
     ros::spin();
   } catch (const std::exception& e) {
-    ROS_FATAL("traversability_node: %s", trav_costmap::ros_glue::asciiLog(e.what()).c_str());
+    ROS_FATAL("traversability_node: %s", trav_costmap::ros_adapter::asciiLog(e.what()).c_str());
     return 1;
   }
   return 0;

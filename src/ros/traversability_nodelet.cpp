@@ -8,7 +8,7 @@
 
 #include "trav_costmap/ros/traversability_node.hpp"
 
-namespace trav_costmap::ros_glue {
+namespace trav_costmap::ros_adapter {
 
 class TraversabilityNodelet : public nodelet::Nodelet {
  private:
@@ -23,6 +23,6 @@ class TraversabilityNodelet : public nodelet::Nodelet {
   std::unique_ptr<TraversabilityNode> node_;
 };
 
-}  // namespace trav_costmap::ros_glue
+}  // namespace trav_costmap::ros_adapter
 
-PLUGINLIB_EXPORT_CLASS(trav_costmap::ros_glue::TraversabilityNodelet, nodelet::Nodelet)
+PLUGINLIB_EXPORT_CLASS(trav_costmap::ros_adapter::TraversabilityNodelet, nodelet::Nodelet)

@@ -39,9 +39,9 @@ void addField(sensor_msgs::PointCloud2& m, const char* name, std::uint32_t offse
 TEST(CloudConversion, RoundTrip) {
   const SemanticCloud in = sample();
   sensor_msgs::PointCloud2 msg;
-  ros_glue::toPointCloud2(in, msg);
+  ros_adapter::toPointCloud2(in, msg);
   EXPECT_EQ(msg.width, in.size());
-  const auto out = ros_glue::fromPointCloud2(msg);
+  const auto out = ros_adapter::fromPointCloud2(msg);
   EXPECT_TRUE(out.has_rgb);
   EXPECT_TRUE(out.has_label);
   ASSERT_EQ(out.cloud.size(), in.size());
@@ -74,7 +74,7 @@ TEST(CloudConversion, DoubleCoordinatesAndSmallLabelsWithoutColour) {
     std::memcpy(msg.data.data() + 25 * i, xyz[i], 24);
     msg.data[25 * i + 24] = static_cast<std::uint8_t>(6 + i);
   }
-  const auto out = ros_glue::fromPointCloud2(msg);
+  const auto out = ros_adapter::fromPointCloud2(msg);
   EXPECT_FALSE(out.has_rgb);
   EXPECT_TRUE(out.has_label);
   ASSERT_EQ(out.cloud.size(), 2u);
@@ -86,9 +86,9 @@ TEST(CloudConversion, DoubleCoordinatesAndSmallLabelsWithoutColour) {
 
 TEST(CloudConversion, MissingLabelFieldIsReported) {
   sensor_msgs::PointCloud2 msg;
-  ros_glue::toPointCloud2(sample(), msg);
+  ros_adapter::toPointCloud2(sample(), msg);
   msg.fields.pop_back();  // drop "label"
-  const auto out = ros_glue::fromPointCloud2(msg);
+  const auto out = ros_adapter::fromPointCloud2(msg);
   EXPECT_FALSE(out.has_label);
   for (const auto& p : out.cloud) EXPECT_EQ(p.label, 0u);
 }
@@ -96,14 +96,14 @@ TEST(CloudConversion, MissingLabelFieldIsReported) {
 TEST(CloudConversion, BadLayoutsThrowNamingTheProblem) {
   auto message = [](const sensor_msgs::PointCloud2& m) {
     try {
-      ros_glue::fromPointCloud2(m);
+      ros_adapter::fromPointCloud2(m);
     } catch (const std::invalid_argument& e) {
       return std::string(e.what());
     }
     return std::string("no exception");
   };
   sensor_msgs::PointCloud2 good;
-  ros_glue::toPointCloud2(sample(), good);
+  ros_adapter::toPointCloud2(sample(), good);
 
   auto m = good;
   m.fields.erase(m.fields.begin() + 1);  // no y
@@ -148,7 +148,7 @@ static sensor_msgs::PointCloud2 lidarCloud(const std::vector<std::uint16_t>& lab
 }
 
 TEST(CloudConversion, LidarCloudWithLabelButNoColourIsAccepted) {
-  const auto out = ros_glue::fromPointCloud2(lidarCloud({1, 6, 3}));
+  const auto out = ros_adapter::fromPointCloud2(lidarCloud({1, 6, 3}));
   EXPECT_FALSE(out.has_rgb);
   EXPECT_TRUE(out.has_label);
   ASSERT_EQ(out.cloud.size(), 3u);
@@ -161,14 +161,14 @@ TEST(CloudConversion, LidarCloudWithLabelButNoColourIsAccepted) {
 TEST(CloudConversion, LabelMapRemapsExternalIdsAndCountsTheUnmapped) {
   // RELLIS-3D-style ids: 19 bush, 3 grass, 2 unused by the ontology.
   const LabelMap map = LabelMap::fromYamlText("map:\n  19: bush\n  3: low_grass\n");
-  const auto out = ros_glue::fromPointCloud2(lidarCloud({19, 3, 2, 19}), &map);
+  const auto out = ros_adapter::fromPointCloud2(lidarCloud({19, 3, 2, 19}), &map);
   EXPECT_EQ(out.unmapped_labels, 1u);
   EXPECT_EQ(out.cloud[0].label, semantic::kBush);
   EXPECT_EQ(out.cloud[1].label, semantic::kLowGrass);
   EXPECT_EQ(out.cloud[2].label, semantic::kUnknown);
   // Without a label field the map has nothing to act on.
   sensor_msgs::PointCloud2 no_label;
-  ros_glue::toPointCloud2(sample(), no_label);
+  ros_adapter::toPointCloud2(sample(), no_label);
   no_label.fields.pop_back();
-  EXPECT_EQ(ros_glue::fromPointCloud2(no_label, &map).unmapped_labels, 0u);
+  EXPECT_EQ(ros_adapter::fromPointCloud2(no_label, &map).unmapped_labels, 0u);
 }

@@ -71,7 +71,7 @@ void expectEveryCellAtItsPosition(const TraversabilityGrid& grid, const Eigen::I
 TEST(GridMapMessage, LayoutIsGridMapRosConvertersColumnMajor) {
   const TraversabilityGrid grid = sampleGrid();
   grid_map_msgs::GridMap msg;
-  ros_glue::toGridMapMessage(grid, poseWithYaw(0.0), "odom", ros::Time(12.5), msg);
+  ros_adapter::toGridMapMessage(grid, poseWithYaw(0.0), "odom", ros::Time(12.5), msg);
   EXPECT_EQ(msg.info.header.frame_id, "odom");
   EXPECT_EQ(msg.info.header.stamp, ros::Time(12.5));
   EXPECT_DOUBLE_EQ(msg.info.resolution, 0.1);
@@ -105,7 +105,7 @@ TEST(GridMapMessage, QuarterTurnsKeepEveryCell) {
   const TraversabilityGrid grid = sampleGrid();
   for (const double yaw : {M_PI / 2, M_PI, -M_PI / 2}) {
     grid_map_msgs::GridMap msg;
-    ros_glue::toGridMapMessage(grid, poseWithYaw(yaw), "odom", ros::Time(1.0), msg);
+    ros_adapter::toGridMapMessage(grid, poseWithYaw(yaw), "odom", ros::Time(1.0), msg);
     const bool swapped = std::abs(std::sin(yaw)) > 0.5;
     EXPECT_NEAR(msg.info.length_x, swapped ? 0.6 : 1.0, 1e-9) << yaw;
     EXPECT_NEAR(msg.info.length_y, swapped ? 1.0 : 0.6, 1e-9) << yaw;
@@ -119,7 +119,7 @@ TEST(GridMapMessage, OtherYawsTakeTheCellUnderEachCentre) {
   const double yaw = 0.5;
   const Eigen::Isometry3d pose = poseWithYaw(yaw);
   grid_map_msgs::GridMap msg;
-  ros_glue::toGridMapMessage(grid, pose, "odom", ros::Time(1.0), msg);
+  ros_adapter::toGridMapMessage(grid, pose, "odom", ros::Time(1.0), msg);
   const double res = 0.1;
   // The axis-aligned box around the turned 1.0 × 0.6 m grid.
   EXPECT_NEAR(msg.info.length_x, std::ceil((std::cos(yaw) * 1.0 + std::sin(yaw) * 0.6) / res) * res, 1e-9);

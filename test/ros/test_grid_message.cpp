@@ -19,7 +19,7 @@ trav_costmap::TraversabilityMap sampleMessage(TraversabilityGrid& grid, Eigen::I
   pose.translate(Eigen::Vector3d(2.0, -1.0, 0.3));
   pose.rotate(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()));
   trav_costmap::TraversabilityMap msg;
-  ros_glue::toGridMessage(grid, pose, "odom", ros::Time(12.5), Velocity{0.8, -0.3}, "network", msg);
+  ros_adapter::toGridMessage(grid, pose, "odom", ros::Time(12.5), Velocity{0.8, -0.3}, "network", msg);
   return msg;
 }
 }  // namespace
@@ -31,7 +31,7 @@ TEST(GridMessage, RoundTripKeepsEveryCellAndThePose) {
   EXPECT_EQ(msg.header.frame_id, "odom");
   EXPECT_FLOAT_EQ(msg.linear_velocity, 0.8f);
   EXPECT_EQ(msg.method, "network");
-  const ros_glue::ReceivedGrid back = ros_glue::fromGridMessage(msg);
+  const ros_adapter::ReceivedGrid back = ros_adapter::fromGridMessage(msg);
   ASSERT_EQ(back.grid.numCells(), grid.numCells());
   for (std::size_t k = 0; k < grid.numCells(); ++k) {
     EXPECT_EQ(back.grid.state(k), grid.state(k)) << k;
@@ -50,7 +50,7 @@ TEST(GridMessage, RejectsInconsistentMessagesNamingTheProblem) {
   Eigen::Isometry3d pose;
   auto expectError = [](const trav_costmap::TraversabilityMap& m, const std::string& words) {
     try {
-      ros_glue::fromGridMessage(m);
+      ros_adapter::fromGridMessage(m);
       ADD_FAILURE() << "accepted; expected an error about " << words;
     } catch (const std::invalid_argument& e) {
       EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
@@ -80,8 +80,8 @@ TEST(GridMessage, RejectsInconsistentMessagesNamingTheProblem) {
 }
 
 TEST(LogText, SymbolsBecomeAscii) {
-  EXPECT_EQ(ros_glue::asciiLog("v = 0, ω = 0; 3 × 4 ≥ 2 → ok"), "v = 0, w = 0; 3 x 4 >= 2 -> ok");
-  EXPECT_EQ(ros_glue::asciiLog("σ² 30°"), "sigma^2 30 deg");
-  EXPECT_EQ(ros_glue::asciiLog("日本"), "??");
-  EXPECT_EQ(ros_glue::asciiLog("plain"), "plain");
+  EXPECT_EQ(ros_adapter::asciiLog("v = 0, ω = 0; 3 × 4 ≥ 2 → ok"), "v = 0, w = 0; 3 x 4 >= 2 -> ok");
+  EXPECT_EQ(ros_adapter::asciiLog("σ² 30°"), "sigma^2 30 deg");
+  EXPECT_EQ(ros_adapter::asciiLog("日本"), "??");
+  EXPECT_EQ(ros_adapter::asciiLog("plain"), "plain");
 }

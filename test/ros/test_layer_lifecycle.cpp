@@ -50,7 +50,7 @@ sensor_msgs::PointCloud2 groundCloud(const ros::Time& t, std::uint32_t label = s
     }
   }
   sensor_msgs::PointCloud2 msg;
-  ros_glue::toPointCloud2(cloud, msg);
+  ros_adapter::toPointCloud2(cloud, msg);
   msg.header.stamp = t;
   msg.header.frame_id = "base_link";
   return msg;
@@ -65,7 +65,7 @@ trav_costmap::TraversabilityMap gridMessage(const ros::Time& t, double cx, float
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.translation().x() = cx;
   trav_costmap::TraversabilityMap msg;
-  ros_glue::toGridMessage(g, pose, "odom", t, Velocity{}, "test", msg);
+  ros_adapter::toGridMessage(g, pose, "odom", t, Velocity{}, "test", msg);
   return msg;
 }
 
@@ -238,9 +238,9 @@ TEST(LayerLifecycle, CloudsWithoutUsablePointsDoNotRefresh) {
       [&] { return !h.layer->isCurrent(); });
   EXPECT_TRUE(went_stale) << "bad clouds kept the layer current";
   const auto after = h.layer->inputCounts();
-  EXPECT_GT(after.count(ros_glue::CloudOutcome::kNoFinitePoints), before.count(ros_glue::CloudOutcome::kNoFinitePoints));
-  EXPECT_GT(after.count(ros_glue::CloudOutcome::kUnlabelled), before.count(ros_glue::CloudOutcome::kUnlabelled));
-  EXPECT_EQ(after.count(ros_glue::CloudOutcome::kPredicted), before.count(ros_glue::CloudOutcome::kPredicted));
+  EXPECT_GT(after.count(ros_adapter::CloudOutcome::kNoFinitePoints), before.count(ros_adapter::CloudOutcome::kNoFinitePoints));
+  EXPECT_GT(after.count(ros_adapter::CloudOutcome::kUnlabelled), before.count(ros_adapter::CloudOutcome::kUnlabelled));
+  EXPECT_EQ(after.count(ros_adapter::CloudOutcome::kPredicted), before.count(ros_adapter::CloudOutcome::kPredicted));
   // Good clouds again: current again.
   EXPECT_TRUE(feedUntil(h, pub, [](ros::Time t) { return groundCloud(t); }, [&] { return h.layer->isCurrent(); }));
 }
@@ -384,7 +384,7 @@ TEST(LayerLifecycle, DisableDeactivateAndThresholdChanges) {
     ros::Duration(0.1).sleep();
   }
   auto after = h.layer->inputCounts();
-  EXPECT_EQ(after.count(ros_glue::CloudOutcome::kPredicted), before.count(ros_glue::CloudOutcome::kPredicted));
+  EXPECT_EQ(after.count(ros_adapter::CloudOutcome::kPredicted), before.count(ros_adapter::CloudOutcome::kPredicted));
   EXPECT_GT(after.disabled, before.disabled);
   ASSERT_TRUE(reconfigure("toggle", "enabled", 1.0, true));
   // Deactivated: not even received.
@@ -399,8 +399,8 @@ TEST(LayerLifecycle, DisableDeactivateAndThresholdChanges) {
   EXPECT_EQ(after.disabled, deactivated.disabled);
   h.layer->activate();
   EXPECT_TRUE(feedUntil(h, pub, [](ros::Time t) { return groundCloud(t); }, [&] {
-    return h.layer->inputCounts().count(ros_glue::CloudOutcome::kPredicted) >
-           deactivated.count(ros_glue::CloudOutcome::kPredicted);
+    return h.layer->inputCounts().count(ros_adapter::CloudOutcome::kPredicted) >
+           deactivated.count(ros_adapter::CloudOutcome::kPredicted);
   }));
 }
 
@@ -410,7 +410,7 @@ TEST(LayerLifecycle, ResetDropsTheFrameInFlight) {
   ASSERT_TRUE(h.layer->usable());
   ros::Publisher pub = advertiseAndWait<sensor_msgs::PointCloud2>("/reset/points");
   int dropped_in_flight = 0;
-  using ros_glue::CloudOutcome;
+  using ros_adapter::CloudOutcome;
   for (int attempt = 0; attempt < 8; ++attempt) {
     h.layer->reset();
     const auto before = h.layer->inputCounts();
@@ -499,8 +499,8 @@ TEST(LayerLifecycle, ConcurrentInputResetsAndReconfiguration) {
   ASSERT_TRUE(reconfigure("concurrent", "enabled", 1.0, true));
   ASSERT_TRUE(reconfigure("concurrent", "lethal_threshold", 0.0, false));
   const auto counts = h.layer->inputCounts();
-  EXPECT_GT(counts.count(ros_glue::CloudOutcome::kPredicted), 0u);
-  EXPECT_GT(counts.count(ros_glue::CloudOutcome::kUnlabelled), 0u);
+  EXPECT_GT(counts.count(ros_adapter::CloudOutcome::kPredicted), 0u);
+  EXPECT_GT(counts.count(ros_adapter::CloudOutcome::kUnlabelled), 0u);
   // Still working: a grid after all that is placed where it belongs.
   bool placed = false;
   for (int i = 0; i < 50 && !placed; ++i) {

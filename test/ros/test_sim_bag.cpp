@@ -24,7 +24,7 @@ TEST(SimBag, WritesTheTopicsARobotWould) {
   sim::Simulator simulator(c);
   const std::string path = (std::filesystem::temp_directory_path() / "trav_sim_test.bag").string();
   {
-    ros_glue::SimBagWriter bag(path, simulator.vehicle());
+    ros_adapter::SimBagWriter bag(path, simulator.vehicle());
     simulator.setSink(&bag);
     simulator.setCommand(0.5, 0.0);
     simulator.run(1.0);
@@ -41,7 +41,7 @@ TEST(SimBag, WritesTheTopicsARobotWould) {
       const auto pc = m.instantiate<sensor_msgs::PointCloud2>();
       ASSERT_TRUE(pc);
       EXPECT_EQ(pc->header.frame_id, "base_link");
-      const auto conv = ros_glue::fromPointCloud2(*pc);
+      const auto conv = ros_adapter::fromPointCloud2(*pc);
       EXPECT_TRUE(conv.has_rgb);
       EXPECT_TRUE(conv.has_label);
       EXPECT_GT(conv.cloud.size(), 1000u);

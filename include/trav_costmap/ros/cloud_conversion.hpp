@@ -14,7 +14,7 @@
 #include "trav_costmap/core/label_map.hpp"
 #include "trav_costmap/core/point_types.hpp"
 
-namespace trav_costmap::ros_glue {
+namespace trav_costmap::ros_adapter {
 
 struct ConvertedCloud {
   SemanticCloud cloud;
@@ -32,4 +32,4 @@ ConvertedCloud fromPointCloud2(const sensor_msgs::PointCloud2& msg, const LabelM
 /// The inverse, with fields x, y, z (FLOAT32), rgb (FLOAT32 bit pattern) and label (UINT32).
 void toPointCloud2(const SemanticCloud& cloud, sensor_msgs::PointCloud2& msg);
 
-}  // namespace trav_costmap::ros_glue
+}  // namespace trav_costmap::ros_adapter

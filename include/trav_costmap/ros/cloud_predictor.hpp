@@ -17,7 +17,7 @@
 #include "trav_costmap/ros/frames.hpp"
 #include "trav_costmap/ros/pipeline_params.hpp"
 
-namespace trav_costmap::ros_glue {
+namespace trav_costmap::ros_adapter {
 
 /// What became of one cloud. Everything but kPredicted leaves the previous result in place.
 enum class CloudOutcome : int {
@@ -86,4 +86,4 @@ class CloudPredictor {
   std::string one_time_warning_;
 };
 
-}  // namespace trav_costmap::ros_glue
+}  // namespace trav_costmap::ros_adapter

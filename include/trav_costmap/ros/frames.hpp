@@ -18,7 +18,7 @@
 #include "trav_costmap/core/point_types.hpp"
 #include "trav_costmap/costmap/traversability_grid.hpp"
 
-namespace trav_costmap::ros_glue {
+namespace trav_costmap::ros_adapter {
 
 /// Poses needed to predict from one cloud.
 struct PredictionFrames {
@@ -47,4 +47,4 @@ void toOccupancyGrid(const TraversabilityGrid& grid, const Eigen::Isometry3d& fr
 void toCostCloud(const TraversabilityGrid& grid, const LocalGrid& features, const Eigen::Isometry3d& frame_from_levelled,
                  const std::string& frame, const ros::Time& stamp, sensor_msgs::PointCloud2& msg);
 
-}  // namespace trav_costmap::ros_glue
+}  // namespace trav_costmap::ros_adapter

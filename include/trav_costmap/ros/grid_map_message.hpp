@@ -10,7 +10,7 @@
 
 #include "trav_costmap/costmap/traversability_grid.hpp"
 
-namespace trav_costmap::ros_glue {
+namespace trav_costmap::ros_adapter {
 
 /// Layer names: float t (NaN unknown, 0 lethal) and the cell state as a float (0 unknown,
 /// 1 traversable, 2 lethal, the values of trav_costmap/TraversabilityMap's constants).
@@ -29,4 +29,4 @@ inline constexpr const char* kGridMapStateLayer = "state";
 void toGridMapMessage(const TraversabilityGrid& grid, const Eigen::Isometry3d& frame_from_g, const std::string& frame,
                       const ros::Time& stamp, grid_map_msgs::GridMap& msg);
 
-}  // namespace trav_costmap::ros_glue
+}  // namespace trav_costmap::ros_adapter

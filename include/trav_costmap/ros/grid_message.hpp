@@ -11,7 +11,7 @@
 #include "trav_costmap/costmap/pipeline.hpp"
 #include "trav_costmap/costmap/traversability_grid.hpp"
 
-namespace trav_costmap::ros_glue {
+namespace trav_costmap::ros_adapter {
 
 /// The grid in `frame` (the levelled frame's pose `frame_from_levelled` goes into info.origin with the grid's corner).
 void toGridMessage(const TraversabilityGrid& grid, const Eigen::Isometry3d& frame_from_levelled, const std::string& frame,
@@ -30,4 +30,4 @@ struct ReceivedGrid {
 ///        [0, 1] or NaN in a known cell, or an origin that is not a finite pose.
 ReceivedGrid fromGridMessage(const trav_costmap::TraversabilityMap& msg);
 
-}  // namespace trav_costmap::ros_glue
+}  // namespace trav_costmap::ros_adapter

@@ -5,7 +5,7 @@
 #include <string>
 #include <utility>
 
-namespace trav_costmap::ros_glue {
+namespace trav_costmap::ros_adapter {
 
 /// The text with the symbols the project's messages use spelled in ASCII; other non-ASCII
 /// characters become '?'.
@@ -40,4 +40,4 @@ inline std::string asciiLog(const std::string& text) {
   return out;
 }
 
-}  // namespace trav_costmap::ros_glue
+}  // namespace trav_costmap::ros_adapter

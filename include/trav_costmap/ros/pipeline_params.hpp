@@ -12,7 +12,7 @@
 #include "trav_costmap/costmap/methods.hpp"
 #include "trav_costmap/costmap/pipeline.hpp"
 
-namespace trav_costmap::ros_glue {
+namespace trav_costmap::ros_adapter {
 
 struct PipelineParams {
   PipelineConfig pipeline;
@@ -35,4 +35,4 @@ struct PipelineParams {
 ///        that is not a whole number of cells, an unknown class name, an unknown method, ...).
 PipelineParams loadPipelineParams(const ros::NodeHandle& nh);
 
-}  // namespace trav_costmap::ros_glue
+}  // namespace trav_costmap::ros_adapter

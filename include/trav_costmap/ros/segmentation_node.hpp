@@ -26,7 +26,7 @@
 
 #include <ros/ros.h>
 
-namespace trav_costmap::ros_glue {
+namespace trav_costmap::ros_adapter {
 
 class SegmentationNode {
  public:
@@ -39,4 +39,4 @@ class SegmentationNode {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace trav_costmap::ros_glue
+}  // namespace trav_costmap::ros_adapter

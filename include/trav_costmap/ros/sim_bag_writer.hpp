@@ -18,7 +18,7 @@
 
 #include "trav_costmap/sim/simulator.hpp"
 
-namespace trav_costmap::ros_glue {
+namespace trav_costmap::ros_adapter {
 
 struct SimBagOptions {
   bool images = true;   ///< write the three images and camera_info
@@ -47,4 +47,4 @@ class SimBagWriter : public sim::SensorSink {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace trav_costmap::ros_glue
+}  // namespace trav_costmap::ros_adapter

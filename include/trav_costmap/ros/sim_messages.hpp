@@ -21,7 +21,7 @@
 
 #include "trav_costmap/sim/simulator.hpp"
 
-namespace trav_costmap::ros_glue::sim_ros {
+namespace trav_costmap::ros_adapter::sim_ros {
 
 // Topic names, relative (the node resolves them in its namespace; the bag writes them under "/").
 inline constexpr const char* kRgbTopic = "camera/color/image_raw";
@@ -71,4 +71,4 @@ void toEvent(const sim::SimEvent& e, std_msgs::String& msg);
 /// Ground truth in the odom frame: 0 traversable, 100 impassable (no unknown cells).
 void toOccupancyGrid(const sim::GroundTruthGrid& g, const ros::Time& t, nav_msgs::OccupancyGrid& msg);
 
-}  // namespace trav_costmap::ros_glue::sim_ros
+}  // namespace trav_costmap::ros_adapter::sim_ros

@@ -61,7 +61,7 @@ class TraversabilityLayer : public costmap_2d::CostmapLayer {
   /// False when the parameters or the weights could not be used (the layer then writes nothing).
   bool usable() const { return usable_; }
   /// Input counts over all sources (a snapshot).
-  ros_glue::CloudCounts inputCounts() const;
+  ros_adapter::CloudCounts inputCounts() const;
   /// The traversability the layer holds, for tests and tools (a copy, under the costmap's lock).
   WorldCostmap worldCostmap();
 
@@ -77,7 +77,7 @@ class TraversabilityLayer : public costmap_2d::CostmapLayer {
     trav_costmap::TraversabilityMap::ConstPtr grid;
     ros::Time waiting_received;   ///< receipt time of the waiting message
     ros::Time last_usable;        ///< receipt time of the newest message that became a frame
-    ros_glue::CloudCounts counts;
+    ros_adapter::CloudCounts counts;
   };
   /// One grid (predicted from a cloud or received) with its pose, ready to be placed in the world costmap.
   struct GridToPlace {
@@ -93,7 +93,7 @@ class TraversabilityLayer : public costmap_2d::CostmapLayer {
 
   void setUp();
   void readParameters(const ros::NodeHandle& nh);
-  void readSources(const ros::NodeHandle& nh, const ros_glue::PipelineParams& params);
+  void readSources(const ros::NodeHandle& nh, const ros_adapter::PipelineParams& params);
   void subscribe();
   void unsubscribe();
   void onCloud(Source* source, const sensor_msgs::PointCloud2::ConstPtr& msg);
@@ -107,9 +107,9 @@ class TraversabilityLayer : public costmap_2d::CostmapLayer {
   bool takeWaiting(Source*& source, sensor_msgs::PointCloud2::ConstPtr& cloud,
                    trav_costmap::TraversabilityMap::ConstPtr& grid, ros::Time& received, Velocity& velocity,
                    std::uint64_t& generation);
-  ros_glue::CloudOutcome predictCloud(const Source& source, const sensor_msgs::PointCloud2& msg,
+  ros_adapter::CloudOutcome predictCloud(const Source& source, const sensor_msgs::PointCloud2& msg,
                                       const Velocity& velocity, GridToPlace& out, std::string& error);
-  ros_glue::CloudOutcome readGrid(const trav_costmap::TraversabilityMap& msg, GridToPlace& out,
+  ros_adapter::CloudOutcome readGrid(const trav_costmap::TraversabilityMap& msg, GridToPlace& out,
                                   std::string& error);
   Eigen::Isometry3d globalFrom(const std::string& frame, const ros::Time& stamp) const;
   void dropWaiting();
@@ -131,8 +131,8 @@ class TraversabilityLayer : public costmap_2d::CostmapLayer {
   bool track_unknown_ = true;      ///< how the layer's own grid (getCost) shows unobserved cells
   std::string global_frame_;
   std::string diagnostics_prefix_;  ///< "<layer namespace>: ", each source's status name
-  std::unique_ptr<ros_glue::CloudPredictor> predictor_;  // only with a cloud source
-  ros_glue::PipelineParams params_;
+  std::unique_ptr<ros_adapter::CloudPredictor> predictor_;  // only with a cloud source
+  ros_adapter::PipelineParams params_;
   std::vector<std::unique_ptr<Source>> sources_;
 
   // Guarded by mutex_.

@@ -26,7 +26,7 @@
 
 #include "trav_costmap/ros/cloud_predictor.hpp"
 
-namespace trav_costmap::ros_glue {
+namespace trav_costmap::ros_adapter {
 
 class TraversabilityNode {
  public:
@@ -60,4 +60,4 @@ class TraversabilityNode {
   ros::Subscriber cloud_sub_, odom_sub_;
 };
 
-}  // namespace trav_costmap::ros_glue
+}  // namespace trav_costmap::ros_adapter
