@@ -126,6 +126,8 @@ add_test(NAME trav_costmap_bad_subcommand COMMAND trav_costmap play x.bag)
 set_tests_properties(trav_costmap_bad_subcommand PROPERTIES PASS_REGULAR_EXPRESSION "unknown subcommand 'play'")
 add_test(NAME trav_costmap_bad_velocity COMMAND trav_costmap file x.pcd --velocity fast)
 set_tests_properties(trav_costmap_bad_velocity PROPERTIES PASS_REGULAR_EXPRESSION "--velocity: 'fast' is not V,OMEGA")
+add_test(NAME trav_costmap_bad_max_step COMMAND trav_costmap file x.pcd --max-step 0)
+set_tests_properties(trav_costmap_bad_max_step PROPERTIES PASS_REGULAR_EXPRESSION "max_step must be finite and > 0")
 add_test(NAME trav_demo_file_missing COMMAND trav_demo --source file --cloud /nonexistent/cloud.pcd
   --out ${CMAKE_CURRENT_BINARY_DIR}/demo_out_missing)
 set_tests_properties(trav_demo_file_missing PROPERTIES PASS_REGULAR_EXPRESSION "/nonexistent/cloud.pcd: cannot read")

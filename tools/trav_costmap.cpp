@@ -49,6 +49,8 @@ options (both):
   --window W             slope window edge [m] (default: 0.5)
   --max-height H         points above H [m, robot frame] are dropped (default: 2)
   --threads N            inference threads (default: 2)
+  --max-step S           the safety net's highest climbable step [m] (default: 0.13, launch_docs/method.md 8a)
+  --no-safety-net        the method's prediction without the geometric safety net
   --velocity V,W         v [m/s] and omega [rad/s] (file default: 0.8,0; bag: instead of odometry)
 options (bag):
   --cloud-topic T        sensor_msgs/PointCloud2 topic (default: /camera/depth/points)
@@ -118,7 +120,7 @@ int main(int argc, char** argv) {
     if (command != "file" && command != "bag")
       throw std::invalid_argument("unknown subcommand '" + command + "' (file or bag; see --help)");
     const bool has_input = argc > 2 && std::string(argv[2]).rfind("--", 0) != 0;
-    const cli::Options opt(argc, argv, has_input ? 3 : 2, kUsage, optionNames(), {"no-pictures"});
+    const cli::Options opt(argc, argv, has_input ? 3 : 2, kUsage, optionNames(), {"no-pictures", "no-safety-net"});
     if (opt.helpRequested()) return 0;
     if (!has_input)
       throw std::invalid_argument(command + " needs its input: trav_costmap " + command +
