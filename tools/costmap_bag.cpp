@@ -130,7 +130,7 @@ class Outputs {
   void add(const ros_adapter::CloudPredictor& p, const Velocity& v, const ros::Time& record_time) {
     const TraversabilityGrid& grid = p.result();
     const ros::Time stamp = p.stamp();
-    const Eigen::Isometry3d& pose = p.odomFromG();
+    const Eigen::Isometry3d& pose = p.odomFromLevelled();
     const double yaw = std::atan2(pose.linear()(1, 0), pose.linear()(0, 0));
     stack_.add(grid, {static_cast<std::int32_t>(stamp.sec), static_cast<std::int32_t>(stamp.nsec),
                       float(pose.translation().x()), float(pose.translation().y()), float(yaw), v});
@@ -161,10 +161,10 @@ class Outputs {
   void writeMessages(const ros_adapter::CloudPredictor& p, const Velocity& v, const ros::Time& record_time) {
     const std::string& frame = p.params().odom_frame;
     nav_msgs::OccupancyGrid occupancy;
-    ros_adapter::toOccupancyGrid(p.result(), p.odomFromG(), frame, p.stamp(), config_.lethal_threshold, occupancy);
+    ros_adapter::toOccupancyGrid(p.result(), p.odomFromLevelled(), frame, p.stamp(), config_.lethal_threshold, occupancy);
     bag_->write(b_.occupancy_topic, record_time, occupancy);
     trav_costmap::TraversabilityMap map;
-    ros_adapter::toGridMessage(p.result(), p.odomFromG(), frame, p.stamp(), v, config_.method.method, map);
+    ros_adapter::toGridMessage(p.result(), p.odomFromLevelled(), frame, p.stamp(), v, config_.method.method, map);
     bag_->write(b_.grid_topic, record_time, map);
   }
 
@@ -265,7 +265,7 @@ int runCostmapBag(const std::string& path, const cli::Options& opt, const Offlin
     ++rejections.counts.received;
     std::string error;
     const CloudOutcome outcome = predictor.predict(*cloud, tf, v, error, b.cloud_topic);
-    if (const std::string notice = predictor.takeNotice(); !notice.empty()) std::cerr << "\ntrav_costmap: " << notice << "\n";
+    if (const std::string notice = predictor.takeOneTimeWarning(); !notice.empty()) std::cerr << "\ntrav_costmap: " << notice << "\n";
     rejections.report(outcome, error);
     if (outcome == CloudOutcome::kPredicted) out.add(predictor, v, m.getTime());
     progress.update(rejections.counts.received, "t = " + std::to_string(cloud->header.stamp.toSec()) + " s: " +
