@@ -1,5 +1,0 @@
-if(EXISTS "/work/main/build2/test/test_costmap[1]_tests.cmake")
-  include("/work/main/build2/test/test_costmap[1]_tests.cmake")
-else()
-  add_test(test_costmap_NOT_BUILT test_costmap_NOT_BUILT)
-endif()

@@ -1,5 +1,0 @@
-if(EXISTS "/work/main/build2/test/test_dataset[1]_tests.cmake")
-  include("/work/main/build2/test/test_dataset[1]_tests.cmake")
-else()
-  add_test(test_dataset_NOT_BUILT test_dataset_NOT_BUILT)
-endif()
