@@ -321,6 +321,7 @@ TrialResult runTrial(const sim::SimConfig& config, const sim::World& world, cons
   FusedCostmap fused(wg);
   GridPlanner planner(wg, nav.planner);
   FootprintGuard guard(wg, nav.guard);
+  std::vector<std::uint8_t> lethal(wg.size(), 0);
 
   TrialResult r;
   r.method = method.name;
@@ -353,11 +354,12 @@ TrialResult runTrial(const sim::SimConfig& config, const sim::World& world, cons
       const TraversabilityGrid& g = pipeline.update(input.cloud(rec.frame, levelledCloud(rec.frame)), velocityOf(s));
       update_ms += msSince(t0);
       fused.add(g, levelledPose(rec.frame.world_T_base), simulator.time());
-      if (nav.footprint_guard) guard.setLethal(fused.latestLethal());
+      lethal = fused.latestLethal();  // once per frame, for the guard and the next re-plan
+      if (nav.footprint_guard) guard.setLethal(lethal);
       ++r.frames;
     }
     if (simulator.time() >= next_replan) {
-      planner.setMap(fused.latest(), fused.latestLethal());
+      planner.setMap(fused.latest(), lethal);
       auto path = planner.plan(pos, trial.goal);
       if (!path.empty()) follower.emplace(std::move(path), nav.speed, nav.lookahead);
       ++r.replans;
