@@ -327,6 +327,61 @@ TEST(SafetyNet, StepsBeyondTheVehicleAreLethalWhateverTheClass) {
   EXPECT_LE(out.numLethal(), 36u);
 }
 
+namespace {
+// A hillside rising `slope_deg` along x, labelled ground, with a 0.6 m square rock 0.3 m tall
+// standing on it at (2, 2) (also labelled ground).
+SemanticCloud rockOnSlope(double slope_deg) {
+  SemanticCloud cloud;
+  const double rise = std::tan(slope_deg * M_PI / 180.0);
+  for (double x = -4.975; x < 5.0; x += 0.05) {
+    for (double y = -4.975; y < 5.0; y += 0.05) {
+      double z = rise * x;
+      if (std::abs(x - 2.0) < 0.3 && std::abs(y - 2.0) < 0.3) z += 0.3;
+      cloud.push_back(point(x, y, z, semantic::kGround));
+    }
+  }
+  return cloud;
+}
+}  // namespace
+
+TEST(SafetyNet, ReachSeesTheMiddleOfARockAndTheSlopeAllowanceSparesTheHillside) {
+  auto lethalAt = [](const SafetyNetConfig& net, double slope_deg, double x, double y) {
+    PipelineConfig c;
+    c.safety_net = net;
+    CostmapPipeline pipeline(c, std::make_unique<ConstantMethod>());
+    const TraversabilityGrid& out = pipeline.update(rockOnSlope(slope_deg), {0.8, 0.0});
+    int ix, iy;
+    EXPECT_TRUE(pipeline.grid().cellOf(x, y, ix, iy));
+    return std::make_pair(out.state(out.index(ix, iy)) == CellState::kLethal, out.numLethal());
+  };
+  SafetyNetConfig neighbours;  // the default: the 8 neighbours, no slope allowance
+  SafetyNetConfig far = neighbours;
+  far.reach = 0.3;
+  SafetyNetConfig far_sloped = far;
+  far_sloped.slope_allowance_deg = 25.0;
+  // On flat ground the rock's flat middle is no step to its neighbours, but 0.3 m above the ground
+  // two cells away.
+  EXPECT_FALSE(lethalAt(neighbours, 0.0, 2.0, 2.0).first);
+  EXPECT_TRUE(lethalAt(far, 0.0, 2.0, 2.0).first);
+  EXPECT_EQ(lethalAt(far, 0.0, 2.0, 2.0).second, 36u) << "the whole rock (6 x 6 cells), nothing beside it";
+  // A 25-degree hillside rises 0.047 m per cell (no step to the neighbours) but 0.14 m over 0.3 m:
+  // without an allowance the long reach calls it a wall.
+  EXPECT_FALSE(lethalAt(neighbours, 25.0, -3.0, -3.0).first);
+  EXPECT_TRUE(lethalAt(far, 25.0, -3.0, -3.0).first);
+  EXPECT_FALSE(lethalAt(far_sloped, 25.0, -3.0, -3.0).first);
+  EXPECT_EQ(lethalAt(far_sloped, 0.0, 2.0, 2.0).second, 36u);
+  // The rock on the hillside is still caught, middle included.
+  EXPECT_TRUE(lethalAt(far_sloped, 25.0, 2.0, 2.0).first);
+  EXPECT_TRUE(lethalAt(far_sloped, 25.0, 1.8, 1.8).first);
+
+  PipelineConfig bad;
+  bad.safety_net.reach = -0.1;
+  EXPECT_THROW(CostmapPipeline(bad, std::make_unique<ConstantMethod>()), std::invalid_argument);
+  bad.safety_net.reach = 0.3;
+  bad.safety_net.slope_allowance_deg = 90.0;
+  EXPECT_THROW(CostmapPipeline(bad, std::make_unique<ConstantMethod>()), std::invalid_argument);
+}
+
 TEST(SafetyNet, OffSwitchMaxStepPushableClassesAndValidation) {
   PipelineConfig off;
   off.safety_net.enabled = false;

@@ -3,11 +3,16 @@
 // (launch_docs/method.md §9a). It catches obstacles the semantics miss: a rock that the segmentation
 // calls ground is still a 0.4 m step. Applied by CostmapPipeline after the method, on by default.
 //
-// Per known cell i (at least min_points points), with z̄ the mean point height and h the height
-// difference of the cell's own points (grid_features.hpp):
+// Per known cell i (at least min_points points), with z̄ the mean point height, h the height
+// difference of the cell's own points (grid_features.hpp) and d_ij the distance between cell centres:
 //
-//   step_i = max(h_i, max over the known 8-neighbours j of (z̄_i − z̄_j))
+//   step_i = max(h_i, max over the known cells j within reach of (z̄_i − z̄_j − d_ij · tan(slope)))
 //   lethal   if step_i > max_step and the cell's class is not pushable
+//
+// "Within reach" is the square of cells up to `reach` metres away along x and y (0.1 m: the 8
+// neighbours). A longer reach sees the middle of an obstacle, not only its rim: the top of a 0.4 m
+// rock is flat, but it is still 0.4 m above the ground 0.3 m away. The slope allowance takes off
+// the rise a climbable slope explains over that distance, so a hillside is not a step.
 //
 // Only the upper side of a step is marked (z̄_i − z̄_j is signed), so the ground beside a rock keeps
 // its prediction and obstacles do not grow by a cell; a drop-off marks its upper edge.
@@ -35,9 +40,12 @@ struct SafetyNetConfig {
   bool enabled = true;
   double max_step = 0.13;   ///< highest step the vehicle can climb [m] (see above)
   int min_points = 3;       ///< cells with fewer points are not judged (a lone point's height is noise)
+  double reach = 0.1;       ///< cells up to this far along x and y are compared [m] (0.1: the 8 neighbours)
+  double slope_allowance_deg = 0.0;  ///< slope whose rise over d_ij is not a step [deg]
   ClassMask pushable_classes = pushableClassesDefault();
 
-  /// @throw std::invalid_argument naming the parameter: max_step not finite and > 0, min_points < 1.
+  /// @throw std::invalid_argument naming the parameter: max_step not finite and > 0, min_points < 1,
+  ///        reach not finite or outside [0, 2] m, slope_allowance_deg outside [0, 60].
   void validate() const;
 };
 
