@@ -250,13 +250,21 @@ if(TRAV_HAVE_ROS)
         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
                 rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/navigation.test)
       set_tests_properties(rostest_navigation PROPERTIES RUN_SERIAL TRUE TIMEOUT 600)
+      # The global costmap of costmap_with_lidar_and_map.yaml: a static map's keep-out box survives
+      # the traversability layer (maximum) and move_base drives around it.
+      add_test(NAME rostest_navigation_lidar_map
+        COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
+                rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/navigation_lidar_map.test)
+      set_tests_properties(rostest_navigation_lidar_map PROPERTIES RUN_SERIAL TRUE TIMEOUT 600)
       add_test(NAME check_navigation_stack_finds COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
         /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_navigation_stack.py)
       set_tests_properties(check_navigation_stack_finds PROPERTIES PASS_REGULAR_EXPRESSION "check_navigation_stack: found move_base")
     else()
-      add_test(NAME rostest_navigation COMMAND ${CMAKE_COMMAND} -E echo
-        "SKIPPED: move_base, global_planner or dwa_local_planner (ROS navigation stack) is not installed")
-      set_tests_properties(rostest_navigation PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED")
+      foreach(skipped rostest_navigation rostest_navigation_lidar_map)
+        add_test(NAME ${skipped} COMMAND ${CMAKE_COMMAND} -E echo
+          "SKIPPED: move_base, global_planner or dwa_local_planner (ROS navigation stack) is not installed")
+        set_tests_properties(${skipped} PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED")
+      endforeach()
     endif()
   else()
     # navigation.launch's check names what is missing (here: the navigation stack and the layer plugin).
@@ -264,7 +272,7 @@ if(TRAV_HAVE_ROS)
       ${CATKIN_DEVEL_PREFIX} /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_navigation_stack.py)
     set_tests_properties(check_navigation_stack_reports_missing PROPERTIES
       PASS_REGULAR_EXPRESSION "missing ROS packages: move_base, costmap_2d.*layer plugin \\(libtrav_costmap_layer\\) was not built")
-    foreach(skipped rostest_costmap_layer rostest_layer_lifecycle rostest_navigation)
+    foreach(skipped rostest_costmap_layer rostest_layer_lifecycle rostest_navigation rostest_navigation_lidar_map)
       add_test(NAME ${skipped} COMMAND ${CMAKE_COMMAND} -E echo
         "SKIPPED: costmap_2d (ROS navigation stack) is not installed; the layer plugin was not built")
       set_tests_properties(${skipped} PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED")
