@@ -22,7 +22,8 @@ trav_add_gtest(test_core
   core/test_synthetic_scene.cpp
   core/test_labels.cpp
   core/test_label_map.cpp
-  core/test_rollover_risk.cpp)
+  core/test_rollover_risk.cpp
+  core/test_semantic_octomap.cpp)
 target_compile_definitions(test_core PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 trav_add_gtest(test_eval eval/test_metrics.cpp eval/test_world_costmap.cpp)

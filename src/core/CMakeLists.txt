@@ -9,9 +9,13 @@ trav_add_part(core
   grid_image.cpp
   labels.cpp
   label_map.cpp
-  rollover_risk.cpp)
+  rollover_risk.cpp
+  semantic_octomap.cpp)
 # PCL's include directories are added as system headers (they are not warning-clean).
 target_include_directories(trav_costmap_core SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
 find_package(yaml-cpp REQUIRED)
+# OctoMap (SemanticOctoMap) stays private: semantic_octomap.hpp names no OctoMap type.
+find_package(octomap REQUIRED)
+target_include_directories(trav_costmap_core SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(trav_costmap_core PUBLIC Eigen3::Eigen ${PCL_LIBRARIES} ${OpenCV_LIBS}
-  PRIVATE yaml-cpp)
+  PRIVATE yaml-cpp ${OCTOMAP_LIBRARIES})
