@@ -39,13 +39,19 @@ add_executable(trav_bench
   bench/bench_geometry.cpp
   bench/bench_costmap.cpp
   bench/bench_inference.cpp
-  bench/bench_segmentation.cpp)
-target_link_libraries(trav_bench PRIVATE trav_costmap_core trav_costmap_costmap trav_costmap_nn trav_costmap_nn_testing)
+  bench/bench_segmentation.cpp
+  bench/bench_octomap.cpp
+  bench/bench_accumulation.cpp)
+target_link_libraries(trav_bench PRIVATE trav_costmap_core trav_costmap_costmap trav_costmap_eval trav_costmap_nn
+  trav_costmap_nn_testing)
 # Default config of `trav_bench inference` (generated from the Python defaults by make_golden.py).
 target_compile_definitions(trav_bench PRIVATE
   TRAV_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/test/data/costnet_default_config.json"
   TRAV_FASTSCNN_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/test/data/fastscnn_default_config.json"
   TRAV_FASTSCNN_WEIGHTS="${PROJECT_SOURCE_DIR}/weights/fastscnn.safetensors")
+# The shipped CostNet weights, default of `trav_bench accumulation --method network`.
+set_source_files_properties(bench/bench_accumulation.cpp PROPERTIES
+  COMPILE_DEFINITIONS TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(trav_infer trav_infer.cpp)
 target_link_libraries(trav_infer PRIVATE trav_costmap_nn)

@@ -28,7 +28,8 @@ ROOT = Path(__file__).resolve().parents[1]
 EXTERNAL = {"Eigen3::Eigen": "Eigen", "PCL_LIBRARIES": "PCL", "OpenCV_LIBS": "OpenCV",
             "nlohmann_json::nlohmann_json": "nlohmann_json", "BulletDynamics": "Bullet",
             "urdfdom_LIBRARIES": "urdfdom", "yaml-cpp": "yaml-cpp", "catkin_LIBRARIES": "ROS 1",
-            "costmap_2d_LIBRARIES": "costmap_2d", "cv_bridge_LIBRARIES": "cv_bridge"}
+            "costmap_2d_LIBRARIES": "costmap_2d", "cv_bridge_LIBRARIES": "cv_bridge",
+            "OCTOMAP_LIBRARIES": "OctoMap"}
 # Rows of the picture, bottom to top; a part's place in its row is its index.
 ROWS = [["nn", "core"], ["seg", "costmap", "sim"], ["dataset", "eval", "ros"], ["tools", "training"]]
 DATA_EDGES = [("training", "nn", "weights (.safetensors)"), ("dataset", "training", "data set (.safetensors)")]

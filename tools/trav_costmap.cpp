@@ -1,13 +1,17 @@
 // trav_costmap: the offline runner. `file` computes the costmap of one .pcd / .ply cloud; `bag` of
 // every cloud of a rosbag, as traversability_node would publish it (launch_docs/real_robot.md).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
+#include <vector>
 
 #include "cli.hpp"
 #include "cloud_file.hpp"
 #include "offline_runner.hpp"
+#include "trav_costmap/core/semantic_octomap.hpp"
 #ifdef TRAV_COSTMAP_HAVE_BAG
 #include "costmap_bag.hpp"
 #endif
@@ -19,6 +23,7 @@ namespace {
 const char* kShippedWeights = TRAV_SOURCE_DIR "/weights/costnet.safetensors";
 
 const char* kUsage = R"(usage: trav_costmap file CLOUD.pcd|CLOUD.ply [options]
+       trav_costmap file MAP.ot|MAP.bt --pose X,Y,YAW [options]
        trav_costmap bag IN.bag [options]
 
 Computes traversability costmaps offline, with the pipeline of the layer and traversability_node.
@@ -29,6 +34,9 @@ file: one cloud in the robot's gravity-aligned frame (x forward, y left, z up, o
   cloud is geometry only. Writes OUT/costmap.png and OUT/costmap.safetensors: "traversability"
   [rows, cols] float32 (NaN unknown, 0 lethal), "state" [rows, cols] int32 (0 unknown,
   1 traversable, 2 lethal); metadata resolution, origin_x, origin_y, method, v, omega.
+  A map file instead of a cloud: an OctoMap (.ot written by SemanticOctoMap, with classes; or any
+  .bt, occupancy only, every leaf unknown) in a gravity-aligned map frame; --pose places the robot
+  in it and the grid is built from the occupied leaves around it (one point per leaf centre).
 bag: every cloud of a PointCloud2 topic (--cloud-topic), placed and levelled through the bag's /tf
   and /tf_static (cloud frame -> --robot-frame -> --odom-frame) with v and omega from the latest
   nav_msgs/Odometry (--odom-topic), as traversability_node computes them. Writes, in OUT:
@@ -52,6 +60,8 @@ options (both):
   --max-step S           the safety net's highest climbable step [m] (default: 0.13, launch_docs/method.md 8a)
   --no-safety-net        the method's prediction without the geometric safety net
   --velocity V,W         v [m/s] and omega [rad/s] (file default: 0.8,0; bag: instead of odometry)
+options (file with a map):
+  --pose X,Y,YAW         the robot in the map's frame [m, m, rad]; X,Y,Z,YAW to give its height
 options (bag):
   --cloud-topic T        sensor_msgs/PointCloud2 topic (default: /camera/depth/points)
   --odom-topic T         nav_msgs/Odometry topic (default: /odom)
@@ -68,11 +78,53 @@ options (bag):
   --help                 this text
 )";
 
+bool isMapFile(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  return ext == ".ot" || ext == ".bt";
+}
+
+/// --pose X,Y,YAW or X,Y,Z,YAW: the levelled robot frame in the map frame.
+Eigen::Isometry3d parsePose(const std::string& text) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    std::size_t used = 0;
+    try {
+      v.push_back(std::stod(item, &used));
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || !std::isfinite(v.back()))
+      throw std::invalid_argument("--pose: '" + text + "' is not X,Y,YAW or X,Y,Z,YAW (finite numbers)");
+  }
+  if (v.size() != 3 && v.size() != 4)
+    throw std::invalid_argument("--pose: '" + text + "' is not X,Y,YAW or X,Y,Z,YAW");
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = Eigen::Vector3d(v[0], v[1], v.size() == 4 ? v[2] : 0.0);
+  pose.linear() = Eigen::AngleAxisd(v.back(), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return pose;
+}
+
+/// The local cloud of a robot at --pose in an OctoMap file.
+SemanticCloud loadMapCloud(const std::string& path, const cli::Options& opt, const GridGeometry& g) {
+  if (!opt.has("pose")) throw std::invalid_argument(path + " is a map: give the robot's place with --pose X,Y,YAW");
+  const SemanticOctoMap map = SemanticOctoMap::read(path);
+  const double hx = std::max(std::abs(g.origin_x), std::abs(g.origin_x + g.size_x));
+  const double hy = std::max(std::abs(g.origin_y), std::abs(g.origin_y + g.size_y));
+  SemanticCloud cloud = map.localCloud(parsePose(opt.get("pose", "")), Eigen::Vector3d(hx, hy, std::max(5.0, hx)));
+  std::fprintf(stderr, "trav_costmap: %s: %zu occupied leaves of %.2f m, %zu around the robot\n", path.c_str(),
+               map.numOccupiedLeaves(), map.config().resolution, cloud.size());
+  return cloud;
+}
+
 int runFile(const std::string& path, const cli::Options& opt) {
   const tools::OfflineConfig config = tools::offlineConfig(opt, kShippedWeights);
   const Velocity velocity = opt.has("velocity") ? tools::parseVelocity(opt.get("velocity", ""), "--velocity")
                                                 : Velocity{0.8, 0.0};
-  const SemanticCloud cloud = tools::loadLabelledCloud(path, config.label_map.get(), "trav_costmap");
+  if (opt.has("pose") && !isMapFile(path)) throw std::invalid_argument("--pose needs a map file (.ot or .bt)");
+  const SemanticCloud cloud = isMapFile(path) ? loadMapCloud(path, opt, config.pipeline.geometry)
+                                              : tools::loadLabelledCloud(path, config.label_map.get(), "trav_costmap");
   CostmapPipeline pipeline(config.pipeline, makeMethod(config.method));
   const TraversabilityGrid& costmap = pipeline.update(cloud, velocity);
   const std::filesystem::path out = opt.get("out", "trav_costmap_out");
@@ -102,7 +154,7 @@ int runBag(const std::string& path, const cli::Options& opt) {
 std::vector<std::string> optionNames() {
   std::vector<std::string> names = tools::offlineConfigOptions();
   for (const char* n : {"out", "velocity", "cloud-topic", "odom-topic", "robot-frame", "odom-frame", "every", "start",
-                        "end", "occupancy-bag", "occupancy-topic", "grid-topic", "max-points"})
+                        "end", "occupancy-bag", "occupancy-topic", "grid-topic", "max-points", "pose"})
     names.emplace_back(n);
   return names;
 }
@@ -124,7 +176,7 @@ int main(int argc, char** argv) {
     if (opt.helpRequested()) return 0;
     if (!has_input)
       throw std::invalid_argument(command + " needs its input: trav_costmap " + command +
-                                  (command == "file" ? " CLOUD.pcd" : " IN.bag") + " [options]");
+                                  (command == "file" ? " CLOUD.pcd|MAP.ot" : " IN.bag") + " [options]");
     return command == "file" ? runFile(argv[2], opt) : runBag(argv[2], opt);
   } catch (const std::exception& e) {
     std::cerr << "trav_costmap: " << e.what() << "\n";

@@ -206,6 +206,43 @@ SemanticCloud SemanticOctoMap::extractCloud(const Eigen::Vector3d& centre,
   return out;
 }
 
+SemanticCloud SemanticOctoMap::accumulate(const SemanticCloud& cloud_in_levelled,
+                                          const Eigen::Isometry3d& odom_from_levelled,
+                                          const Eigen::Vector3d& sensor_in_levelled,
+                                          const Eigen::Vector3d& half_extent, OctoMapInsertStats* stats) {
+  SemanticCloud in_odom = cloud_in_levelled;
+  const Eigen::Isometry3f T = odom_from_levelled.cast<float>();
+  for (auto& p : in_odom) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+    p.getVector3fMap() = T * p.getVector3fMap();
+  }
+  const OctoMapInsertStats s = insertCloud(in_odom, odom_from_levelled * sensor_in_levelled);
+  if (stats != nullptr) *stats = s;
+  return localCloud(odom_from_levelled, half_extent);
+}
+
+SemanticCloud SemanticOctoMap::localCloud(const Eigen::Isometry3d& odom_from_levelled,
+                                          const Eigen::Vector3d& half_extent) const {
+  // The levelled frame is gravity aligned like odom: an axis-aligned box in odom around the robot,
+  // rotated by the yaw, covers the levelled box; keep the points inside the latter.
+  const Eigen::Vector3d centre = odom_from_levelled.translation();
+  const Eigen::Vector3d reach(half_extent.head<2>().norm(), half_extent.head<2>().norm(), half_extent.z());
+  SemanticCloud local = extractCloud(centre, reach);
+  const Eigen::Isometry3f back = odom_from_levelled.inverse().cast<float>();
+  const Eigen::Array3f lim = half_extent.cast<float>().array();
+  std::size_t k = 0;
+  for (auto& p : local.points) {
+    const Eigen::Vector3f q = back * p.getVector3fMap();
+    if ((q.array().abs() > lim).any()) continue;
+    p.getVector3fMap() = q;
+    local.points[k++] = p;
+  }
+  local.points.resize(k);
+  local.width = static_cast<std::uint32_t>(k);
+  local.height = 1;
+  return local;
+}
+
 void SemanticOctoMap::write(const std::string& path) const {
   bool ok = false;
   if (hasExtension(path, ".ot")) {

@@ -1,6 +1,7 @@
 #include "trav_costmap/ros/cloud_predictor.hpp"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <exception>
 
@@ -42,7 +43,18 @@ std::string CloudCounts::summary() const {
 }
 
 CloudPredictor::CloudPredictor(const PipelineParams& params)
-    : params_(params), pipeline_(std::make_unique<CostmapPipeline>(params.pipeline, makeMethod(params.method))) {}
+    : params_(params), pipeline_(std::make_unique<CostmapPipeline>(params.pipeline, makeMethod(params.method))) {
+  if (params_.accumulate == "octomap") octomap_ = std::make_unique<SemanticOctoMap>(params_.octomap);
+}
+
+void CloudPredictor::accumulate(const PredictionFrames& frames) {
+  // The grid's box around the robot; in z as high and deep as any point can matter.
+  const GridGeometry& g = params_.pipeline.geometry;
+  const double hx = std::max(std::abs(g.origin_x), std::abs(g.origin_x + g.size_x));
+  const double hy = std::max(std::abs(g.origin_y), std::abs(g.origin_y + g.size_y));
+  const Eigen::Vector3d half(hx, hy, std::max(5.0, hx));
+  cloud_ = octomap_->accumulate(cloud_, frames.odom_from_levelled, frames.levelled_from_cloud.translation(), half);
+}
 
 std::string CloudPredictor::takeOneTimeWarning() {
   std::string n;
@@ -133,6 +145,12 @@ CloudOutcome CloudPredictor::predict(const sensor_msgs::PointCloud2& msg, const 
   }
   transformCloud(cloud_, frames.levelled_from_cloud.cast<float>());
   const double prepare_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  double octomap_ms = 0.0;
+  if (octomap_) {
+    const auto t1 = Clock::now();
+    accumulate(frames);
+    octomap_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
+  }
   try {
     pipeline_->update(cloud_, velocity);
   } catch (const std::exception& e) {
@@ -146,6 +164,7 @@ CloudOutcome CloudPredictor::predict(const sensor_msgs::PointCloud2& msg, const 
   }
   times_.clear();
   times_.add("prepare", prepare_ms);
+  if (octomap_) times_.add("octomap", octomap_ms);
   for (const auto& s : pipeline_->times().stages) times_.add(s.first, s.second);
   odom_from_levelled_ = frames.odom_from_levelled;
   stamp_ = msg.header.stamp;

@@ -22,6 +22,19 @@ double positive(const ros::NodeHandle& nh, const std::string& name, double fallb
   return v;
 }
 
+// The accumulating input (core/semantic_octomap.hpp): `accumulate`, `octomap/resolution`,
+// `octomap/max_range`.
+void readAccumulation(const ros::NodeHandle& nh, PipelineParams& p) {
+  p.accumulate = param(nh, "accumulate", p.accumulate);
+  if (p.accumulate != "none" && p.accumulate != "octomap") {
+    throw std::invalid_argument("parameter " + nh.resolveName("accumulate") + " must be 'none' or 'octomap', got '" +
+                                p.accumulate + "'");
+  }
+  p.octomap.resolution = positive(nh, "octomap/resolution", p.octomap.resolution);
+  p.octomap.max_range = positive(nh, "octomap/max_range", p.octomap.max_range);
+  p.octomap.validate();
+}
+
 }  // namespace
 
 PipelineParams loadPipelineParams(const ros::NodeHandle& nh) {
@@ -85,6 +98,7 @@ PipelineParams loadPipelineParams(const ros::NodeHandle& nh) {
   if (net.min_points < 1) throw std::invalid_argument("parameter " + nh.resolveName("safety_net/min_points") + " must be >= 1");
   names.clear();
   if (nh.getParam("safety_net/pushable_classes", names)) net.pushable_classes = classMaskFromNames(names);
+  readAccumulation(nh, p);
   return p;
 }
 

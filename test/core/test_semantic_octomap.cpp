@@ -195,3 +195,26 @@ TEST(SemanticOctoMap, BadInputIsRejectedOrSkippedAndCounted) {
   EXPECT_THROW(map.insertCloud(cloud, Eigen::Vector3d(nan, 0, 0)), std::invalid_argument);
   EXPECT_THROW(map.extractCloud(Eigen::Vector3d::Zero(), Eigen::Vector3d(-1, 1, 1)), std::invalid_argument);
 }
+
+TEST(SemanticOctoMap, AccumulateReturnsTheLocalCloudInTheLevelledFrame) {
+  SemanticOctoMap map;
+  Eigen::Isometry3d odom_from_levelled = Eigen::Isometry3d::Identity();
+  odom_from_levelled.translation() = Eigen::Vector3d(10.0, -4.0, 0.0);
+  odom_from_levelled.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  SemanticCloud near_and_far;
+  near_and_far.push_back(point(2.05, 0.05, 0.05, semantic::kRock));   // inside the 3 m box
+  near_and_far.push_back(point(8.05, 0.05, 0.05, semantic::kTrunk));  // outside it
+  OctoMapInsertStats stats;
+  const SemanticCloud local = map.accumulate(near_and_far, odom_from_levelled, Eigen::Vector3d(0, 0, 1),
+                                             Eigen::Vector3d(3.0, 3.0, 2.0), &stats);
+  EXPECT_EQ(stats.inserted, 2u);
+  ASSERT_EQ(local.size(), 1u);
+  EXPECT_NEAR(local[0].x, 2.05, 0.06);
+  EXPECT_NEAR(local[0].y, 0.05, 0.06);
+  EXPECT_EQ(local[0].label, semantic::kRock);
+  // In odom the rock is at (10, -4) + R(90°)·(2.05, 0.05) = (9.95, -1.95).
+  std::uint32_t rgb = 0, label = 0;
+  bool occupied = false;
+  EXPECT_TRUE(map.leafAt({9.95, -1.95, 0.05}, rgb, label, occupied));
+  EXPECT_TRUE(occupied);
+}

@@ -8,7 +8,8 @@
 // coordinates, and a second hash map lists the voxels of each (x, y) column, so a box query visits
 // only the columns under the box. We use this instead of OctoMap's OcTree because training
 // extraction needs neither occupancy probabilities nor free-space ray casting, both of which make
-// inserting 300,000-point frames slow, and OcTree nodes cannot carry a class histogram.
+// inserting 300,000-point frames slow, and it keeps sub-voxel centroids. The accumulating input of
+// the costmap, with ray casting, is SemanticOctoMap (semantic_octomap.hpp).
 #pragma once
 
 #include <array>

@@ -17,7 +17,7 @@
 #include <memory>
 #include <string>
 
-#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "trav_costmap/core/point_types.hpp"
 
@@ -66,6 +66,19 @@ class SemanticOctoMap {
   /// the semantic colours it was trained on).
   /// @throw std::invalid_argument for a non-finite centre or a negative/non-finite half_extent.
   SemanticCloud extractCloud(const Eigen::Vector3d& centre, const Eigen::Vector3d& half_extent) const;
+
+  /// The accumulating input of the costmap: the cloud (levelled robot frame, sensor at
+  /// sensor_in_levelled) goes into the map through odom_from_levelled, and the occupied leaves in
+  /// the box robot ± half_extent (levelled axes, robot at the levelled origin) come back as the
+  /// local cloud, in the levelled frame. `stats` (optional) receives what insertCloud did.
+  SemanticCloud accumulate(const SemanticCloud& cloud_in_levelled, const Eigen::Isometry3d& odom_from_levelled,
+                           const Eigen::Vector3d& sensor_in_levelled, const Eigen::Vector3d& half_extent,
+                           OctoMapInsertStats* stats = nullptr);
+
+  /// The occupied leaves in the box robot ± half_extent (levelled axes, the robot at the levelled
+  /// origin, placed in the map by odom_from_levelled), as extractCloud gives them but in the
+  /// levelled frame: the local cloud of a robot at that pose.
+  SemanticCloud localCloud(const Eigen::Isometry3d& odom_from_levelled, const Eigen::Vector3d& half_extent) const;
 
   /// Writes the map: a ".ot" file keeps occupancy, histograms and colours (OctoMap's full format with
   /// this tree's type); a ".bt" file keeps occupancy only (OctoMap's compact binary format).

@@ -66,6 +66,8 @@ class CloudPredictor {
   /// The levelled prediction frame → odom frame, for the last result.
   const Eigen::Isometry3d& odomFromLevelled() const { return odom_from_levelled_; }
   const ros::Time& stamp() const { return stamp_; }
+  /// The accumulated map (params.accumulate == "octomap"), or null.
+  const SemanticOctoMap* octomap() const { return octomap_.get(); }
   /// The newest one-time warning (a cloud without labels, a decimated cloud), cleared by the call;
   /// empty when nothing new.
   std::string takeOneTimeWarning();
@@ -73,6 +75,7 @@ class CloudPredictor {
  private:
   PipelineParams params_;
   std::unique_ptr<CostmapPipeline> pipeline_;
+  std::unique_ptr<SemanticOctoMap> octomap_;  ///< params.accumulate == "octomap"; else null
   SemanticCloud cloud_;
   StageTimes times_;
   Eigen::Isometry3d odom_from_levelled_ = Eigen::Isometry3d::Identity();
@@ -81,6 +84,8 @@ class CloudPredictor {
   CloudOutcome checkPoints(const ConvertedCloud& converted, const std::string& frame, std::string& error);
   /// Recovers classes from display colours for label-less clouds; one-time warnings about semantics.
   void noteSemantics(ConvertedCloud& converted);
+  /// With accumulation: cloud_ (levelled) into the map, then cloud_ = the map's local cloud.
+  void accumulate(const PredictionFrames& frames);
 
   bool warned_labels_ = false, warned_decimation_ = false, warned_unmapped_ = false;
   std::string one_time_warning_;

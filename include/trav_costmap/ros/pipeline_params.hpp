@@ -9,6 +9,7 @@
 #include <ros/node_handle.h>
 
 #include "trav_costmap/core/label_map.hpp"
+#include "trav_costmap/core/semantic_octomap.hpp"
 #include "trav_costmap/costmap/methods.hpp"
 #include "trav_costmap/costmap/pipeline.hpp"
 
@@ -28,6 +29,10 @@ struct PipelineParams {
   /// From the `label_map` parameter (a YAML file, core/label_map.hpp); null: the cloud's labels are
   /// already class ids of the table. Pass it to fromPointCloud2.
   std::shared_ptr<const LabelMap> label_map;
+  /// `accumulate`: "none" (each cloud alone) or "octomap" (clouds integrated over time into a
+  /// SemanticOctoMap in the odom frame, the grid built from its occupied leaves around the robot).
+  std::string accumulate = "none";
+  SemanticOctoMapConfig octomap;  ///< `octomap/resolution`, `octomap/max_range`
 };
 
 /// Reads every parameter from `nh` (a private or layer namespace), falling back to the defaults.
