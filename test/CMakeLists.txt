@@ -123,6 +123,26 @@ add_test(NAME trav_costmap_file_same_as_demo
           ${CMAKE_CURRENT_BINARY_DIR}/demo_out_file_src/costmap.safetensors ${CMAKE_CURRENT_BINARY_DIR}/trav_costmap_file/costmap.safetensors)
 set_tests_properties(trav_costmap_file_same_as_demo PROPERTIES FIXTURES_REQUIRED "demo_cloud;costmap_file"
   PASS_REGULAR_EXPRESSION "check_same_costmap: ok")
+# The same cloud through a SemanticOctoMap file (.ot): written by --save-map, read back with --pose.
+# Compared without the safety net: the cloud has about 2.4 points per cell, too few for the net's
+# min_points, while a map's leaves are judged from one point on.
+add_test(NAME trav_costmap_save_map COMMAND trav_costmap file ${CMAKE_CURRENT_BINARY_DIR}/demo_out_file_src/cloud.pcd
+  --save-map ${CMAKE_CURRENT_BINARY_DIR}/trav_costmap_map/scene.ot --no-safety-net
+  --out ${CMAKE_CURRENT_BINARY_DIR}/trav_costmap_map/cloud)
+set_tests_properties(trav_costmap_save_map PROPERTIES FIXTURES_REQUIRED demo_cloud FIXTURES_SETUP costmap_map
+  PASS_REGULAR_EXPRESSION "map .*scene.ot: [0-9]+ points inserted")
+add_test(NAME trav_costmap_map_file COMMAND trav_costmap file ${CMAKE_CURRENT_BINARY_DIR}/trav_costmap_map/scene.ot
+  --pose 0,0,0 --no-safety-net --out ${CMAKE_CURRENT_BINARY_DIR}/trav_costmap_map/map)
+set_tests_properties(trav_costmap_map_file PROPERTIES FIXTURES_REQUIRED costmap_map FIXTURES_SETUP costmap_map_read
+  PASS_REGULAR_EXPRESSION "grid: .*costmap.safetensors")
+add_test(NAME trav_costmap_map_file_like_cloud
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_same_costmap.py --similar
+          ${CMAKE_CURRENT_BINARY_DIR}/trav_costmap_map/cloud/costmap.safetensors
+          ${CMAKE_CURRENT_BINARY_DIR}/trav_costmap_map/map/costmap.safetensors)
+set_tests_properties(trav_costmap_map_file_like_cloud PROPERTIES FIXTURES_REQUIRED costmap_map_read
+  PASS_REGULAR_EXPRESSION "check_same_costmap: similar")
+add_test(NAME trav_costmap_map_needs_pose COMMAND trav_costmap file x.ot)
+set_tests_properties(trav_costmap_map_needs_pose PROPERTIES PASS_REGULAR_EXPRESSION "give the robot's place with --pose")
 add_test(NAME trav_costmap_bad_subcommand COMMAND trav_costmap play x.bag)
 set_tests_properties(trav_costmap_bad_subcommand PROPERTIES PASS_REGULAR_EXPRESSION "unknown subcommand 'play'")
 add_test(NAME trav_costmap_bad_velocity COMMAND trav_costmap file x.pcd --velocity fast)
@@ -188,6 +208,15 @@ if(TRAV_HAVE_ROS)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
             rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/traversability_node.test)
   set_tests_properties(rostest_traversability_node PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
+  # accumulate: octomap keeps what earlier clouds saw and clears what rays cross; none forgets it.
+  add_test(NAME rostest_traversability_node_octomap
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
+            rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/traversability_node_octomap.test)
+  add_test(NAME rostest_traversability_node_no_accumulation
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
+            rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/traversability_node_octomap.test accumulate:=none)
+  set_tests_properties(rostest_traversability_node_octomap rostest_traversability_node_no_accumulation
+    PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
   # The segmentation node on synthetic RGB-D frames (small random Fast-SCNN fixture).
   if(TRAV_HAVE_SEG_NODE)
     # The launch options that start it parse as well.

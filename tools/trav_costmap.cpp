@@ -36,7 +36,7 @@ file: one cloud in the robot's gravity-aligned frame (x forward, y left, z up, o
   1 traversable, 2 lethal); metadata resolution, origin_x, origin_y, method, v, omega.
   A map file instead of a cloud: an OctoMap (.ot written by SemanticOctoMap, with classes; or any
   .bt, occupancy only, every leaf unknown) in a gravity-aligned map frame; --pose places the robot
-  in it and the grid is built from the occupied leaves around it (one point per leaf centre).
+  in it and the grid is built from the occupied leaves around it (one point per leaf: the mean of its hits).
 bag: every cloud of a PointCloud2 topic (--cloud-topic), placed and levelled through the bag's /tf
   and /tf_static (cloud frame -> --robot-frame -> --odom-frame) with v and omega from the latest
   nav_msgs/Odometry (--odom-topic), as traversability_node computes them. Writes, in OUT:
@@ -62,6 +62,10 @@ options (both):
   --velocity V,W         v [m/s] and omega [rad/s] (file default: 0.8,0; bag: instead of odometry)
 options (file with a map):
   --pose X,Y,YAW         the robot in the map's frame [m, m, rad]; X,Y,Z,YAW to give its height
+options (file with a cloud):
+  --save-map MAP.ot      also insert the cloud into a SemanticOctoMap (0.1 m leaves, rays from a
+                         sensor 1 m above the cloud frame's origin) and write it: a map that
+                         `trav_costmap file MAP.ot --pose 0,0,0` reads back
 options (bag):
   --cloud-topic T        sensor_msgs/PointCloud2 topic (default: /camera/depth/points)
   --odom-topic T         nav_msgs/Odometry topic (default: /odom)
@@ -118,13 +122,30 @@ SemanticCloud loadMapCloud(const std::string& path, const cli::Options& opt, con
   return cloud;
 }
 
+/// --save-map: the cloud (robot frame) as a map seen from 1 m above the robot.
+void saveMap(const SemanticCloud& cloud, const std::string& path) {
+  if (isMapFile(path) == false || std::filesystem::path(path).extension() != ".ot")
+    throw std::invalid_argument("--save-map: '" + path + "' must end in .ot (the format that keeps the classes)");
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty()) std::filesystem::create_directories(parent);
+  SemanticOctoMap map;
+  const OctoMapInsertStats stats = map.insertCloud(cloud, Eigen::Vector3d(0.0, 0.0, 1.0));
+  map.write(path);
+  std::printf("trav_costmap: map %s: %zu points inserted, %zu occupied leaves\n", path.c_str(), stats.inserted,
+              map.numOccupiedLeaves());
+}
+
 int runFile(const std::string& path, const cli::Options& opt) {
-  const tools::OfflineConfig config = tools::offlineConfig(opt, kShippedWeights);
+  tools::OfflineConfig config = tools::offlineConfig(opt, kShippedWeights);
+  // One point per leaf stands for every hit of the leaf: the net judges cells from one point on.
+  if (isMapFile(path)) config.pipeline.safety_net.min_points = 1;
   const Velocity velocity = opt.has("velocity") ? tools::parseVelocity(opt.get("velocity", ""), "--velocity")
                                                 : Velocity{0.8, 0.0};
   if (opt.has("pose") && !isMapFile(path)) throw std::invalid_argument("--pose needs a map file (.ot or .bt)");
+  if (opt.has("save-map") && isMapFile(path)) throw std::invalid_argument("--save-map needs a cloud file, not a map");
   const SemanticCloud cloud = isMapFile(path) ? loadMapCloud(path, opt, config.pipeline.geometry)
                                               : tools::loadLabelledCloud(path, config.label_map.get(), "trav_costmap");
+  if (opt.has("save-map")) saveMap(cloud, opt.get("save-map", ""));
   CostmapPipeline pipeline(config.pipeline, makeMethod(config.method));
   const TraversabilityGrid& costmap = pipeline.update(cloud, velocity);
   const std::filesystem::path out = opt.get("out", "trav_costmap_out");
@@ -154,7 +175,7 @@ int runBag(const std::string& path, const cli::Options& opt) {
 std::vector<std::string> optionNames() {
   std::vector<std::string> names = tools::offlineConfigOptions();
   for (const char* n : {"out", "velocity", "cloud-topic", "odom-topic", "robot-frame", "odom-frame", "every", "start",
-                        "end", "occupancy-bag", "occupancy-topic", "grid-topic", "max-points", "pose"})
+                        "end", "occupancy-bag", "occupancy-topic", "grid-topic", "max-points", "pose", "save-map"})
     names.emplace_back(n);
   return names;
 }

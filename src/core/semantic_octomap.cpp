@@ -13,7 +13,7 @@ namespace detail {
 
 // ---- node ----------------------------------------------------------------------------------
 
-void SemanticOcTreeNode::addVote(std::uint32_t label, std::uint32_t rgb) {
+void SemanticOcTreeNode::addVote(std::uint32_t label, std::uint32_t rgb, const std::array<float, 3>& position) {
   const std::size_t id = isValidClassId(label) ? label : semantic::kUnknown;
   if (counts_[id] == std::numeric_limits<std::uint16_t>::max()) {
     for (auto& c : counts_) c = static_cast<std::uint16_t>(c / 2);  // keeps the ratios
@@ -25,6 +25,7 @@ void SemanticOcTreeNode::addVote(std::uint32_t label, std::uint32_t rgb) {
     const double v = static_cast<double>((rgb >> shifts[ch]) & 0xffu);
     const double mean = rgb_[ch] + (v - rgb_[ch]) / hits_;
     rgb_[ch] = static_cast<std::uint8_t>(std::lround(std::clamp(mean, 0.0, 255.0)));
+    mean_[ch] += (position[ch] - mean_[ch]) / static_cast<float>(hits_);
   }
 }
 
@@ -44,6 +45,7 @@ std::istream& SemanticOcTreeNode::readData(std::istream& s) {
   s.read(reinterpret_cast<char*>(&value), sizeof(value));
   s.read(reinterpret_cast<char*>(counts_.data()), sizeof(counts_));
   s.read(reinterpret_cast<char*>(rgb_.data()), sizeof(rgb_));
+  s.read(reinterpret_cast<char*>(mean_.data()), sizeof(mean_));
   s.read(reinterpret_cast<char*>(&hits_), sizeof(hits_));
   return s;
 }
@@ -52,6 +54,7 @@ std::ostream& SemanticOcTreeNode::writeData(std::ostream& s) const {
   s.write(reinterpret_cast<const char*>(&value), sizeof(value));
   s.write(reinterpret_cast<const char*>(counts_.data()), sizeof(counts_));
   s.write(reinterpret_cast<const char*>(rgb_.data()), sizeof(rgb_));
+  s.write(reinterpret_cast<const char*>(mean_.data()), sizeof(mean_));
   s.write(reinterpret_cast<const char*>(&hits_), sizeof(hits_));
   return s;
 }
@@ -173,7 +176,7 @@ OctoMapInsertStats SemanticOctoMap::insertCloud(const SemanticCloud& cloud_in_ma
     octomap::OcTreeKey key;
     if (!tree.coordToKeyChecked(end, key)) continue;
     if (auto* node = tree.search(key)) {
-      node->addVote(p.label, p.rgba & 0xffffffu);
+      node->addVote(p.label, p.rgba & 0xffffffu, {p.x, p.y, p.z});
       ++stats.inserted;
     }
   }
@@ -196,9 +199,11 @@ SemanticCloud SemanticOctoMap::extractCloud(const Eigen::Vector3d& centre,
     const Eigen::Vector3d c(it.getX(), it.getY(), it.getZ());
     if ((c.array() < lo.array()).any() || (c.array() > hi.array()).any()) continue;
     SemanticPoint p;
-    p.x = static_cast<float>(c.x());
-    p.y = static_cast<float>(c.y());
-    p.z = static_cast<float>(c.z());
+    std::array<float, 3> mean{};
+    const bool hit = it->meanPosition(mean);
+    p.x = hit ? mean[0] : static_cast<float>(c.x());
+    p.y = hit ? mean[1] : static_cast<float>(c.y());
+    p.z = hit ? mean[2] : static_cast<float>(c.z());
     p.label = it->majorityClass();
     p.rgba = packedColor(p.label);
     out.push_back(p);

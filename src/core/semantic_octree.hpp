@@ -27,17 +27,25 @@ class SemanticOcTreeNode : public octomap::OcTreeNode {
   SemanticOcTreeNode(const SemanticOcTreeNode& rhs) = default;
 
   bool operator==(const SemanticOcTreeNode& rhs) const {
-    return rhs.value == value && rhs.counts_ == counts_ && rhs.rgb_ == rgb_;
+    return rhs.value == value && rhs.counts_ == counts_ && rhs.rgb_ == rgb_ && rhs.mean_ == mean_;
   }
   void copyData(const SemanticOcTreeNode& from) {
     octomap::OcTreeNode::copyData(from);
     counts_ = from.counts_;
     rgb_ = from.rgb_;
+    mean_ = from.mean_;
     hits_ = from.hits_;
   }
 
-  /// One point's vote: its class (ids outside the table vote unknown) and its colour (running mean).
-  void addVote(std::uint32_t label, std::uint32_t rgb);
+  /// One point's vote: its class (ids outside the table vote unknown), its colour and its position
+  /// (running means).
+  void addVote(std::uint32_t label, std::uint32_t rgb, const std::array<float, 3>& position);
+  /// The mean position of the points that hit the leaf; false when none did (a leaf read from a
+  /// .bt file, or cleared to free space before any hit).
+  bool meanPosition(std::array<float, 3>& position) const {
+    position = mean_;
+    return hits_ > 0;
+  }
   /// Most votes among the known classes, ties to the smaller id, 0 (unknown) when none.
   std::uint8_t majorityClass() const;
   std::uint32_t meanColour() const {
@@ -51,7 +59,8 @@ class SemanticOcTreeNode : public octomap::OcTreeNode {
  private:
   Counts counts_{};
   std::array<std::uint8_t, 3> rgb_{};
-  std::uint16_t hits_ = 0;  ///< weight of the running colour mean (saturates)
+  std::array<float, 3> mean_{};  ///< running mean of the hits' positions (map frame) [m]
+  std::uint16_t hits_ = 0;  ///< weight of the running means (saturates)
 };
 
 class SemanticOcTree : public octomap::OccupancyOcTreeBase<SemanticOcTreeNode> {

@@ -42,8 +42,18 @@ std::string CloudCounts::summary() const {
   return s;
 }
 
+namespace {
+// With accumulation every point of the grid's cloud is one OctoMap leaf standing for all of its
+// hits, so the safety net judges cells from one point on.
+PipelineParams withAccumulation(PipelineParams p) {
+  if (p.accumulate == "octomap") p.pipeline.safety_net.min_points = 1;
+  return p;
+}
+}  // namespace
+
 CloudPredictor::CloudPredictor(const PipelineParams& params)
-    : params_(params), pipeline_(std::make_unique<CostmapPipeline>(params.pipeline, makeMethod(params.method))) {
+    : params_(withAccumulation(params)),
+      pipeline_(std::make_unique<CostmapPipeline>(params_.pipeline, makeMethod(params_.method))) {
   if (params_.accumulate == "octomap") octomap_ = std::make_unique<SemanticOctoMap>(params_.octomap);
 }
 

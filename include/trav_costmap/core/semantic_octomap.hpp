@@ -61,7 +61,8 @@ class SemanticOctoMap {
   OctoMapInsertStats insertCloud(const SemanticCloud& cloud_in_map, const Eigen::Vector3d& sensor_origin);
 
   /// One point per occupied leaf whose centre lies in the box centre ± half_extent (map frame): the
-  /// leaf centre, the majority class (most votes among the known classes, ties to the smaller id,
+  /// mean position of the points that hit the leaf (its centre when none did, as for leaves read
+  /// from a .bt file; so the heights keep their sub-leaf detail), the majority class (most votes among the known classes, ties to the smaller id,
   /// "unknown" when none) and that class's display colour (not the mean colour, so the network sees
   /// the semantic colours it was trained on).
   /// @throw std::invalid_argument for a non-finite centre or a negative/non-finite half_extent.
