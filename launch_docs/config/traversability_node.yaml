@@ -17,6 +17,10 @@ num_threads: 2                  # network inference threads
 use_lstm: true                  # network: the sequence path (false: the last step only)
 # weights_path: <package>/weights/costnet.safetensors   # network weights (default: the shipped ones)
 # label_map: <package>/config/label_maps/rellis3d.yaml  # cloud label ids -> class table (default: none, ids are classes)
+accumulate: none                # octomap: integrate clouds over time in a semantic OctoMap (rays clear free space)
+octomap:                        # only with accumulate: octomap
+  resolution: 0.1               # [m] leaf edge
+  max_range: 30.0               # [m] rays are cut here (the end point is not inserted)
 # publish_grid_map: true      # node only: also ~grid_map (grid_map_msgs/GridMap) when built with grid_map_msgs
 tns:                            # the non-learned baseline
   critical_slope: 30.0          # [deg] steepest slope the robot climbs
@@ -27,3 +31,5 @@ safety_net:                     # steps beyond the robot's reach are lethal what
   max_step: 0.13                # [m] the smaller of wheel radius and ground clearance (Husky-like: 0.13)
   pushable_classes: [high_grass]  # vegetation the robot pushes through: not judged by its height
   min_points: 3                 # cells with fewer points are not judged
+  reach: 0.1                    # [m] cells compared up to this far (0.1: the 8 neighbours)
+  slope_allowance_deg: 0.0      # [deg] the rise of this slope between two cells is no step

@@ -95,6 +95,13 @@ PipelineParams loadPipelineParams(const ros::NodeHandle& nh) {
   net.enabled = param(nh, "safety_net/enabled", net.enabled);
   net.max_step = positive(nh, "safety_net/max_step", net.max_step);
   net.min_points = param(nh, "safety_net/min_points", net.min_points);
+  net.reach = param(nh, "safety_net/reach", net.reach);
+  net.slope_allowance_deg = param(nh, "safety_net/slope_allowance_deg", net.slope_allowance_deg);
+  try {
+    net.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("parameters " + nh.resolveName("safety_net") + ": " + e.what());
+  }
   if (net.min_points < 1) throw std::invalid_argument("parameter " + nh.resolveName("safety_net/min_points") + " must be >= 1");
   names.clear();
   if (nh.getParam("safety_net/pushable_classes", names)) net.pushable_classes = classMaskFromNames(names);
