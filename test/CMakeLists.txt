@@ -217,6 +217,15 @@ if(TRAV_HAVE_ROS)
             rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/traversability_node_octomap.test accumulate:=none)
   set_tests_properties(rostest_traversability_node_octomap rostest_traversability_node_no_accumulation
     PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
+  # label_map: RELLIS-3D ids through config/label_maps/rellis3d.yaml, and the same ids without it.
+  add_test(NAME rostest_traversability_node_label_map
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
+            rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/traversability_node_label_map.test)
+  add_test(NAME rostest_traversability_node_without_label_map
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
+            rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/traversability_node_label_map.test label_map:=)
+  set_tests_properties(rostest_traversability_node_label_map rostest_traversability_node_without_label_map
+    PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
   # The segmentation node on synthetic RGB-D frames (small random Fast-SCNN fixture).
   if(TRAV_HAVE_SEG_NODE)
     # The launch options that start it parse as well.
