@@ -25,8 +25,8 @@ trav_add_gtest(test_core
   core/test_rollover_risk.cpp)
 target_compile_definitions(test_core PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-trav_add_gtest(test_eval eval/test_metrics.cpp eval/test_world_costmap.cpp)
-target_link_libraries(test_eval PRIVATE trav_costmap_eval)
+trav_add_gtest(test_eval eval/test_metrics.cpp eval/test_world_costmap.cpp eval/test_move_base_trials.cpp)
+target_link_libraries(test_eval PRIVATE trav_costmap_eval nlohmann_json::nlohmann_json)
 # The end-to-end navigation test drives the simulator with the shipped weights (tens of seconds).
 trav_add_gtest(test_navigation eval/test_navigation.cpp)
 target_link_libraries(test_navigation PRIVATE trav_costmap_eval)
@@ -72,6 +72,9 @@ if(Python3_Interpreter_FOUND)
             ${PROJECT_SOURCE_DIR})
   add_test(NAME test_no_session_history_self_test
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/check_no_session_history.py --self-test)
+  # trav_eval --navigator move_base's trial client, its message handling without ROS.
+  add_test(NAME python_trav_eval_move_base
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_trav_eval_move_base.py ${PROJECT_SOURCE_DIR})
   # launch_docs/architecture.md's rule, read from the CMake links: every part links only lower parts.
   add_test(NAME architecture_dependencies
     COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/plot_dependencies.py --check --root ${PROJECT_SOURCE_DIR})
@@ -221,7 +224,7 @@ if(TRAV_HAVE_ROS)
   set_tests_properties(rostest_trav_sim_node PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
   add_test(NAME trav_sim_node_help COMMAND trav_sim_node --help)
   set_tests_properties(trav_sim_node_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: rosrun trav_costmap trav_sim_node")
-  foreach(script check_navigation_stack measure_sim_rtf)
+  foreach(script check_navigation_stack measure_sim_rtf trav_eval_move_base)
     add_test(NAME ${script}_help COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/${script}.py --help)
     set_tests_properties(${script}_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: ${script}.py")
   endforeach()
@@ -271,6 +274,33 @@ if(TRAV_HAVE_ROS)
     endforeach()
   endif()
 endif()
+
+# trav_eval --navigator move_base: one trial end to end where the navigation stack and the layer
+# plugin are built (reported as skipped elsewhere), and elsewhere its refusal naming what is missing.
+# exit_status.sh makes the exit code part of the output the expressions check.
+set(TRAV_EXIT_STATUS ${CMAKE_CURRENT_SOURCE_DIR}/eval/exit_status.sh)
+if(TRAV_HAVE_ROS AND TRAV_HAVE_COSTMAP_2D AND move_base_FOUND AND global_planner_FOUND AND dwa_local_planner_FOUND)
+  add_test(NAME trav_eval_move_base
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX} /usr/bin/python3
+            ${CMAKE_CURRENT_SOURCE_DIR}/eval/check_move_base_eval.py $<TARGET_FILE:trav_eval>
+            ${CMAKE_CURRENT_BINARY_DIR}/trav_eval_move_base)
+  set_tests_properties(trav_eval_move_base PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE
+    PASS_REGULAR_EXPRESSION "check_move_base_eval: ok")
+else()
+  add_test(NAME trav_eval_move_base COMMAND ${CMAKE_COMMAND} -E echo
+    "SKIPPED: the ROS navigation stack (move_base, costmap_2d, global_planner, dwa_local_planner) or the layer plugin is missing")
+  set_tests_properties(trav_eval_move_base PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED")
+  add_test(NAME trav_eval_move_base_reports_missing
+    COMMAND ${TRAV_EXIT_STATUS} $<TARGET_FILE:trav_eval> --navigator move_base --quick --no-costmap
+            --out ${CMAKE_CURRENT_BINARY_DIR}/trav_eval_move_base_missing)
+  set_tests_properties(trav_eval_move_base_reports_missing PROPERTIES
+    PASS_REGULAR_EXPRESSION "--navigator move_base cannot run:.*missing ROS packages: move_base.*ros-noetic-navigation.*exit status [1-9]"
+    FAIL_REGULAR_EXPRESSION "\\[navigation\\]|\\[move_base\\]|exit status 0")
+endif()
+add_test(NAME trav_eval_bad_navigator
+  COMMAND ${TRAV_EXIT_STATUS} $<TARGET_FILE:trav_eval> --navigator bogus --out ${CMAKE_CURRENT_BINARY_DIR}/trav_eval_bad_navigator)
+set_tests_properties(trav_eval_bad_navigator PROPERTIES
+  PASS_REGULAR_EXPRESSION "unknown --navigator 'bogus' \\(expected internal, move_base.*exit status [1-9]")
 
 # --- seg: camera segmentation and RGB-D -> semantic cloud --------------------------------------------
 trav_add_gtest(test_seg seg/test_segmenter.cpp seg/test_semantic_cloud.cpp seg/test_shipped_segmenter.cpp)

@@ -65,7 +65,14 @@ def main() -> int:
 
     needed = ["move_base", "costmap_2d", package_of(args.global_planner), package_of(args.local_planner),
               "clear_costmap_recovery", "rotate_recovery", "trav_costmap"]
-    found = find_packages(list(dict.fromkeys(needed)))
+    try:
+        found = find_packages(list(dict.fromkeys(needed)))
+    except ImportError:
+        print("check_navigation_stack: navigation.launch cannot run:\n"
+              "python3 cannot import rospkg: ROS 1 is not installed (or its setup.bash is not sourced).\n"
+              "missing ROS packages: " + ", ".join(dict.fromkeys(needed[:-1])) + "\n" + HINT_STACK,
+              file=sys.stderr, flush=True)
+        return 1
     missing = [n for n, p in found.items() if p is None and n != "trav_costmap"]
     problems = []
     if found["trav_costmap"] is None:

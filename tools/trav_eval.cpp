@@ -27,6 +27,7 @@
 #include "trav_costmap/eval/figures.hpp"
 #include "trav_costmap/nn/safetensors.hpp"
 #include "trav_costmap/sim/simulator.hpp"
+#include "move_base_navigator.hpp"
 
 using namespace trav_costmap;
 using namespace trav_costmap::eval;
@@ -66,6 +67,15 @@ options:
   --quick            one development seed (104), 2 trials per scene, shorter routes and trials: a
                      smoke test in minutes
   --no-navigation    costmap evaluation only
+  --no-costmap       navigation only (no Table 1)
+  --navigator LIST   who drives the navigation trials (default: internal): internal (the
+                     evaluation's A* planner and pure-pursuit follower, in-process), move_base
+                     (each trial on the ROS graph: trav_sim_node, move_base with the traversability
+                     layer, goals through its action; needs the ROS navigation stack and the layer
+                     plugin, runs near real time), or internal,move_base (both, side by side in
+                     Table 2). The trials, seeds and outcome definitions are the same for both.
+  --real-time-factor F  move_base: trav_sim_node's simulated seconds per wall second (default: 1.0,
+                     what a 2-core machine keeps up with beside move_base and the network)
   --no-footprint-guard  navigation: send the path follower's commands unchecked (for measuring
                      what the footprint check does; launch_docs/evaluation.md)
   --help             this text
@@ -110,7 +120,9 @@ struct Settings {
   std::vector<std::uint64_t> seeds;
   int trials = 10, threads = 1, jobs = 2;
   double route_seconds = 60.0;
-  bool quick = false, navigation = true, footprint_guard = true;
+  bool quick = false, navigation = true, costmap = true, footprint_guard = true;
+  std::vector<std::string> navigators;  // internal, move_base
+  double real_time_factor = 1.0;
   std::string seeds_text, scenes_text;
 };
 
@@ -124,6 +136,22 @@ std::vector<std::uint64_t> parseSeeds(const std::string& text) {
     seeds.push_back(std::uint64_t(v));
   }
   return seeds;
+}
+
+// "internal", "move_base" or both, each once, in the order given.
+std::vector<std::string> parseNavigators(const std::string& text) {
+  std::vector<std::string> out;
+  for (const std::string& n : splitList(text)) {
+    if (n != "internal" && n != "move_base")
+      throw std::invalid_argument("unknown --navigator '" + n + "' (expected internal, move_base or internal,move_base)");
+    if (std::find(out.begin(), out.end(), n) == out.end()) out.push_back(n);
+  }
+  if (out.empty()) throw std::invalid_argument("empty --navigator");
+  return out;
+}
+
+bool uses(const Settings& s, const std::string& navigator) {
+  return s.navigation && std::find(s.navigators.begin(), s.navigators.end(), navigator) != s.navigators.end();
 }
 
 Settings parseSettings(const cli::Options& opt) {
@@ -145,6 +173,11 @@ Settings parseSettings(const cli::Options& opt) {
   s.jobs = int(opt.getInt("jobs", 2));
   s.navigation = !opt.has("no-navigation") && s.trials > 0;
   s.footprint_guard = !opt.has("no-footprint-guard");
+  s.costmap = !opt.has("no-costmap");
+  s.navigators = parseNavigators(opt.get("navigator", "internal"));
+  s.real_time_factor = opt.getDouble("real-time-factor", 1.0);
+  if (!(s.real_time_factor > 0 && s.real_time_factor <= 20))
+    throw std::invalid_argument("--real-time-factor must be in (0, 20]");
   if (s.scenes.empty() || s.method_names.empty() || s.seeds.empty())
     throw std::invalid_argument("empty --scenes, --methods or --seeds");
   if (s.trials < 0 || !(s.route_seconds > 0) || s.threads < 1 || s.jobs < 1)
@@ -354,7 +387,7 @@ std::vector<CostmapRow> evaluateCostmaps(const std::string& scene, const Setting
 // --- Navigation -----------------------------------------------------------------------------------
 
 struct NavRow {
-  std::string scene, method;
+  std::string scene, navigator, method;
   int trials = 0, successes = 0;
   double norm_length = NAN, rel_time = NAN, stability = NAN;
   Interval success_rate, norm_length_ci, rel_time_ci, stability_ci;
@@ -375,6 +408,58 @@ nlohmann::json trialJson(const std::string& scene, std::uint64_t seed, std::size
           {"guarded_steps", r.guarded_steps}};
 }
 
+TrialSelection trialSelectionOf(const Settings& settings) {
+  TrialSelection sel;
+  sel.count = settings.trials;
+  if (settings.quick) sel.min_distance = 8.0, sel.max_distance = 11.0;
+  return sel;
+}
+
+NavigationConfig navigationConfigOf(const Settings& settings) {
+  NavigationConfig nav;
+  if (settings.quick) nav.timeout_min = 40.0;
+  nav.footprint_guard = settings.footprint_guard;
+  return nav;
+}
+
+// One seed's trials of every method: result k · trials + i is method k on trial i; `extra` (empty
+// or one per result) is merged into the trial's JSON.
+struct SeedResults {
+  std::string navigator;
+  std::uint64_t seed = 0;
+  std::vector<Trial> trials;
+  std::vector<TrialResult> results;
+  std::vector<nlohmann::json> extra;
+};
+
+// Files one seed's results by method (in trial order), into the trial list and the trajectory plot.
+void collectSeed(const std::string& scene, const Settings& settings, const std::vector<EvalMethod>& methods,
+                 SeedResults& sr, const sim::GroundTruthGrid& gt,
+                 std::map<std::string, std::vector<TrialResult>>& by_method, nlohmann::json& trials_json) {
+  std::vector<TrajectorySet> sets;
+  const std::size_t n = sr.trials.size();
+  for (std::size_t k = 0; k < methods.size(); ++k) {
+    TrajectorySet set{methods[k].name, {}, {}};
+    for (std::size_t i = 0; i < n; ++i) {
+      TrialResult& r = sr.results[k * n + i];
+      set.paths.push_back(r.trajectory);
+      set.success.push_back(r.success);
+      nlohmann::json j = trialJson(scene, sr.seed, i, sr.trials[i], r);
+      j["navigator"] = sr.navigator;
+      if (!sr.extra.empty()) j.update(sr.extra[k * n + i]);
+      trials_json.push_back(std::move(j));
+      by_method[methods[k].name].push_back(std::move(r));
+    }
+    sets.push_back(std::move(set));
+  }
+  if (sr.seed != settings.seeds.front()) return;
+  const bool internal = sr.navigator == "internal";
+  const std::string file = "trajectories_" + scene + (internal ? "" : "_" + sr.navigator) + ".png";
+  writePng(plotTrajectories(gt, sr.trials, sets,
+                            "navigation (" + sr.navigator + "), " + scene + " seed " + std::to_string(sr.seed)),
+           (settings.out / file).string(), "trav_eval");
+}
+
 // Every method's trials on every seed of the scene, in the same order for every method.
 std::map<std::string, std::vector<TrialResult>> runNavigation(const std::string& scene, const Settings& settings,
                                                               const std::vector<EvalMethod>& methods,
@@ -385,42 +470,69 @@ std::map<std::string, std::vector<TrialResult>> runNavigation(const std::string&
     const sim::SimConfig cfg = sim::loadSimConfig(scene, seed);
     const sim::World world = sim::World::generate(cfg);
     const auto gt = sim::groundTruthGrid(world);
-    TrialSelection sel;
-    sel.count = settings.trials;
-    if (settings.quick) sel.min_distance = 8.0, sel.max_distance = 11.0;
-    NavigationConfig nav;
-    if (settings.quick) nav.timeout_min = 40.0;
-    nav.footprint_guard = settings.footprint_guard;
-    const auto trials = makeTrials(world, gt, seed, sel, nav.planner);
+    const NavigationConfig nav = navigationConfigOf(settings);
+    SeedResults sr{"internal", seed, makeTrials(world, gt, seed, trialSelectionOf(settings), nav.planner), {}, {}};
+    const auto& trials = sr.trials;
     // Task k · trials + i: method k on trial i, each in its own simulator.
-    std::vector<TrialResult> results(methods.size() * trials.size());
-    parallelFor(results.size(), settings.jobs, [&](std::size_t task) {
+    sr.results.resize(methods.size() * trials.size());
+    parallelFor(sr.results.size(), settings.jobs, [&](std::size_t task) {
       const std::size_t k = task / trials.size(), i = task % trials.size();
       EvalMethod method = methods[k];
       const std::string tag = "[navigation] " + scene + " seed " + std::to_string(seed) + " trial " +
                               std::to_string(i + 1) + "/" + std::to_string(trials.size()) + " " + method.name;
       progress.line(tag + " ...");
-      results[task] = runTrial(cfg, world, trials[i], method, nav, calibration);
-      const TrialResult& r = results[task];
+      sr.results[task] = runTrial(cfg, world, trials[i], method, nav, calibration);
+      const TrialResult& r = sr.results[task];
       progress.finish(tag + ": " + r.outcome + fmt(" after %.1f s", r.time) + fmt(", %.1f m", r.length) +
                       fmt(" (straight %.1f m)", r.straight));
     });
-    std::vector<TrajectorySet> sets;
+    collectSeed(scene, settings, methods, sr, gt, by_method, trials_json);
+  }
+  return by_method;
+}
+
+// The methods move_base can run (the layer's sources); the others are named once with the reason.
+std::vector<EvalMethod> moveBaseMethods(const std::vector<EvalMethod>& methods, bool say) {
+  std::vector<EvalMethod> out;
+  for (const EvalMethod& m : methods) {
+    const std::string why = moveBaseUnsupported(m);
+    if (why.empty()) out.push_back(m);
+    else if (say) std::fprintf(stderr, "trav_eval: %s is not run with --navigator move_base: %s\n", m.name.c_str(), why.c_str());
+  }
+  return out;
+}
+
+// The same trials as runNavigation, each method on a ROS graph of its own per seed, through move_base.
+std::map<std::string, std::vector<TrialResult>> runMoveBaseNavigation(const std::string& scene, const Settings& settings,
+                                                                      const std::vector<EvalMethod>& methods,
+                                                                      const RiskCalibration& calibration,
+                                                                      ProgressReport& progress, nlohmann::json& trials_json) {
+  std::map<std::string, std::vector<TrialResult>> by_method;
+  for (std::uint64_t seed : settings.seeds) {
+    const sim::World world = sim::World::generate(sim::loadSimConfig(scene, seed));
+    const auto gt = sim::groundTruthGrid(world);
+    const NavigationConfig nav = navigationConfigOf(settings);
+    SeedResults sr{"move_base", seed, makeTrials(world, gt, seed, trialSelectionOf(settings), nav.planner), {}, {}};
+    const std::size_t n = sr.trials.size();
+    sr.results.resize(methods.size() * n);
+    sr.extra.resize(methods.size() * n);
     for (std::size_t k = 0; k < methods.size(); ++k) {
-      TrajectorySet set{methods[k].name, {}, {}};
-      for (std::size_t i = 0; i < trials.size(); ++i) {
-        TrialResult& r = results[k * trials.size() + i];
-        set.paths.push_back(r.trajectory);
-        set.success.push_back(r.success);
-        trials_json.push_back(trialJson(scene, seed, i, trials[i], r));
-        by_method[methods[k].name].push_back(std::move(r));
+      const std::string name = scene + "_" + std::to_string(seed) + "_" + methods[k].name;
+      const MoveBaseRun run{TRAV_SOURCE_DIR, settings.out / "move_base" / name, settings.real_time_factor, settings.threads};
+      const std::string tag = "[move_base] " + scene + " seed " + std::to_string(seed) + " " + methods[k].name;
+      auto on_trial = [&](const MoveBaseTrial& t) {
+        const TrialResult& r = t.result;
+        progress.finish(tag + " trial " + std::to_string(t.index + 1) + "/" + std::to_string(n) + ": " + r.outcome +
+                        fmt(" after %.1f s", r.time) + fmt(", %.1f m", r.length) + fmt(" (straight %.1f m)", r.straight) +
+                        fmt(", %.0f s wall", t.wall_seconds));
+      };
+      auto on_wait = [&](const std::string& what) { progress.line(tag + ": " + what); };
+      for (MoveBaseTrial& t : runMoveBaseTrials(scene, seed, sr.trials, methods[k], nav, gt, calibration, run, on_trial, on_wait)) {
+        sr.results[k * n + t.index] = std::move(t.result);
+        sr.extra[k * n + t.index] = {{"wall_s", t.wall_seconds}, {"move_base_state", t.move_base_state}};
       }
-      sets.push_back(std::move(set));
     }
-    if (seed == settings.seeds.front()) {
-      writePng(plotTrajectories(gt, trials, sets, "navigation, " + scene + " seed " + std::to_string(seed)),
-               (settings.out / ("trajectories_" + scene + ".png")).string(), "trav_eval");
-    }
+    collectSeed(scene, settings, methods, sr, gt, by_method, trials_json);
   }
   return by_method;
 }
@@ -435,10 +547,11 @@ double ratioOfSums(const std::vector<double>& num, const std::vector<double>& de
   return d > 0 ? n / d : std::nan("");
 }
 
-NavRow summariseMethod(const std::string& scene, const std::string& method, const std::vector<TrialResult>& rs,
-                       const std::vector<TrialResult>* ours, std::uint64_t seed) {
+NavRow summariseMethod(const std::string& scene, const std::string& navigator, const std::string& method,
+                       const std::vector<TrialResult>& rs, const std::vector<TrialResult>* ours, std::uint64_t seed) {
   NavRow row;
   row.scene = scene;
+  row.navigator = navigator;
   row.method = method;
   row.trials = int(rs.size());
   std::vector<double> length_ratio, stab_sum, stab_n, time_m, time_o;
@@ -489,12 +602,14 @@ std::string costmapTable(const std::vector<CostmapRow>& rows) {
 
 std::string navigationTable(const std::vector<NavRow>& rows) {
   std::ostringstream t;
-  t << "| Scene | Method | trials | R_success (%) ↑ | L̄ (→1) | t_rel ↓ | S̄ ↑ | outcomes |\n|---|---|---|---|---|---|---|---|\n";
+  t << "| Scene | Navigator | Method | trials | R_success (%) ↑ | L̄ (→1) | t_rel ↓ | S̄ ↑ | outcomes |\n"
+    << "|---|---|---|---|---|---|---|---|---|\n";
   for (const NavRow& r : rows) {
     std::string outcomes;
     for (const auto& [k, v] : r.outcomes) outcomes += (outcomes.empty() ? "" : ", ") + k + " " + std::to_string(v);
     const double rate = r.trials ? double(r.successes) / r.trials : NAN;
-    t << "| " << r.scene << " | " << r.method << " | " << r.trials << " | " << withInterval("%.1f", rate, r.success_rate, 100)
+    t << "| " << r.scene << " | " << r.navigator << " | " << r.method << " | " << r.trials << " | "
+      << withInterval("%.1f", rate, r.success_rate, 100)
       << " | " << withInterval("%.3f", r.norm_length, r.norm_length_ci) << " | "
       << withInterval("%.3f", r.rel_time, r.rel_time_ci) << " | " << withInterval("%.3f", r.stability, r.stability_ci)
       << " | " << outcomes << " |\n";
@@ -502,7 +617,11 @@ std::string navigationTable(const std::vector<NavRow>& rows) {
   return t.str();
 }
 
-// "a > b" for every pair of rows of one scene whose intervals do not overlap.
+// Rows compared with each other: a scene's costmaps; a scene's trials with one navigator.
+std::string groupOf(const CostmapRow& r) { return r.scene; }
+std::string groupOf(const NavRow& r) { return r.scene + " (" + r.navigator + ")"; }
+
+// "a > b" for every pair of rows of one group whose intervals do not overlap.
 template <typename Row>
 std::vector<std::string> supportedOrderings(const std::vector<Row>& rows, const std::string& metric,
                                             double (*value)(const Row&), Interval (*interval)(const Row&),
@@ -510,12 +629,12 @@ std::vector<std::string> supportedOrderings(const std::vector<Row>& rows, const 
   std::vector<std::string> out;
   for (const Row& a : rows) {
     for (const Row& b : rows) {
-      if (a.scene != b.scene || &a == &b) continue;
+      if (groupOf(a) != groupOf(b) || &a == &b) continue;
       const Interval ia = interval(a), ib = interval(b);
       if (!(std::isfinite(ia.lo) && std::isfinite(ib.lo))) continue;
       const bool better = higher_is_better ? ia.lo > ib.hi : ia.hi < ib.lo;
       if (better) {
-        out.push_back(a.scene + ", " + metric + ": " + a.method + fmt(" (%.3f)", value(a)) + " better than " + b.method +
+        out.push_back(groupOf(a) + ", " + metric + ": " + a.method + fmt(" (%.3f)", value(a)) + " better than " + b.method +
                       fmt(" (%.3f)", value(b)));
       }
     }
@@ -588,6 +707,7 @@ nlohmann::json costmapJson(const CostmapRow& r) {
 
 nlohmann::json navigationJson(const NavRow& r) {
   return {{"scene", r.scene},
+          {"navigator", r.navigator},
           {"method", r.method},
           {"trials", r.trials},
           {"successes", r.successes},
@@ -615,7 +735,13 @@ void writeReadme(const Settings& s, double minutes, const std::string& t1, const
          << "## Table 1: costmap quality (this run)\n\n" << t1
          << "\nRows named `_no_safety_net` are the same predictions before the geometric safety net. "
          << "ROC curves: roc_<scene>.png; the methods at one place: costmaps_<scene>.png.\n\n";
-  if (!t2.empty()) readme << "## Table 2: navigation (this run)\n\n" << t2 << "\nTrajectories (first seed): trajectories_<scene>.png.\n\n";
+  if (!t2.empty()) {
+    readme << "## Table 2: navigation (this run)\n\n" << t2
+           << "\nNavigator: `internal` is the evaluation's A* planner and pure-pursuit follower with the footprint "
+              "guard, in-process; `move_base` is move_base with the traversability layer on the ROS graph "
+              "(launch_docs/evaluation.md). Trajectories (first seed): trajectories_<scene>.png "
+              "(internal), trajectories_<scene>_move_base.png.\n\n";
+  }
   readme << orderings;
   if (fs::exists(s.out / "table3.md")) readme << "## Table 3: ablation (from training)\n\n" << readText(s.out / "table3.md") << "\n";
   readme << "## The paper's Tables 1 and 2\n\n" << kPaperTables << "\n";
@@ -623,47 +749,9 @@ void writeReadme(const Settings& s, double minutes, const std::string& t1, const
   if (fs::exists(findings)) readme << readText(findings);
 }
 
-int run(const cli::Options& opt) {
-  const auto t_start = std::chrono::steady_clock::now();
-  const Settings settings = parseSettings(opt);
-  std::vector<EvalMethod> methods;
-  for (const auto& m : settings.method_names) methods.push_back(makeEvalMethod(m, settings.weights_dir, settings.threads));
-  const bool has_ours = std::find(settings.method_names.begin(), settings.method_names.end(), "ours") != settings.method_names.end();
-  const RiskCalibration calibration = calibrationFrom(opt, settings.weights_dir + "/costnet.safetensors");
-  fs::create_directories(settings.out);
-  std::fprintf(stderr, "trav_eval: scenes %s, seeds %s, methods %s, %d trials per scene and seed%s, %d jobs -> %s\n",
-               settings.scenes_text.c_str(), settings.seeds_text.c_str(), opt.get("methods", kDefaultMethods).c_str(),
-               settings.trials, settings.quick ? " (quick)" : "", settings.jobs, settings.out.c_str());
-
-  // Progress units: one per costmap drive, one per trial.
-  double units = 0;
-  for (const auto& scene : settings.scenes) {
-    for (std::uint64_t seed : settings.seeds) units += double(routesOf(settings, sim::loadSimConfig(scene, seed)).size());
-  }
-  if (settings.navigation) units += double(settings.scenes.size() * settings.seeds.size() * methods.size()) * settings.trials;
-  ProgressReport progress(units);
-
-  nlohmann::json results = {{"quick", settings.quick},
-                            {"footprint_guard", settings.footprint_guard},
-                            {"jobs", settings.jobs},
-                            {"threads_per_job", settings.threads},
-                            {"seeds", settings.seeds},
-                            {"methods", settings.method_names},
-                            {"calibration", {{"mu", calibration.mu}, {"sigma", calibration.sigma}}},
-                            {"trials", nlohmann::json::array()}};
-  std::vector<CostmapRow> costmap_rows;
-  std::vector<NavRow> nav_rows;
-  for (const std::string& scene : settings.scenes) {
-    const auto rows = evaluateCostmaps(scene, settings, methods, progress);
-    costmap_rows.insert(costmap_rows.end(), rows.begin(), rows.end());
-    if (!settings.navigation) continue;
-    const auto by_method = runNavigation(scene, settings, methods, calibration, progress, results["trials"]);
-    for (const EvalMethod& m : methods) {
-      const std::vector<TrialResult>* ours = has_ours ? &by_method.at("ours") : nullptr;
-      nav_rows.push_back(summariseMethod(scene, m.name, by_method.at(m.name), ours, 101 + nav_rows.size()));
-    }
-  }
-
+// Tables, results.json and the README.
+void writeResults(const Settings& settings, std::chrono::steady_clock::time_point t_start,
+                  const std::vector<CostmapRow>& costmap_rows, const std::vector<NavRow>& nav_rows, nlohmann::json& results) {
   for (const CostmapRow& r : costmap_rows) results["costmap"].push_back(costmapJson(r));
   for (const NavRow& r : nav_rows) results["navigation"].push_back(navigationJson(r));
   const std::string t1 = costmapTable(costmap_rows), t2 = nav_rows.empty() ? "" : navigationTable(nav_rows);
@@ -678,6 +766,73 @@ int run(const cli::Options& opt) {
   writeReadme(settings, minutes, t1, t2, orderings);
   std::fprintf(stderr, "trav_eval: done in %.1f min; results in %s\n", minutes, settings.out.c_str());
   std::printf("%s\n%s\n%s", t1.c_str(), t2.c_str(), orderings.c_str());
+}
+
+// Progress units: one per costmap drive, one per trial and navigator.
+double progressUnits(const Settings& settings, std::size_t methods, std::size_t move_base_methods) {
+  double units = 0;
+  for (const auto& scene : settings.scenes) {
+    if (!settings.costmap) break;
+    for (std::uint64_t seed : settings.seeds) units += double(routesOf(settings, sim::loadSimConfig(scene, seed)).size());
+  }
+  const double per_method = double(settings.scenes.size() * settings.seeds.size()) * settings.trials;
+  if (uses(settings, "internal")) units += per_method * double(methods);
+  if (uses(settings, "move_base")) units += per_method * double(move_base_methods);
+  return units;
+}
+
+// Table 2's rows of one scene for every navigator of the run.
+void navigateScene(const std::string& scene, const Settings& settings, const std::vector<EvalMethod>& methods,
+                   const std::vector<EvalMethod>& move_base_methods, const RiskCalibration& calibration,
+                   ProgressReport& progress, nlohmann::json& results, std::vector<NavRow>& nav_rows) {
+  for (const std::string& navigator : settings.navigators) {
+    const bool internal = navigator == "internal";
+    const std::vector<EvalMethod>& ms = internal ? methods : move_base_methods;
+    if (ms.empty()) continue;
+    const auto by_method = internal ? runNavigation(scene, settings, ms, calibration, progress, results["trials"])
+                                    : runMoveBaseNavigation(scene, settings, ms, calibration, progress, results["trials"]);
+    const std::vector<TrialResult>* ours = by_method.count("ours") ? &by_method.at("ours") : nullptr;
+    for (const EvalMethod& m : ms)
+      nav_rows.push_back(summariseMethod(scene, navigator, m.name, by_method.at(m.name), ours, 101 + nav_rows.size()));
+  }
+}
+
+int run(const cli::Options& opt) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const Settings settings = parseSettings(opt);
+  std::vector<EvalMethod> methods;
+  for (const auto& m : settings.method_names) methods.push_back(makeEvalMethod(m, settings.weights_dir, settings.threads));
+  // Before anything runs: a missing navigation stack is reported now, not after Table 1.
+  if (uses(settings, "move_base")) requireMoveBaseStack(TRAV_SOURCE_DIR);
+  const std::vector<EvalMethod> move_base_methods = moveBaseMethods(methods, uses(settings, "move_base"));
+  const RiskCalibration calibration = calibrationFrom(opt, settings.weights_dir + "/costnet.safetensors");
+  fs::create_directories(settings.out);
+  std::fprintf(stderr, "trav_eval: scenes %s, seeds %s, methods %s, %d trials per scene and seed%s, navigator %s, %d jobs -> %s\n",
+               settings.scenes_text.c_str(), settings.seeds_text.c_str(), opt.get("methods", kDefaultMethods).c_str(),
+               settings.trials, settings.quick ? " (quick)" : "", opt.get("navigator", "internal").c_str(), settings.jobs,
+               settings.out.c_str());
+  ProgressReport progress(progressUnits(settings, methods.size(), move_base_methods.size()));
+
+  nlohmann::json results = {{"quick", settings.quick},
+                            {"footprint_guard", settings.footprint_guard},
+                            {"jobs", settings.jobs},
+                            {"threads_per_job", settings.threads},
+                            {"seeds", settings.seeds},
+                            {"methods", settings.method_names},
+                            {"navigators", settings.navigation ? settings.navigators : std::vector<std::string>{}},
+                            {"calibration", {{"mu", calibration.mu}, {"sigma", calibration.sigma}}},
+                            {"trials", nlohmann::json::array()}};
+  if (uses(settings, "move_base")) results["move_base_real_time_factor"] = settings.real_time_factor;
+  std::vector<CostmapRow> costmap_rows;
+  std::vector<NavRow> nav_rows;
+  for (const std::string& scene : settings.scenes) {
+    if (settings.costmap) {
+      const auto rows = evaluateCostmaps(scene, settings, methods, progress);
+      costmap_rows.insert(costmap_rows.end(), rows.begin(), rows.end());
+    }
+    if (settings.navigation) navigateScene(scene, settings, methods, move_base_methods, calibration, progress, results, nav_rows);
+  }
+  writeResults(settings, t_start, costmap_rows, nav_rows, results);
   return 0;
 }
 
@@ -687,8 +842,8 @@ int main(int argc, char** argv) {
   try {
     cli::Options opt(argc, argv, 1, kUsage,
                      {"out", "scenes", "seeds", "methods", "trials", "routes", "route-seconds", "weights-dir", "threads",
-                      "jobs", "calibration"},
-                     {"quick", "no-navigation", "no-footprint-guard"});
+                      "jobs", "calibration", "navigator", "real-time-factor"},
+                     {"quick", "no-navigation", "no-costmap", "no-footprint-guard"});
     if (opt.helpRequested()) return 0;
     return run(opt);
   } catch (const std::exception& e) {

@@ -18,6 +18,9 @@
   <arg name="camera_rate" default="10.0"/>
   <arg name="rviz" default="true"/>
   <arg name="method" default="network" doc="the layer's method: network (learned, shipped weights) or tns"/>
+  <arg name="weights_path" default="" doc="network weights (empty: the shipped weights/costnet.safetensors)"/>
+  <arg name="impassable_classes" default="" doc="YAML list of classes made lethal, e.g. [] (empty: traversability_node.yaml's)"/>
+  <arg name="safety_net" default="true" doc="the geometric safety net after the method (false: the method's prediction as it is)"/>
   <arg name="cloud_topic" default="/camera/depth/points"/>
   <arg name="global_planner" default="global_planner/GlobalPlanner" doc="or navfn/NavfnROS"/>
   <arg name="local_planner" default="dwa_local_planner/DWAPlannerROS" doc="or base_local_planner/TrajectoryPlannerROS"/>
@@ -50,6 +53,9 @@
     <param name="odom_topic" value="/odom"/>
     <param name="method" value="$(arg method)"/>
     <param name="num_threads" value="$(arg prediction_threads)"/>
+    <param if="$(eval weights_path != '')" name="weights_path" value="$(arg weights_path)"/>
+    <rosparam if="$(eval impassable_classes != '')" param="impassable_classes" subst_value="true">$(arg impassable_classes)</rosparam>
+    <param name="safety_net/enabled" value="$(arg safety_net)"/>
   </node>
 
   <node pkg="move_base" type="move_base" name="move_base" output="screen" launch-prefix="$(arg move_base_prefix)">
@@ -69,5 +75,13 @@
     <param if="$(arg per_layer_prediction)" name="global_costmap/traversability/method" value="$(arg method)"/>
     <param if="$(arg per_layer_prediction)" name="local_costmap/traversability/num_threads" value="$(arg prediction_threads)"/>
     <param if="$(arg per_layer_prediction)" name="global_costmap/traversability/num_threads" value="$(arg prediction_threads)"/>
+    <group if="$(arg per_layer_prediction)">
+      <param if="$(eval weights_path != '')" name="local_costmap/traversability/weights_path" value="$(arg weights_path)"/>
+      <param if="$(eval weights_path != '')" name="global_costmap/traversability/weights_path" value="$(arg weights_path)"/>
+      <rosparam if="$(eval impassable_classes != '')" param="local_costmap/traversability/impassable_classes" subst_value="true">$(arg impassable_classes)</rosparam>
+      <rosparam if="$(eval impassable_classes != '')" param="global_costmap/traversability/impassable_classes" subst_value="true">$(arg impassable_classes)</rosparam>
+      <param name="local_costmap/traversability/safety_net/enabled" value="$(arg safety_net)"/>
+      <param name="global_costmap/traversability/safety_net/enabled" value="$(arg safety_net)"/>
+    </group>
   </node>
 </launch>

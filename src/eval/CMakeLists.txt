@@ -4,6 +4,9 @@ trav_add_part(eval
   metrics.cpp
   world_costmap.cpp
   footprint_guard.cpp
+  clearance.cpp
   experiments.cpp
+  move_base_trials.cpp
   figures.cpp)
-target_link_libraries(trav_costmap_eval PUBLIC trav_costmap_costmap trav_costmap_sim PRIVATE trav_costmap_seg)
+target_link_libraries(trav_costmap_eval PUBLIC trav_costmap_costmap trav_costmap_sim
+  PRIVATE trav_costmap_seg nlohmann_json::nlohmann_json)

@@ -16,6 +16,7 @@
 #include "trav_costmap/seg/semantic_cloud.hpp"
 #include "trav_costmap/sim/route.hpp"
 #include "trav_costmap/sim/simulator.hpp"
+#include "clearance.hpp"
 
 namespace trav_costmap::eval {
 namespace {
@@ -87,8 +88,10 @@ cv::Mat cameraImage(const sim::CameraFrame& f) {
   return bgr;
 }
 
-const char* outcomeOf(sim::EventType t) {
-  switch (t) {
+}  // namespace
+
+std::string outcomeOfEvent(sim::EventType type) {
+  switch (type) {
     case sim::EventType::kCollision: return "collision";
     case sim::EventType::kRollover: return "rollover";
     case sim::EventType::kStuck: return "stuck";
@@ -97,24 +100,9 @@ const char* outcomeOf(sim::EventType t) {
   return "event";
 }
 
-// Distance of every ground-truth cell to the nearest solid obstacle [cells].
-cv::Mat obstacleDistance(const sim::GroundTruthGrid& gt) {
-  cv::Mat free(gt.rows, gt.cols, CV_8U);
-  for (int r = 0; r < gt.rows; ++r)
-    for (int c = 0; c < gt.cols; ++c) free.at<std::uint8_t>(r, c) = gt.traversable[std::size_t(r) * gt.cols + c] ? 255 : 0;
-  cv::Mat dist;
-  cv::distanceTransform(free, dist, cv::DIST_L2, 5);
-  return dist;
+double trialTimeout(const Trial& trial, const NavigationConfig& nav) {
+  return std::max(nav.timeout_min, nav.timeout_per_metre * (trial.goal - trial.start).norm() / nav.speed);
 }
-
-// Clearance of a world point [m]; 0 outside the map.
-double clearanceAt(const WorldGrid& wg, const cv::Mat& dist, const Eigen::Vector2d& p) {
-  int c, r;
-  if (!wg.cellOf(p.x(), p.y(), c, r)) return 0.0;
-  return double(dist.at<float>(r, c)) * wg.resolution;
-}
-
-}  // namespace
 
 EvalMethod makeEvalMethod(const std::string& name, const std::string& weights_dir, int threads) {
   const std::string kNoNet = "_no_safety_net";
@@ -327,7 +315,7 @@ TrialResult runTrial(const sim::SimConfig& config, const sim::World& world, cons
   r.method = method.name;
   r.straight = (trial.goal - trial.start).norm();
   r.closest_obstacle = clearanceAt(wg, obstacle_distance, trial.start);
-  const double timeout = std::max(nav.timeout_min, nav.timeout_per_metre * r.straight / nav.speed);
+  const double timeout = trialTimeout(trial, nav);
   std::optional<sim::PurePursuit> follower;
   double next_replan = 0.0, next_sample = 0.0, update_ms = 0.0;
   Eigen::Vector2d last = simulator.state().pose.translation().head<2>();
@@ -341,7 +329,7 @@ TrialResult runTrial(const sim::SimConfig& config, const sim::World& world, cons
       break;
     }
     if (!simulator.events().empty()) {
-      r.outcome = outcomeOf(simulator.events().front().type);
+      r.outcome = outcomeOfEvent(simulator.events().front().type);
       break;
     }
     if (simulator.time() > timeout) {

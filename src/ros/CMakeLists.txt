@@ -105,6 +105,8 @@ target_compile_options(trav_sim_node PRIVATE ${TRAV_WARNINGS})
 set_target_properties(trav_sim_node PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 install(TARGETS trav_sim_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-# navigation.launch's check for the navigation stack, and the real-time-factor measurement.
+# navigation.launch's check for the navigation stack, the real-time-factor measurement, and the trial
+# client of trav_eval --navigator move_base.
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/check_navigation_stack.py ${PROJECT_SOURCE_DIR}/tools/measure_sim_rtf.py
+  ${PROJECT_SOURCE_DIR}/tools/trav_eval_move_base.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -19,6 +19,7 @@
 #include "trav_costmap/eval/metrics.hpp"
 #include "trav_costmap/eval/world_costmap.hpp"
 #include "trav_costmap/sim/sim_config.hpp"
+#include "trav_costmap/sim/simulator.hpp"
 #include "trav_costmap/sim/world.hpp"
 
 namespace trav_costmap::eval {
@@ -135,6 +136,12 @@ struct TrialResult {
   double closest_obstacle = 0.0;
   std::vector<Eigen::Vector2d> trajectory;
 };
+
+/// A trial's time limit: max(timeout_min, timeout_per_metre · straight distance / speed) [s].
+double trialTimeout(const Trial& trial, const NavigationConfig& nav);
+
+/// The outcome a simulator event ends a trial with: collision, rollover, stuck or left_map.
+std::string outcomeOfEvent(sim::EventType type);
 
 /// One trial: the simulated Husky drives from start to goal at the preset speed, following an A*
 /// path over the method's costmap of the latest frames (each world cell holds the latest

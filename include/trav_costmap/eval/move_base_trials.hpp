@@ -1,0 +1,46 @@
+// Navigation trials driven by move_base on the ROS graph (trav_eval --navigator move_base;
+// launch_docs/evaluation.md). The trial client tools/trav_eval_move_base.py gets the trials as JSON
+// and writes one JSON record per trial; this turns a record into the same TrialResult the internal
+// navigator gives, with the same outcome names. ROS-free: only files cross the boundary.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "trav_costmap/core/labels.hpp"
+#include "trav_costmap/eval/experiments.hpp"
+#include "trav_costmap/sim/world.hpp"
+
+namespace trav_costmap::eval {
+
+/// The outcome named by one line of the simulator's events (sim::SimEvent::describe(), the text
+/// of the sim/events topic: "t=12.3 s collision with rock (object 17)" → "collision"; rollover,
+/// stuck, left_map). @throw std::invalid_argument for a line that names no event.
+std::string outcomeOfEventText(const std::string& line);
+
+/// The trial list for the client, a JSON array: per trial its index, start [x, y], yaw, goal
+/// [x, y], timeout [s, simulated] and goal_tolerance [m] (the internal navigator's values).
+std::string moveBaseTrialRequests(const std::vector<Trial>& trials, const NavigationConfig& nav);
+
+/// How a move_base trial ended, as the client saw it.
+inline constexpr const char* kMoveBaseEnds[] = {"goal", "event", "timeout", "aborted"};
+
+struct MoveBaseTrial {
+  std::size_t index = 0;       ///< into the trial list
+  TrialResult result;
+  double wall_seconds = 0.0;   ///< wall time of the trial on the ROS graph
+  int move_base_state = -1;    ///< actionlib GoalStatus when it ended (-1: none)
+};
+
+/// One record of the client: a JSON object with `index`, `end` (goal: within the goal tolerance;
+/// event: the simulator's `event` line ended it; timeout; aborted: move_base gave up), `time` [s,
+/// simulated, from the goal], `wall_s`, `move_base_state`, `trajectory` ([x, y] every 0.1 s
+/// simulated) and `imu` ([a_z, up] per IMU sample, up = R(2, 2) of its orientation). Computes the
+/// outcome, driven length, closest approach to a solid obstacle of `gt` and the mean stability
+/// with `calibration`, as runTrial does. @throw std::invalid_argument naming what is wrong.
+MoveBaseTrial parseMoveBaseRecord(const std::string& line, const std::vector<Trial>& trials,
+                                  const sim::GroundTruthGrid& gt, const RiskCalibration& calibration,
+                                  const std::string& method);
+
+}  // namespace trav_costmap::eval

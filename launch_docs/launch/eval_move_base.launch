@@ -1,0 +1,32 @@
+<!-- One ROS graph of trav_eval's move_base navigator (launch_docs/evaluation.md): navigation.launch
+     headless (trav_sim_node, traversability_node with the method under test, move_base with the
+     traversability layer in both costmaps), the camera at the internal navigator's 5 Hz. trav_eval
+     starts it once per scene, seed and method, on a ROS master port of its own, and runs
+     tools/trav_eval_move_base.py against it, which places the robot at each trial's start.
+       roslaunch -p 11411 trav_costmap eval_move_base.launch scene:=forest seed:=104 method:=tns
+     The scene's own start pose stays the launch's: the world keeps its objects clear of it, as the
+     internal navigator's world (sim::World::generate of the preset) does. -->
+<launch>
+  <arg name="scene" default="forest"/>
+  <arg name="seed" default="104"/>
+  <arg name="method" default="network" doc="network or tns"/>
+  <arg name="weights_path" default="" doc="network weights (empty: the shipped costnet.safetensors)"/>
+  <arg name="impassable_classes" default="" doc="YAML list of lethal classes, [] for none (empty: the default)"/>
+  <arg name="safety_net" default="true"/>
+  <arg name="real_time_factor" default="1.0"/>
+  <arg name="camera_rate" default="5.0" doc="[Hz] the internal navigator's costmap rate"/>
+  <arg name="prediction_threads" default="1"/>
+
+  <include file="$(find trav_costmap)/launch_docs/launch/navigation.launch">
+    <arg name="rviz" value="false"/>
+    <arg name="scene" value="$(arg scene)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="method" value="$(arg method)"/>
+    <arg name="weights_path" value="$(arg weights_path)"/>
+    <arg name="impassable_classes" value="$(arg impassable_classes)"/>
+    <arg name="safety_net" value="$(arg safety_net)"/>
+    <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+    <arg name="camera_rate" value="$(arg camera_rate)"/>
+    <arg name="prediction_threads" value="$(arg prediction_threads)"/>
+  </include>
+</launch>

@@ -1,0 +1,138 @@
+#include "trav_costmap/eval/move_base_trials.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "clearance.hpp"
+
+namespace trav_costmap::eval {
+namespace {
+
+using nlohmann::json;
+
+[[noreturn]] void bad(const std::string& what) { throw std::invalid_argument("move_base trial record: " + what); }
+
+const json& field(const json& j, const char* name) {
+  if (!j.contains(name)) bad(std::string("no '") + name + "'");
+  return j.at(name);
+}
+
+double finiteNumber(const json& j, const std::string& what) {
+  if (!j.is_number() || !std::isfinite(j.get<double>())) bad(what + " is not a finite number");
+  return j.get<double>();
+}
+
+// [[a, b], ...] with finite numbers.
+std::vector<Eigen::Vector2d> pairsOf(const json& j, const char* name) {
+  if (!j.is_array()) bad(std::string("'") + name + "' is not an array");
+  std::vector<Eigen::Vector2d> out;
+  out.reserve(j.size());
+  for (const json& p : j) {
+    const std::string what = std::string("an entry of '") + name + "'";
+    if (!p.is_array() || p.size() != 2) bad(what + " is not a pair");
+    out.emplace_back(finiteNumber(p[0], what), finiteNumber(p[1], what));
+  }
+  return out;
+}
+
+std::string outcomeOfRecord(const json& rec) {
+  const json& end = field(rec, "end");
+  if (!end.is_string()) bad("'end' is not a string");
+  const std::string e = end.get<std::string>();
+  if (std::find(std::begin(kMoveBaseEnds), std::end(kMoveBaseEnds), e) == std::end(kMoveBaseEnds))
+    bad("unknown end '" + e + "' (expected goal, event, timeout or aborted)");
+  if (e != "event") return e;
+  const json& event = field(rec, "event");
+  if (!event.is_string()) bad("'event' is not a string");
+  return outcomeOfEventText(event.get<std::string>());
+}
+
+// Length, closest approach and trajectory, from the start as runTrial counts them.
+void addTrajectory(const std::vector<Eigen::Vector2d>& path, const Trial& trial, const sim::GroundTruthGrid& gt,
+                   TrialResult& r) {
+  if (path.empty()) bad("'trajectory' is empty");
+  const WorldGrid wg = worldGridOf(gt);
+  const cv::Mat dist = obstacleDistance(gt);
+  r.closest_obstacle = clearanceAt(wg, dist, trial.start);
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    if (i > 0) r.length += (path[i] - path[i - 1]).norm();
+    r.closest_obstacle = std::min(r.closest_obstacle, clearanceAt(wg, dist, path[i]));
+  }
+  r.trajectory = path;
+}
+
+void addStability(const std::vector<Eigen::Vector2d>& imu, const RiskCalibration& calibration, TrialResult& r) {
+  double sum = 0.0;
+  for (const Eigen::Vector2d& s : imu) {
+    const double a = riskLevel(s.x(), calibration, s.y());
+    if (std::isfinite(a)) {
+      sum += a;
+      ++r.imu_samples;
+    }
+  }
+  r.stability = r.imu_samples ? sum / double(r.imu_samples) : 0.0;
+}
+
+}  // namespace
+
+std::string outcomeOfEventText(const std::string& line) {
+  // "t=<seconds> s <what>"
+  const std::size_t at = line.find(" s ");
+  if (line.rfind("t=", 0) != 0 || at == std::string::npos)
+    throw std::invalid_argument("not a simulator event line (expected 't=<seconds> s <event>'): '" + line + "'");
+  const std::string what = line.substr(at + 3);
+  if (what.rfind("collision with ", 0) == 0) return outcomeOfEvent(sim::EventType::kCollision);
+  if (what == "rollover") return outcomeOfEvent(sim::EventType::kRollover);
+  if (what == "stuck") return outcomeOfEvent(sim::EventType::kStuck);
+  if (what == "left the map") return outcomeOfEvent(sim::EventType::kLeftMap);
+  throw std::invalid_argument("unknown simulator event '" + what + "' in '" + line + "'");
+}
+
+std::string moveBaseTrialRequests(const std::vector<Trial>& trials, const NavigationConfig& nav) {
+  json out = json::array();
+  for (std::size_t i = 0; i < trials.size(); ++i) {
+    const Trial& t = trials[i];
+    out.push_back({{"index", i},
+                   {"start", {t.start.x(), t.start.y()}},
+                   {"yaw", t.yaw},
+                   {"goal", {t.goal.x(), t.goal.y()}},
+                   {"timeout", trialTimeout(t, nav)},
+                   {"goal_tolerance", nav.goal_tolerance}});
+  }
+  return out.dump(1);
+}
+
+MoveBaseTrial parseMoveBaseRecord(const std::string& line, const std::vector<Trial>& trials,
+                                  const sim::GroundTruthGrid& gt, const RiskCalibration& calibration,
+                                  const std::string& method) {
+  json rec;
+  try {
+    rec = json::parse(line);
+  } catch (const json::parse_error& e) {
+    bad(std::string("not JSON (") + e.what() + ")");
+  }
+  if (!rec.is_object()) bad("not a JSON object");
+  MoveBaseTrial out;
+  const double index = finiteNumber(field(rec, "index"), "'index'");
+  if (index < 0 || index != std::floor(index) || index >= double(trials.size()))
+    bad("'index' " + field(rec, "index").dump() + " is not one of the " + std::to_string(trials.size()) + " trials");
+  out.index = std::size_t(index);
+  const Trial& trial = trials[out.index];
+  TrialResult& r = out.result;
+  r.method = method;
+  r.outcome = outcomeOfRecord(rec);
+  r.success = r.outcome == "goal";
+  r.time = finiteNumber(field(rec, "time"), "'time'");
+  if (r.time < 0) bad("'time' is negative");
+  r.straight = (trial.goal - trial.start).norm();
+  addTrajectory(pairsOf(field(rec, "trajectory"), "trajectory"), trial, gt, r);
+  addStability(pairsOf(field(rec, "imu"), "imu"), calibration, r);
+  out.wall_seconds = rec.contains("wall_s") ? finiteNumber(rec["wall_s"], "'wall_s'") : 0.0;
+  out.move_base_state = rec.contains("move_base_state") ? int(finiteNumber(rec["move_base_state"], "'move_base_state'")) : -1;
+  return out;
+}
+
+}  // namespace trav_costmap::eval
