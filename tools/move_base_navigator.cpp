@@ -229,8 +229,9 @@ class RecordWatch {
         throw std::runtime_error("roslaunch exited with " + std::to_string(graph.exitCode()) + where + ":\n" +
                                  tailOf(graph.log()));
       if (Clock::now() > deadline) throw std::runtime_error("the move_base trials took too long" + where);
-      on_wait(received_ == 0 ? "waiting for the ROS graph and trial 1"
-                             : "trial " + std::to_string(received_ + 1) + " running");
+      on_wait(received_ == 0                ? "waiting for the ROS graph and trial 1"
+              : received_ < trials_.size() ? "trial " + std::to_string(received_ + 1) + " running"
+                                           : "stopping the ROS graph");
       std::this_thread::sleep_for(std::chrono::milliseconds(500));
     }
     consume(on_trial);
