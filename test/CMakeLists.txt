@@ -298,9 +298,11 @@ else()
     FAIL_REGULAR_EXPRESSION "\\[navigation\\]|\\[move_base\\]|exit status 0")
 endif()
 add_test(NAME trav_eval_bad_navigator
-  COMMAND ${TRAV_EXIT_STATUS} $<TARGET_FILE:trav_eval> --navigator bogus --out ${CMAKE_CURRENT_BINARY_DIR}/trav_eval_bad_navigator)
+  COMMAND ${TRAV_EXIT_STATUS} $<TARGET_FILE:trav_eval> --navigator bogus --quick --no-costmap --trials 0
+          --out ${CMAKE_CURRENT_BINARY_DIR}/trav_eval_bad_navigator)
 set_tests_properties(trav_eval_bad_navigator PROPERTIES
-  PASS_REGULAR_EXPRESSION "unknown --navigator 'bogus' \\(expected internal, move_base.*exit status [1-9]")
+  PASS_REGULAR_EXPRESSION "unknown --navigator 'bogus' \\(expected internal, move_base.*exit status [1-9]"
+  FAIL_REGULAR_EXPRESSION "exit status 0")
 
 # --- seg: camera segmentation and RGB-D -> semantic cloud --------------------------------------------
 trav_add_gtest(test_seg seg/test_segmenter.cpp seg/test_semantic_cloud.cpp seg/test_shipped_segmenter.cpp)
