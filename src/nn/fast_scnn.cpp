@@ -1,8 +1,11 @@
 // FastScnn in C++: weights loading with full shape checks, batch-norm folding, and the forward pass
 // over the full-image layers (image_layers.hpp). The sequential parts (learning to downsample and the
 // bottlenecks; the classifier) are LayerChains built from the config's list of blocks, with their
-// buffers planned once per image size; pyramid pooling and feature fusion, which combine several
-// maps, are wired here.
+// buffers planned once per image size. Pyramid pooling and feature fusion are wired here
+// (pyramidPooling(), featureFusion()): each combines several maps (a concatenation of the pooled
+// levels with their input; a sum of two branches at the size of the 1/8 branch), which a chain of
+// one-input steps cannot express, and a graph of named buffers would be longer than the two
+// functions.
 #include "trav_costmap/nn/fast_scnn.hpp"
 
 #include <cmath>

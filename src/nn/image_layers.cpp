@@ -233,15 +233,17 @@ PointwiseConv::PointwiseConv(std::string name, const std::vector<float>& weight,
   packPanels();
 }
 
-void PointwiseConv::forward(const float* in, int pixels, float* out, const float* residual, bool relu,
-                            ThreadPool* pool) const {
+void PointwiseConv::forward(const float* in, const Shape& in_shape, float* out, const LayerContext& ctx) const {
+  const int pixels = in_shape.columns();
+  const float* residual = ctx.residual;
+  const bool rectify = relu();
   const Index ci = w_.cols(), co = w_.rows();
   // Blocks of 64 pixels for the thread split: enough to amortise a task, small enough to balance.
   constexpr int kBlock = 64;
   const int blocks = (pixels + kBlock - 1) / kBlock;
-  parallelRanges(pool, blocks, [&](int b0, int b1, int) {
+  parallelRanges(ctx.pool, blocks, [&](int b0, int b1, int) {
     const Index p0 = static_cast<Index>(b0) * kBlock, p1 = std::min<Index>(static_cast<Index>(b1) * kBlock, pixels);
-    gemm(in + p0 * ci, p1 - p0, out + p0 * co, residual ? residual + p0 * co : nullptr, relu);
+    gemm(in + p0 * ci, p1 - p0, out + p0 * co, residual ? residual + p0 * co : nullptr, rectify);
   });
 }
 
@@ -250,10 +252,6 @@ Shape PointwiseConv::outShape(const Shape& in) const {
     throw std::invalid_argument(name_ + ": takes " + std::to_string(inChannels()) + " channels, got " +
                                 std::to_string(in.channels) + " on " + std::to_string(in.columns()) + " pixels");
   return {outChannels(), in.map, in.batch};
-}
-
-void PointwiseConv::forward(const float* in, const Shape& in_shape, float* out, const LayerContext& ctx) const {
-  forward(in, in_shape.columns(), out, ctx.residual, relu(), ctx.pool);
 }
 
 // ---- DepthwiseConv --------------------------------------------------------------------------------
@@ -378,16 +376,17 @@ void depthwise3x3Interior(const DepthwiseRow& r, int ox0, int ox1) {
 
 }  // namespace
 
-void DepthwiseConv::forward(const float* in, MapSize in_size, float* out, bool relu, ThreadPool* pool) const {
-  const MapSize os = outSize(in_size);
+void DepthwiseConv::forward(const float* in, const Shape& in_shape, float* out, const LayerContext& ctx) const {
+  const MapSize in_size = in_shape.map, os = outSize(in_size);
+  const bool rectify = relu();
   const int c = static_cast<int>(w_.rows());
   const int k = kernel_, pad = k / 2, s = stride_;
   // Columns whose 3 taps are inside the map: ox * s - 1 >= 0 and ox * s + 1 <= in.w - 1.
   const int x_lo = std::min(1, os.w);
   const int x_hi = k == 3 && in_size.w >= 2 ? std::clamp((in_size.w - 2) / s + 1, x_lo, os.w) : x_lo;
-  parallelRanges(pool, os.h, [&](int y0, int y1, int) {
+  parallelRanges(ctx.pool, os.h, [&](int y0, int y1, int) {
     for (int oy = y0; oy < y1; ++oy) {
-      const DepthwiseRow r{in, in_size, c, k, s, pad, oy, w_.data(), b_.data(), out + static_cast<Index>(oy) * os.w * c, relu};
+      const DepthwiseRow r{in, in_size, c, k, s, pad, oy, w_.data(), b_.data(), out + static_cast<Index>(oy) * os.w * c, rectify};
       if (k != 3 || x_hi == x_lo) {
         depthwiseAnyTaps(r, 0, os.w, 0);
         continue;
@@ -411,10 +410,6 @@ Shape DepthwiseConv::outShape(const Shape& in) const {
   return imageOutShape(in, channels(), channels(), kernel_, stride_);
 }
 
-void DepthwiseConv::forward(const float* in, const Shape& in_shape, float* out, const LayerContext& ctx) const {
-  forward(in, in_shape.map, out, relu(), ctx.pool);
-}
-
 // ---- DenseConv ------------------------------------------------------------------------------------
 
 DenseConv::DenseConv(std::string name, const std::vector<float>& weight, const std::vector<float>& bias, int in_ch,
@@ -435,8 +430,10 @@ std::size_t DenseConv::colFloats(MapSize in) const {
   return static_cast<std::size_t>(w_.cols()) * static_cast<std::size_t>(outSize(in).w);
 }
 
-void DenseConv::forward(const float* in, MapSize in_size, float* out, bool relu, float* col, ThreadPool* pool) const {
-  const MapSize os = outSize(in_size);
+void DenseConv::forward(const float* in, const Shape& in_shape, float* out, const LayerContext& ctx) const {
+  const MapSize in_size = in_shape.map, os = outSize(in_size);
+  const bool rectify = relu();
+  float* col = ctx.scratch;
   const Index K = w_.cols(), co = w_.rows();
   const int k = kernel_, pad = k / 2, s = stride_, ci = in_ch_;
   const std::size_t col_floats = colFloats(in_size);
@@ -448,7 +445,7 @@ void DenseConv::forward(const float* in, MapSize in_size, float* out, bool relu,
   int x_lo = 0, x_hi = os.w;
   while (x_lo < os.w && !inside(x_lo, in_size.w)) ++x_lo;
   while (x_hi > x_lo && !inside(x_hi - 1, in_size.w)) --x_hi;
-  parallelRanges(pool, os.h, [&](int y0, int y1, int worker) {
+  parallelRanges(ctx.pool, os.h, [&](int y0, int y1, int worker) {
     float* cb = col + static_cast<std::size_t>(worker) * col_floats;
     for (int oy = y0; oy < y1; ++oy) {
       float* row_out = out + static_cast<Index>(oy) * os.w * co;
@@ -471,7 +468,7 @@ void DenseConv::forward(const float* in, MapSize in_size, float* out, bool relu,
             }
           }
         }
-        gemm(cb, b - a, row_out + static_cast<Index>(a) * co, nullptr, relu);
+        gemm(cb, b - a, row_out + static_cast<Index>(a) * co, nullptr, rectify);
       };
       if (!row_inside) {
         viaColumns(0, os.w);
@@ -480,18 +477,13 @@ void DenseConv::forward(const float* in, MapSize in_size, float* out, bool relu,
       viaColumns(0, x_lo);
       const float* first = in + (static_cast<Index>(oy * s - pad) * in_size.w + (x_lo * s - pad)) * ci;
       gemmWindows(first, static_cast<Index>(s) * ci, static_cast<Index>(k) * ci, static_cast<Index>(in_size.w) * ci,
-                  x_hi - x_lo, row_out + static_cast<Index>(x_lo) * co,
-                  relu);
+                  x_hi - x_lo, row_out + static_cast<Index>(x_lo) * co, rectify);
       viaColumns(x_hi, os.w);
     }
   });
 }
 
 Shape DenseConv::outShape(const Shape& in) const { return imageOutShape(in, in_ch_, outChannels(), kernel_, stride_); }
-
-void DenseConv::forward(const float* in, const Shape& in_shape, float* out, const LayerContext& ctx) const {
-  forward(in, in_shape.map, out, relu(), ctx.scratch, ctx.pool);
-}
 
 // ---- resizing, pooling, concatenation -------------------------------------------------------------
 

@@ -138,7 +138,11 @@ double Conv2d::macsPerPatch() const {
   return m;
 }
 
-void Conv2d::forward(const float* in, int n, float* out, float* col, const float* residual, bool relu) const {
+void Conv2d::forward(const float* in, const Shape& in_shape, float* out, const LayerContext& ctx) const {
+  const int n = in_shape.batch;
+  float* col = ctx.scratch;
+  const float* residual = ctx.residual;
+  const bool rectify = relu();
   const CMap x(in, in_ch_, static_cast<Index>(in_h_) * in_w_ * n);
   const std::size_t block = static_cast<std::size_t>(out_ch_) * n;
   for (const Position& p : positions_) {
@@ -172,7 +176,7 @@ void Conv2d::forward(const float* in, int n, float* out, float* col, const float
       y += CMap(residual + p.out_pos * block, out_ch_, n);
     }
     y.colwise() += bias_;
-    if (relu) y = y.cwiseMax(0.f);
+    if (rectify) y = y.cwiseMax(0.f);
   }
 }
 
@@ -185,10 +189,6 @@ Shape Conv2d::outShape(const Shape& in) const {
 
 std::size_t Conv2d::scratchFloats(const Shape& in, int) const { return colFloats(in.batch); }
 
-void Conv2d::forward(const float* in, const Shape& in_shape, float* out, const LayerContext& ctx) const {
-  forward(in, in_shape.batch, out, ctx.scratch, ctx.residual, relu());
-}
-
 MaxPool2d::MaxPool2d(int channels, int kernel, int stride, int padding, int in_h, int in_w)
     : Layer("max pool"), c_(channels), kernel_(kernel), stride_(stride), padding_(padding), in_h_(in_h), in_w_(in_w) {
   if (channels < 1 || kernel < 1 || stride < 1 || padding < 0 || 2 * padding > kernel)
@@ -199,7 +199,8 @@ MaxPool2d::MaxPool2d(int channels, int kernel, int stride, int padding, int in_h
     throw std::invalid_argument("MaxPool2d: window does not fit the " + std::to_string(in_h) + "x" + std::to_string(in_w) + " input");
 }
 
-void MaxPool2d::forward(const float* in, int n, float* out) const {
+void MaxPool2d::forward(const float* in, const Shape& in_shape, float* out, const LayerContext&) const {
+  const int n = in_shape.batch;
   const std::size_t block = static_cast<std::size_t>(c_) * n;
   for (int oy = 0; oy < out_h_; ++oy) {
     for (int ox = 0; ox < out_w_; ++ox) {
@@ -229,10 +230,6 @@ Shape MaxPool2d::outShape(const Shape& in) const {
     throw std::invalid_argument("MaxPool2d: built for " + shapeText({c_, {in_h_, in_w_}}) + " (C x H x W) inputs, got " +
                                 shapeText(in));
   return {c_, {out_h_, out_w_}, in.batch};
-}
-
-void MaxPool2d::forward(const float* in, const Shape& in_shape, float* out, const LayerContext&) const {
-  forward(in, in_shape.batch, out);
 }
 
 void globalAveragePool(const float* in, int n, int c, int hw, float* out) {

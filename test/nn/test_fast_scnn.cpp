@@ -62,6 +62,16 @@ Tensor4 shape4(const SafetensorsFile& g, const std::string& name) {
   return {static_cast<int>(s[1]), static_cast<int>(s[2]), static_cast<int>(s[3])};
 }
 
+/// Runs `layer` the way the networks do: through Layer::forward() with activation `act`, on this
+/// thread only.
+void runLayer(Layer& layer, Activation act, const float* in, const Shape& in_shape, float* out,
+              const float* residual = nullptr, float* scratch = nullptr) {
+  layer.setActivation(act);
+  layer.forward(in, in_shape, out, LayerContext{scratch, nullptr, residual});
+}
+
+Activation reluIf(bool relu) { return relu ? Activation::Relu : Activation::None; }
+
 }  // namespace
 
 TEST(ImageLayers, DepthwiseConvMatchesPyTorch) {
@@ -73,7 +83,7 @@ TEST(ImageLayers, DepthwiseConvMatchesPyTorch) {
     DepthwiseConv conv(p, g.floats(p + ".weight"), g.floats(p + ".bias"), s.c, 3, static_cast<int>(g.ints(p + ".stride")[0]));
     ASSERT_EQ(conv.outSize({s.h, s.w}), (MapSize{e.h, e.w})) << p;
     std::vector<float> y(static_cast<std::size_t>(e.c) * e.h * e.w);
-    conv.forward(toHwc(g.floats(p + ".input"), s.c, s.h, s.w).data(), {s.h, s.w}, y.data(), false, nullptr);
+    runLayer(conv, Activation::None, toHwc(g.floats(p + ".input"), s.c, s.h, s.w).data(), {s.c, {s.h, s.w}, 1}, y.data());
     EXPECT_LE(maxAbsDiff(toNchw(y, e.c, e.h, e.w), g.floats(p + ".expected"), p), kParityTol) << p;
   }
   EXPECT_GE(cases, 4);
@@ -109,11 +119,11 @@ TEST(ImageLayers, DepthwiseConvMatchesAPlainLoopForAnyChannelCountAndMapSize) {
         for (int s : {1, 2}) {
           const auto w = next.values(static_cast<std::size_t>(c) * k * k), b = next.values(static_cast<std::size_t>(c)),
                      x = next.values(static_cast<std::size_t>(c) * in.pixels());
-          const DepthwiseConv conv("wide", w, b, c, k, s);  // w: [c, 1, k, k]
+          DepthwiseConv conv("wide", w, b, c, k, s);  // w: [c, 1, k, k]
           const MapSize os = conv.outSize(in);
           for (bool relu : {false, true}) {
             std::vector<float> y(static_cast<std::size_t>(c) * os.pixels(), std::nanf("")), ref(y.size());
-            conv.forward(x.data(), in, y.data(), relu, nullptr);
+            runLayer(conv, reluIf(relu), x.data(), {c, in, 1}, y.data());
             for (int oy = 0; oy < os.h; ++oy)
               for (int ox = 0; ox < os.w; ++ox)
                 for (int ch = 0; ch < c; ++ch) {
@@ -150,13 +160,13 @@ TEST(ImageLayers, PointwiseConvMatchesAPlainLoopForAnyChannelAndPixelCount) {
         const auto w = next.values(static_cast<std::size_t>(co) * ci), b = next.values(static_cast<std::size_t>(co)),
                    x = next.values(static_cast<std::size_t>(ci) * pixels),
                    r = next.values(static_cast<std::size_t>(co) * pixels);
-        const PointwiseConv conv("plain", w, b, ci, co);
+        PointwiseConv conv("plain", w, b, ci, co);
         for (int residual = 0; residual < 3; ++residual)  // none, separate, in place
           for (bool relu : {false, true}) {
             std::vector<float> y(static_cast<std::size_t>(co) * pixels, std::nanf("")), ref(y.size());
             if (residual == 2) y = r;
-            conv.forward(x.data(), pixels, y.data(), residual == 1 ? r.data() : residual == 2 ? y.data() : nullptr, relu,
-                         nullptr);
+            runLayer(conv, reluIf(relu), x.data(), {ci, {1, pixels}, 1}, y.data(),
+                     residual == 1 ? r.data() : residual == 2 ? y.data() : nullptr);
             for (int p = 0; p < pixels; ++p)
               for (int o = 0; o < co; ++o) {
                 double acc = b[static_cast<std::size_t>(o)];
@@ -189,11 +199,11 @@ TEST(ImageLayers, DenseConvMatchesAPlainLoopInsideAndOnTheBorder) {
           for (int s : {1, 2}) {
             const auto w = next.values(static_cast<std::size_t>(co) * ci * k * k),
                        b = next.values(static_cast<std::size_t>(co)), x = next.values(static_cast<std::size_t>(ci) * in.pixels());
-            const DenseConv conv("plain", w, b, ci, co, k, s);  // w: [co, ci, k, k]
+            DenseConv conv("plain", w, b, ci, co, k, s);  // w: [co, ci, k, k]
             const MapSize os = conv.outSize(in);
             std::vector<float> col(conv.colFloats(in)), y(static_cast<std::size_t>(co) * os.pixels(), std::nanf("")),
                 ref(y.size());
-            conv.forward(x.data(), in, y.data(), true, col.data(), nullptr);
+            runLayer(conv, Activation::Relu, x.data(), {ci, in, 1}, y.data(), nullptr, col.data());
             for (int oy = 0; oy < os.h; ++oy)
               for (int ox = 0; ox < os.w; ++ox)
                 for (int o = 0; o < co; ++o) {
@@ -229,15 +239,16 @@ TEST(ImageLayers, PointwiseConvMatchesPyTorchWithReluAndResidual) {
     PointwiseConv conv(p, g.floats(p + ".weight"), g.floats(p + ".bias"), s.c, e.c);
     const int px = s.h * s.w;
     std::vector<float> x = toHwc(g.floats(p + ".input"), s.c, s.h, s.w), y(static_cast<std::size_t>(e.c) * px);
-    conv.forward(x.data(), px, y.data(), nullptr, false, nullptr);
+    const Shape in_shape{s.c, {s.h, s.w}, 1};
+    runLayer(conv, Activation::None, x.data(), in_shape, y.data());
     const std::vector<float> expect = g.floats(p + ".expected");
     EXPECT_LE(maxAbsDiff(toNchw(y, e.c, e.h, e.w), expect, p), kParityTol) << p;
     // relu(conv + residual) with the residual in place (out aliases residual) and separate.
     std::vector<float> res(y.size());
     for (std::size_t i = 0; i < res.size(); ++i) res[i] = std::sin(static_cast<float>(i));
     std::vector<float> in_place = res, separate(y.size());
-    conv.forward(x.data(), px, in_place.data(), in_place.data(), true, nullptr);
-    conv.forward(x.data(), px, separate.data(), res.data(), true, nullptr);
+    runLayer(conv, Activation::Relu, x.data(), in_shape, in_place.data(), in_place.data());
+    runLayer(conv, Activation::Relu, x.data(), in_shape, separate.data(), res.data());
     std::vector<float> want(y.size());
     for (std::size_t i = 0; i < y.size(); ++i) want[i] = std::max(0.f, y[i] + res[i]);
     EXPECT_LE(maxAbsDiff(in_place, want, p + " in place"), 1e-5) << p;
@@ -255,7 +266,8 @@ TEST(ImageLayers, DenseConvMatchesPyTorch) {
     DenseConv conv(p, g.floats(p + ".weight"), g.floats(p + ".bias"), s.c, e.c, 3, static_cast<int>(g.ints(p + ".stride")[0]));
     ASSERT_EQ(conv.outSize({s.h, s.w}), (MapSize{e.h, e.w})) << p;
     std::vector<float> y(static_cast<std::size_t>(e.c) * e.h * e.w), col(conv.colFloats({s.h, s.w}));
-    conv.forward(toHwc(g.floats(p + ".input"), s.c, s.h, s.w).data(), {s.h, s.w}, y.data(), false, col.data(), nullptr);
+    runLayer(conv, Activation::None, toHwc(g.floats(p + ".input"), s.c, s.h, s.w).data(), {s.c, {s.h, s.w}, 1}, y.data(),
+             nullptr, col.data());
     EXPECT_LE(maxAbsDiff(toNchw(y, e.c, e.h, e.w), g.floats(p + ".expected"), p), kParityTol) << p;
   }
   EXPECT_GE(cases, 3);

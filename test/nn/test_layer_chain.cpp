@@ -57,37 +57,42 @@ std::set<std::pair<std::string, std::vector<std::int64_t>>> namesAndShapes(const
 
 }  // namespace
 
-// Every layer through the base class gives what its typed forward() gives with the same activation.
-TEST(Layer, ForwardThroughTheInterfaceEqualsTheTypedForward) {
+// Layer::forward() is the only way to run a layer, so the activation set when the network is built
+// must be what it applies: with ReLU, the output is max(0, the output without it), and the output
+// without it has negative values (else the check would be empty). For each family.
+TEST(Layer, ForwardAppliesTheActivationSetAtBuildTime) {
   std::mt19937 rng(3);
   const MapSize map{7, 9};
   const std::vector<float> x = randomVector(4 * static_cast<std::size_t>(map.pixels()), rng);
   const std::vector<float> res = randomVector(6 * static_cast<std::size_t>(map.pixels()), rng);
-  const PointwiseConv pw = pointwise("pw", 4, 6, Activation::Relu, rng);
-  std::vector<float> typed(res.size()), generic(res.size());
-  pw.forward(x.data(), map.pixels(), typed.data(), res.data(), true, nullptr);
-  const Layer& layer = pw;
-  layer.forward(x.data(), Shape{4, map, 1}, generic.data(), LayerContext{nullptr, nullptr, res.data()});
-  EXPECT_EQ(typed, generic);
-
-  const DepthwiseConv dw = depthwise("dw", 4, 2, rng);
-  const Shape dw_out = dw.outShape({4, map, 1});
-  EXPECT_EQ(dw_out.map, (MapSize{4, 5}));
-  std::vector<float> t2(dw_out.floats()), g2(dw_out.floats());
-  dw.forward(x.data(), map, t2.data(), true, nullptr);
-  static_cast<const Layer&>(dw).forward(x.data(), {4, map, 1}, g2.data(), LayerContext{});
-  EXPECT_EQ(t2, g2);
+  auto bothActivations = [](Layer& layer, const float* in, const Shape& shape, const LayerContext& ctx) {
+    std::vector<float> linear(layer.outShape(shape).floats()), rectified(linear.size());
+    layer.setActivation(Activation::None);
+    layer.forward(in, shape, linear.data(), ctx);
+    layer.setActivation(Activation::Relu);
+    layer.forward(in, shape, rectified.data(), ctx);
+    EXPECT_TRUE(std::any_of(linear.begin(), linear.end(), [](float v) { return v < 0.f; })) << layer.name();
+    for (std::size_t i = 0; i < linear.size(); ++i)
+      ASSERT_EQ(rectified[i], std::max(0.f, linear[i])) << layer.name() << " at " << i;
+  };
+  PointwiseConv pw = pointwise("pw", 4, 6, Activation::None, rng);
+  bothActivations(pw, x.data(), Shape{4, map, 1}, LayerContext{nullptr, nullptr, res.data()});
+  DepthwiseConv dw = depthwise("dw", 4, 2, rng);
+  EXPECT_EQ(dw.outShape({4, map, 1}).map, (MapSize{4, 5}));
+  bothActivations(dw, x.data(), Shape{4, map, 1}, LayerContext{});
+  DenseConv dense("dense", randomVector(5 * 4 * 9, rng), randomVector(5, rng), 4, 5, 3, 2);
+  const Shape image{4, map, 1};
+  std::vector<float> dense_col(dense.scratchFloats(image, 1));
+  bothActivations(dense, x.data(), image, LayerContext{dense_col.data(), nullptr, nullptr});
 
   // A batched convolution: 3 patches of 2 x 5 x 5, its im2col scratch from scratchFloats().
   const int n = 3;
   Conv2d conv("c", randomVector(5 * 2 * 9, rng), randomVector(5, rng), 2, 5, 3, 1, 1, 5, 5);
-  conv.setActivation(Activation::Relu);
   const Shape in{2, {5, 5}, n};
   const std::vector<float> xb = randomVector(in.floats(), rng);
-  std::vector<float> col(conv.scratchFloats(in, 1)), tb(conv.outShape(in).floats()), gb(tb.size());
-  conv.forward(xb.data(), n, tb.data(), col.data(), nullptr, true);
-  static_cast<const Layer&>(conv).forward(xb.data(), in, gb.data(), LayerContext{col.data(), nullptr, nullptr});
-  EXPECT_EQ(tb, gb);
+  const std::vector<float> rb = randomVector(conv.outShape(in).floats(), rng);
+  std::vector<float> col(conv.scratchFloats(in, 1));
+  bothActivations(conv, xb.data(), in, LayerContext{col.data(), nullptr, rb.data()});
   EXPECT_DOUBLE_EQ(conv.macs(in), conv.macsPerPatch() * n);
 }
 
@@ -126,12 +131,12 @@ TEST(LayerChain, RunEqualsHandWiredLayersAndKeepsKeptOutputs) {
   const float* out = chain.run(x.data(), nullptr);
 
   std::vector<float> ya(8 * static_cast<std::size_t>(map.pixels())), yb(ya.size()), yc(x.size());
-  a.forward(x.data(), map.pixels(), ya.data(), nullptr, true, nullptr);
-  b.forward(ya.data(), map, yb.data(), true, nullptr);
-  c.forward(yb.data(), map.pixels(), yc.data(), x.data(), false, nullptr);
+  a.forward(x.data(), {3, map, 1}, ya.data(), LayerContext{});
+  b.forward(ya.data(), {8, map, 1}, yb.data(), LayerContext{});
+  c.forward(yb.data(), {8, map, 1}, yc.data(), LayerContext{nullptr, nullptr, x.data()});
   const MapSize half = d.outSize(map);
   std::vector<float> yd(3 * static_cast<std::size_t>(half.pixels()));
-  d.forward(yc.data(), map, yd.data(), true, nullptr);
+  d.forward(yc.data(), {3, map, 1}, yd.data(), LayerContext{});
 
   EXPECT_EQ(chain.output(2), yc);
   EXPECT_EQ(std::vector<float>(out, out + yd.size()), yd);

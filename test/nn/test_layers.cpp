@@ -35,7 +35,9 @@ TEST(Layers, Conv2dMatchesPyTorch) {
     std::vector<float> x = g.floats(p + ".input"), xc(x.size()), yc(static_cast<std::size_t>(co) * conv.outH() * conv.outW() * n),
                        y(yc.size()), col(conv.colFloats(n));
     toCPN(x.data(), n, ci, h, w, xc.data());
-    conv.forward(xc.data(), n, yc.data(), col.data(), nullptr, false);
+    const Shape in{ci, {h, w}, n};
+    const LayerContext ctx{col.data(), nullptr, nullptr};
+    conv.forward(xc.data(), in, yc.data(), ctx);
     fromCPN(yc.data(), n, co, conv.outH(), conv.outW(), y.data());
     // The patch-major input path (used by the first convolution) gives the same bits.
     std::vector<float> xpm(x.size()), ypm(yc.size());
@@ -43,7 +45,7 @@ TEST(Layers, Conv2dMatchesPyTorch) {
       for (int c = 0; c < ci; ++c)
         for (int q = 0; q < h * w; ++q) xpm[(static_cast<std::size_t>(j) * h * w + q) * ci + c] = x[(static_cast<std::size_t>(j) * ci + c) * h * w + q];
     conv.setPatchMajorInput(true);
-    conv.forward(xpm.data(), n, ypm.data(), col.data(), nullptr, false);
+    conv.forward(xpm.data(), in, ypm.data(), ctx);
     EXPECT_EQ(ypm, yc) << p << ": patch-major input";
     const double err = maxAbsDiff(y, g.floats(p + ".expected"), p);
     EXPECT_LE(err, kParityTol) << p;
@@ -67,7 +69,7 @@ TEST(Layers, MaxPoolMatchesPyTorch) {
   MaxPool2d pool(c, 3, 2, 1, h, w);
   std::vector<float> x = g.floats("maxpool.input"), xc(x.size()), yc(static_cast<std::size_t>(c) * pool.outH() * pool.outW() * n), y(yc.size());
   toCPN(x.data(), n, c, h, w, xc.data());
-  pool.forward(xc.data(), n, yc.data());
+  pool.forward(xc.data(), Shape{c, {h, w}, n}, yc.data(), LayerContext{});
   fromCPN(yc.data(), n, c, pool.outH(), pool.outW(), y.data());
   EXPECT_EQ(maxAbsDiff(y, g.floats("maxpool.expected"), "maxpool"), 0.0);  // max is exact
 }

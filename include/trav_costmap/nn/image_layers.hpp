@@ -24,7 +24,7 @@ MapSize convOutSize(MapSize in, int kernel, int stride);
 
 /// What the image convolutions share: a weight matrix whose rows are the output channels, a bias,
 /// and batch-norm folding. They are Layers (nn/layer.hpp) over one image (Shape::batch = 1) of any
-/// size; the typed forward() of each is the same computation with the activation passed in.
+/// size, run through Layer::forward(); the rows of the output are split over ctx.pool.
 class ImageConv : public Layer {
  public:
   /// See foldBatchNorm() in layers.hpp. @throw std::invalid_argument naming the layer
@@ -68,16 +68,15 @@ class PointwiseConv : public ImageConv {
   /// @throw std::invalid_argument naming `name` on size mismatch
   PointwiseConv(std::string name, const std::vector<float>& weight, const std::vector<float>& bias, int in_ch,
                 int out_ch);
-  /// out = W in + b [+ residual], then ReLU if `relu`; in: in_ch x pixels, out/residual: out_ch x
-  /// pixels. `out` must not alias `in`; it may alias `residual`.
-  void forward(const float* in, int pixels, float* out, const float* residual, bool relu, ThreadPool* pool) const;
   int inChannels() const { return static_cast<int>(w_.cols()); }
   int outChannels() const { return static_cast<int>(w_.rows()); }
 
-  // Layer (per column, so any batch); takes a residual.
+  // Layer (per column, so any map size and batch); takes a residual.
   Shape outShape(const Shape& in) const override;
   double macs(const Shape& in) const override { return static_cast<double>(w_.size()) * in.columns(); }
   bool takesResidual() const override { return true; }
+  /// out = activation(W in + b [+ residual]); in: in_ch x columns, out/residual: out_ch x columns.
+  /// `out` must not alias `in`; unlike other layers it may alias ctx.residual (adds in place).
   void forward(const float* in, const Shape& in_shape, float* out, const LayerContext& ctx) const override;
 };
 
@@ -89,13 +88,12 @@ class DepthwiseConv : public ImageConv {
   DepthwiseConv(std::string name, const std::vector<float>& weight, const std::vector<float>& bias, int channels,
                 int kernel, int stride);
   MapSize outSize(MapSize in) const { return convOutSize(in, kernel_, stride_); }
-  /// in: channels x in.pixels(); out: channels x outSize(in).pixels(); out must not alias in.
-  void forward(const float* in, MapSize in_size, float* out, bool relu, ThreadPool* pool) const;
   int channels() const { return static_cast<int>(w_.rows()); }
 
   // Layer
   Shape outShape(const Shape& in) const override;
   double macs(const Shape& in) const override { return static_cast<double>(w_.size()) * outSize(in.map).pixels(); }
+  /// in: channels x in.pixels(); out: channels x outSize(in).pixels(); out must not alias in.
   void forward(const float* in, const Shape& in_shape, float* out, const LayerContext& ctx) const override;
 
  private:
@@ -113,8 +111,6 @@ class DenseConv : public ImageConv {
   MapSize outSize(MapSize in) const { return convOutSize(in, kernel_, stride_); }
   /// Scratch floats per worker for an input of `in` (see forward()).
   std::size_t colFloats(MapSize in) const;
-  /// in: in_ch x in.pixels(); out: out_ch x outSize(in).pixels(); `col`: workers x colFloats(in).
-  void forward(const float* in, MapSize in_size, float* out, bool relu, float* col, ThreadPool* pool) const;
   int inChannels() const { return in_ch_; }
   int outChannels() const { return static_cast<int>(w_.rows()); }
 
@@ -124,6 +120,8 @@ class DenseConv : public ImageConv {
     return static_cast<std::size_t>(workers) * colFloats(in.map);
   }
   double macs(const Shape& in) const override { return static_cast<double>(w_.size()) * outSize(in.map).pixels(); }
+  /// in: in_ch x in.pixels(); out: out_ch x outSize(in).pixels(); ctx.scratch: scratchFloats(in,
+  /// workers) floats for a pool of `workers` threads.
   void forward(const float* in, const Shape& in_shape, float* out, const LayerContext& ctx) const override;
 
  private:

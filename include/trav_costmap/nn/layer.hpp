@@ -14,6 +14,11 @@
 //
 // with the activation fixed when the network is built. forward() allocates nothing.
 //
+// Layer::forward() is the one way to run a layer: no layer has a second, typed forward of its own.
+// What a hot path needs besides the input (im2col scratch, a thread pool, a residual) comes in
+// LayerContext, sized beforehand through scratchFloats(), so the interface costs one virtual call
+// per layer and call (a whole batch of patches or a whole image), nothing per position or pixel.
+//
 // The families differ in how they are specialised, not in this interface: a batched Conv2d is built
 // for one map size (its per-position tap lists depend on it), an image layer takes any map size.
 // Layers with several inputs (concatenation, resizing to another map's size, pyramid pooling) are
@@ -82,7 +87,8 @@ class Layer {
   /// Whether forward() adds LayerContext::residual (the others refuse one at build time).
   virtual bool takesResidual() const { return false; }
   /// out = activation(layer(in) [+ residual]). `in` must have a shape outShape() accepts (checked
-  /// when the network is built, not here); `out` holds outShape(in).floats() and aliases nothing.
+  /// when the network is built, not here); `out` holds outShape(in).floats() and aliases nothing
+  /// (PointwiseConv alone may write over its residual).
   virtual void forward(const float* in, const Shape& in_shape, float* out, const LayerContext& ctx) const = 0;
 
  protected:

@@ -60,16 +60,15 @@ class Conv2d : public Layer {
   void setPatchMajorInput(bool on) { patch_major_ = on; }
   bool patchMajorInput() const { return patch_major_; }
 
-  /// out = conv(in) + bias [+ residual], then ReLU if `relu`. `in`: CPN in_ch x (in_h*in_w*n);
-  /// `out` and `residual`: CPN out_ch x (out_h*out_w*n); `col`: scratch of colFloats(n) floats.
-  /// `out` must not alias `in`, `col` or `residual`.
-  void forward(const float* in, int n, float* out, float* col, const float* residual, bool relu) const;
-
-  // Layer: in = in_ch x (in_h x in_w) x n patches; scratch colFloats(n); takes a residual.
+  // Layer: in = in_ch x (in_h x in_w) x n patches (CPN, or patch-major, see above); scratch
+  // colFloats(n) in ctx.scratch; takes a residual (CPN out_ch x (out_h*out_w*n)).
   Shape outShape(const Shape& in) const override;
   std::size_t scratchFloats(const Shape& in, int workers) const override;
   double macs(const Shape& in) const override { return macsPerPatch() * in.batch; }
   bool takesResidual() const override { return true; }
+  /// out = activation(conv(in) + bias [+ residual]); `out` must not alias `in`, the scratch or the
+  /// residual. Runs on the caller's thread (ctx.pool is not used: CostNet runs one chunk of patches
+  /// per thread).
   void forward(const float* in, const Shape& in_shape, float* out, const LayerContext& ctx) const override;
 
   int inChannels() const { return in_ch_; }
@@ -103,7 +102,6 @@ class MaxPool2d : public Layer {
  public:
   /// @throw std::invalid_argument when the window does not fit
   MaxPool2d(int channels, int kernel, int stride, int padding, int in_h, int in_w);
-  void forward(const float* in, int n, float* out) const;
   int outH() const { return out_h_; }
   int outW() const { return out_w_; }
 
