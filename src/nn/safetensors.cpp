@@ -143,13 +143,10 @@ SafetensorsFile SafetensorsFile::load(const std::string& path) {
   return fromBytes(std::move(bytes), path);
 }
 
-SafetensorsFile SafetensorsFile::fromBytes(std::vector<std::uint8_t> bytes, const std::string& origin) {
-  SafetensorsFile f;
-  f.origin_ = origin;
-  if (bytes.size() < 8) fail(origin, "file too short for a safetensors header (" + std::to_string(bytes.size()) + " bytes)");
-  const std::uint64_t n = loadLE<std::uint64_t>(bytes.data());
-  if (n > kMaxHeaderBytes) fail(origin, "header length " + std::to_string(n) + " exceeds the limit of " + std::to_string(kMaxHeaderBytes) + " bytes");
-  if (n > bytes.size() - 8) fail(origin, "header length " + std::to_string(n) + " runs past the end of the file (" + std::to_string(bytes.size()) + " bytes): truncated?");
+namespace {
+
+/// The header JSON of `n` bytes after the 8-byte length.
+json parseHeader(const std::vector<std::uint8_t>& bytes, std::uint64_t n, const std::string& origin) {
   const char* hb = reinterpret_cast<const char*>(bytes.data() + 8);
   json header;
   try {
@@ -165,54 +162,68 @@ SafetensorsFile SafetensorsFile::fromBytes(std::vector<std::uint8_t> bytes, cons
     fail(origin, std::string("header is not valid JSON: ") + e.what());
   }
   if (!header.is_object()) fail(origin, "header JSON is not an object");
-  const std::size_t data_size = bytes.size() - 8 - static_cast<std::size_t>(n);
-  std::vector<const TensorInfo*> order;
-  for (auto it = header.begin(); it != header.end(); ++it) {
-    const std::string& name = it.key();
-    const json& v = it.value();
-    if (name == "__metadata__") {
-      if (!v.is_object()) fail(origin, "__metadata__ is not an object");
-      for (auto m = v.begin(); m != v.end(); ++m) {
-        if (!m.value().is_string()) fail(origin, "__metadata__ entry '" + m.key() + "' is not a string");
-        f.metadata_[m.key()] = m.value().get<std::string>();
-      }
-      continue;
-    }
-    const std::string where = "tensor '" + name + "': ";
-    if (!v.is_object()) fail(origin, where + "entry is not an object");
-    TensorInfo t;
-    t.name = name;
-    const auto dt = v.find("dtype");
-    if (dt == v.end() || !dt->is_string()) fail(origin, where + "missing dtype");
-    if (!parseDType(dt->get<std::string>(), t.dtype)) fail(origin, where + "unknown dtype '" + dt->get<std::string>() + "'");
-    const auto sh = v.find("shape");
-    if (sh == v.end() || !sh->is_array()) fail(origin, where + "missing shape");
-    if (sh->size() > 8) fail(origin, where + "more than 8 dimensions");
-    std::size_t numel = 1;
-    for (const auto& d : *sh) {
-      if (!d.is_number_unsigned()) fail(origin, where + "shape entries must be non-negative integers");
-      const std::uint64_t dim = d.get<std::uint64_t>();
-      if (dim > (std::uint64_t{1} << 40) || (dim != 0 && numel > (std::uint64_t{1} << 40) / dim))
-        fail(origin, where + "shape too large");
-      numel *= static_cast<std::size_t>(dim);
-      t.shape.push_back(static_cast<std::int64_t>(dim));
-    }
-    const auto off = v.find("data_offsets");
-    if (off == v.end() || !off->is_array() || off->size() != 2 || !(*off)[0].is_number_unsigned() ||
-        !(*off)[1].is_number_unsigned())
-      fail(origin, where + "data_offsets must be two non-negative integers");
-    const std::uint64_t b = (*off)[0].get<std::uint64_t>(), e = (*off)[1].get<std::uint64_t>();
-    if (b > e) fail(origin, where + "data_offsets begin > end");
-    if (e > data_size) fail(origin, where + "data_offsets end " + std::to_string(e) + " beyond the data section (" + std::to_string(data_size) + " bytes): truncated?");
-    if (e - b != numel * dtypeSize(t.dtype))
-      fail(origin, where + "byte size " + std::to_string(e - b) + " does not match shape " + shapeString(t.shape) + " of " + dtypeName(t.dtype));
-    for (auto k = v.begin(); k != v.end(); ++k)
-      if (k.key() != "dtype" && k.key() != "shape" && k.key() != "data_offsets") fail(origin, where + "unknown key '" + k.key() + "'");
-    t.begin = static_cast<std::size_t>(b);
-    t.end = static_cast<std::size_t>(e);
-    f.tensors_[name] = std::move(t);
+  return header;
+}
+
+/// __metadata__'s string entries into `out`.
+void readMetadata(const json& v, const std::string& origin, std::map<std::string, std::string>& out) {
+  if (!v.is_object()) fail(origin, "__metadata__ is not an object");
+  for (auto m = v.begin(); m != v.end(); ++m) {
+    if (!m.value().is_string()) fail(origin, "__metadata__ entry '" + m.key() + "' is not a string");
+    out[m.key()] = m.value().get<std::string>();
   }
-  for (const auto& [name, t] : f.tensors_) order.push_back(&t);
+}
+
+/// A tensor entry's shape (at most 8 dimensions, at most 2^40 elements); `numel` gets its size.
+std::vector<std::int64_t> readShape(const json& v, const std::string& where, const std::string& origin,
+                                    std::size_t& numel) {
+  const auto sh = v.find("shape");
+  if (sh == v.end() || !sh->is_array()) fail(origin, where + "missing shape");
+  if (sh->size() > 8) fail(origin, where + "more than 8 dimensions");
+  std::vector<std::int64_t> shape;
+  numel = 1;
+  for (const auto& d : *sh) {
+    if (!d.is_number_unsigned()) fail(origin, where + "shape entries must be non-negative integers");
+    const std::uint64_t dim = d.get<std::uint64_t>();
+    if (dim > (std::uint64_t{1} << 40) || (dim != 0 && numel > (std::uint64_t{1} << 40) / dim))
+      fail(origin, where + "shape too large");
+    numel *= static_cast<std::size_t>(dim);
+    shape.push_back(static_cast<std::int64_t>(dim));
+  }
+  return shape;
+}
+
+/// One tensor entry {dtype, shape, data_offsets}, its byte range checked against the data section.
+TensorInfo readTensorEntry(const std::string& name, const json& v, std::size_t data_size, const std::string& origin) {
+  const std::string where = "tensor '" + name + "': ";
+  if (!v.is_object()) fail(origin, where + "entry is not an object");
+  TensorInfo t;
+  t.name = name;
+  const auto dt = v.find("dtype");
+  if (dt == v.end() || !dt->is_string()) fail(origin, where + "missing dtype");
+  if (!parseDType(dt->get<std::string>(), t.dtype)) fail(origin, where + "unknown dtype '" + dt->get<std::string>() + "'");
+  std::size_t numel = 1;
+  t.shape = readShape(v, where, origin, numel);
+  const auto off = v.find("data_offsets");
+  if (off == v.end() || !off->is_array() || off->size() != 2 || !(*off)[0].is_number_unsigned() ||
+      !(*off)[1].is_number_unsigned())
+    fail(origin, where + "data_offsets must be two non-negative integers");
+  const std::uint64_t b = (*off)[0].get<std::uint64_t>(), e = (*off)[1].get<std::uint64_t>();
+  if (b > e) fail(origin, where + "data_offsets begin > end");
+  if (e > data_size) fail(origin, where + "data_offsets end " + std::to_string(e) + " beyond the data section (" + std::to_string(data_size) + " bytes): truncated?");
+  if (e - b != numel * dtypeSize(t.dtype))
+    fail(origin, where + "byte size " + std::to_string(e - b) + " does not match shape " + shapeString(t.shape) + " of " + dtypeName(t.dtype));
+  for (auto k = v.begin(); k != v.end(); ++k)
+    if (k.key() != "dtype" && k.key() != "shape" && k.key() != "data_offsets") fail(origin, where + "unknown key '" + k.key() + "'");
+  t.begin = static_cast<std::size_t>(b);
+  t.end = static_cast<std::size_t>(e);
+  return t;
+}
+
+/// The tensors' data must tile the data section: no overlap, no gap, no trailing bytes.
+void checkContiguous(const std::map<std::string, TensorInfo>& tensors, std::size_t data_size, const std::string& origin) {
+  std::vector<const TensorInfo*> order;
+  for (const auto& [name, t] : tensors) order.push_back(&t);
   std::sort(order.begin(), order.end(), [](const TensorInfo* a, const TensorInfo* b) {
     return a->begin != b->begin ? a->begin < b->begin : a->end < b->end;
   });
@@ -223,6 +234,27 @@ SafetensorsFile SafetensorsFile::fromBytes(std::vector<std::uint8_t> bytes, cons
     pos = t->end;
   }
   if (pos != data_size) fail(origin, std::to_string(data_size - pos) + " bytes of trailing data after the last tensor");
+}
+
+}  // namespace
+
+SafetensorsFile SafetensorsFile::fromBytes(std::vector<std::uint8_t> bytes, const std::string& origin) {
+  SafetensorsFile f;
+  f.origin_ = origin;
+  if (bytes.size() < 8) fail(origin, "file too short for a safetensors header (" + std::to_string(bytes.size()) + " bytes)");
+  const std::uint64_t n = loadLE<std::uint64_t>(bytes.data());
+  if (n > kMaxHeaderBytes) fail(origin, "header length " + std::to_string(n) + " exceeds the limit of " + std::to_string(kMaxHeaderBytes) + " bytes");
+  if (n > bytes.size() - 8) fail(origin, "header length " + std::to_string(n) + " runs past the end of the file (" + std::to_string(bytes.size()) + " bytes): truncated?");
+  const json header = parseHeader(bytes, n, origin);
+  const std::size_t data_size = bytes.size() - 8 - static_cast<std::size_t>(n);
+  for (auto it = header.begin(); it != header.end(); ++it) {
+    if (it.key() == "__metadata__") {
+      readMetadata(it.value(), origin, f.metadata_);
+    } else {
+      f.tensors_[it.key()] = readTensorEntry(it.key(), it.value(), data_size, origin);
+    }
+  }
+  checkContiguous(f.tensors_, data_size, origin);
   f.data_start_ = 8 + static_cast<std::size_t>(n);
   f.bytes_ = std::move(bytes);
   return f;
