@@ -119,14 +119,22 @@ void RgbdCamera::shade(const RayCaster& caster, const Eigen::Vector3f& p, const 
   }
 }
 
-void RgbdCamera::render(const RayCaster& caster, const World& world, const Eigen::Isometry3d& world_T_base,
-                        std::int64_t stamp_ns, std::uint64_t index, CameraFrame& f) const {
-  const int W = config_.width, H = config_.height;
-  const std::size_t N = std::size_t(W) * H;
+struct RgbdCamera::FrameView {
+  Eigen::Matrix3f R_world_opt, R_base_opt;  ///< optical frame in the world and in base_link
+  Eigen::Vector3f t_base_cam, origin;       ///< camera in base_link, in the world
+  float exposure = 1;                       ///< this frame's auto-exposure factor
+  double sigma_k = 0;                       ///< depth noise: sigma_z = sigma_k * z^2
+  std::uint64_t frame_key = 0;              ///< seeds the per-pixel noise keys
+  float zmin = 0, zmax = 0;                 ///< depth range [m]
+};
+
+void RgbdCamera::startFrame(const Eigen::Isometry3d& world_T_base, std::int64_t stamp_ns, std::uint64_t index,
+                            CameraFrame& f) const {
+  const std::size_t N = std::size_t(config_.width) * config_.height;
   f.stamp_ns = stamp_ns;
   f.index = index;
-  f.width = W;
-  f.height = H;
+  f.width = config_.width;
+  f.height = config_.height;
   f.fx = fx_;
   f.fy = fy_;
   f.cx = cx_;
@@ -138,70 +146,94 @@ void RgbdCamera::render(const RayCaster& caster, const World& world, const Eigen
   f.cloud.reserve(N);
   f.world_T_base = world_T_base;
   f.base_T_camera = base_T_camera_;
+}
 
-  const Eigen::Isometry3d world_T_cam = world_T_base * base_T_camera_;
-  const Eigen::Matrix3f R_world_opt = (world_T_cam.linear() * opticalToLink()).cast<float>();
-  const Eigen::Matrix3f R_base_opt = (base_T_camera_.linear() * opticalToLink()).cast<float>();
-  const Eigen::Vector3f t_base_cam = base_T_camera_.translation().cast<float>();
-  const Eigen::Vector3f origin = world_T_cam.translation().cast<float>();
-  // Exposure varies a little from frame to frame (auto-exposure of a real camera).
-  const float exposure = float(0.9 + 0.2 * detail::toUnit(detail::hash3(seed_, index, 0x657870u)));
-  const double sigma_k = config_.noise_subpixel / (fx_ * config_.baseline);  // σ_z = k·z²
-  const std::uint64_t frame_key = detail::hash3(seed_, index, 0x63616du);
-  const float zmin = float(config_.min_range), zmax = float(config_.max_range);
+namespace {
 
-  auto renderRange = [&](std::size_t i0, std::size_t i1, SemanticCloud::VectorType& points) {
+/// Sky: a vertical gradient, brighter at the horizon.
+void paintSky(const Eigen::Vector3f& dir, std::uint8_t* px) {
+  const float up = std::clamp(dir.z(), 0.0f, 1.0f);
+  px[0] = std::uint8_t(170 - 60 * up);
+  px[1] = std::uint8_t(200 - 40 * up);
+  px[2] = std::uint8_t(240 - 10 * up);
+}
+
+/// The cloud point of a hit of class `label` at base_link position `pb`.
+SemanticPoint cloudPoint(const Eigen::Vector3f& pb, std::uint8_t label) {
+  SemanticPoint sp;
+  sp.x = pb.x();
+  sp.y = pb.y();
+  sp.z = pb.z();
+  sp.rgba = packedColor(label) | 0xFF000000u;
+  sp.label = label;
+  return sp;
+}
+
+}  // namespace
+
+void RgbdCamera::renderPixels(const RayCaster& caster, const FrameView& view, std::size_t i0, std::size_t i1,
+                              CameraFrame& f, SemanticCloud::VectorType& points) const {
   for (std::size_t i = i0; i < i1; ++i) {
     const Eigen::Vector3f& ro = rays_opt_[i];
     const float len = ro.norm();
-    const Eigen::Vector3f dir = (R_world_opt * ro) / len;
+    const Eigen::Vector3f dir = (view.R_world_opt * ro) / len;
     // Range limits are on z, the ray's length is z·len.
     RayHit hit;
-    const std::uint64_t key = detail::splitmix64(frame_key ^ i);
+    const std::uint64_t key = detail::splitmix64(view.frame_key ^ i);
     std::uint8_t* px = &f.rgb[3 * i];
-    if (!caster.cast(origin, dir, zmin * len, zmax * len, key, hit)) {
-      // Sky: a vertical gradient, brighter at the horizon.
-      const float up = std::clamp(dir.z(), 0.0f, 1.0f);
-      px[0] = std::uint8_t(170 - 60 * up);
-      px[1] = std::uint8_t(200 - 40 * up);
-      px[2] = std::uint8_t(240 - 10 * up);
+    if (!caster.cast(view.origin, dir, view.zmin * len, view.zmax * len, key, hit)) {
+      paintSky(dir, px);
       continue;
     }
     const float z = hit.t / len;
     const float gauss = gaussian_[(key >> 20) & (kGauss - 1)];
-    const float zn = float(z + sigma_k * z * z * gauss);
+    const float zn = float(z + view.sigma_k * z * z * gauss);
     f.semantic[i] = hit.label;
-    const Eigen::Vector3f p = origin + hit.t * dir;
-    shade(caster, p, hit, key, exposure, px);
-    if (zn < zmin || zn > zmax) continue;
+    const Eigen::Vector3f p = view.origin + hit.t * dir;
+    shade(caster, p, hit, key, view.exposure, px);
+    if (zn < view.zmin || zn > view.zmax) continue;
     f.depth[i] = zn;
-    const Eigen::Vector3f pb = t_base_cam + R_base_opt * (ro * zn);
-    SemanticPoint sp;
-    sp.x = pb.x();
-    sp.y = pb.y();
-    sp.z = pb.z();
-    sp.rgba = packedColor(hit.label) | 0xFF000000u;
-    sp.label = hit.label;
-    points.push_back(sp);
+    points.push_back(cloudPoint(view.t_base_cam + view.R_base_opt * (ro * zn), hit.label));
   }
-  };
+}
+
+void RgbdCamera::renderAllPixels(const RayCaster& caster, const FrameView& view, CameraFrame& f) const {
   // Pixels are independent and their noise is keyed by pixel index, so any split over threads
   // gives the same frame; the cloud is joined in pixel order.
+  const int W = config_.width, H = config_.height;
   const int threads = std::max(1, std::min(config_.threads, H));
   if (threads == 1) {
-    renderRange(0, N, f.cloud.points);
-  } else {
-    std::vector<SemanticCloud::VectorType> parts(static_cast<std::size_t>(threads));
-    std::vector<std::thread> pool;
-    for (int k = 0; k < threads; ++k) {
-      const std::size_t i0 = std::size_t(H) * std::size_t(k) / std::size_t(threads) * std::size_t(W);
-      const std::size_t i1 = std::size_t(H) * std::size_t(k + 1) / std::size_t(threads) * std::size_t(W);
-      parts[std::size_t(k)].reserve(i1 - i0);
-      pool.emplace_back([&, i0, i1, k] { renderRange(i0, i1, parts[std::size_t(k)]); });
-    }
-    for (auto& t : pool) t.join();
-    for (const auto& p : parts) f.cloud.points.insert(f.cloud.points.end(), p.begin(), p.end());
+    renderPixels(caster, view, 0, std::size_t(W) * H, f, f.cloud.points);
+    return;
   }
+  std::vector<SemanticCloud::VectorType> parts(static_cast<std::size_t>(threads));
+  std::vector<std::thread> pool;
+  for (int k = 0; k < threads; ++k) {
+    const std::size_t i0 = std::size_t(H) * std::size_t(k) / std::size_t(threads) * std::size_t(W);
+    const std::size_t i1 = std::size_t(H) * std::size_t(k + 1) / std::size_t(threads) * std::size_t(W);
+    parts[std::size_t(k)].reserve(i1 - i0);
+    pool.emplace_back([&, i0, i1, k] { renderPixels(caster, view, i0, i1, f, parts[std::size_t(k)]); });
+  }
+  for (auto& t : pool) t.join();
+  for (const auto& p : parts) f.cloud.points.insert(f.cloud.points.end(), p.begin(), p.end());
+}
+
+void RgbdCamera::render(const RayCaster& caster, const World& world, const Eigen::Isometry3d& world_T_base,
+                        std::int64_t stamp_ns, std::uint64_t index, CameraFrame& f) const {
+  startFrame(world_T_base, stamp_ns, index, f);
+  const Eigen::Isometry3d world_T_cam = world_T_base * base_T_camera_;
+  FrameView view;
+  view.R_world_opt = (world_T_cam.linear() * opticalToLink()).cast<float>();
+  view.R_base_opt = (base_T_camera_.linear() * opticalToLink()).cast<float>();
+  view.t_base_cam = base_T_camera_.translation().cast<float>();
+  view.origin = world_T_cam.translation().cast<float>();
+  // Exposure varies a little from frame to frame (auto-exposure of a real camera).
+  view.exposure = float(0.9 + 0.2 * detail::toUnit(detail::hash3(seed_, index, 0x657870u)));
+  view.sigma_k = config_.noise_subpixel / (fx_ * config_.baseline);  // σ_z = k·z²
+  view.frame_key = detail::hash3(seed_, index, 0x63616du);
+  view.zmin = float(config_.min_range);
+  view.zmax = float(config_.max_range);
+  renderAllPixels(caster, view, f);
   f.cloud.width = std::uint32_t(f.cloud.size());
   f.cloud.height = 1;
   f.cloud.is_dense = true;

@@ -9,7 +9,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
+#include <utility>
 #include <stdexcept>
 
 #include <btBulletDynamicsCommon.h>
@@ -156,7 +158,13 @@ struct Simulator::Impl {
     dyn = std::make_unique<btDiscreteDynamicsWorld>(dispatcher.get(), broadphase.get(), solver.get(),
                                                      collision_config.get());
     dyn->setGravity(btVector3(0, 0, btScalar(-kGravity)));
+    addTerrain();
+    addObjects();
+    addChassis();
+  }
 
+  /// The terrain as a static heightfield.
+  void addTerrain() {
     const Terrain& T = world.terrain();
     auto hf = std::make_unique<btHeightfieldTerrainShape>(T.nx(), T.ny(), T.heights().data(), T.minHeight(),
                                                           T.maxHeight(), 2, false);
@@ -169,42 +177,48 @@ struct Simulator::Impl {
                            btScalar(0.5 * (T.minHeight() + T.maxHeight()))));
     addStatic(hf.get(), tr, semantic::kGround, kTerrainIndex);
     shapes.push_back(std::move(hf));
+  }
 
+  /// Bullet's shape of a solid object, placed by `t` (nullptr for grass, which has no body).
+  static std::unique_ptr<btCollisionShape> objectShape(const SceneObject& o, btTransform& t) {
+    t.setIdentity();
+    t.setOrigin(bt(o.center.cast<double>()));
+    switch (o.shape) {
+      case ShapeType::kCylinder:
+        return std::make_unique<btCylinderShapeZ>(btVector3(o.size.x(), o.size.x(), o.size.z()));
+      case ShapeType::kEllipsoid: {
+        const btVector3 zero(0, 0, 0);
+        const btScalar one = 1;
+        auto s = std::make_unique<btMultiSphereShape>(&zero, &one, 1);
+        s->setLocalScaling(btVector3(o.size.x(), o.size.y(), o.size.z()));
+        return s;
+      }
+      case ShapeType::kCapsule:
+        t.setRotation(btQuaternion(btVector3(0, 0, 1), o.yaw));
+        return std::make_unique<btCapsuleShapeX>(o.size.x(), 2 * o.size.y());
+      case ShapeType::kBox:
+        t.setRotation(btQuaternion(btVector3(0, 0, 1), o.yaw));
+        return std::make_unique<btBoxShape>(btVector3(o.size.x(), o.size.y(), o.size.z()));
+      case ShapeType::kGrass: return nullptr;
+    }
+    return nullptr;
+  }
+
+  /// Every solid object as a static body (its index in World::objects() as user index 2).
+  void addObjects() {
     const auto& objs = world.objects();
     for (std::size_t k = 0; k < objs.size(); ++k) {
-      const SceneObject& o = objs[k];
-      if (!o.solid) continue;
-      std::unique_ptr<btCollisionShape> shape;
+      if (!objs[k].solid) continue;
       btTransform t;
-      t.setIdentity();
-      t.setOrigin(bt(o.center.cast<double>()));
-      switch (o.shape) {
-        case ShapeType::kCylinder:
-          shape = std::make_unique<btCylinderShapeZ>(btVector3(o.size.x(), o.size.x(), o.size.z()));
-          break;
-        case ShapeType::kEllipsoid: {
-          const btVector3 zero(0, 0, 0);
-          const btScalar one = 1;
-          auto s = std::make_unique<btMultiSphereShape>(&zero, &one, 1);
-          s->setLocalScaling(btVector3(o.size.x(), o.size.y(), o.size.z()));
-          shape = std::move(s);
-          break;
-        }
-        case ShapeType::kCapsule:
-          shape = std::make_unique<btCapsuleShapeX>(o.size.x(), 2 * o.size.y());
-          t.setRotation(btQuaternion(btVector3(0, 0, 1), o.yaw));
-          break;
-        case ShapeType::kBox:
-          shape = std::make_unique<btBoxShape>(btVector3(o.size.x(), o.size.y(), o.size.z()));
-          t.setRotation(btQuaternion(btVector3(0, 0, 1), o.yaw));
-          break;
-        case ShapeType::kGrass: continue;
-      }
-      addStatic(shape.get(), t, o.label, int(k));
+      std::unique_ptr<btCollisionShape> shape = objectShape(objs[k], t);
+      if (!shape) continue;
+      addStatic(shape.get(), t, objs[k].label, int(k));
       shapes.push_back(std::move(shape));
     }
+  }
 
-    // Chassis: the URDF's box, offset in base_link; the body's frame is base_link.
+  /// Chassis: the URDF's box, offset in base_link; the body's frame is base_link.
+  void addChassis() {
     chassis_box = std::make_unique<btBoxShape>(bt(model.chassis_size * 0.5));
     chassis_shape = std::make_unique<btCompoundShape>();
     btTransform off;
@@ -269,15 +283,31 @@ struct Simulator::Impl {
     return p;
   }
 
+  /// The chassis's pose and velocities at the start of a physics step.
+  struct ChassisMotion {
+    Eigen::Isometry3d pose;
+    Eigen::Vector3d up, fwd;  ///< chassis z and x axes in the world
+    Eigen::Vector3d v, w;     ///< linear and angular velocity in the world
+    Eigen::Vector3d com;      ///< the body's origin (base_link) in the world
+  };
+
   void applyVehicleForces() {
-    const VehicleConfig& vc = config.vehicle;
     const Eigen::Isometry3d P = pose();
     const Eigen::Matrix3d R = P.linear();
-    const Eigen::Vector3d up = R.col(2), fwd = R.col(0);
-    const Eigen::Vector3d v = eig(chassis->getLinearVelocity()), w = eig(chassis->getAngularVelocity());
-    const Eigen::Vector3d com = P.translation();
+    const ChassisMotion m{P, R.col(2), R.col(0), eig(chassis->getLinearVelocity()), eig(chassis->getAngularVelocity()),
+                          P.translation()};
+    const auto [left, right] = wheelSurfaceSpeeds(R, m.w);
+    for (int k = 0; k < 4; ++k) {
+      const bool is_left = (k == 0 || k == 2);
+      applyWheelForce(k, m, std::clamp(is_left ? left : right, -2.5, 2.5));
+    }
+    applyGrassDrag(m);
+  }
 
-    // Wheel-speed controller: rate-limited references, yaw-rate PI on the measured yaw rate.
+  /// Wheel-speed controller: rate-limited references, yaw-rate PI on the measured yaw rate. Returns
+  /// the left and right wheels' commanded surface speeds [m/s].
+  std::pair<double, double> wheelSurfaceSpeeds(const Eigen::Matrix3d& R, const Eigen::Vector3d& w) {
+    const VehicleConfig& vc = config.vehicle;
     const double dv = std::clamp(v_cmd - v_ref, -vc.max_accel * dt, vc.max_accel * dt);
     v_ref += dv;
     const double dw = std::clamp(w_cmd - w_ref, -vc.max_yaw_accel * dt, vc.max_yaw_accel * dt);
@@ -287,71 +317,84 @@ struct Simulator::Impl {
     yaw_integral = std::clamp(yaw_integral + err * dt, -2.0, 2.0);
     const double w_wheels = w_ref + vc.yaw_gain * (0.5 * err + yaw_integral);
     const double half_track = 0.5 * model.track;
-    const double left = v_ref - w_wheels * half_track, right = v_ref + w_wheels * half_track;
+    return {v_ref - w_wheels * half_track, v_ref + w_wheels * half_track};
+  }
 
-    for (int k = 0; k < 4; ++k) {
-      const bool is_left = (k == 0 || k == 2);
-      const double surface_speed = std::clamp(is_left ? left : right, -2.5, 2.5);
-      const Eigen::Vector3d hard = P * (model.wheel_pos[k] + Eigen::Vector3d(0, 0, vc.suspension_travel));
-      const double ray_len = spring_rest + model.wheel_radius;
-      const Eigen::Vector3d to = hard - up * ray_len;
-      WheelRay cb(bt(hard), bt(to), chassis.get());
-      dyn->rayTest(bt(hard), bt(to), cb);
-      contact[k] = cb.hasHit();
-      if (!contact[k]) {
-        spring_len_prev[k] = spring_len[k] = spring_rest;
-        continue;
-      }
-      const double dist = double(cb.m_closestHitFraction) * ray_len;
-      spring_len[k] = std::max(0.0, dist - model.wheel_radius);
-      const double rate = (spring_len[k] - spring_len_prev[k]) / dt;
-      spring_len_prev[k] = spring_len[k];
-      double load = vc.suspension_stiffness * (spring_rest - spring_len[k]) - vc.suspension_damping * rate;
-      load = std::max(0.0, load);
-      const Eigen::Vector3d p = eig(cb.m_hitPointWorld);
-      Eigen::Vector3d n = eig(cb.m_hitNormalWorld);
-      if (n.norm() < 1e-6) n = up;
-      n.normalize();
-      if (n.dot(up) < 0.2) n = up;  // a near-vertical face is a collision, not a tyre contact
-      Eigen::Vector3d f_dir = fwd - n * n.dot(fwd);
-      if (f_dir.norm() < 1e-6) continue;
-      f_dir.normalize();
-      const Eigen::Vector3d l_dir = n.cross(f_dir);
-      const Eigen::Vector3d vp = v + w.cross(p - com);
-      const double slip = surface_speed - vp.dot(f_dir);
-      const double limit_long = std::min(vc.friction_long * load, vc.motor_force);
-      const double limit_lat = vc.friction_lat * load;
-      double fl = vc.slip_stiffness * slip, ft = -vc.slip_stiffness * vp.dot(l_dir);
-      fl = std::clamp(fl, -limit_long, limit_long);
-      ft = std::clamp(ft, -limit_lat, limit_lat);
-      // Friction ellipse: longitudinal and lateral grip share the same contact.
-      const double el = (limit_long > 0 ? fl / (vc.friction_long * load + 1e-9) : 0);
-      const double et = (limit_lat > 0 ? ft / (limit_lat + 1e-9) : 0);
-      const double e = std::sqrt(el * el + et * et);
-      if (e > 1) {
-        fl /= e;
-        ft /= e;
-      }
-      const Eigen::Vector3d force = up * load + f_dir * fl + l_dir * ft;
-      chassis->applyForce(bt(force), bt(p - com));
+  /// Wheel k's suspension ray and spring: its normal load [N] and the ground contact (point and
+  /// normal), or nothing when the wheel hangs free (the spring is then at rest).
+  std::optional<double> wheelLoad(int k, const ChassisMotion& m, Eigen::Vector3d& p, Eigen::Vector3d& n) {
+    const VehicleConfig& vc = config.vehicle;
+    const Eigen::Vector3d hard = m.pose * (model.wheel_pos[k] + Eigen::Vector3d(0, 0, vc.suspension_travel));
+    const double ray_len = spring_rest + model.wheel_radius;
+    const Eigen::Vector3d to = hard - m.up * ray_len;
+    WheelRay cb(bt(hard), bt(to), chassis.get());
+    dyn->rayTest(bt(hard), bt(to), cb);
+    contact[k] = cb.hasHit();
+    if (!contact[k]) {
+      spring_len_prev[k] = spring_len[k] = spring_rest;
+      return std::nullopt;
     }
+    const double dist = double(cb.m_closestHitFraction) * ray_len;
+    spring_len[k] = std::max(0.0, dist - model.wheel_radius);
+    const double rate = (spring_len[k] - spring_len_prev[k]) / dt;
+    spring_len_prev[k] = spring_len[k];
+    const double load = vc.suspension_stiffness * (spring_rest - spring_len[k]) - vc.suspension_damping * rate;
+    p = eig(cb.m_hitPointWorld);
+    n = eig(cb.m_hitNormalWorld);
+    if (n.norm() < 1e-6) n = m.up;
+    n.normalize();
+    if (n.dot(m.up) < 0.2) n = m.up;  // a near-vertical face is a collision, not a tyre contact
+    return std::max(0.0, load);
+  }
 
-    // High grass: drag against the horizontal motion, in proportion to how much of the chassis'
-    // footprint (centre and four corners) overlaps grass.
-    int inside = world.inHighGrass(com.x(), com.y()) ? 1 : 0;
+  /// Suspension and tyre force of wheel k, driven at `surface_speed` [m/s].
+  void applyWheelForce(int k, const ChassisMotion& m, double surface_speed) {
+    const VehicleConfig& vc = config.vehicle;
+    Eigen::Vector3d p, n;
+    const std::optional<double> wheel_load = wheelLoad(k, m, p, n);
+    if (!wheel_load) return;
+    const double load = *wheel_load;
+    Eigen::Vector3d f_dir = m.fwd - n * n.dot(m.fwd);
+    if (f_dir.norm() < 1e-6) return;
+    f_dir.normalize();
+    const Eigen::Vector3d l_dir = n.cross(f_dir);
+    const Eigen::Vector3d vp = m.v + m.w.cross(p - m.com);
+    const double slip = surface_speed - vp.dot(f_dir);
+    const double limit_long = std::min(vc.friction_long * load, vc.motor_force);
+    const double limit_lat = vc.friction_lat * load;
+    double fl = vc.slip_stiffness * slip, ft = -vc.slip_stiffness * vp.dot(l_dir);
+    fl = std::clamp(fl, -limit_long, limit_long);
+    ft = std::clamp(ft, -limit_lat, limit_lat);
+    // Friction ellipse: longitudinal and lateral grip share the same contact.
+    const double el = (limit_long > 0 ? fl / (vc.friction_long * load + 1e-9) : 0);
+    const double et = (limit_lat > 0 ? ft / (limit_lat + 1e-9) : 0);
+    const double e = std::sqrt(el * el + et * et);
+    if (e > 1) {
+      fl /= e;
+      ft /= e;
+    }
+    const Eigen::Vector3d force = m.up * load + f_dir * fl + l_dir * ft;
+    chassis->applyForce(bt(force), bt(p - m.com));
+  }
+
+  /// High grass: drag against the horizontal motion, in proportion to how much of the chassis'
+  /// footprint (centre and four corners) overlaps grass.
+  void applyGrassDrag(const ChassisMotion& m) {
+    const VehicleConfig& vc = config.vehicle;
+    int inside = world.inHighGrass(m.com.x(), m.com.y()) ? 1 : 0;
     for (int cx : {-1, 1})
       for (int cy : {-1, 1}) {
-        const Eigen::Vector3d corner = P * Eigen::Vector3d(cx * 0.5 * model.chassis_size.x(), cy * 0.5 * model.chassis_size.y(), 0);
+        const Eigen::Vector3d corner =
+            m.pose * Eigen::Vector3d(cx * 0.5 * model.chassis_size.x(), cy * 0.5 * model.chassis_size.y(), 0);
         inside += world.inHighGrass(corner.x(), corner.y()) ? 1 : 0;
       }
     in_grass = inside > 0;
-    if (in_grass) {
-      Eigen::Vector3d vh(v.x(), v.y(), 0);
-      const double speed = vh.norm();
-      if (speed > 1e-3) {
-        const double drag = (inside / 5.0) * (vc.grass_drag * speed + vc.grass_drag_const * std::min(1.0, speed / 0.05));
-        chassis->applyCentralForce(bt(-vh / speed * drag));
-      }
+    if (!in_grass) return;
+    Eigen::Vector3d vh(m.v.x(), m.v.y(), 0);
+    const double speed = vh.norm();
+    if (speed > 1e-3) {
+      const double drag = (inside / 5.0) * (vc.grass_drag * speed + vc.grass_drag_const * std::min(1.0, speed / 0.05));
+      chassis->applyCentralForce(bt(-vh / speed * drag));
     }
   }
 

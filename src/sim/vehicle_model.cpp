@@ -19,9 +19,12 @@ Eigen::Isometry3d toIso(const urdf::Pose& p) {
   return t;
 }
 
-}  // namespace
+/// Throws std::invalid_argument "`source`: `what`".
+[[noreturn]] void fail(const std::string& source, const std::string& what) {
+  throw std::invalid_argument(source + ": " + what);
+}
 
-VehicleModel parseVehicleModel(const std::string& xml, const std::string& source) {
+urdf::ModelInterfaceSharedPtr parseUrdf(const std::string& xml, const std::string& source) {
   urdf::ModelInterfaceSharedPtr model;
   try {
     model = urdf::parseURDF(xml);
@@ -29,60 +32,84 @@ VehicleModel parseVehicleModel(const std::string& xml, const std::string& source
     throw std::invalid_argument(source + ": not a valid URDF: " + e.what());
   }
   if (!model) throw std::invalid_argument(source + ": not a valid URDF (urdfdom could not parse it)");
-  auto fail = [&](const std::string& what) -> void { throw std::invalid_argument(source + ": " + what); };
-  VehicleModel m;
-  const auto base = model->getLink("base_link");
-  if (!base) fail("missing link 'base_link'");
+  return model;
+}
+
+/// base_link's collision box and mass.
+void readChassis(const urdf::ModelInterface& model, const std::string& source, VehicleModel& m) {
+  const auto base = model.getLink("base_link");
+  if (!base) fail(source, "missing link 'base_link'");
   if (!base->collision || !base->collision->geometry || base->collision->geometry->type != urdf::Geometry::BOX)
-    fail("link 'base_link' needs a <collision> with a <box>");
+    fail(source, "link 'base_link' needs a <collision> with a <box>");
   const auto box = std::static_pointer_cast<urdf::Box>(base->collision->geometry);
   m.chassis_size = Eigen::Vector3d(box->dim.x, box->dim.y, box->dim.z);
   m.chassis_offset = toIso(base->collision->origin).translation();
-  if (!base->inertial || !(base->inertial->mass > 0)) fail("link 'base_link' needs an <inertial> with mass > 0");
+  if (!base->inertial || !(base->inertial->mass > 0)) fail(source, "link 'base_link' needs an <inertial> with mass > 0");
   m.chassis_mass = base->inertial->mass;
   m.chassis_com_z = base->inertial->origin.position.z;
-  if (!(m.chassis_size.minCoeff() > 0)) fail("link 'base_link': box sizes must be > 0");
+  if (!(m.chassis_size.minCoeff() > 0)) fail(source, "link 'base_link': box sizes must be > 0");
+}
 
-  const char* names[4] = {"front_left_wheel", "front_right_wheel", "rear_left_wheel", "rear_right_wheel"};
-  double mass_sum = 0;
-  for (int k = 0; k < 4; ++k) {
-    const std::string link = names[k], joint = link + "_joint";
-    const auto l = model->getLink(link);
-    if (!l) fail("missing link '" + link + "'");
-    if (!l->collision || !l->collision->geometry || l->collision->geometry->type != urdf::Geometry::CYLINDER)
-      fail("link '" + link + "' needs a <collision> with a <cylinder>");
-    const auto cyl = std::static_pointer_cast<urdf::Cylinder>(l->collision->geometry);
-    if (!(cyl->radius > 0 && cyl->length > 0)) fail("link '" + link + "': cylinder radius and length must be > 0");
-    if (k == 0) {
-      m.wheel_radius = cyl->radius;
-      m.wheel_width = cyl->length;
-    } else if (std::abs(cyl->radius - m.wheel_radius) > 1e-6) {
-      fail("link '" + link + "': all wheels must have the same radius");
-    }
-    if (!l->inertial || !(l->inertial->mass > 0)) fail("link '" + link + "' needs an <inertial> with mass > 0");
-    mass_sum += l->inertial->mass;
-    const auto j = model->getJoint(joint);
-    if (!j) fail("missing joint '" + joint + "'");
-    if (j->type != urdf::Joint::CONTINUOUS && j->type != urdf::Joint::REVOLUTE)
-      fail("joint '" + joint + "' must be continuous");
-    if (j->parent_link_name != "base_link" || j->child_link_name != link)
-      fail("joint '" + joint + "' must join base_link to " + link);
-    m.wheel_pos[k] = toIso(j->parent_to_joint_origin_transform).translation();
+/// Wheel k's cylinder, mass and joint (k: front-left, front-right, rear-left, rear-right); returns
+/// its mass [kg].
+double readWheel(const urdf::ModelInterface& model, const std::string& source, int k, VehicleModel& m) {
+  static const char* const kNames[4] = {"front_left_wheel", "front_right_wheel", "rear_left_wheel", "rear_right_wheel"};
+  const std::string link = kNames[k], joint = link + "_joint";
+  const auto l = model.getLink(link);
+  if (!l) fail(source, "missing link '" + link + "'");
+  if (!l->collision || !l->collision->geometry || l->collision->geometry->type != urdf::Geometry::CYLINDER)
+    fail(source, "link '" + link + "' needs a <collision> with a <cylinder>");
+  const auto cyl = std::static_pointer_cast<urdf::Cylinder>(l->collision->geometry);
+  if (!(cyl->radius > 0 && cyl->length > 0)) fail(source, "link '" + link + "': cylinder radius and length must be > 0");
+  if (k == 0) {
+    m.wheel_radius = cyl->radius;
+    m.wheel_width = cyl->length;
+  } else if (std::abs(cyl->radius - m.wheel_radius) > 1e-6) {
+    fail(source, "link '" + link + "': all wheels must have the same radius");
   }
-  m.wheel_mass = mass_sum / 4;
+  if (!l->inertial || !(l->inertial->mass > 0)) fail(source, "link '" + link + "' needs an <inertial> with mass > 0");
+  const auto j = model.getJoint(joint);
+  if (!j) fail(source, "missing joint '" + joint + "'");
+  if (j->type != urdf::Joint::CONTINUOUS && j->type != urdf::Joint::REVOLUTE)
+    fail(source, "joint '" + joint + "' must be continuous");
+  if (j->parent_link_name != "base_link" || j->child_link_name != link)
+    fail(source, "joint '" + joint + "' must join base_link to " + link);
+  m.wheel_pos[k] = toIso(j->parent_to_joint_origin_transform).translation();
+  return l->inertial->mass;
+}
+
+/// Wheelbase, track and the height of base_link from the wheel positions.
+void deriveWheelGeometry(const std::string& source, VehicleModel& m) {
   m.wheelbase = 0.5 * ((m.wheel_pos[0].x() - m.wheel_pos[2].x()) + (m.wheel_pos[1].x() - m.wheel_pos[3].x()));
   m.track = 0.5 * ((m.wheel_pos[0].y() - m.wheel_pos[1].y()) + (m.wheel_pos[2].y() - m.wheel_pos[3].y()));
-  if (!(m.wheelbase > 0)) fail("front wheels must be ahead of the rear wheels (wheelbase <= 0)");
-  if (!(m.track > 0)) fail("left wheels must be left of the right wheels (track <= 0)");
+  if (!(m.wheelbase > 0)) fail(source, "front wheels must be ahead of the rear wheels (wheelbase <= 0)");
+  if (!(m.track > 0)) fail(source, "left wheels must be left of the right wheels (track <= 0)");
   m.base_height = m.wheel_radius - m.wheel_pos[0].z();
-  if (!(m.base_height > 0)) fail("wheel joints place base_link below the ground");
+  if (!(m.base_height > 0)) fail(source, "wheel joints place base_link below the ground");
+}
+
+/// camera_joint (required) and imu_joint (optional), both children of base_link.
+void readSensorMounts(const urdf::ModelInterface& model, const std::string& source, VehicleModel& m) {
   for (const char* name : {"camera_joint", "imu_joint"}) {
-    const auto j = model->getJoint(name);
+    const auto j = model.getJoint(name);
     if (!j) continue;
-    if (j->parent_link_name != "base_link") fail(std::string("joint '") + name + "' must have parent base_link");
+    if (j->parent_link_name != "base_link") fail(source, std::string("joint '") + name + "' must have parent base_link");
     (std::string(name) == "camera_joint" ? m.base_T_camera : m.base_T_imu) = toIso(j->parent_to_joint_origin_transform);
   }
-  if (!model->getJoint("camera_joint")) fail("missing joint 'camera_joint' (base_link → camera_link)");
+  if (!model.getJoint("camera_joint")) fail(source, "missing joint 'camera_joint' (base_link → camera_link)");
+}
+
+}  // namespace
+
+VehicleModel parseVehicleModel(const std::string& xml, const std::string& source) {
+  const urdf::ModelInterfaceSharedPtr model = parseUrdf(xml, source);
+  VehicleModel m;
+  readChassis(*model, source, m);
+  double mass_sum = 0;
+  for (int k = 0; k < 4; ++k) mass_sum += readWheel(*model, source, k, m);
+  m.wheel_mass = mass_sum / 4;
+  deriveWheelGeometry(source, m);
+  readSensorMounts(*model, source, m);
   return m;
 }
 

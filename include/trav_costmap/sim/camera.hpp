@@ -50,9 +50,19 @@ class RgbdCamera {
   Eigen::Isometry3d base_T_camera_;
   std::uint64_t seed_;
   double fx_, fy_, cx_, cy_;
+  /// What every pixel of one frame shares (camera pose, exposure, noise keys); camera.cpp.
+  struct FrameView;
   /// Colour of a hit at world point `p` into px[0..2].
   void shade(const RayCaster& caster, const Eigen::Vector3f& p, const RayHit& hit, std::uint64_t key, float exposure,
              std::uint8_t* px) const;
+  /// Sets `f`'s stamp, intrinsics and poses and clears its images and cloud to this camera's size.
+  void startFrame(const Eigen::Isometry3d& world_T_base, std::int64_t stamp_ns, std::uint64_t index,
+                  CameraFrame& f) const;
+  /// Renders pixels [i0, i1) into `f`'s images and their points, in pixel order, into `points`.
+  void renderPixels(const RayCaster& caster, const FrameView& view, std::size_t i0, std::size_t i1, CameraFrame& f,
+                    SemanticCloud::VectorType& points) const;
+  /// Renders every pixel, on config_.threads threads, into `f` (the cloud in pixel order).
+  void renderAllPixels(const RayCaster& caster, const FrameView& view, CameraFrame& f) const;
   Eigen::Vector3f sun_;                    // unit vector towards the sun, world frame (per seed)
   std::vector<Eigen::Vector3f> rays_opt_;  // per pixel, optical frame, z = 1
   // Tables instead of per-pixel transcendental calls: the caster's budget is ~300 ns per ray.
