@@ -184,6 +184,72 @@ SemanticCloud inputCloud(const cli::Options& opt, const std::filesystem::path& o
   return makeSyntheticScene(scene);
 }
 
+/// The grid features of `cloud`, timed; writes their picture to <out>/grid_features.png and prints
+/// what became of the points and cells.
+GridStats computeGrid(const SemanticCloud& cloud, const GridFeatureConfig& features, const std::filesystem::path& out,
+                      LocalGrid& grid) {
+  GridFeatureExtractor extractor(grid.geometry(), features);
+  const auto t0 = std::chrono::steady_clock::now();
+  const GridStats stats = extractor.compute(cloud, grid);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const std::string png = (out / "grid_features.png").string();
+  writeFeaturePng(grid, png);
+  std::printf("trav_demo: %zu points -> %d x %d grid at %.2f m in %.1f ms\n", cloud.size(), grid.cols(),
+              grid.rows(), grid.geometry().resolution, ms);
+  std::printf("  points: %zu used, %zu non-finite, %zu above %.1f m, %zu outside the grid\n",
+              stats.used_points, stats.dropped_nonfinite, stats.dropped_too_high, features.max_height,
+              stats.dropped_outside);
+  std::printf("  cells: %zu known of %zu\n", stats.known_cells, grid.numCells());
+  printLayerRange(grid, GridLayer::kSlope, "deg");
+  printLayerRange(grid, GridLayer::kFlatness, "m");
+  printLayerRange(grid, GridLayer::kHeightDiff, "m");
+  std::size_t per_class[kNumSemanticClasses] = {};
+  const float* sem = grid.layer(GridLayer::kSemantic);
+  for (std::size_t i = 0; i < grid.numCells(); ++i)
+    if (!std::isnan(sem[i])) ++per_class[static_cast<int>(sem[i])];
+  std::printf("  cells per majority class:");
+  for (const auto& c : kSemanticClasses)
+    if (per_class[c.id]) std::printf(" %s=%zu", std::string(c.name).c_str(), per_class[c.id]);
+  std::printf("\n  picture: %s\n", png.c_str());
+  return stats;
+}
+
+/// The costmap of `grid`: the learned network with the shipped weights where they exist, else TNS
+/// (--method, --weights), then the safety net as CostmapPipeline (the node, the layer,
+/// trav_costmap) applies it after every method; written to <out>/costmap.png and .safetensors.
+void computeCostmap(const cli::Options& opt, const LocalGrid& grid, Velocity velocity, const std::filesystem::path& out) {
+  MethodConfig method;
+  method.weights_path = opt.get("weights", kShippedWeights);
+  method.method = opt.get("method", std::filesystem::exists(method.weights_path) ? "network" : "tns");
+  auto predictor = makeMethod(method);
+  TraversabilityGrid costmap(grid.geometry());
+  StageTimes times;
+  predictor->predict(grid, velocity, costmap, times);
+  const SafetyNetConfig safety_net;
+  const std::size_t net_cells = safety_net.enabled ? applySafetyNet(grid, safety_net, costmap) : 0;
+  double sum = 0;
+  std::size_t traversable = 0;
+  for (std::size_t i = 0; i < costmap.numCells(); ++i) {
+    if (costmap.state(i) != cost::CellState::kTraversable) continue;
+    sum += costmap.value(i);
+    ++traversable;
+  }
+  const std::string costmap_png = (out / "costmap.png").string();
+  CostmapImageConfig image;
+  image.title = method.method + ": red 0 .. purple 1, grey unknown";
+  writeTraversabilityPng(costmap, costmap_png, image);
+  std::printf("trav_demo: costmap by '%s'%s at v = %.2f m/s, omega = %.2f rad/s in %.1f ms\n", method.method.c_str(),
+              method.method == "tns" ? " (no trained weights found; --weights FILE to use some)" : "",
+              velocity.v, velocity.omega, times.total());
+  std::printf("  cells: %zu traversable (mean traversability %.3f), %zu lethal (%zu by the safety net), %zu unknown\n",
+              traversable, traversable ? sum / traversable : NAN, costmap.numLethal(), net_cells,
+              costmap.numCells() - costmap.numKnown());
+  std::printf("  picture: %s\n", costmap_png.c_str());
+  const std::string costmap_file = (out / "costmap.safetensors").string();
+  tools::writeCostmapFile(costmap, method.method, velocity, costmap_file);
+  std::printf("  grid: %s\n", costmap_file.c_str());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -204,64 +270,9 @@ int main(int argc, char** argv) {
       tools::saveCloudFile(opt.get("save-cloud", ""), cloud);
       std::printf("  cloud written to %s\n", opt.get("save-cloud", "").c_str());
     }
-    GridFeatureExtractor extractor(geometry, features);
     LocalGrid grid(geometry);
-    const auto t0 = std::chrono::steady_clock::now();
-    const GridStats stats = extractor.compute(cloud, grid);
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    const std::string png = (out / "grid_features.png").string();
-    writeFeaturePng(grid, png);
-
-    std::printf("trav_demo: %zu points -> %d x %d grid at %.2f m in %.1f ms\n", cloud.size(), grid.cols(),
-                grid.rows(), geometry.resolution, ms);
-    std::printf("  points: %zu used, %zu non-finite, %zu above %.1f m, %zu outside the grid\n",
-                stats.used_points, stats.dropped_nonfinite, stats.dropped_too_high, features.max_height,
-                stats.dropped_outside);
-    std::printf("  cells: %zu known of %zu\n", stats.known_cells, grid.numCells());
-    printLayerRange(grid, GridLayer::kSlope, "deg");
-    printLayerRange(grid, GridLayer::kFlatness, "m");
-    printLayerRange(grid, GridLayer::kHeightDiff, "m");
-    std::size_t per_class[kNumSemanticClasses] = {};
-    const float* sem = grid.layer(GridLayer::kSemantic);
-    for (std::size_t i = 0; i < grid.numCells(); ++i)
-      if (!std::isnan(sem[i])) ++per_class[static_cast<int>(sem[i])];
-    std::printf("  cells per majority class:");
-    for (const auto& c : kSemanticClasses)
-      if (per_class[c.id]) std::printf(" %s=%zu", std::string(c.name).c_str(), per_class[c.id]);
-    std::printf("\n  picture: %s\n", png.c_str());
-
-    // The costmap: the learned network with the shipped weights where they exist, else TNS.
-    MethodConfig method;
-    method.weights_path = opt.get("weights", kShippedWeights);
-    method.method = opt.get("method", std::filesystem::exists(method.weights_path) ? "network" : "tns");
-    auto predictor = makeMethod(method);
-    TraversabilityGrid costmap(geometry);
-    StageTimes times;
-    predictor->predict(grid, velocity, costmap, times);
-    // As CostmapPipeline (the node, the layer, trav_costmap) does after every method.
-    const SafetyNetConfig safety_net;
-    const std::size_t net_cells = safety_net.enabled ? applySafetyNet(grid, safety_net, costmap) : 0;
-    double sum = 0;
-    std::size_t traversable = 0;
-    for (std::size_t i = 0; i < costmap.numCells(); ++i) {
-      if (costmap.state(i) != cost::CellState::kTraversable) continue;
-      sum += costmap.value(i);
-      ++traversable;
-    }
-    const std::string costmap_png = (out / "costmap.png").string();
-    CostmapImageConfig image;
-    image.title = method.method + ": red 0 .. purple 1, grey unknown";
-    writeTraversabilityPng(costmap, costmap_png, image);
-    std::printf("trav_demo: costmap by '%s'%s at v = %.2f m/s, omega = %.2f rad/s in %.1f ms\n", method.method.c_str(),
-                method.method == "tns" ? " (no trained weights found; --weights FILE to use some)" : "",
-                velocity.v, velocity.omega, times.total());
-    std::printf("  cells: %zu traversable (mean traversability %.3f), %zu lethal (%zu by the safety net), %zu unknown\n",
-                traversable, traversable ? sum / traversable : NAN, costmap.numLethal(), net_cells,
-                costmap.numCells() - costmap.numKnown());
-    std::printf("  picture: %s\n", costmap_png.c_str());
-    const std::string costmap_file = (out / "costmap.safetensors").string();
-    tools::writeCostmapFile(costmap, method.method, velocity, costmap_file);
-    std::printf("  grid: %s\n", costmap_file.c_str());
+    const GridStats stats = computeGrid(cloud, features, out, grid);
+    computeCostmap(opt, grid, velocity, out);
     std::printf("%s\n", stats.toJson().c_str());
     return 0;
   } catch (const std::exception& e) {

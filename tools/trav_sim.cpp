@@ -157,6 +157,123 @@ std::optional<DriveVariation> driveVariation(const cli::Options& opt, const SimC
   return DriveVariation(v, c.seed ^ nameHash(route));
 }
 
+/// --benchmark: both camera sizes, one JSON line.
+void printBenchmark(const cli::Options& opt, const std::string& data_dir) {
+  const double secs = opt.getDouble("bench-seconds", 20.0);
+  if (!(secs > 0)) throw std::invalid_argument("--bench-seconds must be > 0");
+  const std::string override_file = opt.get("override", "");
+  const double rtf640 = runBenchmark(data_dir, override_file, 640, 480, secs);
+  const double rtf320 = runBenchmark(data_dir, override_file, 320, 240, secs);
+  std::printf("{\"realtime_factor_640x480\": %.3f, \"realtime_factor_320x240\": %.3f, \"scene\": \"forest\", "
+              "\"route\": \"loop\", \"sim_seconds\": %.1f, \"camera_hz\": 10, \"physics_hz\": 200, \"threads\": 1}\n",
+              rtf640, rtf320, secs);
+}
+
+void printRoutes(const SimConfig& c) {
+  for (const auto& [name, r] : c.routes)
+    std::printf("%s: %s, %.2f m/s\n", name.c_str(),
+                r.follow_trail ? "follows the trail" : (std::to_string(r.waypoints.size()) + " waypoints").c_str(),
+                r.speed);
+}
+
+/// --width, --height, --camera-rate, --threads over the preset's camera; validates the config.
+void applyCameraOptions(const cli::Options& opt, SimConfig& c) {
+  c.camera.width = int(opt.getInt("width", c.camera.width));
+  c.camera.height = int(opt.getInt("height", c.camera.height));
+  c.camera.rate = opt.getDouble("camera-rate", c.camera.rate);
+  c.camera.threads = int(opt.getInt("threads", c.camera.threads));
+  c.validate();
+}
+
+/// --ground-truth: the world's 0.1 m label, traversable and semantic-colour images.
+void writeGroundTruth(const World& world, const std::string& prefix) {
+  const GroundTruthGrid g = groundTruthGrid(world, 0.1);
+  cv::Mat label(g.rows, g.cols, CV_8UC1, const_cast<std::uint8_t*>(g.label.data()));
+  cv::Mat trav(g.rows, g.cols, CV_8UC1), sem(g.rows, g.cols, CV_8UC3);
+  for (int i = 0; i < g.rows * g.cols; ++i) {
+    trav.data[i] = g.traversable[std::size_t(i)] ? 255 : 0;
+    const auto& k = semanticClass(g.label[std::size_t(i)]);
+    sem.at<cv::Vec3b>(i / g.cols, i % g.cols) = cv::Vec3b(k.b, k.g, k.r);
+  }
+  for (const auto& [name, img] : {std::pair<std::string, cv::Mat>{"_label.png", label}, {"_traversable.png", trav},
+                                   {"_semantic.png", sem}})
+    writePng(img, prefix + name, "trav_sim");
+  std::fprintf(stderr, "trav_sim: ground truth %d x %d cells at 0.1 m -> %s_{label,traversable,semantic}.png\n",
+               g.cols, g.rows, prefix.c_str());
+}
+
+/// Places the robot on the route's first waypoint, facing the second; returns its pure-pursuit follower.
+PurePursuit startOnRoute(Simulator& sim, const RouteConfig& route, const SimConfig& c) {
+  std::vector<Eigen::Vector2d> wps = routeWaypoints(route, sim.world(), {c.start_x, c.start_y});
+  if (wps.size() >= 2) {
+    const Eigen::Vector2d dir = wps[1] - wps[0];
+    sim.resetPose(wps[0].x(), wps[0].y(), std::atan2(dir.y(), dir.x()));
+  }
+  return PurePursuit(wps, route.speed, route.lookahead, c.vehicle.max_yaw_rate);
+}
+
+/// Follows the route until its end, `duration` seconds, or the robot leaves the map, with a
+/// progress line every simulated second.
+void driveRoute(Simulator& sim, PurePursuit& pp, std::optional<DriveVariation>& variation, double duration) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::int64_t end = std::int64_t(duration * 1e9);
+  std::int64_t next_report = 0;
+  bool left = false;
+  while (sim.timeNs() < end && !pp.done() && !left) {
+    const VehicleState s = sim.state();
+    if (variation) pp.setSpeed(variation->speed(sim.time()));
+    const auto [v, w] = pp.command(s.pose.translation().head<2>(), s.yaw);
+    // A sharp turn only while driving (not during the follower's turns in place or at the end).
+    sim.setCommand(v, w + (variation && v > 0 ? variation->turnRate(sim.time()) : 0.0));
+    sim.step();
+    left = !sim.events().empty() && sim.events().back().type == EventType::kLeftMap;
+    if (sim.timeNs() >= next_report) {
+      next_report += 1'000'000'000;
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::fprintf(stderr, "\r[%3.0f%%] t=%6.1f s  pos (%6.1f, %6.1f)  frames %5llu  events %zu  %.2fx real time   ",
+                   100.0 * sim.time() / duration, sim.time(), s.pose.translation().x(), s.pose.translation().y(),
+                   static_cast<unsigned long long>(sim.cameraFrames()), sim.events().size(),
+                   wall > 0 ? sim.time() / wall : 0.0);
+    }
+  }
+}
+
+/// Records one drive of scene `c` along --route into the bag and/or --image-dir.
+void recordDrive(const cli::Options& opt, const SimConfig& c, long seed) {
+  const std::string route_name = opt.get("route", "trail");
+  const auto it = c.routes.find(route_name);
+  if (it == c.routes.end()) throw std::invalid_argument("scene '" + c.preset + "' has no route '" + route_name + "' (see --list-routes)");
+  const double duration = opt.getDouble("duration", 60.0);
+  if (!(duration > 0)) throw std::invalid_argument("--duration must be > 0");
+  const std::string out = opt.get("out", "trav_sim.bag");
+
+  std::fprintf(stderr, "trav_sim: generating scene '%s' (seed %ld)...\n", c.preset.c_str(), seed);
+  Simulator sim(c);
+  if (opt.has("ground-truth")) writeGroundTruth(sim.world(), opt.get("ground-truth", ""));
+  PurePursuit pp = startOnRoute(sim, it->second, c);
+  std::optional<DriveVariation> variation = driveVariation(opt, c, route_name);
+  ros_adapter::SimBagOptions bo;
+  bo.images = !opt.has("no-images");
+  RecordingSink rec;
+  rec.image_dir = opt.get("image-dir", "");
+  rec.prefix = opt.get("image-prefix", c.preset + "_s" + std::to_string(seed) + "_" + route_name);
+  if (opt.has("no-bag") && rec.image_dir.empty()) throw std::invalid_argument("--no-bag without --image-dir records nothing");
+  if (!rec.image_dir.empty()) std::filesystem::create_directories(rec.image_dir);
+  std::unique_ptr<ros_adapter::SimBagWriter> bag;
+  if (!opt.has("no-bag")) bag = std::make_unique<ros_adapter::SimBagWriter>(out, sim.vehicle(), bo);
+  rec.bag = bag.get();
+  sim.setSink(&rec);
+  std::fprintf(stderr, "trav_sim: route '%s' (%.1f m), up to %.0f s, writing %s\n", route_name.c_str(), pp.length(),
+               duration, bag ? out.c_str() : rec.image_dir.c_str());
+  driveRoute(sim, pp, variation, duration);
+  if (bag) bag->close();
+  std::fprintf(stderr, "\n");
+  for (const auto& e : sim.events()) std::printf("event: %s\n", e.describe().c_str());
+  std::printf("trav_sim: %.1f s simulated, route %s, %zu messages, %llu camera frames, %zu image pairs -> %s\n",
+              sim.time(), pp.done() ? "completed" : "not completed", bag ? bag->messages() : std::size_t(0),
+              static_cast<unsigned long long>(sim.cameraFrames()), rec.images, bag ? out.c_str() : rec.image_dir.c_str());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -168,105 +285,18 @@ int main(int argc, char** argv) {
     if (opt.helpRequested()) return 0;
     const std::string data_dir = opt.get("data-dir", defaultDataDir());
     if (opt.has("benchmark")) {
-      const double secs = opt.getDouble("bench-seconds", 20.0);
-      if (!(secs > 0)) throw std::invalid_argument("--bench-seconds must be > 0");
-      const std::string override_file = opt.get("override", "");
-      const double rtf640 = runBenchmark(data_dir, override_file, 640, 480, secs);
-      const double rtf320 = runBenchmark(data_dir, override_file, 320, 240, secs);
-      std::printf("{\"realtime_factor_640x480\": %.3f, \"realtime_factor_320x240\": %.3f, \"scene\": \"forest\", "
-                  "\"route\": \"loop\", \"sim_seconds\": %.1f, \"camera_hz\": 10, \"physics_hz\": 200, \"threads\": 1}\n",
-                  rtf640, rtf320, secs);
+      printBenchmark(opt, data_dir);
       return 0;
     }
     const long seed = opt.getInt("seed", 1);
     if (seed < 0) throw std::invalid_argument("--seed must be >= 0");
     SimConfig c = loadSimConfig(opt.get("scene", "forest"), std::uint64_t(seed), opt.get("override", ""), data_dir);
     if (opt.has("list-routes")) {
-      for (const auto& [name, r] : c.routes)
-        std::printf("%s: %s, %.2f m/s\n", name.c_str(),
-                    r.follow_trail ? "follows the trail" : (std::to_string(r.waypoints.size()) + " waypoints").c_str(),
-                    r.speed);
+      printRoutes(c);
       return 0;
     }
-    c.camera.width = int(opt.getInt("width", c.camera.width));
-    c.camera.height = int(opt.getInt("height", c.camera.height));
-    c.camera.rate = opt.getDouble("camera-rate", c.camera.rate);
-    c.camera.threads = int(opt.getInt("threads", c.camera.threads));
-    c.validate();
-    const std::string route_name = opt.get("route", "trail");
-    const auto it = c.routes.find(route_name);
-    if (it == c.routes.end()) throw std::invalid_argument("scene '" + c.preset + "' has no route '" + route_name + "' (see --list-routes)");
-    const double duration = opt.getDouble("duration", 60.0);
-    if (!(duration > 0)) throw std::invalid_argument("--duration must be > 0");
-    const std::string out = opt.get("out", "trav_sim.bag");
-
-    std::fprintf(stderr, "trav_sim: generating scene '%s' (seed %ld)...\n", c.preset.c_str(), seed);
-    Simulator sim(c);
-    if (opt.has("ground-truth")) {
-      const std::string prefix = opt.get("ground-truth", "");
-      const GroundTruthGrid g = groundTruthGrid(sim.world(), 0.1);
-      cv::Mat label(g.rows, g.cols, CV_8UC1, const_cast<std::uint8_t*>(g.label.data()));
-      cv::Mat trav(g.rows, g.cols, CV_8UC1), sem(g.rows, g.cols, CV_8UC3);
-      for (int i = 0; i < g.rows * g.cols; ++i) {
-        trav.data[i] = g.traversable[std::size_t(i)] ? 255 : 0;
-        const auto& k = semanticClass(g.label[std::size_t(i)]);
-        sem.at<cv::Vec3b>(i / g.cols, i % g.cols) = cv::Vec3b(k.b, k.g, k.r);
-      }
-      for (const auto& [name, img] : {std::pair<std::string, cv::Mat>{"_label.png", label}, {"_traversable.png", trav},
-                                       {"_semantic.png", sem}})
-        writePng(img, prefix + name, "trav_sim");
-      std::fprintf(stderr, "trav_sim: ground truth %d x %d cells at 0.1 m -> %s_{label,traversable,semantic}.png\n",
-                   g.cols, g.rows, prefix.c_str());
-    }
-    std::vector<Eigen::Vector2d> wps = routeWaypoints(it->second, sim.world(), {c.start_x, c.start_y});
-    // Start on the route, facing along it.
-    if (wps.size() >= 2) {
-      const Eigen::Vector2d dir = wps[1] - wps[0];
-      sim.resetPose(wps[0].x(), wps[0].y(), std::atan2(dir.y(), dir.x()));
-    }
-    PurePursuit pp(wps, it->second.speed, it->second.lookahead, c.vehicle.max_yaw_rate);
-    std::optional<DriveVariation> variation = driveVariation(opt, c, route_name);
-    ros_adapter::SimBagOptions bo;
-    bo.images = !opt.has("no-images");
-    RecordingSink rec;
-    rec.image_dir = opt.get("image-dir", "");
-    rec.prefix = opt.get("image-prefix", c.preset + "_s" + std::to_string(seed) + "_" + route_name);
-    if (opt.has("no-bag") && rec.image_dir.empty()) throw std::invalid_argument("--no-bag without --image-dir records nothing");
-    if (!rec.image_dir.empty()) std::filesystem::create_directories(rec.image_dir);
-    std::unique_ptr<ros_adapter::SimBagWriter> bag;
-    if (!opt.has("no-bag")) bag = std::make_unique<ros_adapter::SimBagWriter>(out, sim.vehicle(), bo);
-    rec.bag = bag.get();
-    sim.setSink(&rec);
-    std::fprintf(stderr, "trav_sim: route '%s' (%.1f m), up to %.0f s, writing %s\n", route_name.c_str(), pp.length(),
-                 duration, bag ? out.c_str() : rec.image_dir.c_str());
-    const auto t0 = std::chrono::steady_clock::now();
-    const std::int64_t end = std::int64_t(duration * 1e9);
-    std::int64_t next_report = 0;
-    bool left = false;
-    while (sim.timeNs() < end && !pp.done() && !left) {
-      const VehicleState s = sim.state();
-      if (variation) pp.setSpeed(variation->speed(sim.time()));
-      const auto [v, w] = pp.command(s.pose.translation().head<2>(), s.yaw);
-      // A sharp turn only while driving (not during the follower's turns in place or at the end).
-      sim.setCommand(v, w + (variation && v > 0 ? variation->turnRate(sim.time()) : 0.0));
-      sim.step();
-      left = !sim.events().empty() && sim.events().back().type == EventType::kLeftMap;
-      if (sim.timeNs() >= next_report) {
-        next_report += 1'000'000'000;
-        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        std::fprintf(stderr, "\r[%3.0f%%] t=%6.1f s  pos (%6.1f, %6.1f)  frames %5llu  events %zu  %.2fx real time   ",
-                     100.0 * sim.time() / duration, sim.time(), s.pose.translation().x(), s.pose.translation().y(),
-                     static_cast<unsigned long long>(sim.cameraFrames()), sim.events().size(),
-                     wall > 0 ? sim.time() / wall : 0.0);
-      }
-    }
-    if (bag) bag->close();
-    std::fprintf(stderr, "\n");
-    for (const auto& e : sim.events()) std::printf("event: %s\n", e.describe().c_str());
-    std::printf("trav_sim: %.1f s simulated, route %s, %zu messages, %llu camera frames, %zu image pairs -> %s\n",
-                sim.time(), pp.done() ? "completed" : "not completed", bag ? bag->messages() : std::size_t(0),
-                static_cast<unsigned long long>(sim.cameraFrames()), rec.images,
-                bag ? out.c_str() : rec.image_dir.c_str());
+    applyCameraOptions(opt, c);
+    recordDrive(opt, c, seed);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "trav_sim: " << e.what() << "\n";

@@ -234,7 +234,7 @@ def markdown(m: Dict[str, object], images: int) -> str:
     return "\n".join(lines) + "\n"
 
 
-def main(argv: List[str] | None = None) -> int:
+def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--train", required=True, help="folder of training image pairs")
     p.add_argument("--eval", required=True, help="folder of held-out image pairs (validation seeds: reported after "
@@ -275,12 +275,11 @@ def main(argv: List[str] | None = None) -> int:
     p.add_argument("--out-dir", default="training/runs/fastscnn")
     p.add_argument("--export", default=None, help="write the trained weights here")
     p.add_argument("--dtype", choices=("F32", "F16"), default="F16")
-    a = p.parse_args(argv)
-    device = pick_device(a.device)
-    torch.set_num_threads(a.threads)
-    torch.manual_seed(a.seed)
-    rng = np.random.default_rng(a.seed)
-    gen = torch.Generator().manual_seed(a.seed)
+    return p
+
+
+def parse_crop(a: argparse.Namespace) -> Tuple[int, int]:
+    """Checks the options that argparse cannot; returns the crop (W, H)."""
     crop = tuple(int(v) for v in a.crop.lower().split("x"))
     if len(crop) != 2 or min(crop) < 32:
         raise SystemExit("--crop needs WxH, both >= 32")
@@ -290,31 +289,26 @@ def main(argv: List[str] | None = None) -> int:
         raise SystemExit("--class-weight-power needs a power in [0, 1]")
     if a.rare_positions < 1:
         raise SystemExit("--rare-positions needs at least 1")
-    out = Path(a.out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    return crop  # type: ignore[return-value]
 
-    t_start = time.time()
-    tr_x, tr_y, tr_stems = load_folder(a.train)
-    ev_x, ev_y, ev_stems = load_folder(a.eval)
-    if tr_x.shape[1] < crop[1] or tr_x.shape[2] < crop[0]:
-        raise SystemExit(f"--crop {a.crop} is larger than the {tr_x.shape[2]}x{tr_x.shape[1]} images")
-    classes = len(SEMANTIC_CLASSES)
-    freq = np.bincount(tr_y.reshape(-1), minlength=classes).astype(np.float64)
-    freq /= freq.sum()
-    weight = class_weights(freq, a.class_weight_power)
-    print(f"train: {len(tr_x)} images, eval: {len(ev_x)} images; class frequencies "
-          + ", ".join(f"{c.name} {freq[c.id]:.3f}" for c in SEMANTIC_CLASSES), file=sys.stderr)
-    rare: Dict[int, np.ndarray] | None = None
-    rare_ids: List[int] = []
-    if a.rare_crops > 0:
-        rare_ids = rare_classes(freq, a.rare_share)
-        if not rare_ids:
-            raise SystemExit(f"--rare-crops: no class of the training set has a pixel share below --rare-share {a.rare_share}")
-        # Its own generator, so the crops' stream depends on the seed alone, not on the subsample.
-        rare = rare_positions(tr_y, rare_ids, a.rare_positions, np.random.default_rng([a.seed, 1]))
-        print(f"rare-class crops: {a.rare_crops:.2f} of the crops on "
-              + ", ".join(f"{SEMANTIC_CLASSES[c].name} ({rare[c].size} positions)" for c in rare_ids), file=sys.stderr)
 
+def rare_crop_table(a: argparse.Namespace, tr_y: np.ndarray,
+                    freq: np.ndarray) -> Tuple[Dict[int, np.ndarray] | None, List[int]]:
+    """The rare classes and their pixel positions for --rare-crops (None, [] when it is off)."""
+    if a.rare_crops <= 0:
+        return None, []
+    rare_ids = rare_classes(freq, a.rare_share)
+    if not rare_ids:
+        raise SystemExit(f"--rare-crops: no class of the training set has a pixel share below --rare-share {a.rare_share}")
+    # Its own generator, so the crops' stream depends on the seed alone, not on the subsample.
+    rare = rare_positions(tr_y, rare_ids, a.rare_positions, np.random.default_rng([a.seed, 1]))
+    print(f"rare-class crops: {a.rare_crops:.2f} of the crops on "
+          + ", ".join(f"{SEMANTIC_CLASSES[c].name} ({rare[c].size} positions)" for c in rare_ids), file=sys.stderr)
+    return rare, rare_ids
+
+
+def initial_model(a: argparse.Namespace, device: torch.device) -> FastSCNN:
+    """The network to train: --init's weights or a fresh one, on `device`."""
     if a.init:
         from trav_costmap.fastscnn import load
         model = load(a.init)
@@ -322,6 +316,15 @@ def main(argv: List[str] | None = None) -> int:
     else:
         model = FastSCNN(FastScnnConfig())
     model.to(device)
+    return model
+
+
+def train(model: FastSCNN, a: argparse.Namespace, data: Dict[str, object], crop: Tuple[int, int],
+          device: torch.device) -> Tuple[List[float], int, float]:
+    """Adam with a polynomial learning-rate decay over the iterations (or the time budget); returns
+    the loss of every iteration, the iterations done and the training time [s]."""
+    rng = np.random.default_rng(a.seed)
+    gen = torch.Generator().manual_seed(a.seed)
     opt = torch.optim.Adam(model.parameters(), lr=a.lr, weight_decay=a.weight_decay)
     budget_s = 60.0 * a.time_budget
 
@@ -330,8 +333,8 @@ def main(argv: List[str] | None = None) -> int:
         if budget_s > 0:
             frac = max(frac, (time.time() - t_train) / budget_s)
         return min(1.0, frac)
-    loss_fn = torch.nn.CrossEntropyLoss(weight=torch.tensor(weight, dtype=torch.float32, device=device))
-    log = []
+    loss_fn = torch.nn.CrossEntropyLoss(weight=torch.tensor(data["weight"], dtype=torch.float32, device=device))
+    log: List[float] = []
     bar = tqdm(range(a.iterations), desc="train")
     t_train = time.time()
     done = 0
@@ -341,7 +344,7 @@ def main(argv: List[str] | None = None) -> int:
         for group in opt.param_groups:
             group["lr"] = a.lr * (1.0 - progress(it)) ** 0.9
         model.train()
-        x, y = sample_batch(tr_x, tr_y, a.batch, crop, rng, rare, a.rare_crops)
+        x, y = sample_batch(data["tr_x"], data["tr_y"], a.batch, crop, rng, data["rare"], a.rare_crops)
         x = augment(x, gen)
         loss = loss_fn(model(x.to(device)), y.to(device))
         opt.zero_grad()
@@ -352,47 +355,102 @@ def main(argv: List[str] | None = None) -> int:
         if hasattr(bar, "set_postfix"):
             bar.set_postfix(loss=f"{np.mean(log[-50:]):.3f}")
         if a.eval_every and (it + 1) % a.eval_every == 0:
-            sub = slice(0, len(ev_x), max(1, len(ev_x) // 12))
-            m = metrics(confusion(model, ev_x[sub], ev_y[sub], classes, "eval subset"))
-            print(f"\niteration {it + 1}: loss {np.mean(log[-50:]):.4f}, eval-subset mIoU {m['miou']:.3f}", file=sys.stderr)
-    train_s = time.time() - t_train
+            evaluate_subset(model, data, it, log)
+    return log, done, time.time() - t_train
+
+
+def evaluate_subset(model: FastSCNN, data: Dict[str, object], it: int, log: List[float]) -> None:
+    """--eval-every: mIoU on about 12 evaluation images, printed."""
+    ev_x, ev_y = data["ev_x"], data["ev_y"]
+    sub = slice(0, len(ev_x), max(1, len(ev_x) // 12))
+    m = metrics(confusion(model, ev_x[sub], ev_y[sub], len(SEMANTIC_CLASSES), "eval subset"))
+    print(f"\niteration {it + 1}: loss {np.mean(log[-50:]):.4f}, eval-subset mIoU {m['miou']:.3f}", file=sys.stderr)
+
+
+def shipped_model(model: FastSCNN, a: argparse.Namespace) -> FastSCNN:
+    """Exports the model (--export) and returns what is shipped: the exported (possibly F16-rounded)
+    weights, or the model itself without --export."""
     model.eval()
     if a.export:
         export(model, a.export, a.dtype)
-    # Evaluate what is shipped: the exported (possibly F16-rounded) weights.
     if a.export and a.dtype == "F16":
         from trav_costmap.fastscnn import load
         model = load(a.export)
-    cm = confusion(model, ev_x, ev_y, classes, "eval")
+    return model
+
+
+def evaluate_test(model: FastSCNN, folder: str) -> Tuple[Dict[str, object], str]:
+    """The test_* entries of metrics.json and the test table of metrics.md for the --test folder."""
+    te_x, te_y, te_stems = load_folder(folder)
+    test_cm = confusion(model, te_x, te_y, len(SEMANTIC_CLASSES), "test")
+    tm = metrics(test_cm)
+    test = {"test_images": len(te_x), "test_drives": sorted({s.rsplit('_', 1)[0] for s in te_stems}),
+            **{f"test_{k}": v for k, v in tm.items()}, "test_confusion": test_cm.tolist()}
+    return test, "\nTest seeds (" + folder + "):\n\n" + markdown(tm, len(te_x))
+
+
+def main(argv: List[str] | None = None) -> int:
+    a = build_parser().parse_args(argv)
+    device = pick_device(a.device)
+    torch.set_num_threads(a.threads)
+    torch.manual_seed(a.seed)
+    crop = parse_crop(a)
+    out = Path(a.out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+
+    t_start = time.time()
+    data = load_training_data(a, crop)
+    model = initial_model(a, device)
+    log, done, train_s = train(model, a, data, crop, device)
+    model = shipped_model(model, a)
+    ev_x, ev_y = data["ev_x"], data["ev_y"]
+    cm = confusion(model, ev_x, ev_y, len(SEMANTIC_CLASSES), "eval")
     m = metrics(cm)
     test: Dict[str, object] = {}
     test_md = ""
-    n_train = len(tr_x)
+    n_train = len(data["tr_x"])
     if a.test:
-        del tr_x, tr_y  # the training images are no longer needed; the test set takes their place
-        te_x, te_y, te_stems = load_folder(a.test)
-        test_cm = confusion(model, te_x, te_y, classes, "test")
-        tm = metrics(test_cm)
-        test = {"test_images": len(te_x), "test_drives": sorted({s.rsplit('_', 1)[0] for s in te_stems}),
-                **{f"test_{k}": v for k, v in tm.items()}, "test_confusion": test_cm.tolist()}
-        test_md = "\nTest seeds (" + a.test + "):\n\n" + markdown(tm, len(te_x))
+        del data["tr_x"], data["tr_y"]  # the training images are no longer needed; the test set takes their place
+        test, test_md = evaluate_test(model, a.test)
     result = {"train_images": n_train, "eval_images": len(ev_x), "image_size": [int(ev_x.shape[2]), int(ev_x.shape[1])],
               "iterations": done, "time_budget_min": a.time_budget, "init": a.init, "rare_crops": a.rare_crops,
-              "rare_classes": [SEMANTIC_CLASSES[c].name for c in rare_ids], "rare_share": a.rare_share,
-              "class_weight_power": a.class_weight_power, "class_weights": [round(float(v), 4) for v in weight],
+              "rare_classes": [SEMANTIC_CLASSES[c].name for c in data["rare_ids"]], "rare_share": a.rare_share,
+              "class_weight_power": a.class_weight_power, "class_weights": [round(float(v), 4) for v in data["weight"]],
               "batch": a.batch, "crop": list(crop), "lr": a.lr, "seed": a.seed,
               "threads": a.threads, "device": device.type, "train_seconds": round(train_s, 1), "total_seconds": round(time.time() - t_start, 1),
               "final_loss": round(float(np.mean(log[-50:])), 4), "dtype": a.dtype, **m,
-              "confusion": cm.tolist(), "train_drives": sorted({s.rsplit('_', 1)[0] for s in tr_stems}),
-              "eval_drives": sorted({s.rsplit('_', 1)[0] for s in ev_stems}), **test}
+              "confusion": cm.tolist(), "train_drives": sorted({s.rsplit('_', 1)[0] for s in data["tr_stems"]}),
+              "eval_drives": sorted({s.rsplit('_', 1)[0] for s in data["ev_stems"]}), **test}
+    write_results(out, result, markdown(m, len(ev_x)) + test_md, log)
+    return 0
+
+
+def load_training_data(a: argparse.Namespace, crop: Tuple[int, int]) -> Dict[str, object]:
+    """The training and evaluation images, class frequencies and weights, and the rare-crop table."""
+    tr_x, tr_y, tr_stems = load_folder(a.train)
+    ev_x, ev_y, ev_stems = load_folder(a.eval)
+    if tr_x.shape[1] < crop[1] or tr_x.shape[2] < crop[0]:
+        raise SystemExit(f"--crop {a.crop} is larger than the {tr_x.shape[2]}x{tr_x.shape[1]} images")
+    classes = len(SEMANTIC_CLASSES)
+    freq = np.bincount(tr_y.reshape(-1), minlength=classes).astype(np.float64)
+    freq /= freq.sum()
+    weight = class_weights(freq, a.class_weight_power)
+    print(f"train: {len(tr_x)} images, eval: {len(ev_x)} images; class frequencies "
+          + ", ".join(f"{c.name} {freq[c.id]:.3f}" for c in SEMANTIC_CLASSES), file=sys.stderr)
+    rare, rare_ids = rare_crop_table(a, tr_y, freq)
+    return {"tr_x": tr_x, "tr_y": tr_y, "tr_stems": tr_stems, "ev_x": ev_x, "ev_y": ev_y, "ev_stems": ev_stems,
+            "weight": weight, "rare": rare, "rare_ids": rare_ids}
+
+
+def write_results(out: Path, result: Dict[str, object], md: str, log: List[float]) -> None:
+    """metrics.json, metrics.md and loss.json in `out`; the table and the headline numbers on stdout."""
     (out / "metrics.json").write_text(json.dumps(result, indent=1))
-    md = markdown(m, len(ev_x)) + test_md
     (out / "metrics.md").write_text(md)
     (out / "loss.json").write_text(json.dumps(log))
     print(md)
-    print(json.dumps({k: result[k] for k in ("miou", "miou_without_unknown", "pixel_accuracy", "train_seconds",
-                                             *(("test_miou", "test_pixel_accuracy") if test else ()))}))
-    return 0
+    keys = ("miou", "miou_without_unknown", "pixel_accuracy", "train_seconds",
+            *(("test_miou", "test_pixel_accuracy") if "test_miou" in result else ()))
+    print(json.dumps({k: result[k] for k in keys}))
 
 
 if __name__ == "__main__":
