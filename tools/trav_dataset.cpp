@@ -412,10 +412,37 @@ void readClouds(rosbag::Bag& bag, const Context& ctx, const std::string& name, c
   }
 }
 
+// A bag opened for reading from any thread. rosbag::Bag loads and unloads its encryptor plugin
+// through class_loader when it opens and closes, and class_loader's registry is not thread safe:
+// two drives opening at once (--jobs) made one fail ("Could not create object of class type
+// rosbag::NoEncryptor"). Opening and closing are serialised; reading runs in parallel.
+class ReadBag {
+ public:
+  explicit ReadBag(const std::string& path) {
+    const std::lock_guard<std::mutex> lock(mutex());
+    bag_ = std::make_unique<rosbag::Bag>(path, rosbag::bagmode::Read);
+  }
+  ~ReadBag() {
+    const std::lock_guard<std::mutex> lock(mutex());
+    bag_.reset();
+  }
+  ReadBag(const ReadBag&) = delete;
+  ReadBag& operator=(const ReadBag&) = delete;
+  rosbag::Bag& get() { return *bag_; }
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  std::unique_ptr<rosbag::Bag> bag_;
+};
+
 // Reads one bag (one drive) into the builder and cuts its samples.
 void readBag(const std::string& path, const Context& ctx, DatasetBuilder& builder, BagReport& r, const DriveLog& log) {
   const std::string name = std::filesystem::path(path).stem().string();
-  rosbag::Bag bag(path, rosbag::bagmode::Read);
+  ReadBag opened(path);
+  rosbag::Bag& bag = opened.get();
   builder.beginTrajectory(name);
   tf2::BufferCore tf(ros::Duration(1e6));
   std::vector<RawImu> raw_imu;
