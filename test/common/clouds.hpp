@@ -19,4 +19,12 @@ inline SemanticPoint point(double x, double y, double z, std::uint8_t cls = sema
   return p;
 }
 
+/// A point with any label (also ids outside the table) and an explicit colour (0x00RRGGBB).
+inline SemanticPoint point(double x, double y, double z, std::uint32_t label, std::uint32_t rgb) {
+  SemanticPoint p = point(x, y, z);
+  p.rgba = rgb;
+  p.label = label;
+  return p;
+}
+
 }  // namespace trav_costmap::test

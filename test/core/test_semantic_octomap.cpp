@@ -7,19 +7,12 @@
 #include <string>
 
 #include "trav_costmap/core/semantic_octomap.hpp"
+#include "../common/clouds.hpp"
 
 using namespace trav_costmap;
 
 namespace {
-SemanticPoint point(double x, double y, double z, std::uint32_t label, std::uint32_t rgb = 0) {
-  SemanticPoint p;
-  p.x = static_cast<float>(x);
-  p.y = static_cast<float>(y);
-  p.z = static_cast<float>(z);
-  p.rgba = rgb;
-  p.label = label;
-  return p;
-}
+using test::point;
 
 const Eigen::Vector3d kSensor(0.0, 0.0, 1.0);
 
@@ -94,7 +87,7 @@ TEST(SemanticOctoMap, ALeafTakesTheMajorityOfItsPointsClasses) {
   for (int i = 0; i < 3; ++i) cloud.push_back(point(2.01 + 0.01 * i, 0.02, 0.02, semantic::kRock, 0x102030));
   for (int i = 0; i < 2; ++i) cloud.push_back(point(2.02, 0.03, 0.03, semantic::kBush, 0x405060));
   for (int i = 0; i < 4; ++i) cloud.push_back(point(2.03, 0.04, 0.04, semantic::kUnknown));
-  cloud.push_back(point(2.04, 0.05, 0.05, 99));  // outside the table: votes unknown
+  cloud.push_back(point(2.04, 0.05, 0.05, 99, 0));  // outside the table: votes unknown
   // A second leaf with a tie: the smaller id wins.
   cloud.push_back(point(-2.05, 0.05, 0.05, semantic::kTrunk));
   cloud.push_back(point(-2.05, 0.05, 0.05, semantic::kStone));

@@ -17,6 +17,19 @@ from nav_msgs.msg import OccupancyGrid, Odometry
 from std_msgs.msg import String
 
 
+def send_goal(test: unittest.TestCase, x: float, y: float) -> actionlib.SimpleActionClient:
+    """Waits for move_base's action server and sends it the goal (x, y) in odom."""
+    client = actionlib.SimpleActionClient("move_base", MoveBaseAction)
+    test.assertTrue(client.wait_for_server(rospy.Duration(120)), "move_base did not come up")
+    goal = MoveBaseGoal()
+    goal.target_pose.header.frame_id = "odom"
+    goal.target_pose.header.stamp = rospy.Time.now()
+    goal.target_pose.pose.position.x, goal.target_pose.pose.position.y = x, y
+    goal.target_pose.pose.orientation.w = 1.0
+    client.send_goal(goal)
+    return client
+
+
 class NavigationTest(unittest.TestCase):
     def setUp(self) -> None:
         rospy.init_node("navigation_test", anonymous=True)
@@ -40,15 +53,8 @@ class NavigationTest(unittest.TestCase):
             blocked += truth.data[r * truth.info.width + c] == 100
         self.assertGreater(blocked, 0, "no rock between the start and the goal: the scenario tests nothing")
 
-        client = actionlib.SimpleActionClient("move_base", MoveBaseAction)
-        self.assertTrue(client.wait_for_server(rospy.Duration(120)), "move_base did not come up")
-        goal = MoveBaseGoal()
-        goal.target_pose.header.frame_id = "odom"
-        goal.target_pose.header.stamp = rospy.Time.now()
-        goal.target_pose.pose.position.x, goal.target_pose.pose.position.y = gx, gy
-        goal.target_pose.pose.orientation.w = 1.0
+        client = send_goal(self, gx, gy)
         t0 = rospy.Time.now()
-        client.send_goal(goal)
         finished = client.wait_for_result(rospy.Duration(rospy.get_param("~timeout")))
         state = client.get_state()
         end = self.odom[-1].pose.pose.position

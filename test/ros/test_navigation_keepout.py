@@ -11,13 +11,13 @@ import sys
 import threading
 import unittest
 
-import actionlib
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
-from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 from nav_msgs.msg import OccupancyGrid, Odometry
 from std_msgs.msg import String
+
+from test_navigation import send_goal
 
 ROBOT_HALF_WIDTH = 0.3  # the footprint is 1.0 x 0.66 m: its centre stays this far out of the box
 
@@ -100,14 +100,7 @@ class KeepoutNavigationTest(unittest.TestCase):
 
     def test_keepout_survives_and_is_avoided(self) -> None:
         gx, gy = rospy.get_param("~goal_x"), rospy.get_param("~goal_y")
-        client = actionlib.SimpleActionClient("move_base", MoveBaseAction)
-        self.assertTrue(client.wait_for_server(rospy.Duration(120)), "move_base did not come up")
-        goal = MoveBaseGoal()
-        goal.target_pose.header.frame_id = "odom"
-        goal.target_pose.header.stamp = rospy.Time.now()
-        goal.target_pose.pose.position.x, goal.target_pose.pose.position.y = gx, gy
-        goal.target_pose.pose.orientation.w = 1.0
-        client.send_goal(goal)
+        client = send_goal(self, gx, gy)
         finished = client.wait_for_result(rospy.Duration(rospy.get_param("~timeout")))
         state = client.get_state()
         with self.lock:
