@@ -114,9 +114,7 @@ Eigen::Isometry3d parsePose(const std::string& text) {
 SemanticCloud loadMapCloud(const std::string& path, const cli::Options& opt, const GridGeometry& g) {
   if (!opt.has("pose")) throw std::invalid_argument(path + " is a map: give the robot's place with --pose X,Y,YAW");
   const SemanticOctoMap map = SemanticOctoMap::read(path);
-  const double hx = std::max(std::abs(g.origin_x), std::abs(g.origin_x + g.size_x));
-  const double hy = std::max(std::abs(g.origin_y), std::abs(g.origin_y + g.size_y));
-  SemanticCloud cloud = map.localCloud(parsePose(opt.get("pose", "")), Eigen::Vector3d(hx, hy, std::max(5.0, hx)));
+  SemanticCloud cloud = map.localCloud(parsePose(opt.get("pose", "")), gridHalfExtent(g));
   std::fprintf(stderr, "trav_costmap: %s: %zu occupied leaves of %.2f m, %zu around the robot\n", path.c_str(),
                map.numOccupiedLeaves(), map.config().resolution, cloud.size());
   return cloud;
@@ -138,7 +136,7 @@ void saveMap(const SemanticCloud& cloud, const std::string& path) {
 int runFile(const std::string& path, const cli::Options& opt) {
   tools::OfflineConfig config = tools::offlineConfig(opt, kShippedWeights);
   // One point per leaf stands for every hit of the leaf: the net judges cells from one point on.
-  if (isMapFile(path)) config.pipeline.safety_net.min_points = 1;
+  if (isMapFile(path)) config.pipeline.safety_net.min_points = kMapCloudMinPoints;
   const Velocity velocity = opt.has("velocity") ? tools::parseVelocity(opt.get("velocity", ""), "--velocity")
                                                 : Velocity{0.8, 0.0};
   if (opt.has("pose") && !isMapFile(path)) throw std::invalid_argument("--pose needs a map file (.ot or .bt)");

@@ -116,6 +116,12 @@ bool hasExtension(const std::string& path, const std::string& ext) {
 
 }  // namespace
 
+Eigen::Vector3d gridHalfExtent(const GridGeometry& g) {
+  const double hx = std::max(std::abs(g.origin_x), std::abs(g.origin_x + g.size_x));
+  const double hy = std::max(std::abs(g.origin_y), std::abs(g.origin_y + g.size_y));
+  return {hx, hy, std::max(5.0, hx)};
+}
+
 void SemanticOctoMapConfig::validate() const {
   if (!std::isfinite(resolution) || resolution <= 0.0) {
     throw std::invalid_argument("SemanticOctoMapConfig: resolution must be finite and > 0, got " +

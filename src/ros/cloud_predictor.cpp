@@ -46,7 +46,7 @@ namespace {
 // With accumulation every point of the grid's cloud is one OctoMap leaf standing for all of its
 // hits, so the safety net judges cells from one point on.
 PipelineParams withAccumulation(PipelineParams p) {
-  if (p.accumulate == "octomap") p.pipeline.safety_net.min_points = 1;
+  if (p.accumulate == "octomap") p.pipeline.safety_net.min_points = kMapCloudMinPoints;
   return p;
 }
 }  // namespace
@@ -58,12 +58,8 @@ CloudPredictor::CloudPredictor(const PipelineParams& params)
 }
 
 void CloudPredictor::accumulate(const PredictionFrames& frames) {
-  // The grid's box around the robot; in z as high and deep as any point can matter.
-  const GridGeometry& g = params_.pipeline.geometry;
-  const double hx = std::max(std::abs(g.origin_x), std::abs(g.origin_x + g.size_x));
-  const double hy = std::max(std::abs(g.origin_y), std::abs(g.origin_y + g.size_y));
-  const Eigen::Vector3d half(hx, hy, std::max(5.0, hx));
-  cloud_ = octomap_->accumulate(cloud_, frames.odom_from_levelled, frames.levelled_from_cloud.translation(), half);
+  cloud_ = octomap_->accumulate(cloud_, frames.odom_from_levelled, frames.levelled_from_cloud.translation(),
+                                  gridHalfExtent(params_.pipeline.geometry));
 }
 
 std::string CloudPredictor::takeOneTimeWarning() {

@@ -19,6 +19,7 @@
 
 #include <Eigen/Geometry>
 
+#include "trav_costmap/core/local_grid.hpp"
 #include "trav_costmap/core/point_types.hpp"
 
 namespace trav_costmap {
@@ -45,6 +46,15 @@ struct OctoMapInsertStats {
   std::size_t skipped_nonfinite = 0;  ///< NaN/inf coordinates, dropped
   std::size_t beyond_range = 0;       ///< farther than max_range: their ray clears, no hit
 };
+
+/// The half extent of the box around the robot (levelled frame, robot at the origin) that covers
+/// the local grid `g`, and in z as high and deep as any point can matter (at least 5 m): what
+/// localCloud is asked for when the grid's cloud comes from the map.
+Eigen::Vector3d gridHalfExtent(const GridGeometry& g);
+
+/// The safety net's min_points for a cloud drawn from the map: each point stands for every hit of
+/// its leaf, so a cell is judged from one point on.
+inline constexpr int kMapCloudMinPoints = 1;
 
 class SemanticOctoMap {
  public:
