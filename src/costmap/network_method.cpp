@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -13,6 +15,35 @@ using detail::Clock;
 using detail::msSince;
 
 }  // namespace
+
+void selectSeenPatches(const std::vector<float>& valid, const std::vector<std::int32_t>& sequences, int length,
+                       PatchSubset& out) {
+  if (length < 1 || sequences.size() != valid.size() * static_cast<std::size_t>(length)) {
+    throw std::invalid_argument("selectSeenPatches: " + std::to_string(sequences.size()) + " sequence indices for " +
+                                std::to_string(valid.size()) + " patches of length " + std::to_string(length));
+  }
+  out.patches.clear();
+  out.sequences.clear();
+  out.outputs.clear();
+  constexpr std::int32_t kNone = -1;
+  out.slot.assign(valid.size(), kNone);
+  std::int32_t empty_slot = kNone;                      // the one patch standing for all empty ones
+  for (std::size_t p = 0; p < valid.size(); ++p) {
+    if (!(valid[p] > 0.0f)) continue;
+    out.outputs.push_back(static_cast<std::int32_t>(p));
+    for (int k = 0; k < length; ++k) {
+      const std::int32_t q = sequences[p * static_cast<std::size_t>(length) + k];
+      if (q < 0 || static_cast<std::size_t>(q) >= valid.size())
+        throw std::invalid_argument("selectSeenPatches: patch index " + std::to_string(q) + " outside the layout");
+      std::int32_t& s = valid[q] > 0.0f ? out.slot[q] : empty_slot;
+      if (s == kNone) {
+        s = static_cast<std::int32_t>(out.patches.size());
+        out.patches.push_back(q);
+      }
+      out.sequences.push_back(s);
+    }
+  }
+}
 
 NetworkMethod::NetworkMethod(const NetworkMethodConfig& config)
     : config_(config), net_(std::make_unique<nn::CostNet>(nn::CostNet::fromFile(config.weights_path, config.num_threads))) {
@@ -58,21 +89,56 @@ void NetworkMethod::predict(const LocalGrid& grid, const Velocity& velocity, Tra
     sequences_ = lineSequences(*layout_, length_);
     predictions_.assign(layout_->size(), 0.0f);
     net_->reserve(layout_->size(), layout_->size());
+    const std::size_t n = layout_->size(), length = static_cast<std::size_t>(length_);
+    subset_.patches.reserve(n);
+    subset_.outputs.reserve(n);
+    subset_.sequences.reserve(n * length);
+    subset_.slot.reserve(n);
+    subset_patches_.reserve(n * layout_->patchFloats());
+    subset_predictions_.reserve(n);
   }
   auto t0 = Clock::now();
   extractPatches(grid, *layout_, patches_);
   times.add("patches", msSince(t0));
 
+  patchValidShares(patches_, *layout_, valid_);
+
   t0 = Clock::now();
-  nn::PatchBatch batch{patches_.data(), layout_->size(), kPatchChannels, layout_->patchCells(), layout_->patchCells()};
-  nn::SequenceBatch seq{sequences_.data(), layout_->size(), length_};
-  net_->predict(batch, velocity, seq, predictions_.data());
+  if (config_.skip_unseen_patches)
+    runSeen(velocity);
+  else
+    runAll(velocity);
   times.add("inference", msSince(t0));
 
   t0 = Clock::now();
-  patchValidShares(patches_, *layout_, valid_);
   averagePatchPredictions(grid, *layout_, predictions_, config_.lethal_classes, out, &valid_, config_.min_patch_valid);
   times.add("averaging", msSince(t0));
+}
+
+void NetworkMethod::runAll(const Velocity& velocity) {
+  nn::PatchBatch batch{patches_.data(), layout_->size(), kPatchChannels, layout_->patchCells(), layout_->patchCells()};
+  nn::SequenceBatch seq{sequences_.data(), layout_->size(), length_};
+  net_->predict(batch, velocity, seq, predictions_.data());
+  patches_run_ = layout_->size();
+}
+
+void NetworkMethod::runSeen(const Velocity& velocity) {
+  selectSeenPatches(valid_, sequences_, length_, subset_);
+  // Predictions nobody reads stay NaN, which the averaging skips.
+  std::fill(predictions_.begin(), predictions_.end(), std::numeric_limits<float>::quiet_NaN());
+  patches_run_ = subset_.patches.size();
+  if (subset_.outputs.empty()) return;
+  const std::size_t floats = layout_->patchFloats();
+  subset_patches_.resize(subset_.patches.size() * floats);
+  for (std::size_t i = 0; i < subset_.patches.size(); ++i)
+    std::memcpy(subset_patches_.data() + i * floats, patches_.data() + std::size_t(subset_.patches[i]) * floats,
+                floats * sizeof(float));
+  subset_predictions_.resize(subset_.outputs.size());
+  nn::PatchBatch batch{subset_patches_.data(), subset_.patches.size(), kPatchChannels, layout_->patchCells(),
+                       layout_->patchCells()};
+  nn::SequenceBatch seq{subset_.sequences.data(), subset_.outputs.size(), length_};
+  net_->predict(batch, velocity, seq, subset_predictions_.data());
+  for (std::size_t j = 0; j < subset_.outputs.size(); ++j) predictions_[subset_.outputs[j]] = subset_predictions_[j];
 }
 
 }  // namespace trav_costmap

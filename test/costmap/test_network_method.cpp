@@ -274,3 +274,83 @@ TEST(NetworkMethod, CloudsThatDifferOnlyInRgbGiveTheSameCostmap) {
   extractPatches(b.grid(), layout, pb);
   EXPECT_EQ(pa, pb);
 }
+
+namespace {
+// Ground ahead of the robot in a 90-degree wedge, as a forward camera sees it, with a rock in it.
+LocalGrid cameraWedge() {
+  SemanticCloud cloud;
+  for (double x = 0.025; x < 5.0; x += 0.05) {
+    for (double y = -4.975; y < 5.0; y += 0.05) {
+      if (std::abs(y) > x) continue;
+      SemanticPoint p;
+      const bool rock = std::hypot(x - 3.0, y + 0.5) < 0.3;
+      p.x = static_cast<float>(x);
+      p.y = static_cast<float>(y);
+      p.z = static_cast<float>(0.02 * std::sin(3.0 * x) * std::cos(2.0 * y) + (rock ? 0.25 : 0.0));
+      p.label = rock ? semantic::kRock : (y > 1.0 ? semantic::kLowGrass : semantic::kGround);
+      p.rgba = packedColor(p.label);
+      cloud.push_back(p);
+    }
+  }
+  // Two lone returns behind the robot: their cells are known from patches that are almost empty.
+  for (const auto& [x, y] : {std::pair{-4.02, 3.01}, std::pair{-2.51, -3.97}}) {
+    SemanticPoint p;
+    p.x = static_cast<float>(x);
+    p.y = static_cast<float>(y);
+    p.z = 0.0f;
+    p.label = semantic::kGround;
+    p.rgba = packedColor(p.label);
+    cloud.push_back(p);
+  }
+  GridFeatureExtractor ex(GridGeometry::centered(10.0, 10.0, 0.1));
+  LocalGrid grid;
+  ex.compute(cloud, grid);
+  return grid;
+}
+}  // namespace
+
+TEST(NetworkMethod, SkippingUnseenPatchesGivesTheFullBatchsCostmap) {
+  const LocalGrid grid = cameraWedge();
+  for (const bool lstm : {true, false}) {
+    SCOPED_TRACE(lstm ? "lstm" : "no lstm");
+    NetworkMethodConfig cfg;
+    cfg.weights_path = kWeights;
+    cfg.use_lstm = lstm;
+    NetworkMethod skipping(cfg);
+    cfg.skip_unseen_patches = false;
+    NetworkMethod all(cfg);
+    TraversabilityGrid a, b;
+    StageTimes times;
+    skipping.predict(grid, {0.7, 0.3}, a, times);
+    all.predict(grid, {0.7, 0.3}, b, times);
+    const std::size_t layout = PatchLayout(grid.geometry()).size();
+    EXPECT_EQ(all.patchesRun(), layout);
+    EXPECT_GT(skipping.patchesRun(), 0u);
+    EXPECT_LT(skipping.patchesRun(), layout / 2) << "the wedge covers about a quarter of the grid";
+    std::size_t traversable = 0;
+    for (std::size_t i = 0; i < a.numCells(); ++i) {
+      ASSERT_EQ(a.state(i), b.state(i)) << i;
+      if (a.state(i) != CellState::kTraversable) continue;
+      ++traversable;
+      EXPECT_NEAR(a.value(i), b.value(i), 1e-5) << i;
+    }
+    EXPECT_GT(traversable, 1500u);
+  }
+}
+
+TEST(NetworkMethod, SelectSeenPatchesSharesOneEmptyPatch) {
+  // Five patches, sequences of length 3: patches 1 and 3 have no known cell.
+  const std::vector<float> valid = {0.5f, 0.0f, 1.0f, 0.0f, 0.02f};
+  const std::vector<std::int32_t> seq = {0, 0, 0,  1, 1, 1,  1, 3, 2,  3, 3, 3,  3, 2, 4};
+  PatchSubset s;
+  selectSeenPatches(valid, seq, 3, s);
+  EXPECT_EQ(s.outputs, (std::vector<std::int32_t>{0, 2, 4}));
+  // Run order: 0, then the empty patch first met (1), then 2, then 4; 3 is served by 1.
+  EXPECT_EQ(s.patches, (std::vector<std::int32_t>{0, 1, 2, 4}));
+  EXPECT_EQ(s.sequences, (std::vector<std::int32_t>{0, 0, 0,  1, 1, 2,  1, 2, 3}));
+  EXPECT_THROW(selectSeenPatches(valid, {0, 1}, 3, s), std::invalid_argument);
+  EXPECT_THROW(selectSeenPatches(valid, std::vector<std::int32_t>(15, 5), 3, s), std::invalid_argument);
+  selectSeenPatches(std::vector<float>(4, 0.0f), std::vector<std::int32_t>(4, 0), 1, s);
+  EXPECT_TRUE(s.outputs.empty());
+  EXPECT_TRUE(s.patches.empty());
+}

@@ -7,6 +7,14 @@
 // robot first), each snapped to the nearest patch of the layout; for patches closer to the robot
 // than T − 1 strides the first steps repeat the patch at the robot rather than pass behind it. CNN features are computed once per
 // patch and shared by every sequence that uses it. With use_lstm = false every sequence is p alone.
+//
+// Only what the costmap reads is computed: the averaging reads the predictions of patches that
+// cover at least one known cell, so only those sequences run, and a patch with no known cell is
+// all zeros (every channel, the valid mask included), so every such patch in a sequence shares the
+// CNN features of one of them. Under a camera that sees the front of the grid this is about a
+// third of the frame's patches; a 360° lidar sees them all. The result is the full batch's, up to
+// float rounding in the batched products (skip_unseen_patches = false runs every patch: the
+// reference for tests and the benchmark's anchor).
 #pragma once
 
 #include <cstdint>
@@ -29,7 +37,25 @@ struct NetworkMethodConfig {
   /// Cells average only patches with at least this share of known cells where they have any (the
   /// data set's min_patch_valid: the network never saw emptier patches); 0 averages every patch.
   float min_patch_valid = 0.5f;
+  /// Run the network only on the patches the costmap reads (see the top of this file); false runs
+  /// every patch of the layout, with the same costmap up to float rounding.
+  bool skip_unseen_patches = true;
 };
+
+/// The part of a frame's patch batch that the costmap reads (see the top of this file).
+struct PatchSubset {
+  std::vector<std::int32_t> patches;    ///< layout index of each patch to run, in run order
+  std::vector<std::int32_t> sequences;  ///< outputs.size() × length indices into `patches`
+  std::vector<std::int32_t> outputs;    ///< layout index each sequence predicts
+  std::vector<std::int32_t> slot;       ///< scratch: layout index -> index into `patches`, or -1
+};
+
+/// Selects the outputs with a valid share above 0 and the patches their sequences need, one
+/// shared patch standing for every patch with no known cell. `sequences` holds valid.size() ×
+/// length layout indices (NetworkMethod::lineSequences). @throw std::invalid_argument on sizes that
+/// do not match.
+void selectSeenPatches(const std::vector<float>& valid, const std::vector<std::int32_t>& sequences, int length,
+                       PatchSubset& out);
 
 class NetworkMethod : public TraversabilityMethod {
  public:
@@ -42,6 +68,8 @@ class NetworkMethod : public TraversabilityMethod {
   const nn::CostNet& net() const { return *net_; }
   /// The sequences used for `layout` (count × length indices), exposed for tests.
   static std::vector<std::int32_t> lineSequences(const PatchLayout& layout, int length);
+  /// Patches the last predict() ran through the network (the layout's size without skipping).
+  std::size_t patchesRun() const { return patches_run_; }
 
  private:
   NetworkMethodConfig config_;
@@ -50,6 +78,12 @@ class NetworkMethod : public TraversabilityMethod {
   std::vector<std::int32_t> sequences_;
   int length_ = 1;
   std::vector<float> patches_, predictions_, valid_;
+  PatchSubset subset_;
+  std::vector<float> subset_patches_, subset_predictions_;
+  std::size_t patches_run_ = 0;
+
+  void runAll(const Velocity& velocity);
+  void runSeen(const Velocity& velocity);
 };
 
 }  // namespace trav_costmap
