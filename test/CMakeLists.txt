@@ -76,6 +76,11 @@ if(Python3_Interpreter_FOUND)
   # trav_eval --navigator move_base's trial client, its message handling without ROS.
   add_test(NAME python_trav_eval_move_base
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_trav_eval_move_base.py ${PROJECT_SOURCE_DIR})
+  # tools/pool_trials.py: trials of several trav_eval runs in one success table.
+  add_test(NAME python_pool_trials
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_pool_trials.py ${PROJECT_SOURCE_DIR})
+  add_test(NAME pool_trials_help COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/pool_trials.py --help)
+  set_tests_properties(pool_trials_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: pool_trials.py")
   # launch_docs/architecture.md's rule, read from the CMake links: every part links only lower parts.
   add_test(NAME architecture_dependencies
     COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/plot_dependencies.py --check --root ${PROJECT_SOURCE_DIR})
