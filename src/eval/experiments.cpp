@@ -296,6 +296,9 @@ TrialResult runTrial(const sim::SimConfig& config, const sim::World& world, cons
                      const NavigationConfig& nav, const RiskCalibration& calibration) {
   sim::SimConfig c = config;
   configureEvalCamera(c, nav.frame_rate);
+  // Shadows only change the RGB image (test SimCamera.RgbIsNotAColourLookupAndShadowsChangeOnlyColour),
+  // which only a method with a segmenter reads; without one the trial is the same without their rays.
+  if (method.segmenter_weights.empty()) c.camera.shadows = false;
   sim::Simulator simulator(c, world);
   simulator.resetPose(trial.start.x(), trial.start.y(), trial.yaw);
   Recorder rec;

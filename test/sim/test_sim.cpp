@@ -637,6 +637,9 @@ TEST(SimCamera, RgbIsNotAColourLookupAndShadowsChangeOnlyColour) {
   std::vector<std::array<double, 3>> pix;
   std::vector<int> lab;
   std::vector<std::uint8_t> with_shadows, without;
+  // The depth and the cloud must not depend on the shadows (the evaluation turns them off where
+  // nothing reads the RGB image).
+  std::vector<float> depth[2], cloud[2];
   for (const char* scene : {"forest", "hill"}) {
     for (bool shadows : {true, false}) {
       SimConfig c = loadSimConfig(scene, 7, "", defaultDataDir());
@@ -655,6 +658,9 @@ TEST(SimCamera, RgbIsNotAColourLookupAndShadowsChangeOnlyColour) {
       sim.run(2.6);
       ASSERT_GE(frames.f.size(), 4u);
       for (const auto& f : frames.f) {
+        std::vector<float>& d = depth[shadows], &pts = cloud[shadows];
+        d.insert(d.end(), f.depth.begin(), f.depth.end());
+        for (const auto& p : f.cloud.points) pts.insert(pts.end(), {p.x, p.y, p.z, float(p.label), float(p.rgba)});
         if (!shadows) {
           without.insert(without.end(), f.rgb.begin(), f.rgb.end());
           continue;
@@ -670,6 +676,11 @@ TEST(SimCamera, RgbIsNotAColourLookupAndShadowsChangeOnlyColour) {
   }
   ASSERT_EQ(with_shadows.size(), without.size());
   EXPECT_NE(with_shadows, without) << "shadows changed nothing";
+  EXPECT_GT(cloud[1].size(), 1000u);
+  // memcmp-like equality: NaN depths (no return) compare equal bit for bit.
+  ASSERT_EQ(depth[0].size(), depth[1].size());
+  EXPECT_EQ(0, std::memcmp(depth[0].data(), depth[1].data(), depth[0].size() * sizeof(float))) << "shadows changed the depth";
+  EXPECT_EQ(cloud[0], cloud[1]) << "shadows changed the cloud";
   std::array<std::array<double, 3>, kNumSemanticClasses> mean{};
   std::array<double, kNumSemanticClasses> count{};
   for (std::size_t k = 0; k < pix.size(); ++k) {
