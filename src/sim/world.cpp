@@ -107,6 +107,30 @@ float SceneObject::zMax() const {
   }
 }
 
+float SceneObject::topAbove(double x, double y) const {
+  constexpr float kOutside = -std::numeric_limits<float>::infinity();
+  const double dx = x - center.x(), dy = y - center.y();
+  switch (shape) {
+    case ShapeType::kCylinder:
+    case ShapeType::kGrass: return dx * dx + dy * dy < double(size.x()) * size.x() ? zMax() : kOutside;
+    case ShapeType::kEllipsoid: {
+      const double q = (dx * dx) / (double(size.x()) * size.x()) + (dy * dy) / (double(size.y()) * size.y());
+      return q < 1.0 ? float(center.z() + size.z() * std::sqrt(1.0 - q)) : kOutside;
+    }
+    case ShapeType::kCapsule: {
+      const double ax = std::cos(yaw), ay = std::sin(yaw);
+      const double along = std::clamp(dx * ax + dy * ay, -double(size.y()), double(size.y()));
+      const double ex = dx - along * ax, ey = dy - along * ay, e2 = ex * ex + ey * ey, r2 = double(size.x()) * size.x();
+      return e2 < r2 ? float(center.z() + std::sqrt(r2 - e2)) : kOutside;
+    }
+    case ShapeType::kBox: {
+      const double c = std::cos(yaw), s = std::sin(yaw);
+      return std::abs(c * dx + s * dy) < size.x() && std::abs(-s * dx + c * dy) < size.y() ? zMax() : kOutside;
+    }
+  }
+  return kOutside;
+}
+
 double Trail::distance(double x, double y) const {
   if (centre.size() < 2) return std::numeric_limits<double>::infinity();
   double best = std::numeric_limits<double>::infinity();
@@ -553,30 +577,10 @@ GroundTruthGrid groundTruthGrid(const World& world, double resolution) {
       for (std::uint32_t k : world.objectsNear(x, y, 0.0)) {
         const SceneObject& o = world.objects()[k];
         if (o.label == semantic::kCanopy) continue;
-        const double dx = x - o.center.x(), dy = y - o.center.y();
-        // The footprint is the vertical projection of the part a vehicle can touch (from the
-        // ground up to 2 m): a fallen trunk resting on the ground blocks its full width.
-        if (o.zMax() <= zg || o.zMin() >= zg + 2.0f) continue;
-        bool covers = false;
-        switch (o.shape) {
-          case ShapeType::kCylinder:
-          case ShapeType::kGrass: covers = dx * dx + dy * dy < o.size.x() * o.size.x(); break;
-          case ShapeType::kEllipsoid:
-            covers = (dx * dx) / (o.size.x() * o.size.x()) + (dy * dy) / (o.size.y() * o.size.y()) < 1.0;
-            break;
-          case ShapeType::kCapsule: {
-            const double ax = std::cos(o.yaw), ay = std::sin(o.yaw);
-            const double along = std::clamp(dx * ax + dy * ay, -double(o.size.y()), double(o.size.y()));
-            const double ex = dx - along * ax, ey = dy - along * ay;
-            covers = ex * ex + ey * ey < o.size.x() * o.size.x();
-            break;
-          }
-          case ShapeType::kBox: {
-            const double c = std::cos(o.yaw), s = std::sin(o.yaw);
-            covers = std::abs(c * dx + s * dy) < o.size.x() && std::abs(-s * dx + c * dy) < o.size.y();
-            break;
-          }
-        }
+        // The footprint is the vertical projection of the part a vehicle can touch: the object's
+        // surface above the ground and starting below 2 m (a fallen trunk resting on the ground
+        // blocks its full width; the uphill rim of a rock sunk into a slope is under the terrain).
+        const bool covers = o.topAbove(x, y) > zg && o.zMin() < zg + 2.0f;
         if (covers && rank(o.label) > rank(best)) best = o.label;
       }
       g.label[std::size_t(r) * g.cols + c] = best;

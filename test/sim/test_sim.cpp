@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <numeric>
 #include <sstream>
 
@@ -381,6 +382,52 @@ TEST(SimWorld, GroundTruthMarksSolidObjects) {
   EXPECT_EQ(g.label[at(3.05, -3.05)], semantic::kGround);
   const int blocked = int(std::count(g.traversable.begin(), g.traversable.end(), 0));
   EXPECT_NEAR(blocked, M_PI * 0.25 / 0.01, 12);  // the rock's projection, r = 0.5 m
+}
+
+TEST(SimWorld, GroundTruthLeavesOutThePartOfARockUnderTheSlope) {
+  // A rock centred on a 20-degree slope (ground z = x tan 20°, rising along +x), its centre at the
+  // ground: uphill its surface dips under the terrain before its rim, downhill it stands out.
+  const double k = std::tan(20.0 * M_PI / 180.0);
+  SceneObject rock;
+  rock.shape = ShapeType::kEllipsoid;
+  rock.label = semantic::kRock;
+  rock.center = Eigen::Vector3f(1.0f, 1.0f, float(k * 1.0));
+  rock.size = Eigen::Vector3f(0.5f, 0.5f, 0.2f);
+  // A fallen trunk lying across the slope (axis along y), sunk by half its radius.
+  SceneObject trunk;
+  trunk.shape = ShapeType::kCapsule;
+  trunk.label = semantic::kFallenTrunk;
+  trunk.yaw = float(M_PI / 2);
+  trunk.center = Eigen::Vector3f(-2.0f, 0.0f, float(k * -2.0 + 0.1));
+  trunk.size = Eigen::Vector3f(0.2f, 1.0f, 0.2f);
+  const GroundTruthGrid g = groundTruthGrid(makeFlatWorld(10, 20.0, {rock, trunk}), 0.1);
+  auto at = [&](double x, double y) { return std::size_t(int((y - g.y0) / 0.1)) * g.cols + int((x - g.x0) / 0.1); };
+  // Uphill at 0.4 m: the rock's top is 0.12 m above the centre, the ground 0.15 m: under the terrain.
+  EXPECT_LT(rock.topAbove(1.45, 1.05), float(k * 1.45));
+  EXPECT_EQ(g.traversable[at(1.42, 1.02)], 1);
+  EXPECT_EQ(g.label[at(1.42, 1.02)], semantic::kGround);
+  // Downhill at 0.4 m and at the centre: above the ground.
+  EXPECT_EQ(g.traversable[at(0.62, 1.02)], 0);
+  EXPECT_EQ(g.traversable[at(1.02, 1.02)], 0);
+  EXPECT_EQ(g.label[at(1.02, 1.02)], semantic::kRock);
+  // The trunk: its axis 0.1 m above the ground; where it is sunk it still blocks a band around
+  // the axis, and nothing beyond its radius.
+  EXPECT_EQ(g.traversable[at(-1.98, 0.02)], 0);
+  EXPECT_EQ(g.traversable[at(-1.98, 0.92)], 0);
+  EXPECT_EQ(g.traversable[at(-2.48, 0.02)], 1);
+  EXPECT_EQ(rock.topAbove(3.0, 3.0), -std::numeric_limits<float>::infinity());
+  // Against the same rock on flat ground (its whole disc): a crescent on the uphill side is left out.
+  SceneObject flat_rock = rock;
+  flat_rock.center.z() = 0.0f;
+  const GroundTruthGrid flat = groundTruthGrid(makeFlatWorld(10, 0.0, {flat_rock}), 0.1);
+  auto rockCells = [](const GroundTruthGrid& grid) {
+    int n = 0;
+    for (std::size_t i = 0; i < grid.traversable.size(); ++i) n += grid.traversable[i] == 0 && grid.label[i] == semantic::kRock;
+    return n;
+  };
+  EXPECT_NEAR(rockCells(flat), M_PI * 0.25 / 0.01, 12);
+  EXPECT_LT(rockCells(g), rockCells(flat) - 3);
+  EXPECT_GT(rockCells(g), 0.8 * rockCells(flat));
 }
 
 TEST(SimBadInput, ErrorsNameTheProblem) {

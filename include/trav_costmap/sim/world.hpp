@@ -116,6 +116,9 @@ struct SceneObject {
   /// z range [m].
   float zMin() const;
   float zMax() const;
+  /// The highest point of the shape above (x, y) [m], or -infinity where (x, y) is outside its
+  /// vertical projection. kGrass: zMax inside its circle.
+  float topAbove(double x, double y) const;
 };
 
 /// The trail as a polyline of its centre line (world x, y).
@@ -186,6 +189,9 @@ struct GroundTruthGrid {
   std::vector<std::uint8_t> label;
   std::vector<std::uint8_t> traversable;  ///< 0 or 1
 };
+/// A cell is an obstacle (not traversable) where an impassable object's surface rises above the
+/// terrain at the cell centre and starts below 2 m over it: the vertical projection of the part a
+/// vehicle can touch. The part of a rock sunk into a slope, under the terrain, is not in it.
 GroundTruthGrid groundTruthGrid(const World& world, double resolution = 0.1);
 
 /// Flat world for tests: terrain of `size` [m] × `size` centred on the origin, tilted by
