@@ -1,13 +1,15 @@
 #!/usr/bin/env python3
-"""usage: pool_trials.py [--out TABLE.md] RESULTS.json [RESULTS.json ...]
+"""usage: pool_trials.py [--out TABLE.md] [--replace] RESULTS.json [RESULTS.json ...]
 
 Pools the navigation trials of several trav_eval runs (for example one run per evaluation seed, or
 the move_base navigator run seed by seed) into one table per scene, navigator and method: trials,
 goals, success rate with its 95 % Wilson interval, the outcome counts, the mean normalised path
 length of the successful trials and the median closest approach of the robot's centre to a true
 obstacle. The same trial (scene, seed, trial number, navigator, method) must not appear in two
-files; runs whose settings differ (footprint guard, quick) are refused, since their trials are not
-the same experiment. Prints the table (Markdown) or writes it to --out.
+files, unless --replace is given: then a later file's trial replaces the earlier one (a part of
+an experiment run again) and the replacements are counted on stderr. Runs whose settings differ
+(footprint guard, quick) are refused, since their trials are not the same experiment. Prints the
+table (Markdown) or writes it to --out.
 
 The success rate and its interval are computed as trav_eval computes them (launch_docs/evaluation.md);
 the other columns of trav_eval's Table 2 (t_rel, stability, bootstrap intervals) are not recomputed.
@@ -33,8 +35,10 @@ def wilson(successes, n, z=Z95):
     return (max(0.0, centre - half), min(1.0, centre + half))
 
 
-def load(paths):
-    trials, settings, seen = [], {}, set()
+def load(paths, replace=False):
+    """The trials of every file; with `replace` a trial seen again replaces the earlier one.
+    Returns (trials, replaced)."""
+    trials, settings, index, replaced = [], {}, {}, 0
     for path in paths:
         with open(path) as f:
             res = json.load(f)
@@ -45,11 +49,15 @@ def load(paths):
             settings[k] = v
         for t in res.get("trials", []):
             key = (t["scene"], t["seed"], t["trial"], t["navigator"], t["method"])
-            if key in seen:
-                raise ValueError(f"{path}: trial {key} is also in an earlier file")
-            seen.add(key)
+            if key in index:
+                if not replace:
+                    raise ValueError(f"{path}: trial {key} is also in an earlier file (--replace to let the later one win)")
+                trials[index[key]] = t
+                replaced += 1
+                continue
+            index[key] = len(trials)
             trials.append(t)
-    return trials
+    return trials, replaced
 
 
 def rows(trials):
@@ -93,9 +101,13 @@ def main(argv):
                                  description=__doc__.split("\n", 2)[2])
     ap.add_argument("results", nargs="+", help="trav_eval results.json files")
     ap.add_argument("--out", help="write the Markdown table here instead of printing it")
+    ap.add_argument("--replace", action="store_true", help="a trial found again in a later file replaces the earlier one")
     args = ap.parse_args(argv)
     try:
-        table = rows(load(args.results))
+        trials, replaced = load(args.results, args.replace)
+        if replaced:
+            print(f"pool_trials.py: {replaced} trials replaced by later files", file=sys.stderr)
+        table = rows(trials)
     except (OSError, ValueError, KeyError, json.JSONDecodeError) as e:
         print(f"pool_trials.py: {e}", file=sys.stderr)
         return 1

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """tools/pool_trials.py: Wilson intervals against known values, trials of several runs pooled per
-scene, navigator and method, and the refusal of a trial that is in two files or of runs with
-different settings.
+scene, navigator and method, the refusal of a trial that is in two files (or its replacement with
+--replace) and of runs with different settings.
 
 usage: test_pool_trials.py PROJECT_ROOT"""
 from __future__ import annotations
@@ -50,14 +50,14 @@ class PoolTrials(unittest.TestCase):
                                   trial(500, 1, "tns", "timeout")])
         b = self.write("b.json", [trial(501, 1, "ours", "goal", length=10.0, closest=0.4), trial(501, 1, "tns", "goal"),
                                   trial(501, 1, "ours", "goal", navigator="internal")])
-        table = {(r["navigator"], r["method"]): r for r in pool.rows(pool.load([a, b]))}
+        table = {(r["navigator"], r["method"]): r for r in pool.rows(pool.load([a, b])[0])}
         ours = table[("move_base", "ours")]
         self.assertEqual((ours["trials"], ours["goals"], ours["seeds"]), (3, 2, [500, 501]))
         self.assertEqual(dict(ours["outcomes"]), {"goal": 2, "collision": 1})
         self.assertAlmostEqual(ours["length"], (1.2 + 1.0) / 2)
         self.assertAlmostEqual(ours["closest"], (0.8 + 0.4) / 2)
         self.assertEqual((table[("move_base", "tns")]["goals"], table[("internal", "ours")]["trials"]), (1, 1))
-        text = pool.markdown(pool.rows(pool.load([a, b])))
+        text = pool.markdown(pool.rows(pool.load([a, b])[0]))
         self.assertIn("| hill | move_base | ours | 500,501 | 3 | 2 | 66.7 [20.8, 93.9] | 1.100 | 0.60 | collision 1, goal 2 |",
                       text)
 
@@ -66,6 +66,8 @@ class PoolTrials(unittest.TestCase):
         b = self.write("b.json", [trial(500, 1, "ours", "collision")])
         with self.assertRaisesRegex(ValueError, "also in an earlier file"):
             pool.load([a, b])
+        trials, replaced = pool.load([a, b], replace=True)
+        self.assertEqual((len(trials), replaced, trials[0]["outcome"]), (1, 1, "collision"))
         c = self.write("c.json", [trial(501, 1, "ours", "goal")], guard=False)
         with self.assertRaisesRegex(ValueError, "footprint_guard"):
             pool.load([a, c])
