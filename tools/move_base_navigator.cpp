@@ -194,18 +194,13 @@ void requireMoveBaseStack(const std::string& source_dir) {
                            "--navigator internal needs none of it.");
 }
 
-std::string moveBaseUnsupported(const EvalMethod& method) {
-  if (!method.segmenter_weights.empty())
-    return method.name + " needs the segmentation node (Fast-SCNN on the RGB image) in front of the layer, "
-                         "which eval_move_base.launch does not run";
-  return {};
-}
 
 std::vector<std::string> moveBaseLaunchArgs(const EvalMethod& method) {
   std::vector<std::string> args = {"method:=" + method.config.method};
   if (method.config.method == "network") args.push_back("weights_path:=" + method.config.weights_path);
   args.push_back("impassable_classes:=" + classList(method.config.lethal_classes));
   args.push_back(std::string("safety_net:=") + (method.safety_net ? "true" : "false"));
+  if (!method.segmenter_weights.empty()) args.push_back("segmenter_weights:=" + method.segmenter_weights);
   return args;
 }
 
@@ -285,8 +280,6 @@ std::vector<MoveBaseTrial> runMoveBaseTrials(const std::string& scene, std::uint
                                              const RiskCalibration& calibration, const MoveBaseRun& run,
                                              const std::function<void(const MoveBaseTrial&)>& on_trial,
                                              const std::function<void(const std::string&)>& on_wait) {
-  const std::string unsupported = moveBaseUnsupported(method);
-  if (!unsupported.empty()) throw std::invalid_argument(unsupported);
   fs::create_directories(run.work_dir);
   const fs::path requests = run.work_dir / "trials.json", records = run.work_dir / "records.jsonl";
   std::ofstream(requests) << moveBaseTrialRequests(trials, nav) << "\n";

@@ -18,11 +18,8 @@ namespace trav_costmap::eval {
 /// stack's packages, the layer plugin: tools/check_navigation_stack.py's message) and how to get it.
 void requireMoveBaseStack(const std::string& source_dir);
 
-/// Why `method` cannot run with move_base (empty: it can). ours_seg needs a segmentation node in
-/// front of the layer, which eval_move_base.launch does not run.
-std::string moveBaseUnsupported(const EvalMethod& method);
-
-/// roslaunch arguments (name:=value) that make the layer's source run `method`.
+/// roslaunch arguments (name:=value) that make the layer's source run `method` (ours_seg: with
+/// segmentation_node in front of it).
 std::vector<std::string> moveBaseLaunchArgs(const EvalMethod& method);
 
 struct MoveBaseRun {

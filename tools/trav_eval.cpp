@@ -491,17 +491,6 @@ std::map<std::string, std::vector<TrialResult>> runNavigation(const std::string&
   return by_method;
 }
 
-// The methods move_base can run (the layer's sources); the others are named once with the reason.
-std::vector<EvalMethod> moveBaseMethods(const std::vector<EvalMethod>& methods, bool say) {
-  std::vector<EvalMethod> out;
-  for (const EvalMethod& m : methods) {
-    const std::string why = moveBaseUnsupported(m);
-    if (why.empty()) out.push_back(m);
-    else if (say) std::fprintf(stderr, "trav_eval: %s is not run with --navigator move_base: %s\n", m.name.c_str(), why.c_str());
-  }
-  return out;
-}
-
 // The same trials as runNavigation, each method on a ROS graph of its own per seed, through move_base.
 std::map<std::string, std::vector<TrialResult>> runMoveBaseNavigation(const std::string& scene, const Settings& settings,
                                                                       const std::vector<EvalMethod>& methods,
@@ -769,30 +758,27 @@ void writeResults(const Settings& settings, std::chrono::steady_clock::time_poin
 }
 
 // Progress units: one per costmap drive, one per trial and navigator.
-double progressUnits(const Settings& settings, std::size_t methods, std::size_t move_base_methods) {
+double progressUnits(const Settings& settings, std::size_t methods) {
   double units = 0;
   for (const auto& scene : settings.scenes) {
     if (!settings.costmap) break;
     for (std::uint64_t seed : settings.seeds) units += double(routesOf(settings, sim::loadSimConfig(scene, seed)).size());
   }
   const double per_method = double(settings.scenes.size() * settings.seeds.size()) * settings.trials;
-  if (uses(settings, "internal")) units += per_method * double(methods);
-  if (uses(settings, "move_base")) units += per_method * double(move_base_methods);
+  if (settings.navigation) units += per_method * double(methods) * double(settings.navigators.size());
   return units;
 }
 
 // Table 2's rows of one scene for every navigator of the run.
 void navigateScene(const std::string& scene, const Settings& settings, const std::vector<EvalMethod>& methods,
-                   const std::vector<EvalMethod>& move_base_methods, const RiskCalibration& calibration,
-                   ProgressReport& progress, nlohmann::json& results, std::vector<NavRow>& nav_rows) {
+                   const RiskCalibration& calibration, ProgressReport& progress, nlohmann::json& results,
+                   std::vector<NavRow>& nav_rows) {
   for (const std::string& navigator : settings.navigators) {
-    const bool internal = navigator == "internal";
-    const std::vector<EvalMethod>& ms = internal ? methods : move_base_methods;
-    if (ms.empty()) continue;
-    const auto by_method = internal ? runNavigation(scene, settings, ms, calibration, progress, results["trials"])
-                                    : runMoveBaseNavigation(scene, settings, ms, calibration, progress, results["trials"]);
+    const auto by_method = navigator == "internal"
+                               ? runNavigation(scene, settings, methods, calibration, progress, results["trials"])
+                               : runMoveBaseNavigation(scene, settings, methods, calibration, progress, results["trials"]);
     const std::vector<TrialResult>* ours = by_method.count("ours") ? &by_method.at("ours") : nullptr;
-    for (const EvalMethod& m : ms)
+    for (const EvalMethod& m : methods)
       nav_rows.push_back(summariseMethod(scene, navigator, m.name, by_method.at(m.name), ours, 101 + nav_rows.size()));
   }
 }
@@ -804,14 +790,13 @@ int run(const cli::Options& opt) {
   for (const auto& m : settings.method_names) methods.push_back(makeEvalMethod(m, settings.weights_dir, settings.threads));
   // Before anything runs: a missing navigation stack is reported now, not after Table 1.
   if (uses(settings, "move_base")) requireMoveBaseStack(TRAV_SOURCE_DIR);
-  const std::vector<EvalMethod> move_base_methods = moveBaseMethods(methods, uses(settings, "move_base"));
   const RiskCalibration calibration = calibrationFrom(opt, settings.weights_dir + "/costnet.safetensors");
   fs::create_directories(settings.out);
   std::fprintf(stderr, "trav_eval: scenes %s, seeds %s, methods %s, %d trials per scene and seed%s, navigator %s, %d jobs -> %s\n",
                settings.scenes_text.c_str(), settings.seeds_text.c_str(), opt.get("methods", kDefaultMethods).c_str(),
                settings.trials, settings.quick ? " (quick)" : "", opt.get("navigator", "internal").c_str(), settings.jobs,
                settings.out.c_str());
-  ProgressReport progress(progressUnits(settings, methods.size(), move_base_methods.size()));
+  ProgressReport progress(progressUnits(settings, methods.size()));
 
   nlohmann::json results = {{"quick", settings.quick},
                             {"footprint_guard", settings.footprint_guard},
@@ -830,7 +815,7 @@ int run(const cli::Options& opt) {
       const auto rows = evaluateCostmaps(scene, settings, methods, progress);
       costmap_rows.insert(costmap_rows.end(), rows.begin(), rows.end());
     }
-    if (settings.navigation) navigateScene(scene, settings, methods, move_base_methods, calibration, progress, results, nav_rows);
+    if (settings.navigation) navigateScene(scene, settings, methods, calibration, progress, results, nav_rows);
   }
   writeResults(settings, t_start, costmap_rows, nav_rows, results);
   return 0;

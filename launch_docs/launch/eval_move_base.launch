@@ -1,6 +1,8 @@
 <!-- One ROS graph of trav_eval's move_base navigator (launch_docs/evaluation.md): navigation.launch
      headless (trav_sim_node, traversability_node with the method under test, move_base with the
-     traversability layer in both costmaps), the camera at the internal navigator's 5 Hz. trav_eval
+     traversability layer in both costmaps), the camera at the internal navigator's 5 Hz; with
+     segmenter_weights also segmentation_node, whose cloud (labels from Fast-SCNN on the RGB image)
+     the traversability node then reads instead of the simulator's (ours_seg). trav_eval
      starts it once per scene, seed and method, on a ROS master port of its own, and runs
      tools/trav_eval_move_base.py against it, which places the robot at each trial's start.
        roslaunch -p 11411 trav_costmap eval_move_base.launch scene:=forest seed:=104 method:=tns
@@ -16,8 +18,21 @@
   <arg name="real_time_factor" default="1.0"/>
   <arg name="camera_rate" default="5.0" doc="[Hz] the internal navigator's costmap rate"/>
   <arg name="prediction_threads" default="1"/>
+  <arg name="segmenter_weights" default=""
+       doc="Fast-SCNN weights: the layer then sees segmentation_node's cloud (ours_seg), labelled from the RGB image instead of the simulator's labels (empty: the simulator's cloud)"/>
+  <arg name="segmented_cloud" value="/camera/segmented/points"/>
+
+  <include if="$(eval segmenter_weights != '')" file="$(find trav_costmap)/launch_docs/launch/segmentation.launch">
+    <arg name="rgb_topic" value="/camera/color/image_raw"/>
+    <arg name="depth_topic" value="/camera/depth/image_raw"/>
+    <arg name="info_topic" value="/camera/color/camera_info"/>
+    <arg name="cloud_topic" value="$(arg segmented_cloud)"/>
+    <arg name="weights" value="$(arg segmenter_weights)"/>
+    <arg name="threads" value="$(arg prediction_threads)"/>
+  </include>
 
   <include file="$(find trav_costmap)/launch_docs/launch/navigation.launch">
+    <arg if="$(eval segmenter_weights != '')" name="cloud_topic" value="$(arg segmented_cloud)"/>
     <arg name="rviz" value="false"/>
     <arg name="scene" value="$(arg scene)"/>
     <arg name="seed" value="$(arg seed)"/>

@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """Runs `trav_eval --navigator move_base` end to end on one scene, one development seed and one trial
-of ours (needs the ROS navigation stack and the layer plugin: run it through test/ros/ros_env.sh)
-and checks that a trial record with a valid outcome came back into results.json and Table 2.
+each of ours and ours_seg (needs the ROS navigation stack and the layer plugin: run it through
+test/ros/ros_env.sh) and checks that a trial record with a valid outcome came back into
+results.json and Table 2 for each, and that ours_seg's graph ran segmentation_node and fed the
+traversability node its cloud while ours's read the simulator's.
 Usage: check_move_base_eval.py TRAV_EVAL OUT_DIR"""
 import json
 import math
@@ -18,9 +20,13 @@ def fail(msg):
     sys.exit(1)
 
 
+METHODS = ("ours", "ours_seg")
+CLOUD_TOPIC = {"ours": "/camera/depth/points", "ours_seg": "/camera/segmented/points"}
+
+
 def check_trial(t):
-    if t.get("navigator") != "move_base" or t.get("method") != "ours":
-        fail(f"trial from {t.get('navigator')}/{t.get('method')}, expected move_base/ours")
+    if t.get("navigator") != "move_base" or t.get("method") not in METHODS:
+        fail(f"trial from {t.get('navigator')}/{t.get('method')}, expected move_base and one of {METHODS}")
     if t["outcome"] not in OUTCOMES:
         fail(f"outcome {t['outcome']!r} is not one of {sorted(OUTCOMES)}")
     if t["success"] != (t["outcome"] == "goal"):
@@ -42,25 +48,34 @@ def main():
         return 2
     tool, out = sys.argv[1], sys.argv[2]
     shutil.rmtree(out, ignore_errors=True)
-    cmd = [tool, "--navigator", "move_base", "--quick", "--scenes", "forest", "--methods", "ours", "--trials", "1",
-           "--no-costmap", "--out", out]
+    cmd = [tool, "--navigator", "move_base", "--quick", "--scenes", "forest", "--methods", ",".join(METHODS),
+           "--trials", "1", "--no-costmap", "--out", out]
     proc = subprocess.run(cmd, capture_output=True, text=True)
     print(proc.stderr[-3000:])
     if proc.returncode != 0:
         fail(f"trav_eval exited {proc.returncode}")
     res = json.load(open(os.path.join(out, "results.json")))
     trials = res.get("trials", [])
-    if len(trials) != 1:
-        fail(f"expected 1 trial, got {len(trials)}")
-    check_trial(trials[0])
+    if sorted(t.get("method") for t in trials) != sorted(METHODS):
+        fail(f"expected one trial of each of {METHODS}, got {[t.get('method') for t in trials]}")
+    for t in trials:
+        check_trial(t)
     rows = res.get("navigation", [])
-    if len(rows) != 1 or rows[0]["navigator"] != "move_base" or rows[0]["trials"] != 1:
+    if len(rows) != len(METHODS) or any(r["navigator"] != "move_base" or r["trials"] != 1 for r in rows):
         fail(f"navigation rows {rows}")
-    if "| forest | move_base | ours | 1 |" not in open(os.path.join(out, "table2.md")).read():
-        fail("table2.md has no move_base row for ours")
-    t = trials[0]
-    print(f"check_move_base_eval: ok (forest seed 104 trial 1: {t['outcome']} after {t['time']:.1f} s simulated, "
-          f"{t['wall_s']:.0f} s wall)")
+    table = open(os.path.join(out, "table2.md")).read()
+    for m in METHODS:
+        if f"| forest | move_base | {m} | 1 |" not in table:
+            fail(f"table2.md has no move_base row for {m}")
+        log = open(os.path.join(out, "move_base", f"forest_104_{m}", "roslaunch.log"), errors="replace").read()
+        # roslaunch's parameter summary cuts values after 20 characters ("/camera/segmented...").
+        if f"/traversability_node/cloud_topic: {CLOUD_TOPIC[m][:17]}" not in log:
+            fail(f"{m}: the traversability node did not read {CLOUD_TOPIC[m]} (roslaunch.log)")
+        if ("process[segmentation_node" in log) != (m == "ours_seg"):
+            fail(f"{m}: segmentation_node {'did not run' if m == 'ours_seg' else 'ran'} (roslaunch.log)")
+    summary = ", ".join(f"{t['method']}: {t['outcome']} after {t['time']:.1f} s simulated, {t['wall_s']:.0f} s wall"
+                        for t in trials)
+    print(f"check_move_base_eval: ok (forest seed 104 trial 1: {summary})")
     return 0
 
 
