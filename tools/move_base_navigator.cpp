@@ -194,7 +194,6 @@ void requireMoveBaseStack(const std::string& source_dir) {
                            "--navigator internal needs none of it.");
 }
 
-
 std::vector<std::string> moveBaseLaunchArgs(const EvalMethod& method) {
   std::vector<std::string> args = {"method:=" + method.config.method};
   if (method.config.method == "network") args.push_back("weights_path:=" + method.config.weights_path);

@@ -27,7 +27,7 @@ void selectSeenPatches(const std::vector<float>& valid, const std::vector<std::i
   out.outputs.clear();
   constexpr std::int32_t kNone = -1;
   out.slot.assign(valid.size(), kNone);
-  std::int32_t empty_slot = kNone;                      // the one patch standing for all empty ones
+  std::int32_t empty_slot = kNone;  // the one patch standing for all empty ones
   for (std::size_t p = 0; p < valid.size(); ++p) {
     if (!(valid[p] > 0.0f)) continue;
     out.outputs.push_back(static_cast<std::int32_t>(p));
