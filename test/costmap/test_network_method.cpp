@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <set>
 
+#include "../common/clouds.hpp"
 #include "trav_costmap/core/grid_features.hpp"
 #include "trav_costmap/core/semantic_classes.hpp"
 #include "trav_costmap/costmap/methods.hpp"
@@ -23,25 +24,24 @@ namespace {
 const std::string kWeights = std::string(TRAV_TEST_DATA_DIR) + "/costnet_w8.safetensors";
 const std::string kWeightsNoLstm = std::string(TRAV_TEST_DATA_DIR) + "/costnet_w4_nolstm.safetensors";
 
+// The 10 m x 10 m grid of every test here.
+LocalGrid gridOf(const SemanticCloud& cloud) {
+  GridFeatureExtractor ex(GridGeometry::centered(10.0, 10.0, 0.1));
+  LocalGrid grid;
+  ex.compute(cloud, grid);
+  return grid;
+}
+
 LocalGrid scene() {
   SemanticCloud cloud;
   for (double x = -4.975; x < 5.0; x += 0.05) {
     for (double y = -4.975; y < 5.0; y += 0.05) {
       if (std::abs(x + 3.0) < 0.5 && std::abs(y + 3.0) < 0.5) continue;  // a hole without points
-      SemanticPoint p;
       const bool rock = std::hypot(x - 2.0, y - 2.0) < 0.4;
-      p.x = static_cast<float>(x);
-      p.y = static_cast<float>(y);
-      p.z = rock ? 0.3f : 0.0f;
-      p.label = rock ? semantic::kRock : semantic::kGround;
-      p.rgba = packedColor(p.label);
-      cloud.push_back(p);
+      cloud.push_back(test::point(x, y, rock ? 0.3 : 0.0, rock ? semantic::kRock : semantic::kGround));
     }
   }
-  GridFeatureExtractor ex(GridGeometry::centered(10.0, 10.0, 0.1));
-  LocalGrid grid;
-  ex.compute(cloud, grid);
-  return grid;
+  return gridOf(cloud);
 }
 
 void expectValid(const LocalGrid& grid, const TraversabilityGrid& out) {
@@ -193,9 +193,7 @@ TEST(NetworkMethod, ShippedWeightsRankTerrain) {
       }
     }
   }
-  GridFeatureExtractor ex(GridGeometry::centered(10.0, 10.0, 0.1));
-  LocalGrid grid;
-  ex.compute(cloud, grid);
+  const LocalGrid grid = gridOf(cloud);
   NetworkMethodConfig cfg;
   cfg.weights_path = weights;
   NetworkMethod method(cfg);
@@ -282,30 +280,15 @@ LocalGrid cameraWedge() {
   for (double x = 0.025; x < 5.0; x += 0.05) {
     for (double y = -4.975; y < 5.0; y += 0.05) {
       if (std::abs(y) > x) continue;
-      SemanticPoint p;
       const bool rock = std::hypot(x - 3.0, y + 0.5) < 0.3;
-      p.x = static_cast<float>(x);
-      p.y = static_cast<float>(y);
-      p.z = static_cast<float>(0.02 * std::sin(3.0 * x) * std::cos(2.0 * y) + (rock ? 0.25 : 0.0));
-      p.label = rock ? semantic::kRock : (y > 1.0 ? semantic::kLowGrass : semantic::kGround);
-      p.rgba = packedColor(p.label);
-      cloud.push_back(p);
+      const double z = 0.02 * std::sin(3.0 * x) * std::cos(2.0 * y) + (rock ? 0.25 : 0.0);
+      cloud.push_back(test::point(x, y, z, rock ? semantic::kRock : (y > 1.0 ? semantic::kLowGrass : semantic::kGround)));
     }
   }
   // Two lone returns behind the robot: their cells are known from patches that are almost empty.
-  for (const auto& [x, y] : {std::pair{-4.02, 3.01}, std::pair{-2.51, -3.97}}) {
-    SemanticPoint p;
-    p.x = static_cast<float>(x);
-    p.y = static_cast<float>(y);
-    p.z = 0.0f;
-    p.label = semantic::kGround;
-    p.rgba = packedColor(p.label);
-    cloud.push_back(p);
-  }
-  GridFeatureExtractor ex(GridGeometry::centered(10.0, 10.0, 0.1));
-  LocalGrid grid;
-  ex.compute(cloud, grid);
-  return grid;
+  cloud.push_back(test::point(-4.02, 3.01, 0.0));
+  cloud.push_back(test::point(-2.51, -3.97, 0.0));
+  return gridOf(cloud);
 }
 }  // namespace
 
