@@ -88,6 +88,20 @@ cv::Mat cameraImage(const sim::CameraFrame& f) {
   return bgr;
 }
 
+/// The steepest terrain [deg] at points 0.1 m apart within `radius` of `p`.
+double steepestNear(const sim::Terrain& terrain, const Eigen::Vector2d& p, double radius) {
+  constexpr double kStep = 0.1;
+  const int n = int(std::floor(radius / kStep));
+  double steepest = 0.0;
+  for (int j = -n; j <= n; ++j)
+    for (int i = -n; i <= n; ++i) {
+      if (double(i * i + j * j) * kStep * kStep > radius * radius) continue;
+      const Eigen::Vector3f up = terrain.normal(float(p.x() + i * kStep), float(p.y() + j * kStep));
+      steepest = std::max(steepest, std::acos(std::clamp(double(up.z()), -1.0, 1.0)) * 180.0 / M_PI);
+    }
+  return steepest;
+}
+
 }  // namespace
 
 std::string outcomeOfEvent(sim::EventType type) {
@@ -236,6 +250,8 @@ std::vector<Trial> makeTrials(const sim::World& world, const sim::GroundTruthGri
                               const TrialSelection& sel, const PlannerConfig& planner_config) {
   if (sel.count < 0 || !(sel.min_distance > 0) || !(sel.max_distance >= sel.min_distance))
     throw std::invalid_argument("makeTrials: need count ≥ 0 and 0 < min_distance ≤ max_distance");
+  if (!(sel.max_slope_deg > 0 && sel.max_slope_deg <= 90) || !(sel.slope_radius >= 0))
+    throw std::invalid_argument("makeTrials: need 0 < max_slope_deg ≤ 90 and slope_radius ≥ 0");
   const WorldGrid wg = worldGridOf(gt);
   const cv::Mat dist = obstacleDistance(gt);
   auto clearance = [&](const Eigen::Vector2d& p) { return clearanceAt(wg, dist, p); };
@@ -262,6 +278,9 @@ std::vector<Trial> makeTrials(const sim::World& world, const sim::GroundTruthGri
         g.x() > gt.x0 + gt.cols * gt.resolution - sel.margin || g.y() > gt.y0 + gt.rows * gt.resolution - sel.margin)
       continue;
     if (clearance(s) < sel.clearance || clearance(g) < sel.clearance) continue;
+    if (steepestNear(world.terrain(), s, sel.slope_radius) > sel.max_slope_deg ||
+        steepestNear(world.terrain(), g, sel.slope_radius) > sel.max_slope_deg)
+      continue;
     bool far_from_others = true;
     for (const Trial& o : trials)
       if ((o.start - s).norm() < 3.0 && (o.goal - g).norm() < 3.0) far_from_others = false;

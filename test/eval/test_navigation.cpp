@@ -2,6 +2,9 @@
 // TNS) → costmap → A* planner → path follower drives the Husky around a rock field to its goal.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "trav_costmap/core/semantic_classes.hpp"
 #include "trav_costmap/eval/experiments.hpp"
 #include "trav_costmap/sim/simulator.hpp"
@@ -57,6 +60,47 @@ void expectArrivedAroundTheField(const TrialResult& r) {
 TEST(Navigation, OursDrivesAroundARockFieldWithoutCollision) { expectArrivedAroundTheField(drive("ours")); }
 
 TEST(Navigation, TnsDrivesAroundARockFieldWithoutCollision) { expectArrivedAroundTheField(drive("tns")); }
+
+TEST(Navigation, TrialsStayOffGroundSteeperThanTheRolloverLimit) {
+  const sim::World world = sim::World::generate(sim::loadSimConfig("forest", 100));
+  TrialSelection sel;
+  sel.count = 3;
+  const auto before = makeTrials(world, sim::groundTruthGrid(world), 100, sel);
+  ASSERT_EQ(before.size(), 3u);
+  // A pit 1 m deep whose wall runs 0.3 m beside the first trial's start: ground far steeper than
+  // the 45-degree rollover limit within the vehicle's reach, while the start itself stays level.
+  sim::Terrain terrain = world.terrain();
+  const Eigen::Vector2d s = before[0].start;
+  for (int j = 0; j < terrain.ny(); ++j)
+    for (int i = 0; i < terrain.nx(); ++i) {
+      const double x = terrain.x0() + i * terrain.resolution(), y = terrain.y0() + j * terrain.resolution();
+      if (std::abs(x - s.x()) < 1.0 && y > s.y() + 0.3 && y < s.y() + 1.5) terrain.at(i, j) -= 1.0f;
+    }
+  terrain.finalize();
+  const sim::World pit(terrain, world.objects(), world.trail());
+  const auto gt = sim::groundTruthGrid(pit);
+  const auto after = makeTrials(pit, gt, 100, sel);
+  ASSERT_EQ(after.size(), 3u);
+  EXPECT_NE(after[0].start, s);
+  auto steepest = [&](const Eigen::Vector2d& p) {
+    double deg = 0;
+    for (double dy = -0.6; dy <= 0.6; dy += 0.05)
+      for (double dx = -0.6; dx <= 0.6; dx += 0.05)
+        if (dx * dx + dy * dy <= 0.36)
+          deg = std::max(deg, std::acos(double(terrain.normal(float(p.x() + dx), float(p.y() + dy)).z())) * 180 / M_PI);
+    return deg;
+  };
+  EXPECT_GT(steepest(s), 60.0);
+  for (const Trial& t : after) {
+    EXPECT_LE(steepest(t.start), sel.max_slope_deg + 1.0);
+    EXPECT_LE(steepest(t.goal), sel.max_slope_deg + 1.0);
+  }
+  // Only the slope rule moved it: with the limit at 90 degrees the first start is drawn again.
+  sel.max_slope_deg = 90.0;
+  EXPECT_EQ(makeTrials(pit, gt, 100, sel)[0].start, s);
+  sel.max_slope_deg = 0.0;
+  EXPECT_THROW(makeTrials(pit, gt, 100, sel), std::invalid_argument);
+}
 
 TEST(Navigation, TrialsAreClearBlockedAndReproducible) {
   const sim::SimConfig config = sim::loadSimConfig("forest", 100);

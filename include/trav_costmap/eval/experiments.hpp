@@ -95,13 +95,18 @@ struct TrialSelection {
   int count = 8;
   double min_distance = 12.0, max_distance = 18.0;  ///< start–goal [m]
   double clearance = 1.5;       ///< no solid obstacle this close to start or goal [m]
+  /// No ground steeper than `max_slope_deg` within `slope_radius` of start or goal: a vehicle placed
+  /// there, or asked to stop there, tips over. The defaults are the simulator's rollover limit
+  /// (SimConfig::rollover_deg) and about half the Husky's diagonal with its wheels.
+  double max_slope_deg = 45.0;
+  double slope_radius = 0.6;    ///< [m]
   double margin = 6.0;          ///< keep start and goal this far off the map's edge [m]
   double blocked_within = 0.6;  ///< the straight line is "blocked" passing this close to a solid [m]
   double rough_share = 0.15;    ///< ... or "rough" with this share of it on stones or high grass
 };
 
-/// `count` trials fixed by `seed`: start and goal clear of obstacles, the straight line between them
-/// blocked or rough, and a collision-free path on the ground truth. @throw std::runtime_error when
+/// `count` trials fixed by `seed`: start and goal clear of obstacles and not on or beside ground
+/// steeper than the rollover limit, the straight line between them blocked or rough, and a collision-free path on the ground truth. @throw std::runtime_error when
 /// not enough are found (the message says how many).
 std::vector<Trial> makeTrials(const sim::World& world, const sim::GroundTruthGrid& gt, std::uint64_t seed,
                               const TrialSelection& selection = {}, const PlannerConfig& planner = {});
