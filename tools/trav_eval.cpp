@@ -402,7 +402,7 @@ nlohmann::json trialJson(const std::string& scene, std::uint64_t seed, std::size
           {"goal", {trial.goal.x(), trial.goal.y()}},
           {"outcome", r.outcome},    {"success", r.success},
           {"time", r.time},          {"length", r.length},
-          {"straight", r.straight},  {"stability", r.stability},
+          {"straight", r.straight},  {"stability", r.stability}, {"max_tilt_deg", r.max_tilt_deg},
           {"imu_samples", r.imu_samples}, {"replans", r.replans},
           {"update_ms", r.update_ms}, {"closest_obstacle", jsonNumber(r.closest_obstacle)},
           {"guarded_steps", r.guarded_steps}};

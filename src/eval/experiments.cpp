@@ -28,14 +28,13 @@ double msSince(Clock::time_point t0) { return std::chrono::duration<double, std:
 class Recorder : public sim::SensorSink {
  public:
   void onImu(const sim::ImuSample& s) override {
-    a_z.push_back(s.linear_acceleration.z());
-    up.push_back(s.orientation.toRotationMatrix()(2, 2));
+    imu.emplace_back(s.linear_acceleration.z(), s.orientation.toRotationMatrix()(2, 2));
   }
   void onCamera(const sim::CameraFrame& f) override {
     frame = f;
     fresh = true;
   }
-  std::vector<double> a_z, up;
+  std::vector<Eigen::Vector2d> imu;  ///< (a_z, up) per sample, for addImuMetrics
   sim::CameraFrame frame;
   bool fresh = false;
 };
@@ -102,6 +101,22 @@ double steepestNear(const sim::Terrain& terrain, const Eigen::Vector2d& p, doubl
   return steepest;
 }
 
+/// True when the straight line s → g (`d` long) passes within `blocked_within` of a solid obstacle
+/// or runs over stones or high grass for at least `rough_share` of its length.
+bool blockedOrRough(const WorldGrid& wg, const cv::Mat& dist, const sim::GroundTruthGrid& gt, const Eigen::Vector2d& s,
+                    const Eigen::Vector2d& g, double d, const TrialSelection& sel) {
+  double min_clear = 1e9;
+  int rough = 0, n = 0;
+  for (double u = 0; u <= d; u += 0.05, ++n) {
+    const Eigen::Vector2d p = s + (u / d) * (g - s);
+    min_clear = std::min(min_clear, clearanceAt(wg, dist, p));
+    int c, r;
+    const std::uint8_t l = wg.cellOf(p.x(), p.y(), c, r) ? gt.label[std::size_t(r) * gt.cols + c] : std::uint8_t(0);
+    rough += (l == semantic::kStone || l == semantic::kHighGrass);
+  }
+  return min_clear < sel.blocked_within || (n > 0 && double(rough) / n >= sel.rough_share);
+}
+
 }  // namespace
 
 std::string outcomeOfEvent(sim::EventType type) {
@@ -165,6 +180,64 @@ void configureEvalCamera(sim::SimConfig& config, double rate) {
 WorldGrid worldGridOf(const sim::GroundTruthGrid& gt) { return {gt.cols, gt.rows, gt.resolution, gt.x0, gt.y0}; }
 
 
+namespace {
+
+// One method of a costmap drive. Its pipeline runs without the net, which is applied to a copy, so
+// that one prediction gives both the shipped costmap and the one before the net (the same
+// applySafetyNet the pipeline calls).
+struct DriveMethod {
+  std::string name;
+  std::unique_ptr<CostmapPipeline> pipeline;
+  MethodInput input;
+  bool safety_net = false;
+};
+
+std::vector<DriveMethod> driveMethods(const std::vector<EvalMethod>& methods, const WorldGrid& wg,
+                                      CostmapDriveResult& out) {
+  std::vector<DriveMethod> drive;
+  for (const EvalMethod& m : methods) {
+    PipelineConfig without_net = pipelineConfigOf(m);
+    without_net.safety_net.enabled = false;
+    drive.push_back({m.name, std::make_unique<CostmapPipeline>(without_net, makeMethod(m.config)), {}, m.safety_net});
+    drive.back().input.segmenter = makeSegmenter(m);
+    out.methods.push_back(m.name);
+    out.fused.emplace_back(wg);
+    out.fused_without_net.emplace_back(m.safety_net ? std::optional<FusedCostmap>(FusedCostmap(wg)) : std::nullopt);
+  }
+  out.update_ms.assign(methods.size(), 0.0);
+  return drive;
+}
+
+// Every method's prediction on one frame, fused into `out`; with `snap`, each one's costmap image.
+void predictFrame(const sim::CameraFrame& frame, const Velocity& vel, std::vector<DriveMethod>& methods, bool snap,
+                  CostmapDriveResult& out) {
+  const SafetyNetConfig net = PipelineConfig{}.safety_net;
+  const SemanticCloud cloud = levelledCloud(frame);
+  const Eigen::Isometry3d level = levelledPose(frame.world_T_base);
+  TraversabilityGrid with_net;
+  for (std::size_t k = 0; k < methods.size(); ++k) {
+    const auto t0 = Clock::now();
+    const TraversabilityGrid* g = &methods[k].pipeline->update(methods[k].input.cloud(frame, cloud), vel);
+    if (methods[k].safety_net) {
+      out.fused_without_net[k]->add(*g, level);
+      with_net = *g;
+      applySafetyNet(methods[k].pipeline->grid(), net, with_net);
+      g = &with_net;
+    }
+    out.update_ms[k] += msSince(t0);
+    out.fused[k].add(*g, level);
+    if (snap) {
+      CostmapImageConfig ic;
+      ic.pixels_per_cell = 3;
+      ic.title = methods[k].name;
+      out.snapshots.push_back(renderTraversability(*g, ic));
+    }
+  }
+  if (snap) out.camera = cameraImage(frame);
+}
+
+}  // namespace
+
 CostmapDriveResult runCostmapDrive(const sim::SimConfig& config, const std::string& route_name,
                                    std::vector<EvalMethod>& methods, const CostmapDriveConfig& drive,
                                    const Progress& progress) {
@@ -181,26 +254,9 @@ CostmapDriveResult runCostmapDrive(const sim::SimConfig& config, const std::stri
   simulator.setSink(&rec);
 
   sim::GroundTruthGrid gt = sim::groundTruthGrid(simulator.world());
-  const WorldGrid wg = worldGridOf(gt);
   CostmapDriveResult out;
+  std::vector<DriveMethod> drive_methods = driveMethods(methods, worldGridOf(gt), out);
   out.truth = std::move(gt.traversable);
-  // The pipelines run without the net; it is applied here to a copy, so that one prediction gives
-  // both the shipped costmap and the one before the net (the same applySafetyNet the pipeline calls).
-  std::vector<std::unique_ptr<CostmapPipeline>> pipelines;
-  std::vector<MethodInput> inputs(methods.size());
-  for (std::size_t k = 0; k < methods.size(); ++k) {
-    const EvalMethod& m = methods[k];
-    out.methods.push_back(m.name);
-    out.fused.emplace_back(wg);
-    out.fused_without_net.emplace_back(m.safety_net ? std::optional<FusedCostmap>(FusedCostmap(wg)) : std::nullopt);
-    PipelineConfig without_net = pipelineConfigOf(m);
-    without_net.safety_net.enabled = false;
-    pipelines.push_back(std::make_unique<CostmapPipeline>(without_net, makeMethod(m.config)));
-    inputs[k].segmenter = makeSegmenter(m);
-  }
-  const SafetyNetConfig net = PipelineConfig{}.safety_net;
-  TraversabilityGrid with_net;
-  out.update_ms.assign(methods.size(), 0.0);
   double next_report = 0.0, next_sample = 0.0;
   while (simulator.time() < drive.duration && !pp.done()) {
     const sim::VehicleState s = simulator.state();
@@ -213,29 +269,8 @@ CostmapDriveResult runCostmapDrive(const sim::SimConfig& config, const std::stri
     }
     if (!rec.fresh) continue;
     rec.fresh = false;
-    const SemanticCloud cloud = levelledCloud(rec.frame);
-    const Velocity vel = velocityOf(simulator.state());
-    const Eigen::Isometry3d level = levelledPose(rec.frame.world_T_base);
     const bool snap = out.snapshots.empty() && simulator.time() >= drive.snapshot_time;
-    for (std::size_t k = 0; k < pipelines.size(); ++k) {
-      const auto t0 = Clock::now();
-      const TraversabilityGrid* g = &pipelines[k]->update(inputs[k].cloud(rec.frame, cloud), vel);
-      if (out.fused_without_net[k]) {
-        out.fused_without_net[k]->add(*g, level);
-        with_net = *g;
-        applySafetyNet(pipelines[k]->grid(), net, with_net);
-        g = &with_net;
-      }
-      out.update_ms[k] += msSince(t0);
-      out.fused[k].add(*g, level);
-      if (snap) {
-        CostmapImageConfig ic;
-        ic.pixels_per_cell = 3;
-        ic.title = methods[k].name;
-        out.snapshots.push_back(renderTraversability(*g, ic));
-      }
-    }
-    if (snap) out.camera = cameraImage(rec.frame);
+    predictFrame(rec.frame, velocityOf(simulator.state()), drive_methods, snap, out);
     ++out.frames;
     if (progress && simulator.time() >= next_report) {
       progress(simulator.time() / drive.duration, "route " + route_name);
@@ -255,10 +290,6 @@ std::vector<Trial> makeTrials(const sim::World& world, const sim::GroundTruthGri
   const WorldGrid wg = worldGridOf(gt);
   const cv::Mat dist = obstacleDistance(gt);
   auto clearance = [&](const Eigen::Vector2d& p) { return clearanceAt(wg, dist, p); };
-  auto label = [&](const Eigen::Vector2d& p) {
-    int c, r;
-    return wg.cellOf(p.x(), p.y(), c, r) ? gt.label[std::size_t(r) * gt.cols + c] : std::uint8_t(0);
-  };
   GridPlanner planner(wg, planner_config);
   std::vector<float> t(gt.traversable.begin(), gt.traversable.end());
   std::vector<std::uint8_t> lethal(gt.traversable.size());
@@ -285,17 +316,7 @@ std::vector<Trial> makeTrials(const sim::World& world, const sim::GroundTruthGri
     for (const Trial& o : trials)
       if ((o.start - s).norm() < 3.0 && (o.goal - g).norm() < 3.0) far_from_others = false;
     if (!far_from_others) continue;
-    double min_clear = 1e9;
-    int rough = 0, n = 0;
-    for (double u = 0; u <= d; u += 0.05, ++n) {
-      const Eigen::Vector2d p = s + (u / d) * (g - s);
-      min_clear = std::min(min_clear, clearance(p));
-      const std::uint8_t l = label(p);
-      rough += (l == semantic::kStone || l == semantic::kHighGrass);
-    }
-    const bool blocked = min_clear < sel.blocked_within;
-    const bool is_rough = n > 0 && double(rough) / n >= sel.rough_share;
-    if (!blocked && !is_rough) continue;
+    if (!blockedOrRough(wg, dist, gt, s, g, d, sel)) continue;
     if (planner.plan(s, g).empty()) continue;
     trials.push_back({s, g, a});
   }
@@ -304,6 +325,34 @@ std::vector<Trial> makeTrials(const sim::World& world, const sim::GroundTruthGri
                              std::to_string(sel.count) + " trials (seed " + std::to_string(seed) + ")");
   }
   return trials;
+}
+
+namespace {
+
+// How a trial ends at this step: "goal", an event's outcome, "timeout", or "" (it goes on).
+std::string trialOutcome(const sim::Simulator& simulator, const Eigen::Vector2d& pos, const Trial& trial,
+                         const NavigationConfig& nav, double timeout) {
+  if ((pos - trial.goal).norm() < nav.goal_tolerance) return "goal";
+  if (!simulator.events().empty()) return outcomeOfEvent(simulator.events().front().type);
+  if (simulator.time() > timeout) return "timeout";
+  return "";
+}
+
+}  // namespace
+
+void addImuMetrics(const std::vector<Eigen::Vector2d>& samples, const RiskCalibration& calibration, TrialResult& r) {
+  double sum = 0.0, min_up = 1.0;
+  r.imu_samples = 0;
+  for (const Eigen::Vector2d& s : samples) {
+    const double a = riskLevel(s.x(), calibration, s.y());
+    if (std::isfinite(a)) {
+      sum += a;
+      ++r.imu_samples;
+    }
+    if (std::isfinite(s.y())) min_up = std::min(min_up, s.y());
+  }
+  r.stability = r.imu_samples ? sum / double(r.imu_samples) : 0.0;
+  r.max_tilt_deg = std::acos(std::clamp(min_up, -1.0, 1.0)) * 180.0 / M_PI;
 }
 
 TrialResult runTrial(const sim::SimConfig& config, const Trial& trial, EvalMethod& method,
@@ -345,19 +394,8 @@ TrialResult runTrial(const sim::SimConfig& config, const sim::World& world, cons
   while (true) {
     const sim::VehicleState s = simulator.state();
     const Eigen::Vector2d pos = s.pose.translation().head<2>();
-    if ((pos - trial.goal).norm() < nav.goal_tolerance) {
-      r.success = true;
-      r.outcome = "goal";
-      break;
-    }
-    if (!simulator.events().empty()) {
-      r.outcome = outcomeOfEvent(simulator.events().front().type);
-      break;
-    }
-    if (simulator.time() > timeout) {
-      r.outcome = "timeout";
-      break;
-    }
+    r.outcome = trialOutcome(simulator, pos, trial, nav, timeout);
+    if (!r.outcome.empty()) break;
     if (rec.fresh) {
       rec.fresh = false;
       const auto t0 = Clock::now();
@@ -392,19 +430,12 @@ TrialResult runTrial(const sim::SimConfig& config, const sim::World& world, cons
       next_sample += 0.1;
     }
   }
+  r.success = r.outcome == "goal";
   const Eigen::Vector2d p = simulator.state().pose.translation().head<2>();
   r.length += (p - last).norm();
   r.trajectory.push_back(p);
   r.time = simulator.time();
-  double sum = 0.0;
-  for (std::size_t i = 0; i < rec.a_z.size(); ++i) {
-    const double a = riskLevel(rec.a_z[i], calibration, rec.up[i]);
-    if (std::isfinite(a)) {
-      sum += a;
-      ++r.imu_samples;
-    }
-  }
-  r.stability = r.imu_samples ? sum / double(r.imu_samples) : 0.0;
+  addImuMetrics(rec.imu, calibration, r);
   r.update_ms = r.frames ? update_ms / double(r.frames) : 0.0;
   return r;
 }

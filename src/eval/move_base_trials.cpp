@@ -64,18 +64,6 @@ void addTrajectory(const std::vector<Eigen::Vector2d>& path, const Trial& trial,
   r.trajectory = path;
 }
 
-void addStability(const std::vector<Eigen::Vector2d>& imu, const RiskCalibration& calibration, TrialResult& r) {
-  double sum = 0.0;
-  for (const Eigen::Vector2d& s : imu) {
-    const double a = riskLevel(s.x(), calibration, s.y());
-    if (std::isfinite(a)) {
-      sum += a;
-      ++r.imu_samples;
-    }
-  }
-  r.stability = r.imu_samples ? sum / double(r.imu_samples) : 0.0;
-}
-
 }  // namespace
 
 std::string outcomeOfEventText(const std::string& line) {
@@ -129,7 +117,7 @@ MoveBaseTrial parseMoveBaseRecord(const std::string& line, const std::vector<Tri
   if (r.time < 0) bad("'time' is negative");
   r.straight = (trial.goal - trial.start).norm();
   addTrajectory(pairsOf(field(rec, "trajectory"), "trajectory"), trial, gt, r);
-  addStability(pairsOf(field(rec, "imu"), "imu"), calibration, r);
+  addImuMetrics(pairsOf(field(rec, "imu"), "imu"), calibration, r);
   out.wall_seconds = rec.contains("wall_s") ? finiteNumber(rec["wall_s"], "'wall_s'") : 0.0;
   out.move_base_state = rec.contains("move_base_state") ? int(finiteNumber(rec["move_base_state"], "'move_base_state'")) : -1;
   return out;

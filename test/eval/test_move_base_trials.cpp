@@ -79,6 +79,7 @@ TEST(MoveBaseTrials, RecordBecomesTheTrialResult) {
   // α = 1 (level), 1 (tilted: up = 0.5 expects 0.5 g) and erfc(0.1 / (0.05 √2)) = erfc(√2).
   EXPECT_EQ(t.result.imu_samples, 3u);
   EXPECT_NEAR(t.result.stability, (2.0 + std::erfc(std::sqrt(2.0))) / 3.0, 1e-9);
+  EXPECT_NEAR(t.result.max_tilt_deg, 60.0, 1e-9);  // the tilted sample: up = cos 60°
 }
 
 TEST(MoveBaseTrials, EndsMapToOutcomes) {

@@ -53,6 +53,9 @@ void expectArrivedAroundTheField(const TrialResult& r) {
   EXPECT_GT(r.frames, 10u);
   EXPECT_GT(r.stability, 0.0);
   EXPECT_LE(r.stability, 1.0);
+  // Flat ground: the body tilts only as far as its suspension lets it while turning.
+  EXPECT_GT(r.max_tilt_deg, 0.0);
+  EXPECT_LT(r.max_tilt_deg, 10.0);
 }
 
 }  // namespace

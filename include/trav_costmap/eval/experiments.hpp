@@ -134,6 +134,9 @@ struct TrialResult {
   double length = 0.0;        ///< driven [m]
   double straight = 0.0;      ///< start–goal [m]
   double stability = 0.0;     ///< mean α over the trial's IMU samples (tilt-compensated)
+  /// Largest tilt of the body's z axis from the vertical over the IMU samples [deg]: how close the
+  /// robot came to the simulator's rollover limit (45°).
+  double max_tilt_deg = 0.0;
   std::size_t imu_samples = 0, replans = 0, frames = 0;
   std::size_t guarded_steps = 0;  ///< control steps whose command the footprint guard replaced
   double update_ms = 0.0;     ///< mean costmap update wall time
@@ -141,6 +144,10 @@ struct TrialResult {
   double closest_obstacle = 0.0;
   std::vector<Eigen::Vector2d> trajectory;
 };
+
+/// A trial's IMU metrics from its samples (a_z [m/s²], up = the world z component of the body's z
+/// axis): `stability` (mean α over the finite samples), `imu_samples` and `max_tilt_deg`.
+void addImuMetrics(const std::vector<Eigen::Vector2d>& samples, const RiskCalibration& calibration, TrialResult& r);
 
 /// A trial's time limit: max(timeout_min, timeout_per_metre · straight distance / speed) [s].
 double trialTimeout(const Trial& trial, const NavigationConfig& nav);
