@@ -6,7 +6,10 @@ the move_base navigator run seed by seed) into one table per scene, navigator an
 goals, success rate with its 95 % Wilson interval, the mean normalised path length L̄ of the
 successful trials, the time relative to ours t_rel on the trials both reached, the mean stability
 S̄ (each with a 95 % percentile bootstrap interval over the trials), the median closest approach
-of the robot's centre to a true obstacle on successful trials, and the outcome counts.
+of the robot's centre to a true obstacle on successful trials, the median over all trials of each
+trial's largest tilt with the number of trials whose tilt passed 30° (shown only when every
+trial of the row recorded it: runs of trav_eval before max_tilt_deg did not), and the outcome
+counts.
 
 The same trial (scene, seed, trial number, navigator, method) must not appear in two files, unless
 --replace is given: then a later file's trial replaces the earlier one (a part of an experiment
@@ -151,8 +154,21 @@ def rows(trials, seed=1):
             "stability": ratio_of_sums(stab_sum, stab_n)(every),
             "stability_ci": bootstrap(len(ts), ratio_of_sums(stab_sum, stab_n), seed + 2),
             "closest": statistics.median(approach) if approach else None,
+            "tilt": tilt_summary(ts),
         })
     return out
+
+
+TILT_MARK = 30.0  # [deg] two thirds of the simulator's 45-degree rollover limit
+
+
+def tilt_summary(ts):
+    """(median of the trials' largest tilt, trials whose tilt passed TILT_MARK), or None unless every
+    trial recorded its tilt."""
+    tilts = [t.get("max_tilt_deg") for t in ts]
+    if not tilts or any(v is None for v in tilts):
+        return None
+    return statistics.median(tilts), sum(1 for v in tilts if v > TILT_MARK)
 
 
 def with_interval(value, interval, digits=3):
@@ -164,17 +180,18 @@ def with_interval(value, interval, digits=3):
 
 def markdown(table):
     lines = ["| Scene | Navigator | Method | seeds | trials | goal | R_success (%) [95 % Wilson] | L̄ (→1) | t_rel ↓ | "
-             "S̄ ↑ | closest approach, median (m) | outcomes |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "S̄ ↑ | closest approach, median (m) | max tilt, median (°) (trials > 30°) | outcomes |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in table:
         lo, hi = r["wilson"]
         outcomes = ", ".join(f"{k} {v}" for k, v in sorted(r["outcomes"].items()))
         closest = "–" if r["closest"] is None else f"{r['closest']:.2f}"
         seeds = ",".join(str(s) for s in r["seeds"])
+        tilt = "–" if r["tilt"] is None else f"{r['tilt'][0]:.1f} ({r['tilt'][1]})"
         lines.append(f"| {r['scene']} | {r['navigator']} | {r['method']} | {seeds} | {r['trials']} | {r['goals']} | "
                      f"{100 * r['success']:.1f} [{100 * lo:.1f}, {100 * hi:.1f}] | "
                      f"{with_interval(r['length'], r['length_ci'])} | {with_interval(r['t_rel'], r['t_rel_ci'])} | "
-                     f"{with_interval(r['stability'], r['stability_ci'])} | {closest} | {outcomes} |")
+                     f"{with_interval(r['stability'], r['stability_ci'])} | {closest} | {tilt} | {outcomes} |")
     return "\n".join(lines) + "\n"
 
 

@@ -21,11 +21,11 @@ spec.loader.exec_module(pool)
 
 
 def trial(seed, n, method, outcome, navigator="move_base", scene="hill", length=11.0, straight=10.0, closest=0.8,
-          time=20.0, stability=0.5, imu_samples=100, start=(0.0, 0.0), goal=(10.0, 0.0)):
+          time=20.0, stability=0.5, imu_samples=100, start=(0.0, 0.0), goal=(10.0, 0.0), tilt=None):
     return {"scene": scene, "seed": seed, "trial": n, "navigator": navigator, "method": method,
             "outcome": outcome, "success": outcome == "goal", "length": length, "straight": straight,
             "closest_obstacle": closest, "time": time, "stability": stability, "imu_samples": imu_samples,
-            "start": list(start), "goal": list(goal)}
+            "start": list(start), "goal": list(goal), **({} if tilt is None else {"max_tilt_deg": tilt})}
 
 
 class PoolTrials(unittest.TestCase):
@@ -62,7 +62,7 @@ class PoolTrials(unittest.TestCase):
         self.assertEqual((table[("move_base", "tns")]["goals"], table[("internal", "ours")]["trials"]), (1, 1))
         text = pool.markdown(pool.rows(pool.load([a, b])[0]))
         self.assertIn("| hill | move_base | ours | 500,501 | 3 | 2 | 66.7 [20.8, 93.9] | 1.100 [1.000, 1.200] | "
-                      "1.000 [1.000, 1.000] | 0.500 [0.500, 0.500] | 0.60 | collision 1, goal 2 |", text)
+                      "1.000 [1.000, 1.000] | 0.500 [0.500, 0.500] | 0.60 | – | collision 1, goal 2 |", text)
 
     def test_time_relative_to_ours_and_stability_with_intervals(self):
         # Ours reached trials 1-3 in 10, 20 and 40 s; TNS reached 1 and 2 in 15 and 20 s (t_rel on
@@ -81,6 +81,16 @@ class PoolTrials(unittest.TestCase):
         lo, hi = table["tns"]["stability_ci"]
         self.assertTrue(0.4 <= lo < 0.7 < hi <= 0.8, (lo, hi))
         self.assertEqual(pool.bootstrap(0, lambda c: 1.0, 1), None)
+        self.assertIsNone(table["tns"]["tilt"])  # not recorded
+
+    def test_largest_tilt_only_where_every_trial_recorded_it(self):
+        ts = [trial(500, 1, "ours", "goal", tilt=12.0), trial(500, 2, "ours", "rollover", tilt=50.0),
+              trial(500, 3, "ours", "goal", tilt=31.0), trial(500, 1, "tns", "goal", tilt=10.0),
+              trial(500, 2, "tns", "goal")]
+        table = {r["method"]: r for r in pool.rows(pool.load([self.write("a.json", ts)])[0])}
+        self.assertEqual(table["ours"]["tilt"], (31.0, 2))
+        self.assertIsNone(table["tns"]["tilt"])
+        self.assertIn("| 31.0 (2) |", pool.markdown(pool.rows(pool.load([self.write("b.json", ts)])[0])))
         # The interval is the bootstrap's, not a fixed spread: a constant statistic has none.
         self.assertEqual(pool.bootstrap(5, lambda c: 2.0, 1), (2.0, 2.0))
 
