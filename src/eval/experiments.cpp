@@ -117,6 +117,69 @@ bool blockedOrRough(const WorldGrid& wg, const cv::Mat& dist, const sim::GroundT
   return min_clear < sel.blocked_within || (n > 0 && double(rough) / n >= sel.rough_share);
 }
 
+// One method of a costmap drive. Its pipeline runs without the net, which is applied to a copy, so
+// that one prediction gives both the shipped costmap and the one before the net (the same
+// applySafetyNet the pipeline calls).
+struct DriveMethod {
+  std::string name;
+  std::unique_ptr<CostmapPipeline> pipeline;
+  MethodInput input;
+  bool safety_net = false;
+};
+
+std::vector<DriveMethod> driveMethods(const std::vector<EvalMethod>& methods, const WorldGrid& wg,
+                                      CostmapDriveResult& out) {
+  std::vector<DriveMethod> drive;
+  for (const EvalMethod& m : methods) {
+    PipelineConfig without_net = pipelineConfigOf(m);
+    without_net.safety_net.enabled = false;
+    drive.push_back({m.name, std::make_unique<CostmapPipeline>(without_net, makeMethod(m.config)), {}, m.safety_net});
+    drive.back().input.segmenter = makeSegmenter(m);
+    out.methods.push_back(m.name);
+    out.fused.emplace_back(wg);
+    out.fused_without_net.emplace_back(m.safety_net ? std::optional<FusedCostmap>(FusedCostmap(wg)) : std::nullopt);
+  }
+  out.update_ms.assign(methods.size(), 0.0);
+  return drive;
+}
+
+// Every method's prediction on one frame, fused into `out`; with `snap`, each one's costmap image.
+void predictFrame(const sim::CameraFrame& frame, const Velocity& vel, std::vector<DriveMethod>& methods, bool snap,
+                  CostmapDriveResult& out) {
+  const SafetyNetConfig net = PipelineConfig{}.safety_net;
+  const SemanticCloud cloud = levelledCloud(frame);
+  const Eigen::Isometry3d level = levelledPose(frame.world_T_base);
+  TraversabilityGrid with_net;
+  for (std::size_t k = 0; k < methods.size(); ++k) {
+    const auto t0 = Clock::now();
+    const TraversabilityGrid* g = &methods[k].pipeline->update(methods[k].input.cloud(frame, cloud), vel);
+    if (methods[k].safety_net) {
+      out.fused_without_net[k]->add(*g, level);
+      with_net = *g;
+      applySafetyNet(methods[k].pipeline->grid(), net, with_net);
+      g = &with_net;
+    }
+    out.update_ms[k] += msSince(t0);
+    out.fused[k].add(*g, level);
+    if (snap) {
+      CostmapImageConfig ic;
+      ic.pixels_per_cell = 3;
+      ic.title = methods[k].name;
+      out.snapshots.push_back(renderTraversability(*g, ic));
+    }
+  }
+  if (snap) out.camera = cameraImage(frame);
+}
+
+// How a trial ends at this step: "goal", an event's outcome, "timeout", or "" (it goes on).
+std::string trialOutcome(const sim::Simulator& simulator, const Eigen::Vector2d& pos, const Trial& trial,
+                         const NavigationConfig& nav, double timeout) {
+  if ((pos - trial.goal).norm() < nav.goal_tolerance) return "goal";
+  if (!simulator.events().empty()) return outcomeOfEvent(simulator.events().front().type);
+  if (simulator.time() > timeout) return "timeout";
+  return "";
+}
+
 }  // namespace
 
 std::string outcomeOfEvent(sim::EventType type) {
@@ -178,65 +241,6 @@ void configureEvalCamera(sim::SimConfig& config, double rate) {
 }
 
 WorldGrid worldGridOf(const sim::GroundTruthGrid& gt) { return {gt.cols, gt.rows, gt.resolution, gt.x0, gt.y0}; }
-
-
-namespace {
-
-// One method of a costmap drive. Its pipeline runs without the net, which is applied to a copy, so
-// that one prediction gives both the shipped costmap and the one before the net (the same
-// applySafetyNet the pipeline calls).
-struct DriveMethod {
-  std::string name;
-  std::unique_ptr<CostmapPipeline> pipeline;
-  MethodInput input;
-  bool safety_net = false;
-};
-
-std::vector<DriveMethod> driveMethods(const std::vector<EvalMethod>& methods, const WorldGrid& wg,
-                                      CostmapDriveResult& out) {
-  std::vector<DriveMethod> drive;
-  for (const EvalMethod& m : methods) {
-    PipelineConfig without_net = pipelineConfigOf(m);
-    without_net.safety_net.enabled = false;
-    drive.push_back({m.name, std::make_unique<CostmapPipeline>(without_net, makeMethod(m.config)), {}, m.safety_net});
-    drive.back().input.segmenter = makeSegmenter(m);
-    out.methods.push_back(m.name);
-    out.fused.emplace_back(wg);
-    out.fused_without_net.emplace_back(m.safety_net ? std::optional<FusedCostmap>(FusedCostmap(wg)) : std::nullopt);
-  }
-  out.update_ms.assign(methods.size(), 0.0);
-  return drive;
-}
-
-// Every method's prediction on one frame, fused into `out`; with `snap`, each one's costmap image.
-void predictFrame(const sim::CameraFrame& frame, const Velocity& vel, std::vector<DriveMethod>& methods, bool snap,
-                  CostmapDriveResult& out) {
-  const SafetyNetConfig net = PipelineConfig{}.safety_net;
-  const SemanticCloud cloud = levelledCloud(frame);
-  const Eigen::Isometry3d level = levelledPose(frame.world_T_base);
-  TraversabilityGrid with_net;
-  for (std::size_t k = 0; k < methods.size(); ++k) {
-    const auto t0 = Clock::now();
-    const TraversabilityGrid* g = &methods[k].pipeline->update(methods[k].input.cloud(frame, cloud), vel);
-    if (methods[k].safety_net) {
-      out.fused_without_net[k]->add(*g, level);
-      with_net = *g;
-      applySafetyNet(methods[k].pipeline->grid(), net, with_net);
-      g = &with_net;
-    }
-    out.update_ms[k] += msSince(t0);
-    out.fused[k].add(*g, level);
-    if (snap) {
-      CostmapImageConfig ic;
-      ic.pixels_per_cell = 3;
-      ic.title = methods[k].name;
-      out.snapshots.push_back(renderTraversability(*g, ic));
-    }
-  }
-  if (snap) out.camera = cameraImage(frame);
-}
-
-}  // namespace
 
 CostmapDriveResult runCostmapDrive(const sim::SimConfig& config, const std::string& route_name,
                                    std::vector<EvalMethod>& methods, const CostmapDriveConfig& drive,
@@ -326,19 +330,6 @@ std::vector<Trial> makeTrials(const sim::World& world, const sim::GroundTruthGri
   }
   return trials;
 }
-
-namespace {
-
-// How a trial ends at this step: "goal", an event's outcome, "timeout", or "" (it goes on).
-std::string trialOutcome(const sim::Simulator& simulator, const Eigen::Vector2d& pos, const Trial& trial,
-                         const NavigationConfig& nav, double timeout) {
-  if ((pos - trial.goal).norm() < nav.goal_tolerance) return "goal";
-  if (!simulator.events().empty()) return outcomeOfEvent(simulator.events().front().type);
-  if (simulator.time() > timeout) return "timeout";
-  return "";
-}
-
-}  // namespace
 
 void addImuMetrics(const std::vector<Eigen::Vector2d>& samples, const RiskCalibration& calibration, TrialResult& r) {
   double sum = 0.0, min_up = 1.0;
