@@ -124,7 +124,7 @@ struct DriveMethod {
   std::string name;
   std::unique_ptr<CostmapPipeline> pipeline;
   MethodInput input;
-  bool safety_net = false;
+  TraversabilityGrid with_net;  ///< the copy the net marks, kept between frames to reuse its memory
 };
 
 std::vector<DriveMethod> driveMethods(const std::vector<EvalMethod>& methods, const WorldGrid& wg,
@@ -133,7 +133,7 @@ std::vector<DriveMethod> driveMethods(const std::vector<EvalMethod>& methods, co
   for (const EvalMethod& m : methods) {
     PipelineConfig without_net = pipelineConfigOf(m);
     without_net.safety_net.enabled = false;
-    drive.push_back({m.name, std::make_unique<CostmapPipeline>(without_net, makeMethod(m.config)), {}, m.safety_net});
+    drive.push_back({m.name, std::make_unique<CostmapPipeline>(without_net, makeMethod(m.config)), {}, {}});
     drive.back().input.segmenter = makeSegmenter(m);
     out.methods.push_back(m.name);
     out.fused.emplace_back(wg);
@@ -146,25 +146,25 @@ std::vector<DriveMethod> driveMethods(const std::vector<EvalMethod>& methods, co
 // Every method's prediction on one frame, fused into `out`; with `snap`, each one's costmap image.
 void predictFrame(const sim::CameraFrame& frame, const Velocity& vel, std::vector<DriveMethod>& methods, bool snap,
                   CostmapDriveResult& out) {
-  const SafetyNetConfig net = PipelineConfig{}.safety_net;
+  static const SafetyNetConfig net = PipelineConfig{}.safety_net;
   const SemanticCloud cloud = levelledCloud(frame);
   const Eigen::Isometry3d level = levelledPose(frame.world_T_base);
-  TraversabilityGrid with_net;
   for (std::size_t k = 0; k < methods.size(); ++k) {
+    DriveMethod& m = methods[k];
     const auto t0 = Clock::now();
-    const TraversabilityGrid* g = &methods[k].pipeline->update(methods[k].input.cloud(frame, cloud), vel);
-    if (methods[k].safety_net) {
+    const TraversabilityGrid* g = &m.pipeline->update(m.input.cloud(frame, cloud), vel);
+    if (out.fused_without_net[k]) {  // a method with the net
       out.fused_without_net[k]->add(*g, level);
-      with_net = *g;
-      applySafetyNet(methods[k].pipeline->grid(), net, with_net);
-      g = &with_net;
+      m.with_net = *g;
+      applySafetyNet(m.pipeline->grid(), net, m.with_net);
+      g = &m.with_net;
     }
     out.update_ms[k] += msSince(t0);
     out.fused[k].add(*g, level);
     if (snap) {
       CostmapImageConfig ic;
       ic.pixels_per_cell = 3;
-      ic.title = methods[k].name;
+      ic.title = m.name;
       out.snapshots.push_back(renderTraversability(*g, ic));
     }
   }
