@@ -85,6 +85,9 @@ class Processes:
         return self.rank == 0
 
 
+LOOPBACK = ("127.0.0.1", "localhost", "::1")
+
+
 def start_processes(device_name: str) -> Processes:
     """One process, or (WORLD_SIZE > 1 in the environment, as torchrun sets it) joins the process
     group: gloo on the CPU, nccl on CUDA; the rendezvous is torchrun's (MASTER_ADDR, MASTER_PORT)."""
@@ -96,6 +99,10 @@ def start_processes(device_name: str) -> Processes:
     device = pick_device(device_name, local_rank)
     if not dist.is_available():
         raise SystemExit("train.py: WORLD_SIZE > 1, but this PyTorch has no torch.distributed")
+    if device.type != "cuda" and env.get("MASTER_ADDR", "") in LOOPBACK and "GLOO_SOCKET_IFNAME" not in env:
+        # All processes on this machine: gloo would otherwise look the host's name up to choose its
+        # network interface, which waits for DNS timeouts where the name is not in /etc/hosts.
+        env["GLOO_SOCKET_IFNAME"] = "lo"
     dist.init_process_group("nccl" if device.type == "cuda" else "gloo", rank=rank, world_size=world)
     return Processes(rank, world, device)
 

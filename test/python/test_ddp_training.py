@@ -22,6 +22,7 @@ import json
 import os
 import socket
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -78,6 +79,19 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
+def spawn(worker, args, seconds: float = 120.0) -> None:
+    """mp.spawn of WORLD processes that fails after `seconds` instead of waiting for ctest's timeout
+    (a rendezvous that never completes would otherwise hang without saying where)."""
+    ctx = mp.start_processes(worker, args=args, nprocs=WORLD, join=False, start_method="spawn")
+    deadline = time.monotonic() + seconds
+    while not ctx.join(timeout=1.0):
+        if time.monotonic() > deadline:
+            for p in ctx.processes:
+                p.kill()
+            pytest.fail(f"the {WORLD} processes did not finish within {seconds:.0f} s "
+                        "(process group rendezvous over 127.0.0.1 stuck?)")
+
+
 def join(rank: int, port: int) -> None:
     os.environ.update({"MASTER_ADDR": "127.0.0.1", "MASTER_PORT": str(port), "RANK": str(rank),
                        "LOCAL_RANK": str(rank), "WORLD_SIZE": str(WORLD)})
@@ -125,7 +139,7 @@ def max_difference(a, b) -> float:
 
 
 def test_two_processes_end_with_the_weights_of_one(tmp_path: Path) -> None:
-    mp.spawn(ddp_worker, args=(free_port(), str(tmp_path)), nprocs=WORLD, join=True)
+    spawn(ddp_worker, (free_port(), str(tmp_path)))
     ranks = [torch.load(tmp_path / f"rank{r}.pt") for r in range(WORLD)]
     params, losses = one_process_reference()
     start = dict(fresh_model().named_parameters())
@@ -155,7 +169,7 @@ def test_main_trains_in_two_processes_and_rank_zero_reports(tmp_path: Path, capf
     argv = [f"--{s}={tmp_path / s}.safetensors" for s in ("train", "val", "test")]
     argv += ["--epochs", "2", "--batch", "16", "--threads", "1", "--set", "trunk_width=4", "lstm_hidden=8",
              "--out-dir", str(tmp_path / "run")]
-    mp.spawn(main_worker, args=(free_port(), argv), nprocs=WORLD, join=True)
+    spawn(main_worker, (free_port(), argv))
     metrics = json.loads((tmp_path / "run" / "metrics.json").read_text())
     assert metrics["processes"] == WORLD and metrics["device"] == "cpu"
     assert len((tmp_path / "run" / "log.csv").read_text().splitlines()) == 1 + 2  # header, 2 epochs
