@@ -19,6 +19,8 @@
 #include <thread>
 #include <vector>
 
+#include <unistd.h>
+
 #include <nlohmann/json.hpp>
 
 #include "cli.hpp"
@@ -205,17 +207,24 @@ RiskCalibration calibrationFrom(const cli::Options& opt, const std::string& ours
 
 class ProgressReport {
  public:
-  explicit ProgressReport(double total_units) : total_(std::max(1.0, total_units)), start_(Clock::now()) {}
-  // One line on stderr, rewritten in place; `fraction` of the current unit is done. Thread-safe.
+  explicit ProgressReport(double total_units)
+      : total_(std::max(1.0, total_units)), start_(Clock::now()), tty_(isatty(STDERR_FILENO) != 0) {}
+  // On a terminal, one line on stderr rewritten in place; into a file or pipe (a log), whole lines:
+  // every finished unit, and a running one at most once a minute. `fraction` of the current unit
+  // is done. Thread-safe.
   void line(const std::string& what, double fraction = 0.0) {
     std::lock_guard<std::mutex> lock(mutex_);
+    const Clock::time_point now = Clock::now();
+    if (!tty_ && now - last_line_ < std::chrono::seconds(60)) return;
+    last_line_ = now;
     print(what, fraction);
   }
   void finish(const std::string& what) {
     std::lock_guard<std::mutex> lock(mutex_);
     done_ += 1.0;
+    last_line_ = Clock::now();
     print(what, 0.0);
-    std::fprintf(stderr, "\n");
+    if (tty_) std::fprintf(stderr, "\n");
   }
 
  private:
@@ -226,11 +235,14 @@ class ProgressReport {
     std::string eta;
     if (done > 0.05) eta = fmt(" | %.0f min left", elapsed / done * (total_ - done) / 60.0);
     const std::string s = fmt("[%3.0f%%] ", 100.0 * done / total_) + what + eta;
-    std::fprintf(stderr, "\r%-120s", s.substr(0, 120).c_str());
+    if (tty_) std::fprintf(stderr, "\r%-120s", s.substr(0, 120).c_str());
+    else std::fprintf(stderr, "%s\n", s.c_str());
     std::fflush(stderr);
   }
   double total_, done_ = 0.0;
   Clock::time_point start_;
+  Clock::time_point last_line_{};
+  bool tty_;
   std::mutex mutex_;
 };
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Runs `trav_eval --quick` into a scratch folder and checks its outputs: every table, figure and the
-README exist, the PNGs are real pictures, and every metric in results.json is finite and in range.
+README exist, the PNGs are real pictures, every metric in results.json is finite and in range, and
+the progress on stderr (a pipe) is whole lines up to [100%].
 Usage: check_quick_eval.py TRAV_EVAL OUT_DIR"""
 import json
 import math
@@ -21,9 +22,17 @@ def main():
         return 2
     tool, out = sys.argv[1], sys.argv[2]
     shutil.rmtree(out, ignore_errors=True)
-    proc = subprocess.run([tool, "--quick", "--out", out], capture_output=True, text=True)
+    # Bytes, not text: text mode would turn the carriage returns looked for below into newlines.
+    proc = subprocess.run([tool, "--quick", "--out", out], capture_output=True)
+    stderr = proc.stderr.decode("utf-8", errors="replace")
     if proc.returncode != 0:
-        fail(f"trav_eval exited {proc.returncode}: {proc.stderr[-2000:]}")
+        fail(f"trav_eval exited {proc.returncode}: {stderr[-2000:]}")
+    # stderr is a pipe here, as in a log file: progress comes as whole lines, never rewritten in place.
+    if "\r" in stderr:
+        fail("progress written with carriage returns into a pipe")
+    progress = [line for line in stderr.split("\n") if line.startswith("[")]
+    if not progress or not progress[-1].startswith("[100%]"):
+        fail(f"no progress lines ending at [100%] on stderr: {progress[-3:]}")
     for scene in ("forest", "hill"):
         for name in (f"roc_{scene}.png", f"costmaps_{scene}.png", f"trajectories_{scene}.png"):
             path = os.path.join(out, name)
