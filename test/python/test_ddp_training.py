@@ -12,7 +12,9 @@ differ by the batch norm statistics alone; train.py's help says so.) Batch norm 
 (buffers) are not compared: DistributedDataParallel keeps rank 0's.
 
 A second test runs train.py's main() in two processes: it trains, metrics.json names two
-processes, and only one process prints the epochs.
+processes, and only one process prints the epochs. A third checks that with every process on this
+machine gloo is pinned to the loopback interface (it would otherwise look the host's name up, which
+waits for DNS timeouts where that name is not in /etc/hosts).
 
 Run: /usr/bin/python3 -m pytest test/python/test_ddp_training.py (ctest: python_training_ddp).
 """
@@ -155,6 +157,25 @@ def test_two_processes_end_with_the_weights_of_one(tmp_path: Path) -> None:
 def main_worker(rank: int, port: int, argv) -> None:
     join(rank, port)
     assert train.main(argv) == 0
+
+
+@pytest.mark.parametrize("master, preset, expected", [
+    ("127.0.0.1", None, "lo"), ("localhost", None, "lo"),  # one machine: gloo looks nothing up
+    ("10.1.2.3", None, None),                              # several machines: gloo's own choice
+    ("127.0.0.1", "eth1", "eth1"),                         # the user's setting wins
+])
+def test_gloo_on_one_machine_uses_the_loopback_interface(monkeypatch, master, preset, expected) -> None:
+    seen = {}
+    monkeypatch.setattr(dist, "init_process_group",
+                        lambda backend, **kw: seen.update(backend=backend, ifname=os.environ.get("GLOO_SOCKET_IFNAME")))
+    for k, v in {"MASTER_ADDR": master, "MASTER_PORT": "29500", "RANK": "0", "WORLD_SIZE": "2"}.items():
+        monkeypatch.setenv(k, v)
+    monkeypatch.setenv("GLOO_SOCKET_IFNAME", preset or "")  # recorded, so whatever the code sets is undone
+    if preset is None:
+        monkeypatch.delenv("GLOO_SOCKET_IFNAME")
+    procs = train.start_processes("cpu")
+    assert (procs.rank, procs.world) == (0, 2)
+    assert seen == {"backend": "gloo", "ifname": expected}
 
 
 def test_main_trains_in_two_processes_and_rank_zero_reports(tmp_path: Path, capfd) -> None:
