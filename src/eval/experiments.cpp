@@ -124,6 +124,7 @@ struct DriveMethod {
   std::string name;
   std::unique_ptr<CostmapPipeline> pipeline;
   MethodInput input;
+  SafetyNetConfig net;          ///< the method's own net (pipelineConfigOf), applied to the copy
   TraversabilityGrid with_net;  ///< the copy the net marks, kept between frames to reuse its memory
 };
 
@@ -132,8 +133,9 @@ std::vector<DriveMethod> driveMethods(const std::vector<EvalMethod>& methods, co
   std::vector<DriveMethod> drive;
   for (const EvalMethod& m : methods) {
     PipelineConfig without_net = pipelineConfigOf(m);
+    const SafetyNetConfig net = without_net.safety_net;
     without_net.safety_net.enabled = false;
-    drive.push_back({m.name, std::make_unique<CostmapPipeline>(without_net, makeMethod(m.config)), {}, {}});
+    drive.push_back({m.name, std::make_unique<CostmapPipeline>(without_net, makeMethod(m.config)), {}, net, {}});
     drive.back().input.segmenter = makeSegmenter(m);
     out.methods.push_back(m.name);
     out.fused.emplace_back(wg);
@@ -146,7 +148,6 @@ std::vector<DriveMethod> driveMethods(const std::vector<EvalMethod>& methods, co
 // Every method's prediction on one frame, fused into `out`; with `snap`, each one's costmap image.
 void predictFrame(const sim::CameraFrame& frame, const Velocity& vel, std::vector<DriveMethod>& methods, bool snap,
                   CostmapDriveResult& out) {
-  static const SafetyNetConfig net = PipelineConfig{}.safety_net;
   const SemanticCloud cloud = levelledCloud(frame);
   const Eigen::Isometry3d level = levelledPose(frame.world_T_base);
   for (std::size_t k = 0; k < methods.size(); ++k) {
@@ -156,7 +157,7 @@ void predictFrame(const sim::CameraFrame& frame, const Velocity& vel, std::vecto
     if (out.fused_without_net[k]) {  // a method with the net
       out.fused_without_net[k]->add(*g, level);
       m.with_net = *g;
-      applySafetyNet(m.pipeline->grid(), net, m.with_net);
+      applySafetyNet(m.pipeline->grid(), m.net, m.with_net);
       g = &m.with_net;
     }
     out.update_ms[k] += msSince(t0);
