@@ -297,6 +297,7 @@ struct CostmapRow {
   Interval trav_accuracy, all_accuracy, auc, mse, mean_traversable, mean_obstacle;
   double update_ms = 0.0;
   int drives = 0;
+  std::optional<ObstacleCauseShares> causes;  // methods with the safety net
 };
 
 void addDrive(CostmapSeries& series, const std::vector<float>& mean, const std::vector<std::uint8_t>& truth, double ms) {
@@ -310,7 +311,7 @@ void addDrive(CostmapSeries& series, const std::vector<float>& mean, const std::
 // says how much the scores depend on which ground was driven.
 CostmapRow scoreSeries(const std::string& scene, const CostmapSeries& s, const std::vector<std::uint8_t>& truth,
                        std::uint64_t seed) {
-  CostmapRow row{scene, s.method, scoreCostmap(s.prediction, truth), {}, {}, {}, {}, {}, {}, 0.0, int(s.per_drive.size())};
+  CostmapRow row{scene, s.method, scoreCostmap(s.prediction, truth), {}, {}, {}, {}, {}, {}, 0.0, int(s.per_drive.size()), std::nullopt};
   row.update_ms = s.update_ms / std::max<std::size_t>(1, s.per_drive.size());
   auto interval = [&](double CostmapScores::*field, std::uint64_t salt) {
     return bootstrapInterval(s.per_drive.size(), [&](const std::vector<int>& counts) {
@@ -333,6 +334,7 @@ CostmapRow scoreSeries(const std::string& scene, const CostmapSeries& s, const s
 struct DriveMaps {
   std::vector<std::vector<float>> mean;
   std::vector<double> update_ms;
+  std::vector<std::optional<ObstacleCauseShares>> causes;  // per method
   std::vector<std::uint8_t> truth;
   cv::Mat side_by_side;
 };
@@ -350,6 +352,7 @@ DriveMaps runDrive(const std::string& scene, std::uint64_t seed, const std::stri
   for (std::size_t k = 0; k < methods.size(); ++k) {
     d.mean.push_back(r.fused[k].mean());
     d.update_ms.push_back(r.update_ms[k]);
+    d.causes.push_back(r.obstacle_causes[k] ? std::optional(r.obstacle_causes[k]->summarise(r.truth)) : std::nullopt);
   }
   for (std::size_t k = 0; k < methods.size(); ++k) {
     if (!r.fused_without_net[k]) continue;
@@ -389,6 +392,13 @@ std::vector<CostmapRow> evaluateCostmaps(const std::string& scene, const Setting
   for (const CostmapSeries& s : series) {
     rows.push_back(scoreSeries(scene, s, truth, 7 * rows.size() + 11));
     if (rows.size() <= methods.size()) curves.emplace_back(s.method, rows.back().scores);
+  }
+  for (std::size_t k = 0; k < methods.size(); ++k) {
+    for (const DriveMaps& d : maps) {
+      if (!d.causes[k]) continue;
+      if (!rows[k].causes) rows[k].causes.emplace();
+      *rows[k].causes += *d.causes[k];
+    }
   }
   writePng(plotRoc(curves, "ROC, " + scene + " (traversable = positive)"), (settings.out / ("roc_" + scene + ".png")).string(), "trav_eval");
   if (!maps.empty() && !maps.front().side_by_side.empty())
@@ -601,6 +611,29 @@ std::string costmapTable(const std::vector<CostmapRow>& rows) {
   return t.str();
 }
 
+// Table 1's mean t on obstacle cells of the methods with the safety net, split by cause
+// (obstacle_causes.hpp): each cause's part of the mean and its share of the observations.
+std::string obstacleCausesTable(const std::vector<CostmapRow>& rows) {
+  std::ostringstream t;
+  t << "| Scene | Method | mean t, obstacle";
+  for (std::size_t c = 0; c < kNumObstacleCauses; ++c) t << " | " << obstacleCauseName(ObstacleCause(c));
+  t << " |\n|---|---|---";
+  for (std::size_t c = 0; c < kNumObstacleCauses; ++c) t << "|---";
+  t << "|\n";
+  bool any = false;
+  for (const CostmapRow& r : rows) {
+    if (!r.causes) continue;
+    any = true;
+    t << "| " << r.scene << " | " << r.method << " | " << fmt("%.3f", r.scores.mean_obstacle);
+    for (std::size_t c = 0; c < kNumObstacleCauses; ++c) {
+      const auto cause = ObstacleCause(c);
+      t << " | " << fmt("%.3f", r.causes->part(cause)) << fmt(" (%.0f %%)", 100.0 * r.causes->observationShare(cause));
+    }
+    t << " |\n";
+  }
+  return any ? t.str() : "";
+}
+
 std::string navigationTable(const std::vector<NavRow>& rows) {
   std::ostringstream t;
   t << "| Scene | Navigator | Method | trials | R_success (%) ↑ | L̄ (→1) | t_rel ↓ | S̄ ↑ | outcomes |\n"
@@ -685,6 +718,17 @@ std::string readText(const fs::path& p) {
   return ss.str();
 }
 
+// Per cause: its part of the mean t on obstacle cells and its observations; null without the net.
+nlohmann::json obstacleCausesJson(const CostmapRow& r) {
+  if (!r.causes) return nullptr;
+  nlohmann::json j = {{"cells", r.causes->cells}};
+  for (std::size_t c = 0; c < kNumObstacleCauses; ++c) {
+    const auto cause = ObstacleCause(c);
+    j[std::string(obstacleCauseName(cause))] = {{"part", r.causes->part(cause)}, {"observations", r.causes->observations[c]}};
+  }
+  return j;
+}
+
 nlohmann::json costmapJson(const CostmapRow& r) {
   return {{"scene", r.scene},
           {"method", r.method},
@@ -703,7 +747,8 @@ nlohmann::json costmapJson(const CostmapRow& r) {
           {"mean_obstacle_ci", jsonInterval(r.mean_obstacle)},
           {"cells", r.scores.cells},
           {"traversable_cells", r.scores.traversable},
-          {"update_ms", r.update_ms}};
+          {"update_ms", r.update_ms},
+          {"obstacle_causes", obstacleCausesJson(r)}};
 }
 
 nlohmann::json navigationJson(const NavRow& r) {
@@ -723,8 +768,8 @@ nlohmann::json navigationJson(const NavRow& r) {
           {"outcomes", r.outcomes}};
 }
 
-void writeReadme(const Settings& s, double minutes, const std::string& t1, const std::string& t2,
-                 const std::string& orderings) {
+void writeReadme(const Settings& s, double minutes, const std::string& t1, const std::string& causes,
+                 const std::string& t2, const std::string& orderings) {
   std::ofstream readme(s.out / "README.md");
   readme << "# Evaluation results\n\n"
          << "Written by `trav_eval" << (s.quick ? " --quick" : "") << "` in " << fmt("%.1f", minutes)
@@ -736,6 +781,15 @@ void writeReadme(const Settings& s, double minutes, const std::string& t1, const
          << "## Table 1: costmap quality (this run)\n\n" << t1
          << "\nRows named `_no_safety_net` are the same predictions before the geometric safety net. "
          << "ROC curves: roc_<scene>.png; the methods at one place: costmaps_<scene>.png.\n\n";
+  if (!causes.empty()) {
+    readme << "### Why obstacle cells are not lethal\n\n"
+           << "The mean t on obstacle cells of each method with the safety net, split by what each observation "
+              "of a cell was (launch_docs/evaluation.md): each cause's part of the mean (the parts add up to it) "
+              "and, in brackets, its share of the observations. Lethal observations add nothing; sparse: fewer "
+              "points than the net's min_points, so the net did not judge the cell; pushable class: high grass, "
+              "which the net leaves; below the step: judged, no step above max_step.\n\n"
+           << causes << "\n";
+  }
   if (!t2.empty()) {
     readme << "## Table 2: navigation (this run)\n\n" << t2
            << "\nNavigator: `internal` is the evaluation's A* planner and pure-pursuit follower with the footprint "
@@ -756,15 +810,17 @@ void writeResults(const Settings& settings, std::chrono::steady_clock::time_poin
   for (const CostmapRow& r : costmap_rows) results["costmap"].push_back(costmapJson(r));
   for (const NavRow& r : nav_rows) results["navigation"].push_back(navigationJson(r));
   const std::string t1 = costmapTable(costmap_rows), t2 = nav_rows.empty() ? "" : navigationTable(nav_rows);
+  const std::string causes = obstacleCausesTable(costmap_rows);
   const std::string orderings = orderingsSection(costmap_rows, nav_rows);
   std::ofstream(settings.out / "table1.md") << t1;
+  if (!causes.empty()) std::ofstream(settings.out / "obstacle_causes.md") << causes;
   if (!t2.empty()) std::ofstream(settings.out / "table2.md") << t2;
   const fs::path table3 = fs::path(settings.weights_dir) / "TABLE3.md";
   if (fs::exists(table3)) fs::copy_file(table3, settings.out / "table3.md", fs::copy_options::overwrite_existing);
   const double minutes = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count() / 60.0;
   results["minutes"] = minutes;
   std::ofstream(settings.out / "results.json") << results.dump(2) << "\n";
-  writeReadme(settings, minutes, t1, t2, orderings);
+  writeReadme(settings, minutes, t1, causes, t2, orderings);
   std::fprintf(stderr, "trav_eval: done in %.1f min; results in %s\n", minutes, settings.out.c_str());
   std::printf("%s\n%s\n%s", t1.c_str(), t2.c_str(), orderings.c_str());
 }

@@ -3,6 +3,7 @@
 trav_add_part(eval
   metrics.cpp
   world_costmap.cpp
+  obstacle_causes.cpp
   footprint_guard.cpp
   clearance.cpp
   experiments.cpp

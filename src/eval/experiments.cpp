@@ -140,6 +140,7 @@ std::vector<DriveMethod> driveMethods(const std::vector<EvalMethod>& methods, co
     out.methods.push_back(m.name);
     out.fused.emplace_back(wg);
     out.fused_without_net.emplace_back(m.safety_net ? std::optional<FusedCostmap>(FusedCostmap(wg)) : std::nullopt);
+    out.obstacle_causes.emplace_back(m.safety_net ? std::optional<ObstacleCauseMap>(ObstacleCauseMap(wg)) : std::nullopt);
   }
   out.update_ms.assign(methods.size(), 0.0);
   return drive;
@@ -161,6 +162,7 @@ void predictFrame(const sim::CameraFrame& frame, const Velocity& vel, std::vecto
       g = &m.with_net;
     }
     out.update_ms[k] += msSince(t0);
+    if (out.obstacle_causes[k]) out.obstacle_causes[k]->add(m.pipeline->grid(), m.pipeline->result(), *g, m.net, level);
     out.fused[k].add(*g, level);
     if (snap) {
       CostmapImageConfig ic;

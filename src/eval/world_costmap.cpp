@@ -26,21 +26,10 @@ FusedCostmap::FusedCostmap(const WorldGrid& grid)
 }
 
 void FusedCostmap::add(const TraversabilityGrid& local, const Eigen::Isometry3d& world_T_level, double stamp) {
-  const GridGeometry& g = local.geometry();
-  for (int iy = 0; iy < local.rows(); ++iy) {
-    for (int ix = 0; ix < local.cols(); ++ix) {
-      const std::size_t i = local.index(ix, iy);
-      const float t = local.value(i);
-      if (std::isnan(t)) continue;
-      const Eigen::Vector3d p =
-          world_T_level * Eigen::Vector3d(g.origin_x + (ix + 0.5) * g.resolution, g.origin_y + (iy + 0.5) * g.resolution, 0.0);
-      int c, r;
-      if (!grid_.cellOf(p.x(), p.y(), c, r)) continue;
-      const std::size_t k = std::size_t(r) * grid_.cols + c;
-      sum_[k] += t;
-      count_[k]++;
-    }
-  }
+  forEachPlacedCell(local, grid_, world_T_level, [&](std::size_t i, std::size_t k) {
+    sum_[k] += local.value(i);
+    count_[k]++;
+  });
   latest_.place(local, world_T_level, stamp);
 }
 

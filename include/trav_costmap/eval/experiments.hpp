@@ -17,6 +17,7 @@
 #include "trav_costmap/costmap/pipeline.hpp"
 #include "trav_costmap/eval/footprint_guard.hpp"
 #include "trav_costmap/eval/metrics.hpp"
+#include "trav_costmap/eval/obstacle_causes.hpp"
 #include "trav_costmap/eval/world_costmap.hpp"
 #include "trav_costmap/sim/sim_config.hpp"
 #include "trav_costmap/sim/simulator.hpp"
@@ -70,6 +71,9 @@ struct CostmapDriveResult {
   /// Per method with a safety net: the same predictions before the net (what the net changes);
   /// nullopt for methods without one.
   std::vector<std::optional<FusedCostmap>> fused_without_net;
+  /// Per method with a safety net: why its obstacle cells are not lethal (obstacle_causes.hpp);
+  /// nullopt for methods without one.
+  std::vector<std::optional<ObstacleCauseMap>> obstacle_causes;
   std::vector<std::uint8_t> truth;   ///< the world's ground truth, 0/1 per cell of the fused grids
   std::vector<cv::Mat> snapshots;    ///< per method: the local costmap picture at snapshot_time
   cv::Mat camera;                    ///< the RGB frame at snapshot_time

@@ -2,6 +2,7 @@
 // grid (the simulator's ground-truth geometry), and a grid planner over them.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -22,6 +23,24 @@ struct WorldGrid {
   bool cellOf(double x, double y, int& c, int& r) const;
   Eigen::Vector2d centre(int c, int r) const { return {x0 + (c + 0.5) * resolution, y0 + (r + 0.5) * resolution}; }
 };
+
+/// Calls f(local index, world index) for each cell of `local` with a value (not NaN) whose centre,
+/// placed by `world_T_level` (the robot's levelled pose), falls inside `world`.
+template <typename F>
+void forEachPlacedCell(const TraversabilityGrid& local, const WorldGrid& world, const Eigen::Isometry3d& world_T_level,
+                       F&& f) {
+  const GridGeometry& g = local.geometry();
+  for (int iy = 0; iy < local.rows(); ++iy) {
+    for (int ix = 0; ix < local.cols(); ++ix) {
+      const std::size_t i = local.index(ix, iy);
+      if (std::isnan(local.value(i))) continue;
+      const Eigen::Vector3d p =
+          world_T_level * Eigen::Vector3d(g.origin_x + (ix + 0.5) * g.resolution, g.origin_y + (iy + 0.5) * g.resolution, 0.0);
+      int c, r;
+      if (world.cellOf(p.x(), p.y(), c, r)) f(i, std::size_t(r) * world.cols + c);
+    }
+  }
+}
 
 /// Per-frame local costmaps fused into the world grid. Each world cell keeps the mean of every
 /// prediction that fell on it (the costmap evaluation's fusion: a cell seen from many places and
