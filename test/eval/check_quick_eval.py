@@ -43,7 +43,7 @@ def main():
                     fail(f"{name} is not a PNG")
             if os.path.getsize(path) < 2000:
                 fail(f"{name} is suspiciously small")
-    for name in ("table1.md", "table2.md", "results.json", "README.md"):
+    for name in ("table1.md", "obstacle_causes.md", "table2.md", "results.json", "README.md"):
         if not os.path.isfile(os.path.join(out, name)):
             fail(f"missing {name}")
     res = json.load(open(os.path.join(out, "results.json")))
@@ -67,6 +67,17 @@ def main():
                 fail(f"costmap {r['scene']}/{r['method']}: {k} interval [{lo}, {hi}] is not inside [0, 1]")
         if r["cells"] < 1000:
             fail(f"costmap {r['scene']}/{r['method']}: only {r['cells']} cells observed")
+        # The obstacle cells' mean t split by cause: for the methods with the net, the parts add up
+        # to the row's mean (an exact decomposition); for every other row, none.
+        causes = r.get("obstacle_causes")
+        if (r["method"] in with_net) != (causes is not None):
+            fail(f"costmap {r['scene']}/{r['method']}: obstacle_causes is {causes!r}")
+        if causes is not None:
+            parts = sum(c["part"] for k, c in causes.items() if k != "cells")
+            if len(causes) != 6 or causes["cells"] != r["cells"] - r["traversable_cells"]:
+                fail(f"costmap {r['scene']}/{r['method']}: obstacle_causes {causes!r}")
+            if abs(parts - r["mean_obstacle"]) > 1e-9:
+                fail(f"costmap {r['scene']}/{r['method']}: the causes add up to {parts}, not the mean {r['mean_obstacle']}")
     nav = res.get("navigation", [])
     if len(nav) != 2 * len(methods):
         fail(f"expected {2 * len(methods)} navigation rows, got {len(nav)}")
