@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "../common/clouds.hpp"
+#include "../common/constant_method.hpp"
 #include "trav_costmap/core/grid_features.hpp"
 #include "trav_costmap/core/semantic_classes.hpp"
 #include "trav_costmap/costmap/cost_conversion.hpp"
@@ -267,16 +268,7 @@ TEST(Pipeline, TnsEndToEndOnASyntheticFrame) {
 }
 
 namespace {
-// Predicts t = 0.9 on every known cell: what a method that misses an obstacle says.
-class ConstantMethod : public TraversabilityMethod {
- public:
-  std::string name() const override { return "constant"; }
-  void predict(const LocalGrid& grid, const Velocity&, TraversabilityGrid& out, StageTimes&) override {
-    out = TraversabilityGrid(grid.geometry());
-    for (std::size_t i = 0; i < grid.numCells(); ++i)
-      if (grid.layer(GridLayer::kCount)[i] > 0) out.set(i, 0.9f);
-  }
-};
+using test::ConstantMethod;
 
 // Flat ground with, all labelled ground (the semantics missed them): a 0.3 m box (a rock), a
 // 0.1 m kerb (climbable), stones of 6 cm, and a 0.6 m high-grass patch labelled high grass.

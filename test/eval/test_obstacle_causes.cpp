@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "../common/clouds.hpp"
+#include "../common/constant_method.hpp"
 #include "trav_costmap/costmap/pipeline.hpp"
 #include "trav_costmap/eval/metrics.hpp"
 #include "trav_costmap/eval/obstacle_causes.hpp"
@@ -14,20 +15,6 @@ using cost::CellState;
 using test::point;
 
 namespace {
-
-// The class rule (impassable majority class: lethal) and t = 0.9 on every other known cell.
-class ClassRuleMethod : public TraversabilityMethod {
- public:
-  std::string name() const override { return "class rule"; }
-  void predict(const LocalGrid& grid, const Velocity&, TraversabilityGrid& out, StageTimes&) override {
-    out = TraversabilityGrid(grid.geometry());
-    for (std::size_t i = 0; i < grid.numCells(); ++i) {
-      if (!(grid.layer(GridLayer::kCount)[i] > 0)) continue;
-      if (isImpassable(std::uint32_t(grid.layer(GridLayer::kSemantic)[i]))) out.setLethal(i);
-      else out.set(i, 0.9f);
-    }
-  }
-};
 
 bool inSquare(double x, double y, double cx, double cy) { return std::abs(x - cx) < 0.3 && std::abs(y - cy) < 0.3; }
 
@@ -88,7 +75,7 @@ TEST(ObstacleCauses, PartsAddUpToTheMeanOnObstacleCellsAndNameWhereItComesFrom) 
   PipelineConfig config;
   const SafetyNetConfig net = config.safety_net;
   config.safety_net.enabled = false;  // the net is applied to a copy, as the evaluation does
-  CostmapPipeline pipeline(config, std::make_unique<ClassRuleMethod>());
+  CostmapPipeline pipeline(config, std::make_unique<test::ConstantMethod>(/*class_rule=*/true));
   const WorldGrid g = world20();
   FusedCostmap fused(g);
   ObstacleCauseMap causes(g);
