@@ -41,8 +41,9 @@ const char* kUsage = R"(usage: trav_eval [options]
 
 Runs the paper's experiments in the simulator for every scene and method and writes the results
 folder: table1.md (costmap quality: Trav. accuracy, all-cell accuracy, AUC, MSE on the cells each
-method observed, with 95 % bootstrap intervals over the drives), roc_<scene>.png,
-costmaps_<scene>.png (camera and the methods' costmaps at one place), table2.md (navigation:
+method observed, with 95 % bootstrap intervals over the drives), obstacle_causes.md (the mean t
+on obstacle cells of the methods with the safety net, split by why a cell was not lethal),
+roc_<scene>.png, costmaps_<scene>.png (camera and the methods' costmaps at one place), table2.md (navigation:
 success rate with its Wilson interval, normalised trajectory length, time relative to ours, mean
 stability, with bootstrap intervals over the trials), trajectories_<scene>.png, table3.md (the
 training's ablation), results.json (every number and trial) and README.md (our tables beside the
