@@ -54,6 +54,14 @@ ClassMask pushableClassesDefault() {
   return m;
 }
 
+SafetyNetExemption safetyNetExemption(float count, float semantic, const SafetyNetConfig& config) {
+  if (count < float(config.min_points)) return SafetyNetExemption::kSparse;
+  const int cls = int(semantic);
+  if (cls >= 0 && std::size_t(cls) < kNumSemanticClasses && config.pushable_classes[std::size_t(cls)])
+    return SafetyNetExemption::kPushable;
+  return SafetyNetExemption::kJudged;
+}
+
 void SafetyNetConfig::validate() const {
   if (!(std::isfinite(max_step) && max_step > 0.0))
     throw std::invalid_argument("SafetyNetConfig: max_step must be finite and > 0, got " + std::to_string(max_step));
@@ -77,9 +85,7 @@ std::size_t applySafetyNet(const LocalGrid& grid, const SafetyNetConfig& config,
   for (int iy = 0; iy < grid.rows(); ++iy) {
     for (int ix = 0; ix < grid.cols(); ++ix) {
       const std::size_t i = grid.index(ix, iy);
-      if (count[i] < float(config.min_points)) continue;
-      const int cls = int(semantic[i]);
-      if (cls >= 0 && std::size_t(cls) < kNumSemanticClasses && config.pushable_classes[std::size_t(cls)]) continue;
+      if (safetyNetExemption(count[i], semantic[i], config) != SafetyNetExemption::kJudged) continue;
       if (stepOf(grid, near, ix, iy, config.min_points) <= max_step) continue;
       if (out.state(i) != cost::CellState::kLethal) ++marked;
       out.setLethal(i);

@@ -3,8 +3,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "trav_costmap/core/semantic_classes.hpp"
-
 namespace trav_costmap::eval {
 
 std::string_view obstacleCauseName(ObstacleCause cause) {
@@ -22,10 +20,11 @@ ObstacleCause obstacleCauseOf(cost::CellState before_net, cost::CellState after_
                               const SafetyNetConfig& net) {
   if (before_net == cost::CellState::kLethal) return ObstacleCause::kLethalBeforeNet;
   if (after_net == cost::CellState::kLethal) return ObstacleCause::kSafetyNet;
-  if (count < float(net.min_points)) return ObstacleCause::kSparse;
-  const int cls = int(semantic);
-  if (cls >= 0 && std::size_t(cls) < kNumSemanticClasses && net.pushable_classes[std::size_t(cls)])
-    return ObstacleCause::kPushable;
+  switch (safetyNetExemption(count, semantic, net)) {
+    case SafetyNetExemption::kSparse: return ObstacleCause::kSparse;
+    case SafetyNetExemption::kPushable: return ObstacleCause::kPushable;
+    case SafetyNetExemption::kJudged: break;
+  }
   return ObstacleCause::kBelowStep;
 }
 
@@ -49,7 +48,7 @@ ObstacleCauseShares& ObstacleCauseShares::operator+=(const ObstacleCauseShares& 
 }
 
 ObstacleCauseMap::ObstacleCauseMap(const WorldGrid& grid)
-    : grid_(grid), seen_(grid.size(), 0), count_(grid.size()), t_(grid.size()) {}
+    : grid_(grid), count_(grid.size()), t_(grid.size()) {}
 
 void ObstacleCauseMap::add(const LocalGrid& features, const TraversabilityGrid& before_net,
                            const TraversabilityGrid& after_net, const SafetyNetConfig& net,
@@ -60,23 +59,25 @@ void ObstacleCauseMap::add(const LocalGrid& features, const TraversabilityGrid& 
   const float* semantic = features.layer(GridLayer::kSemantic);
   forEachPlacedCell(after_net, grid_, world_T_level, [&](std::size_t i, std::size_t k) {
     const auto cause = std::size_t(obstacleCauseOf(before_net.state(i), after_net.state(i), count[i], semantic[i], net));
-    ++seen_[k];
     ++count_[k][cause];
     t_[k][cause] += after_net.value(i);
   });
 }
 
 ObstacleCauseShares ObstacleCauseMap::summarise(const std::vector<std::uint8_t>& truth) const {
-  if (truth.size() != seen_.size()) {
+  if (truth.size() != count_.size()) {
     throw std::invalid_argument("ObstacleCauseMap::summarise: " + std::to_string(truth.size()) +
-                                " ground-truth cells for a grid of " + std::to_string(seen_.size()));
+                                " ground-truth cells for a grid of " + std::to_string(count_.size()));
   }
   ObstacleCauseShares s;
-  for (std::size_t k = 0; k < seen_.size(); ++k) {
-    if (truth[k] != 0 || seen_[k] == 0) continue;
+  for (std::size_t k = 0; k < count_.size(); ++k) {
+    if (truth[k] != 0) continue;
+    std::uint32_t seen = 0;
+    for (std::uint32_t n : count_[k]) seen += n;
+    if (seen == 0) continue;
     ++s.cells;
     for (std::size_t c = 0; c < kNumObstacleCauses; ++c) {
-      s.t_sum[c] += t_[k][c] / double(seen_[k]);
+      s.t_sum[c] += t_[k][c] / double(seen);
       s.observations[c] += count_[k][c];
     }
   }

@@ -1,6 +1,6 @@
 // The geometric safety net: cells that rise above a neighbour, or within themselves, by more than the
 // vehicle can climb are lethal whatever their class and whatever the method predicted
-// (launch_docs/method.md §9a). It catches obstacles the semantics miss: a rock that the segmentation
+// (launch_docs/method.md §8a). It catches obstacles the semantics miss: a rock that the segmentation
 // calls ground is still a 0.4 m step. Applied by CostmapPipeline after the method, on by default.
 //
 // Per known cell i (at least min_points points), with z̄ the mean point height, h the height
@@ -27,6 +27,8 @@
 // the segmentation labels high grass is therefore not caught (the net's known gap).
 #pragma once
 
+#include <cstdint>
+
 #include "trav_costmap/core/local_grid.hpp"
 #include "trav_costmap/costmap/patches.hpp"
 #include "trav_costmap/costmap/traversability_grid.hpp"
@@ -48,6 +50,12 @@ struct SafetyNetConfig {
   ///        reach not finite or outside [0, 2] m, slope_allowance_deg outside [0, 60].
   void validate() const;
 };
+
+/// Why the net leaves a cell unjudged: fewer than min_points points, or a pushable majority class
+/// (in that order); kJudged when the step rule applies to it.
+enum class SafetyNetExemption : std::uint8_t { kJudged, kSparse, kPushable };
+/// `count` and `semantic` are the cell's kCount and kSemantic layer values.
+SafetyNetExemption safetyNetExemption(float count, float semantic, const SafetyNetConfig& config);
 
 /// Marks the cells of `out` (same geometry as `grid`) that fail the step rule as lethal. Returns how
 /// many cells it made lethal that were not before. Does nothing when disabled.

@@ -62,7 +62,6 @@ class ObstacleCauseMap {
 
  private:
   WorldGrid grid_;
-  std::vector<std::uint32_t> seen_;                                   // observations per cell
   std::vector<std::array<std::uint32_t, kNumObstacleCauses>> count_;  // per cell and cause
   std::vector<std::array<double, kNumObstacleCauses>> t_;             // per cell and cause
 };
