@@ -37,6 +37,7 @@ struct SegmentationNode::Impl {
 
   std::unique_ptr<seg::Segmenter> segmenter;
   seg::SemanticCloudOptions options;
+  seg::ObstacleSpreadConfig spread;
   message_filters::Subscriber<Image> rgb_sub, depth_sub;
   message_filters::Subscriber<CameraInfo> info_sub;
   std::unique_ptr<message_filters::Synchronizer<Approx>> approx;
@@ -82,6 +83,7 @@ struct SegmentationNode::Impl {
     const cv_bridge::CvImageConstPtr d = cv_bridge::toCvShare(depth, nullptr);
     const auto t0 = std::chrono::steady_clock::now();
     segmenter->segment(colour->image, labels, order);
+    const std::size_t spread_pixels = seg::spreadObstacleLabels(labels, d->image, k.fx, spread, options.depth_scale);
     const auto t1 = std::chrono::steady_clock::now();
     // The cloud's colour needs RGB order; only convert when the camera's colours are published.
     const cv::Mat* rgb_img = &colour->image;
@@ -103,8 +105,8 @@ struct SegmentationNode::Impl {
     char buf[256];
     std::snprintf(buf, sizeof buf,
                   "{\"segmentation_ms\": %.2f, \"cloud_ms\": %.2f, \"points\": %zu, \"invalid_depth\": %zu, "
-                  "\"out_of_range\": %zu}",
-                  ms(t0, t1), ms(t1, t2), cloud.size(), stats.invalid_depth, stats.out_of_range);
+                  "\"out_of_range\": %zu, \"spread_pixels\": %zu}",
+                  ms(t0, t1), ms(t1, t2), cloud.size(), stats.invalid_depth, stats.out_of_range, spread_pixels);
     timing.data = buf;
     timing_pub.publish(timing);
   }
@@ -141,6 +143,16 @@ SegmentationNode::SegmentationNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : 
   m.options.max_depth = static_cast<float>(pnh.param("max_depth", 8.0));
   m.options.stride = pnh.param("stride", 1);
   m.options.drop_unknown = pnh.param("drop_unknown", false);
+  m.spread.enabled = pnh.param("obstacle_spread/enabled", m.spread.enabled);
+  m.spread.radius = pnh.param("obstacle_spread/radius", m.spread.radius);
+  m.spread.depth_tolerance = pnh.param("obstacle_spread/depth_tolerance", m.spread.depth_tolerance);
+  m.spread.min_share = pnh.param("obstacle_spread/min_share", m.spread.min_share);
+  m.spread.max_radius_px = pnh.param("obstacle_spread/max_radius_px", m.spread.max_radius_px);
+  try {
+    m.spread.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("segmentation_node: ~obstacle_spread: ") + e.what());
+  }
   const std::string color = pnh.param<std::string>("cloud_color", "class");
   if (color != "class" && color != "camera")
     throw std::invalid_argument("segmentation_node: ~cloud_color must be 'class' or 'camera', got '" + color + "'");

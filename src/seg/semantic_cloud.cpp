@@ -89,10 +89,12 @@ SemanticCloud semanticCloudFromImages(const cv::Mat& rgb, const cv::Mat& depth, 
 }
 
 SemanticCloud segmentToCloud(Segmenter& segmenter, const cv::Mat& rgb, const cv::Mat& depth, const PinholeIntrinsics& k,
-                             const SemanticCloudOptions& options, SemanticCloudStats* stats, cv::Mat* labels) {
+                             const SemanticCloudOptions& options, SemanticCloudStats* stats, cv::Mat* labels,
+                             const ObstacleSpreadConfig& spread) {
   cv::Mat own;
   cv::Mat& l = labels ? *labels : own;
   segmenter.segment(rgb, l);
+  spreadObstacleLabels(l, depth, k.fx, spread, options.depth_scale);
   return semanticCloudFromImages(rgb, depth, l, k, options, stats);
 }
 

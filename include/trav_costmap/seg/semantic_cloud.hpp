@@ -7,6 +7,7 @@
 #include <opencv2/core.hpp>
 
 #include "trav_costmap/core/point_types.hpp"
+#include "trav_costmap/seg/obstacle_spread.hpp"
 
 namespace trav_costmap::seg {
 
@@ -54,14 +55,16 @@ SemanticCloud semanticCloudFromImages(const cv::Mat& rgb, const cv::Mat& depth, 
 
 class Segmenter;
 
-/// The whole chain for one RGB-D frame: labels of `rgb` (CV_8UC3, RGB order) by `segmenter`, then
+/// The whole chain for one RGB-D frame: labels of `rgb` (CV_8UC3, RGB order) by `segmenter`, the
+/// obstacle labels spread by the depth image (spreadObstacleLabels, `spread`; on by default), then
 /// semanticCloudFromImages(). For the evaluation with predicted instead of simulated semantics:
 /// a simulator CameraFrame gives rgb, depth and intrinsics (principal point cx - 0.5, cy - 0.5, see
 /// launch_docs/segmentation.md); transform the result by base_T_camera * opticalToLink().
-/// @param labels  optional: receives the label image
-/// @throw std::invalid_argument as Segmenter::segment() and semanticCloudFromImages()
+/// @param labels  optional: receives the label image (after the spreading)
+/// @throw std::invalid_argument as Segmenter::segment(), spreadObstacleLabels() and semanticCloudFromImages()
 SemanticCloud segmentToCloud(Segmenter& segmenter, const cv::Mat& rgb, const cv::Mat& depth,
                              const PinholeIntrinsics& intrinsics, const SemanticCloudOptions& options = {},
-                             SemanticCloudStats* stats = nullptr, cv::Mat* labels = nullptr);
+                             SemanticCloudStats* stats = nullptr, cv::Mat* labels = nullptr,
+                             const ObstacleSpreadConfig& spread = {});
 
 }  // namespace trav_costmap::seg
