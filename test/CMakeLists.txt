@@ -358,7 +358,8 @@ set_tests_properties(trav_eval_bad_navigator PROPERTIES
   FAIL_REGULAR_EXPRESSION "exit status 0")
 
 # --- seg: camera segmentation and RGB-D -> semantic cloud --------------------------------------------
-trav_add_gtest(test_seg seg/test_segmenter.cpp seg/test_semantic_cloud.cpp seg/test_shipped_segmenter.cpp)
+trav_add_gtest(test_seg seg/test_segmenter.cpp seg/test_semantic_cloud.cpp seg/test_shipped_segmenter.cpp
+  seg/test_obstacle_spread.cpp)
 target_link_libraries(test_seg PRIVATE trav_costmap_seg trav_costmap_sim)
 target_compile_definitions(test_seg PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

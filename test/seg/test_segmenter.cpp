@@ -89,8 +89,16 @@ TEST(Segmenter, SegmentToCloudLabelsEveryPointWithTheNetworksClass) {
   const SemanticCloud cloud = segmentToCloud(seg, rgb, depth, {40, 40, 31.5, 23.5}, {}, &st, &labels);
   ASSERT_EQ(cloud.size(), 64u * 48u - 1u);
   EXPECT_EQ(st.invalid_depth, 1u);
-  const cv::Mat direct = seg.segment(rgb);
+  // The segmenter's labels with the obstacle labels spread by the depth image (on by default).
+  cv::Mat direct = seg.segment(rgb);
+  const cv::Mat raw = direct.clone();
+  spreadObstacleLabels(direct, depth, 40, {});
+  ASSERT_GT(cv::countNonZero(raw != direct), 0) << "the fixture must have pixels the spreading changes";
   EXPECT_EQ(cv::countNonZero(labels != direct), 0);
   for (std::size_t i = 0; i < cloud.size(); ++i) ASSERT_EQ(cloud[i].label, direct.data[i + 1]) << i;  // pixel 0 dropped
+  ObstacleSpreadConfig off;
+  off.enabled = false;
+  segmentToCloud(seg, rgb, depth, {40, 40, 31.5, 23.5}, {}, nullptr, &labels, off);
+  EXPECT_EQ(cv::countNonZero(labels != raw), 0);
   EXPECT_THROW(segmentToCloud(seg, rgb, cv::Mat(24, 32, CV_32FC1), {40, 40, 1, 1}), std::invalid_argument);
 }
