@@ -10,6 +10,7 @@
   <arg name="weights" default="$(find trav_costmap)/weights/fastscnn.safetensors"/>
   <arg name="threads" default="2"/>
   <arg name="stride" default="1" doc="every stride-th pixel in x and y goes into the cloud"/>
+  <arg name="obstacle_spread" default="true" doc="relabel the rims of obstacles by the depth image (launch_docs/segmentation.md)"/>
   <arg name="nodelet" default="false"/>
   <arg name="manager" default="segmentation_manager" doc="nodelet manager to load into (nodelet:=true)"/>
   <arg name="start_manager" default="true" doc="nodelet:=true: start the manager here"/>
@@ -19,6 +20,7 @@
       <param name="weights" value="$(arg weights)"/>
       <param name="threads" value="$(arg threads)"/>
       <param name="stride" value="$(arg stride)"/>
+      <param name="obstacle_spread/enabled" value="$(arg obstacle_spread)"/>
       <param name="rgb_topic" value="$(arg rgb_topic)"/>
       <param name="depth_topic" value="$(arg depth_topic)"/>
       <param name="info_topic" value="$(arg info_topic)"/>
@@ -32,6 +34,7 @@
       <param name="weights" value="$(arg weights)"/>
       <param name="threads" value="$(arg threads)"/>
       <param name="stride" value="$(arg stride)"/>
+      <param name="obstacle_spread/enabled" value="$(arg obstacle_spread)"/>
       <param name="rgb_topic" value="$(arg rgb_topic)"/>
       <param name="depth_topic" value="$(arg depth_topic)"/>
       <param name="info_topic" value="$(arg info_topic)"/>
