@@ -50,23 +50,25 @@ std::size_t spreadObstacleLabels(cv::Mat& labels, const cv::Mat& depth, double f
     for (int u = 0; u < labels.cols; ++u) o[u] = isImpassable(l[u]) ? 255 : 0;
   }
   if (cv::countNonZero(obstacle) == 0) return 0;
-  // Only pixels within the largest window of an obstacle pixel can change.
+  // Only a pixel with an obstacle pixel inside its own window can change: the chessboard distance
+  // to the nearest obstacle pixel must be at most its half-width.
+  cv::Mat to_obstacle;
+  cv::distanceTransform(obstacle == 0, to_obstacle, cv::DIST_C, 3, CV_32F);
   const int rmax = config.max_radius_px;
-  cv::Mat candidate;
-  cv::dilate(obstacle, candidate, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * rmax + 1, 2 * rmax + 1)));
 
   const cv::Mat in = labels.clone();
   const float tol = float(config.depth_tolerance);
   std::size_t changed = 0;
   for (int v = 0; v < in.rows; ++v) {
-    const std::uint8_t* cand = candidate.ptr<std::uint8_t>(v);
+    const float* dist = to_obstacle.ptr<float>(v);
     const std::uint8_t* own = in.ptr<std::uint8_t>(v);
     const float* zv = z.ptr<float>(v);
     std::uint8_t* out = labels.ptr<std::uint8_t>(v);
     for (int u = 0; u < in.cols; ++u) {
       const float d = zv[u];
-      if (!cand[u] || isImpassable(own[u]) || !(d > 0.0f && std::isfinite(d))) continue;
+      if (dist[u] > float(rmax) || isImpassable(own[u]) || !(d > 0.0f && std::isfinite(d))) continue;
       const int r = std::clamp(int(std::lround(fx * config.radius / d)), 1, rmax);
+      if (dist[u] > float(r)) continue;
       const int step = std::max(1, r / 4);  // at most 9 x 9 samples
       std::array<int, kNumSemanticClasses> votes{};
       int counted = 0;
