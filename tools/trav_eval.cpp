@@ -55,7 +55,10 @@ options:
   --seeds LIST       evaluation seeds (default: 500,501,502, reserved for reported results; see
                      launch_docs/evaluation.md for which seeds are reserved for what)
   --methods LIST     ours, tns, hdif, ours_seg (ours on Fast-SCNN's semantics from the RGB image),
-                     ours_no_safety_net, ours_seg_no_safety_net (default: ours,tns,hdif,ours_seg).
+                     ours_no_safety_net, ours_seg_no_safety_net (default: ours,tns,hdif,ours_seg);
+                     ours_octomap, ours_seg_octomap (and their _no_safety_net): the clouds
+                     accumulated in a semantic OctoMap over the drive, as the node's
+                     accumulate: octomap.
                      Table 1 also scores every method with the safety net as it was before the net.
   --trials N         navigation trials per scene and seed (default: 10; --quick: 2)
   --routes LIST      costmap-evaluation routes (default: every route of the scene; --quick: trail)
@@ -183,6 +186,13 @@ Settings parseSettings(const cli::Options& opt) {
     throw std::invalid_argument("--real-time-factor must be in (0, 20]");
   if (s.scenes.empty() || s.method_names.empty() || s.seeds.empty())
     throw std::invalid_argument("empty --scenes, --methods or --seeds");
+  // The move_base graph runs the node with its per-cloud default; an accumulating method would
+  // silently run as the plain one there.
+  if (s.navigation && std::find(s.navigators.begin(), s.navigators.end(), "move_base") != s.navigators.end())
+    for (const std::string& m : s.method_names)
+      if (m.find("_octomap") != std::string::npos)
+        throw std::invalid_argument("--navigator move_base does not run the accumulating method '" + m +
+                                    "' (use --navigator internal or --no-navigation)");
   if (s.trials < 0 || !(s.route_seconds > 0) || s.threads < 1 || s.jobs < 1)
     throw std::invalid_argument("bad --trials, --route-seconds, --threads or --jobs");
   return s;

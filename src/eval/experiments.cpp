@@ -11,6 +11,7 @@
 
 #include "trav_costmap/core/pose.hpp"
 #include "trav_costmap/core/semantic_classes.hpp"
+#include "trav_costmap/core/semantic_octomap.hpp"
 #include "trav_costmap/costmap/pipeline.hpp"
 #include "trav_costmap/seg/segmenter.hpp"
 #include "trav_costmap/seg/semantic_cloud.hpp"
@@ -63,17 +64,32 @@ SemanticCloud segmentedCloud(seg::Segmenter& segmenter, const sim::CameraFrame& 
   return cloud;
 }
 
-// One method's view of a frame: the true semantics, or its segmenter's.
+// One method's view of a frame: the true semantics, or its segmenter's; with an OctoMap, that
+// frame's cloud integrated into the map and the grid's cloud drawn from it, as the node does with
+// `accumulate: octomap`.
 struct MethodInput {
   std::unique_ptr<seg::Segmenter> segmenter;
-  SemanticCloud cloud(const sim::CameraFrame& f, const SemanticCloud& truth) const {
-    return segmenter ? segmentedCloud(*segmenter, f) : truth;
+  std::unique_ptr<SemanticOctoMap> octomap;
+  Eigen::Vector3d half_extent = Eigen::Vector3d::Zero();  ///< the box around the robot the grid reads
+
+  SemanticCloud cloud(const sim::CameraFrame& f, const SemanticCloud& truth) {
+    SemanticCloud c = segmenter ? segmentedCloud(*segmenter, f) : truth;
+    if (!octomap) return c;
+    const Eigen::Isometry3d odom_from_levelled = levelledPose(f.world_T_base);
+    const Eigen::Vector3d sensor = (odom_from_levelled.inverse() * f.world_T_base * f.base_T_camera).translation();
+    return octomap->accumulate(c, odom_from_levelled, sensor, half_extent);
   }
 };
 
-std::unique_ptr<seg::Segmenter> makeSegmenter(const EvalMethod& m) {
-  if (m.segmenter_weights.empty()) return nullptr;
-  return std::make_unique<seg::Segmenter>(m.segmenter_weights, m.config.num_threads);
+MethodInput makeInput(const EvalMethod& m, const PipelineConfig& p) {
+  MethodInput in;
+  if (!m.segmenter_weights.empty())
+    in.segmenter = std::make_unique<seg::Segmenter>(m.segmenter_weights, m.config.num_threads);
+  if (m.accumulate_octomap) {
+    in.octomap = std::make_unique<SemanticOctoMap>();
+    in.half_extent = gridHalfExtent(p.geometry);
+  }
+  return in;
 }
 
 Velocity velocityOf(const sim::VehicleState& s) {
@@ -135,8 +151,8 @@ std::vector<DriveMethod> driveMethods(const std::vector<EvalMethod>& methods, co
     PipelineConfig without_net = pipelineConfigOf(m);
     const SafetyNetConfig net = without_net.safety_net;
     without_net.safety_net.enabled = false;
-    drive.push_back({m.name, std::make_unique<CostmapPipeline>(without_net, makeMethod(m.config)), {}, net, {}});
-    drive.back().input.segmenter = makeSegmenter(m);
+    drive.push_back({m.name, std::make_unique<CostmapPipeline>(without_net, makeMethod(m.config)),
+                     makeInput(m, without_net), net, {}});
     out.methods.push_back(m.name);
     out.fused.emplace_back(wg);
     out.fused_without_net.emplace_back(m.safety_net ? std::optional<FusedCostmap>(FusedCostmap(wg)) : std::nullopt);
@@ -199,11 +215,23 @@ double trialTimeout(const Trial& trial, const NavigationConfig& nav) {
   return std::max(nav.timeout_min, nav.timeout_per_metre * (trial.goal - trial.start).norm() / nav.speed);
 }
 
+namespace {
+// Removes `suffix` from the end of `s` (not when it is all of s); true when it did.
+bool stripSuffix(std::string& s, const std::string& suffix) {
+  if (s.size() <= suffix.size() || s.compare(s.size() - suffix.size(), suffix.size(), suffix) != 0) return false;
+  s.resize(s.size() - suffix.size());
+  return true;
+}
+}  // namespace
+
 EvalMethod makeEvalMethod(const std::string& name, const std::string& weights_dir, int threads) {
-  const std::string kNoNet = "_no_safety_net";
-  const bool no_net = name.size() > kNoNet.size() && name.compare(name.size() - kNoNet.size(), kNoNet.size(), kNoNet) == 0;
-  const std::string base = no_net ? name.substr(0, name.size() - kNoNet.size()) : name;
+  std::string base = name;
+  const bool no_net = stripSuffix(base, "_no_safety_net");
+  const bool octomap = stripSuffix(base, "_octomap");
+  if (octomap && base != "ours" && base != "ours_seg")
+    throw std::invalid_argument("evaluation method '" + name + "': only ours and ours_seg have an _octomap variant");
   EvalMethod m;
+  m.accumulate_octomap = octomap;
   m.name = name;
   m.config.num_threads = threads;
   if (base == "tns" && !no_net) {
@@ -223,7 +251,8 @@ EvalMethod makeEvalMethod(const std::string& name, const std::string& weights_di
     m.segmenter_weights = weights_dir + "/fastscnn.safetensors";
   } else {
     throw std::invalid_argument("unknown evaluation method '" + name +
-                                "' (expected ours, tns, hdif, ours_seg, ours_no_safety_net or ours_seg_no_safety_net)");
+                                "' (expected ours, tns, hdif, ours_seg, each of ours and ours_seg with _octomap and/or "
+                                "_no_safety_net)");
   }
   if (no_net) m.safety_net = false;
   return m;
@@ -232,6 +261,8 @@ EvalMethod makeEvalMethod(const std::string& name, const std::string& weights_di
 PipelineConfig pipelineConfigOf(const EvalMethod& method) {
   PipelineConfig p;
   p.safety_net.enabled = method.safety_net;
+  // A cloud drawn from the map has one point per leaf, standing for all of its hits (as in the node).
+  if (method.accumulate_octomap) p.safety_net.min_points = kMapCloudMinPoints;
   return p;
 }
 
@@ -368,9 +399,9 @@ TrialResult runTrial(const sim::SimConfig& config, const sim::World& world, cons
   const sim::GroundTruthGrid gt = sim::groundTruthGrid(simulator.world());
   const WorldGrid wg = worldGridOf(gt);
   const cv::Mat obstacle_distance = obstacleDistance(gt);
-  CostmapPipeline pipeline(pipelineConfigOf(method), makeMethod(method.config));
-  MethodInput input;
-  input.segmenter = makeSegmenter(method);
+  const PipelineConfig pipeline_config = pipelineConfigOf(method);
+  CostmapPipeline pipeline(pipeline_config, makeMethod(method.config));
+  MethodInput input = makeInput(method, pipeline_config);
   FusedCostmap fused(wg);
   GridPlanner planner(wg, nav.planner);
   FootprintGuard guard(wg, nav.guard);

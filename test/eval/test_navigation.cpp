@@ -6,6 +6,8 @@
 #include <cmath>
 
 #include "trav_costmap/core/semantic_classes.hpp"
+#include "trav_costmap/core/semantic_octomap.hpp"
+#include "trav_costmap/costmap/safety_net.hpp"
 #include "trav_costmap/eval/experiments.hpp"
 #include "trav_costmap/sim/simulator.hpp"
 
@@ -128,4 +130,40 @@ TEST(Navigation, TrialsAreClearBlockedAndReproducible) {
   sel.count = 1;
   sel.min_distance = sel.max_distance = 100.0;  // longer than the 60 m map's diagonal
   EXPECT_THROW(makeTrials(world, gt, 100, sel), std::runtime_error);
+}
+
+TEST(EvalMethods, OctomapVariantsAccumulateAndJudgeCellsFromOnePoint) {
+  const EvalMethod plain = makeEvalMethod("ours_seg", TRAV_SOURCE_DIR "/weights", 1);
+  EXPECT_FALSE(plain.accumulate_octomap);
+  EXPECT_EQ(pipelineConfigOf(plain).safety_net.min_points, SafetyNetConfig{}.min_points);
+
+  const EvalMethod m = makeEvalMethod("ours_seg_octomap_no_safety_net", TRAV_SOURCE_DIR "/weights", 1);
+  EXPECT_TRUE(m.accumulate_octomap);
+  EXPECT_FALSE(m.safety_net);
+  EXPECT_FALSE(m.segmenter_weights.empty());
+  EXPECT_EQ(pipelineConfigOf(makeEvalMethod("ours_octomap", TRAV_SOURCE_DIR "/weights", 1)).safety_net.min_points,
+            kMapCloudMinPoints);
+  // The baselines run as published: no accumulating variant.
+  EXPECT_THROW(makeEvalMethod("tns_octomap", TRAV_SOURCE_DIR "/weights", 1), std::invalid_argument);
+  EXPECT_THROW(makeEvalMethod("hdif_octomap", TRAV_SOURCE_DIR "/weights", 1), std::invalid_argument);
+  EXPECT_THROW(makeEvalMethod("_octomap", TRAV_SOURCE_DIR "/weights", 1), std::invalid_argument);
+}
+
+TEST(EvalMethods, AnAccumulatingMethodKeepsWhatEarlierFramesSaw) {
+  // The camera sees a wedge ahead; a grid drawn from the map also covers ground the robot has
+  // passed and the edge of earlier views, so the fused map of the accumulating variant observes
+  // more cells than the per-frame one on the same frames (about 15 % more on this drive; the same
+  // method without the map observes exactly as many).
+  const sim::SimConfig config = sim::loadSimConfig("forest", 3);
+  std::vector<EvalMethod> methods{makeEvalMethod("ours", TRAV_SOURCE_DIR "/weights", 2),
+                                  makeEvalMethod("ours_octomap", TRAV_SOURCE_DIR "/weights", 2)};
+  CostmapDriveConfig drive;
+  drive.duration = 6.0;
+  drive.snapshot_time = 1e9;
+  const CostmapDriveResult r = runCostmapDrive(config, "trail", methods, drive);
+  ASSERT_EQ(r.fused.size(), 2u);
+  ASSERT_GT(r.frames, 10u);
+  const std::size_t per_frame = r.fused[0].observed(), accumulated = r.fused[1].observed();
+  EXPECT_GT(per_frame, 500u);
+  EXPECT_GT(double(accumulated), 1.05 * double(per_frame)) << per_frame << " cells per frame against " << accumulated;
 }

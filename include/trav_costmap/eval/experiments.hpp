@@ -35,6 +35,10 @@ struct EvalMethod {
   /// The geometric safety net after the method (costmap/safety_net.hpp): on for ours as shipped,
   /// off for the baselines as published and for the "_no_safety_net" variants.
   bool safety_net = true;
+  /// The cloud of each frame goes into a SemanticOctoMap and the grid reads the map's occupied
+  /// leaves around the robot (the node's `accumulate: octomap`); the net then judges cells from one
+  /// point on (kMapCloudMinPoints).
+  bool accumulate_octomap = false;
 };
 
 /// "ours" (CostNet with <weights_dir>/costnet.safetensors and the impassable-class rule), "tns"
@@ -42,7 +46,9 @@ struct EvalMethod {
 /// <weights_dir>/costnet_hdif.safetensors, without LSTM and without the semantic rule: HDIF as
 /// published learns from the IMU alone), "ours_seg" (ours on the cloud segmented from the RGB
 /// image by <weights_dir>/fastscnn.safetensors). "ours_no_safety_net" and "ours_seg_no_safety_net" are
-/// ours and ours_seg without the geometric safety net, for measuring what it does.
+/// ours and ours_seg without the geometric safety net, for measuring what it does. "ours_octomap"
+/// and "ours_seg_octomap" (each also with "_no_safety_net") are ours and ours_seg on clouds
+/// accumulated in a SemanticOctoMap over the drive (EvalMethod::accumulate_octomap).
 /// @throw std::invalid_argument for another name.
 EvalMethod makeEvalMethod(const std::string& name, const std::string& weights_dir, int threads = 2);
 
