@@ -454,9 +454,12 @@ struct CostNet::Impl {
       for (Index k = 0; k < n; ++k) gates.col(k) = proj.col(idx[k * len + t]) + frame_bias;
       lstm.step(gates, h, c, t == 0);
     }
-    Eigen::Map<Eigen::RowVectorXf> o(out + first, n);
-    o.noalias() = head_w.transpose() * h;
-    o = ((-(o.array() + head_b)).exp() + 1.0f).inverse();
+    float* o = out + first;
+    Eigen::Map<Eigen::RowVectorXf>(o, n).noalias() = head_w.transpose() * h;
+    // The sigmoid one element at a time: Eigen's vectorised exp on a buffer that is not aligned gives
+    // its first elements the scalar exp and the rest the packet one, which differ in the last bit, so
+    // an output would depend on where the caller's buffer happens to lie in memory.
+    for (Index k = 0; k < n; ++k) o[k] = 1.0f / (1.0f + std::exp(-(o[k] + head_b)));
   }
 
   void predict(const PatchBatch& p, Velocity v, const SequenceBatch& sq, float* out) {

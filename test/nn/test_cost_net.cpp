@@ -95,8 +95,8 @@ TEST_P(CostNetParity, ThreadCountDoesNotChangeTheResult) {
   }
   const auto a = one.predict(patches, {0.4, 0.3}, seq, len);
   const auto b = two.predict(patches, {0.4, 0.3}, seq, len);
-  // Chunks of patches are the same for every thread count, but which worker's scratch a chunk lands
-  // in is not; Eigen's kernels may then round differently in the last bit (alignment peeling).
+  // The chunks of patches depend on the thread count (their number is a multiple of it), and Eigen's
+  // products over another number of columns may round differently in the last bit.
   EXPECT_LE(maxAbsDiff(a, b, "1 vs 2 threads"), 1e-6);
   // Replicated patches give replicated answers (up to the same last-bit effects).
   const std::size_t outputs = idx.size() / static_cast<std::size_t>(len);
@@ -105,6 +105,38 @@ TEST_P(CostNetParity, ThreadCountDoesNotChangeTheResult) {
   EXPECT_LE(rep, 1e-6);
   std::printf("[ threads  ] %s: 1 vs 2 threads max |diff| %.3g, replicas %.3g\n", GetParam().model,
               maxAbsDiff(a, b, "1 vs 2"), rep);
+}
+
+// A run must not depend on where its buffers happen to lie: the same patches, copied to other
+// offsets, with the outputs written at other offsets, by a second net of another thread count, give
+// the same bits. (Eigen's vectorised functions treat the unaligned head of a buffer with their scalar
+// forms, which round differently; a costmap then changed in the last bit from one run to the next.)
+TEST_P(CostNetParity, OutputsDoNotDependOnWhereTheBuffersLie) {
+  const auto golden = SafetensorsFile::load(dataPath(GetParam().golden));
+  const std::string p = "case5";
+  const std::vector<float> base = golden.floats(p + ".patches");
+  std::vector<std::int32_t> seq;
+  for (auto i : golden.ints(p + ".sequences")) seq.push_back(static_cast<std::int32_t>(i));
+  const int len = static_cast<int>(golden.info(p + ".sequences").shape[1]);
+  const auto& shape = golden.info(p + ".patches").shape;
+  const std::size_t outputs = seq.size() / static_cast<std::size_t>(len);
+  CostNet one = CostNet::fromFile(dataPath(GetParam().model), 1);
+  const std::vector<float> reference = one.predict(base, {0.4, 0.3}, seq, len);
+  ASSERT_EQ(reference.size(), outputs);
+  for (int threads : {1, 2}) {
+    CostNet net = CostNet::fromFile(dataPath(GetParam().model), threads);
+    for (std::size_t shift = 0; shift < 16; ++shift) {
+      std::vector<float> in(shift + base.size());
+      std::copy(base.begin(), base.end(), in.begin() + static_cast<std::ptrdiff_t>(shift));
+      std::vector<float> out(shift + outputs, -1.0f);
+      const PatchBatch batch{in.data() + shift, static_cast<std::size_t>(shape[0]), static_cast<int>(shape[1]),
+                             static_cast<int>(shape[2]), static_cast<int>(shape[3])};
+      net.predict(batch, {0.4, 0.3}, SequenceBatch{seq.data(), outputs, len}, out.data() + shift);
+      for (std::size_t k = 0; k < outputs; ++k)
+        ASSERT_EQ(out[shift + k], reference[k]) << GetParam().model << ": output " << k << ", buffers shifted by "
+                                                << shift << " floats, " << threads << " threads";
+    }
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Fixtures, CostNetParity,
