@@ -34,6 +34,11 @@ constexpr int kChunk = 128;
 constexpr int kSeqChunk = 128;
 constexpr double kTwoPi = 6.283185307179586476925286766559;
 
+/// The output's sigmoid, one value at a time. Eigen's vectorised exp over a buffer that is not
+/// aligned gives its first elements the scalar exp and the rest the packet one, which differ in the
+/// last bit, so an output would depend on where the caller's buffer happens to lie in memory.
+float sigmoid(float logit) { return 1.0f / (1.0f + std::exp(-logit)); }
+
 using detail::getKey;
 
 }  // namespace
@@ -442,7 +447,7 @@ struct CostNet::Impl {
     if (!cfg.use_lstm) {
       for (Index k = 0; k < n; ++k) {
         const float logit = proj(0, idx[k * len + len - 1]) + frame_bias[0];
-        out[first + static_cast<std::size_t>(k)] = 1.0f / (1.0f + std::exp(-logit));
+        out[first + static_cast<std::size_t>(k)] = sigmoid(logit);
       }
       return;
     }
@@ -456,10 +461,7 @@ struct CostNet::Impl {
     }
     float* o = out + first;
     Eigen::Map<Eigen::RowVectorXf>(o, n).noalias() = head_w.transpose() * h;
-    // The sigmoid one element at a time: Eigen's vectorised exp on a buffer that is not aligned gives
-    // its first elements the scalar exp and the rest the packet one, which differ in the last bit, so
-    // an output would depend on where the caller's buffer happens to lie in memory.
-    for (Index k = 0; k < n; ++k) o[k] = 1.0f / (1.0f + std::exp(-(o[k] + head_b)));
+    for (Index k = 0; k < n; ++k) o[k] = sigmoid(o[k] + head_b);
   }
 
   void predict(const PatchBatch& p, Velocity v, const SequenceBatch& sq, float* out) {
