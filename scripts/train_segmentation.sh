@@ -10,10 +10,14 @@
 #   fallen_trunk, canopy), lr 1e-3, 3000 iterations;  4. from 3, --rare-crops 0.2, lr 3e-4, 1500
 #   iterations (phase 3 alone over-predicted the rare classes);  5. from 4, uniform crops again, lr
 #   3e-4, 1500 iterations (gives back some of the ground/trail separation phases 3-4 cost);
-#   6. from 5, whole 640 x 480 images instead of crops (batch 4, lr 3e-4, 1000 iterations): the
-#   pyramid pooling then pools over the same field of view in training as in use.
-# Split by drive: training seeds 1-4; validation seeds 100 and 101 (the project's evaluation seeds,
-# reported after every phase and used to choose between phases); test seeds 102 and 103, evaluated
+#   6. from 5, whole images instead of crops (batch 4, lr 3e-4, 1500 iterations), of the 640 x 480
+#   camera and of the 320 x 240 one (the evaluation's; each batch of one size, in proportion to the
+#   image counts): the pyramid pooling then pools over the same field of view in training as in
+#   use, and objects are seen at both sizes. The C++ engine's IoU on the 320 x 240 validation and
+#   test images goes into phase 6's eval_320x240.json and test_320x240.json.
+# Every drive is recorded at 640 x 480 and at 320 x 240 (the same frames). Split by drive:
+# training seeds 1-4; validation seeds 100 and 101 (the project's evaluation seeds, reported after
+# every phase and used to choose between phases); test seeds 102 and 103, evaluated
 # once on the final weights (test_* in the last phase's metrics.json), used for no choice.
 #   scripts/train_segmentation.sh [--quick] [--phase3 | --phase6] [--init F] [-- extra options]
 #   --quick: one short drive per split and 30 iterations (a smoke test of the chain, ~2 min)
@@ -52,7 +56,7 @@ phase2=(--iterations 4000 --batch 8 --lr 1e-3 --time-budget 18)
 phase3=(--iterations 3000 --batch 8 --lr 1e-3 --eval-every 200 --rare-crops 0.5)
 phase4=(--iterations 1500 --batch 8 --lr 3e-4 --eval-every 300 --rare-crops 0.2)
 phase5=(--iterations 1500 --batch 8 --lr 3e-4 --eval-every 500 --rare-crops 0)
-phase6=(--iterations 1000 --batch 4 --crop 640x480 --lr 3e-4 --rare-crops 0)
+phase6=(--iterations 1500 --batch 4 --crop 640x480 --lr 3e-4 --rare-crops 0)
 if [[ $quick == 1 ]]; then
   duration=3; train_seeds=(1); eval_seeds=(100); test_seeds=(102)
   phase1=(--iterations 30 --batch 2); phase2=(--iterations 10 --batch 2)
@@ -71,13 +75,14 @@ fi
 declare -A routes=([forest]="trail loop cross" [hill]="trail climb traverse")
 
 start=$(date +%s)
-record() {  # split rate scene seed route
-  local dir="$data/$1" prefix="$3_s$4_$5"
+record() {  # split rate scene seed route [width height]
+  local dir="$data/$1" prefix="$3_s$4_$5" width=${6:-640} height=${7:-480}
   mkdir -p "$dir"
   if [[ ! -f "$dir/$prefix.done" ]]; then
-    # 640 x 480 as the robot's camera; 2 Hz (training) or 1 Hz (evaluation) so frames differ.
+    # 640 x 480 as the robot's camera, and 320 x 240 as the evaluation's and the cost network's data
+    # set's camera; 2 Hz (training) or 1 Hz (evaluation) so frames differ.
     "$bin/trav_sim" --scene "$3" --seed "$4" --route "$5" --duration "$duration" --camera-rate "$2" \
-      --image-dir "$dir" --image-prefix "$prefix" --no-bag 2>/dev/null | tail -n 1
+      --width "$width" --height "$height" --image-dir "$dir" --image-prefix "$prefix" --no-bag 2>/dev/null | tail -n 1
     touch "$dir/$prefix.done"
   fi
 }
@@ -86,10 +91,17 @@ for scene in forest hill; do
     for seed in "${train_seeds[@]}"; do record train 2 "$scene" "$seed" "$route"; done
     for seed in "${eval_seeds[@]}"; do record eval 1 "$scene" "$seed" "$route"; done
     for seed in "${test_seeds[@]}"; do record test 1 "$scene" "$seed" "$route"; done
+    # The same drives with the 320 x 240 camera, for phase 6 and the evaluation at that size.
+    for seed in "${train_seeds[@]}"; do record train_320x240 2 "$scene" "$seed" "$route" 320 240; done
+    for seed in "${eval_seeds[@]}"; do record eval_320x240 1 "$scene" "$seed" "$route" 320 240; done
+    for seed in "${test_seeds[@]}"; do record test_320x240 1 "$scene" "$seed" "$route" 320 240; done
   done
 done
-echo "images: $(ls "$data/train" | grep -c _rgb.png) train, $(ls "$data/eval" | grep -c _rgb.png) validation," \
-  "$(ls "$data/test" | grep -c _rgb.png) test ($(( $(date +%s) - start )) s)"
+count() { ls "$data/$1" | grep -c _rgb.png; }
+echo "images: $(count train) + $(count train_320x240) train, $(count eval) + $(count eval_320x240) validation," \
+  "$(count test) + $(count test_320x240) test (640 x 480 + 320 x 240; $(( $(date +%s) - start )) s)"
+# Phase 6 also trains on the 320 x 240 images (whole images of both sizes; --train is given twice).
+phase6+=(--train "$data/train_320x240")
 extra=("$@")
 phase() {  # number, weights to start from ("" = from scratch), weights to write, options...
   local n=$1 from=$2 to=$3 dir="${runs}_phase$1"
@@ -104,6 +116,16 @@ finetune() {
   phase 4 "${runs}_phase3/fastscnn.safetensors" "${runs}_phase4/fastscnn.safetensors" "${phase4[@]}"
   phase 5 "${runs}_phase4/fastscnn.safetensors" "${runs}_phase5/fastscnn.safetensors" "${phase5[@]}"
   phase 6 "${runs}_phase5/fastscnn.safetensors" "$2" "${phase6[@]}" --test "$data/test"
+  evaluate_320 "$2"
+}
+# The C++ engine's IoU on the 320 x 240 validation and test images, next to phase 6's metrics.
+evaluate_320() {
+  local split
+  for split in eval test; do
+    "$bin/trav_segment" --weights "$1" --eval-dir "$data/${split}_320x240" --threads 2 \
+      > "${runs}_phase6/${split}_320x240.json"
+    echo "${split} 320x240: $(cat "${runs}_phase6/${split}_320x240.json")"
+  done
 }
 if [[ $from_phase -gt 1 ]]; then
   out="${runs}_phase6/fastscnn.safetensors"
@@ -111,6 +133,7 @@ if [[ $from_phase -gt 1 ]]; then
     finetune "$init" "$out"
   else
     phase 6 "$init" "$out" "${phase6[@]}" --test "$data/test"
+    evaluate_320 "$out"
   fi
   label="phases 3-6"; [[ $from_phase == 6 ]] && label="phase 6"
   echo "segmentation $label: $(( $(date +%s) - start )) s; weights $out, metrics ${runs}_phase6/metrics.md"

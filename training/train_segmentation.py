@@ -12,7 +12,10 @@ brightness, contrast, saturation, Gaussian blur, Gaussian noise); cross-entropy 
 default 0 = off): a fraction P of the crops is centred (within +-1/4 of the crop, clamped inside the
 image) on a pixel of a rare class (pixel share below --rare-share), the class drawn uniformly among
 the rare classes of the training set, then the pixel uniformly among that class's pixels (a uniform
-subsample of at most --rare-positions per class is kept). Evaluation: every image of the
+subsample of at most --rare-positions per class is kept). --train may name several folders, one
+image size each (the 640 x 480 and the 320 x 240 camera's images of the same drives): each batch
+comes from one of them, chosen in proportion to their image counts, with --crop cut to that
+folder's size; the class weights count the pixels of all of them. Evaluation: every image of the
 --eval folder at full resolution; per-class IoU, mean IoU over the classes present (with and
 without "unknown", which in these images is the sky) and pixel accuracy, the same for the --test
 folder when given (seeds kept out of every choice), written to
@@ -236,7 +239,10 @@ def markdown(m: Dict[str, object], images: int) -> str:
 
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--train", required=True, help="folder of training image pairs")
+    p.add_argument("--train", required=True, action="append",
+                   help="folder of training image pairs; may be given more than once, for images of several sizes "
+                        "(each folder's images one size; each batch is drawn from one folder, chosen with a "
+                        "probability proportional to its image count, with the crop cut to that folder's size)")
     p.add_argument("--eval", required=True, help="folder of held-out image pairs (validation seeds: reported after "
                    "every phase, the basis for choosing between phases)")
     p.add_argument("--test", default=None, help="folder of image pairs of further held-out seeds, evaluated once on "
@@ -319,8 +325,7 @@ def initial_model(a: argparse.Namespace, device: torch.device) -> FastSCNN:
     return model
 
 
-def train(model: FastSCNN, a: argparse.Namespace, data: Dict[str, object], crop: Tuple[int, int],
-          device: torch.device) -> Tuple[List[float], int, float]:
+def train(model: FastSCNN, a: argparse.Namespace, data: Dict[str, object], device: torch.device) -> Tuple[List[float], int, float]:
     """Adam with a polynomial learning-rate decay over the iterations (or the time budget); returns
     the loss of every iteration, the iterations done and the training time [s]."""
     rng = np.random.default_rng(a.seed)
@@ -344,7 +349,7 @@ def train(model: FastSCNN, a: argparse.Namespace, data: Dict[str, object], crop:
         for group in opt.param_groups:
             group["lr"] = a.lr * (1.0 - progress(it)) ** 0.9
         model.train()
-        x, y = sample_batch(data["tr_x"], data["tr_y"], a.batch, crop, rng, data["rare"], a.rare_crops)
+        x, y = data["train_set"].batch(a.batch, rng, a.rare_crops)
         x = augment(x, gen)
         loss = loss_fn(model(x.to(device)), y.to(device))
         opt.zero_grad()
@@ -401,18 +406,19 @@ def main(argv: List[str] | None = None) -> int:
     t_start = time.time()
     data = load_training_data(a, crop)
     model = initial_model(a, device)
-    log, done, train_s = train(model, a, data, crop, device)
+    log, done, train_s = train(model, a, data, device)
     model = shipped_model(model, a)
     ev_x, ev_y = data["ev_x"], data["ev_y"]
     cm = confusion(model, ev_x, ev_y, len(SEMANTIC_CLASSES), "eval")
     m = metrics(cm)
     test: Dict[str, object] = {}
     test_md = ""
-    n_train = len(data["tr_x"])
+    n_train = len(data["train_set"])
+    train_sizes = data["train_set"].sizes()
     if a.test:
-        del data["tr_x"], data["tr_y"]  # the training images are no longer needed; the test set takes their place
+        del data["train_set"]  # the training images are no longer needed; the test set takes their place
         test, test_md = evaluate_test(model, a.test)
-    result = {"train_images": n_train, "eval_images": len(ev_x), "image_size": [int(ev_x.shape[2]), int(ev_x.shape[1])],
+    result = {"train_images": n_train, "train_image_sizes": [list(s) for s in train_sizes], "eval_images": len(ev_x), "image_size": [int(ev_x.shape[2]), int(ev_x.shape[1])],
               "iterations": done, "time_budget_min": a.time_budget, "init": a.init, "rare_crops": a.rare_crops,
               "rare_classes": [SEMANTIC_CLASSES[c].name for c in data["rare_ids"]], "rare_share": a.rare_share,
               "class_weight_power": a.class_weight_power, "class_weights": [round(float(v), 4) for v in data["weight"]],
@@ -425,21 +431,65 @@ def main(argv: List[str] | None = None) -> int:
     return 0
 
 
+class TrainingSet:
+    """The training images of one or more folders (one image size each), and the batches drawn
+    from them: each batch comes from one folder, chosen with a probability proportional to its image
+    count, as crops of --crop cut to that folder's size (--crop 640x480 is the whole image of a
+    640 x 480 folder and of a 320 x 240 one). With one folder the random stream, and so the batches,
+    are those of sample_batch() alone."""
+
+    def __init__(self, folders: List[Tuple[np.ndarray, np.ndarray]], crop: Tuple[int, int]):
+        if not folders:
+            raise ValueError("no training folder")
+        self.images = [x for x, _ in folders]
+        self.labels = [y for _, y in folders]
+        self.crops = [(min(crop[0], x.shape[2]), min(crop[1], x.shape[1])) for x in self.images]
+        counts = np.array([len(x) for x in self.images], np.float64)
+        self.share = counts / counts.sum()
+        self.rare: List[Dict[int, np.ndarray] | None] = [None] * len(folders)
+
+    def __len__(self) -> int:
+        return sum(len(x) for x in self.images)
+
+    def sizes(self) -> List[Tuple[int, int]]:
+        """(W, H) of each folder's images."""
+        return [(int(x.shape[2]), int(x.shape[1])) for x in self.images]
+
+    def frequencies(self, classes: int) -> np.ndarray:
+        """Pixel share of each class over all folders."""
+        freq = sum(np.bincount(y.reshape(-1), minlength=classes).astype(np.float64) for y in self.labels)
+        return freq / freq.sum()
+
+    def batch(self, batch: int, rng: np.random.Generator, rare_p: float = 0.0) -> Tuple[torch.Tensor, torch.Tensor]:
+        k = int(rng.choice(len(self.images), p=self.share)) if len(self.images) > 1 else 0
+        return sample_batch(self.images[k], self.labels[k], batch, self.crops[k], rng, self.rare[k], rare_p)
+
+
 def load_training_data(a: argparse.Namespace, crop: Tuple[int, int]) -> Dict[str, object]:
-    """The training and evaluation images, class frequencies and weights, and the rare-crop table."""
-    tr_x, tr_y, tr_stems = load_folder(a.train)
+    """The training set, the evaluation images, class frequencies and weights, and the rare-crop tables."""
+    folders, tr_stems = [], []
+    for folder in a.train:
+        x, y, stems = load_folder(folder)
+        if x.shape[1] < 32 or x.shape[2] < 32:
+            raise SystemExit(f"{folder}: {x.shape[2]}x{x.shape[1]} images are smaller than the network's 32 px")
+        folders.append((x, y))
+        tr_stems += stems
+    train_set = TrainingSet(folders, crop)
+    if len(a.train) == 1 and (folders[0][0].shape[1] < crop[1] or folders[0][0].shape[2] < crop[0]):
+        raise SystemExit(f"--crop {a.crop} is larger than the {folders[0][0].shape[2]}x{folders[0][0].shape[1]} images")
     ev_x, ev_y, ev_stems = load_folder(a.eval)
-    if tr_x.shape[1] < crop[1] or tr_x.shape[2] < crop[0]:
-        raise SystemExit(f"--crop {a.crop} is larger than the {tr_x.shape[2]}x{tr_x.shape[1]} images")
     classes = len(SEMANTIC_CLASSES)
-    freq = np.bincount(tr_y.reshape(-1), minlength=classes).astype(np.float64)
-    freq /= freq.sum()
+    freq = train_set.frequencies(classes)
     weight = class_weights(freq, a.class_weight_power)
-    print(f"train: {len(tr_x)} images, eval: {len(ev_x)} images; class frequencies "
+    print(f"train: {len(train_set)} images (" + ", ".join(f"{len(x)} at {w}x{h}" for x, (w, h) in
+                                                           zip(train_set.images, train_set.sizes()))
+          + f"), eval: {len(ev_x)} images; class frequencies "
           + ", ".join(f"{c.name} {freq[c.id]:.3f}" for c in SEMANTIC_CLASSES), file=sys.stderr)
-    rare, rare_ids = rare_crop_table(a, tr_y, freq)
-    return {"tr_x": tr_x, "tr_y": tr_y, "tr_stems": tr_stems, "ev_x": ev_x, "ev_y": ev_y, "ev_stems": ev_stems,
-            "weight": weight, "rare": rare, "rare_ids": rare_ids}
+    rare_ids: List[int] = []
+    for k, y in enumerate(train_set.labels):
+        train_set.rare[k], rare_ids = rare_crop_table(a, y, freq)
+    return {"train_set": train_set, "tr_stems": tr_stems, "ev_x": ev_x, "ev_y": ev_y, "ev_stems": ev_stems,
+            "weight": weight, "rare_ids": rare_ids}
 
 
 def write_results(out: Path, result: Dict[str, object], md: str, log: List[float]) -> None:

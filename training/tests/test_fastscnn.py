@@ -130,3 +130,33 @@ def test_class_weights_follow_the_power_and_leave_absent_classes_out() -> None:
     assert w[2] / w[1] == pytest.approx(np.sqrt(2.0))
     with pytest.raises(SystemExit):
         train_segmentation.main(["--train", "x", "--eval", "y", "--class-weight-power", "2"])
+
+
+def test_training_folders_of_two_sizes_give_batches_of_each_size_in_proportion() -> None:
+    big = (np.zeros((6, 48, 64, 3), np.uint8), np.ones((6, 48, 64), np.uint8))
+    small = (np.zeros((2, 24, 32, 3), np.uint8), np.full((2, 24, 32), 2, np.uint8))
+    ts = train_segmentation.TrainingSet([big, small], (64, 48))
+    assert ts.sizes() == [(64, 48), (32, 24)] and len(ts) == 8
+    # The crop is cut to each folder's size: --crop 64x48 is the whole image of both.
+    assert ts.crops == [(64, 48), (32, 24)]
+    rng = np.random.default_rng(3)
+    shapes = [tuple(ts.batch(2, rng)[1].shape) for _ in range(400)]
+    assert set(shapes) == {(2, 48, 64), (2, 24, 32)}
+    assert shapes.count((2, 24, 32)) / len(shapes) == pytest.approx(0.25, abs=0.06)  # 2 of the 8 images
+    # Each batch's labels are those of its own folder.
+    x, y = ts.batch(2, np.random.default_rng(5))
+    assert x.shape[2:] == y.shape[1:] and int(y.max()) == int(y.min()) == (1 if y.shape[1] == 48 else 2)
+    freq = ts.frequencies(4)
+    assert freq[1] == pytest.approx(6 * 48 * 64 / (6 * 48 * 64 + 2 * 24 * 32)) and freq[0] == 0.0
+
+
+def test_one_training_folder_draws_the_batches_of_sample_batch_alone() -> None:
+    rng_images = np.random.default_rng(0)
+    images = rng_images.integers(0, 255, (4, 40, 50, 3), dtype=np.uint8)
+    labels = rng_images.integers(0, 5, (4, 40, 50), dtype=np.uint8)
+    ts = train_segmentation.TrainingSet([(images, labels)], (32, 32))
+    a, b = np.random.default_rng(9), np.random.default_rng(9)
+    for _ in range(5):
+        xa, ya = ts.batch(3, a)
+        xb, yb = train_segmentation.sample_batch(images, labels, 3, (32, 32), b)
+        assert torch.equal(xa, xb) and torch.equal(ya, yb)
