@@ -325,7 +325,8 @@ def initial_model(a: argparse.Namespace, device: torch.device) -> FastSCNN:
     return model
 
 
-def train(model: FastSCNN, a: argparse.Namespace, data: Dict[str, object], device: torch.device) -> Tuple[List[float], int, float]:
+def train(model: FastSCNN, a: argparse.Namespace, data: Dict[str, object],
+          device: torch.device) -> Tuple[List[float], int, float]:
     """Adam with a polynomial learning-rate decay over the iterations (or the time budget); returns
     the loss of every iteration, the iterations done and the training time [s]."""
     rng = np.random.default_rng(a.seed)
@@ -418,7 +419,8 @@ def main(argv: List[str] | None = None) -> int:
     if a.test:
         del data["train_set"]  # the training images are no longer needed; the test set takes their place
         test, test_md = evaluate_test(model, a.test)
-    result = {"train_images": n_train, "train_image_sizes": [list(s) for s in train_sizes], "eval_images": len(ev_x), "image_size": [int(ev_x.shape[2]), int(ev_x.shape[1])],
+    result = {"train_images": n_train, "train_image_sizes": [list(s) for s in train_sizes], "eval_images": len(ev_x),
+              "image_size": [int(ev_x.shape[2]), int(ev_x.shape[1])],
               "iterations": done, "time_budget_min": a.time_budget, "init": a.init, "rare_crops": a.rare_crops,
               "rare_classes": [SEMANTIC_CLASSES[c].name for c in data["rare_ids"]], "rare_share": a.rare_share,
               "class_weight_power": a.class_weight_power, "class_weights": [round(float(v), 4) for v in data["weight"]],
@@ -475,8 +477,10 @@ def load_training_data(a: argparse.Namespace, crop: Tuple[int, int]) -> Dict[str
         folders.append((x, y))
         tr_stems += stems
     train_set = TrainingSet(folders, crop)
-    if len(a.train) == 1 and (folders[0][0].shape[1] < crop[1] or folders[0][0].shape[2] < crop[0]):
-        raise SystemExit(f"--crop {a.crop} is larger than the {folders[0][0].shape[2]}x{folders[0][0].shape[1]} images")
+    # The crop is cut to a smaller folder's images; larger than the largest it is a mistake.
+    widest, tallest = max(w for w, _ in train_set.sizes()), max(h for _, h in train_set.sizes())
+    if crop[0] > widest or crop[1] > tallest:
+        raise SystemExit(f"--crop {a.crop} is larger than the largest training images ({widest}x{tallest})")
     ev_x, ev_y, ev_stems = load_folder(a.eval)
     classes = len(SEMANTIC_CLASSES)
     freq = train_set.frequencies(classes)

@@ -160,3 +160,24 @@ def test_one_training_folder_draws_the_batches_of_sample_batch_alone() -> None:
         xa, ya = ts.batch(3, a)
         xb, yb = train_segmentation.sample_batch(images, labels, 3, (32, 32), b)
         assert torch.equal(xa, xb) and torch.equal(ya, yb)
+
+
+def test_the_crop_may_exceed_a_smaller_folder_but_not_the_largest(tmp_path: Path) -> None:
+    from PIL import Image
+    for split, size in (("big", (96, 64)), ("small", (48, 32)), ("eval", (96, 64))):
+        (tmp_path / split).mkdir()
+        for k in range(2):
+            lab = np.zeros((size[1], size[0]), np.uint8)
+            lab[size[1] // 2:] = 1
+            img = np.stack([lab * 40 + 50, lab * 10 + 90, 200 - lab * 15], -1).astype(np.uint8)
+            Image.fromarray(img).save(tmp_path / split / f"d_s{k}_r_{k:06d}_rgb.png")
+            Image.fromarray(lab).save(tmp_path / split / f"d_s{k}_r_{k:06d}_label.png")
+    args = ["--train", str(tmp_path / "big"), "--train", str(tmp_path / "small"), "--eval", str(tmp_path / "eval"),
+            "--iterations", "2", "--batch", "2", "--threads", "1", "--out-dir", str(tmp_path / "run")]
+    assert train_segmentation.main(args + ["--crop", "96x64"]) == 0
+    r = json.loads((tmp_path / "run" / "metrics.json").read_text())
+    assert r["train_image_sizes"] == [[96, 64], [48, 32]] and r["train_images"] == 4
+    with pytest.raises(SystemExit, match="larger than the largest"):
+        train_segmentation.main(args + ["--crop", "96x96"])
+    with pytest.raises(SystemExit, match="larger than the largest"):  # one folder, as before
+        train_segmentation.main(args[:2] + args[4:] + ["--crop", "128x64"])
