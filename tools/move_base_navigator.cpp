@@ -199,6 +199,8 @@ std::vector<std::string> moveBaseLaunchArgs(const EvalMethod& method) {
   if (method.config.method == "network") args.push_back("weights_path:=" + method.config.weights_path);
   args.push_back("impassable_classes:=" + classList(method.config.lethal_classes));
   args.push_back(std::string("safety_net:=") + (method.safety_net ? "true" : "false"));
+  if (method.config.method == "network")
+    args.push_back("sparse_patch_traversability:=" + std::to_string(method.config.sparse_patch_traversability));
   if (!method.segmenter_weights.empty()) args.push_back("segmenter_weights:=" + method.segmenter_weights);
   return args;
 }

@@ -15,6 +15,7 @@ expected_update_rate: 1.0       # [s] a cloud older than this makes the layer no
 max_points: 3000000             # larger clouds are decimated, with a warning
 num_threads: 2                  # network inference threads
 use_lstm: true                  # network: the sequence path (false: the last step only)
+sparse_patch_traversability: 0.0  # network: t of cells only mostly empty patches cover (-1: the network's own prediction)
 # weights_path: <package>/weights/costnet.safetensors   # network weights (default: the shipped ones)
 # label_map: <package>/config/label_maps/rellis3d.yaml  # cloud label ids -> class table (default: none, ids are classes)
 accumulate: none                # octomap: integrate clouds over time in a semantic OctoMap (rays clear free space)
@@ -33,3 +34,4 @@ safety_net:                     # steps beyond the robot's reach are lethal what
   min_points: 3                 # cells with fewer points are not judged
   reach: 0.1                    # [m] cells compared up to this far (0.1: the 8 neighbours)
   slope_allowance_deg: 0.0      # [deg] the rise of this slope between two cells is no step
+  cell_height_difference: false # also judge the spread of a cell's own points (noisy at range)

@@ -21,6 +21,8 @@
   <arg name="weights_path" default="" doc="network weights (empty: the shipped weights/costnet.safetensors)"/>
   <arg name="impassable_classes" default="" doc="YAML list of classes made lethal, e.g. [] (empty: traversability_node.yaml's)"/>
   <arg name="safety_net" default="true" doc="the geometric safety net after the method (false: the method's prediction as it is)"/>
+  <arg name="sparse_patch_traversability" default=""
+       doc="t of cells only mostly empty patches cover, -1 for the network's own prediction (empty: traversability_node.yaml's)"/>
   <arg name="cloud_topic" default="/camera/depth/points"/>
   <arg name="global_planner" default="global_planner/GlobalPlanner" doc="or navfn/NavfnROS"/>
   <arg name="local_planner" default="dwa_local_planner/DWAPlannerROS" doc="or base_local_planner/TrajectoryPlannerROS"/>
@@ -56,6 +58,7 @@
     <param if="$(eval weights_path != '')" name="weights_path" value="$(arg weights_path)"/>
     <rosparam if="$(eval impassable_classes != '')" param="impassable_classes" subst_value="true">$(arg impassable_classes)</rosparam>
     <param name="safety_net/enabled" value="$(arg safety_net)"/>
+    <param if="$(eval sparse_patch_traversability != '')" name="sparse_patch_traversability" value="$(arg sparse_patch_traversability)"/>
   </node>
 
   <node pkg="move_base" type="move_base" name="move_base" output="screen" launch-prefix="$(arg move_base_prefix)">
@@ -82,6 +85,10 @@
       <rosparam if="$(eval impassable_classes != '')" param="global_costmap/traversability/impassable_classes" subst_value="true">$(arg impassable_classes)</rosparam>
       <param name="local_costmap/traversability/safety_net/enabled" value="$(arg safety_net)"/>
       <param name="global_costmap/traversability/safety_net/enabled" value="$(arg safety_net)"/>
+      <param if="$(eval sparse_patch_traversability != '')" name="local_costmap/traversability/sparse_patch_traversability"
+             value="$(arg sparse_patch_traversability)"/>
+      <param if="$(eval sparse_patch_traversability != '')" name="global_costmap/traversability/sparse_patch_traversability"
+             value="$(arg sparse_patch_traversability)"/>
     </group>
   </node>
 </launch>

@@ -23,6 +23,7 @@ std::unique_ptr<TraversabilityMethod> makeMethod(const MethodConfig& config) {
     if (!(config.min_patch_valid >= 0.0f && config.min_patch_valid <= 1.0f))
       throw std::invalid_argument("min_patch_valid must be in [0, 1], got " + std::to_string(config.min_patch_valid));
     n.min_patch_valid = config.min_patch_valid;
+    n.sparse_patch_traversability = config.sparse_patch_traversability;
     n.skip_unseen_patches = config.skip_unseen_patches;
     return std::make_unique<NetworkMethod>(n);
   }

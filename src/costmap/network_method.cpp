@@ -52,6 +52,9 @@ NetworkMethod::NetworkMethod(const NetworkMethodConfig& config)
     throw std::invalid_argument("NetworkMethod: '" + config.weights_path + "' expects " + std::to_string(c.in_channels) +
                                 " patch channels, the grid provides " + std::to_string(kPatchChannels));
   }
+  if (!(config.sparse_patch_traversability <= 1.0f))  // NaN too
+    throw std::invalid_argument("NetworkMethod: sparse_patch_traversability must be in [0, 1], or negative for the "
+                                "mean of the patches, got " + std::to_string(config.sparse_patch_traversability));
   length_ = config.use_lstm && c.use_lstm ? c.seq_len : 1;
 }
 
@@ -111,7 +114,8 @@ void NetworkMethod::predict(const LocalGrid& grid, const Velocity& velocity, Tra
   times.add("inference", msSince(t0));
 
   t0 = Clock::now();
-  averagePatchPredictions(grid, *layout_, predictions_, config_.lethal_classes, out, &valid_, config_.min_patch_valid);
+  averagePatchPredictions(grid, *layout_, predictions_, config_.lethal_classes, out, &valid_, config_.min_patch_valid,
+                          config_.sparse_patch_traversability);
   times.add("averaging", msSince(t0));
 }
 

@@ -100,7 +100,11 @@ void patchValidShares(const std::vector<float>& patches, const PatchLayout& layo
 
 void averagePatchPredictions(const LocalGrid& grid, const PatchLayout& layout, const std::vector<float>& predictions,
                              const ClassMask& lethal_classes, TraversabilityGrid& out,
-                             const std::vector<float>* patch_valid, float min_valid) {
+                             const std::vector<float>* patch_valid, float min_valid, float sparse_patch_t) {
+  if (!(sparse_patch_t <= 1.0f)) {  // NaN too
+    throw std::invalid_argument("averagePatchPredictions: sparse_patch_t must be in [0, 1] or negative, got " +
+                                std::to_string(sparse_patch_t));
+  }
   if (patch_valid && patch_valid->size() != layout.size()) {
     throw std::invalid_argument("averagePatchPredictions: " + std::to_string(patch_valid->size()) +
                                 " valid shares for " + std::to_string(layout.size()) + " patches");
@@ -145,8 +149,8 @@ void averagePatchPredictions(const LocalGrid& grid, const PatchLayout& layout, c
         out.setLethal(i);
       } else if (n[i] > 0) {
         out.set(i, std::clamp(sum[i] / n[i], 0.0f, 1.0f));
-      } else if (n_all[i] > 0) {
-        out.set(i, std::clamp(sum_all[i] / n_all[i], 0.0f, 1.0f));
+      } else if (n_all[i] > 0) {  // only mostly empty patches: outside what the network was trained on
+        out.set(i, sparse_patch_t >= 0.0f ? sparse_patch_t : std::clamp(sum_all[i] / n_all[i], 0.0f, 1.0f));
       } else {
         out.setUnknown(i);
       }

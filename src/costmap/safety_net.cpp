@@ -29,12 +29,13 @@ struct Neighbourhood {
   }
 };
 
-// The largest rise of cell (ix, iy) over its known cells within reach, or over its own points.
-float stepOf(const LocalGrid& grid, const Neighbourhood& near, int ix, int iy, int min_points) {
+// The largest rise of cell (ix, iy) over its known cells within reach, and with `own_points` over
+// its own points.
+float stepOf(const LocalGrid& grid, const Neighbourhood& near, int ix, int iy, int min_points, bool own_points) {
   const float* count = grid.layer(GridLayer::kCount);
   const float* mean_z = grid.layer(GridLayer::kMeanZ);
   const std::size_t i = grid.index(ix, iy);
-  float step = grid.layer(GridLayer::kHeightDiff)[i];
+  float step = own_points ? grid.layer(GridLayer::kHeightDiff)[i] : 0.0f;
   if (!std::isfinite(step)) step = 0.0f;
   for (const Neighbourhood::Offset& o : near.offsets) {
     const int jx = ix + o.dx, jy = iy + o.dy;
@@ -86,7 +87,7 @@ std::size_t applySafetyNet(const LocalGrid& grid, const SafetyNetConfig& config,
     for (int ix = 0; ix < grid.cols(); ++ix) {
       const std::size_t i = grid.index(ix, iy);
       if (safetyNetExemption(count[i], semantic[i], config) != SafetyNetExemption::kJudged) continue;
-      if (stepOf(grid, near, ix, iy, config.min_points) <= max_step) continue;
+      if (stepOf(grid, near, ix, iy, config.min_points, config.cell_height_difference) <= max_step) continue;
       if (out.state(i) != cost::CellState::kLethal) ++marked;
       out.setLethal(i);
     }

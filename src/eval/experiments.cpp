@@ -244,6 +244,7 @@ EvalMethod makeEvalMethod(const std::string& name, const std::string& weights_di
     m.config.method = "network";
     m.config.weights_path = weights_dir + "/costnet_hdif.safetensors";
     m.config.lethal_classes = ClassMask{};
+    m.config.sparse_patch_traversability = -1.0f;  // every cell the network's own prediction
     m.safety_net = false;  // HDIF as published: the IMU-trained network alone
   } else if (base == "ours_seg") {
     m.config.method = "network";

@@ -83,6 +83,11 @@ PipelineParams loadPipelineParams(const ros::NodeHandle& nh) {
   p.method.num_threads = param(nh, "num_threads", p.method.num_threads);
   if (p.method.num_threads < 1) throw std::invalid_argument("parameter " + nh.resolveName("num_threads") + " must be >= 1");
   p.method.use_lstm = param(nh, "use_lstm", p.method.use_lstm);
+  p.method.sparse_patch_traversability =
+      static_cast<float>(param(nh, "sparse_patch_traversability", double(p.method.sparse_patch_traversability)));
+  if (!(p.method.sparse_patch_traversability <= 1.0f))
+    throw std::invalid_argument("parameter " + nh.resolveName("sparse_patch_traversability") +
+                                " must be in [0, 1], or negative for the mean of the patches");
   const std::string share = ros::package::getPath("trav_costmap");
   p.method.weights_path = param(nh, "weights_path", share.empty() ? std::string() : share + "/weights/costnet.safetensors");
   p.method.tns.critical_slope_deg = positive(nh, "tns/critical_slope", p.method.tns.critical_slope_deg);
@@ -97,6 +102,7 @@ PipelineParams loadPipelineParams(const ros::NodeHandle& nh) {
   net.min_points = param(nh, "safety_net/min_points", net.min_points);
   net.reach = param(nh, "safety_net/reach", net.reach);
   net.slope_allowance_deg = param(nh, "safety_net/slope_allowance_deg", net.slope_allowance_deg);
+  net.cell_height_difference = param(nh, "safety_net/cell_height_difference", net.cell_height_difference);
   try {
     net.validate();
   } catch (const std::invalid_argument& e) {

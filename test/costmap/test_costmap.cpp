@@ -158,6 +158,16 @@ TEST(Patches, MostlyEmptyPatchesOnlyFillCellsNoBetterPatchCovers) {
   EXPECT_NEAR(out.value(out.index(20, 50)), 0.8f, 1e-6);
   // Cell ix = 5 is covered by columns 0..2 only, all mostly empty: the fallback averages them.
   EXPECT_NEAR(out.value(out.index(5, 50)), 0.2f, 1e-6);
+  // ... or, with a sparse_patch_t in [0, 1], takes it; the cells better patches cover do not change.
+  for (const float t : {0.0f, 0.35f}) {
+    averagePatchPredictions(grid, layout, pred, ClassMask{}, out, &valid, 0.5f, t);
+    EXPECT_EQ(out.state(out.index(5, 50)), CellState::kTraversable);
+    EXPECT_EQ(out.value(out.index(5, 50)), t);
+    EXPECT_NEAR(out.value(out.index(20, 50)), 0.8f, 1e-6);
+  }
+  EXPECT_THROW(averagePatchPredictions(grid, layout, pred, ClassMask{}, out, &valid, 0.5f, 1.5f), std::invalid_argument);
+  EXPECT_THROW(averagePatchPredictions(grid, layout, pred, ClassMask{}, out, &valid, 0.5f, std::nanf("")),
+               std::invalid_argument);
   // Without the shares (or with threshold 0) every patch counts: (0.2·2 + 0.8·3) / 5 at ix = 20.
   averagePatchPredictions(grid, layout, pred, ClassMask{}, out);
   EXPECT_NEAR(out.value(out.index(20, 50)), (0.4f + 2.4f) / 5.0f, 1e-6);
@@ -372,6 +382,32 @@ TEST(SafetyNet, ReachSeesTheMiddleOfARockAndTheSlopeAllowanceSparesTheHillside) 
   bad.safety_net.reach = 0.3;
   bad.safety_net.slope_allowance_deg = 90.0;
   EXPECT_THROW(CostmapPipeline(bad, std::make_unique<ConstantMethod>()), std::invalid_argument);
+}
+
+TEST(SafetyNet, TheSpreadOfACellsOwnPointsIsJudgedOnlyWhenAskedFor) {
+  // Flat ground, 4 points per cell, and in one cell 2 more points 0.3 m up (a thin stake, or two
+  // noisy returns): its own points span 0.3 m, but its mean height is 0.1 m above its neighbours.
+  SemanticCloud cloud;
+  for (double x = -4.975; x < 5.0; x += 0.05)
+    for (double y = -4.975; y < 5.0; y += 0.05) cloud.push_back(point(x, y, 0.0, semantic::kGround));
+  cloud.push_back(point(1.03, 1.03, 0.3, semantic::kGround));
+  cloud.push_back(point(1.07, 1.07, 0.3, semantic::kGround));
+  auto lethalCells = [&](bool own_points, bool& stake_lethal) {
+    PipelineConfig c;
+    c.safety_net.cell_height_difference = own_points;
+    CostmapPipeline pipeline(c, std::make_unique<ConstantMethod>());
+    const TraversabilityGrid& out = pipeline.update(cloud, {0.8, 0.0});
+    int ix, iy;
+    EXPECT_TRUE(pipeline.grid().cellOf(1.05, 1.05, ix, iy));
+    EXPECT_NEAR(pipeline.grid().at(GridLayer::kHeightDiff, ix, iy), 0.3, 1e-4);
+    stake_lethal = out.state(out.index(ix, iy)) == CellState::kLethal;
+    return out.numLethal();
+  };
+  bool stake_lethal = true;
+  EXPECT_EQ(lethalCells(false, stake_lethal), 0u) << "the default compares mean heights only";
+  EXPECT_FALSE(stake_lethal);
+  EXPECT_EQ(lethalCells(true, stake_lethal), 1u);
+  EXPECT_TRUE(stake_lethal);
 }
 
 TEST(SafetyNet, OffSwitchMaxStepPushableClassesAndValidation) {

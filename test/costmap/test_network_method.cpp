@@ -118,6 +118,48 @@ TEST(NetworkMethod, VelocityChangesThePrediction) {
   EXPECT_GT(diff, 1e-3);
 }
 
+TEST(NetworkMethod, CellsOnlyMostlyEmptyPatchesCoverTakeSparsePatchTraversability) {
+  // A known 4 m block around the robot and a 0.2 m strip 1.5 m beyond it: every patch over the
+  // strip is at most a fifth known, like the rim of a rock with the ground behind it hidden.
+  SemanticCloud cloud;
+  for (double x = -1.975; x < 3.7; x += 0.05) {
+    for (double y = -1.975; y < 2.0; y += 0.05) {
+      if (x > 2.0 && x < 3.5) continue;
+      cloud.push_back(test::point(x, y, 0.0, semantic::kGround));
+    }
+  }
+  const LocalGrid grid = gridOf(cloud);
+  int sx, sy, bx, by;
+  ASSERT_TRUE(grid.cellOf(3.6, 0.05, sx, sy));
+  ASSERT_TRUE(grid.cellOf(0.05, 0.05, bx, by));
+  const std::size_t strip = grid.index(sx, sy), block = grid.index(bx, by);
+  NetworkMethodConfig cfg;
+  cfg.weights_path = kWeights;
+  StageTimes times;
+  auto predict = [&](const NetworkMethodConfig& c) {
+    NetworkMethod method(c);
+    TraversabilityGrid out;
+    method.predict(grid, {0.8, 0.0}, out, times);
+    return out;
+  };
+  const TraversabilityGrid by_default = predict(cfg);  // 0: the hardest terrain
+  EXPECT_EQ(by_default.state(strip), CellState::kTraversable);
+  EXPECT_EQ(by_default.value(strip), 0.0f);
+  cfg.sparse_patch_traversability = -1.0f;  // the network's own prediction, the mean of those patches
+  const TraversabilityGrid own = predict(cfg);
+  EXPECT_EQ(own.state(strip), CellState::kTraversable);
+  EXPECT_GT(own.value(strip), 0.0f);
+  cfg.sparse_patch_traversability = 0.4f;
+  EXPECT_EQ(predict(cfg).value(strip), 0.4f);
+  // The block's cells have well-known patches and keep the network's prediction in every case.
+  EXPECT_EQ(by_default.state(block), CellState::kTraversable);
+  EXPECT_EQ(by_default.value(block), own.value(block));
+  for (const float bad : {1.5f, std::nanf("")}) {
+    cfg.sparse_patch_traversability = bad;
+    EXPECT_THROW(NetworkMethod{cfg}, std::invalid_argument);
+  }
+}
+
 TEST(NetworkMethod, BadWeightsAndShapesAreClearErrors) {
   NetworkMethodConfig cfg;
   cfg.weights_path = "/nonexistent/costnet.safetensors";

@@ -19,6 +19,7 @@ struct MethodConfig {
   int num_threads = 2;                             ///< network: inference threads
   bool use_lstm = true;                            ///< network: sequence path (false: last step only)
   float min_patch_valid = 0.5f;                    ///< network: see NetworkMethodConfig
+  float sparse_patch_traversability = 0.0f;        ///< network: see NetworkMethodConfig
   bool skip_unseen_patches = true;                 ///< network: see NetworkMethodConfig
 };
 

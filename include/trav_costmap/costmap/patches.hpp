@@ -79,9 +79,12 @@ void extractPatches(const LocalGrid& grid, const PatchLayout& layout, std::vecto
 /// patches with at least `min_valid` known cells when it has any, and falls back to all its patches
 /// otherwise: the network was trained on patches at least half known (DatasetConfig::
 /// min_patch_valid), and the mostly empty patches at the edge of the view are outside what it saw.
+/// A known cell that only such patches cover takes `sparse_patch_t` when it is in [0, 1] (the
+/// network's method uses 0: launch_docs/method.md §8), the mean of those patches when it is negative.
 void averagePatchPredictions(const LocalGrid& grid, const PatchLayout& layout, const std::vector<float>& predictions,
                              const ClassMask& lethal_classes, TraversabilityGrid& out,
-                             const std::vector<float>* patch_valid = nullptr, float min_valid = 0.0f);
+                             const std::vector<float>* patch_valid = nullptr, float min_valid = 0.0f,
+                             float sparse_patch_t = -1.0f);
 
 /// The share of known cells of every patch extracted by extractPatches (its valid channel).
 void patchValidShares(const std::vector<float>& patches, const PatchLayout& layout, std::vector<float>& out);

@@ -1,13 +1,18 @@
-// The geometric safety net: cells that rise above a neighbour, or within themselves, by more than the
+// The geometric safety net: cells that rise above a neighbour by more than the
 // vehicle can climb are lethal whatever their class and whatever the method predicted
 // (launch_docs/method.md §8a). It catches obstacles the semantics miss: a rock that the segmentation
 // calls ground is still a 0.4 m step. Applied by CostmapPipeline after the method, on by default.
 //
-// Per known cell i (at least min_points points), with z̄ the mean point height, h the height
-// difference of the cell's own points (grid_features.hpp) and d_ij the distance between cell centres:
+// Per known cell i (at least min_points points), with z̄ the mean point height and d_ij the distance
+// between cell centres:
 //
-//   step_i = max(h_i, max over the known cells j within reach of (z̄_i − z̄_j − d_ij · tan(slope)))
+//   step_i = max over the known cells j within reach of (z̄_i − z̄_j − d_ij · tan(slope))
 //   lethal   if step_i > max_step and the cell's class is not pushable
+//
+// With cell_height_difference, step_i is also at least h_i, the height difference of the cell's own
+// points (grid_features.hpp). It is off by default: h is the spread of the points, which grows with
+// the sensor's range noise (a depth camera's σ is about 0.08 m at 4 m), so beyond a few metres it
+// calls rough or merely noisy ground a step (launch_docs/method.md §8a).
 //
 // "Within reach" is the square of cells up to `reach` metres away along x and y (0.1 m: the 8
 // neighbours). A longer reach sees the middle of an obstacle, not only its rim: the top of a 0.4 m
@@ -44,6 +49,7 @@ struct SafetyNetConfig {
   int min_points = 3;       ///< cells with fewer points are not judged (a lone point's height is noise)
   double reach = 0.1;       ///< cells up to this far along x and y are compared [m] (0.1: the 8 neighbours)
   double slope_allowance_deg = 0.0;  ///< slope whose rise over d_ij is not a step [deg]
+  bool cell_height_difference = false;  ///< also judge the height difference of a cell's own points
   ClassMask pushable_classes = pushableClassesDefault();
 
   /// @throw std::invalid_argument naming the parameter: max_step not finite and > 0, min_points < 1,
