@@ -478,7 +478,8 @@ def load_training_data(a: argparse.Namespace, crop: Tuple[int, int]) -> Dict[str
         tr_stems += stems
     train_set = TrainingSet(folders, crop)
     # The crop is cut to a smaller folder's images; larger than the largest it is a mistake.
-    widest, tallest = max(w for w, _ in train_set.sizes()), max(h for _, h in train_set.sizes())
+    sizes = train_set.sizes()
+    widest, tallest = max(w for w, _ in sizes), max(h for _, h in sizes)
     if crop[0] > widest or crop[1] > tallest:
         raise SystemExit(f"--crop {a.crop} is larger than the largest training images ({widest}x{tallest})")
     ev_x, ev_y, ev_stems = load_folder(a.eval)
@@ -486,7 +487,7 @@ def load_training_data(a: argparse.Namespace, crop: Tuple[int, int]) -> Dict[str
     freq = train_set.frequencies(classes)
     weight = class_weights(freq, a.class_weight_power)
     print(f"train: {len(train_set)} images (" + ", ".join(f"{len(x)} at {w}x{h}" for x, (w, h) in
-                                                           zip(train_set.images, train_set.sizes()))
+                                                           zip(train_set.images, sizes))
           + f"), eval: {len(ev_x)} images; class frequencies "
           + ", ".join(f"{c.name} {freq[c.id]:.3f}" for c in SEMANTIC_CLASSES), file=sys.stderr)
     rare_ids: List[int] = []

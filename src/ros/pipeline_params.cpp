@@ -83,11 +83,9 @@ PipelineParams loadPipelineParams(const ros::NodeHandle& nh) {
   p.method.num_threads = param(nh, "num_threads", p.method.num_threads);
   if (p.method.num_threads < 1) throw std::invalid_argument("parameter " + nh.resolveName("num_threads") + " must be >= 1");
   p.method.use_lstm = param(nh, "use_lstm", p.method.use_lstm);
+  // Validated where the network method is built (at start-up), like the other network parameters.
   p.method.sparse_patch_traversability =
       static_cast<float>(param(nh, "sparse_patch_traversability", double(p.method.sparse_patch_traversability)));
-  if (!(p.method.sparse_patch_traversability <= 1.0f))
-    throw std::invalid_argument("parameter " + nh.resolveName("sparse_patch_traversability") +
-                                " must be in [0, 1], or negative for the mean of the patches");
   const std::string share = ros::package::getPath("trav_costmap");
   p.method.weights_path = param(nh, "weights_path", share.empty() ? std::string() : share + "/weights/costnet.safetensors");
   p.method.tns.critical_slope_deg = positive(nh, "tns/critical_slope", p.method.tns.critical_slope_deg);

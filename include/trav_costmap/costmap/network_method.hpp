@@ -38,9 +38,9 @@ struct NetworkMethodConfig {
   /// data set's min_patch_valid: the network never saw emptier patches); 0 averages every patch.
   float min_patch_valid = 0.5f;
   /// t of a known cell that only patches below min_patch_valid cover, in [0, 1]; negative: the mean
-  /// of those patches. The network's predictions there are outside its training data, and such cells
-  /// are mostly the edges of what the sensor sees, many of them the rims of obstacles with the
-  /// ground behind them hidden (launch_docs/method.md §8); 0 treats them as the hardest terrain.
+  /// of those patches. The network's predictions there are outside its training data; such cells lie
+  /// at the edges of what the sensor sees, among them the rims of obstacles with the ground behind
+  /// them hidden (launch_docs/method.md §8); 0 treats them as the hardest terrain.
   float sparse_patch_traversability = 0.0f;
   /// Run the network only on the patches the costmap reads (see the top of this file); false runs
   /// every patch of the layout, with the same costmap up to float rounding.

@@ -11,8 +11,9 @@
 //
 // With cell_height_difference, step_i is also at least h_i, the height difference of the cell's own
 // points (grid_features.hpp). It is off by default: h is the spread of the points, which grows with
-// the sensor's range noise (a depth camera's σ is about 0.08 m at 4 m), so beyond a few metres it
-// calls rough or merely noisy ground a step (launch_docs/method.md §8a).
+// the sensor's range noise (a depth camera's σ is about 0.08 m at 4 m); on the development seeds
+// the term cost traversable cells about as much as it gave obstacle cells, nearly all of it beyond
+// 4 m (launch_docs/method.md §8a).
 //
 // "Within reach" is the square of cells up to `reach` metres away along x and y (0.1 m: the 8
 // neighbours). A longer reach sees the middle of an obstacle, not only its rim: the top of a 0.4 m
