@@ -35,3 +35,6 @@ safety_net:                     # steps beyond the robot's reach are lethal what
   reach: 0.1                    # [m] cells compared up to this far (0.1: the 8 neighbours)
   slope_allowance_deg: 0.0      # [deg] the rise of this slope between two cells is no step
   cell_height_difference: false # also judge the spread of a cell's own points (noisy at range)
+  top_reach: 1.0               # [m] follow an obstacle's top this far from its step's foot (0: steps only)
+  top_slope_deg: 15.0           # [deg] the rise of this slope from the foot is not the top
+  top_min_points: 1             # the top's cells need this many points

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -30,8 +31,9 @@ struct Neighbourhood {
 };
 
 // The largest rise of cell (ix, iy) over its known cells within reach, and with `own_points` over
-// its own points.
-float stepOf(const LocalGrid& grid, const Neighbourhood& near, int ix, int iy, int min_points, bool own_points) {
+// its own points; `foot` is set to the cell it rises over (unchanged when none or its own points).
+float stepOf(const LocalGrid& grid, const Neighbourhood& near, int ix, int iy, int min_points, bool own_points,
+             std::ptrdiff_t& foot) {
   const float* count = grid.layer(GridLayer::kCount);
   const float* mean_z = grid.layer(GridLayer::kMeanZ);
   const std::size_t i = grid.index(ix, iy);
@@ -42,9 +44,51 @@ float stepOf(const LocalGrid& grid, const Neighbourhood& near, int ix, int iy, i
     if (jx < 0 || jy < 0 || jx >= grid.cols() || jy >= grid.rows()) continue;
     const std::size_t j = grid.index(jx, jy);
     if (count[j] < float(min_points)) continue;
-    step = std::max(step, mean_z[i] - mean_z[j] - o.allowance);
+    const float rise = mean_z[i] - mean_z[j] - o.allowance;
+    if (rise > step) {
+      step = rise;
+      foot = std::ptrdiff_t(j);
+    }
   }
   return step;
+}
+
+// Follows the tops of the obstacles whose steps `foot` holds (foot[i] ≥ 0: cell i is lethal, rising
+// over cell foot[i]) across the 8-neighbours, breadth first: a neighbour with at least
+// top_min_points points, not pushable, within top_reach of the foot and more than max_step above it
+// after the top slope's rise over that distance, becomes lethal with the same foot. Returns how many
+// cells it made lethal that were not before.
+std::size_t followTops(const LocalGrid& grid, const SafetyNetConfig& config, std::vector<std::ptrdiff_t>& foot,
+                       std::vector<std::size_t>& queue, TraversabilityGrid& out) {
+  const float* count = grid.layer(GridLayer::kCount);
+  const float* semantic = grid.layer(GridLayer::kSemantic);
+  const float* mean_z = grid.layer(GridLayer::kMeanZ);
+  const double tan_slope = std::tan(config.top_slope_deg * M_PI / 180.0);
+  const double reach = config.top_reach / grid.resolution();  // in cells
+  std::size_t marked = 0;
+  for (std::size_t q = 0; q < queue.size(); ++q) {
+    const std::size_t c = queue[q];
+    const std::size_t f = std::size_t(foot[c]);
+    const int cx = int(c % std::size_t(grid.cols())), cy = int(c / std::size_t(grid.cols()));
+    const int fx = int(f % std::size_t(grid.cols())), fy = int(f / std::size_t(grid.cols()));
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int jx = cx + dx, jy = cy + dy;
+        if (jx < 0 || jy < 0 || jx >= grid.cols() || jy >= grid.rows()) continue;
+        const std::size_t j = grid.index(jx, jy);
+        if (foot[j] >= 0 || j == f || count[j] < float(config.top_min_points)) continue;
+        if (safetyNetExemption(count[j], semantic[j], config) == SafetyNetExemption::kPushable) continue;
+        const double d = std::hypot(jx - fx, jy - fy);
+        if (d > reach) continue;
+        if (!(mean_z[j] - mean_z[f] - d * grid.resolution() * tan_slope > config.max_step)) continue;
+        if (out.state(j) != cost::CellState::kLethal) ++marked;
+        out.setLethal(j);
+        foot[j] = std::ptrdiff_t(f);
+        queue.push_back(j);
+      }
+    }
+  }
+  return marked;
 }
 
 }  // namespace
@@ -72,6 +116,11 @@ void SafetyNetConfig::validate() const {
   if (!(slope_allowance_deg >= 0.0 && slope_allowance_deg <= 60.0))
     throw std::invalid_argument("SafetyNetConfig: slope_allowance_deg must lie in [0, 60], got " +
                                 std::to_string(slope_allowance_deg));
+  if (!(std::isfinite(top_reach) && top_reach >= 0.0 && top_reach <= 3.0))
+    throw std::invalid_argument("SafetyNetConfig: top_reach must lie in [0, 3] m, got " + std::to_string(top_reach));
+  if (!(top_slope_deg >= 0.0 && top_slope_deg <= 60.0))
+    throw std::invalid_argument("SafetyNetConfig: top_slope_deg must lie in [0, 60], got " + std::to_string(top_slope_deg));
+  if (top_min_points < 1) throw std::invalid_argument("SafetyNetConfig: top_min_points must be >= 1");
 }
 
 std::size_t applySafetyNet(const LocalGrid& grid, const SafetyNetConfig& config, TraversabilityGrid& out) {
@@ -82,16 +131,24 @@ std::size_t applySafetyNet(const LocalGrid& grid, const SafetyNetConfig& config,
   const float* semantic = grid.layer(GridLayer::kSemantic);
   const float max_step = float(config.max_step);
   const Neighbourhood near(config, grid.resolution());
+  std::vector<std::ptrdiff_t> foot(std::size_t(grid.cols()) * std::size_t(grid.rows()), -1);  // per lethal step: the cell it rises over
+  std::vector<std::size_t> steps;                      // the cells with a foot, in the order found
   std::size_t marked = 0;
   for (int iy = 0; iy < grid.rows(); ++iy) {
     for (int ix = 0; ix < grid.cols(); ++ix) {
       const std::size_t i = grid.index(ix, iy);
       if (safetyNetExemption(count[i], semantic[i], config) != SafetyNetExemption::kJudged) continue;
-      if (stepOf(grid, near, ix, iy, config.min_points, config.cell_height_difference) <= max_step) continue;
+      std::ptrdiff_t f = -1;
+      if (stepOf(grid, near, ix, iy, config.min_points, config.cell_height_difference, f) <= max_step) continue;
       if (out.state(i) != cost::CellState::kLethal) ++marked;
       out.setLethal(i);
+      if (f >= 0) {
+        foot[i] = f;
+        steps.push_back(i);
+      }
     }
   }
+  if (config.top_reach > 0.0) marked += followTops(grid, config, foot, steps, out);
   return marked;
 }
 

@@ -101,6 +101,9 @@ PipelineParams loadPipelineParams(const ros::NodeHandle& nh) {
   net.reach = param(nh, "safety_net/reach", net.reach);
   net.slope_allowance_deg = param(nh, "safety_net/slope_allowance_deg", net.slope_allowance_deg);
   net.cell_height_difference = param(nh, "safety_net/cell_height_difference", net.cell_height_difference);
+  net.top_reach = param(nh, "safety_net/top_reach", net.top_reach);
+  net.top_slope_deg = param(nh, "safety_net/top_slope_deg", net.top_slope_deg);
+  net.top_min_points = param(nh, "safety_net/top_min_points", net.top_min_points);
   try {
     net.validate();
   } catch (const std::invalid_argument& e) {

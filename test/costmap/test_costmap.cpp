@@ -317,16 +317,15 @@ TEST(SafetyNet, StepsBeyondTheVehicleAreLethalWhateverTheClass) {
   EXPECT_EQ(state(1.75, 2.25), CellState::kLethal);
   // The ground right beside the rock keeps its prediction: only the upper side of a step is marked.
   EXPECT_EQ(state(1.65, 2.0), CellState::kTraversable);
-  EXPECT_EQ(state(2.0, 2.0), CellState::kTraversable) << "the rock's flat top is no step";
+  EXPECT_EQ(state(2.0, 2.0), CellState::kLethal) << "the rock's flat top, followed from its rim";
   // A 0.1 m kerb, stones and the high grass (pushable) stay as predicted, and so does flat ground.
   EXPECT_EQ(state(-1.05, 0.0), CellState::kTraversable);
   EXPECT_EQ(state(3.0, -3.0), CellState::kTraversable);
   EXPECT_EQ(state(0.55, -3.5), CellState::kTraversable) << "the grass's edge rises 0.25 m, but grass is pushable";
   EXPECT_EQ(state(-4.0, 4.0), CellState::kTraversable);
-  // The rock's whole border ring (0.6 m square: 6 × 6 cells, border 20) is what was added.
+  // The whole rock (0.6 m square: 6 × 6 cells) is what was added, and nothing else.
   EXPECT_EQ(pipeline.safetyNetCells(), out.numLethal());
-  EXPECT_GE(out.numLethal(), 20u);
-  EXPECT_LE(out.numLethal(), 36u);
+  EXPECT_EQ(out.numLethal(), 36u);
 }
 
 namespace {
@@ -357,6 +356,7 @@ TEST(SafetyNet, ReachSeesTheMiddleOfARockAndTheSlopeAllowanceSparesTheHillside) 
     return std::make_pair(out.state(out.index(ix, iy)) == CellState::kLethal, out.numLethal());
   };
   SafetyNetConfig neighbours;  // the default: the 8 neighbours, no slope allowance
+  neighbours.top_reach = 0.0;  // the rock's steps alone (its top is followed in the test below)
   SafetyNetConfig far = neighbours;
   far.reach = 0.3;
   SafetyNetConfig far_sloped = far;
@@ -381,6 +381,98 @@ TEST(SafetyNet, ReachSeesTheMiddleOfARockAndTheSlopeAllowanceSparesTheHillside) 
   EXPECT_THROW(CostmapPipeline(bad, std::make_unique<ConstantMethod>()), std::invalid_argument);
   bad.safety_net.reach = 0.3;
   bad.safety_net.slope_allowance_deg = 90.0;
+  EXPECT_THROW(CostmapPipeline(bad, std::make_unique<ConstantMethod>()), std::invalid_argument);
+}
+
+namespace {
+// Flat ground of 4 points per cell, all labelled ground, with a dome 0.8 m tall and 0.8 m in
+// radius at (2, 0) (a bush the segmentation missed: steep at its rim, its cells within 0.6 m of its
+// centre rise less than 0.13 m over each other), whose 0.3 m wide middle band has one point per
+// cell and whose band 0.4 < y < 0.5 is labelled high grass, and a hillside at `slope_deg` beyond x = -1 (rising towards -x) with a 0.2 m stake at
+// (-2.45, 0.05): one cell above its neighbours.
+SemanticCloud domeAndHillside(double slope_deg) {
+  SemanticCloud cloud;
+  const double rise = std::tan(slope_deg * M_PI / 180.0);
+  for (double x = -4.975; x < 5.0; x += 0.05) {
+    for (double y = -4.975; y < 5.0; y += 0.05) {
+      const double r = std::hypot(x - 2.0, y);
+      if (r < 0.8) {
+        if (std::abs(y) < 0.15 && (std::fmod(x + 10.0, 0.1) > 0.05 || std::fmod(y + 10.0, 0.1) > 0.05)) continue;
+        const std::uint8_t cls = std::abs(y - 0.45) < 0.05 ? semantic::kHighGrass : semantic::kGround;
+        cloud.push_back(point(x, y, 0.8 * std::sqrt(1.0 - r * r / 0.64), cls));
+        continue;
+      }
+      double z = x < -1.0 ? rise * (-1.0 - x) : 0.0;
+      if (std::abs(x + 2.45) < 0.05 && std::abs(y - 0.05) < 0.05) z += 0.2;
+      cloud.push_back(point(x, y, z, semantic::kGround));
+    }
+  }
+  return cloud;
+}
+}  // namespace
+
+TEST(SafetyNet, FollowsAnObstaclesTopFromItsStepButNotAHillsideUp) {
+  auto run = [](const SafetyNetConfig& net, double slope_deg, std::vector<std::pair<double, double>> at) {
+    PipelineConfig c;
+    c.safety_net = net;
+    CostmapPipeline pipeline(c, std::make_unique<ConstantMethod>());
+    const TraversabilityGrid& out = pipeline.update(domeAndHillside(slope_deg), {0.8, 0.0});
+    std::vector<bool> lethal;
+    for (const auto& [x, y] : at) {
+      int ix, iy;
+      EXPECT_TRUE(pipeline.grid().cellOf(x, y, ix, iy));
+      lethal.push_back(out.state(out.index(ix, iy)) == CellState::kLethal);
+    }
+    return std::make_pair(lethal, out.numLethal());
+  };
+  // (x, y): the dome's middle (one point), a dense cell inside its rim, the ground beside it, the
+  // stake, the hillside just above the stake and 0.5 m above it, a high-grass cell on the dome.
+  const std::vector<std::pair<double, double>> at = {{2.05, 0.05}, {2.05, 0.25}, {1.15, 0.05}, {-2.45, 0.05},
+                                                     {-2.65, 0.05}, {-2.95, 0.05}, {2.05, 0.45}};
+  SafetyNetConfig steps_only;
+  steps_only.top_reach = 0.0;
+  const auto [plain, plain_n] = run(steps_only, 40.0, at);
+  EXPECT_FALSE(plain[0]) << "the dome's middle rises little over its neighbours";
+  EXPECT_FALSE(plain[1]);
+  EXPECT_TRUE(plain[3]) << "the stake is a step";
+
+  const auto [tops, tops_n] = run(SafetyNetConfig{}, 40.0, at);
+  EXPECT_TRUE(tops[0]) << "followed from the rim, a cell of one point included";
+  EXPECT_TRUE(tops[1]);
+  EXPECT_FALSE(tops[2]) << "the ground beside the dome is not above the step's foot";
+  EXPECT_TRUE(tops[3]);
+  EXPECT_FALSE(tops[4]) << "a 40-degree hillside is not followed up from the stake";
+  EXPECT_FALSE(tops[5]);
+  EXPECT_GT(tops_n, plain_n + 60) << "the dome's inside is added";
+  EXPECT_FALSE(tops[6]) << "a pushable class is not followed";
+  SafetyNetConfig nothing_pushable;
+  nothing_pushable.pushable_classes = ClassMask{};
+  EXPECT_TRUE(run(nothing_pushable, 40.0, at).first[6]);
+
+  SafetyNetConfig dense_only;
+  dense_only.top_min_points = 3;
+  EXPECT_FALSE(run(dense_only, 40.0, at).first[0]) << "the one-point middle needs top_min_points 1";
+  EXPECT_TRUE(run(dense_only, 40.0, at).first[1]);
+  SafetyNetConfig near;
+  near.top_reach = 0.3;
+  const auto [near_lethal, near_n] = run(near, 40.0, at);
+  EXPECT_FALSE(near_lethal[0]) << "the middle is 0.7 m from the rim's foot";
+  EXPECT_GT(near_n, plain_n) << "a ring inside the rim is followed";
+  EXPECT_LT(near_n, tops_n);
+  SafetyNetConfig level;
+  level.top_slope_deg = 0.0;  // no slope taken off: the hillside is followed up from the stake
+  EXPECT_TRUE(run(level, 40.0, at).first[5]);
+
+  PipelineConfig bad;
+  bad.safety_net.top_reach = 3.5;
+  EXPECT_THROW(CostmapPipeline(bad, std::make_unique<ConstantMethod>()), std::invalid_argument);
+  bad.safety_net.top_reach = NAN;
+  EXPECT_THROW(CostmapPipeline(bad, std::make_unique<ConstantMethod>()), std::invalid_argument);
+  bad.safety_net.top_reach = 1.0;
+  bad.safety_net.top_slope_deg = 61.0;
+  EXPECT_THROW(CostmapPipeline(bad, std::make_unique<ConstantMethod>()), std::invalid_argument);
+  bad.safety_net.top_slope_deg = 15.0;
+  bad.safety_net.top_min_points = 0;
   EXPECT_THROW(CostmapPipeline(bad, std::make_unique<ConstantMethod>()), std::invalid_argument);
 }
 

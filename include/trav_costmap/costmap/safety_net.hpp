@@ -23,6 +23,17 @@
 // Only the upper side of a step is marked (z̄_i − z̄_j is signed), so the ground beside a rock keeps
 // its prediction and obstacles do not grow by a cell; a drop-off marks its upper edge.
 //
+// The top of an obstacle: a step marks only the rim of a rock or a bush, since the cells inside rise
+// little over each other. From each step the net therefore follows the obstacle's top across the
+// 8-neighbours: a cell k within top_reach of the step's foot f (the cell j it rose over) is lethal
+// too when
+//
+//   z̄_k − z̄_f − d_kf · tan(top_slope) > max_step
+//
+// and the search goes on from k with the same foot. Cells of top_min_points points are followed
+// (default 1: a cell next to a step and as high is the obstacle's, not a stray return), pushable
+// classes are not. The top slope keeps a hillside from being followed uphill from a false step.
+//
 // max_step is derived from the vehicle: the smaller of its wheel radius (a wheel cannot roll onto a
 // step higher than its axle) and its ground clearance (a higher step between the axles hits the
 // belly). The Husky-like vehicle of urdf/husky_like.urdf has a 0.1651 m wheel radius and a 0.132 m
@@ -51,10 +62,14 @@ struct SafetyNetConfig {
   double reach = 0.1;       ///< cells up to this far along x and y are compared [m] (0.1: the 8 neighbours)
   double slope_allowance_deg = 0.0;  ///< slope whose rise over d_ij is not a step [deg]
   bool cell_height_difference = false;  ///< also judge the height difference of a cell's own points
+  double top_reach = 1.0;      ///< how far from a step's foot its obstacle's top is followed [m]; 0: not at all
+  double top_slope_deg = 15.0; ///< slope whose rise from the foot is not the obstacle's top [deg]
+  int top_min_points = 1;      ///< the top's cells need this many points
   ClassMask pushable_classes = pushableClassesDefault();
 
   /// @throw std::invalid_argument naming the parameter: max_step not finite and > 0, min_points < 1,
-  ///        reach not finite or outside [0, 2] m, slope_allowance_deg outside [0, 60].
+  ///        reach not finite or outside [0, 2] m, slope_allowance_deg outside [0, 60], top_reach not
+  ///        finite or outside [0, 3] m, top_slope_deg outside [0, 60], top_min_points < 1.
   void validate() const;
 };
 
