@@ -131,8 +131,9 @@ std::size_t applySafetyNet(const LocalGrid& grid, const SafetyNetConfig& config,
   const float* semantic = grid.layer(GridLayer::kSemantic);
   const float max_step = float(config.max_step);
   const Neighbourhood near(config, grid.resolution());
-  std::vector<std::ptrdiff_t> foot(std::size_t(grid.cols()) * std::size_t(grid.rows()), -1);  // per lethal step: the cell it rises over
-  std::vector<std::size_t> steps;                      // the cells with a foot, in the order found
+  // Per cell that is a step: the cell it rises over (its foot), else -1; and the steps in order.
+  std::vector<std::ptrdiff_t> foot(std::size_t(grid.cols()) * std::size_t(grid.rows()), -1);
+  std::vector<std::size_t> steps;
   std::size_t marked = 0;
   for (int iy = 0; iy < grid.rows(); ++iy) {
     for (int ix = 0; ix < grid.cols(); ++ix) {

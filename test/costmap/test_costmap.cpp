@@ -388,8 +388,8 @@ namespace {
 // Flat ground of 4 points per cell, all labelled ground, with a dome 0.8 m tall and 0.8 m in
 // radius at (2, 0) (a bush the segmentation missed: steep at its rim, its cells within 0.6 m of its
 // centre rise less than 0.13 m over each other), whose 0.3 m wide middle band has one point per
-// cell and whose band 0.4 < y < 0.5 is labelled high grass, and a hillside at `slope_deg` beyond x = -1 (rising towards -x) with a 0.2 m stake at
-// (-2.45, 0.05): one cell above its neighbours.
+// cell and whose band 0.4 < y < 0.5 is labelled high grass; and a hillside at `slope_deg` beyond
+// x = -1 (rising towards -x) with a 0.2 m stake at (-2.45, 0.05), one cell above its neighbours.
 SemanticCloud domeAndHillside(double slope_deg) {
   SemanticCloud cloud;
   const double rise = std::tan(slope_deg * M_PI / 180.0);
@@ -474,6 +474,28 @@ TEST(SafetyNet, FollowsAnObstaclesTopFromItsStepButNotAHillsideUp) {
   bad.safety_net.top_slope_deg = 15.0;
   bad.safety_net.top_min_points = 0;
   EXPECT_THROW(CostmapPipeline(bad, std::make_unique<ConstantMethod>()), std::invalid_argument);
+}
+
+TEST(SafetyNet, AtADropOffTheUpperGroundWithinTopReachIsLethal) {
+  // Level ground 0.5 m up for x < 0, 0 m beyond: a drop-off along x = 0, all labelled ground.
+  SemanticCloud cloud;
+  for (double x = -4.975; x < 5.0; x += 0.05)
+    for (double y = -4.975; y < 5.0; y += 0.05) cloud.push_back(point(x, y, x < 0.0 ? 0.5 : 0.0, semantic::kGround));
+  CostmapPipeline pipeline(PipelineConfig{}, std::make_unique<ConstantMethod>());
+  const TraversabilityGrid& out = pipeline.update(cloud, {0.8, 0.0});
+  auto lethal = [&](double x) {
+    int ix, iy;
+    EXPECT_TRUE(pipeline.grid().cellOf(x, 0.05, ix, iy));
+    return out.state(out.index(ix, iy)) == CellState::kLethal;
+  };
+  EXPECT_TRUE(lethal(-0.05)) << "the upper edge is a step";
+  EXPECT_TRUE(lethal(-0.55)) << "0.6 m from the foot: 0.5 - 0.6 tan 15° = 0.34 m above it";
+  // Each cell keeps the foot of the step that reached it first, along a straight edge a diagonal
+  // one: the band is 0.8 m wide, not top_reach's 1 m.
+  EXPECT_TRUE(lethal(-0.75));
+  EXPECT_FALSE(lethal(-0.85));
+  EXPECT_FALSE(lethal(-1.25)) << "beyond top_reach of the foot";
+  EXPECT_FALSE(lethal(0.05)) << "the lower side is not above anything";
 }
 
 TEST(SafetyNet, TheSpreadOfACellsOwnPointsIsJudgedOnlyWhenAskedFor) {
