@@ -73,7 +73,8 @@ TEST(ObstacleCauses, EachObservationGetsTheFirstCauseThatApplies) {
 
 TEST(ObstacleCauses, PartsAddUpToTheMeanOnObstacleCellsAndNameWhereItComesFrom) {
   PipelineConfig config;
-  const SafetyNetConfig net = config.safety_net;
+  SafetyNetConfig net = config.safety_net;
+  net.top_reach = 0.0;  // steps alone, so that the missed rock's flat middle is below the step
   config.safety_net.enabled = false;  // the net is applied to a copy, as the evaluation does
   CostmapPipeline pipeline(config, std::make_unique<test::ConstantMethod>(/*class_rule=*/true));
   const WorldGrid g = world20();
