@@ -131,8 +131,10 @@ std::size_t applySafetyNet(const LocalGrid& grid, const SafetyNetConfig& config,
   const float* semantic = grid.layer(GridLayer::kSemantic);
   const float max_step = float(config.max_step);
   const Neighbourhood near(config, grid.resolution());
-  // Per cell that is a step: the cell it rises over (its foot), else -1; and the steps in order.
-  std::vector<std::ptrdiff_t> foot(std::size_t(grid.cols()) * std::size_t(grid.rows()), -1);
+  // With tops followed: per cell that is a step, the cell it rises over (its foot), else -1; and
+  // the steps in order. Not kept when tops are not followed.
+  const bool tops = config.top_reach > 0.0;
+  std::vector<std::ptrdiff_t> foot(tops ? std::size_t(grid.cols()) * std::size_t(grid.rows()) : 0, -1);
   std::vector<std::size_t> steps;
   std::size_t marked = 0;
   for (int iy = 0; iy < grid.rows(); ++iy) {
@@ -143,13 +145,13 @@ std::size_t applySafetyNet(const LocalGrid& grid, const SafetyNetConfig& config,
       if (stepOf(grid, near, ix, iy, config.min_points, config.cell_height_difference, f) <= max_step) continue;
       if (out.state(i) != cost::CellState::kLethal) ++marked;
       out.setLethal(i);
-      if (f >= 0) {
+      if (tops && f >= 0) {
         foot[i] = f;
         steps.push_back(i);
       }
     }
   }
-  if (config.top_reach > 0.0) marked += followTops(grid, config, foot, steps, out);
+  if (tops) marked += followTops(grid, config, foot, steps, out);
   return marked;
 }
 

@@ -27,4 +27,12 @@ inline SemanticPoint point(double x, double y, double z, std::uint32_t label, st
   return p;
 }
 
+/// Calls f(x, y) on a 0.05 m lattice over [-5, 5] m × [-5, 5] m, x outer: 4 points per 0.1 m cell
+/// of a grid aligned with the origin.
+template <typename F>
+void forEachLatticePoint(F&& f) {
+  for (double x = -4.975; x < 5.0; x += 0.05)
+    for (double y = -4.975; y < 5.0; y += 0.05) f(x, y);
+}
+
 }  // namespace trav_costmap::test

@@ -21,6 +21,7 @@ using namespace trav_costmap;
 using cost::CellState;
 
 namespace {
+using test::forEachLatticePoint;
 using test::point;
 
 // Flat ground with a rock (a 0.4 m hemisphere), a high-grass patch, a 20° ramp and a hole with no points.
@@ -284,22 +285,20 @@ using test::ConstantMethod;
 // 0.1 m kerb (climbable), stones of 6 cm, and a 0.6 m high-grass patch labelled high grass.
 SemanticCloud missedObstacleScene() {
   SemanticCloud cloud;
-  for (double x = -4.975; x < 5.0; x += 0.05) {
-    for (double y = -4.975; y < 5.0; y += 0.05) {
-      double z = 0.0;
-      std::uint8_t cls = semantic::kGround;
-      if (std::abs(x - 2.0) < 0.3 && std::abs(y - 2.0) < 0.3) z = 0.3;          // rock, seen as ground
-      else if (x > -2.0 && x < -1.0 && y > -3.0 && y < 3.0) z = 0.1;            // kerb
-      else if (std::abs(x - 3.0) < 0.5 && std::abs(y + 3.0) < 0.5) {           // stones
-        z = 0.06 * ((int(std::floor(x * 20)) + int(std::floor(y * 20))) % 2);
-        cls = semantic::kStone;
-      } else if (x > 0.5 && x < 1.5 && y > -4.0 && y < -3.0) {                   // high grass
-        for (int k = 0; k < 6; ++k) cloud.push_back(point(x, y, 0.1 * k, semantic::kHighGrass));
-        continue;
-      }
-      cloud.push_back(point(x, y, z, cls));
+  forEachLatticePoint([&](double x, double y) {
+    double z = 0.0;
+    std::uint8_t cls = semantic::kGround;
+    if (std::abs(x - 2.0) < 0.3 && std::abs(y - 2.0) < 0.3) z = 0.3;          // rock, seen as ground
+    else if (x > -2.0 && x < -1.0 && y > -3.0 && y < 3.0) z = 0.1;            // kerb
+    else if (std::abs(x - 3.0) < 0.5 && std::abs(y + 3.0) < 0.5) {           // stones
+      z = 0.06 * ((int(std::floor(x * 20)) + int(std::floor(y * 20))) % 2);
+      cls = semantic::kStone;
+    } else if (x > 0.5 && x < 1.5 && y > -4.0 && y < -3.0) {                   // high grass
+      for (int k = 0; k < 6; ++k) cloud.push_back(point(x, y, 0.1 * k, semantic::kHighGrass));
+      return;
     }
-  }
+    cloud.push_back(point(x, y, z, cls));
+  });
   return cloud;
 }
 }  // namespace
@@ -334,13 +333,11 @@ namespace {
 SemanticCloud rockOnSlope(double slope_deg) {
   SemanticCloud cloud;
   const double rise = std::tan(slope_deg * M_PI / 180.0);
-  for (double x = -4.975; x < 5.0; x += 0.05) {
-    for (double y = -4.975; y < 5.0; y += 0.05) {
-      double z = rise * x;
-      if (std::abs(x - 2.0) < 0.3 && std::abs(y - 2.0) < 0.3) z += 0.3;
-      cloud.push_back(point(x, y, z, semantic::kGround));
-    }
-  }
+  forEachLatticePoint([&](double x, double y) {
+    double z = rise * x;
+    if (std::abs(x - 2.0) < 0.3 && std::abs(y - 2.0) < 0.3) z += 0.3;
+    cloud.push_back(point(x, y, z, semantic::kGround));
+  });
   return cloud;
 }
 }  // namespace
@@ -393,20 +390,18 @@ namespace {
 SemanticCloud domeAndHillside(double slope_deg) {
   SemanticCloud cloud;
   const double rise = std::tan(slope_deg * M_PI / 180.0);
-  for (double x = -4.975; x < 5.0; x += 0.05) {
-    for (double y = -4.975; y < 5.0; y += 0.05) {
-      const double r = std::hypot(x - 2.0, y);
-      if (r < 0.8) {
-        if (std::abs(y) < 0.15 && (std::fmod(x + 10.0, 0.1) > 0.05 || std::fmod(y + 10.0, 0.1) > 0.05)) continue;
-        const std::uint8_t cls = std::abs(y - 0.45) < 0.05 ? semantic::kHighGrass : semantic::kGround;
-        cloud.push_back(point(x, y, 0.8 * std::sqrt(1.0 - r * r / 0.64), cls));
-        continue;
-      }
-      double z = x < -1.0 ? rise * (-1.0 - x) : 0.0;
-      if (std::abs(x + 2.45) < 0.05 && std::abs(y - 0.05) < 0.05) z += 0.2;
-      cloud.push_back(point(x, y, z, semantic::kGround));
+  forEachLatticePoint([&](double x, double y) {
+    const double r = std::hypot(x - 2.0, y);
+    if (r < 0.8) {
+      if (std::abs(y) < 0.15 && (std::fmod(x + 10.0, 0.1) > 0.05 || std::fmod(y + 10.0, 0.1) > 0.05)) return;
+      const std::uint8_t cls = std::abs(y - 0.45) < 0.05 ? semantic::kHighGrass : semantic::kGround;
+      cloud.push_back(point(x, y, 0.8 * std::sqrt(1.0 - r * r / 0.64), cls));
+      return;
     }
-  }
+    double z = x < -1.0 ? rise * (-1.0 - x) : 0.0;
+    if (std::abs(x + 2.45) < 0.05 && std::abs(y - 0.05) < 0.05) z += 0.2;
+    cloud.push_back(point(x, y, z, semantic::kGround));
+  });
   return cloud;
 }
 }  // namespace
@@ -479,8 +474,7 @@ TEST(SafetyNet, FollowsAnObstaclesTopFromItsStepButNotAHillsideUp) {
 TEST(SafetyNet, AtADropOffTheUpperGroundWithinTopReachIsLethal) {
   // Level ground 0.5 m up for x < 0, 0 m beyond: a drop-off along x = 0, all labelled ground.
   SemanticCloud cloud;
-  for (double x = -4.975; x < 5.0; x += 0.05)
-    for (double y = -4.975; y < 5.0; y += 0.05) cloud.push_back(point(x, y, x < 0.0 ? 0.5 : 0.0, semantic::kGround));
+  forEachLatticePoint([&](double x, double y) { cloud.push_back(point(x, y, x < 0.0 ? 0.5 : 0.0, semantic::kGround)); });
   CostmapPipeline pipeline(PipelineConfig{}, std::make_unique<ConstantMethod>());
   const TraversabilityGrid& out = pipeline.update(cloud, {0.8, 0.0});
   auto lethal = [&](double x) {
@@ -502,8 +496,7 @@ TEST(SafetyNet, TheSpreadOfACellsOwnPointsIsJudgedOnlyWhenAskedFor) {
   // Flat ground, 4 points per cell, and in one cell 2 more points 0.3 m up (a thin stake, or two
   // noisy returns): its own points span 0.3 m, but its mean height is 0.1 m above its neighbours.
   SemanticCloud cloud;
-  for (double x = -4.975; x < 5.0; x += 0.05)
-    for (double y = -4.975; y < 5.0; y += 0.05) cloud.push_back(point(x, y, 0.0, semantic::kGround));
+  forEachLatticePoint([&](double x, double y) { cloud.push_back(point(x, y, 0.0, semantic::kGround)); });
   cloud.push_back(point(1.03, 1.03, 0.3, semantic::kGround));
   cloud.push_back(point(1.07, 1.07, 0.3, semantic::kGround));
   auto lethalCells = [&](bool own_points, bool& stake_lethal) {
