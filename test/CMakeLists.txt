@@ -23,7 +23,8 @@ trav_add_gtest(test_core
   core/test_labels.cpp
   core/test_label_map.cpp
   core/test_rollover_risk.cpp
-  core/test_semantic_octomap.cpp)
+  core/test_semantic_octomap.cpp
+  core/test_cloud_file_check.cpp)
 target_compile_definitions(test_core PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 trav_add_gtest(test_eval eval/test_metrics.cpp eval/test_world_costmap.cpp eval/test_obstacle_causes.cpp
@@ -162,6 +163,28 @@ add_test(NAME trav_costmap_bad_velocity COMMAND trav_costmap file x.pcd --veloci
 set_tests_properties(trav_costmap_bad_velocity PROPERTIES PASS_REGULAR_EXPRESSION "--velocity: 'fast' is not V,OMEGA")
 add_test(NAME trav_costmap_bad_max_step COMMAND trav_costmap file x.pcd --max-step 0)
 set_tests_properties(trav_costmap_bad_max_step PROPERTIES PASS_REGULAR_EXPRESSION "max_step must be finite and > 0")
+# Files that crashed PCL's reader (an empty .pcd, a foreign file), and a cloud of NaN points: each is
+# refused with a sentence, never a crash (a signal would fail these tests, whatever they print).
+set(TRAV_BAD_CLOUDS ${CMAKE_CURRENT_BINARY_DIR}/bad_clouds)
+file(MAKE_DIRECTORY ${TRAV_BAD_CLOUDS})
+file(WRITE ${TRAV_BAD_CLOUDS}/empty.pcd "")
+file(WRITE ${TRAV_BAD_CLOUDS}/junk.pcd "<html><body>not a point cloud</body></html>\n")
+file(WRITE ${TRAV_BAD_CLOUDS}/nan.pcd "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\nnan nan nan\nnan nan nan\n")
+add_test(NAME trav_costmap_empty_pcd COMMAND trav_costmap file ${TRAV_BAD_CLOUDS}/empty.pcd --out ${TRAV_BAD_CLOUDS}/out)
+set_tests_properties(trav_costmap_empty_pcd PROPERTIES PASS_REGULAR_EXPRESSION "empty.pcd: the file is empty")
+add_test(NAME trav_costmap_junk_pcd COMMAND trav_costmap file ${TRAV_BAD_CLOUDS}/junk.pcd --out ${TRAV_BAD_CLOUDS}/out)
+set_tests_properties(trav_costmap_junk_pcd PROPERTIES PASS_REGULAR_EXPRESSION "junk.pcd: not a PCD file")
+add_test(NAME trav_demo_empty_pcd COMMAND trav_demo --source file --cloud ${TRAV_BAD_CLOUDS}/empty.pcd
+  --out ${TRAV_BAD_CLOUDS}/demo_out)
+set_tests_properties(trav_demo_empty_pcd PROPERTIES PASS_REGULAR_EXPRESSION "empty.pcd: the file is empty")
+add_test(NAME trav_demo_junk_pcd COMMAND trav_demo --source file --cloud ${TRAV_BAD_CLOUDS}/junk.pcd
+  --out ${TRAV_BAD_CLOUDS}/demo_out)
+set_tests_properties(trav_demo_junk_pcd PROPERTIES PASS_REGULAR_EXPRESSION "junk.pcd: not a PCD file")
+# Exit status 1 with the reason, and no picture: test/eval/exit_status.sh checks the status.
+add_test(NAME trav_costmap_nan_pcd COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/eval/exit_status.sh
+  $<TARGET_FILE:trav_costmap> file ${TRAV_BAD_CLOUDS}/nan.pcd --out ${TRAV_BAD_CLOUDS}/nan_out)
+set_tests_properties(trav_costmap_nan_pcd PROPERTIES
+  PASS_REGULAR_EXPRESSION "none of its 2 points has finite x, y and z \\(all NaN or infinite\\)\nexit status 1")
 add_test(NAME trav_demo_file_missing COMMAND trav_demo --source file --cloud /nonexistent/cloud.pcd
   --out ${CMAKE_CURRENT_BINARY_DIR}/demo_out_missing)
 set_tests_properties(trav_demo_file_missing PROPERTIES PASS_REGULAR_EXPRESSION "/nonexistent/cloud.pcd: cannot read")

@@ -11,6 +11,8 @@
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
 
+#include "trav_costmap/core/cloud_file_check.hpp"
+
 namespace trav_costmap::tools {
 namespace {
 
@@ -66,6 +68,7 @@ LoadedCloud loadCloudFile(const std::string& path) {
   if (!hasExtension(path, ".pcd") && !hasExtension(path, ".ply")) {
     throw std::invalid_argument(path + ": not a .pcd or .ply file");
   }
+  checkCloudFileHeader(path);  // PCL's readers crash on empty, foreign or truncated files
   pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
   pcl::PCLPointCloud2 blob;
   const int rc = hasExtension(path, ".pcd") ? pcl::io::loadPCDFile(path, blob) : pcl::io::loadPLYFile(path, blob);

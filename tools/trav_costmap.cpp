@@ -80,6 +80,14 @@ options (bag):
   --grid-topic T         its TraversabilityMap topic (default: /traversability_node/grid)
   --lethal-threshold X   OccupancyGrid: traversability below X is 100 (default: 0, off)
   --help                 this text
+
+exit status:
+  0  a costmap was written (file), or at least one cloud gave a grid (bag)
+  1  the input was read but gave no costmap: a cloud without one finite point, or whose points all
+     lie outside the grid or above --max-height (file: no picture is written); a bag without a
+     usable cloud. A sentence on stderr says which
+  2  an error: a bad option, or an input that is missing, empty, not a point cloud or truncated,
+     named with what is wrong
 )";
 
 bool isMapFile(const std::string& path) {
@@ -133,6 +141,22 @@ void saveMap(const SemanticCloud& cloud, const std::string& path) {
               map.numOccupiedLeaves());
 }
 
+/// Exit status 1 with the reason a cloud gave no observed cell (see the usage's exit status).
+int reportNothingObserved(const std::string& path, const GridStats& stats) {
+  std::fprintf(stderr, "trav_costmap: %s: no costmap: ", path.c_str());
+  if (stats.input_points == 0) {
+    std::fprintf(stderr, "the cloud has no points\n");
+  } else if (stats.dropped_nonfinite == stats.input_points) {
+    std::fprintf(stderr, "none of its %zu points has finite x, y and z (all NaN or infinite)\n", stats.input_points);
+  } else {
+    std::fprintf(stderr,
+                 "none of its %zu points lies on the grid (%zu not finite, %zu above --max-height, %zu outside "
+                 "the grid around the robot); is the cloud in the robot's frame (x forward, z up)?\n",
+                 stats.input_points, stats.dropped_nonfinite, stats.dropped_too_high, stats.dropped_outside);
+  }
+  return 1;
+}
+
 int runFile(const std::string& path, const cli::Options& opt) {
   tools::OfflineConfig config = tools::offlineConfig(opt, kShippedWeights);
   // One point per leaf stands for every hit of the leaf: the net judges cells from one point on.
@@ -146,10 +170,11 @@ int runFile(const std::string& path, const cli::Options& opt) {
   if (opt.has("save-map")) saveMap(cloud, opt.get("save-map", ""));
   CostmapPipeline pipeline(config.pipeline, makeMethod(config.method));
   const TraversabilityGrid& costmap = pipeline.update(cloud, velocity);
+  if (costmap.numKnown() == 0) return reportNothingObserved(path, pipeline.gridStats());
   const std::filesystem::path out = opt.get("out", "trav_costmap_out");
   std::filesystem::create_directories(out);
   CostmapImageConfig image;
-  image.title = config.method.method + ": red 0 .. purple 1, grey unknown";
+  image.title = config.method.method + ": red 0 .. purple 1, black lethal, grey unknown";
   writeTraversabilityPng(costmap, (out / "costmap.png").string(), image);
   tools::writeCostmapFile(costmap, config.method.method, velocity, (out / "costmap.safetensors").string());
   std::printf("trav_costmap: costmap by '%s' at v = %.2f m/s, omega = %.2f rad/s in %.1f ms\n",
@@ -157,7 +182,7 @@ int runFile(const std::string& path, const cli::Options& opt) {
   std::printf("  cells: %zu known, %zu lethal of %zu; points: %zu used\n", costmap.numKnown(), costmap.numLethal(),
               costmap.numCells(), pipeline.gridStats().used_points);
   std::printf("  picture: %s\n  grid: %s\n", (out / "costmap.png").c_str(), (out / "costmap.safetensors").c_str());
-  return costmap.numKnown() > 0 ? 0 : 1;
+  return 0;
 }
 
 int runBag(const std::string& path, const cli::Options& opt) {

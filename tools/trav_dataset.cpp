@@ -232,6 +232,14 @@ struct BagReport {
   std::size_t imu_gaps = 0, odom_gaps = 0;
 };
 
+// A stamp as a reader finds it in `rosbag info` or rqt_bag: seconds with millisecond digits
+// (the stream's default six significant digits print 1.43224e+09).
+std::string stampText(double t) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3f", t);
+  return text;
+}
+
 // Watches one topic's stamps: names its gaps (the first few) and its out-of-order stamps, which the
 // builder skips and counts.
 struct StampWatch {
@@ -243,10 +251,10 @@ struct StampWatch {
 
   void check(double t) {
     if (!std::isnan(last) && t - last > max_gap && gaps++ < 5) {  // every gap counted, five named
-      log << "\ntrav_dataset: " << drive << ": gap of " << t - last << " s on " << topic << " at t = " << last << "\n";
+      log << "\ntrav_dataset: " << drive << ": gap of " << t - last << " s on " << topic << " at t = " << stampText(last) << "\n";
     }
     if (!std::isnan(last) && !(t > last)) {
-      log << "\ntrav_dataset: " << drive << ": out-of-order stamp on " << topic << " at t = " << t << " (skipped)\n";
+      log << "\ntrav_dataset: " << drive << ": out-of-order stamp on " << topic << " at t = " << stampText(t) << " (skipped)\n";
     }
     last = std::isnan(last) ? t : std::max(last, t);
   }
@@ -312,7 +320,7 @@ void addTransforms(const rosbag::MessageInstance& m, const std::string& name, tf
     try {
       tf.setTransform(t, "bag", m.getTopic() == "/tf_static");
     } catch (const std::exception& e) {
-      log << "\ntrav_dataset: " << name << ": bad transform on " << m.getTopic() << " at t = " << t.header.stamp.toSec()
+      log << "\ntrav_dataset: " << name << ": bad transform on " << m.getTopic() << " at t = " << stampText(t.header.stamp.toSec())
           << ": " << e.what() << "\n";
     }
   }
@@ -361,18 +369,18 @@ std::optional<ros_adapter::ConvertedCloud> convertCloud(const sensor_msgs::Point
     c = ros_adapter::fromPointCloud2(msg, ctx.label_map);
   } catch (const std::exception& e) {
     log << "\ntrav_dataset: " << name << ": malformed cloud on " << ctx.topics.cloud << " at t = "
-        << msg.header.stamp.toSec() << ": " << e.what() << " (skipped)\n";
+        << stampText(msg.header.stamp.toSec()) << ": " << e.what() << " (skipped)\n";
     return std::nullopt;
   }
   if (c.unmapped_labels > 0 && r.unmapped_points == 0) {
     log << "\ntrav_dataset: " << name << ": the label map '" << ctx.label_map->name() << "' does not map the ids of "
-        << c.unmapped_labels << " points of the cloud at t = " << msg.header.stamp.toSec()
+        << c.unmapped_labels << " points of the cloud at t = " << stampText(msg.header.stamp.toSec())
         << " (taken as unknown; the summary counts them all)\n";
   }
   r.unmapped_points += c.unmapped_labels;
   if (!c.has_label) {
     if (r.unlabelled_clouds++ == 0) {
-      log << "\ntrav_dataset: " << name << ": cloud on " << ctx.topics.cloud << " at t = " << msg.header.stamp.toSec()
+      log << "\ntrav_dataset: " << name << ": cloud on " << ctx.topics.cloud << " at t = " << stampText(msg.header.stamp.toSec())
           << (c.has_rgb ? " has no 'label' field: classes taken from exact display colours only, other points unknown\n"
                         : " has neither a 'label' nor an 'rgb' field: unknown semantics, geometry only\n");
     }
@@ -401,7 +409,7 @@ void readClouds(rosbag::Bag& bag, const Context& ctx, const std::string& name, c
     } catch (const tf2::TransformException& e) {
       if (r.tf_failures++ < 5) {
         log.out << "\ntrav_dataset: " << name << ": no transform " << odom_frame << " <- " << msg->header.frame_id
-                << " for the cloud at t = " << msg->header.stamp.toSec() << ": " << e.what() << " (skipped)\n";
+                << " for the cloud at t = " << stampText(msg->header.stamp.toSec()) << ": " << e.what() << " (skipped)\n";
       }
     }
   }
@@ -701,6 +709,11 @@ int main(int argc, char** argv) {
     std::vector<DriveResult> drives = buildDrives(usableBags(bags, ctx.topics, skipped), ctx, jobs);
     DatasetBuilder builder(config);
     const BagReport total = mergeDrives(drives, builder, skipped);
+    if (skipped == bags.size()) {
+      throw std::invalid_argument(bags.size() == 1 ? "the bag could not be used (the reason is above): no data set written"
+                                                   : "none of the " + std::to_string(bags.size()) +
+                                                         " bags could be used (the reasons are above): no data set written");
+    }
     drives.clear();
     Dataset data = builder.finish();
     const double high_below = opt.getDouble("high-cost-below", 0.5);

@@ -236,7 +236,7 @@ void computeCostmap(const cli::Options& opt, const LocalGrid& grid, Velocity vel
   }
   const std::string costmap_png = (out / "costmap.png").string();
   CostmapImageConfig image;
-  image.title = method.method + ": red 0 .. purple 1, grey unknown";
+  image.title = method.method + ": red 0 .. purple 1, black lethal, grey unknown";
   writeTraversabilityPng(costmap, costmap_png, image);
   std::printf("trav_demo: costmap by '%s'%s at v = %.2f m/s, omega = %.2f rad/s in %.1f ms\n", method.method.c_str(),
               method.method == "tns" ? " (no trained weights found; --weights FILE to use some)" : "",

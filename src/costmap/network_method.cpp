@@ -58,6 +58,19 @@ NetworkMethod::NetworkMethod(const NetworkMethodConfig& config)
   length_ = config.use_lstm && c.use_lstm ? c.seq_len : 1;
 }
 
+void NetworkMethod::checkGeometry(const GridGeometry& geometry) const {
+  const PatchLayout layout(geometry, config_.patches);
+  const int expected = net_->config().patch_size;
+  if (layout.patchCells() != expected) {
+    throw std::invalid_argument("NetworkMethod: the weights '" + config_.weights_path + "' take " +
+                                std::to_string(expected) + " x " + std::to_string(expected) + "-cell patches, but patch_size " +
+                                std::to_string(config_.patches.patch_size) + " m on the grid's " +
+                                std::to_string(geometry.resolution) + " m cells gives " +
+                                std::to_string(layout.patchCells()) + " (set patch_size to " +
+                                std::to_string(expected * geometry.resolution) + " m or use weights of that patch)");
+  }
+}
+
 std::vector<std::int32_t> NetworkMethod::lineSequences(const PatchLayout& layout, int length) {
   std::vector<std::int32_t> seq;
   seq.reserve(layout.size() * static_cast<std::size_t>(length));
@@ -81,14 +94,8 @@ std::vector<std::int32_t> NetworkMethod::lineSequences(const PatchLayout& layout
 void NetworkMethod::predict(const LocalGrid& grid, const Velocity& velocity, TraversabilityGrid& out,
                             StageTimes& times) {
   if (!layout_ || !layout_->geometry().sameCells(grid.geometry())) {
+    checkGeometry(grid.geometry());
     layout_ = std::make_unique<PatchLayout>(grid.geometry(), config_.patches);
-    if (layout_->patchCells() != net_->config().patch_size) {
-      const int expected = net_->config().patch_size;
-      layout_.reset();
-      throw std::invalid_argument("NetworkMethod: the network takes " + std::to_string(expected) +
-                                  "-cell patches, patch_size gives " +
-                                  std::to_string(static_cast<int>(std::lround(config_.patches.patch_size / grid.resolution()))));
-    }
     sequences_ = lineSequences(*layout_, length_);
     predictions_.assign(layout_->size(), 0.0f);
     net_->reserve(layout_->size(), layout_->size());

@@ -44,6 +44,7 @@ CostmapPipeline::CostmapPipeline(const PipelineConfig& config, std::unique_ptr<T
       grid_(config.geometry), result_(config.geometry) {
   if (!method_) throw std::invalid_argument("CostmapPipeline: no traversability method given");
   config_.safety_net.validate();
+  method_->checkGeometry(config_.geometry);
 }
 
 const TraversabilityGrid& CostmapPipeline::update(const SemanticCloud& cloud, const Velocity& velocity) {

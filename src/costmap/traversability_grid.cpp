@@ -71,7 +71,9 @@ cv::Mat renderTraversability(const TraversabilityGrid& grid, const CostmapImageC
     for (int ix = 0; ix < grid.cols(); ++ix) {
       const std::size_t i = grid.index(ix, iy);
       cv::Vec4b c(128, 128, 128, config.transparent_unknown ? 0 : 255);
-      if (grid.state(i) != cost::CellState::kUnknown) {
+      if (grid.state(i) == cost::CellState::kLethal) {
+        c = cv::Vec4b(kLethalBgr[0], kLethalBgr[1], kLethalBgr[2], 255);
+      } else if (grid.state(i) == cost::CellState::kTraversable) {
         const cv::Vec3b b = lut.at<cv::Vec3b>(0, static_cast<int>(std::lround(std::clamp(grid.value(i), 0.0f, 1.0f) * 255)));
         c = cv::Vec4b(b[0], b[1], b[2], 255);
       }

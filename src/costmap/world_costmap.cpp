@@ -163,8 +163,12 @@ CellBounds WorldCostmap::place(const TraversabilityGrid& frame, const Eigen::Iso
       const std::size_t src = frame.index(static_cast<int>(fx), static_cast<int>(fy));
       if (frame.state(src) == cost::CellState::kUnknown) continue;  // not observed: keep the old value
       const std::size_t k = index(i, j);
-      values_[k] = frame.value(src);
-      states_[k] = static_cast<std::uint8_t>(frame.state(src));
+      const float value = frame.value(src);
+      // A known cell without a number would render NO_INFORMATION and, under the maximum
+      // combination, write 255 over a lower layer's 254: such a cell is taken as lethal instead.
+      const bool lethal = frame.state(src) == cost::CellState::kLethal || !std::isfinite(value);
+      values_[k] = lethal ? 0.0f : value;
+      states_[k] = static_cast<std::uint8_t>(lethal ? cost::CellState::kLethal : cost::CellState::kTraversable);
       observed_at_[k] = stamp;
       written.include(i, j);
     }
@@ -202,12 +206,16 @@ CellBounds WorldCostmap::clearArea(int start_i, int start_j, int end_i, int end_
   return changed;
 }
 
-CellBounds WorldCostmap::clearPolygon(const std::vector<Eigen::Vector2d>& polygon, double stamp) {
+CellBounds WorldCostmap::clearPolygon(const std::vector<Eigen::Vector2d>& polygon, double stamp,
+                                      float lethal_threshold) {
   CellBounds changed;
   if (polygon.empty()) return changed;
   auto mark = [&](int i, int j) {
     const std::size_t k = index(i, j);
-    if (states_[k] == static_cast<std::uint8_t>(cost::CellState::kTraversable)) return;  // observed: kept
+    // Observed ground the threshold does not make lethal keeps its t; everything that would
+    // render lethal or unknown is freed.
+    const std::uint8_t c = cost(k, lethal_threshold);
+    if (c != cost::kLethal && c != cost::kNoInformation) return;
     values_[k] = 1.0f;
     states_[k] = static_cast<std::uint8_t>(cost::CellState::kTraversable);
     observed_at_[k] = stamp;

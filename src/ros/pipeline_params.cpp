@@ -4,14 +4,49 @@
 #include <vector>
 
 #include <ros/package.h>
+#include <xmlrpcpp/XmlRpcValue.h>
 
 namespace trav_costmap::ros_adapter {
 namespace {
 
 template <typename T>
+const char* expectedType();
+template <>
+const char* expectedType<std::string>() { return "a string"; }
+template <>
+const char* expectedType<int>() { return "an integer"; }
+template <>
+const char* expectedType<double>() { return "a number"; }
+template <>
+const char* expectedType<float>() { return "a number"; }
+template <>
+const char* expectedType<bool>() { return "true or false"; }
+template <>
+const char* expectedType<std::vector<std::string>>() { return "a list of strings"; }
+
+const char* typeOf(const XmlRpc::XmlRpcValue& v) {
+  switch (v.getType()) {
+    case XmlRpc::XmlRpcValue::TypeBoolean: return "a boolean";
+    case XmlRpc::XmlRpcValue::TypeInt: return "an integer";
+    case XmlRpc::XmlRpcValue::TypeDouble: return "a floating-point number";
+    case XmlRpc::XmlRpcValue::TypeString: return "a string";
+    case XmlRpc::XmlRpcValue::TypeArray: return "a list";
+    case XmlRpc::XmlRpcValue::TypeStruct: return "a dictionary";
+    default: return "a value of another type";
+  }
+}
+
+// A parameter that is not set takes `fallback`; one that is set but cannot be read as T is an error
+// naming it (a silent fallback would run the robot on a configuration nobody wrote).
+template <typename T>
 T param(const ros::NodeHandle& nh, const std::string& name, const T& fallback) {
+  if (!nh.hasParam(name)) return fallback;
   T v;
-  return nh.getParam(name, v) ? v : fallback;
+  if (nh.getParam(name, v)) return v;
+  XmlRpc::XmlRpcValue raw;
+  nh.getParam(name, raw);
+  throw std::invalid_argument("parameter " + nh.resolveName(name) + " must be " + expectedType<T>() + ", got " +
+                              typeOf(raw));
 }
 
 double positive(const ros::NodeHandle& nh, const std::string& name, double fallback) {
@@ -36,6 +71,15 @@ void readAccumulation(const ros::NodeHandle& nh, PipelineParams& p) {
 }
 
 }  // namespace
+
+bool readParam(const ros::NodeHandle& nh, const std::string& name, bool fallback) { return param(nh, name, fallback); }
+int readParam(const ros::NodeHandle& nh, const std::string& name, int fallback) { return param(nh, name, fallback); }
+double readParam(const ros::NodeHandle& nh, const std::string& name, double fallback) {
+  return param(nh, name, fallback);
+}
+std::string readParam(const ros::NodeHandle& nh, const std::string& name, const std::string& fallback) {
+  return param(nh, name, fallback);
+}
 
 PipelineParams loadPipelineParams(const ros::NodeHandle& nh) {
   PipelineParams p;
@@ -78,8 +122,8 @@ PipelineParams loadPipelineParams(const ros::NodeHandle& nh) {
   p.method.patches.patch_size = positive(nh, "patch_size", p.method.patches.patch_size);
   p.method.patches.stride = positive(nh, "patch_stride", p.method.patches.stride);
   PatchLayout(p.pipeline.geometry, p.method.patches);  // validates the patch parameters
-  std::vector<std::string> names;
-  if (nh.getParam("impassable_classes", names)) p.method.lethal_classes = classMaskFromNames(names);
+  if (nh.hasParam("impassable_classes"))
+    p.method.lethal_classes = classMaskFromNames(param(nh, "impassable_classes", std::vector<std::string>()));
   p.method.num_threads = param(nh, "num_threads", p.method.num_threads);
   if (p.method.num_threads < 1) throw std::invalid_argument("parameter " + nh.resolveName("num_threads") + " must be >= 1");
   p.method.use_lstm = param(nh, "use_lstm", p.method.use_lstm);
@@ -110,10 +154,25 @@ PipelineParams loadPipelineParams(const ros::NodeHandle& nh) {
     throw std::invalid_argument("parameters " + nh.resolveName("safety_net") + ": " + e.what());
   }
   if (net.min_points < 1) throw std::invalid_argument("parameter " + nh.resolveName("safety_net/min_points") + " must be >= 1");
-  names.clear();
-  if (nh.getParam("safety_net/pushable_classes", names)) net.pushable_classes = classMaskFromNames(names);
+  if (nh.hasParam("safety_net/pushable_classes"))
+    net.pushable_classes = classMaskFromNames(param(nh, "safety_net/pushable_classes", std::vector<std::string>()));
   readAccumulation(nh, p);
   return p;
+}
+
+std::vector<std::string> obstacleLayerKeysIn(const ros::NodeHandle& nh, const std::vector<std::string>& sources) {
+  static const char* const kKeys[] = {"observation_persistence", "marking", "clearing", "sensor_frame",
+                                      "obstacle_range", "raytrace_range", "min_obstacle_height",
+                                      "max_obstacle_height", "inf_is_valid"};
+  std::vector<std::string> found;
+  std::vector<std::string> spaces{""};
+  for (const auto& s : sources) spaces.push_back(s + "/");
+  for (const auto& space : spaces) {
+    for (const char* key : kKeys) {
+      if (nh.hasParam(space + key)) found.push_back(nh.resolveName(space + key));
+    }
+  }
+  return found;
 }
 
 }  // namespace trav_costmap::ros_adapter

@@ -30,6 +30,7 @@ using Lock = std::lock_guard<std::mutex>;
 using CostmapLock = std::lock_guard<costmap_2d::Costmap2D::mutex_t>;
 
 bool TraversabilityLayer::Throttle::ready(double period) {
+  Lock lock(mutex);
   const ros::WallTime now = ros::WallTime::now();
   if (!last.isZero() && (now - last).toSec() < period) return false;
   last = now;
@@ -59,16 +60,18 @@ void TraversabilityLayer::onInitialize() {
 void TraversabilityLayer::setUp() {
   ros::NodeHandle nh("~/" + name_);
   current_ = false;
-  enabled_ = nh.param("enabled", true);
+  enabled_ = true;
   global_frame_ = layered_costmap_->getGlobalFrameID();
   diagnostics_prefix_ = nh.getNamespace() + ": ";
   default_value_ = costmap_2d::NO_INFORMATION;  // the layer's own grid: unknown until observed
   matchSize();
   try {
+    enabled_ = ros_adapter::readParam(nh, "enabled", true);
     readParameters(nh);
     params_ = ros_adapter::loadPipelineParams(nh);
     lethal_threshold_ = params_.lethal_threshold;
     readSources(nh, params_);
+    warnIgnoredKeys(nh);
     const bool any_cloud = std::any_of(sources_.begin(), sources_.end(),
                                        [](const auto& s) { return s->type == SourceType::kCloud; });
     if (any_cloud) predictor_ = std::make_unique<ros_adapter::CloudPredictor>(params_);
@@ -98,12 +101,12 @@ void TraversabilityLayer::setUp() {
 }
 
 void TraversabilityLayer::readParameters(const ros::NodeHandle& nh) {
-  track_unknown_ = nh.param("track_unknown_space", layered_costmap_->isTrackingUnknown());
+  track_unknown_ = ros_adapter::readParam(nh, "track_unknown_space", layered_costmap_->isTrackingUnknown());
   default_value_ = track_unknown_ ? costmap_2d::NO_INFORMATION : costmap_2d::FREE_SPACE;
   resetMaps();  // the layer's own grid, in the form renderCosts gives unobserved cells
-  broken_is_current_ = nh.param("broken_is_current", false);
-  footprint_clearing_ = nh.param("footprint_clearing_enabled", true);
-  decay_time_ = std::max(0.0, nh.param("decay_time", 0.0));
+  broken_is_current_ = ros_adapter::readParam(nh, "broken_is_current", false);
+  footprint_clearing_ = ros_adapter::readParam(nh, "footprint_clearing_enabled", true);
+  decay_time_ = std::max(0.0, ros_adapter::readParam(nh, "decay_time", 0.0));
   int as_int = 0;
   std::string as_name;
   if (nh.getParam("combination_method", as_int)) {
@@ -117,16 +120,15 @@ void TraversabilityLayer::readParameters(const ros::NodeHandle& nh) {
 }
 
 void TraversabilityLayer::readSources(const ros::NodeHandle& nh, const ros_adapter::PipelineParams& params) {
-  std::string names;
-  if (!nh.getParam("observation_sources", names)) names = "";
+  const std::string names = ros_adapter::readParam(nh, "observation_sources", std::string());
   std::istringstream in(names);
   std::string name;
   while (in >> name) {
     ros::NodeHandle s(nh, name);
     auto src = std::make_unique<Source>();
     src->name = name;
-    src->topic = s.param("topic", name);  // costmap_2d's default: the source's name
-    const std::string type = s.param<std::string>("data_type", "PointCloud2");
+    src->topic = ros_adapter::readParam(s, "topic", name);  // costmap_2d's default: the source's name
+    const std::string type = ros_adapter::readParam(s, "data_type", std::string("PointCloud2"));
     if (type == "PointCloud2") {
       src->type = SourceType::kCloud;
     } else if (type == "TraversabilityMap") {
@@ -135,7 +137,7 @@ void TraversabilityLayer::readSources(const ros::NodeHandle& nh, const ros_adapt
       throw std::invalid_argument("parameter " + s.resolveName("data_type") +
                                   " must be PointCloud2 or TraversabilityMap, got '" + type + "'");
     }
-    src->expected_update_rate = s.param("expected_update_rate", params.expected_update_rate);
+    src->expected_update_rate = ros_adapter::readParam(s, "expected_update_rate", params.expected_update_rate);
     if (!(src->expected_update_rate >= 0.0)) {
       throw std::invalid_argument("parameter " + s.resolveName("expected_update_rate") + " must be >= 0 [s]");
     }
@@ -151,6 +153,17 @@ void TraversabilityLayer::readSources(const ros::NodeHandle& nh, const ros_adapt
     src->expected_update_rate = params.expected_update_rate;
     sources_.push_back(std::move(src));
   }
+}
+
+void TraversabilityLayer::warnIgnoredKeys(const ros::NodeHandle& nh) const {
+  std::vector<std::string> names;
+  for (const auto& s : sources_) names.push_back(s->name);
+  const std::vector<std::string> ignored = ros_adapter::obstacleLayerKeysIn(nh, names);
+  if (ignored.empty()) return;
+  std::string list;
+  for (const auto& key : ignored) list += (list.empty() ? "" : ", ") + key;
+  ROS_WARN("%s: ignoring obstacle_layer parameters this layer does not read: %s (see launch_docs/ros.md)",
+           nh.getNamespace().c_str(), list.c_str());
 }
 
 void TraversabilityLayer::subscribe() {
@@ -226,6 +239,7 @@ void TraversabilityLayer::dropWaiting() {
 }
 
 void TraversabilityLayer::onReconfigure(TraversabilityLayerConfig& config, std::uint32_t) {
+  const int combination_before = combination_.load();
   try {
     combination_ = static_cast<int>(combinationFromInt(config.combination_method));
   } catch (const std::invalid_argument& e) {
@@ -238,10 +252,12 @@ void TraversabilityLayer::onReconfigure(TraversabilityLayerConfig& config, std::
     enabled_ = config.enabled;
   }
   const bool threshold_changed = lethal_threshold_ != static_cast<float>(config.lethal_threshold);
+  const bool combination_changed = combination_before != combination_.load();
   lethal_threshold_ = static_cast<float>(config.lethal_threshold);
   decay_time_ = config.decay_time;
   footprint_clearing_ = config.footprint_clearing_enabled;
-  if (threshold_changed) requestFullUpdate();  // every stored cell reads differently now
+  // Every stored cell reads, or combines with the layers below, differently now.
+  if (threshold_changed || combination_changed) requestFullUpdate();
 }
 
 void TraversabilityLayer::requestFullUpdate() {
@@ -316,7 +332,7 @@ void TraversabilityLayer::workerLoop() {
     Lock lock(mutex_);
     source->counts.add(outcome);
     if (outcome != CloudOutcome::kPredicted) {
-      if (error_log_.ready(2.0)) ROS_WARN("%s: %s: %s", name_.c_str(), source->topic.c_str(), ros_adapter::asciiLog(error).c_str());
+      if (frame_log_.ready(2.0)) ROS_WARN("%s: %s: %s", name_.c_str(), source->topic.c_str(), ros_adapter::asciiLog(error).c_str());
       continue;
     }
     if (generation != generation_ || !enabled_) continue;  // reset or disabled while predicting
@@ -394,7 +410,7 @@ void TraversabilityLayer::clearFootprint(double robot_x, double robot_y, double 
   costmap_2d::transformFootprint(robot_x, robot_y, robot_yaw, getFootprint(), footprint);
   std::vector<Eigen::Vector2d> polygon;
   for (const auto& p : footprint) polygon.emplace_back(p.x, p.y);
-  touchCells(world_.clearPolygon(polygon, ros::Time::now().toSec()), min_x, min_y, max_x, max_y);
+  touchCells(world_.clearPolygon(polygon, ros::Time::now().toSec(), lethal_threshold_), min_x, min_y, max_x, max_y);
 }
 
 bool TraversabilityLayer::sourcesCurrent(const ros::Time& now) {
@@ -436,7 +452,7 @@ void TraversabilityLayer::updateBounds(double robot_x, double robot_y, double ro
     reportInput(now);
   } catch (const std::exception& e) {
     current_ = false;
-    if (error_log_.ready(2.0)) ROS_ERROR("%s: updateBounds failed: %s", name_.c_str(), ros_adapter::asciiLog(e.what()).c_str());
+    if (cycle_log_.ready(2.0)) ROS_ERROR("%s: updateBounds failed: %s", name_.c_str(), ros_adapter::asciiLog(e.what()).c_str());
   }
 }
 
@@ -452,7 +468,7 @@ void TraversabilityLayer::updateCosts(costmap_2d::Costmap2D& master, int min_i, 
     world_.renderCosts(costmap_, bounds, threshold, track_unknown_);  // the layer's own view
     world_.combineInto(master.getCharMap(), bounds, Combination(combination_.load()), threshold);
   } catch (const std::exception& e) {
-    if (error_log_.ready(2.0)) ROS_ERROR("%s: updateCosts failed: %s", name_.c_str(), ros_adapter::asciiLog(e.what()).c_str());
+    if (cycle_log_.ready(2.0)) ROS_ERROR("%s: updateCosts failed: %s", name_.c_str(), ros_adapter::asciiLog(e.what()).c_str());
   }
 }
 

@@ -50,7 +50,7 @@ void TraversabilityNode::publishGridMap(const ros::Time& stamp) {
 #ifdef TRAV_COSTMAP_HAVE_GRID_MAP
   if (!grid_map_pub_ || grid_map_pub_.getNumSubscribers() == 0) return;
   grid_map_msgs::GridMap map;
-  toGridMapMessage(predictor_->result(), predictor_->odomFromG(), predictor_->params().odom_frame, stamp, map);
+  toGridMapMessage(predictor_->result(), predictor_->odomFromLevelled(), predictor_->params().odom_frame, stamp, map);
   grid_map_pub_.publish(map);
 #else
   (void)stamp;

@@ -254,6 +254,26 @@ TEST(CostmapImage, RainbowEndsAndPng) {
   EXPECT_THROW(writeTraversabilityPng(out, "/nonexistent-dir/x.png"), std::runtime_error);
 }
 
+TEST(CostmapImage, LethalCellsHaveTheirOwnColourApartFromTraversableZero) {
+  // A traversable cell at t = 0 (the highest non-lethal cost) and a lethal one must not look alike.
+  TraversabilityGrid g(GridGeometry::centered(0.3, 0.1, 0.1));  // 3 x 1 cells
+  g.set(0, 0.0f);
+  g.setLethal(1);
+  CostmapImageConfig cfg;
+  cfg.pixels_per_cell = 1;
+  const cv::Mat img = renderTraversability(g, cfg);
+  ASSERT_EQ(img.type(), CV_8UC4);
+  // Cell ix is drawn at row cols - 1 - ix (x up); one row of cells, so column 0.
+  auto bgr = [&](int ix) {
+    const cv::Vec4b p = img.at<cv::Vec4b>(g.cols() - 1 - ix, 0);
+    return cv::Vec3b(p[0], p[1], p[2]);
+  };
+  EXPECT_EQ(bgr(0), rainbowColor(0.0f));
+  EXPECT_EQ(bgr(1), kLethalBgr);
+  EXPECT_NE(bgr(1), rainbowColor(0.0f));
+  EXPECT_EQ(bgr(2), cv::Vec3b(128, 128, 128));  // unknown
+}
+
 TEST(Pipeline, TnsEndToEndOnASyntheticFrame) {
   CostmapPipeline pipeline(PipelineConfig{}, std::make_unique<TnsMethod>());
   SemanticCloud cloud;

@@ -176,6 +176,21 @@ TEST(NetworkMethod, BadWeightsAndShapesAreClearErrors) {
   StageTimes times;
   EXPECT_THROW(method.predict(scene(), {0.5, 0.0}, out, times), std::invalid_argument);
   MethodConfig m;
+  // The same mismatch is found when the pipeline is built, before any frame, naming both sizes.
+  m.method = "network";
+  m.weights_path = kWeights;
+  m.patches.patch_size = 0.8;
+  try {
+    CostmapPipeline pipeline(PipelineConfig{}, makeMethod(m));
+    ADD_FAILURE() << "a pipeline with 8-cell patches for a 10-cell network was built";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("10 x 10-cell patches"), std::string::npos) << what;
+    EXPECT_NE(what.find("gives 8"), std::string::npos) << what;
+  }
+  m.patches.patch_size = 1.0;
+  EXPECT_NO_THROW(CostmapPipeline(PipelineConfig{}, makeMethod(m)));
+  m = MethodConfig{};
   m.method = "network";
   EXPECT_THROW(makeMethod(m), std::invalid_argument);  // no weights_path
   m.method = "magic";

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "trav_costmap/costmap/world_costmap.hpp"
@@ -178,6 +179,49 @@ TEST(WorldCostmap, FootprintClearingMarksTheCellsUnderTheRobotFree) {
   // The footprint's area (0.6 m²) in 0.01 m² cells, plus the outline's cells.
   EXPECT_GE(blank.numKnown(), 60u);
   EXPECT_LE(blank.numKnown(), 100u);
+}
+
+TEST(WorldCostmap, FootprintClearingFreesCellsTheThresholdMadeLethal) {
+  // t = 0.2 under the robot and a lethal threshold of 0.3: those cells render 254, and a local
+  // planner would reject every trajectory from where the robot stands.
+  const float threshold = 0.3f;
+  WorldCostmap m(40, 40, 0.1, -2.0, -2.0);
+  TraversabilityGrid frame = uniformFrame(0.2f);
+  frame.set(frame.index(13, 10), 0.6f);  // local (+0.35, +0.05): above the threshold
+  m.place(frame, at(0.0, 0.0), 1.0);
+  ASSERT_EQ(m.cost(cellAt(m, 0.05, 0.05), threshold), cost::kLethal);
+  const std::vector<Eigen::Vector2d> fp{{0.5, 0.3}, {0.5, -0.3}, {-0.5, -0.3}, {-0.5, 0.3}};
+  EXPECT_FALSE(m.clearPolygon(fp, 2.0, threshold).empty());
+  EXPECT_FLOAT_EQ(m.value(cellAt(m, 0.05, 0.05)), 1.0f);
+  EXPECT_EQ(m.cost(cellAt(m, 0.05, 0.05), threshold), cost::kFreeSpace);
+  EXPECT_DOUBLE_EQ(m.observedAt(cellAt(m, 0.05, 0.05)), 2.0);
+  // Rough but not lethal at this threshold: kept.
+  EXPECT_FLOAT_EQ(m.value(cellAt(m, 0.35, 0.05)), 0.6f);
+  // Outside the footprint the threshold still makes the 0.2 cells lethal.
+  EXPECT_EQ(m.cost(cellAt(m, 0.85, 0.05), threshold), cost::kLethal);
+  // Without a threshold, t = 0.2 is rough ground and stays.
+  WorldCostmap plain(40, 40, 0.1, -2.0, -2.0);
+  plain.place(frame, at(0.0, 0.0), 1.0);
+  plain.clearPolygon(fp, 2.0);
+  EXPECT_FLOAT_EQ(plain.value(cellAt(plain, 0.05, 0.05)), 0.2f);
+}
+
+TEST(WorldCostmap, AKnownCellWithoutANumberIsPlacedAsLethal) {
+  // Under the maximum combination such a cell would otherwise write NO_INFORMATION (255) over a
+  // lower layer's LETHAL_OBSTACLE (254).
+  WorldCostmap m(40, 40, 0.1, -2.0, -2.0);
+  TraversabilityGrid frame = uniformFrame(0.5f);
+  frame.set(frame.index(10, 10), std::nanf(""));
+  frame.set(frame.index(11, 10), std::numeric_limits<float>::infinity());
+  m.place(frame, at(0.0, 0.0), 1.0);
+  for (double x : {0.05, 0.15}) {
+    const std::size_t k = cellAt(m, x, 0.05);
+    EXPECT_EQ(m.state(k), cost::CellState::kLethal) << x;
+    EXPECT_FLOAT_EQ(m.value(k), 0.0f) << x;
+  }
+  std::vector<std::uint8_t> master(m.numCells(), cost::kLethal);
+  m.combineInto(master.data(), m.all(), Combination::kMaximum, 0.0f);
+  for (std::uint8_t c : master) ASSERT_NE(c, cost::kNoInformation);
 }
 
 TEST(WorldCostmap, MovingTheOriginKeepsCellsAtTheirWorldPlace) {

@@ -21,6 +21,9 @@ from nav_msgs.msg import Odometry
 from sensor_msgs.msg import Imu, PointCloud2, PointField
 from tf2_msgs.msg import TFMessage
 
+# Stamps are Unix times, as in a real robot's bag: messages must print them to the millisecond
+# (a stream's six significant digits would print 1.43224e+09 for every one of them).
+T0 = 1432240000.0
 TRAIL_RGB = (230 << 16) | (200 << 8) | 140  # the trail's display colour (semantic_classes.hpp)
 
 
@@ -53,7 +56,7 @@ def cloud(stamp: rospy.Time, x0: float, labelled: bool) -> PointCloud2:
 
 
 def write_bag(path: Path) -> None:
-    t0, speed = 100.0, 0.8
+    t0, speed = T0, 0.8
     with rosbag.Bag(str(path), "w") as bag:
         for i in range(0, 15 * 50 + 1):  # odometry and tf at 50 Hz for 15 s, straight along +x
             t = t0 + i * 0.02
@@ -97,13 +100,22 @@ def main() -> int:
     print(out)
     checks = {
         "exit code 0": r.returncode == 0,
-        "the IMU gap is named with its topic and time": "gap of 1.5" in out and "on /imu/data at t = 105.995" in out,
-        "the out-of-order stamp is named": "out-of-order stamp on /imu/data at t = 110.5" in out,
+        "the IMU gap is named with its topic and time": "gap of 1.5" in out and "on /imu/data at t = 1432240005.995" in out,
+        "the out-of-order stamp is named": "out-of-order stamp on /imu/data at t = 1432240010.500" in out,
         "unlabelled clouds are named": "has no 'label' field" in out and "/camera/depth/points" in out,
         "samples without a label (the gap) are counted": "dropped: " in out and " 0 without a risk label" not in out,
         "the rest of the data is used": "samples, " in out and not out.startswith("trav_dataset: 0 samples"),
         "unlabelled clouds are counted": "15 without labels" in out,  # 31 clouds, every second one
     }
+    # The same bag read for a topic it lacks: the message says that no bag was usable, not what
+    # the empty data set then fails on.
+    r = subprocess.run([args.trav_dataset, "--cloud-topic", "/velodyne_points", "--out",
+                        str(args.workdir / "none.safetensors"), str(bag)], capture_output=True, text=True, timeout=300)
+    none = r.stdout + r.stderr
+    print(none)
+    checks["a bag without the cloud topic: the topic is named"] = "no messages on /velodyne_points" in none
+    checks["a bag without the cloud topic: no bag was usable, exit 2"] = (
+        r.returncode == 2 and "the bag could not be used" in none and "steady motion" not in none)
     for what, ok in checks.items():
         print(("ok   " if ok else "FAIL ") + what)
     return 0 if all(checks.values()) else 1

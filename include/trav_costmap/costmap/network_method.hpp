@@ -69,6 +69,9 @@ class NetworkMethod : public TraversabilityMethod {
   explicit NetworkMethod(const NetworkMethodConfig& config);
   std::string name() const override { return "network"; }
   void predict(const LocalGrid& grid, const Velocity& velocity, TraversabilityGrid& out, StageTimes& times) override;
+  /// @throw std::invalid_argument when patch_size on this grid's resolution gives another number of
+  ///        cells than the weights' patches have.
+  void checkGeometry(const GridGeometry& geometry) const override;
 
   const nn::CostNet& net() const { return *net_; }
   /// The sequences used for `layout` (count × length indices), exposed for tests.

@@ -40,6 +40,9 @@ class TraversabilityMethod {
   /// Adds its own stages to `times`. @throw std::invalid_argument on inputs it cannot use.
   virtual void predict(const LocalGrid& grid, const Velocity& velocity, TraversabilityGrid& out,
                        StageTimes& times) = 0;
+  /// Checks, once and before any frame, that the method can run on grids of `geometry` (the
+  /// network: its patch size in cells). @throw std::invalid_argument naming what does not match.
+  virtual void checkGeometry(const GridGeometry& /*geometry*/) const {}
 };
 
 /// The TNS baseline as a method.
@@ -61,7 +64,8 @@ struct PipelineConfig {
 
 class CostmapPipeline {
  public:
-  /// @throw std::invalid_argument for an invalid config (grid, features, safety net) or a null method.
+  /// @throw std::invalid_argument for an invalid config (grid, features, safety net), a null method,
+  ///        or a method that cannot run on the configured grid (TraversabilityMethod::checkGeometry).
   CostmapPipeline(const PipelineConfig& config, std::unique_ptr<TraversabilityMethod> method);
 
   /// One update; the result stays valid until the next call.

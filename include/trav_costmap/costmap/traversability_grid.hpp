@@ -64,7 +64,12 @@ struct CostmapImageConfig {
 /// The paper's rainbow colour map: red = 0 (impassable) through yellow, green, blue to purple = 1.
 cv::Vec3b rainbowColor(float traversability);
 
-/// Robot-centred picture (x up, y left, like the grid pictures); lethal cells are t = 0 (red).
+/// Lethal cells' colour (BGR) in the pictures: black, apart from the rainbow, so that a lethal cell
+/// never looks like traversable ground at t = 0 (red), which the planner may still cross.
+inline const cv::Vec3b kLethalBgr(0, 0, 0);
+
+/// Robot-centred picture (x up, y left, like the grid pictures): traversable cells in the rainbow
+/// of their t, lethal cells black (kLethalBgr), unknown cells grey (or transparent).
 cv::Mat renderTraversability(const TraversabilityGrid& grid, const CostmapImageConfig& config = {});
 
 /// @throw std::runtime_error naming the path when writing fails.

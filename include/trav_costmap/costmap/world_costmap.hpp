@@ -73,7 +73,8 @@ class WorldCostmap {
 
   /// Writes the known cells of `frame`, whose grid frame sits at `world_from_grid` (a levelled pose:
   /// only its heading and position are used). Each world cell takes the frame cell under its centre.
-  /// Returns the cells written.
+  /// A known frame cell whose t is not finite is written as lethal, so that no known cell of this
+  /// costmap is without a number. Returns the cells written.
   CellBounds place(const TraversabilityGrid& frame, const Eigen::Isometry3d& world_from_grid, double stamp);
 
   /// Cells last observed before `now − decay_time` become unknown (decay_time ≤ 0: nothing happens).
@@ -84,10 +85,11 @@ class WorldCostmap {
   CellBounds clearArea(int start_i, int start_j, int end_i, int end_j, bool invert);
 
   /// Footprint clearing: of the cells whose centre lies inside the convex polygon (world x, y), or that
-  /// its outline crosses, the unknown and lethal ones become traversable with t = 1, observed at
-  /// `stamp`: the robot stands on them, so they are neither unseen nor an obstacle. Cells with an
-  /// observed traversability keep it (a rough patch stays rough after the robot has crossed it).
-  CellBounds clearPolygon(const std::vector<Eigen::Vector2d>& polygon, double stamp);
+  /// its outline crosses, those that would render unknown or lethal at `lethal_threshold` (unknown,
+  /// lethal, or t below the threshold) become traversable with t = 1, observed at `stamp`: the robot
+  /// stands on them, so they are neither unseen nor an obstacle. Cells with an observed traversability
+  /// at or above the threshold keep it (a rough patch stays rough after the robot has crossed it).
+  CellBounds clearPolygon(const std::vector<Eigen::Vector2d>& polygon, double stamp, float lethal_threshold = 0.0f);
 
   /// Every cell unknown.
   void clear();
@@ -117,7 +119,6 @@ class WorldCostmap {
   /// The cells (clipped to the grid) of the bounding box of some world points.
   CellBounds cellsUnder(const std::vector<Eigen::Vector2d>& points) const;
   void shiftRows(int di, int dj);
-  void clearOutsideOverlap(int di, int dj);
 
   unsigned cols_ = 0, rows_ = 0;
   double resolution_ = 0.1, origin_x_ = 0.0, origin_y_ = 0.0;

@@ -6,6 +6,9 @@
 #include <memory>
 #include <string>
 
+#include <string>
+#include <vector>
+
 #include <ros/node_handle.h>
 
 #include "trav_costmap/core/label_map.hpp"
@@ -35,9 +38,25 @@ struct PipelineParams {
   SemanticOctoMapConfig octomap;  ///< `octomap/resolution`, `octomap/max_range`
 };
 
-/// Reads every parameter from `nh` (a private or layer namespace), falling back to the defaults.
-/// @throw std::invalid_argument naming the parameter for invalid values (negative sizes, a patch
-///        that is not a whole number of cells, an unknown class name, an unknown method, ...).
+/// Reads every parameter from `nh` (a private or layer namespace); a parameter that is not set takes
+/// its default.
+/// @throw std::invalid_argument naming the parameter for a value of the wrong type (a string where a
+///        list of class names belongs, a number given as a string, ...) and for invalid values
+///        (negative sizes, a patch that is not a whole number of cells, an unknown class name, an
+///        unknown method, ...).
 PipelineParams loadPipelineParams(const ros::NodeHandle& nh);
+
+/// One parameter: `fallback` when it is not set. @throw std::invalid_argument naming the parameter,
+/// the type expected and the type found when it is set but of another type.
+bool readParam(const ros::NodeHandle& nh, const std::string& name, bool fallback);
+int readParam(const ros::NodeHandle& nh, const std::string& name, int fallback);
+double readParam(const ros::NodeHandle& nh, const std::string& name, double fallback);
+std::string readParam(const ros::NodeHandle& nh, const std::string& name, const std::string& fallback);
+
+/// The keys of costmap_2d's obstacle layer that this layer does not read (observation_persistence,
+/// marking, clearing, sensor_frame, obstacle_range, ...) set under `nh` or under one of the
+/// observation `sources`, as resolved names: configurations copied from an obstacle layer carry
+/// them, and a user should hear that they have no effect.
+std::vector<std::string> obstacleLayerKeysIn(const ros::NodeHandle& nh, const std::vector<std::string>& sources);
 
 }  // namespace trav_costmap::ros_adapter

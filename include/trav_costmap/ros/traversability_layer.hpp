@@ -85,8 +85,10 @@ class TraversabilityLayer : public costmap_2d::CostmapLayer {
     Eigen::Isometry3d world_from_grid = Eigen::Isometry3d::Identity();
     double stamp = 0.0;
   };
-  /// A per-instance log throttle (ROS_*_THROTTLE is one per call site, shared by every layer).
+  /// A per-instance log throttle (ROS_*_THROTTLE is one per call site, shared by every layer). Safe
+  /// to call from any thread: the worker, costmap_2d's update thread and dynamic_reconfigure's.
   struct Throttle {
+    std::mutex mutex;
     ros::WallTime last;
     bool ready(double period);
   };
@@ -94,6 +96,7 @@ class TraversabilityLayer : public costmap_2d::CostmapLayer {
   void setUp();
   void readParameters(const ros::NodeHandle& nh);
   void readSources(const ros::NodeHandle& nh, const ros_adapter::PipelineParams& params);
+  void warnIgnoredKeys(const ros::NodeHandle& nh) const;
   void subscribe();
   void unsubscribe();
   void onCloud(Source* source, const sensor_msgs::PointCloud2::ConstPtr& msg);
@@ -150,7 +153,9 @@ class TraversabilityLayer : public costmap_2d::CostmapLayer {
   // Guarded by the costmap mutex (getMutex()).
   WorldCostmap world_;
   ros::Time started_;  ///< when the sources were subscribed: no staleness warning before a grace period
-  Throttle stale_log_, input_log_, broken_log_, odom_log_, error_log_;
+  Throttle stale_log_, input_log_, broken_log_, odom_log_;
+  Throttle frame_log_;  ///< the worker's: frames that gave no grid
+  Throttle cycle_log_;  ///< costmap_2d's update thread: updateBounds / updateCosts failures
   std::uint64_t reported_rejections_ = 0;
   ros::Time last_diagnostics_;
   ros::Publisher diagnostics_pub_, timing_pub_;
