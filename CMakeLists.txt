@@ -61,6 +61,13 @@ set(TRAV_ROS_COMPONENTS roscpp roslib sensor_msgs nav_msgs std_msgs geometry_msg
 set(TRAV_HAVE_ROS OFF)
 set(TRAV_HAVE_GRID_MAP OFF)
 if(TRAV_COSTMAP_WITH_ROS)
+  # rosrun looks for a package's programs in catkin's libexec folder and anywhere in the package's
+  # source tree, and ignores every path below <source>/build/. A build in <source>/build (the
+  # scripts' default) therefore keeps its devel space beside it, in <source>/devel, where rosrun
+  # finds each node exactly once. A build elsewhere keeps catkin's default, <build>/devel.
+  if(NOT CATKIN_DEVEL_PREFIX AND PROJECT_BINARY_DIR STREQUAL "${PROJECT_SOURCE_DIR}/build")
+    set(CATKIN_DEVEL_PREFIX "${PROJECT_SOURCE_DIR}/devel")
+  endif()
   find_package(catkin QUIET COMPONENTS ${TRAV_ROS_COMPONENTS} message_generation)
   if(catkin_FOUND)
     set(TRAV_HAVE_ROS ON)

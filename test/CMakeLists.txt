@@ -240,6 +240,12 @@ if(TRAV_HAVE_ROS)
     add_test(NAME launch_${launch_name}
       COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX} roslaunch --nodes ${launch})
   endforeach()
+  # Every shipped launch file's parameters for its supported argument combinations (roslaunch
+  # --dump-params: nothing runs, so the navigation stack need not be installed).
+  add_test(NAME launch_params
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
+            ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/ros/test_launch_params.py)
+  set_tests_properties(launch_params PROPERTIES PASS_REGULAR_EXPRESSION "test_launch_params: 0 of [0-9]+ cases failed")
   add_test(NAME rostest_traversability_node
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
             rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/traversability_node.test)
@@ -296,6 +302,17 @@ if(TRAV_HAVE_ROS)
   set_tests_properties(rostest_trav_sim_node PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
   add_test(NAME trav_sim_node_help COMMAND trav_sim_node --help)
   set_tests_properties(trav_sim_node_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: rosrun trav_costmap trav_sim_node")
+  # rosrun finds each node once, as the docs run them (rosrun searches the whole source tree, so a
+  # second build folder inside it, other than build/, shows rosrun a second copy: not tested there).
+  string(FIND "${PROJECT_BINARY_DIR}/" "${PROJECT_SOURCE_DIR}/" _in_source)
+  if(NOT _in_source EQUAL 0 OR PROJECT_BINARY_DIR STREQUAL "${PROJECT_SOURCE_DIR}/build")
+    foreach(node trav_sim_node traversability_node)
+      add_test(NAME rosrun_${node} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
+                                           rosrun trav_costmap ${node} --help)
+      set_tests_properties(rosrun_${node} PROPERTIES PASS_REGULAR_EXPRESSION "usage: rosrun trav_costmap ${node}"
+                                                     FAIL_REGULAR_EXPRESSION "non-unique|Couldn't find")
+    endforeach()
+  endif()
   foreach(script check_navigation_stack measure_sim_rtf trav_eval_move_base)
     add_test(NAME ${script}_help COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/${script}.py --help)
     set_tests_properties(${script}_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: ${script}.py")

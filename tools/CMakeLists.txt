@@ -1,12 +1,20 @@
 # Command-line programs. They are always reachable as <build>/bin/<program>, so scripts and docs
 # have one path: in a plain build that is where they land; under catkin they land where rosrun finds
-# them (devel/lib/trav_costmap) and <build>/bin is a link to that folder.
+# them (<devel>/lib/trav_costmap; the devel space of a build in <source>/build is <source>/devel)
+# and <build>/bin is a link to that folder.
 if(TRAV_HAVE_ROS)
   set(TRAV_TOOLS_OUTPUT_DIR ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
   set(TRAV_TOOLS_INSTALL_DIR ${CATKIN_PACKAGE_BIN_DESTINATION})
   file(MAKE_DIRECTORY ${TRAV_TOOLS_OUTPUT_DIR})
-  if(NOT EXISTS ${PROJECT_BINARY_DIR}/bin)
-    file(CREATE_LINK ${TRAV_TOOLS_OUTPUT_DIR} ${PROJECT_BINARY_DIR}/bin SYMBOLIC)
+  set(_link ${PROJECT_BINARY_DIR}/bin)
+  if(IS_SYMLINK ${_link})
+    file(READ_SYMLINK ${_link} _target)
+    if(NOT _target STREQUAL TRAV_TOOLS_OUTPUT_DIR)  # a build configured with another devel space
+      file(REMOVE ${_link})
+    endif()
+  endif()
+  if(NOT EXISTS ${_link})
+    file(CREATE_LINK ${TRAV_TOOLS_OUTPUT_DIR} ${_link} SYMBOLIC)
   endif()
 else()
   set(TRAV_TOOLS_OUTPUT_DIR ${PROJECT_BINARY_DIR}/bin)

@@ -76,7 +76,7 @@ def main() -> int:
     missing = [n for n, p in found.items() if p is None and n != "trav_costmap"]
     problems = []
     if found["trav_costmap"] is None:
-        problems.append("trav_costmap itself is not on ROS_PACKAGE_PATH: source its devel space (build/devel/setup.bash)")
+        problems.append("trav_costmap itself is not on ROS_PACKAGE_PATH: source its devel space (devel/setup.bash for the build in build/)")
     if missing:
         problems.append("missing ROS packages: " + ", ".join(missing) + "\n" + HINT_STACK)
     if found.get("trav_costmap") and layer_library(found["trav_costmap"]) is None:

@@ -69,7 +69,14 @@
     <rosparam file="$(arg config)/local_costmap.yaml" command="load" ns="local_costmap"/>
     <rosparam file="$(arg config)/costmap_common.yaml" command="load" ns="global_costmap"/>
     <rosparam file="$(arg config)/global_costmap.yaml" command="load" ns="global_costmap"/>
-    <!-- per_layer_prediction: no observation_sources, so each layer predicts from cloud_topic itself. -->
+    <!-- per_layer_prediction: each layer runs the pipeline itself, with the node's configuration
+         (traversability_node.yaml, then the same overrides as the node), and no observation_sources,
+         so that it predicts from cloud_topic. roslaunch allows no <group> inside a <node>: each
+         parameter carries the condition itself. -->
+    <rosparam if="$(arg per_layer_prediction)" file="$(arg config)/traversability_node.yaml" command="load"
+              ns="local_costmap/traversability"/>
+    <rosparam if="$(arg per_layer_prediction)" file="$(arg config)/traversability_node.yaml" command="load"
+              ns="global_costmap/traversability"/>
     <param if="$(arg per_layer_prediction)" name="local_costmap/traversability/observation_sources" value=""/>
     <param if="$(arg per_layer_prediction)" name="global_costmap/traversability/observation_sources" value=""/>
     <param if="$(arg per_layer_prediction)" name="local_costmap/traversability/cloud_topic" value="$(arg cloud_topic)"/>
@@ -78,17 +85,19 @@
     <param if="$(arg per_layer_prediction)" name="global_costmap/traversability/method" value="$(arg method)"/>
     <param if="$(arg per_layer_prediction)" name="local_costmap/traversability/num_threads" value="$(arg prediction_threads)"/>
     <param if="$(arg per_layer_prediction)" name="global_costmap/traversability/num_threads" value="$(arg prediction_threads)"/>
-    <group if="$(arg per_layer_prediction)">
-      <param if="$(eval weights_path != '')" name="local_costmap/traversability/weights_path" value="$(arg weights_path)"/>
-      <param if="$(eval weights_path != '')" name="global_costmap/traversability/weights_path" value="$(arg weights_path)"/>
-      <rosparam if="$(eval impassable_classes != '')" param="local_costmap/traversability/impassable_classes" subst_value="true">$(arg impassable_classes)</rosparam>
-      <rosparam if="$(eval impassable_classes != '')" param="global_costmap/traversability/impassable_classes" subst_value="true">$(arg impassable_classes)</rosparam>
-      <param name="local_costmap/traversability/safety_net/enabled" value="$(arg safety_net)"/>
-      <param name="global_costmap/traversability/safety_net/enabled" value="$(arg safety_net)"/>
-      <param if="$(eval sparse_patch_traversability != '')" name="local_costmap/traversability/sparse_patch_traversability"
-             value="$(arg sparse_patch_traversability)"/>
-      <param if="$(eval sparse_patch_traversability != '')" name="global_costmap/traversability/sparse_patch_traversability"
-             value="$(arg sparse_patch_traversability)"/>
-    </group>
+    <param if="$(eval per_layer_prediction and weights_path != '')" name="local_costmap/traversability/weights_path"
+           value="$(arg weights_path)"/>
+    <param if="$(eval per_layer_prediction and weights_path != '')" name="global_costmap/traversability/weights_path"
+           value="$(arg weights_path)"/>
+    <rosparam if="$(eval per_layer_prediction and impassable_classes != '')"
+              param="local_costmap/traversability/impassable_classes" subst_value="true">$(arg impassable_classes)</rosparam>
+    <rosparam if="$(eval per_layer_prediction and impassable_classes != '')"
+              param="global_costmap/traversability/impassable_classes" subst_value="true">$(arg impassable_classes)</rosparam>
+    <param if="$(arg per_layer_prediction)" name="local_costmap/traversability/safety_net/enabled" value="$(arg safety_net)"/>
+    <param if="$(arg per_layer_prediction)" name="global_costmap/traversability/safety_net/enabled" value="$(arg safety_net)"/>
+    <param if="$(eval per_layer_prediction and sparse_patch_traversability != '')"
+           name="local_costmap/traversability/sparse_patch_traversability" value="$(arg sparse_patch_traversability)"/>
+    <param if="$(eval per_layer_prediction and sparse_patch_traversability != '')"
+           name="global_costmap/traversability/sparse_patch_traversability" value="$(arg sparse_patch_traversability)"/>
   </node>
 </launch>

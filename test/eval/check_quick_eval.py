@@ -76,7 +76,9 @@ def main():
             parts = sum(c["part"] for k, c in causes.items() if k != "cells")
             if len(causes) != 6 or causes["cells"] != r["cells"] - r["traversable_cells"]:
                 fail(f"costmap {r['scene']}/{r['method']}: obstacle_causes {causes!r}")
-            if abs(parts - r["mean_obstacle"]) > 1e-9:
+            # Both are sums of the same float32 t values, in different orders and groupings (per
+            # cause, per cell): they agree to float32's ~7 significant digits, not to double's.
+            if abs(parts - r["mean_obstacle"]) > 1e-6 * max(1.0, abs(r["mean_obstacle"])) + 1e-7:
                 fail(f"costmap {r['scene']}/{r['method']}: the causes add up to {parts}, not the mean {r['mean_obstacle']}")
     nav = res.get("navigation", [])
     if len(nav) != 2 * len(methods):

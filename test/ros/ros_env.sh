@@ -21,6 +21,6 @@ export CMAKE_PREFIX_PATH=${CMAKE_PREFIX_PATH}${caller_prefix:+:$caller_prefix}
 export ROS_PACKAGE_PATH=${ROS_PACKAGE_PATH}${caller_packages:+:$caller_packages}
 export LD_LIBRARY_PATH=${LD_LIBRARY_PATH:-}${caller_ld:+:$caller_ld}
 export PYTHONPATH=${PYTHONPATH:-}${caller_python:+:$caller_python}
-export ROS_HOME=${ROS_HOME:-$(dirname "$devel")/ros_home}
-export ROS_TEST_RESULTS_DIR=${ROS_TEST_RESULTS_DIR:-$(dirname "$devel")/test_results}
+export ROS_HOME=${ROS_HOME:-$devel/ros_home}
+export ROS_TEST_RESULTS_DIR=${ROS_TEST_RESULTS_DIR:-$devel/test_results}
 exec "${command[@]}"
