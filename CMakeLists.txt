@@ -59,7 +59,6 @@ find_package(Threads REQUIRED)
 set(TRAV_ROS_COMPONENTS roscpp roslib sensor_msgs nav_msgs std_msgs geometry_msgs tf2 tf2_ros tf2_eigen
   tf2_msgs rosbag_storage dynamic_reconfigure rosgraph_msgs std_srvs diagnostic_msgs)
 set(TRAV_HAVE_ROS OFF)
-set(TRAV_HAVE_GRID_MAP OFF)
 if(TRAV_COSTMAP_WITH_ROS)
   # rosrun looks for a package's programs in catkin's libexec folder and anywhere in the package's
   # source tree, and ignores every path below <source>/build/. A build in <source>/build (the
@@ -77,12 +76,6 @@ if(TRAV_COSTMAP_WITH_ROS)
     set(TRAV_HAVE_COSTMAP_2D OFF)
     if(costmap_2d_FOUND AND pluginlib_FOUND)
       set(TRAV_HAVE_COSTMAP_2D ON)
-    endif()
-    # traversability_node's ~grid_map output (grid_map_msgs/GridMap): where grid_map_msgs is found
-    # (not packaged by Debian; launch_docs/ros.md builds it from source).
-    find_package(grid_map_msgs QUIET)
-    if(grid_map_msgs_FOUND)
-      set(TRAV_HAVE_GRID_MAP ON)
     endif()
     # The segmentation node (optional: without these packages the rest still builds).
     find_package(cv_bridge QUIET)
@@ -106,7 +99,7 @@ if(TRAV_COSTMAP_WITH_ROS)
     message(STATUS "trav_costmap: catkin/ROS not found, building the ROS-free core only")
   endif()
 endif()
-message(STATUS "trav_costmap: ROS targets ${TRAV_HAVE_ROS}, costmap_2d layer ${TRAV_HAVE_COSTMAP_2D}, segmentation node ${TRAV_HAVE_SEG_NODE}, grid_map output ${TRAV_HAVE_GRID_MAP}")
+message(STATUS "trav_costmap: ROS targets ${TRAV_HAVE_ROS}, costmap_2d layer ${TRAV_HAVE_COSTMAP_2D}, segmentation node ${TRAV_HAVE_SEG_NODE}")
 
 # --- Where the package config goes ------------------------------------------------------------------
 # The installed tree has one trav_costmapConfig.cmake. A plain build installs it in lib/cmake; a ROS

@@ -30,8 +30,6 @@
   <!-- The layer plugin builds where the ROS navigation stack is installed (not packaged by Debian). -->
   <depend>costmap_2d</depend>
   <depend>pluginlib</depend>
-  <!-- traversability_node's ~grid_map output builds where grid_map_msgs is found (not packaged by Debian). -->
-  <depend>grid_map_msgs</depend>
   <depend>tf2_msgs</depend>
   <depend>rosbag_storage</depend>
   <depend>rosgraph_msgs</depend>

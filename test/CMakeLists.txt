@@ -45,22 +45,6 @@ if(TRAV_HAVE_ROS)
   target_link_libraries(test_ros_conversion PRIVATE trav_costmap_ros)
   trav_add_gtest(test_sim_bag ros/test_sim_bag.cpp)
   target_link_libraries(test_sim_bag PRIVATE trav_costmap_sim_bag)
-  # traversability_node's ~grid_map (grid_map_msgs/GridMap): its layout, and the node publishing it;
-  # reported as skipped (not passed) where grid_map_msgs is not found.
-  if(TRAV_HAVE_GRID_MAP)
-    trav_add_gtest(test_grid_map_message ros/test_grid_map_message.cpp)
-    target_link_libraries(test_grid_map_message PRIVATE trav_costmap_node)
-    add_test(NAME rostest_traversability_node_grid_map
-      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
-              rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/traversability_node_grid_map.test)
-    set_tests_properties(rostest_traversability_node_grid_map PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
-  else()
-    foreach(skipped test_grid_map_message rostest_traversability_node_grid_map)
-      add_test(NAME ${skipped} COMMAND ${CMAKE_COMMAND} -E echo
-        "SKIPPED: grid_map_msgs is not installed; traversability_node was built without ~grid_map")
-      set_tests_properties(${skipped} PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED")
-    endforeach()
-  endif()
 endif()
 
 # The Python mirror of the semantic class table must match the C++ header.

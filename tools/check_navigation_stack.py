@@ -22,7 +22,7 @@ HINT_STACK = (
 HINT_LAYER = (
     "trav_costmap's layer plugin (libtrav_costmap_layer) was not built: trav_costmap was configured\n"
     "without costmap_2d. Source the navigation stack's setup.bash, then rebuild trav_costmap\n"
-    "(e.g. scripts/build.sh, or TRAV_BUILD_DIR=build-nav scripts/build.sh) and source its devel space.")
+    "(scripts/build.sh configures build/ again) and source its devel space (devel/setup.bash).")
 
 
 def package_of(plugin: str) -> str:

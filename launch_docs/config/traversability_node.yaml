@@ -22,7 +22,6 @@ accumulate: none                # octomap: integrate clouds over time in a seman
 octomap:                        # only with accumulate: octomap
   resolution: 0.1               # [m] leaf edge
   max_range: 30.0               # [m] rays are cut here (the end point is not inserted)
-# publish_grid_map: true      # node only: also ~grid_map (grid_map_msgs/GridMap) when built with grid_map_msgs
 tns:                            # the non-learned baseline
   critical_slope: 30.0          # [deg] steepest slope the robot climbs
   critical_step: 0.15           # [m] highest step it climbs

@@ -17,12 +17,6 @@ add_dependencies(trav_costmap_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJEC
 add_library(trav_costmap_node traversability_node.cpp)
 target_link_libraries(trav_costmap_node PUBLIC trav_costmap_ros)
 target_compile_options(trav_costmap_node PRIVATE ${TRAV_WARNINGS})
-# Its ~grid_map output (grid_map_msgs/GridMap), where grid_map_msgs is found.
-if(TRAV_HAVE_GRID_MAP)
-  target_sources(trav_costmap_node PRIVATE grid_map_message.cpp)
-  target_include_directories(trav_costmap_node SYSTEM PUBLIC ${grid_map_msgs_INCLUDE_DIRS})
-  target_compile_definitions(trav_costmap_node PUBLIC TRAV_COSTMAP_HAVE_GRID_MAP)
-endif()
 
 add_executable(traversability_node traversability_node_main.cpp)
 target_link_libraries(traversability_node PRIVATE trav_costmap_node)

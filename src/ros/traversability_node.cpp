@@ -7,9 +7,6 @@
 #include <std_msgs/String.h>
 
 #include "trav_costmap/ros/frames.hpp"
-#ifdef TRAV_COSTMAP_HAVE_GRID_MAP
-#include "trav_costmap/ros/grid_map_message.hpp"
-#endif
 #include "trav_costmap/ros/grid_message.hpp"
 #include "trav_costmap/ros/log_text.hpp"
 
@@ -23,45 +20,37 @@ TraversabilityNode::TraversabilityNode(ros::NodeHandle nh, ros::NodeHandle pnh, 
   occupancy_pub_ = pnh.advertise<nav_msgs::OccupancyGrid>("traversability", 1);
   cloud_pub_ = pnh.advertise<sensor_msgs::PointCloud2>("cost_cloud", 1);
   timing_pub_ = pnh.advertise<std_msgs::String>("timing", 5);
-  advertiseGridMap(pnh);
+  warnRemovedParameters(pnh);
   diagnostics_pub_ = nh.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 2);
   diagnostics_timer_ = nh.createTimer(ros::Duration(1.0), &TraversabilityNode::publishDiagnostics, this);
-  // Queue of 2: a cloud that arrives while the previous one is predicted waits instead of being lost,
-  // and anything older is superseded (counted).
-  cloud_sub_ = nh.subscribe(params.cloud_topic, 2, &TraversabilityNode::onCloud, this);
+  // The callback only keeps the newest cloud (the worker predicts), so roscpp's queue never fills.
+  cloud_sub_ = nh.subscribe(params.cloud_topic, 5, &TraversabilityNode::onCloud, this);
   odom_sub_ = nh.subscribe(params.odom_topic, 10, &TraversabilityNode::onOdom, this);
   ROS_INFO("%s: method '%s', cloud '%s', odom '%s', %.1f m grid at %.2f m; publishing %s", name_.c_str(),
            params.method.method.c_str(), cloud_sub_.getTopic().c_str(), odom_sub_.getTopic().c_str(),
            params.pipeline.geometry.size_x, params.pipeline.geometry.resolution, grid_pub_.getTopic().c_str());
+  worker_ = std::thread(&TraversabilityNode::workerLoop, this);  // last: a cloud received before waits
 }
 
-void TraversabilityNode::advertiseGridMap(ros::NodeHandle& pnh) {
-#ifdef TRAV_COSTMAP_HAVE_GRID_MAP
-  if (pnh.param("publish_grid_map", true)) grid_map_pub_ = pnh.advertise<grid_map_msgs::GridMap>("grid_map", 1);
-#else
-  if (pnh.param("publish_grid_map", false)) {
-    ROS_WARN("%s: publish_grid_map is set, but this build has no grid_map_msgs (see launch_docs/ros.md): "
-             "~grid_map is not published", name_.c_str());
+void TraversabilityNode::warnRemovedParameters(const ros::NodeHandle& pnh) const {
+  if (pnh.hasParam("publish_grid_map")) {
+    ROS_WARN("%s: publish_grid_map is set, but traversability_node publishes no grid_map_msgs/GridMap: "
+             "convert ~traversability (nav_msgs/OccupancyGrid) with grid_map_ros' GridMapRosConverter::"
+             "fromOccupancyGrid, or read ~grid (launch_docs/ros.md)", name_.c_str());
   }
-#endif
-}
-
-void TraversabilityNode::publishGridMap(const ros::Time& stamp) {
-#ifdef TRAV_COSTMAP_HAVE_GRID_MAP
-  if (!grid_map_pub_ || grid_map_pub_.getNumSubscribers() == 0) return;
-  grid_map_msgs::GridMap map;
-  toGridMapMessage(predictor_->result(), predictor_->odomFromLevelled(), predictor_->params().odom_frame, stamp, map);
-  grid_map_pub_.publish(map);
-#else
-  (void)stamp;
-#endif
 }
 
 TraversabilityNode::~TraversabilityNode() {
-  // Stop the callbacks before the members they use go.
+  // Stop the callbacks and the worker before the members they use go.
   cloud_sub_.shutdown();
   odom_sub_.shutdown();
   diagnostics_timer_.stop();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_all();
+  if (worker_.joinable()) worker_.join();
 }
 
 void TraversabilityNode::onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
@@ -72,30 +61,58 @@ void TraversabilityNode::onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
 }
 
 void TraversabilityNode::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
-  Velocity v;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    v = velocity_;
     ++counts_.received;
-    if (!have_odom_) {
-      ROS_WARN_THROTTLE(10.0, "%s: no odometry on %s yet, using v = 0, w = 0", name_.c_str(),
-                        odom_sub_.getTopic().c_str());
+    if (waiting_) ++counts_.superseded;  // only the newest cloud matters
+    waiting_ = msg;
+  }
+  wake_.notify_one();
+}
+
+void TraversabilityNode::workerLoop() {
+  for (;;) {
+    sensor_msgs::PointCloud2::ConstPtr msg;
+    Velocity v;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait(lock, [this] { return stop_ || waiting_; });
+      if (stop_) return;
+      msg.swap(waiting_);
+      v = velocity_;
+      if (!have_odom_) {
+        ROS_WARN_THROTTLE(10.0, "%s: no odometry on %s yet, using v = 0, w = 0", name_.c_str(),
+                          predictor_->params().odom_topic.c_str());
+      }
+    }
+    try {
+      predictOne(*msg, v);
+    } catch (const std::exception& e) {  // never out of the thread: that would end the node
+      std::lock_guard<std::mutex> lock(mutex_);
+      counts_.add(CloudOutcome::kFailed);
+      last_error_ = e.what();
+      ROS_ERROR_THROTTLE(2.0, "%s: %s", name_.c_str(), asciiLog(last_error_).c_str());
     }
   }
+}
+
+void TraversabilityNode::predictOne(const sensor_msgs::PointCloud2& msg, const Velocity& v) {
   std::string error;
-  const CloudOutcome outcome = predictor_->predict(*msg, tf_, v, error);
+  const CloudOutcome outcome = predictor_->predict(msg, tf_, v, error);
   const std::string warning = predictor_->takeOneTimeWarning();
   if (!warning.empty()) ROS_WARN("%s: %s", name_.c_str(), asciiLog(warning).c_str());
+  std::string summary;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     counts_.add(outcome);
     if (outcome != CloudOutcome::kPredicted) last_error_ = error;
+    summary = counts_.summary();
   }
   if (outcome != CloudOutcome::kPredicted) {
-    ROS_WARN_THROTTLE(2.0, "%s: %s (%s)", name_.c_str(), asciiLog(error).c_str(), counts_.summary().c_str());
+    ROS_WARN_THROTTLE(2.0, "%s: %s (%s)", name_.c_str(), asciiLog(error).c_str(), summary.c_str());
     return;
   }
-  publishResult(*msg, v);
+  publishResult(msg, v);
 }
 
 void TraversabilityNode::publishResult(const sensor_msgs::PointCloud2& msg, const Velocity& velocity) {
@@ -120,7 +137,6 @@ void TraversabilityNode::publishResult(const sensor_msgs::PointCloud2& msg, cons
                 msg.header.stamp, cloud);
     cloud_pub_.publish(cloud);
   }
-  publishGridMap(msg.header.stamp);
   std_msgs::String timing;
   timing.data = predictor_->times().toJson();
   timing_pub_.publish(timing);
@@ -154,6 +170,7 @@ void TraversabilityNode::publishDiagnostics(const ros::TimerEvent&) {
     status.values.push_back(kv);
   };
   value("received", counts.received);
+  value("superseded", counts.superseded);
   for (int i = 0; i < kNumCloudOutcomes; ++i) value(cloudOutcomeName(static_cast<CloudOutcome>(i)), counts.by_outcome[i]);
   diagnostic_msgs::DiagnosticArray array;
   array.header.stamp = ros::Time::now();

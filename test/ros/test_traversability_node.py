@@ -71,7 +71,8 @@ def robot_tf(stamp: rospy.Time) -> TFMessage:
 
 class TraversabilityNodeTest(unittest.TestCase):
     def setUp(self) -> None:
-        rospy.init_node("traversability_node_test", anonymous=True)
+        if not rospy.core.is_initialized():  # once per process: each test's setUp comes here
+            rospy.init_node("traversability_node_test", anonymous=True)
         from trav_costmap.msg import TraversabilityMap  # generated into the devel space
         self.grids: list[OccupancyGrid] = []
         self.float_grids: list = []
@@ -108,6 +109,7 @@ class TraversabilityNodeTest(unittest.TestCase):
                     return
                 last = counts
             time.sleep(0.05)
+        self.fail(f"the node did not become idle within 30 s: {self.counts}")
 
     def reject(self, msg: PointCloud2, reason: str) -> None:
         """Sends one bad cloud and waits until the node counts it under `reason`, publishing nothing."""
@@ -207,6 +209,30 @@ class TraversabilityNodeTest(unittest.TestCase):
         self.assertEqual(self.cell_at(grid, 1.0 - 1.05, 2.0 + 2.05), 100)
         grid = self.send(lambda s: cloud_msg(pts, s))
         self.assertIsNotNone(grid, "the node stopped working after malformed clouds")
+
+    def test_superseded_clouds_are_counted(self) -> None:
+        """Clouds arriving faster than the node predicts supersede the one waiting: each is counted,
+        none is dropped uncounted (received = predicted + superseded + rejected)."""
+        burst = rospy.Publisher("/camera/points", PointCloud2, queue_size=50)
+        deadline = time.time() + 30
+        while burst.get_num_connections() == 0 and time.time() < deadline:
+            time.sleep(0.1)
+        self.wait_until_idle()
+        before = dict(self.counts)
+        big = np.tile(ground_with_trunk(), (400_000 // len(ground_with_trunk()) + 1, 1))[:400_000]
+        stamp = rospy.Time.now()
+        self.publish_tf(stamp)
+        time.sleep(0.2)
+        sent = 12
+        msg = cloud_msg(big, stamp)
+        for _ in range(sent):
+            burst.publish(msg)
+        self.wait_until_idle()
+        delta = {k: self.counts.get(k, 0) - before.get(k, 0) for k in self.counts}
+        self.assertEqual(delta.get("received"), sent, f"not every cloud was received and counted: {delta}")
+        self.assertGreater(delta.get("superseded", 0), 0, f"a burst of {sent} large clouds superseded none: {delta}")
+        self.assertGreater(delta.get("predicted", 0), 0, delta)
+        self.assertEqual(sum(n for k, n in delta.items() if k != "received"), sent, delta)
 
 
 if __name__ == "__main__":

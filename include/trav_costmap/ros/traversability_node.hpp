@@ -6,17 +6,22 @@
 // Subscribes: the semantic cloud (~cloud_topic, sensor_msgs/PointCloud2) and odometry (~odom_topic,
 // nav_msgs/Odometry, for v and ω). Publishes, in the odom frame with the cloud's stamp:
 //   ~grid            trav_costmap/TraversabilityMap  float traversability, lossless
-//   ~grid_map        grid_map_msgs/GridMap            layers traversability, state (where built with
-//                                                     grid_map_msgs; ~publish_grid_map, default true)
 //   ~traversability  nav_msgs/OccupancyGrid           0–100, −1 unknown (rviz, simple planners)
 //   ~cost_cloud      sensor_msgs/PointCloud2          known cells, intensity = traversability
 //   ~timing          std_msgs/String                  one JSON line of stage times per frame
-//   /diagnostics     diagnostic_msgs/DiagnosticArray  input counts (used, rejected by reason), 1 Hz
+//   /diagnostics     diagnostic_msgs/DiagnosticArray  input counts (used, superseded, rejected by
+//                                                     reason), 1 Hz
+//
+// Clouds are predicted on a worker thread, newest first: a cloud that arrives while another is
+// predicted waits, and a newer one supersedes it (counted as superseded), so the grid is never more
+// than one prediction behind the sensor and no cloud is dropped uncounted.
 #pragma once
 
+#include <condition_variable>
 #include <memory>
 #include <mutex>
 #include <string>
+#include <thread>
 
 #include <ros/ros.h>
 #include <nav_msgs/Odometry.h>
@@ -37,14 +42,18 @@ class TraversabilityNode {
  private:
   void onOdom(const nav_msgs::Odometry::ConstPtr& msg);
   void onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg);
+  void workerLoop();
+  void predictOne(const sensor_msgs::PointCloud2& msg, const Velocity& velocity);
   void publishResult(const sensor_msgs::PointCloud2& msg, const Velocity& velocity);
-  void advertiseGridMap(ros::NodeHandle& pnh);
-  void publishGridMap(const ros::Time& stamp);
+  void warnRemovedParameters(const ros::NodeHandle& pnh) const;
   void publishDiagnostics(const ros::TimerEvent&);
 
   std::string name_;
   // Declared before the subscribers, so they outlive every callback (members die in reverse order).
-  std::mutex mutex_;
+  std::mutex mutex_;  ///< guards what follows up to predictor_
+  std::condition_variable wake_;
+  sensor_msgs::PointCloud2::ConstPtr waiting_;  ///< the newest cloud not yet taken by the worker
+  bool stop_ = false;
   Velocity velocity_;
   bool have_odom_ = false;
   CloudCounts counts_;
@@ -55,9 +64,9 @@ class TraversabilityNode {
   tf2_ros::Buffer tf_;
   tf2_ros::TransformListener listener_;
   ros::Publisher grid_pub_, occupancy_pub_, cloud_pub_, timing_pub_, diagnostics_pub_;
-  ros::Publisher grid_map_pub_;  ///< empty unless built with grid_map_msgs and ~publish_grid_map
   ros::Timer diagnostics_timer_;
   ros::Subscriber cloud_sub_, odom_sub_;
+  std::thread worker_;
 };
 
 }  // namespace trav_costmap::ros_adapter
