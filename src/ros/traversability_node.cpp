@@ -23,8 +23,9 @@ TraversabilityNode::TraversabilityNode(ros::NodeHandle nh, ros::NodeHandle pnh, 
   warnRemovedParameters(pnh);
   diagnostics_pub_ = nh.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 2);
   diagnostics_timer_ = nh.createTimer(ros::Duration(1.0), &TraversabilityNode::publishDiagnostics, this);
-  // The callback only keeps the newest cloud (the worker predicts), so roscpp's queue never fills.
-  cloud_sub_ = nh.subscribe(params.cloud_topic, 5, &TraversabilityNode::onCloud, this);
+  // The callback only keeps the newest cloud (the worker predicts), so roscpp's own queue fills only
+  // when clouds arrive faster than they are deserialised (it then drops the oldest, uncounted).
+  cloud_sub_ = nh.subscribe(params.cloud_topic, 10, &TraversabilityNode::onCloud, this);
   odom_sub_ = nh.subscribe(params.odom_topic, 10, &TraversabilityNode::onOdom, this);
   ROS_INFO("%s: method '%s', cloud '%s', odom '%s', %.1f m grid at %.2f m; publishing %s", name_.c_str(),
            params.method.method.c_str(), cloud_sub_.getTopic().c_str(), odom_sub_.getTopic().c_str(),

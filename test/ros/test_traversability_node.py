@@ -211,29 +211,42 @@ class TraversabilityNodeTest(unittest.TestCase):
         self.assertIsNotNone(grid, "the node stopped working after malformed clouds")
 
     def test_superseded_clouds_are_counted(self) -> None:
-        """Clouds arriving faster than the node predicts supersede the one waiting: each is counted,
-        none is dropped uncounted (received = predicted + superseded + rejected)."""
+        """Clouds arriving faster than the node predicts supersede the one waiting: each cloud the
+        node receives is counted once (received = predicted + superseded + rejected). (roscpp's
+        transport may still drop a few of a burst of 8 MB clouds before the node sees them.)"""
+        import json
+        from std_msgs.msg import String
+        times: list[float] = []
+        rospy.Subscriber("/traversability_node/timing", String, lambda m: times.append(json.loads(m.data)["total_ms"]))
         burst = rospy.Publisher("/camera/points", PointCloud2, queue_size=50)
         deadline = time.time() + 30
         while burst.get_num_connections() == 0 and time.time() < deadline:
             time.sleep(0.1)
-        self.wait_until_idle()
-        before = dict(self.counts)
         big = np.tile(ground_with_trunk(), (400_000 // len(ground_with_trunk()) + 1, 1))[:400_000]
         stamp = rospy.Time.now()
         self.publish_tf(stamp)
-        time.sleep(0.2)
-        sent = 12
         msg = cloud_msg(big, stamp)
+        # How long one prediction takes here; the burst then comes three times as fast.
+        self.wait_until_idle()
+        burst.publish(msg)
+        deadline = time.time() + 20
+        while not times and time.time() < deadline:
+            time.sleep(0.05)
+        self.assertTrue(times, "no ~timing for the first cloud")
+        interval = max(0.01, times[-1] / 1000.0 / 3.0)
+        self.wait_until_idle()
+        before = dict(self.counts)
+        sent = 12
         for _ in range(sent):
             burst.publish(msg)
+            time.sleep(interval)
         self.wait_until_idle()
         delta = {k: self.counts.get(k, 0) - before.get(k, 0) for k in self.counts}
-        self.assertEqual(delta.get("received"), sent, f"not every cloud was received and counted: {delta}")
-        self.assertGreater(delta.get("superseded", 0), 0, f"a burst of {sent} large clouds superseded none: {delta}")
+        self.assertGreaterEqual(delta.get("received", 0), sent // 2, f"most clouds never reached the node: {delta}")
+        self.assertGreater(delta.get("superseded", 0), 0,
+                           f"{sent} clouds {interval * 1000:.0f} ms apart superseded none: {delta}")
         self.assertGreater(delta.get("predicted", 0), 0, delta)
-        self.assertEqual(sum(n for k, n in delta.items() if k != "received"), sent, delta)
-
+        self.assertEqual(sum(n for k, n in delta.items() if k != "received"), delta["received"], delta)
 
 if __name__ == "__main__":
     rostest.rosrun("trav_costmap", "traversability_node_test", TraversabilityNodeTest, sys.argv)
