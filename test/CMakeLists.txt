@@ -230,6 +230,15 @@ if(TRAV_HAVE_ROS)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
             ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/ros/test_launch_params.py)
   set_tests_properties(launch_params PROPERTIES PASS_REGULAR_EXPRESSION "test_launch_params: 0 of [0-9]+ cases failed")
+  # The parameter reader against a real parameter server: wrong types are errors naming the key.
+  add_executable(test_pipeline_params ros/test_pipeline_params.cpp)
+  target_link_libraries(test_pipeline_params PRIVATE trav_costmap_ros GTest::gtest)
+  set_target_properties(test_pipeline_params PROPERTIES
+    RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+  add_test(NAME rostest_pipeline_params
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
+            rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/pipeline_params.test)
+  set_tests_properties(rostest_pipeline_params PROPERTIES RUN_SERIAL TRUE TIMEOUT 120)
   add_test(NAME rostest_traversability_node
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
             rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/traversability_node.test)

@@ -1,5 +1,7 @@
 #include "trav_costmap/ros/pipeline_params.hpp"
 
+#include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <vector>
 
@@ -36,17 +38,80 @@ const char* typeOf(const XmlRpc::XmlRpcValue& v) {
   }
 }
 
+// Reads `raw` as T, the way a YAML author means it: an integer where a real number belongs is
+// that number, a real number where an integer belongs only when it is whole (roscpp would round
+// 1.5 to 2 silently); nothing else converts.
+template <typename T>
+bool convert(const XmlRpc::XmlRpcValue& raw, T& out);
+template <>
+bool convert(const XmlRpc::XmlRpcValue& raw, std::string& out) {
+  if (raw.getType() != XmlRpc::XmlRpcValue::TypeString) return false;
+  out = static_cast<std::string>(const_cast<XmlRpc::XmlRpcValue&>(raw));
+  return true;
+}
+template <>
+bool convert(const XmlRpc::XmlRpcValue& raw, bool& out) {
+  if (raw.getType() != XmlRpc::XmlRpcValue::TypeBoolean) return false;
+  out = static_cast<bool>(const_cast<XmlRpc::XmlRpcValue&>(raw));
+  return true;
+}
+template <>
+bool convert(const XmlRpc::XmlRpcValue& raw, double& out) {
+  auto& v = const_cast<XmlRpc::XmlRpcValue&>(raw);
+  if (raw.getType() == XmlRpc::XmlRpcValue::TypeInt) out = static_cast<int>(v);
+  else if (raw.getType() == XmlRpc::XmlRpcValue::TypeDouble) out = static_cast<double>(v);
+  else return false;
+  return true;
+}
+template <>
+bool convert(const XmlRpc::XmlRpcValue& raw, float& out) {
+  double d = 0.0;
+  if (!convert(raw, d)) return false;
+  out = static_cast<float>(d);
+  return true;
+}
+template <>
+bool convert(const XmlRpc::XmlRpcValue& raw, int& out) {
+  auto& v = const_cast<XmlRpc::XmlRpcValue&>(raw);
+  if (raw.getType() == XmlRpc::XmlRpcValue::TypeInt) {
+    out = static_cast<int>(v);
+    return true;
+  }
+  if (raw.getType() != XmlRpc::XmlRpcValue::TypeDouble) return false;
+  const double d = static_cast<double>(v);
+  if (!(std::floor(d) == d && std::abs(d) < 2e9)) return false;
+  out = static_cast<int>(d);
+  return true;
+}
+template <>
+bool convert(const XmlRpc::XmlRpcValue& raw, std::vector<std::string>& out) {
+  if (raw.getType() != XmlRpc::XmlRpcValue::TypeArray) return false;
+  auto& v = const_cast<XmlRpc::XmlRpcValue&>(raw);
+  out.clear();
+  for (int i = 0; i < v.size(); ++i) {
+    if (v[i].getType() != XmlRpc::XmlRpcValue::TypeString) return false;
+    out.push_back(static_cast<std::string>(v[i]));
+  }
+  return true;
+}
+
+std::string shownValue(const XmlRpc::XmlRpcValue& raw) {
+  if (raw.getType() == XmlRpc::XmlRpcValue::TypeArray || raw.getType() == XmlRpc::XmlRpcValue::TypeStruct) return "";
+  std::ostringstream s;
+  raw.write(s);
+  return " (" + s.str().substr(0, 40) + ")";
+}
+
 // A parameter that is not set takes `fallback`; one that is set but cannot be read as T is an error
 // naming it (a silent fallback would run the robot on a configuration nobody wrote).
 template <typename T>
 T param(const ros::NodeHandle& nh, const std::string& name, const T& fallback) {
-  if (!nh.hasParam(name)) return fallback;
-  T v;
-  if (nh.getParam(name, v)) return v;
   XmlRpc::XmlRpcValue raw;
-  nh.getParam(name, raw);
+  if (!nh.getParam(name, raw)) return fallback;
+  T v;
+  if (convert(raw, v)) return v;
   throw std::invalid_argument("parameter " + nh.resolveName(name) + " must be " + expectedType<T>() + ", got " +
-                              typeOf(raw));
+                              typeOf(raw) + shownValue(raw));
 }
 
 double positive(const ros::NodeHandle& nh, const std::string& name, double fallback) {

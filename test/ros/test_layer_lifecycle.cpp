@@ -148,6 +148,16 @@ bool reconfigure(const std::string& layer, const std::string& name, double value
   return ros::service::call(ros::this_node::getName() + "/" + layer + "/set_parameters", srv);
 }
 
+/// Sets one integer parameter of a layer through its dynamic_reconfigure service.
+bool reconfigureInt(const std::string& layer, const std::string& name, int value) {
+  dynamic_reconfigure::Reconfigure srv;
+  dynamic_reconfigure::IntParameter p;
+  p.name = name;
+  p.value = value;
+  srv.request.config.ints.push_back(p);
+  return ros::service::call(ros::this_node::getName() + "/" + layer + "/set_parameters", srv);
+}
+
 }  // namespace
 
 // Defect: a broken layer (bad weights) reported itself current, and move_base drove on nothing.
@@ -223,6 +233,12 @@ TEST(LayerLifecycle, CurrentByReceiptTimeStaleWithoutInputAndReset) {
   EXPECT_FALSE(h.layer->isCurrent()) << "no cloud for longer than expected_update_rate";
   h.layer->reset();
   EXPECT_EQ(h.layerCost(1.5, 0.0), costmap_2d::NO_INFORMATION);
+  // The stored frames are gone too, not only the layer's rendered costs: a later update would
+  // render them again.
+  EXPECT_EQ(h.layer->worldCostmap().numKnown(), 0u) << "reset() kept the stored traversability";
+  h.layer->addExtraBounds(-3.0, -3.0, 3.0, 3.0);  // the whole window, as a clear-costmap recovery asks
+  h.layered.updateMap(0.0, 0.0, 0.0);
+  EXPECT_EQ(h.layerCost(1.5, 0.0), costmap_2d::NO_INFORMATION) << "a frame from before reset() came back";
 }
 
 // Defect: an all-NaN cloud (or one whose labels are all unknown) counted as a fresh frame.
@@ -336,6 +352,9 @@ TEST(LayerLifecycle, FootprintClearingAndGridInput) {
   ASSERT_TRUE(reconfigure("footprint", "lethal_threshold", 0.5, false));
   h.layered.updateMap(0.0, 0.0, 0.0);
   EXPECT_EQ(h.masterCost(1.0, 0.5), costmap_2d::LETHAL_OBSTACLE);
+  // Under the robot the same t = 0.4 is freed: a lethal cell there makes the local planner reject
+  // every trajectory.
+  EXPECT_EQ(h.masterCost(0.15, 0.05), costmap_2d::FREE_SPACE) << "the threshold made a cell under the robot lethal";
   ASSERT_TRUE(reconfigure("footprint", "lethal_threshold", 0.0, false));
   h.layered.updateMap(0.0, 0.0, 0.0);
   EXPECT_EQ(h.masterCost(1.0, 0.5), cost::toCostmapCost(cost::CellState::kTraversable, 0.4f));
@@ -371,7 +390,8 @@ TEST(LayerLifecycle, SeveralObservationSources) {
 }
 
 // Defects: disabling through dynamic_reconfigure left inference running; deactivate must stop it.
-TEST(LayerLifecycle, DisableDeactivateAndThresholdChanges) {
+// (Threshold changes: FootprintClearingAndGridInput; combination changes: the next test.)
+TEST(LayerLifecycle, DisableAndDeactivate) {
   Harness h("toggle", [](ros::NodeHandle&) {});
   ros::Publisher pub = advertiseAndWait<sensor_msgs::PointCloud2>("/toggle/points");
   ASSERT_TRUE(feedUntil(h, pub, [](ros::Time t) { return groundCloud(t); },
@@ -402,6 +422,48 @@ TEST(LayerLifecycle, DisableDeactivateAndThresholdChanges) {
     return h.layer->inputCounts().count(ros_adapter::CloudOutcome::kPredicted) >
            deactivated.count(ros_adapter::CloudOutcome::kPredicted);
   }));
+}
+
+// Defect: a combination_method change through dynamic_reconfigure applied only where the layer
+// next updated (the footprint), so the rest of the master kept the old combination's costs.
+TEST(LayerLifecycle, ACombinationChangeRedrawsTheWholeLayer) {
+  Harness h("recombine", [](ros::NodeHandle& nh) {
+    nh.setParam("observation_sources", "grid");
+    nh.setParam("grid/topic", "/recombine/grid");
+    nh.setParam("grid/data_type", "TraversabilityMap");
+  });
+  ASSERT_TRUE(h.layer->usable());
+  ros::Publisher pub = advertiseAndWait<trav_costmap::TraversabilityMap>("/recombine/grid");
+  const unsigned char rough = cost::toCostmapCost(cost::CellState::kTraversable, 0.4f);
+  bool seen = false;
+  for (int i = 0; i < 50 && !seen; ++i) {
+    pub.publish(gridMessage(ros::Time::now(), 1.0, 0.4f));
+    ros::Duration(0.1).sleep();
+    h.layered.updateMap(0.0, 0.0, 0.0);
+    seen = h.masterCost(1.5, 0.5) == rough;
+  }
+  ASSERT_TRUE(seen) << "the grid was never placed";
+  pub.shutdown();  // from now on the layer's own updates touch only the footprint
+  ros::Duration(0.2).sleep();
+  h.layered.updateMap(0.0, 0.0, 0.0);
+  ASSERT_TRUE(reconfigureInt("recombine", "combination_method", 99));  // nothing
+  h.layered.updateMap(0.0, 0.0, 0.0);
+  EXPECT_EQ(h.masterCost(1.5, 0.5), costmap_2d::NO_INFORMATION) << "the master kept the layer's cost";
+  ASSERT_TRUE(reconfigureInt("recombine", "combination_method", 1));  // maximum again
+  h.layered.updateMap(0.0, 0.0, 0.0);
+  EXPECT_EQ(h.masterCost(1.5, 0.5), rough) << "the layer's cost did not come back";
+}
+
+// Defect: a weights file whose patch size does not fit the grid was found frame by frame only, so
+// the layer never became current and said so once per frame. It is refused at start-up instead.
+TEST(LayerLifecycle, WeightsOfAnotherPatchSizeAreRefusedAtStartUp) {
+  Harness h("patch_mismatch", [](ros::NodeHandle& nh) {
+    nh.setParam("method", "network");
+    nh.setParam("patch_size", 0.8);  // 8-cell patches; the shipped weights take 10
+  });
+  EXPECT_FALSE(h.layer->usable());
+  h.layered.updateMap(0.0, 0.0, 0.0);
+  EXPECT_FALSE(h.layer->isCurrent());
 }
 
 // Defect: reset() did not drop a frame that was being predicted, so it reappeared after the reset.
@@ -450,11 +512,22 @@ TEST(LayerLifecycle, DestructionWithCallbacksInFlight) {
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
   });
+  int destroyed_while_receiving = 0;
   for (int i = 0; i < 10; ++i) {
-    Harness h("destroy", [](ros::NodeHandle&) {});
-    for (int k = 0; k < 20 && h.layer->inputCounts().received == 0; ++k) ros::Duration(0.02).sleep();
-    EXPECT_GT(h.layer->inputCounts().received, 0u);
-  }  // each Harness destroys its layer while clouds keep arriving
+    {
+      Harness h("destroy", [](ros::NodeHandle&) {});
+      for (int k = 0; k < 50 && h.layer->inputCounts().received < 3; ++k) ros::Duration(0.02).sleep();
+      // Clouds are still arriving at the moment of destruction, so callbacks are in flight.
+      const auto before = h.layer->inputCounts().received;
+      ros::Duration(0.02).sleep();
+      if (h.layer->inputCounts().received > before) ++destroyed_while_receiving;
+    }  // the Harness destroys its layer here, while clouds keep arriving
+    // The destroyed layer no longer subscribes (a callback into it would touch freed memory).
+    for (int k = 0; k < 50 && pub.getNumSubscribers() > 0; ++k) ros::Duration(0.01).sleep();
+    EXPECT_EQ(pub.getNumSubscribers(), 0u) << "a destroyed layer still subscribes";
+  }
+  EXPECT_GE(destroyed_while_receiving, 5) << "clouds had stopped arriving before the layers were destroyed: "
+                                             "the test did not test destruction with callbacks in flight";
   run = false;
   spam.join();
 }
