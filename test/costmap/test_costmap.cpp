@@ -195,7 +195,7 @@ TEST(Patches, LethalClassesOverridePredictions) {
   EXPECT_EQ(out.state(out.index(ix, iy)), CellState::kLethal);
   EXPECT_EQ(out.toCostmapCosts()[out.index(ix, iy)], cost::kLethal);
   ASSERT_TRUE(grid.cellOf(0.0, 0.0, ix, iy));
-  EXPECT_FLOAT_EQ(out.value(out.index(ix, iy)), 0.9f);
+  EXPECT_NEAR(out.value(out.index(ix, iy)), 0.9f, 1e-6);  // float32 mean of 25 patches: <= 5.6e-7 off
   EXPECT_EQ(out.toCostmapCosts()[out.index(ix, iy)], 25);  // round(0.1·252)
   const ClassMask only_bush = classMaskFromNames({"bush"});
   EXPECT_TRUE(only_bush[semantic::kBush]);
