@@ -372,7 +372,7 @@ TEST(NetworkMethod, SkippingUnseenPatchesGivesTheFullBatchsCostmap) {
       ASSERT_EQ(a.state(i), b.state(i)) << i;
       if (a.state(i) != CellState::kTraversable) continue;
       ++traversable;
-      EXPECT_NEAR(a.value(i), b.value(i), 1e-5) << i;
+      EXPECT_NEAR(a.value(i), b.value(i), 1e-5) << i;  // other batch sizes: last-bit GEMM rounding, 6e-8
     }
     EXPECT_GT(traversable, 1500u);
   }

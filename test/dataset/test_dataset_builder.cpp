@@ -179,7 +179,7 @@ TEST(DatasetIo, RoundTripThroughSafetensors) {
   EXPECT_EQ(r.trajectory_names, d.trajectory_names);
   EXPECT_EQ(r.label, d.label);
   EXPECT_EQ(r.view_distance, d.view_distance);
-  EXPECT_NEAR(r.calibration.sigma, d.calibration.sigma, 1e-6);
+  EXPECT_NEAR(r.calibration.sigma, d.calibration.sigma, 1e-6);  // metadata by std::to_string: 6 decimals
   ASSERT_EQ(r.patches.size(), d.patches.size());
   for (std::size_t i = 0; i < d.patches.size(); ++i) {
     // Patches are stored as F16: 11 significant bits.

@@ -10,6 +10,8 @@
 namespace trav_costmap::nn::test {
 
 /// Parity tolerance of the fp32 engine against PyTorch's float64 reference [absolute].
+// Image layers: <= 33 float32 products summed in a fixed order, |y| <= 21: worst 3.8e-6 (dense0, SSE2
+// without FMA; up1 3.6e-6: float32 coordinates); CostNet stages (Eigen) <= 6.6e-7; a wrong tap: O(1).
 constexpr float kParityTol = 1e-5f;
 
 inline std::string dataPath(const std::string& name) { return std::string(TRAV_TEST_DATA_DIR) + "/" + name; }

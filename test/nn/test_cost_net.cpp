@@ -97,7 +97,7 @@ TEST_P(CostNetParity, ThreadCountDoesNotChangeTheResult) {
   const auto b = two.predict(patches, {0.4, 0.3}, seq, len);
   // The chunks of patches depend on the thread count (their number is a multiple of it), and Eigen's
   // products over another number of columns may round differently in the last bit.
-  EXPECT_LE(maxAbsDiff(a, b, "1 vs 2 threads"), 1e-6);
+  EXPECT_LE(maxAbsDiff(a, b, "1 vs 2 threads"), 1e-6);  // measured 6e-8: one ulp of the ~0.5 outputs
   // Replicated patches give replicated answers (up to the same last-bit effects).
   const std::size_t outputs = idx.size() / static_cast<std::size_t>(len);
   double rep = 0;

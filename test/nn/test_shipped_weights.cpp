@@ -52,9 +52,9 @@ TEST(ShippedWeights, ReproducePyTorchOnTheTestSplit) {
     sse += (out - split.label[last]) * (out - split.label[last]);
     (split.label[last] < 0.5f ? high : low).push_back(out);
   }
-  EXPECT_LT(max_err, 1e-4);
+  EXPECT_LT(max_err, 1e-4);  // float32 here and in PyTorch through the trunk: 1.9e-6 measured (AVX-512)
   const double mse = sse / sequences;
-  EXPECT_NEAR(mse, std::stod(golden.metadata("test_mse")), 1e-5);
+  EXPECT_NEAR(mse, std::stod(golden.metadata("test_mse")), 1e-5);  // |dMSE| <= 2 rmse max_err: 1.4e-9 here
   // The weights rank the test split's rough moments below its smooth ones: the Mann–Whitney AUC of
   // "low cost" against "high cost" and the gap between the mean predictions (0.722; 0.594 against
   // 0.486). The split's drives change speed and turn sharply and its labels hold the rollover term,

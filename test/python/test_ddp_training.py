@@ -149,7 +149,7 @@ def test_two_processes_end_with_the_weights_of_one(tmp_path: Path) -> None:
     diff = max_difference(ranks[0]["params"], params)
     print(f"test_ddp_training: max |w_ddp - w_one| = {diff:.3g}, weights moved by up to {moved:.3g}")
     assert moved > 1e-3  # the steps really changed the weights
-    assert diff < 1e-5
+    assert diff < 1e-5  # gradients all-reduced, not accumulated: 0 here; the steps move weights by > 1e-3
     assert max_difference(ranks[0]["params"], ranks[1]["params"]) == 0.0  # the replicas stay identical
     assert ranks[0]["losses"] == pytest.approx(losses, rel=1e-5)
 

@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import List, Optional
 
 SKIP = 77
-TOL = 1e-5
+TOL = 1e-5  # full-size float32 engine vs float64: measured <= 4.4e-7 (features, AVX-512), 20x below
 
 
 def main(argv: Optional[List[str]] = None) -> int:

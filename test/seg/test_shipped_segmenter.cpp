@@ -36,7 +36,7 @@ TEST(ShippedSegmenter, ReproducesPyTorch) {
   ASSERT_EQ(logits.size(), expect.size());
   double err = 0;
   for (std::size_t i = 0; i < logits.size(); ++i) err = std::max(err, static_cast<double>(std::fabs(logits[i] - expect[i])));
-  EXPECT_LE(err, 1e-4);
+  EXPECT_LE(err, 1e-4);  // float32 logits up to 18 (ulp 1.9e-6) through the network: 6.7e-6 (AVX-512)
   RecordProperty("max_abs_err", std::to_string(err));
 }
 

@@ -178,6 +178,7 @@ def check_same_as_file(tool: str, work: Path, grids: dict[str, np.ndarray]) -> N
     single, _ = safetensors(work / "file" / "costmap.safetensors")
     same_state = (single["state"] == grids["state"][0]).all()
     known = single["state"] == 1
+    # The same points, levelled here and by the bag mode: float32 rounding apart, so last-bit differences.
     diff = float(np.abs(single["traversability"][known] - grids["traversability"][0][known]).max())
     check(same_state and known.any() and diff < 1e-4,
           f"first cloud's grid = file mode's ({known.sum()} traversable cells, states "
