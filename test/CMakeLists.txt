@@ -41,7 +41,7 @@ target_include_directories(test_sim SYSTEM PRIVATE ${BULLET_ROOT_DIR}/${BULLET_I
 target_link_libraries(test_sim PRIVATE trav_costmap_sim trav_costmap_costmap BulletDynamics BulletCollision LinearMath)
 
 if(TRAV_HAVE_ROS)
-  trav_add_gtest(test_ros_conversion ros/test_cloud_conversion.cpp ros/test_grid_message.cpp)
+  trav_add_gtest(test_ros_conversion ros/test_cloud_conversion.cpp ros/test_grid_message.cpp ros/test_log_throttle.cpp)
   target_link_libraries(test_ros_conversion PRIVATE trav_costmap_ros)
   trav_add_gtest(test_sim_bag ros/test_sim_bag.cpp)
   target_link_libraries(test_sim_bag PRIVATE trav_costmap_sim_bag)
@@ -242,7 +242,7 @@ if(TRAV_HAVE_ROS)
   add_test(NAME rostest_traversability_node
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
             rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/traversability_node.test)
-  set_tests_properties(rostest_traversability_node PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
+  set_tests_properties(rostest_traversability_node PROPERTIES RUN_SERIAL TRUE TIMEOUT 600)
   # accumulate: octomap keeps what earlier clouds saw and clears what rays cross; none forgets it.
   add_test(NAME rostest_traversability_node_octomap
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
@@ -295,10 +295,12 @@ if(TRAV_HAVE_ROS)
   set_tests_properties(rostest_trav_sim_node PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
   add_test(NAME trav_sim_node_help COMMAND trav_sim_node --help)
   set_tests_properties(trav_sim_node_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: rosrun trav_costmap trav_sim_node")
-  # rosrun finds each node once, as the docs run them (rosrun searches the whole source tree, so a
-  # second build folder inside it, other than build/, shows rosrun a second copy: not tested there).
+  # rosrun finds each node once, as the docs run them. rosrun searches the whole source tree
+  # (skipping build/), so it is checked for the build in build/ (devel space devel/) and for a build
+  # outside the source tree while no devel/ is there; other build folders would show it a copy.
   string(FIND "${PROJECT_BINARY_DIR}/" "${PROJECT_SOURCE_DIR}/" _in_source)
-  if(NOT _in_source EQUAL 0 OR PROJECT_BINARY_DIR STREQUAL "${PROJECT_SOURCE_DIR}/build")
+  if(CATKIN_DEVEL_PREFIX STREQUAL "${PROJECT_SOURCE_DIR}/devel" OR
+     (NOT _in_source EQUAL 0 AND NOT EXISTS "${PROJECT_SOURCE_DIR}/devel"))
     foreach(node trav_sim_node traversability_node)
       add_test(NAME rosrun_${node} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
                                            rosrun trav_costmap ${node} --help)

@@ -29,14 +29,6 @@ using ros_adapter::CloudOutcome;
 using Lock = std::lock_guard<std::mutex>;
 using CostmapLock = std::lock_guard<costmap_2d::Costmap2D::mutex_t>;
 
-bool TraversabilityLayer::Throttle::ready(double period) {
-  Lock lock(mutex);
-  const ros::WallTime now = ros::WallTime::now();
-  if (!last.isZero() && (now - last).toSec() < period) return false;
-  last = now;
-  return true;
-}
-
 TraversabilityLayer::~TraversabilityLayer() {
   // Callbacks first (shutdown waits for one in flight), then the worker, then the rest.
   unsubscribe();

@@ -120,11 +120,12 @@ TEST_P(CostNetParity, OutputsDoNotDependOnWhereTheBuffersLie) {
   const int len = static_cast<int>(golden.info(p + ".sequences").shape[1]);
   const auto& shape = golden.info(p + ".patches").shape;
   const std::size_t outputs = seq.size() / static_cast<std::size_t>(len);
-  CostNet one = CostNet::fromFile(dataPath(GetParam().model), 1);
-  const std::vector<float> reference = one.predict(base, {0.4, 0.3}, seq, len);
-  ASSERT_EQ(reference.size(), outputs);
   for (int threads : {1, 2}) {
+    // The reference has the same thread count: another split of the batch may change the last bit
+    // of a product (ThreadCountDoesNotChangeTheResult bounds that), and is not what this test is about.
     CostNet net = CostNet::fromFile(dataPath(GetParam().model), threads);
+    const std::vector<float> reference = net.predict(base, {0.4, 0.3}, seq, len);
+    ASSERT_EQ(reference.size(), outputs);
     for (std::size_t shift = 0; shift < 16; ++shift) {
       std::vector<float> in(shift + base.size());
       std::copy(base.begin(), base.end(), in.begin() + static_cast<std::ptrdiff_t>(shift));

@@ -13,10 +13,30 @@ import numpy as np
 import rospy
 import rostest
 from nav_msgs.msg import OccupancyGrid, Odometry
-from diagnostic_msgs.msg import DiagnosticArray
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from geometry_msgs.msg import TransformStamped
 from tf2_msgs.msg import TFMessage
 
 from test_traversability_node import cloud_msg, ground_with_trunk, robot_tf
+
+
+MAP_FROM_ODOM = (5.0, -3.0)  # the map frame's odom, offset (no rotation)
+TRAIL_CELL = (0.55, 5.05)    # odom: robot-frame (3.05, 0.45), flat ground the layer sees free
+
+
+def static_map() -> OccupancyGrid:
+    """The global costmap's static layer: 200 x 200 cells at (-10, -10), unknown but one occupied
+    cell on the trail."""
+    m = OccupancyGrid()
+    m.header.frame_id = "odom"
+    m.info.resolution, m.info.width, m.info.height = 0.1, 200, 200
+    m.info.origin.position.x, m.info.origin.position.y = -10.0, -10.0
+    m.info.origin.orientation.w = 1.0
+    data = [-1] * (200 * 200)
+    ix, iy = int((TRAIL_CELL[0] + 10.0) / 0.1), int((TRAIL_CELL[1] + 10.0) / 0.1)
+    data[iy * 200 + ix] = 100
+    m.data = data
+    return m
 
 
 class CostmapLayerTest(unittest.TestCase):
@@ -28,7 +48,12 @@ class CostmapLayerTest(unittest.TestCase):
         rospy.Subscriber("/broken_costmap_node/costmap/costmap", OccupancyGrid, self.broken_maps.append)
         rospy.Subscriber("/costmap_node/costmap/costmap", OccupancyGrid, self.maps.append)
         rospy.Subscriber("/global_costmap_node/costmap/costmap", OccupancyGrid, self.global_maps.append)
+        self.map_frame_maps: list[OccupancyGrid] = []
+        rospy.Subscriber("/map_costmap_node/costmap/costmap", OccupancyGrid, self.map_frame_maps.append)
+        self.map_pub = rospy.Publisher("/test_map", OccupancyGrid, queue_size=1, latch=True)
+        self.map_pub.publish(static_map())
         self.diagnostics: dict[str, dict[str, str]] = {}
+        self.levels: dict[str, tuple[int, str]] = {}
         rospy.Subscriber("/diagnostics", DiagnosticArray, self.on_diagnostics)
         self.tf_pub = rospy.Publisher("/tf", TFMessage, queue_size=10)
         self.odom_pub = rospy.Publisher("/odom", Odometry, queue_size=1)
@@ -44,6 +69,7 @@ class CostmapLayerTest(unittest.TestCase):
     def on_diagnostics(self, msg: DiagnosticArray) -> None:
         for status in msg.status:
             self.diagnostics[status.name] = {kv.key: kv.value for kv in status.values}
+            self.levels[status.name] = (status.level, status.message)
 
     def layer_count(self, key: str) -> int:
         """A count of the rolling costmap's layer from /diagnostics (-1 before the first report)."""
@@ -56,7 +82,13 @@ class CostmapLayerTest(unittest.TestCase):
         # tf and odometry at 20 Hz.
         while self.running and not rospy.is_shutdown():
             stamp = rospy.Time.now()
-            self.tf_pub.publish(robot_tf(stamp))
+            tf = robot_tf(stamp)
+            m = TransformStamped()
+            m.header.stamp, m.header.frame_id, m.child_frame_id = stamp, "map", "odom"
+            m.transform.translation.x, m.transform.translation.y = MAP_FROM_ODOM
+            m.transform.rotation.w = 1.0
+            tf.transforms.append(m)
+            self.tf_pub.publish(tf)
             odom = Odometry()
             odom.header.stamp, odom.header.frame_id, odom.child_frame_id = stamp, "odom", "base_link"
             self.odom_pub.publish(odom)
@@ -93,10 +125,17 @@ class CostmapLayerTest(unittest.TestCase):
         self.assertEqual((g.info.width, g.info.height), (200, 200))
         self.assertEqual(self.cell(g, 1.0 - 0.0, 2.0 + 3.5), 0)
         self.assertEqual(self.cell(g, 8.0, -8.0), -1)
-        # combination_method given as the string "max" survives dynamic_reconfigure's start-up, and
-        # the default is maximum (1), as for costmap_2d's own layers.
-        self.assertEqual(rospy.get_param("/global_costmap_node/costmap/traversability/combination_method"), 1)
-        self.assertEqual(rospy.get_param("/costmap_node/costmap/traversability/combination_method"), 1)
+        # combination_method given as the string "max": the static layer's lethal cell under the
+        # layer's free trail stays lethal (overwrite would free it), and the trail around it is free.
+        self.assertEqual(self.cell(g, *TRAIL_CELL), 100, "the layer overwrote the static layer's lethal cell")
+        self.assertEqual(self.cell(g, TRAIL_CELL[0] + 0.3, TRAIL_CELL[1]), 0)
+        # In the map frame (map -> odom offset by MAP_FROM_ODOM) the trunk lies where tf puts it.
+        mx, my = MAP_FROM_ODOM
+        mm = self.wait_for(lambda m: self.cell(m, mx + 1.0 - 1.05, my + 2.0 + 2.05) == 100, maps=self.map_frame_maps)
+        self.assertIsNotNone(mm, "the trunk never became lethal in the map-frame costmap")
+        self.assertEqual(mm.header.frame_id, "map")
+        self.assertEqual(self.cell(mm, mx + 1.0, my + 2.0 + 3.5), 0)            # the trail ahead: free
+        self.assertEqual(self.cell(mm, 1.0 - 1.05, 2.0 + 2.05), -1)              # the odom place: nothing
         # The layer with a missing weights file contributes nothing, and its costmap keeps publishing.
         n = len(self.broken_maps)
         self.wait_for(lambda m: len(self.broken_maps) > n + 2, timeout=10)
@@ -121,6 +160,16 @@ class CostmapLayerTest(unittest.TestCase):
         self.assertEqual(self.layer_count("no_finite_points"), nan + 1, "the all-NaN cloud was not rejected")
         m = self.wait_for(lambda m: self.cell(m, 1.0 - 1.05, 2.0 + 2.05) == 100, timeout=10)
         self.assertIsNotNone(m, "costmap_2d_node stopped publishing after bad clouds")
+        # Staleness through costmap_2d_node (expected_update_rate 1 s): no cloud for 2.5 s is a WARN,
+        # and the next usable cloud makes the layer's source OK again.
+        name = next(n for n in self.levels if n.startswith("/costmap_node/costmap/traversability"))
+        self.assertEqual(self.levels[name][0], DiagnosticStatus.OK, self.levels[name])
+        time.sleep(2.5)
+        level, message = self.levels[name]
+        self.assertEqual(level, DiagnosticStatus.WARN, f"no cloud for 2.5 s but {message!r}")
+        self.assertTrue(message.startswith("stale"), message)
+        self.wait_for(lambda m: self.levels[name][0] == DiagnosticStatus.OK, timeout=10)
+        self.assertEqual(self.levels[name][0], DiagnosticStatus.OK, self.levels[name])
 
 if __name__ == "__main__":
     rostest.rosrun("trav_costmap", "costmap_layer_test", CostmapLayerTest, sys.argv)

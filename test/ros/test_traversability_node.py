@@ -99,7 +99,7 @@ class TraversabilityNodeTest(unittest.TestCase):
         """Waits for two diagnostics (1 Hz) in a row with the same counts and every received cloud
         accounted for, so that no cloud of an earlier send() is still queued or being predicted
         (its prediction would be taken for the next cloud's)."""
-        deadline = time.time() + 30
+        deadline = time.time() + 90  # a ThreadSanitizer build is ~10x slower
         last, seq = None, self.diagnostics_seen
         while time.time() < deadline:
             if self.diagnostics_seen != seq:
@@ -109,7 +109,7 @@ class TraversabilityNodeTest(unittest.TestCase):
                     return
                 last = counts
             time.sleep(0.05)
-        self.fail(f"the node did not become idle within 30 s: {self.counts}")
+        self.fail(f"the node did not become idle within 90 s: {self.counts}")
 
     def reject(self, msg: PointCloud2, reason: str) -> None:
         """Sends one bad cloud and waits until the node counts it under `reason`, publishing nothing."""
@@ -127,10 +127,10 @@ class TraversabilityNodeTest(unittest.TestCase):
     def publish_tf(self, stamp: rospy.Time) -> None:
         self.tf_pub.publish(robot_tf(stamp))
 
-    def send(self, make_msg, settle: float = 0.3) -> OccupancyGrid | None:
-        """Publishes tf + odom + a cloud until a new grid arrives (or 10 s pass)."""
+    def send(self, make_msg, settle: float = 0.3, timeout: float = 10.0) -> OccupancyGrid | None:
+        """Publishes tf + odom + a cloud until a new grid arrives (or `timeout` seconds pass)."""
         before = len(self.grids)
-        deadline = time.time() + 10
+        deadline = time.time() + timeout
         while time.time() < deadline:
             stamp = rospy.Time.now()
             self.publish_tf(stamp)
@@ -201,7 +201,8 @@ class TraversabilityNodeTest(unittest.TestCase):
         partly[::3, 0:3] = np.nan
         self.assertIsNotNone(self.send(lambda s: cloud_msg(partly, s)), "no grid for a partly-NaN cloud")
         huge = np.tile(pts, (5_000_000 // len(pts) + 1, 1))[:5_000_000]
-        grid = self.send(lambda s: cloud_msg(huge, s), settle=2.0)
+        # (A ThreadSanitizer build takes tens of seconds over it.)
+        grid = self.send(lambda s: cloud_msg(huge, s), settle=2.0, timeout=90.0)
         self.assertIsNotNone(grid, "no grid after a 5-million-point cloud")
         # Without the label field the classes come from the display colours: the trunk stays lethal.
         grid = self.send(lambda s: cloud_msg(pts, s, fields=("x", "y", "z", "rgb")))
@@ -226,14 +227,16 @@ class TraversabilityNodeTest(unittest.TestCase):
         stamp = rospy.Time.now()
         self.publish_tf(stamp)
         msg = cloud_msg(big, stamp)
-        # How long one prediction takes here; the burst then comes three times as fast.
-        self.wait_until_idle()
-        burst.publish(msg)
-        deadline = time.time() + 20
-        while not times and time.time() < deadline:
-            time.sleep(0.05)
-        self.assertTrue(times, "no ~timing for the first cloud")
-        interval = max(0.01, times[-1] / 1000.0 / 3.0)
+        # How long one prediction takes here (the fastest of three: the first pays for allocations);
+        # the burst then comes three times as fast.
+        for k in range(3):
+            self.wait_until_idle()
+            burst.publish(msg)
+            deadline = time.time() + 60
+            while len(times) <= k and time.time() < deadline:
+                time.sleep(0.05)
+        self.assertEqual(len(times), 3, "no ~timing for the calibration clouds")
+        interval = max(0.01, min(times) / 1000.0 / 3.0)
         self.wait_until_idle()
         before = dict(self.counts)
         sent = 12

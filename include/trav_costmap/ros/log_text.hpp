@@ -2,6 +2,8 @@
 // core's exception texts, which use ×, ≥, σ, ...) go through asciiLog first.
 #pragma once
 
+#include <chrono>
+#include <mutex>
 #include <string>
 #include <utility>
 
@@ -39,5 +41,26 @@ inline std::string asciiLog(const std::string& text) {
   }
   return out;
 }
+
+/// A per-instance log throttle (ROS_*_THROTTLE is one per call site, shared by every instance of a
+/// layer or node). Safe to call from any thread: a layer's worker, costmap_2d's update thread and
+/// dynamic_reconfigure's may log through one.
+class LogThrottle {
+ public:
+  /// True at the first call and then at most once per `period_s` seconds (steady clock).
+  bool ready(double period_s) {
+    const auto now = std::chrono::steady_clock::now();
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (passed_ && std::chrono::duration<double>(now - last_).count() < period_s) return false;
+    passed_ = true;
+    last_ = now;
+    return true;
+  }
+
+ private:
+  std::mutex mutex_;
+  bool passed_ = false;
+  std::chrono::steady_clock::time_point last_;
+};
 
 }  // namespace trav_costmap::ros_adapter

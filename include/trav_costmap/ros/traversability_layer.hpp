@@ -39,6 +39,7 @@
 #include "trav_costmap/TraversabilityLayerConfig.h"
 #include "trav_costmap/costmap/world_costmap.hpp"
 #include "trav_costmap/ros/cloud_predictor.hpp"
+#include "trav_costmap/ros/log_text.hpp"
 
 namespace trav_costmap {
 
@@ -85,13 +86,7 @@ class TraversabilityLayer : public costmap_2d::CostmapLayer {
     Eigen::Isometry3d world_from_grid = Eigen::Isometry3d::Identity();
     double stamp = 0.0;
   };
-  /// A per-instance log throttle (ROS_*_THROTTLE is one per call site, shared by every layer). Safe
-  /// to call from any thread: the worker, costmap_2d's update thread and dynamic_reconfigure's.
-  struct Throttle {
-    std::mutex mutex;
-    ros::WallTime last;
-    bool ready(double period);
-  };
+  using Throttle = ros_adapter::LogThrottle;
 
   void setUp();
   void readParameters(const ros::NodeHandle& nh);
