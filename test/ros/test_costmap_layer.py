@@ -163,6 +163,7 @@ class CostmapLayerTest(unittest.TestCase):
         # Staleness through costmap_2d_node (expected_update_rate 1 s): no cloud for 2.5 s is a WARN,
         # and the next usable cloud makes the layer's source OK again.
         name = next(n for n in self.levels if n.startswith("/costmap_node/costmap/traversability"))
+        self.wait_for(lambda m: self.levels[name][0] == DiagnosticStatus.OK, timeout=10)
         self.assertEqual(self.levels[name][0], DiagnosticStatus.OK, self.levels[name])
         time.sleep(2.5)
         level, message = self.levels[name]
