@@ -58,7 +58,9 @@ options:
                      ours_no_safety_net, ours_seg_no_safety_net (default: ours,tns,hdif,ours_seg);
                      ours_octomap, ours_seg_octomap (and their _no_safety_net): the clouds
                      accumulated in a semantic OctoMap over the drive, as the node's
-                     accumulate: octomap.
+                     accumulate: octomap. oracle: the navigation upper bound (planner and guard on
+                     the ground truth's obstacles and the vehicle's climbing limit; internal
+                     navigator only, not in Table 1).
                      Table 1 also scores every method with the safety net as it was before the net.
   --trials N         navigation trials per scene and seed (default: 10; --quick: 2)
   --routes LIST      costmap-evaluation routes (default: every route of the scene; --quick: trail)
@@ -190,8 +192,8 @@ Settings parseSettings(const cli::Options& opt) {
   // silently run as the plain one there.
   if (s.navigation && std::find(s.navigators.begin(), s.navigators.end(), "move_base") != s.navigators.end())
     for (const std::string& m : s.method_names)
-      if (m.find("_octomap") != std::string::npos)
-        throw std::invalid_argument("--navigator move_base does not run the accumulating method '" + m +
+      if (m.find("_octomap") != std::string::npos || m == "oracle")
+        throw std::invalid_argument("--navigator move_base does not run '" + m +
                                     "' (use --navigator internal or --no-navigation)");
   if (s.trials < 0 || !(s.route_seconds > 0) || s.threads < 1 || s.jobs < 1)
     throw std::invalid_argument("bad --trials, --route-seconds, --threads or --jobs");
@@ -891,7 +893,10 @@ int run(const cli::Options& opt) {
   std::vector<NavRow> nav_rows;
   for (const std::string& scene : settings.scenes) {
     if (settings.costmap) {
-      const auto rows = evaluateCostmaps(scene, settings, methods, progress);
+      std::vector<EvalMethod> scored;  // the oracle has no costmap to score: navigation only
+      for (const EvalMethod& m : methods)
+        if (!m.oracle) scored.push_back(m);
+      const auto rows = evaluateCostmaps(scene, settings, scored, progress);
       costmap_rows.insert(costmap_rows.end(), rows.begin(), rows.end());
     }
     if (settings.navigation) navigateScene(scene, settings, methods, calibration, progress, results, nav_rows);

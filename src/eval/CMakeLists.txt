@@ -7,6 +7,7 @@ trav_add_part(eval
   footprint_guard.cpp
   clearance.cpp
   experiments.cpp
+  oracle.cpp
   move_base_trials.cpp
   figures.cpp)
 target_link_libraries(trav_costmap_eval PUBLIC trav_costmap_costmap trav_costmap_sim

@@ -13,6 +13,7 @@
 #include "trav_costmap/core/semantic_classes.hpp"
 #include "trav_costmap/core/semantic_octomap.hpp"
 #include "trav_costmap/costmap/pipeline.hpp"
+#include "trav_costmap/eval/oracle.hpp"
 #include "trav_costmap/seg/segmenter.hpp"
 #include "trav_costmap/seg/semantic_cloud.hpp"
 #include "trav_costmap/sim/route.hpp"
@@ -21,6 +22,10 @@
 
 namespace trav_costmap::eval {
 namespace {
+
+// The oracle judges a cell by the steepest ground its wheels can meet there: within about half
+// the Husky's track (0.55 m) of the cell centre.
+constexpr double kOracleSlopeRadius = 0.3;  // [m]
 
 using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
@@ -148,6 +153,7 @@ std::vector<DriveMethod> driveMethods(const std::vector<EvalMethod>& methods, co
                                       CostmapDriveResult& out) {
   std::vector<DriveMethod> drive;
   for (const EvalMethod& m : methods) {
+    if (m.oracle) throw std::invalid_argument("the oracle is an upper bound for navigation only: it has no costmap to score");
     PipelineConfig without_net = pipelineConfigOf(m);
     const SafetyNetConfig net = without_net.safety_net;
     without_net.safety_net.enabled = false;
@@ -234,6 +240,12 @@ EvalMethod makeEvalMethod(const std::string& name, const std::string& weights_di
   m.accumulate_octomap = octomap;
   m.name = name;
   m.config.num_threads = threads;
+  if (name == "oracle") {
+    m.oracle = true;
+    m.config.method = "tns";  // never run: the oracle's costmap is the ground truth's
+    m.safety_net = false;
+    return m;
+  }
   if (base == "tns" && !no_net) {
     m.config.method = "tns";
     m.safety_net = false;  // TNS as published has its own step rule
@@ -253,7 +265,7 @@ EvalMethod makeEvalMethod(const std::string& name, const std::string& weights_di
   } else {
     throw std::invalid_argument("unknown evaluation method '" + name +
                                 "' (expected ours, tns, hdif, ours_seg, each of ours and ours_seg with _octomap and/or "
-                                "_no_safety_net)");
+                                "_no_safety_net, or oracle)");
   }
   if (no_net) m.safety_net = false;
   return m;
@@ -393,6 +405,7 @@ TrialResult runTrial(const sim::SimConfig& config, const sim::World& world, cons
   // Shadows only change the RGB image (test SimCamera.RgbIsNotAColourLookupAndShadowsChangeOnlyColour),
   // which only a method with a segmenter reads; without one the trial is the same without their rays.
   if (method.segmenter_weights.empty()) c.camera.shadows = false;
+  if (method.oracle) c.camera.enabled = false;  // it sees the ground truth, not the camera
   sim::Simulator simulator(c, world);
   simulator.resetPose(trial.start.x(), trial.start.y(), trial.yaw);
   Recorder rec;
@@ -407,6 +420,13 @@ TrialResult runTrial(const sim::SimConfig& config, const sim::World& world, cons
   GridPlanner planner(wg, nav.planner);
   FootprintGuard guard(wg, nav.guard);
   std::vector<std::uint8_t> lethal(wg.size(), 0);
+  std::optional<OracleCostmap> oracle;
+  if (method.oracle) {
+    const VehicleLimits limits = vehicleLimits(c.vehicle, simulator.vehicle(), c.events);
+    oracle = oracleCostmap(gt, groundSlopeDeg(simulator.world().terrain(), wg, kOracleSlopeRadius), limits);
+    lethal = oracle->lethal;
+    if (nav.footprint_guard) guard.setLethal(lethal);
+  }
 
   TrialResult r;
   r.method = method.name;
@@ -433,7 +453,8 @@ TrialResult runTrial(const sim::SimConfig& config, const sim::World& world, cons
       ++r.frames;
     }
     if (simulator.time() >= next_replan) {
-      planner.setMap(fused.latest(), lethal);
+      if (oracle) planner.setMap(oracle->traversability, lethal);
+      else planner.setMap(fused.latest(), lethal);
       auto path = planner.plan(pos, trial.goal);
       if (!path.empty()) follower.emplace(std::move(path), nav.speed, nav.lookahead);
       ++r.replans;

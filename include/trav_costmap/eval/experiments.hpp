@@ -39,6 +39,10 @@ struct EvalMethod {
   /// leaves around the robot (the node's `accumulate: octomap`); the net then judges cells from one
   /// point on (kMapCloudMinPoints).
   bool accumulate_octomap = false;
+  /// The upper bound (oracle.hpp): the planner and the footprint guard see the ground truth's
+  /// solid obstacles and the vehicle's climbing limit over the whole map from the start; no
+  /// camera, no prediction. Navigation only.
+  bool oracle = false;
 };
 
 /// "ours" (CostNet with <weights_dir>/costnet.safetensors and the impassable-class rule), "tns"
@@ -48,7 +52,8 @@ struct EvalMethod {
 /// image by <weights_dir>/fastscnn.safetensors). "ours_no_safety_net" and "ours_seg_no_safety_net" are
 /// ours and ours_seg without the geometric safety net, for measuring what it does. "ours_octomap"
 /// and "ours_seg_octomap" (each also with "_no_safety_net") are ours and ours_seg on clouds
-/// accumulated in a SemanticOctoMap over the drive (EvalMethod::accumulate_octomap).
+/// accumulated in a SemanticOctoMap over the drive (EvalMethod::accumulate_octomap). "oracle" is
+/// the navigation trials' upper bound (EvalMethod::oracle; oracle.hpp).
 /// @throw std::invalid_argument for another name.
 EvalMethod makeEvalMethod(const std::string& name, const std::string& weights_dir, int threads = 2);
 

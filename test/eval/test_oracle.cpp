@@ -1,0 +1,90 @@
+// The navigation upper bound: the vehicle's limits from its dynamics, the oracle's costmap from the
+// ground truth, and the oracle driving a trial (oracle.hpp).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "trav_costmap/core/semantic_classes.hpp"
+#include "trav_costmap/eval/experiments.hpp"
+#include "trav_costmap/eval/oracle.hpp"
+#include "trav_costmap/sim/sim_config.hpp"
+
+using namespace trav_costmap;
+using namespace trav_costmap::eval;
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+sim::VehicleModel husky() { return sim::VehicleModel{}; }  // the shipped URDF's values (vehicle_model.hpp)
+
+}  // namespace
+
+TEST(VehicleLimits, FrictionLimitsTheClimbAndTheStart) {
+  const sim::VehicleConfig v;  // μ_long 0.8, 110 N per wheel, 3 m/s²
+  const sim::EventConfig e;
+  const VehicleLimits l = vehicleLimits(v, husky(), e);
+  // 4 × 110 N exceeds friction's μ·m·g·cos θ before gravity's pull wins: tan θ = μ.
+  EXPECT_NEAR(l.climb_deg, std::atan(0.8) / kDeg, 1e-6);  // bisection to 2^-60 rad
+  // Starting uphill at 3 m/s²: sin θ + a / g = μ cos θ at the limit.
+  const double s = l.start_deg * kDeg;
+  EXPECT_NEAR(std::sin(s) + 3.0 / 9.81, 0.8 * std::cos(s), 1e-9);
+  EXPECT_GT(l.start_deg, 20.0);
+  EXPECT_LT(l.start_deg, l.climb_deg);
+  EXPECT_DOUBLE_EQ(l.rollover_deg, 45.0);  // copied
+}
+
+TEST(VehicleLimits, WeakMotorsLimitTheClimb) {
+  sim::VehicleConfig v;
+  v.motor_force = 60.0;  // 240 N for m·g ≈ 555 N
+  const sim::VehicleModel m = husky();
+  const VehicleLimits l = vehicleLimits(v, m, sim::EventConfig{});
+  EXPECT_NEAR(std::sin(l.climb_deg * kDeg), 240.0 / (m.totalMass() * 9.81), 1e-9);
+  EXPECT_LT(l.climb_deg, std::atan(0.8) / kDeg - 5.0);
+  v.motor_force = 0.0;
+  EXPECT_THROW(vehicleLimits(v, m, sim::EventConfig{}), std::invalid_argument);
+}
+
+TEST(OracleCostmap, ObstaclesAndSlopesBeyondTheClimbAreLethalAndSteepGroundIsDear) {
+  for (double tilt : {10.0, 30.0, 42.0}) {
+    const sim::World world = sim::makeFlatWorld(12.0, tilt);
+    sim::GroundTruthGrid gt = sim::groundTruthGrid(world);
+    const WorldGrid wg = worldGridOf(gt);
+    const std::vector<float> slope = groundSlopeDeg(world.terrain(), wg, 0.3);
+    const std::size_t centre = std::size_t(gt.rows / 2) * gt.cols + gt.cols / 2;
+    EXPECT_NEAR(slope[centre], tilt, 0.5) << tilt;  // the terrain's normal from its 0.1 m mesh
+    gt.traversable[centre + 3] = 0;                // a solid obstacle
+    const VehicleLimits limits = vehicleLimits(sim::VehicleConfig{}, husky(), sim::EventConfig{});
+    const OracleCostmap o = oracleCostmap(gt, slope, limits);
+    EXPECT_EQ(o.lethal[centre + 3], 1) << tilt;
+    if (tilt < limits.climb_deg) {
+      EXPECT_EQ(o.lethal[centre], 0) << tilt;
+      EXPECT_NEAR(o.traversability[centre], 1.0 - slope[centre] / limits.climb_deg, 1e-6) << tilt;
+    } else {
+      EXPECT_EQ(o.lethal[centre], 1) << tilt << " deg is steeper than the " << limits.climb_deg << " deg it climbs";
+    }
+  }
+  sim::GroundTruthGrid empty;
+  EXPECT_THROW(oracleCostmap(empty, {1.0f}, VehicleLimits{30.0, 20.0, 45.0}), std::invalid_argument);
+}
+
+TEST(Oracle, DrivesAroundAnObstacleAndIsNavigationOnly) {
+  sim::SceneObject rock;
+  rock.shape = sim::ShapeType::kEllipsoid;
+  rock.label = semantic::kRock;
+  rock.center = Eigen::Vector3f(0.0f, 0.0f, 0.0f);
+  rock.size = Eigen::Vector3f(1.5f, 1.5f, 0.8f);
+  const sim::World world = sim::makeFlatWorld(30.0, 0.0, {rock});
+  const sim::SimConfig config = sim::loadSimConfig("forest", 3);
+  EvalMethod oracle = makeEvalMethod("oracle", TRAV_SOURCE_DIR "/weights");
+  EXPECT_TRUE(oracle.oracle);
+  NavigationConfig nav;
+  const TrialResult r = runTrial(config, world, Trial{{-6.0, 0.0}, {6.0, 0.0}, 0.0}, oracle, nav,
+                                 RiskCalibration{9.81, 0.26, 0});
+  EXPECT_EQ(r.outcome, "goal") << "after " << r.time << " s";
+  EXPECT_GT(r.closest_obstacle, 0.3);
+  EXPECT_EQ(r.frames, 0u);  // no camera: the ground truth instead
+  std::vector<EvalMethod> methods{oracle};
+  EXPECT_THROW(runCostmapDrive(config, "trail", methods, CostmapDriveConfig{}), std::invalid_argument);
+}
