@@ -443,11 +443,29 @@ nlohmann::json trialJson(const std::string& scene, std::uint64_t seed, std::size
           {"guarded_steps", r.guarded_steps}};
 }
 
-TrialSelection trialSelectionOf(const Settings& settings) {
-  TrialSelection sel;
+// The fair draw (start and goal where the vehicle can start, routes it can climb) of the scene.
+TrialSelection trialSelectionOf(const Settings& settings, const sim::SimConfig& config) {
+  TrialSelection sel = fairTrialSelection(config);
   sel.count = settings.trials;
   if (settings.quick) sel.min_distance = 8.0, sel.max_distance = 11.0;
   return sel;
+}
+
+// The seed's trials; what the draw rejected goes into results.json once per scene and seed.
+std::vector<Trial> drawSeed(const std::string& scene, std::uint64_t seed, const Settings& settings,
+                            const sim::SimConfig& config, const sim::World& world, const sim::GroundTruthGrid& gt,
+                            const PlannerConfig& planner, nlohmann::json& results) {
+  TrialDraw draw = drawTrials(world, gt, seed, trialSelectionOf(settings, config), planner);
+  for (const auto& d : results["trial_draw"])
+    if (d["scene"] == scene && d["seed"] == seed) return std::move(draw.trials);
+  const TrialDrawCounts& n = draw.counts;
+  results["trial_draw"].push_back({{"scene", scene}, {"seed", seed}, {"trials", draw.trials.size()},
+                                   {"candidates", n.candidates}, {"off_map", n.off_map},
+                                   {"near_obstacle", n.near_obstacle}, {"steep_start_or_goal", n.steep_start_or_goal},
+                                   {"near_other_trial", n.near_other_trial},
+                                   {"straight_line_easy", n.straight_line_easy}, {"no_path", n.no_path},
+                                   {"not_climbable", n.not_climbable}});
+  return std::move(draw.trials);
 }
 
 NavigationConfig navigationConfigOf(const Settings& settings) {
@@ -499,14 +517,15 @@ void collectSeed(const std::string& scene, const Settings& settings, const std::
 std::map<std::string, std::vector<TrialResult>> runNavigation(const std::string& scene, const Settings& settings,
                                                               const std::vector<EvalMethod>& methods,
                                                               const RiskCalibration& calibration,
-                                                              ProgressReport& progress, nlohmann::json& trials_json) {
+                                                              ProgressReport& progress, nlohmann::json& results) {
+  nlohmann::json& trials_json = results["trials"];
   std::map<std::string, std::vector<TrialResult>> by_method;
   for (std::uint64_t seed : settings.seeds) {
     const sim::SimConfig cfg = sim::loadSimConfig(scene, seed);
     const sim::World world = sim::World::generate(cfg);
     const auto gt = sim::groundTruthGrid(world);
     const NavigationConfig nav = navigationConfigOf(settings);
-    SeedResults sr{"internal", seed, makeTrials(world, gt, seed, trialSelectionOf(settings), nav.planner), {}, {}};
+    SeedResults sr{"internal", seed, drawSeed(scene, seed, settings, cfg, world, gt, nav.planner, results), {}, {}};
     const auto& trials = sr.trials;
     // Task k · trials + i: method k on trial i, each in its own simulator.
     sr.results.resize(methods.size() * trials.size());
@@ -530,13 +549,15 @@ std::map<std::string, std::vector<TrialResult>> runNavigation(const std::string&
 std::map<std::string, std::vector<TrialResult>> runMoveBaseNavigation(const std::string& scene, const Settings& settings,
                                                                       const std::vector<EvalMethod>& methods,
                                                                       const RiskCalibration& calibration,
-                                                                      ProgressReport& progress, nlohmann::json& trials_json) {
+                                                                      ProgressReport& progress, nlohmann::json& results) {
+  nlohmann::json& trials_json = results["trials"];
   std::map<std::string, std::vector<TrialResult>> by_method;
   for (std::uint64_t seed : settings.seeds) {
-    const sim::World world = sim::World::generate(sim::loadSimConfig(scene, seed));
+    const sim::SimConfig cfg = sim::loadSimConfig(scene, seed);
+    const sim::World world = sim::World::generate(cfg);
     const auto gt = sim::groundTruthGrid(world);
     const NavigationConfig nav = navigationConfigOf(settings);
-    SeedResults sr{"move_base", seed, makeTrials(world, gt, seed, trialSelectionOf(settings), nav.planner), {}, {}};
+    SeedResults sr{"move_base", seed, drawSeed(scene, seed, settings, cfg, world, gt, nav.planner, results), {}, {}};
     const std::size_t n = sr.trials.size();
     sr.results.resize(methods.size() * n);
     sr.extra.resize(methods.size() * n);
@@ -781,8 +802,33 @@ nlohmann::json navigationJson(const NavRow& r) {
           {"outcomes", r.outcomes}};
 }
 
+// What the fair trial draw rejected, per scene over its seeds (launch_docs/evaluation.md).
+std::string trialDrawTable(const nlohmann::json& draws) {
+  static const char* kReasons[] = {"off_map", "near_obstacle", "steep_start_or_goal", "near_other_trial",
+                                   "straight_line_easy", "no_path", "not_climbable"};
+  std::map<std::string, std::map<std::string, std::size_t>> by_scene;
+  for (const auto& d : draws) {
+    auto& sum = by_scene[d["scene"].get<std::string>()];
+    for (const char* k : {"trials", "candidates"}) sum[k] += d[k].get<std::size_t>();
+    for (const char* k : kReasons) sum[k] += d[k].get<std::size_t>();
+  }
+  if (by_scene.empty()) return "";
+  std::ostringstream t;
+  t << "| scene | trials | candidates |";
+  for (const char* k : kReasons) t << " " << k << " |";
+  t << "\n|---|---|---|";
+  for (std::size_t i = 0; i < std::size(kReasons); ++i) t << "---|";
+  t << "\n";
+  for (auto& [scene, sum] : by_scene) {
+    t << "| " << scene << " | " << sum["trials"] << " | " << sum["candidates"] << " |";
+    for (const char* k : kReasons) t << " " << sum[k] << " |";
+    t << "\n";
+  }
+  return t.str();
+}
+
 void writeReadme(const Settings& s, double minutes, const std::string& t1, const std::string& causes,
-                 const std::string& t2, const std::string& orderings) {
+                 const std::string& t2, const std::string& draw, const std::string& orderings) {
   std::ofstream readme(s.out / "README.md");
   readme << "# Evaluation results\n\n"
          << "Written by `trav_eval" << (s.quick ? " --quick" : "") << "` in " << fmt("%.1f", minutes)
@@ -802,6 +848,12 @@ void writeReadme(const Settings& s, double minutes, const std::string& t1, const
               "points than the net's min_points, so the net did not judge the cell; pushable class: high grass, "
               "which the net leaves; below the step: judged, no step above max_step.\n\n"
            << causes << "\n";
+  }
+  if (!draw.empty()) {
+    readme << "## The trial draw\n\nCandidates the draw rejected, each by the first rule it failed (start and "
+              "goal on ground the vehicle can start on, a blocked or rough straight line, a route around the "
+              "obstacles and over ground it climbs: launch_docs/evaluation.md):\n\n"
+           << draw << "\n";
   }
   if (!t2.empty()) {
     readme << "## Table 2: navigation (this run)\n\n" << t2
@@ -833,7 +885,9 @@ void writeResults(const Settings& settings, std::chrono::steady_clock::time_poin
   const double minutes = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count() / 60.0;
   results["minutes"] = minutes;
   std::ofstream(settings.out / "results.json") << results.dump(2) << "\n";
-  writeReadme(settings, minutes, t1, causes, t2, orderings);
+  const std::string draw = trialDrawTable(results["trial_draw"]);
+  if (!draw.empty()) std::ofstream(settings.out / "trial_draw.md") << draw;
+  writeReadme(settings, minutes, t1, causes, t2, draw, orderings);
   std::fprintf(stderr, "trav_eval: done in %.1f min; results in %s\n", minutes, settings.out.c_str());
   std::printf("%s\n%s\n%s", t1.c_str(), t2.c_str(), orderings.c_str());
 }
@@ -856,8 +910,8 @@ void navigateScene(const std::string& scene, const Settings& settings, const std
                    std::vector<NavRow>& nav_rows) {
   for (const std::string& navigator : settings.navigators) {
     const auto by_method = navigator == "internal"
-                               ? runNavigation(scene, settings, methods, calibration, progress, results["trials"])
-                               : runMoveBaseNavigation(scene, settings, methods, calibration, progress, results["trials"]);
+                               ? runNavigation(scene, settings, methods, calibration, progress, results)
+                               : runMoveBaseNavigation(scene, settings, methods, calibration, progress, results);
     const std::vector<TrialResult>* ours = by_method.count("ours") ? &by_method.at("ours") : nullptr;
     for (const EvalMethod& m : methods)
       nav_rows.push_back(summariseMethod(scene, navigator, m.name, by_method.at(m.name), ours, 101 + nav_rows.size()));
@@ -887,7 +941,8 @@ int run(const cli::Options& opt) {
                             {"methods", settings.method_names},
                             {"navigators", settings.navigation ? settings.navigators : std::vector<std::string>{}},
                             {"calibration", {{"mu", calibration.mu}, {"sigma", calibration.sigma}}},
-                            {"trials", nlohmann::json::array()}};
+                            {"trials", nlohmann::json::array()},
+                            {"trial_draw", nlohmann::json::array()}};
   if (uses(settings, "move_base")) results["move_base_real_time_factor"] = settings.real_time_factor;
   std::vector<CostmapRow> costmap_rows;
   std::vector<NavRow> nav_rows;

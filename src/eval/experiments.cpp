@@ -332,12 +332,33 @@ CostmapDriveResult runCostmapDrive(const sim::SimConfig& config, const std::stri
   return out;
 }
 
-std::vector<Trial> makeTrials(const sim::World& world, const sim::GroundTruthGrid& gt, std::uint64_t seed,
-                              const TrialSelection& sel, const PlannerConfig& planner_config) {
+TrialSelection fairTrialSelection(const sim::SimConfig& config) {
+  const std::string urdf = config.vehicle.urdf.empty() ? sim::defaultDataDir() + "/urdf/husky_like.urdf" : config.vehicle.urdf;
+  const VehicleLimits limits = vehicleLimits(config.vehicle, sim::loadVehicleModel(urdf), config.events);
+  TrialSelection sel;
+  sel.max_slope_deg = limits.start_deg;
+  sel.climb_deg = limits.climb_deg;
+  return sel;
+}
+
+namespace {
+
+std::string countsText(const TrialDrawCounts& n) {
+  return std::to_string(n.candidates) + " candidates: " + std::to_string(n.off_map) + " off the map, " +
+         std::to_string(n.near_obstacle) + " near an obstacle, " + std::to_string(n.steep_start_or_goal) +
+         " on steep ground, " + std::to_string(n.near_other_trial) + " near another trial, " +
+         std::to_string(n.straight_line_easy) + " with an easy straight line, " + std::to_string(n.no_path) +
+         " without a path, " + std::to_string(n.not_climbable) + " without a climbable route";
+}
+
+}  // namespace
+
+TrialDraw drawTrials(const sim::World& world, const sim::GroundTruthGrid& gt, std::uint64_t seed,
+                     const TrialSelection& sel, const PlannerConfig& planner_config) {
   if (sel.count < 0 || !(sel.min_distance > 0) || !(sel.max_distance >= sel.min_distance))
     throw std::invalid_argument("makeTrials: need count ≥ 0 and 0 < min_distance ≤ max_distance");
-  if (!(sel.max_slope_deg > 0 && sel.max_slope_deg <= 90) || !(sel.slope_radius >= 0))
-    throw std::invalid_argument("makeTrials: need 0 < max_slope_deg ≤ 90 and slope_radius ≥ 0");
+  if (!(sel.max_slope_deg > 0 && sel.max_slope_deg <= 90) || !(sel.slope_radius >= 0) || !(sel.climb_deg >= 0))
+    throw std::invalid_argument("makeTrials: need 0 < max_slope_deg ≤ 90, slope_radius ≥ 0 and climb_deg ≥ 0");
   const WorldGrid wg = worldGridOf(gt);
   const cv::Mat dist = obstacleDistance(gt);
   auto clearance = [&](const Eigen::Vector2d& p) { return clearanceAt(wg, dist, p); };
@@ -346,36 +367,72 @@ std::vector<Trial> makeTrials(const sim::World& world, const sim::GroundTruthGri
   std::vector<std::uint8_t> lethal(gt.traversable.size());
   for (std::size_t k = 0; k < lethal.size(); ++k) lethal[k] = !gt.traversable[k];
   planner.setMap(t, lethal);
+  std::optional<GridPlanner> climbing;  // over the oracle's costmap: obstacles and unclimbable ground
+  if (sel.climb_deg > 0) {
+    const OracleCostmap o = oracleCostmap(gt, groundSlopeDeg(world.terrain(), wg, kOracleSlopeRadius),
+                                          VehicleLimits{sel.climb_deg, sel.max_slope_deg, 90.0});
+    climbing.emplace(wg, planner_config);
+    climbing->setMap(o.traversability, o.lethal);
+  }
 
   std::mt19937_64 rng(seed * 7919 + 17);
   std::uniform_real_distribution<double> ux(gt.x0 + sel.margin, gt.x0 + gt.cols * gt.resolution - sel.margin);
   std::uniform_real_distribution<double> uy(gt.y0 + sel.margin, gt.y0 + gt.rows * gt.resolution - sel.margin);
   std::uniform_real_distribution<double> ua(-M_PI, M_PI), ud(sel.min_distance, sel.max_distance);
-  std::vector<Trial> trials;
+  TrialDraw draw;
+  TrialDrawCounts& n = draw.counts;
+  std::vector<Trial>& trials = draw.trials;
   for (int attempt = 0; attempt < 20000 && int(trials.size()) < sel.count; ++attempt) {
     const Eigen::Vector2d s(ux(rng), uy(rng));
     const double a = ua(rng), d = ud(rng);
     const Eigen::Vector2d g = s + d * Eigen::Vector2d(std::cos(a), std::sin(a));
+    ++n.candidates;
     if (g.x() < gt.x0 + sel.margin || g.y() < gt.y0 + sel.margin ||
-        g.x() > gt.x0 + gt.cols * gt.resolution - sel.margin || g.y() > gt.y0 + gt.rows * gt.resolution - sel.margin)
+        g.x() > gt.x0 + gt.cols * gt.resolution - sel.margin || g.y() > gt.y0 + gt.rows * gt.resolution - sel.margin) {
+      ++n.off_map;
       continue;
-    if (clearance(s) < sel.clearance || clearance(g) < sel.clearance) continue;
+    }
+    if (clearance(s) < sel.clearance || clearance(g) < sel.clearance) {
+      ++n.near_obstacle;
+      continue;
+    }
     if (steepestNear(world.terrain(), s, sel.slope_radius) > sel.max_slope_deg ||
-        steepestNear(world.terrain(), g, sel.slope_radius) > sel.max_slope_deg)
+        steepestNear(world.terrain(), g, sel.slope_radius) > sel.max_slope_deg) {
+      ++n.steep_start_or_goal;
       continue;
+    }
     bool far_from_others = true;
     for (const Trial& o : trials)
       if ((o.start - s).norm() < 3.0 && (o.goal - g).norm() < 3.0) far_from_others = false;
-    if (!far_from_others) continue;
-    if (!blockedOrRough(wg, dist, gt, s, g, d, sel)) continue;
-    if (planner.plan(s, g).empty()) continue;
+    if (!far_from_others) {
+      ++n.near_other_trial;
+      continue;
+    }
+    if (!blockedOrRough(wg, dist, gt, s, g, d, sel)) {
+      ++n.straight_line_easy;
+      continue;
+    }
+    if (planner.plan(s, g).empty()) {
+      ++n.no_path;
+      continue;
+    }
+    if (climbing && climbing->plan(s, g).empty()) {
+      ++n.not_climbable;
+      continue;
+    }
     trials.push_back({s, g, a});
   }
   if (int(trials.size()) < sel.count) {
     throw std::runtime_error("makeTrials: found only " + std::to_string(trials.size()) + " of " +
-                             std::to_string(sel.count) + " trials (seed " + std::to_string(seed) + ")");
+                             std::to_string(sel.count) + " trials (seed " + std::to_string(seed) + "; " +
+                             countsText(n) + ")");
   }
-  return trials;
+  return draw;
+}
+
+std::vector<Trial> makeTrials(const sim::World& world, const sim::GroundTruthGrid& gt, std::uint64_t seed,
+                              const TrialSelection& sel, const PlannerConfig& planner_config) {
+  return drawTrials(world, gt, seed, sel, planner_config).trials;
 }
 
 void addImuMetrics(const std::vector<Eigen::Vector2d>& samples, const RiskCalibration& calibration, TrialResult& r) {

@@ -88,3 +88,61 @@ TEST(Oracle, DrivesAroundAnObstacleAndIsNavigationOnly) {
   std::vector<EvalMethod> methods{oracle};
   EXPECT_THROW(runCostmapDrive(config, "trail", methods, CostmapDriveConfig{}), std::invalid_argument);
 }
+
+TEST(FairDraw, ItsLimitsAreTheVehiclesOwn) {
+  const sim::SimConfig config = sim::loadSimConfig("hill", 1);
+  const TrialSelection fair = fairTrialSelection(config);
+  const VehicleLimits l = vehicleLimits(config.vehicle, sim::loadVehicleModel(config.vehicle.urdf), config.events);
+  EXPECT_DOUBLE_EQ(fair.max_slope_deg, l.start_deg);  // copied
+  EXPECT_DOUBLE_EQ(fair.climb_deg, l.climb_deg);
+  EXPECT_LT(fair.max_slope_deg, config.events.rollover_deg - 15.0);  // far from the brink
+}
+
+TEST(FairDraw, AStartOnTheBrinkIsRejected) {
+  // Ground tilted 30 degrees everywhere: below the 45-degree rollover limit the old draw allowed,
+  // above the 24.8 degrees the vehicle can start on.
+  const sim::World world = sim::makeFlatWorld(40.0, 30.0);
+  const sim::GroundTruthGrid gt = sim::groundTruthGrid(world);
+  TrialSelection sel = fairTrialSelection(sim::loadSimConfig("forest", 1));
+  sel.count = 1;
+  sel.min_distance = 8.0, sel.max_distance = 10.0, sel.margin = 4.0;
+  auto message = [&](const TrialSelection& s) {
+    try {
+      drawTrials(world, gt, 7, s);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("drawn");
+  };
+  const std::string fair = message(sel);
+  EXPECT_NE(fair.find(" 0 with an easy straight line"), std::string::npos) << fair;  // none got that far
+  EXPECT_EQ(fair.find(" 0 on steep ground"), std::string::npos) << fair;
+  sel.max_slope_deg = 45.0;  // the old bound: the same candidates pass the slope check
+  const std::string old = message(sel);
+  EXPECT_NE(old.find(" 0 on steep ground"), std::string::npos) << old;
+}
+
+TEST(FairDraw, ARouteTheVehicleCannotClimbIsRejected) {
+  const sim::World world = sim::World::generate(sim::loadSimConfig("forest", 100));
+  TrialSelection sel;
+  sel.count = 1;
+  const Trial first = makeTrials(world, sim::groundTruthGrid(world), 100, sel).at(0);
+  // A moat around the first start: its walls rise 2 m over 1 m (63 degrees), steeper than the
+  // vehicle climbs, but no solid obstacle, so the obstacles-only draw still takes the trial.
+  sim::Terrain terrain = world.terrain();
+  for (int j = 0; j < terrain.ny(); ++j)
+    for (int i = 0; i < terrain.nx(); ++i) {
+      const double r = (Eigen::Vector2d(terrain.x0() + i * terrain.resolution(), terrain.y0() + j * terrain.resolution()) -
+                        first.start).norm();
+      if (r > 2.0 && r < 4.0) terrain.at(i, j) += float(2.0 * std::min(1.0, std::min(r - 2.0, 4.0 - r)));
+    }
+  terrain.finalize();
+  const sim::World moat(terrain, world.objects(), world.trail());
+  const sim::GroundTruthGrid gt = sim::groundTruthGrid(moat);
+  EXPECT_EQ(makeTrials(moat, gt, 100, sel).at(0).start, first.start) << "obstacles only: the moat is no obstacle";
+  sel.climb_deg = vehicleLimits(sim::VehicleConfig{}, husky(), sim::EventConfig{}).climb_deg;
+  const TrialDraw fair = drawTrials(moat, gt, 100, sel);
+  ASSERT_EQ(fair.trials.size(), 1u);
+  EXPECT_NE(fair.trials[0].start, first.start);
+  EXPECT_GE(fair.counts.not_climbable, 1u);
+}

@@ -110,19 +110,50 @@ struct TrialSelection {
   int count = 8;
   double min_distance = 12.0, max_distance = 18.0;  ///< start–goal [m]
   double clearance = 1.5;       ///< no solid obstacle this close to start or goal [m]
-  /// No ground steeper than `max_slope_deg` within `slope_radius` of start or goal: a vehicle placed
-  /// there, or asked to stop there, tips over. The defaults are the simulator's rollover limit
-  /// (SimConfig::rollover_deg) and about half the Husky's diagonal with its wheels.
+  /// No ground steeper than `max_slope_deg` within `slope_radius` of start or goal. The fair draw
+  /// (fairTrialSelection) sets it to the steepest ground the vehicle can start on, accelerating
+  /// uphill in any heading (VehicleLimits::start_deg), far from the rollover limit; this default
+  /// is the simulator's rollover limit itself. The radius is about half the Husky's diagonal.
   double max_slope_deg = 45.0;
   double slope_radius = 0.6;    ///< [m]
+  /// > 0: the route must also exist over ground no steeper than this [deg] (the oracle's costmap,
+  /// VehicleLimits::climb_deg), not only around the solid obstacles; 0: obstacles only.
+  double climb_deg = 0.0;
   double margin = 6.0;          ///< keep start and goal this far off the map's edge [m]
   double blocked_within = 0.6;  ///< the straight line is "blocked" passing this close to a solid [m]
   double rough_share = 0.15;    ///< ... or "rough" with this share of it on stones or high grass
 };
 
+/// The draw of the evaluation: start and goal where the vehicle can start and stop
+/// (max_slope_deg = its start limit) and routes over ground it climbs (climb_deg = its climbing
+/// limit), from the vehicle of `config` (oracle.hpp's vehicleLimits).
+TrialSelection fairTrialSelection(const sim::SimConfig& config);
+
+/// What a draw rejected, by the first reason each candidate failed (in this order).
+struct TrialDrawCounts {
+  std::size_t candidates = 0;
+  std::size_t off_map = 0;            ///< goal within `margin` of the map's edge
+  std::size_t near_obstacle = 0;      ///< a solid obstacle within `clearance` of start or goal
+  std::size_t steep_start_or_goal = 0;///< ground steeper than max_slope_deg near start or goal
+  std::size_t near_other_trial = 0;   ///< start and goal both within 3 m of an earlier trial's
+  std::size_t straight_line_easy = 0; ///< the straight line neither blocked nor rough
+  std::size_t no_path = 0;            ///< no collision-free path on the ground truth
+  std::size_t not_climbable = 0;      ///< a path around the obstacles, but none over climbable ground
+};
+
+struct TrialDraw {
+  std::vector<Trial> trials;
+  TrialDrawCounts counts;
+};
+
 /// `count` trials fixed by `seed`: start and goal clear of obstacles and not on or beside ground
-/// steeper than the rollover limit, the straight line between them blocked or rough, and a collision-free path on the ground truth. @throw std::runtime_error when
-/// not enough are found (the message says how many).
+/// steeper than max_slope_deg, the straight line between them blocked or rough, and a
+/// collision-free path on the ground truth (over climbable ground when climb_deg > 0), with what
+/// the draw rejected. @throw std::runtime_error when not enough are found (the message says how
+/// many, and why the others were rejected).
+TrialDraw drawTrials(const sim::World& world, const sim::GroundTruthGrid& gt, std::uint64_t seed,
+                     const TrialSelection& selection = {}, const PlannerConfig& planner = {});
+/// drawTrials' trials alone.
 std::vector<Trial> makeTrials(const sim::World& world, const sim::GroundTruthGrid& gt, std::uint64_t seed,
                               const TrialSelection& selection = {}, const PlannerConfig& planner = {});
 
