@@ -14,6 +14,19 @@ function(trav_add_gtest name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# A gtest node that rostest starts beside a master (test/ros/<launch>.test), in the devel space's
+# program folder where rostest finds it: target `name` from test/ros/<name>.cpp, linked to ARGN.
+function(trav_add_rostest_gtest name launch timeout)
+  add_executable(${name} ros/${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest)
+  target_compile_options(${name} PRIVATE ${TRAV_WARNINGS})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+  add_test(NAME rostest_${launch}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
+            rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/${launch}.test)
+  set_tests_properties(rostest_${launch} PROPERTIES RUN_SERIAL TRUE TIMEOUT ${timeout})
+endfunction()
+
 trav_add_gtest(test_core
   core/test_semantic_classes.cpp
   core/test_local_grid.cpp
@@ -231,14 +244,7 @@ if(TRAV_HAVE_ROS)
             ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/ros/test_launch_params.py)
   set_tests_properties(launch_params PROPERTIES PASS_REGULAR_EXPRESSION "test_launch_params: 0 of [0-9]+ cases failed")
   # The parameter reader against a real parameter server: wrong types are errors naming the key.
-  add_executable(test_pipeline_params ros/test_pipeline_params.cpp)
-  target_link_libraries(test_pipeline_params PRIVATE trav_costmap_ros GTest::gtest)
-  set_target_properties(test_pipeline_params PROPERTIES
-    RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
-  add_test(NAME rostest_pipeline_params
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
-            rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/pipeline_params.test)
-  set_tests_properties(rostest_pipeline_params PROPERTIES RUN_SERIAL TRUE TIMEOUT 120)
+  trav_add_rostest_gtest(test_pipeline_params pipeline_params 120 trav_costmap_ros)
   add_test(NAME rostest_traversability_node
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
             rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/traversability_node.test)
@@ -320,14 +326,7 @@ if(TRAV_HAVE_ROS)
               rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/costmap_layer.test)
     set_tests_properties(rostest_costmap_layer PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
     # The layer's life cycle driven directly: current, stale, reset.
-    add_executable(test_layer_lifecycle ros/test_layer_lifecycle.cpp)
-    target_link_libraries(test_layer_lifecycle PRIVATE trav_costmap_layer_impl GTest::gtest)
-    set_target_properties(test_layer_lifecycle PROPERTIES
-      RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
-    add_test(NAME rostest_layer_lifecycle
-      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
-              rostest ${CMAKE_CURRENT_SOURCE_DIR}/ros/layer_lifecycle.test)
-    set_tests_properties(rostest_layer_lifecycle PROPERTIES RUN_SERIAL TRUE TIMEOUT 400)
+    trav_add_rostest_gtest(test_layer_lifecycle layer_lifecycle 400 trav_costmap_layer_impl)
     # The whole loop: navigation.launch (simulator + move_base with the layer) on a fixed seed.
     find_package(move_base QUIET)
     find_package(global_planner QUIET)

@@ -109,6 +109,15 @@ struct Harness {
   }
 };
 
+/// The parameters of a layer whose one source is a TraversabilityMap on /<name>/grid.
+std::function<void(ros::NodeHandle&)> gridSource(const std::string& name) {
+  return [name](ros::NodeHandle& nh) {
+    nh.setParam("observation_sources", "grid");
+    nh.setParam("grid/topic", "/" + name + "/grid");
+    nh.setParam("grid/data_type", "TraversabilityMap");
+  };
+}
+
 template <typename Msg>
 ros::Publisher advertiseAndWait(const std::string& topic) {
   ros::Publisher pub = ros::NodeHandle().advertise<Msg>(topic, 5);
@@ -324,11 +333,7 @@ TEST(LayerLifecycle, ClearCostmapRecoveryClearsTheLayerAndTheMaster) {
 // Defect: no footprint clearing. Grid input (data_type TraversabilityMap) places a frame without
 // the network; a lethal cell under the robot is freed, one ahead of it is kept.
 TEST(LayerLifecycle, FootprintClearingAndGridInput) {
-  Harness h("footprint", [](ros::NodeHandle& nh) {
-    nh.setParam("observation_sources", "grid");
-    nh.setParam("grid/topic", "/footprint/grid");
-    nh.setParam("grid/data_type", "TraversabilityMap");
-  });
+  Harness h("footprint", gridSource("footprint"));
   ASSERT_TRUE(h.layer->usable());
   ros::Publisher pub = advertiseAndWait<trav_costmap::TraversabilityMap>("/footprint/grid");
   bool seen = false;
@@ -427,11 +432,7 @@ TEST(LayerLifecycle, DisableAndDeactivate) {
 // Defect: a combination_method change through dynamic_reconfigure applied only where the layer
 // next updated (the footprint), so the rest of the master kept the old combination's costs.
 TEST(LayerLifecycle, ACombinationChangeRedrawsTheWholeLayer) {
-  Harness h("recombine", [](ros::NodeHandle& nh) {
-    nh.setParam("observation_sources", "grid");
-    nh.setParam("grid/topic", "/recombine/grid");
-    nh.setParam("grid/data_type", "TraversabilityMap");
-  });
+  Harness h("recombine", gridSource("recombine"));
   ASSERT_TRUE(h.layer->usable());
   ros::Publisher pub = advertiseAndWait<trav_costmap::TraversabilityMap>("/recombine/grid");
   const unsigned char rough = cost::toCostmapCost(cost::CellState::kTraversable, 0.4f);
