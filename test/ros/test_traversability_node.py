@@ -213,12 +213,9 @@ class TraversabilityNodeTest(unittest.TestCase):
 
     def test_superseded_clouds_are_counted(self) -> None:
         """Clouds arriving faster than the node predicts supersede the one waiting: each cloud the
-        node receives is counted once (received = predicted + superseded + rejected). (roscpp's
-        transport may still drop a few of a burst of 8 MB clouds before the node sees them.)"""
-        import json
-        from std_msgs.msg import String
-        times: list[float] = []
-        rospy.Subscriber("/traversability_node/timing", String, lambda m: times.append(json.loads(m.data)["total_ms"]))
+        node receives is counted once (received = predicted + superseded + rejected). A burst sent
+        back to back arrives faster than any prediction; roscpp's transport may drop some of it
+        before the node sees them (its queue is 10 clouds), so not every cloud sent is received."""
         burst = rospy.Publisher("/camera/points", PointCloud2, queue_size=50)
         deadline = time.time() + 30
         while burst.get_num_connections() == 0 and time.time() < deadline:
@@ -227,27 +224,15 @@ class TraversabilityNodeTest(unittest.TestCase):
         stamp = rospy.Time.now()
         self.publish_tf(stamp)
         msg = cloud_msg(big, stamp)
-        # How long one prediction takes here (the fastest of three: the first pays for allocations);
-        # the burst then comes three times as fast.
-        for k in range(3):
-            self.wait_until_idle()
-            burst.publish(msg)
-            deadline = time.time() + 60
-            while len(times) <= k and time.time() < deadline:
-                time.sleep(0.05)
-        self.assertEqual(len(times), 3, "no ~timing for the calibration clouds")
-        interval = max(0.01, min(times) / 1000.0 / 3.0)
         self.wait_until_idle()
         before = dict(self.counts)
         sent = 12
         for _ in range(sent):
             burst.publish(msg)
-            time.sleep(interval)
         self.wait_until_idle()
         delta = {k: self.counts.get(k, 0) - before.get(k, 0) for k in self.counts}
-        self.assertGreaterEqual(delta.get("received", 0), sent // 2, f"most clouds never reached the node: {delta}")
-        self.assertGreater(delta.get("superseded", 0), 0,
-                           f"{sent} clouds {interval * 1000:.0f} ms apart superseded none: {delta}")
+        self.assertGreaterEqual(delta.get("received", 0), 3, f"the burst never reached the node: {delta}")
+        self.assertGreater(delta.get("superseded", 0), 0, f"{sent} clouds back to back superseded none: {delta}")
         self.assertGreater(delta.get("predicted", 0), 0, delta)
         self.assertEqual(sum(n for k, n in delta.items() if k != "received"), delta["received"], delta)
 
