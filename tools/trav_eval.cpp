@@ -429,6 +429,21 @@ struct NavRow {
   std::map<std::string, int> outcomes;
 };
 
+// actionlib's GoalStatus of move_base's goal when the trial ended.
+std::string moveBaseStateName(int state) {
+  static const char* kNames[] = {"pending", "active", "preempted", "succeeded", "aborted", "rejected",
+                                 "preempting", "recalling", "recalled", "lost"};
+  return "move_base " + (state >= 0 && state < 10 ? std::string(kNames[state]) : std::string("without a goal status"));
+}
+
+nlohmann::json causeJson(const TrialResult& r) {
+  if (!r.cause) return nullptr;
+  const FailureCause& c = *r.cause;
+  return {{"where", {c.where.x(), c.where.y()}}, {"slope_deg", c.slope_deg}, {"ground_class", c.ground_class},
+          {"truth_traversable", c.truth_traversable}, {"method_t", jsonNumber(c.method_t)},
+          {"obstacle_t", jsonNumber(c.obstacle_t)}, {"navigator", c.navigator}, {"summary", c.summary}};
+}
+
 nlohmann::json trialJson(const std::string& scene, std::uint64_t seed, std::size_t index, const Trial& trial,
                          const TrialResult& r) {
   return {{"scene", scene},          {"seed", seed},
@@ -440,7 +455,7 @@ nlohmann::json trialJson(const std::string& scene, std::uint64_t seed, std::size
           {"straight", r.straight},  {"stability", r.stability}, {"max_tilt_deg", r.max_tilt_deg},
           {"imu_samples", r.imu_samples}, {"replans", r.replans},
           {"update_ms", r.update_ms}, {"closest_obstacle", jsonNumber(r.closest_obstacle)},
-          {"guarded_steps", r.guarded_steps}};
+          {"guarded_steps", r.guarded_steps}, {"cause", causeJson(r)}};
 }
 
 // The fair draw (start and goal where the vehicle can start, routes it can climb) of the scene.
@@ -573,6 +588,10 @@ std::map<std::string, std::vector<TrialResult>> runMoveBaseNavigation(const std:
       };
       auto on_wait = [&](const std::string& what) { progress.line(tag + ": " + what); };
       for (MoveBaseTrial& t : runMoveBaseTrials(scene, seed, sr.trials, methods[k], nav, gt, calibration, run, on_trial, on_wait)) {
+        // The layer's costmap stays inside move_base: the cause has the ground and move_base's state.
+        if (!t.result.success && !t.result.cause && !t.result.trajectory.empty())
+          t.result.cause = failureCause(t.result.outcome, t.result.trajectory.back(), world.terrain(), gt, worldGridOf(gt),
+                                        std::vector<float>(gt.label.size(), std::nanf("")), moveBaseStateName(t.move_base_state));
         sr.results[k * n + t.index] = std::move(t.result);
         sr.extra[k * n + t.index] = {{"wall_s", t.wall_seconds}, {"move_base_state", t.move_base_state}};
       }
@@ -802,6 +821,39 @@ nlohmann::json navigationJson(const NavRow& r) {
           {"outcomes", r.outcomes}};
 }
 
+// Every failed trial's cause: counts by outcome and navigator state per scene, navigator and
+// method, then one line per trial (launch_docs/evaluation.md).
+std::string failureTable(const nlohmann::json& trials) {
+  std::map<std::string, std::map<std::string, int>> counts;
+  std::ostringstream lines;
+  for (const auto& t : trials) {
+    if (t["success"].get<bool>()) continue;
+    const std::string row = t["scene"].get<std::string>() + " | " + t["navigator"].get<std::string>() + " | " +
+                            t["method"].get<std::string>();
+    const bool has = !t["cause"].is_null();
+    const std::string kind = t["outcome"].get<std::string>() + " / " +
+                             (has ? t["cause"]["navigator"].get<std::string>() : std::string("no cause"));
+    ++counts[row][kind];
+    lines << "- " << row << ", seed " << t["seed"] << " trial " << t["trial"] << ": "
+          << (has ? t["cause"]["summary"].get<std::string>() : t["outcome"].get<std::string>()) << "\n";
+  }
+  if (counts.empty()) return "";
+  std::ostringstream out;
+  out << "| scene | navigator | method | failures | outcome / navigator |\n|---|---|---|---|---|\n";
+  for (const auto& [row, kinds] : counts) {
+    int n = 0;
+    std::string text;
+    for (const auto& [kind, c] : kinds) {
+      n += c;
+      text += (text.empty() ? "" : ", ") + kind + " " + std::to_string(c);
+    }
+    out << "| " << row << " | " << n << " | " << text << " |\n";
+  }
+  out << "\nEach failed trial (where the robot stopped, the ground there, the method's t there and on the "
+         "obstacles within 1 m):\n\n" << lines.str();
+  return out.str();
+}
+
 // What the fair trial draw rejected, per scene over its seeds (launch_docs/evaluation.md).
 std::string trialDrawTable(const nlohmann::json& draws) {
   static const char* kReasons[] = {"off_map", "near_obstacle", "steep_start_or_goal", "near_other_trial",
@@ -828,7 +880,8 @@ std::string trialDrawTable(const nlohmann::json& draws) {
 }
 
 void writeReadme(const Settings& s, double minutes, const std::string& t1, const std::string& causes,
-                 const std::string& t2, const std::string& draw, const std::string& orderings) {
+                 const std::string& t2, const std::string& draw, const std::string& failures,
+                 const std::string& orderings) {
   std::ofstream readme(s.out / "README.md");
   readme << "# Evaluation results\n\n"
          << "Written by `trav_eval" << (s.quick ? " --quick" : "") << "` in " << fmt("%.1f", minutes)
@@ -862,6 +915,7 @@ void writeReadme(const Settings& s, double minutes, const std::string& t1, const
               "(launch_docs/evaluation.md). Trajectories (first seed): trajectories_<scene>.png "
               "(internal), trajectories_<scene>_move_base.png.\n\n";
   }
+  if (!failures.empty()) readme << "## Why trials failed (this run)\n\n" << failures << "\n";
   readme << orderings;
   if (fs::exists(s.out / "table3.md")) readme << "## Table 3: ablation (from training)\n\n" << readText(s.out / "table3.md") << "\n";
   readme << "## The paper's Tables 1 and 2\n\n" << kPaperTables << "\n";
@@ -887,7 +941,9 @@ void writeResults(const Settings& settings, std::chrono::steady_clock::time_poin
   std::ofstream(settings.out / "results.json") << results.dump(2) << "\n";
   const std::string draw = trialDrawTable(results["trial_draw"]);
   if (!draw.empty()) std::ofstream(settings.out / "trial_draw.md") << draw;
-  writeReadme(settings, minutes, t1, causes, t2, draw, orderings);
+  const std::string failures = failureTable(results["trials"]);
+  if (!failures.empty()) std::ofstream(settings.out / "failures.md") << failures;
+  writeReadme(settings, minutes, t1, causes, t2, draw, failures, orderings);
   std::fprintf(stderr, "trav_eval: done in %.1f min; results in %s\n", minutes, settings.out.c_str());
   std::printf("%s\n%s\n%s", t1.c_str(), t2.c_str(), orderings.c_str());
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <random>
 #include <stdexcept>
@@ -491,6 +492,7 @@ TrialResult runTrial(const sim::SimConfig& config, const sim::World& world, cons
   r.closest_obstacle = clearanceAt(wg, obstacle_distance, trial.start);
   const double timeout = trialTimeout(trial, nav);
   std::optional<sim::PurePursuit> follower;
+  bool last_plan_empty = false, guard_stopped = false;
   double next_replan = 0.0, next_sample = 0.0, update_ms = 0.0;
   Eigen::Vector2d last = simulator.state().pose.translation().head<2>();
   r.trajectory.push_back(last);
@@ -513,6 +515,7 @@ TrialResult runTrial(const sim::SimConfig& config, const sim::World& world, cons
       if (oracle) planner.setMap(oracle->traversability, lethal);
       else planner.setMap(fused.latest(), lethal);
       auto path = planner.plan(pos, trial.goal);
+      last_plan_empty = path.empty();
       if (!path.empty()) follower.emplace(std::move(path), nav.speed, nav.lookahead);
       ++r.replans;
       next_replan += nav.replan_period;
@@ -520,8 +523,10 @@ TrialResult runTrial(const sim::SimConfig& config, const sim::World& world, cons
     double v = 0.0, w = 0.5;  // no path yet: turn in place and look for one
     if (follower) std::tie(v, w) = follower->command(pos, s.yaw);
     if (nav.footprint_guard) {
+      const bool wanted_motion = v != 0.0 || w != 0.0;
       std::tie(v, w) = guard.command(pos, s.yaw, {v, w});
       r.guarded_steps += guard.replaced();
+      guard_stopped = wanted_motion && v == 0.0 && w == 0.0;
     }
     simulator.setCommand(v, w);
     simulator.step();
@@ -541,7 +546,54 @@ TrialResult runTrial(const sim::SimConfig& config, const sim::World& world, cons
   r.time = simulator.time();
   addImuMetrics(rec.imu, calibration, r);
   r.update_ms = r.frames ? update_ms / double(r.frames) : 0.0;
+  if (!r.success) {
+    const std::vector<float> t = oracle ? oracle->traversability : fused.latest();
+    const std::string navigator = last_plan_empty ? "no_path" : guard_stopped ? "guard_stopped" : "following";
+    r.cause = failureCause(r.outcome, p, simulator.world().terrain(), gt, wg, t, navigator);
+  }
   return r;
+}
+
+FailureCause failureCause(const std::string& outcome, const Eigen::Vector2d& where, const sim::Terrain& terrain,
+                          const sim::GroundTruthGrid& gt, const WorldGrid& wg, const std::vector<float>& method_t,
+                          const std::string& navigator) {
+  if (method_t.size() != wg.size()) throw std::invalid_argument("failureCause: the method's map and the grid differ in size");
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  FailureCause c;
+  c.where = where;
+  c.navigator = navigator;
+  c.slope_deg = steepestNear(terrain, where, kOracleSlopeRadius);
+  c.method_t = nan;
+  int col = -1, row = -1;
+  const bool inside = wg.cellOf(where.x(), where.y(), col, row);
+  if (inside) {
+    const std::size_t k = std::size_t(row) * wg.cols + col;
+    const std::uint8_t label = gt.label[k];
+    c.ground_class = label < kNumSemanticClasses ? std::string(kSemanticClasses[label].name) : "unknown";
+    c.truth_traversable = gt.traversable[k] != 0;
+    c.method_t = method_t[k];
+  }
+  double sum = 0.0;
+  int n = 0;
+  const int reach = inside ? int(std::ceil(1.0 / wg.resolution)) : -1;  // off the map: no cell to look at
+  for (int dr = -reach; dr <= reach; ++dr)
+    for (int dc = -reach; dc <= reach; ++dc) {
+      if (!wg.contains(col + dc, row + dr) || (dc * dc + dr * dr) * wg.resolution * wg.resolution > 1.0) continue;
+      const std::size_t k = std::size_t(row + dr) * wg.cols + (col + dc);
+      if (gt.traversable[k] == 0 && std::isfinite(method_t[k])) {
+        sum += method_t[k];
+        ++n;
+      }
+    }
+  c.obstacle_t = n ? sum / n : nan;
+  char text[256];
+  std::snprintf(text, sizeof text, "%s, navigator %s, at (%.1f, %.1f) on %s (%.0f deg, truth %s), costmap t %s, obstacles within 1 m t %s",
+                outcome.c_str(), navigator.c_str(), where.x(), where.y(), c.ground_class.c_str(), c.slope_deg,
+                c.truth_traversable ? "traversable" : "obstacle",
+                std::isfinite(c.method_t) ? (std::to_string(c.method_t).substr(0, 4)).c_str() : "unknown",
+                std::isfinite(c.obstacle_t) ? (std::to_string(c.obstacle_t).substr(0, 4)).c_str() : "none seen");
+  c.summary = text;
+  return c;
 }
 
 }  // namespace trav_costmap::eval

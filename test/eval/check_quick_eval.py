@@ -104,6 +104,13 @@ def main():
     for t in trials:
         if t["success"] != (t["outcome"] == "goal"):
             fail(f"trial {t}: success and outcome disagree")
+        # Every failed trial has a cause, and a success none.
+        cause = t.get("cause")
+        if t["success"] != (cause is None) or (cause is not None and not cause.get("summary", "").startswith(t["outcome"])):
+            fail(f"trial {t['scene']} seed {t['seed']} #{t['trial']} {t['method']}: outcome {t['outcome']}, cause {cause!r}")
+    draws = res.get("trial_draw", [])
+    if len(draws) != 2 or any(d["trials"] != 2 or d["candidates"] < 2 for d in draws):
+        fail(f"trial_draw: {draws!r}")
     readme = open(os.path.join(out, "README.md")).read()
     if "## Orderings the intervals support" not in readme:
         fail("README.md has no section on the orderings the intervals support")

@@ -146,3 +146,53 @@ TEST(FairDraw, ARouteTheVehicleCannotClimbIsRejected) {
   EXPECT_NE(fair.trials[0].start, first.start);
   EXPECT_GE(fair.counts.not_climbable, 1u);
 }
+
+TEST(FailureCause, NamesTheGroundTheCostmapAndTheNavigator) {
+  sim::SceneObject rock;
+  rock.shape = sim::ShapeType::kEllipsoid;
+  rock.label = semantic::kRock;
+  rock.center = Eigen::Vector3f(1.0f, 0.0f, 0.0f);
+  rock.size = Eigen::Vector3f(0.5f, 0.5f, 0.6f);
+  const sim::World world = sim::makeFlatWorld(10.0, 0.0, {rock});
+  const sim::GroundTruthGrid gt = sim::groundTruthGrid(world);
+  const WorldGrid wg = worldGridOf(gt);
+  // A costmap that saw the rock lethal (t = 0) and the ground free.
+  std::vector<float> t(wg.size());
+  for (std::size_t k = 0; k < t.size(); ++k) t[k] = gt.traversable[k] ? 1.0f : 0.0f;
+  FailureCause c = failureCause("collision", {0.3, 0.0}, world.terrain(), gt, wg, t, "following");
+  EXPECT_EQ(c.ground_class, "ground");
+  EXPECT_TRUE(c.truth_traversable);
+  EXPECT_NEAR(c.slope_deg, 0.0, 0.5);  // a flat mesh's normals
+  EXPECT_FLOAT_EQ(float(c.method_t), 1.0f);  // copied from the map
+  EXPECT_FLOAT_EQ(float(c.obstacle_t), 0.0f);
+  EXPECT_NE(c.summary.find("collision, navigator following"), std::string::npos) << c.summary;
+  // A costmap that missed the rock: its cells within 1 m read high.
+  std::fill(t.begin(), t.end(), 0.8f);
+  c = failureCause("collision", {0.3, 0.0}, world.terrain(), gt, wg, t, "following");
+  EXPECT_FLOAT_EQ(float(c.obstacle_t), 0.8f);
+  // Never observed, and nothing within 1 m.
+  std::fill(t.begin(), t.end(), std::nanf(""));
+  c = failureCause("timeout", {-3.0, 0.0}, world.terrain(), gt, wg, t, "no_path");
+  EXPECT_TRUE(std::isnan(c.method_t));
+  EXPECT_TRUE(std::isnan(c.obstacle_t));
+  EXPECT_NE(c.summary.find("costmap t unknown"), std::string::npos) << c.summary;
+  EXPECT_THROW(failureCause("timeout", {0.0, 0.0}, world.terrain(), gt, wg, {1.0f}, "no_path"), std::invalid_argument);
+}
+
+TEST(FailureCause, EveryFailedTrialHasOneAndASuccessNone) {
+  const sim::SimConfig config = sim::loadSimConfig("forest", 3);
+  EvalMethod oracle = makeEvalMethod("oracle", TRAV_SOURCE_DIR "/weights");
+  NavigationConfig nav;
+  nav.timeout_min = 20.0;
+  // Ground steeper than the vehicle climbs everywhere: the oracle finds no path and turns in place.
+  const TrialResult failed = runTrial(config, sim::makeFlatWorld(30.0, 42.0), Trial{{-5.0, 0.0}, {5.0, 0.0}, 0.0},
+                                      oracle, nav, RiskCalibration{9.81, 0.26, 0});
+  ASSERT_FALSE(failed.success);
+  ASSERT_TRUE(failed.cause.has_value()) << failed.outcome;
+  EXPECT_EQ(failed.cause->navigator, "no_path");
+  EXPECT_GT(failed.cause->slope_deg, 40.0);
+  const TrialResult ok = runTrial(config, sim::makeFlatWorld(30.0, 0.0), Trial{{-5.0, 0.0}, {5.0, 0.0}, 0.0}, oracle,
+                                  nav, RiskCalibration{9.81, 0.26, 0});
+  EXPECT_TRUE(ok.success) << ok.outcome;
+  EXPECT_FALSE(ok.cause.has_value());
+}

@@ -172,6 +172,23 @@ struct NavigationConfig {
   FootprintGuardConfig guard;
 };
 
+/// Why a trial failed, in a navigation engineer's terms (launch_docs/evaluation.md).
+struct FailureCause {
+  Eigen::Vector2d where{0.0, 0.0};  ///< where the robot stopped (world) [m]
+  double slope_deg = 0.0;           ///< steepest ground within 0.3 m of it [deg]
+  std::string ground_class;         ///< the ground truth's class there
+  bool truth_traversable = true;    ///< the ground truth's cell there
+  /// The method's latest t at that cell (NaN: never observed; the oracle: its own).
+  double method_t = 0.0;
+  /// The method's mean t over the ground truth's obstacle cells within 1 m of the robot (NaN: none
+  /// there, or none observed): about 0 where it saw what it hit or stood against, high where not.
+  double obstacle_t = 0.0;
+  /// The navigator at the end: "no_path" (its last plan found none), "guard_stopped" (the
+  /// footprint guard found no clear command and stopped the robot), "following" (on a path).
+  std::string navigator;
+  std::string summary;  ///< one line with all of the above
+};
+
 struct TrialResult {
   std::string method;
   bool success = false;
@@ -189,6 +206,7 @@ struct TrialResult {
   /// Closest the robot's centre came to a solid obstacle of the ground truth [m] (cell centres).
   double closest_obstacle = 0.0;
   std::vector<Eigen::Vector2d> trajectory;
+  std::optional<FailureCause> cause;  ///< every failed trial has one; a success none
 };
 
 /// A trial's IMU metrics from its samples (a_z [m/s²], up = the world z component of the body's z
@@ -206,6 +224,14 @@ std::string outcomeOfEvent(sim::EventType type);
 /// prediction that saw it), re-planned every replan_period.
 TrialResult runTrial(const sim::SimConfig& config, const Trial& trial, EvalMethod& method,
                      const NavigationConfig& nav, const RiskCalibration& calibration);
+/// The cause of a failed trial that ended with `outcome` at `where`: the ground there (slope within
+/// 0.3 m, the ground truth's class and cell), the method's latest t there and on the obstacle cells
+/// within 1 m (`method_t`, one per cell of `wg`), and what the navigator was doing.
+/// @throw std::invalid_argument for a map of another size.
+FailureCause failureCause(const std::string& outcome, const Eigen::Vector2d& where, const sim::Terrain& terrain,
+                          const sim::GroundTruthGrid& gt, const WorldGrid& wg, const std::vector<float>& method_t,
+                          const std::string& navigator);
+
 /// The same in a given world (tests build their own).
 TrialResult runTrial(const sim::SimConfig& config, const sim::World& world, const Trial& trial, EvalMethod& method,
                      const NavigationConfig& nav, const RiskCalibration& calibration);
