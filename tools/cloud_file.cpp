@@ -65,10 +65,7 @@ bool hasExtension(const std::string& path, const char* ext) {
 }  // namespace
 
 LoadedCloud loadCloudFile(const std::string& path) {
-  if (!hasExtension(path, ".pcd") && !hasExtension(path, ".ply")) {
-    throw std::invalid_argument(path + ": not a .pcd or .ply file");
-  }
-  checkCloudFileHeader(path);  // PCL's readers crash on empty, foreign or truncated files
+  checkCloudFileHeader(path);  // its extension, and what crashes PCL's readers: empty, foreign or truncated files
   pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
   pcl::PCLPointCloud2 blob;
   const int rc = hasExtension(path, ".pcd") ? pcl::io::loadPCDFile(path, blob) : pcl::io::loadPLYFile(path, blob);

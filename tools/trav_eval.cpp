@@ -573,6 +573,8 @@ std::map<std::string, std::vector<TrialResult>> runMoveBaseNavigation(const std:
     const auto gt = sim::groundTruthGrid(world);
     const NavigationConfig nav = navigationConfigOf(settings);
     SeedResults sr{"move_base", seed, drawSeed(scene, seed, settings, cfg, world, gt, nav.planner, results), {}, {}};
+    const WorldGrid wg = worldGridOf(gt);
+    const std::vector<float> unobserved(wg.size(), std::nanf(""));  // the layer's costmap stays in move_base
     const std::size_t n = sr.trials.size();
     sr.results.resize(methods.size() * n);
     sr.extra.resize(methods.size() * n);
@@ -588,10 +590,9 @@ std::map<std::string, std::vector<TrialResult>> runMoveBaseNavigation(const std:
       };
       auto on_wait = [&](const std::string& what) { progress.line(tag + ": " + what); };
       for (MoveBaseTrial& t : runMoveBaseTrials(scene, seed, sr.trials, methods[k], nav, gt, calibration, run, on_trial, on_wait)) {
-        // The layer's costmap stays inside move_base: the cause has the ground and move_base's state.
         if (!t.result.success && !t.result.cause && !t.result.trajectory.empty())
-          t.result.cause = failureCause(t.result.outcome, t.result.trajectory.back(), world.terrain(), gt, worldGridOf(gt),
-                                        std::vector<float>(gt.label.size(), std::nanf("")), moveBaseStateName(t.move_base_state));
+          t.result.cause = failureCause(t.result.outcome, t.result.trajectory.back(), world.terrain(), gt, wg, unobserved,
+                                        moveBaseStateName(t.move_base_state));
         sr.results[k * n + t.index] = std::move(t.result);
         sr.extra[k * n + t.index] = {{"wall_s", t.wall_seconds}, {"move_base_state", t.move_base_state}};
       }

@@ -109,20 +109,6 @@ cv::Mat cameraImage(const sim::CameraFrame& f) {
   return bgr;
 }
 
-/// The steepest terrain [deg] at points 0.1 m apart within `radius` of `p`.
-double steepestNear(const sim::Terrain& terrain, const Eigen::Vector2d& p, double radius) {
-  constexpr double kStep = 0.1;
-  const int n = int(std::floor(radius / kStep));
-  double steepest = 0.0;
-  for (int j = -n; j <= n; ++j)
-    for (int i = -n; i <= n; ++i) {
-      if (double(i * i + j * j) * kStep * kStep > radius * radius) continue;
-      const Eigen::Vector3f up = terrain.normal(float(p.x() + i * kStep), float(p.y() + j * kStep));
-      steepest = std::max(steepest, std::acos(std::clamp(double(up.z()), -1.0, 1.0)) * 180.0 / M_PI);
-    }
-  return steepest;
-}
-
 /// True when the straight line s → g (`d` long) passes within `blocked_within` of a solid obstacle
 /// or runs over stones or high grass for at least `rough_share` of its length.
 bool blockedOrRough(const WorldGrid& wg, const cv::Mat& dist, const sim::GroundTruthGrid& gt, const Eigen::Vector2d& s,
@@ -397,8 +383,8 @@ TrialDraw drawTrials(const sim::World& world, const sim::GroundTruthGrid& gt, st
       ++n.near_obstacle;
       continue;
     }
-    if (steepestNear(world.terrain(), s, sel.slope_radius) > sel.max_slope_deg ||
-        steepestNear(world.terrain(), g, sel.slope_radius) > sel.max_slope_deg) {
+    if (steepestSlopeNear(world.terrain(), s, sel.slope_radius) > sel.max_slope_deg ||
+        steepestSlopeNear(world.terrain(), g, sel.slope_radius) > sel.max_slope_deg) {
       ++n.steep_start_or_goal;
       continue;
     }
@@ -562,7 +548,7 @@ FailureCause failureCause(const std::string& outcome, const Eigen::Vector2d& whe
   FailureCause c;
   c.where = where;
   c.navigator = navigator;
-  c.slope_deg = steepestNear(terrain, where, kOracleSlopeRadius);
+  c.slope_deg = steepestSlopeNear(terrain, where, kOracleSlopeRadius);
   c.method_t = nan;
   int col = -1, row = -1;
   const bool inside = wg.cellOf(where.x(), where.y(), col, row);

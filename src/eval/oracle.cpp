@@ -45,24 +45,24 @@ VehicleLimits vehicleLimits(const sim::VehicleConfig& vehicle, const sim::Vehicl
   return l;
 }
 
-std::vector<float> groundSlopeDeg(const sim::Terrain& terrain, const WorldGrid& grid, double radius) {
+double steepestSlopeNear(const sim::Terrain& terrain, const Eigen::Vector2d& p, double radius) {
   constexpr double kStep = 0.1;
   const int n = int(std::floor(std::max(0.0, radius) / kStep));
-  std::vector<float> out(grid.size(), 0.0f);
-  for (int r = 0; r < grid.rows; ++r) {
-    for (int c = 0; c < grid.cols; ++c) {
-      const Eigen::Vector2d p = grid.centre(c, r);
-      double steepest = 0.0;
-      for (int j = -n; j <= n; ++j) {
-        for (int i = -n; i <= n; ++i) {
-          if (double(i * i + j * j) * kStep * kStep > radius * radius + 1e-12) continue;
-          const Eigen::Vector3f up = terrain.normal(float(p.x() + i * kStep), float(p.y() + j * kStep));
-          steepest = std::max(steepest, std::acos(std::clamp(double(up.z()), -1.0, 1.0)) * kDeg);
-        }
-      }
-      out[std::size_t(r) * grid.cols + c] = float(steepest);
+  double steepest = 0.0;
+  for (int j = -n; j <= n; ++j)
+    for (int i = -n; i <= n; ++i) {
+      if (double(i * i + j * j) * kStep * kStep > radius * radius) continue;
+      const Eigen::Vector3f up = terrain.normal(float(p.x() + i * kStep), float(p.y() + j * kStep));
+      steepest = std::max(steepest, std::acos(std::clamp(double(up.z()), -1.0, 1.0)) * kDeg);
     }
-  }
+  return steepest;
+}
+
+std::vector<float> groundSlopeDeg(const sim::Terrain& terrain, const WorldGrid& grid, double radius) {
+  std::vector<float> out(grid.size(), 0.0f);
+  for (int r = 0; r < grid.rows; ++r)
+    for (int c = 0; c < grid.cols; ++c)
+      out[std::size_t(r) * grid.cols + c] = float(steepestSlopeNear(terrain, grid.centre(c, r), radius));
   return out;
 }
 

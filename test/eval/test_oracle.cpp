@@ -19,6 +19,16 @@ constexpr double kDeg = M_PI / 180.0;
 
 sim::VehicleModel husky() { return sim::VehicleModel{}; }  // the shipped URDF's values (vehicle_model.hpp)
 
+/// A rock at (x, 0) on the ground, `radius` wide and `height` tall.
+sim::SceneObject rockAt(float x, float radius, float height) {
+  sim::SceneObject rock;
+  rock.shape = sim::ShapeType::kEllipsoid;
+  rock.label = semantic::kRock;
+  rock.center = Eigen::Vector3f(x, 0.0f, 0.0f);
+  rock.size = Eigen::Vector3f(radius, radius, height);
+  return rock;
+}
+
 }  // namespace
 
 TEST(VehicleLimits, FrictionLimitsTheClimbAndTheStart) {
@@ -70,12 +80,7 @@ TEST(OracleCostmap, ObstaclesAndSlopesBeyondTheClimbAreLethalAndSteepGroundIsDea
 }
 
 TEST(Oracle, DrivesAroundAnObstacleAndIsNavigationOnly) {
-  sim::SceneObject rock;
-  rock.shape = sim::ShapeType::kEllipsoid;
-  rock.label = semantic::kRock;
-  rock.center = Eigen::Vector3f(0.0f, 0.0f, 0.0f);
-  rock.size = Eigen::Vector3f(1.5f, 1.5f, 0.8f);
-  const sim::World world = sim::makeFlatWorld(30.0, 0.0, {rock});
+  const sim::World world = sim::makeFlatWorld(30.0, 0.0, {rockAt(0.0f, 1.5f, 0.8f)});
   const sim::SimConfig config = sim::loadSimConfig("forest", 3);
   EvalMethod oracle = makeEvalMethod("oracle", TRAV_SOURCE_DIR "/weights");
   EXPECT_TRUE(oracle.oracle);
@@ -148,12 +153,7 @@ TEST(FairDraw, ARouteTheVehicleCannotClimbIsRejected) {
 }
 
 TEST(FailureCause, NamesTheGroundTheCostmapAndTheNavigator) {
-  sim::SceneObject rock;
-  rock.shape = sim::ShapeType::kEllipsoid;
-  rock.label = semantic::kRock;
-  rock.center = Eigen::Vector3f(1.0f, 0.0f, 0.0f);
-  rock.size = Eigen::Vector3f(0.5f, 0.5f, 0.6f);
-  const sim::World world = sim::makeFlatWorld(10.0, 0.0, {rock});
+  const sim::World world = sim::makeFlatWorld(10.0, 0.0, {rockAt(1.0f, 0.5f, 0.6f)});
   const sim::GroundTruthGrid gt = sim::groundTruthGrid(world);
   const WorldGrid wg = worldGridOf(gt);
   // A costmap that saw the rock lethal (t = 0) and the ground free.

@@ -34,6 +34,9 @@ struct VehicleLimits {
 VehicleLimits vehicleLimits(const sim::VehicleConfig& vehicle, const sim::VehicleModel& model,
                             const sim::EventConfig& events);
 
+/// The steepest terrain slope [deg] at points 0.1 m apart within `radius` of `p`.
+double steepestSlopeNear(const sim::Terrain& terrain, const Eigen::Vector2d& p, double radius);
+
 /// The steepest ground slope [deg] within `radius` of each cell centre of `grid` (terrain normals
 /// sampled 0.1 m apart): the tilt a vehicle standing there can meet.
 std::vector<float> groundSlopeDeg(const sim::Terrain& terrain, const WorldGrid& grid, double radius);
