@@ -145,6 +145,26 @@ class TraversabilityNodeTest(unittest.TestCase):
                 return self.grids[-1]
         return None
 
+    def send_once(self, msg_of_stamp, timeout: float) -> OccupancyGrid | None:
+        """Publishes tf + odom + one cloud and waits up to `timeout` seconds for its grid. For a cloud
+        that takes the node long (a 5-million-point one under ThreadSanitizer on a busy machine: more
+        than tf's 10 s cache): publishing again would supersede it, and the newer tf would push the
+        cloud's own transform out of the node's buffer before the worker gets to it."""
+        self.wait_until_idle()
+        before = len(self.grids)
+        stamp = rospy.Time.now()
+        self.publish_tf(stamp)
+        odom = Odometry()
+        odom.header.stamp, odom.header.frame_id, odom.child_frame_id = stamp, "odom", "base_link"
+        odom.twist.twist.linear.x = 0.5
+        self.odom_pub.publish(odom)
+        time.sleep(0.05)
+        self.cloud_pub.publish(msg_of_stamp(stamp))
+        deadline = time.time() + timeout
+        while time.time() < deadline and len(self.grids) == before:
+            time.sleep(0.1)
+        return self.grids[-1] if len(self.grids) > before else None
+
     def cell_at(self, grid: OccupancyGrid, x: float, y: float) -> int:
         """Value of the grid cell containing odom point (x, y); the grid is rotated by its origin."""
         o = grid.info.origin
@@ -202,13 +222,13 @@ class TraversabilityNodeTest(unittest.TestCase):
         self.assertIsNotNone(self.send(lambda s: cloud_msg(partly, s)), "no grid for a partly-NaN cloud")
         huge = np.tile(pts, (5_000_000 // len(pts) + 1, 1))[:5_000_000]
         # (A ThreadSanitizer build takes tens of seconds over it.)
-        grid = self.send(lambda s: cloud_msg(huge, s), settle=2.0, timeout=90.0)
-        self.assertIsNotNone(grid, "no grid after a 5-million-point cloud")
+        grid = self.send_once(lambda s: cloud_msg(huge, s), timeout=150.0)
+        self.assertIsNotNone(grid, f"no grid after a 5-million-point cloud: {self.counts}")
         # Without the label field the classes come from the display colours: the trunk stays lethal.
-        grid = self.send(lambda s: cloud_msg(pts, s, fields=("x", "y", "z", "rgb")))
+        grid = self.send(lambda s: cloud_msg(pts, s, fields=("x", "y", "z", "rgb")), timeout=30.0)
         self.assertIsNotNone(grid, "no grid for a cloud without labels")
         self.assertEqual(self.cell_at(grid, 1.0 - 1.05, 2.0 + 2.05), 100)
-        grid = self.send(lambda s: cloud_msg(pts, s))
+        grid = self.send(lambda s: cloud_msg(pts, s), timeout=30.0)
         self.assertIsNotNone(grid, "the node stopped working after malformed clouds")
 
     def test_superseded_clouds_are_counted(self) -> None:
