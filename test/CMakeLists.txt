@@ -103,10 +103,6 @@ add_test(NAME trav_eval_octomap_needs_internal_navigator
          COMMAND trav_eval --navigator move_base --methods ours_seg_octomap --out ${CMAKE_CURRENT_BINARY_DIR}/trav_eval_bad)
 set_tests_properties(trav_eval_octomap_needs_internal_navigator PROPERTIES
                      PASS_REGULAR_EXPRESSION "--navigator move_base does not run 'ours_seg_octomap'")
-add_test(NAME trav_eval_oracle_needs_internal_navigator
-         COMMAND trav_eval --navigator move_base --methods ours,oracle --out ${CMAKE_CURRENT_BINARY_DIR}/trav_eval_bad)
-set_tests_properties(trav_eval_oracle_needs_internal_navigator PROPERTIES
-                     PASS_REGULAR_EXPRESSION "--navigator move_base does not run 'oracle'")
 add_test(NAME trav_demo_bad_option COMMAND trav_demo --resolution -1)
 set_tests_properties(trav_demo_bad_option PROPERTIES WILL_FAIL TRUE)
 add_test(NAME trav_demo_runs COMMAND trav_demo --points 20000 --out ${CMAKE_CURRENT_BINARY_DIR}/demo_out)

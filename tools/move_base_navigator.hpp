@@ -19,7 +19,7 @@ namespace trav_costmap::eval {
 void requireMoveBaseStack(const std::string& source_dir);
 
 /// roslaunch arguments (name:=value) that make the layer's source run `method` (ours_seg: with
-/// segmentation_node in front of it).
+/// segmentation_node in front of it; the oracle: oracle_grid_node instead of a prediction).
 std::vector<std::string> moveBaseLaunchArgs(const EvalMethod& method);
 
 struct MoveBaseRun {

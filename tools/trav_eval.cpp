@@ -59,8 +59,8 @@ options:
                      ours_octomap, ours_seg_octomap (and their _no_safety_net): the clouds
                      accumulated in a semantic OctoMap over the drive, as the node's
                      accumulate: octomap. oracle: the navigation upper bound (planner and guard on
-                     the ground truth's obstacles and the vehicle's climbing limit; internal
-                     navigator only, not in Table 1).
+                     the ground truth's obstacles and the vehicle's climbing limit; through
+                     move_base: oracle_grid_node feeds the layers; not in Table 1).
                      Table 1 also scores every method with the safety net as it was before the net.
   --trials N         navigation trials per scene and seed (default: 10; --quick: 2)
   --routes LIST      costmap-evaluation routes (default: every route of the scene; --quick: trail)
@@ -192,7 +192,7 @@ Settings parseSettings(const cli::Options& opt) {
   // silently run as the plain one there.
   if (s.navigation && std::find(s.navigators.begin(), s.navigators.end(), "move_base") != s.navigators.end())
     for (const std::string& m : s.method_names)
-      if (m.find("_octomap") != std::string::npos || m == "oracle")
+      if (m.find("_octomap") != std::string::npos)
         throw std::invalid_argument("--navigator move_base does not run '" + m +
                                     "' (use --navigator internal or --no-navigation)");
   if (s.trials < 0 || !(s.route_seconds > 0) || s.threads < 1 || s.jobs < 1)

@@ -2,7 +2,9 @@
      headless (trav_sim_node, traversability_node with the method under test, move_base with the
      traversability layer in both costmaps), the camera at the internal navigator's 5 Hz; with
      segmenter_weights also segmentation_node, whose cloud (labels from Fast-SCNN on the RGB image)
-     the traversability node then reads instead of the simulator's (ours_seg). trav_eval
+     the traversability node then reads instead of the simulator's (ours_seg); with method:=oracle
+     oracle_grid_node instead of traversability_node, publishing the oracle's costmap of the whole
+     world on the topic the layers read (/traversability_node/grid). trav_eval
      starts it once per scene, seed and method, on a ROS master port of its own, and runs
      tools/trav_eval_move_base.py against it, which places the robot at each trial's start.
        roslaunch -p 11411 trav_costmap eval_move_base.launch scene:=forest seed:=104 method:=tns
@@ -11,7 +13,7 @@
 <launch>
   <arg name="scene" default="forest"/>
   <arg name="seed" default="104"/>
-  <arg name="method" default="network" doc="network or tns"/>
+  <arg name="method" default="network" doc="network, tns or oracle (the ground truth's costmap)"/>
   <arg name="weights_path" default="" doc="network weights (empty: the shipped costnet.safetensors)"/>
   <arg name="impassable_classes" default="" doc="YAML list of lethal classes, [] for none (empty: the default)"/>
   <arg name="safety_net" default="true"/>
@@ -32,7 +34,14 @@
     <arg name="threads" value="$(arg prediction_threads)"/>
   </include>
 
+  <node if="$(eval method == 'oracle')" pkg="trav_costmap" type="oracle_grid_node" name="oracle_grid" output="screen">
+    <param name="scene" value="$(arg scene)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <remap from="~grid" to="/traversability_node/grid"/>
+  </node>
+
   <include file="$(find trav_costmap)/launch_docs/launch/navigation.launch">
+    <arg name="start_traversability_node" value="$(eval method != 'oracle')"/>
     <arg if="$(eval segmenter_weights != '')" name="cloud_topic" value="$(arg segmented_cloud)"/>
     <arg name="rviz" value="false"/>
     <arg name="scene" value="$(arg scene)"/>

@@ -30,6 +30,8 @@
   <arg name="per_layer_prediction" default="false"
        doc="true: each of the two layers runs the network on every cloud (twice the CPU); false: traversability_node predicts once for both"/>
   <arg name="prediction_threads" default="2" doc="inference threads of traversability_node (or of each layer with per_layer_prediction)"/>
+  <arg name="start_traversability_node" default="true"
+       doc="false: another node publishes /traversability_node/grid (trav_eval's oracle_grid_node); no effect with per_layer_prediction"/>
   <arg name="move_base_prefix" default="nice -n 5"
        doc="launch-prefix of move_base: by default a lower CPU priority than the simulator, so the simulated world keeps real time and the layers take the CPU that is left (empty: same priority)"/>
 
@@ -48,7 +50,7 @@
     <arg name="rviz" value="$(arg rviz)"/>
   </include>
 
-  <node unless="$(arg per_layer_prediction)" pkg="trav_costmap" type="traversability_node" name="traversability_node"
+  <node if="$(eval not per_layer_prediction and start_traversability_node)" pkg="trav_costmap" type="traversability_node" name="traversability_node"
         output="screen" launch-prefix="$(arg move_base_prefix)">
     <rosparam file="$(arg config)/traversability_node.yaml" command="load"/>
     <param name="cloud_topic" value="$(arg cloud_topic)"/>

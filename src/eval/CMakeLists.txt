@@ -8,6 +8,7 @@ trav_add_part(eval
   clearance.cpp
   experiments.cpp
   oracle.cpp
+  oracle_grid.cpp
   move_base_trials.cpp
   figures.cpp)
 target_link_libraries(trav_costmap_eval PUBLIC trav_costmap_costmap trav_costmap_sim

@@ -15,6 +15,7 @@
 #include "trav_costmap/core/semantic_octomap.hpp"
 #include "trav_costmap/costmap/pipeline.hpp"
 #include "trav_costmap/eval/oracle.hpp"
+#include "trav_costmap/eval/oracle_grid.hpp"
 #include "trav_costmap/seg/segmenter.hpp"
 #include "trav_costmap/seg/semantic_cloud.hpp"
 #include "trav_costmap/sim/route.hpp"
@@ -23,10 +24,6 @@
 
 namespace trav_costmap::eval {
 namespace {
-
-// The oracle judges a cell by the steepest ground its wheels can meet there: within about half
-// the Husky's track (0.55 m) of the cell centre.
-constexpr double kOracleSlopeRadius = 0.3;  // [m]
 
 using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
@@ -466,8 +463,7 @@ TrialResult runTrial(const sim::SimConfig& config, const sim::World& world, cons
   std::vector<std::uint8_t> lethal(wg.size(), 0);
   std::optional<OracleCostmap> oracle;
   if (method.oracle) {
-    const VehicleLimits limits = vehicleLimits(c.vehicle, simulator.vehicle(), c.events);
-    oracle = oracleCostmap(gt, groundSlopeDeg(simulator.world().terrain(), wg, kOracleSlopeRadius), limits);
+    oracle = worldOracle(c, simulator.world(), simulator.vehicle()).costmap;
     lethal = oracle->lethal;
     if (nav.footprint_guard) guard.setLethal(lethal);
   }

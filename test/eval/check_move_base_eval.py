@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """Runs `trav_eval --navigator move_base` end to end on one scene, one development seed and one trial
-each of ours and ours_seg (needs the ROS navigation stack and the layer plugin: run it through
-test/ros/ros_env.sh) and checks that a trial record with a valid outcome came back into
-results.json and Table 2 for each, and that ours_seg's graph ran segmentation_node and fed the
-traversability node its cloud while ours's read the simulator's.
+each of ours, ours_seg and the oracle (needs the ROS navigation stack and the layer plugin: run it
+through test/ros/ros_env.sh) and checks that a trial record with a valid outcome came back into
+results.json and Table 2 for each, that ours_seg's graph ran segmentation_node and fed the
+traversability node its cloud while ours's read the simulator's, and that the oracle's graph ran
+oracle_grid_node and no traversability node.
 Usage: check_move_base_eval.py TRAV_EVAL OUT_DIR"""
 import json
 import math
@@ -20,8 +21,8 @@ def fail(msg):
     sys.exit(1)
 
 
-METHODS = ("ours", "ours_seg")
-CLOUD_TOPIC = {"ours": "/camera/depth/points", "ours_seg": "/camera/segmented/points"}
+METHODS = ("ours", "ours_seg", "oracle")
+CLOUD_TOPIC = {"ours": "/camera/depth/points", "ours_seg": "/camera/segmented/points", "oracle": None}
 
 
 def check_trial(t):
@@ -69,7 +70,10 @@ def main():
             fail(f"table2.md has no move_base row for {m}")
         log = open(os.path.join(out, "move_base", f"forest_104_{m}", "roslaunch.log"), errors="replace").read()
         # roslaunch's parameter summary cuts values after 20 characters ("/camera/segmented...").
-        if f"/traversability_node/cloud_topic: {CLOUD_TOPIC[m][:17]}" not in log:
+        if CLOUD_TOPIC[m] is None:
+            if "process[traversability_node" in log or "process[oracle_grid" not in log:
+                fail(f"{m}: oracle_grid_node should run instead of traversability_node (roslaunch.log)")
+        elif f"/traversability_node/cloud_topic: {CLOUD_TOPIC[m][:17]}" not in log:
             fail(f"{m}: the traversability node did not read {CLOUD_TOPIC[m]} (roslaunch.log)")
         if ("process[segmentation_node" in log) != (m == "ours_seg"):
             fail(f"{m}: segmentation_node {'did not run' if m == 'ours_seg' else 'ran'} (roslaunch.log)")

@@ -8,6 +8,7 @@
 #include "trav_costmap/core/semantic_classes.hpp"
 #include "trav_costmap/eval/experiments.hpp"
 #include "trav_costmap/eval/oracle.hpp"
+#include "trav_costmap/eval/oracle_grid.hpp"
 #include "trav_costmap/sim/sim_config.hpp"
 
 using namespace trav_costmap;
@@ -77,6 +78,36 @@ TEST(OracleCostmap, ObstaclesAndSlopesBeyondTheClimbAreLethalAndSteepGroundIsDea
   }
   sim::GroundTruthGrid empty;
   EXPECT_THROW(oracleCostmap(empty, {1.0f}, VehicleLimits{30.0, 20.0, 45.0}), std::invalid_argument);
+}
+
+TEST(OracleGrid, TheWorldsOracleInOneGridPlacedInTheWorldFrame) {
+  // A rock at the origin (where the terrain's height is 0) on ground tilted 20°, rising along +x.
+  const sim::World world = sim::makeFlatWorld(12.0, 20.0, {rockAt(0.0f, 0.5f, 0.6f)});
+  const sim::SimConfig config = sim::loadSimConfig("forest", 3);
+  const WorldOracle o = worldOracle(config, world, husky());
+  ASSERT_EQ(o.costmap.lethal.size(), o.grid.size());
+  const TraversabilityGrid g = oracleTraversabilityGrid(o);
+  ASSERT_EQ(g.cols(), o.grid.cols);
+  ASSERT_EQ(g.rows(), o.grid.rows);
+  EXPECT_DOUBLE_EQ(g.geometry().origin_x, o.grid.x0);
+  EXPECT_DOUBLE_EQ(g.geometry().origin_y, o.grid.y0);
+  // Cell (ix, iy) of the grid is the world cell whose centre is (x0 + (ix + ½)·res, y0 + (iy + ½)·res).
+  auto cellAt = [&](double x, double y) {
+    const GridGeometry& geo = g.geometry();
+    return g.index(int(std::floor((x - geo.origin_x) / geo.resolution)), int(std::floor((y - geo.origin_y) / geo.resolution)));
+  };
+  EXPECT_EQ(g.state(cellAt(0.0, 0.0)), cost::CellState::kLethal);         // the rock
+  const std::size_t ground = cellAt(-3.0, 2.0);
+  ASSERT_EQ(g.state(ground), cost::CellState::kTraversable);
+  EXPECT_NEAR(g.value(ground), 1.0 - 20.0 / vehicleLimits(config.vehicle, husky(), config.events).climb_deg, 0.02);
+  std::size_t known = 0, lethal = 0;
+  for (std::size_t i = 0; i < g.numCells(); ++i) {
+    known += g.state(i) != cost::CellState::kUnknown;
+    lethal += g.state(i) == cost::CellState::kLethal;
+    EXPECT_EQ(g.state(i) == cost::CellState::kLethal, o.costmap.lethal[i] != 0) << i;
+  }
+  EXPECT_EQ(known, g.numCells());  // the oracle knows every cell
+  EXPECT_GT(lethal, 0u);
 }
 
 TEST(Oracle, DrivesAroundAnObstacleAndIsNavigationOnly) {

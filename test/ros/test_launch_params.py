@@ -84,6 +84,11 @@ def other_cases() -> list[tuple[str, list[str], dict]]:
         ("eval_move_base.launch", ["scene:=hill", "seed:=500", "safety_net:=false"],
          {"/trav_sim_node/scene": "hill", "/trav_sim_node/seed": 500,
           "/traversability_node/safety_net/enabled": False}),
+        # The oracle: oracle_grid_node on the same world instead of traversability_node.
+        ("eval_move_base.launch", ["scene:=hill", "seed:=501", "method:=oracle"],
+         {"/oracle_grid/scene": "hill", "/oracle_grid/seed": 501, "/trav_sim_node/seed": 501,
+          "/traversability_node/method": ABSENT, "/traversability_node/cloud_topic": ABSENT,
+          layer("local_costmap", "traversability_node/topic"): "/traversability_node/grid"}),
     ]
 
 
