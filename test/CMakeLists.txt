@@ -307,7 +307,7 @@ if(TRAV_HAVE_ROS)
   string(FIND "${PROJECT_BINARY_DIR}/" "${PROJECT_SOURCE_DIR}/" _in_source)
   if(CATKIN_DEVEL_PREFIX STREQUAL "${PROJECT_SOURCE_DIR}/devel" OR
      (NOT _in_source EQUAL 0 AND NOT EXISTS "${PROJECT_SOURCE_DIR}/devel"))
-    foreach(node trav_sim_node traversability_node)
+    foreach(node trav_sim_node traversability_node oracle_grid_node)
       add_test(NAME rosrun_${node} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/ros_env.sh ${CATKIN_DEVEL_PREFIX}
                                            rosrun trav_costmap ${node} --help)
       set_tests_properties(rosrun_${node} PROPERTIES PASS_REGULAR_EXPRESSION "usage: rosrun trav_costmap ${node}"
