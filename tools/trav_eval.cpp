@@ -441,7 +441,8 @@ nlohmann::json causeJson(const TrialResult& r) {
   const FailureCause& c = *r.cause;
   return {{"where", {c.where.x(), c.where.y()}}, {"slope_deg", c.slope_deg}, {"ground_class", c.ground_class},
           {"truth_traversable", c.truth_traversable}, {"method_t", jsonNumber(c.method_t)},
-          {"obstacle_t", jsonNumber(c.obstacle_t)}, {"navigator", c.navigator}, {"summary", c.summary}};
+          {"obstacle_t", jsonNumber(c.obstacle_t)}, {"navigator", c.navigator}, {"messages", c.messages},
+          {"summary", c.summary}};
 }
 
 nlohmann::json trialJson(const std::string& scene, std::uint64_t seed, std::size_t index, const Trial& trial,
@@ -590,9 +591,12 @@ std::map<std::string, std::vector<TrialResult>> runMoveBaseNavigation(const std:
       };
       auto on_wait = [&](const std::string& what) { progress.line(tag + ": " + what); };
       for (MoveBaseTrial& t : runMoveBaseTrials(scene, seed, sr.trials, methods[k], nav, gt, calibration, run, on_trial, on_wait)) {
-        if (!t.result.success && !t.result.cause && !t.result.trajectory.empty())
+        if (!t.result.success && !t.result.cause && !t.result.trajectory.empty()) {
           t.result.cause = failureCause(t.result.outcome, t.result.trajectory.back(), world.terrain(), gt, wg, unobserved,
                                         moveBaseStateName(t.move_base_state));
+          t.result.cause->messages = t.messages;
+          if (!t.messages.empty()) t.result.cause->summary += "; move_base last said: " + t.messages.back();
+        }
         sr.results[k * n + t.index] = std::move(t.result);
         sr.extra[k * n + t.index] = {{"wall_s", t.wall_seconds}, {"move_base_state", t.move_base_state}};
       }

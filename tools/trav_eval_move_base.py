@@ -12,7 +12,10 @@ watches odom and sim/events until the trial ends:
   timeout  `timeout` simulated seconds since the goal was sent
   aborted  move_base ended the goal (gave up after its recovery behaviours) short of the goal
 The record also holds the trajectory (every 0.1 s simulated), the IMU samples ([a_z, up], for the
-stability metric) and the wall time. trav_eval turns the records into its trial results.
+stability metric), the wall time and move_base's last warnings and errors during the trial (its
+planners' and recovery behaviours' messages on /rosout: "messages", [time from the goal, level,
+text], the last MAX_MESSAGES, a message repeated at once counted rather than kept twice).
+trav_eval turns the records into its trial results and the failures' causes.
 """
 from __future__ import annotations
 
@@ -24,6 +27,9 @@ import threading
 import time
 
 ENDED_STATES = None  # actionlib terminal states, filled in once actionlib is imported
+MAX_MESSAGES = 5     # move_base's last warnings and errors kept per trial
+LOG_LEVELS = {4: "warn", 8: "error", 16: "fatal"}  # rosgraph_msgs/Log levels from WARN up
+MOVE_BASE = "/move_base"  # the node whose /rosout messages are kept (its planners run inside it)
 
 
 class TrialWatch:
@@ -41,13 +47,16 @@ class TrialWatch:
         self.next_sample = 0.0
         self.end_stamp = 0.0
         self.last_stamp = 0.0
+        self.start_stamp = 0.0
+        self.messages: list[list] = []  # [time from the goal, level, text, repeats]
 
-    def begin(self, goal: tuple[float, float], tolerance: float) -> None:
+    def begin(self, goal: tuple[float, float], tolerance: float, stamp: float = 0.0) -> None:
         with self.lock:
             self.active, self.goal, self.tolerance = True, goal, tolerance
             self.end, self.event = None, ""
-            self.trajectory, self.imu = [], []
+            self.trajectory, self.imu, self.messages = [], [], []
             self.next_sample = 0.0
+            self.start_stamp = stamp
 
     def finish(self, end: str, stamp: float) -> None:
         """The first end wins."""
@@ -75,6 +84,20 @@ class TrialWatch:
         with self.lock:
             if self.active:
                 self.imu.append([round(msg.linear_acceleration.z, 5), round(up, 6)])
+
+    def on_rosout(self, msg) -> None:
+        """rosgraph_msgs/Log from /rosout_agg: move_base's warnings and errors during a trial."""
+        level = LOG_LEVELS.get(msg.level)
+        if level is None or msg.name != MOVE_BASE:
+            return
+        with self.lock:
+            if not self.active:
+                return
+            if self.messages and self.messages[-1][1:3] == [level, msg.msg]:
+                self.messages[-1][3] += 1
+                return
+            t = round(max(0.0, msg.header.stamp.to_sec() - self.start_stamp), 2)
+            self.messages = (self.messages + [[t, level, msg.msg, 1]])[-MAX_MESSAGES:]
 
     def on_event(self, msg) -> None:
         with self.lock:
@@ -108,6 +131,7 @@ class Graph:
         from nav_msgs.msg import Odometry
         from rosgraph_msgs.msg import Clock
         from sensor_msgs.msg import Imu
+        from rosgraph_msgs.msg import Log
         from std_msgs.msg import String
         from std_srvs.srv import Empty, Trigger
         global ENDED_STATES
@@ -124,6 +148,7 @@ class Graph:
         rospy.Subscriber("/odom", Odometry, watch.on_odom, queue_size=50)
         rospy.Subscriber("/imu/data", Imu, watch.on_imu, queue_size=400)
         rospy.Subscriber("/sim/events", String, watch.on_event, queue_size=20)
+        rospy.Subscriber("/rosout_agg", Log, watch.on_rosout, queue_size=100)
         for name in ("/sim/reset", "/move_base/clear_costmaps"):
             wall_wait(lambda: rospy.wait_for_service(name, timeout=5.0), deadline, name)
         self.reset = rospy.ServiceProxy("/sim/reset", Trigger)
@@ -180,8 +205,8 @@ def run_trial(graph: Graph, watch: TrialWatch, trial: dict) -> dict:
     rp = graph.rospy
     wall0 = time.time()
     graph.place(trial)
-    watch.begin(tuple(map(float, trial["goal"])), float(trial["goal_tolerance"]))
     t0 = rp.Time.now().to_sec()
+    watch.begin(tuple(map(float, trial["goal"])), float(trial["goal_tolerance"]), t0)
     graph.client.send_goal(graph.goal(trial))
     state = -1
     short_since = None
@@ -201,7 +226,7 @@ def run_trial(graph: Graph, watch: TrialWatch, trial: dict) -> dict:
         rec = {"index": trial["index"], "end": watch.end or "aborted", "time": round(max(0.0, watch.end_stamp - t0), 3),
                "wall_s": round(time.time() - wall0, 2), "move_base_state": state,
                "trajectory": watch.trajectory or [[float(trial["start"][0]), float(trial["start"][1])]],
-               "imu": watch.imu}
+               "imu": watch.imu, "messages": [list(m) for m in watch.messages]}
         if watch.end == "event":
             rec["event"] = watch.event
     return rec

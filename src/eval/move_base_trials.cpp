@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -64,6 +65,22 @@ void addTrajectory(const std::vector<Eigen::Vector2d>& path, const Trial& trial,
   r.trajectory = path;
 }
 
+std::vector<std::string> messagesOf(const json& j) {
+  if (!j.is_array()) bad("'messages' is not an array");
+  std::vector<std::string> out;
+  for (const json& m : j) {
+    if (!m.is_array() || m.size() != 4 || !m[1].is_string() || !m[2].is_string())
+      bad("a 'messages' entry is not [time, level, text, repeats]: " + m.dump());
+    const double t = finiteNumber(m[0], "a message's time"), n = finiteNumber(m[3], "a message's repeats");
+    char head[32];
+    std::snprintf(head, sizeof head, "t=%.1f s ", t);
+    std::string text = head + m[1].get<std::string>() + ": " + m[2].get<std::string>();
+    if (n > 1) text += " (x" + std::to_string(static_cast<long long>(n)) + ")";
+    out.push_back(std::move(text));
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string outcomeOfEventText(const std::string& line) {
@@ -120,6 +137,7 @@ MoveBaseTrial parseMoveBaseRecord(const std::string& line, const std::vector<Tri
   addImuMetrics(pairsOf(field(rec, "imu"), "imu"), calibration, r);
   out.wall_seconds = rec.contains("wall_s") ? finiteNumber(rec["wall_s"], "'wall_s'") : 0.0;
   out.move_base_state = rec.contains("move_base_state") ? int(finiteNumber(rec["move_base_state"], "'move_base_state'")) : -1;
+  if (rec.contains("messages")) out.messages = messagesOf(rec["messages"]);
   return out;
 }
 

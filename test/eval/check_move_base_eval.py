@@ -75,6 +75,9 @@ def main():
                 fail(f"{m}: oracle_grid_node should run instead of traversability_node (roslaunch.log)")
         elif f"/traversability_node/cloud_topic: {CLOUD_TOPIC[m][:17]}" not in log:
             fail(f"{m}: the traversability node did not read {CLOUD_TOPIC[m]} (roslaunch.log)")
+        records = [json.loads(line) for line in open(os.path.join(out, "move_base", f"forest_104_{m}", "records.jsonl"))]
+        if not records or any(not isinstance(r.get("messages"), list) for r in records):
+            fail(f"{m}: a client record without move_base's 'messages' list")
         if ("process[segmentation_node" in log) != (m == "ours_seg"):
             fail(f"{m}: segmentation_node {'did not run' if m == 'ours_seg' else 'ran'} (roslaunch.log)")
     summary = ", ".join(f"{t['method']}: {t['outcome']} after {t['time']:.1f} s simulated, {t['wall_s']:.0f} s wall"

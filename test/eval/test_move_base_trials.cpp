@@ -82,6 +82,17 @@ TEST(MoveBaseTrials, RecordBecomesTheTrialResult) {
   EXPECT_NEAR(t.result.max_tilt_deg, 60.0, 1e-9);  // the tilted sample: up = cos 60°
 }
 
+TEST(MoveBaseTrials, MoveBasesLastMessagesComeWithTheRecord) {
+  EXPECT_TRUE(parse(record("goal")).messages.empty());  // records without them are fine
+  const MoveBaseTrial t = parse(record("aborted", R"( "messages": [[2.04, "warn", "DWA planner failed to produce path.", 4],)"
+                                                  R"( [7.5, "error", "Aborting because a valid control could not be found.", 1]],)"));
+  ASSERT_EQ(t.messages.size(), 2u);
+  EXPECT_EQ(t.messages[0], "t=2.0 s warn: DWA planner failed to produce path. (x4)");
+  EXPECT_EQ(t.messages[1], "t=7.5 s error: Aborting because a valid control could not be found.");
+  EXPECT_THROW(parse(record("goal", R"( "messages": [[1, "warn", "text"]],)")), std::invalid_argument);
+  EXPECT_THROW(parse(record("goal", R"( "messages": "none",)")), std::invalid_argument);
+}
+
 TEST(MoveBaseTrials, EndsMapToOutcomes) {
   const MoveBaseTrial c = parse(record("event", R"x( "event": "t=3.2 s collision with rock (object 4)",)x"));
   EXPECT_EQ(c.result.outcome, "collision");

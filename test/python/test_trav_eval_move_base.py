@@ -63,6 +63,25 @@ class TrialWatchTest(unittest.TestCase):
         self.assertAlmostEqual(w.imu[0][1], 0.5, places=5)
         self.assertEqual(w.imu[0][0], 4.905)
 
+    def test_move_base_warnings_and_errors_during_a_trial_are_kept(self):
+        def log(t, level, text, name="/move_base"):
+            return NS(header=NS(stamp=NS(to_sec=lambda: t)), level=level, name=name, msg=text)
+        w = client.TrialWatch()
+        w.on_rosout(log(1.0, 8, "before any trial"))
+        w.begin((5.0, 0.0), 0.5, 10.0)
+        w.on_rosout(log(10.5, 2, "an info message"))                      # below WARN
+        w.on_rosout(log(11.0, 8, "Failed to get a plan.", name="/other"))  # another node
+        w.on_rosout(log(12.0, 4, "DWA planner failed to produce path."))
+        w.on_rosout(log(12.2, 4, "DWA planner failed to produce path."))  # repeated: counted
+        self.assertEqual(w.messages, [[2.0, "warn", "DWA planner failed to produce path.", 2]])
+        for k in range(client.MAX_MESSAGES + 2):
+            w.on_rosout(log(13.0 + k, 8, f"error {k}"))
+        self.assertEqual(len(w.messages), client.MAX_MESSAGES)
+        self.assertEqual(w.messages[-1][2], f"error {client.MAX_MESSAGES + 1}")
+        self.assertEqual(w.messages[0][2], "error 2")  # the oldest went first
+        w.begin((1.0, 1.0), 0.5, 30.0)
+        self.assertEqual(w.messages, [])
+
     def test_bad_trial_list_is_refused_naming_the_key(self):
         with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
             json.dump([{"index": 0, "start": [0, 0], "yaw": 0, "goal": [1, 1], "timeout": 60}], f)

@@ -186,6 +186,8 @@ struct FailureCause {
   /// The navigator at the end: "no_path" (its last plan found none), "guard_stopped" (the
   /// footprint guard found no clear command and stopped the robot), "following" (on a path).
   std::string navigator;
+  /// move_base's last warnings and errors (MoveBaseTrial::messages); empty for the internal navigator.
+  std::vector<std::string> messages;
   std::string summary;  ///< one line with all of the above
 };
 

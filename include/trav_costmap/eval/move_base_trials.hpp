@@ -31,12 +31,16 @@ struct MoveBaseTrial {
   TrialResult result;
   double wall_seconds = 0.0;   ///< wall time of the trial on the ROS graph
   int move_base_state = -1;    ///< actionlib GoalStatus when it ended (-1: none)
+  /// move_base's last warnings and errors during the trial, oldest first, each as
+  /// "t=12.3 s warn: DWA planner failed to produce path. (x4)" (time from the goal; x n: n times in a row).
+  std::vector<std::string> messages;
 };
 
 /// One record of the client: a JSON object with `index`, `end` (goal: within the goal tolerance;
 /// event: the simulator's `event` line ended it; timeout; aborted: move_base gave up), `time` [s,
 /// simulated, from the goal], `wall_s`, `move_base_state`, `trajectory` ([x, y] every 0.1 s
-/// simulated) and `imu` ([a_z, up] per IMU sample, up = R(2, 2) of its orientation). Computes the
+/// simulated), `imu` ([a_z, up] per IMU sample, up = R(2, 2) of its orientation) and, optionally,
+/// `messages` ([time, level, text, repeats] per warning or error of move_base). Computes the
 /// outcome, driven length, closest approach to a solid obstacle of `gt` and the mean stability
 /// with `calibration`, as runTrial does. @throw std::invalid_argument naming what is wrong.
 MoveBaseTrial parseMoveBaseRecord(const std::string& line, const std::vector<Trial>& trials,
