@@ -532,8 +532,42 @@ TrialResult runTrial(const sim::SimConfig& config, const sim::World& world, cons
     const std::vector<float> t = oracle ? oracle->traversability : fused.latest();
     const std::string navigator = last_plan_empty ? "no_path" : guard_stopped ? "guard_stopped" : "following";
     r.cause = failureCause(r.outcome, p, simulator.world().terrain(), gt, wg, t, navigator);
+    std::vector<Eigen::Vector2d> around = r.trajectory;
+    around.push_back(trial.start);
+    around.push_back(trial.goal);
+    r.cause->costmap = costmapWindow(wg, t, oracle ? oracle->lethal : fused.latestLethal(), around, 2.0);
   }
   return r;
+}
+
+CostmapWindow costmapWindow(const WorldGrid& wg, const std::vector<float>& t, const std::vector<std::uint8_t>& lethal,
+                            const std::vector<Eigen::Vector2d>& points, double margin) {
+  if (t.size() != wg.size() || lethal.size() != wg.size())
+    throw std::invalid_argument("costmapWindow: t and lethal need one value per cell of the grid");
+  if (points.empty()) throw std::invalid_argument("costmapWindow: no points");
+  Eigen::Vector2d lo = points.front(), hi = points.front();
+  for (const Eigen::Vector2d& p : points) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  auto cell = [&](double v, double v0, int n) { return std::clamp(int(std::floor((v - v0) / wg.resolution)), 0, n - 1); };
+  const int c0 = cell(lo.x() - margin, wg.x0, wg.cols), c1 = cell(hi.x() + margin, wg.x0, wg.cols);
+  const int r0 = cell(lo.y() - margin, wg.y0, wg.rows), r1 = cell(hi.y() + margin, wg.y0, wg.rows);
+  CostmapWindow w;
+  w.grid.cols = c1 - c0 + 1;
+  w.grid.rows = r1 - r0 + 1;
+  w.grid.resolution = wg.resolution;
+  w.grid.x0 = wg.x0 + c0 * wg.resolution;
+  w.grid.y0 = wg.y0 + r0 * wg.resolution;
+  w.t.reserve(w.grid.size());
+  w.lethal.reserve(w.grid.size());
+  for (int r = r0; r <= r1; ++r)
+    for (int c = c0; c <= c1; ++c) {
+      const std::size_t k = std::size_t(r) * wg.cols + c;
+      w.t.push_back(t[k]);
+      w.lethal.push_back(lethal[k]);
+    }
+  return w;
 }
 
 FailureCause failureCause(const std::string& outcome, const Eigen::Vector2d& where, const sim::Terrain& terrain,

@@ -1,10 +1,13 @@
 #include "trav_costmap/eval/figures.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include <opencv2/imgproc.hpp>
 
 #include "trav_costmap/core/semantic_classes.hpp"
+#include "trav_costmap/costmap/traversability_grid.hpp"
 
 namespace trav_costmap::eval {
 namespace {
@@ -121,6 +124,76 @@ cv::Mat sideBySide(const cv::Mat& camera, const std::vector<cv::Mat>& costmaps, 
   cv::Mat img(row.rows + 36, row.cols, CV_8UC3, kWhite);
   row.copyTo(img(cv::Rect(0, 36, row.cols, row.rows)));
   text(img, caption, cv::Point(8, 24), 0.55);
+  return img;
+}
+
+cv::Mat plotFailure(const CostmapWindow& window, const sim::GroundTruthGrid& gt, const std::vector<Eigen::Vector2d>& path,
+                    const Trial& trial, const std::string& caption) {
+  const WorldGrid& w = window.grid;
+  const int scale = std::max(1, 360 / std::max({w.cols, w.rows, 1}));
+  cv::Mat map(w.rows * scale, w.cols * scale, CV_8UC3);
+  const cv::Vec3b grey(150, 150, 150), magenta(255, 0, 255);
+  for (int r = 0; r < w.rows; ++r) {
+    for (int c = 0; c < w.cols; ++c) {
+      const std::size_t k = std::size_t(r) * w.cols + c;
+      cv::Vec3b col = window.lethal[k] ? kLethalBgr : std::isnan(window.t[k]) ? grey : rainbowColor(window.t[k]);
+      const Eigen::Vector2d centre = w.centre(c, r);
+      const int gc = int(std::floor((centre.x() - gt.x0) / gt.resolution));
+      const int gr = int(std::floor((centre.y() - gt.y0) / gt.resolution));
+      const bool inside = gc >= 0 && gr >= 0 && gc < gt.cols && gr < gt.rows;
+      if (inside && !gt.traversable[std::size_t(gr) * gt.cols + gc] && !window.lethal[k]) col = magenta;
+      map(cv::Rect(c * scale, (w.rows - 1 - r) * scale, scale, scale)).setTo(cv::Scalar(col[0], col[1], col[2]));
+    }
+  }
+  auto px = [&](const Eigen::Vector2d& p) {
+    return cv::Point(int((p.x() - w.x0) / w.resolution * scale), int(w.rows * scale - (p.y() - w.y0) / w.resolution * scale));
+  };
+  std::vector<cv::Point> pts;
+  for (const Eigen::Vector2d& p : path) pts.push_back(px(p));
+  cv::polylines(map, pts, false, kBlack, 4, cv::LINE_AA);
+  cv::polylines(map, pts, false, kWhite, 2, cv::LINE_AA);
+  cv::circle(map, px(trial.start), 7, kWhite, 2, cv::LINE_AA);
+  cv::circle(map, px(trial.goal), 7, kWhite, -1, cv::LINE_AA);
+  if (!pts.empty()) cv::drawMarker(map, pts.back(), cv::Scalar(0, 0, 255), cv::MARKER_TILTED_CROSS, 18, 3);
+  std::vector<std::string> lines;
+  const std::size_t split = caption.find("; ");
+  lines.push_back(caption.substr(0, split));
+  if (split != std::string::npos) lines.push_back(caption.substr(split + 2));
+  const int head = 8 + 18 * int(lines.size());
+  cv::Mat img(map.rows + head, std::max(map.cols, 360), CV_8UC3, kWhite);
+  map.copyTo(img(cv::Rect(0, head, map.cols, map.rows)));
+  for (std::size_t i = 0; i < lines.size(); ++i) text(img, lines[i], cv::Point(4, 16 + 18 * int(i)), 0.4);
+  return img;
+}
+
+cv::Mat tilePictures(const std::vector<cv::Mat>& pictures, const std::string& title, int per_row) {
+  per_row = std::max(per_row, 1);
+  std::vector<cv::Mat> rows;
+  int width = 400;
+  for (std::size_t i = 0; i < pictures.size(); i += std::size_t(per_row)) {
+    int h = 0, wsum = 0;
+    for (std::size_t j = i; j < std::min(pictures.size(), i + per_row); ++j) {
+      h = std::max(h, pictures[j].rows);
+      wsum += pictures[j].cols + 8;
+    }
+    cv::Mat row(h + 8, wsum, CV_8UC3, kWhite);
+    int x = 0;
+    for (std::size_t j = i; j < std::min(pictures.size(), i + per_row); ++j) {
+      pictures[j].copyTo(row(cv::Rect(x, 0, pictures[j].cols, pictures[j].rows)));
+      x += pictures[j].cols + 8;
+    }
+    width = std::max(width, row.cols);
+    rows.push_back(row);
+  }
+  int height = 36;
+  for (const cv::Mat& r : rows) height += r.rows;
+  cv::Mat img(height, width, CV_8UC3, kWhite);
+  text(img, title, cv::Point(8, 24), 0.6);
+  int y = 36;
+  for (const cv::Mat& r : rows) {
+    r.copyTo(img(cv::Rect(0, y, r.cols, r.rows)));
+    y += r.rows;
+  }
   return img;
 }
 

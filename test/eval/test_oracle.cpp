@@ -222,6 +222,17 @@ TEST(FailureCause, EveryFailedTrialHasOneAndASuccessNone) {
   ASSERT_TRUE(failed.cause.has_value()) << failed.outcome;
   EXPECT_EQ(failed.cause->navigator, "no_path");
   EXPECT_GT(failed.cause->slope_deg, 40.0);
+  // The costmap under the path comes with it: the oracle's, lethal all over this slope, and the
+  // window holds the start and the goal 2 m inside its edges (the robot slid off the map's edge
+  // here, where the window stops).
+  ASSERT_TRUE(failed.cause->costmap.has_value());
+  const CostmapWindow& w = *failed.cause->costmap;
+  for (const Eigen::Vector2d& p : {Eigen::Vector2d(-5.0, 0.0), Eigen::Vector2d(5.0, 0.0)}) {
+    int c, r;
+    ASSERT_TRUE(w.grid.cellOf(p.x(), p.y(), c, r)) << p.transpose();
+    EXPECT_GE(std::min({c, r, w.grid.cols - 1 - c, w.grid.rows - 1 - r}), 19) << p.transpose();
+    EXPECT_EQ(w.lethal[std::size_t(r) * w.grid.cols + c], 1) << p.transpose();
+  }
   const TrialResult ok = runTrial(config, sim::makeFlatWorld(30.0, 0.0), Trial{{-5.0, 0.0}, {5.0, 0.0}, 0.0}, oracle,
                                   nav, RiskCalibration{9.81, 0.26, 0});
   EXPECT_TRUE(ok.success) << ok.outcome;

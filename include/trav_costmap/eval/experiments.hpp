@@ -173,6 +173,19 @@ struct NavigationConfig {
 };
 
 /// Why a trial failed, in a navigation engineer's terms (launch_docs/evaluation.md).
+/// A window of a world-frame costmap: the costmap under a failed trial's path.
+struct CostmapWindow {
+  WorldGrid grid;                    ///< the window's cells (its corner x0, y0 in the world)
+  std::vector<float> t;              ///< per cell: t, NaN where never observed
+  std::vector<std::uint8_t> lethal;  ///< per cell: 1 lethal
+};
+
+/// The cells of `wg` (with `t` and `lethal` per cell) within `margin` of the bounding box of
+/// `points`, clipped to the grid. @throw std::invalid_argument for per-cell vectors of another size
+/// or no points.
+CostmapWindow costmapWindow(const WorldGrid& wg, const std::vector<float>& t, const std::vector<std::uint8_t>& lethal,
+                            const std::vector<Eigen::Vector2d>& points, double margin);
+
 struct FailureCause {
   Eigen::Vector2d where{0.0, 0.0};  ///< where the robot stopped (world) [m]
   double slope_deg = 0.0;           ///< steepest ground within 0.3 m of it [deg]
@@ -188,6 +201,9 @@ struct FailureCause {
   std::string navigator;
   /// move_base's last warnings and errors (MoveBaseTrial::messages); empty for the internal navigator.
   std::vector<std::string> messages;
+  /// The internal navigator's costmap at the end (the latest t per cell, lethal cells), within 2 m
+  /// of the start, the goal and the path; none through move_base (the layer's costmap stays inside it).
+  std::optional<CostmapWindow> costmap;
   std::string summary;  ///< one line with all of the above
 };
 

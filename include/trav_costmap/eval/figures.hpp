@@ -34,4 +34,14 @@ cv::Mat plotTrajectories(const sim::GroundTruthGrid& gt, const std::vector<Trial
 /// The camera frame beside each method's local costmap, all scaled to one height, with a caption.
 cv::Mat sideBySide(const cv::Mat& camera, const std::vector<cv::Mat>& costmaps, const std::string& caption);
 
+/// One failed trial (north up): the method's costmap under the path (the rainbow of t, lethal
+/// black, never observed grey), the ground truth's obstacles the costmap did not hold lethal in
+/// magenta, the path in white, the start as a ring, the goal as a disc and where the robot stopped
+/// as a red cross; `caption` above (two lines at most, split at "; ").
+cv::Mat plotFailure(const CostmapWindow& window, const sim::GroundTruthGrid& gt, const std::vector<Eigen::Vector2d>& path,
+                    const Trial& trial, const std::string& caption);
+
+/// Pictures tiled `per_row` to a row under `title`, each row as high as its highest picture.
+cv::Mat tilePictures(const std::vector<cv::Mat>& pictures, const std::string& title, int per_row = 3);
+
 }  // namespace trav_costmap::eval
