@@ -72,6 +72,11 @@ if(Python3_Interpreter_FOUND)
             ${PROJECT_SOURCE_DIR})
   add_test(NAME test_no_session_history_self_test
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/check_no_session_history.py --self-test)
+  # Every parameter the docs' tables name is read by the code; every key of the example YAML is documented.
+  add_test(NAME doc_parameters
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_doc_params.py ${PROJECT_SOURCE_DIR})
+  set_tests_properties(doc_parameters PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED"
+                                                 PASS_REGULAR_EXPRESSION ", 0 problems")
   # trav_eval --navigator move_base's trial client, its message handling without ROS.
   add_test(NAME python_trav_eval_move_base
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_trav_eval_move_base.py ${PROJECT_SOURCE_DIR})

@@ -32,7 +32,7 @@ OfflineConfig offlineConfig(const cli::Options& opt, const std::string& default_
   c.pipeline.safety_net.max_step = opt.getDouble("max-step", c.pipeline.safety_net.max_step);
   c.pipeline.safety_net.validate();
   c.method.weights_path = opt.get("weights", default_weights);
-  c.method.method = opt.get("method", std::filesystem::exists(c.method.weights_path) ? "network" : "tns");
+  c.method.method = opt.get("method", c.method.method);
   c.method.num_threads = static_cast<int>(opt.getInt("threads", c.method.num_threads));
   if (c.method.num_threads < 1) throw std::invalid_argument("--threads must be >= 1");
   PatchLayout(c.pipeline.geometry, c.method.patches);  // validates the patches against the grid

@@ -49,7 +49,7 @@ bag: every cloud of a PointCloud2 topic (--cloud-topic), placed and levelled thr
 
 options (both):
   --out DIR              output folder (default: trav_costmap_out)
-  --method M             network or tns (default: network when the weights exist, else tns)
+  --method M             network or tns (default: network)
   --weights FILE         network weights (default: the shipped weights/costnet.safetensors)
   --label-map FILE       map the label field's ids onto the class table (config/label_maps/)
   --map-size S           grid edge [m] (default: 10)

@@ -65,7 +65,7 @@ options:
   --seed N         seed of the scene / synthetic cloud (default: 1)
   --resolution R   grid cell size [m] (default: 0.1)
   --window W       slope window edge [m] (default: 0.5)
-  --method M       costmap method: network or tns (default: network when weights exist, else tns)
+  --method M       costmap method: network or tns (default: network)
   --weights FILE   network weights (default: the shipped weights/costnet.safetensors)
   --help           this text
 )";
@@ -214,13 +214,12 @@ GridStats computeGrid(const SemanticCloud& cloud, const GridFeatureConfig& featu
   return stats;
 }
 
-/// The costmap of `grid`: the learned network with the shipped weights where they exist, else TNS
-/// (--method, --weights), then the safety net as CostmapPipeline (the node, the layer,
+/// The costmap of `grid`: the learned network with the shipped weights (--method, --weights), then the safety net as CostmapPipeline (the node, the layer,
 /// trav_costmap) applies it after every method; written to <out>/costmap.png and .safetensors.
 void computeCostmap(const cli::Options& opt, const LocalGrid& grid, Velocity velocity, const std::filesystem::path& out) {
   MethodConfig method;
   method.weights_path = opt.get("weights", kShippedWeights);
-  method.method = opt.get("method", std::filesystem::exists(method.weights_path) ? "network" : "tns");
+  method.method = opt.get("method", method.method);
   auto predictor = makeMethod(method);
   TraversabilityGrid costmap(grid.geometry());
   StageTimes times;

@@ -293,7 +293,6 @@ SemanticOctoMap SemanticOctoMap::read(const std::string& path, const SemanticOct
   return map;
 }
 
-std::size_t SemanticOctoMap::numLeaves() const { return tree_->octree.getNumLeafNodes(); }
 
 std::size_t SemanticOctoMap::numOccupiedLeaves() const {
   const auto& tree = tree_->octree;

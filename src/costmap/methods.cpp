@@ -1,5 +1,6 @@
 #include "trav_costmap/costmap/methods.hpp"
 
+#include <filesystem>
 #include <stdexcept>
 
 #include "trav_costmap/costmap/network_method.hpp"
@@ -14,6 +15,9 @@ std::unique_ptr<TraversabilityMethod> makeMethod(const MethodConfig& config) {
   }
   if (config.method == "network") {
     if (config.weights_path.empty()) throw std::invalid_argument("method 'network' needs weights_path");
+    if (!std::filesystem::exists(config.weights_path))
+      throw std::invalid_argument("method 'network': the weights file '" + config.weights_path +
+                                  "' does not exist (method 'tns' needs none)");
     NetworkMethodConfig n;
     n.weights_path = config.weights_path;
     n.num_threads = config.num_threads;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "trav_costmap/nn/layer.hpp"
+#include "trav_costmap/nn/tensor_spec.hpp"
 #include "trav_costmap/nn/safetensors.hpp"
 
 namespace trav_costmap::nn::detail {

@@ -564,7 +564,6 @@ void Simulator::run(double seconds) {
   while (impl_->now_ns < end) impl_->step();
 }
 std::int64_t Simulator::timeNs() const { return impl_->now_ns; }
-std::int64_t Simulator::stepNs() const { return impl_->step_ns; }
 const std::vector<SimEvent>& Simulator::events() const { return impl_->events; }
 std::uint64_t Simulator::cameraFrames() const { return impl_->camera_index; }
 const SimConfig& Simulator::config() const { return impl_->config; }

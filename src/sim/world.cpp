@@ -57,18 +57,15 @@ void Terrain::finalize() {
   inv_tile_ = float(1.0 / (K * res_));
   tile_grad_.assign(std::size_t(tiles_x_) * tiles_y_, 0.0f);
   tile_max_.assign(tile_grad_.size(), -std::numeric_limits<float>::infinity());
-  float g = 0;
   for (int j = 0; j + 1 < ny_; ++j)
     for (int i = 0; i + 1 < nx_; ++i) {
       const float h00 = at(i, j), h10 = at(i + 1, j), h01 = at(i, j + 1), h11 = at(i + 1, j + 1);
       const float a = std::hypot(h10 - h00, h01 - h00), b = std::hypot(h11 - h01, h11 - h10);
       const float m = std::max(a, b);
-      g = std::max(g, m);
       const std::size_t t = std::size_t(j / K) * tiles_x_ + i / K;
       tile_grad_[t] = std::max(tile_grad_[t], m);
       tile_max_[t] = std::max(tile_max_[t], std::max(std::max(h00, h10), std::max(h01, h11)));
     }
-  max_grad_ = g * inv_res_ * 1.01f + 1e-4f;
   for (auto& t : tile_grad_) t = t * inv_res_ * 1.01f + 1e-4f;
   for (auto& t : tile_max_) t += 1e-4f;
   super_x_ = (tiles_x_ - 1) / kSuperTiles + 1;
@@ -80,8 +77,6 @@ void Terrain::finalize() {
       m = std::max(m, tile_max_[std::size_t(tj) * tiles_x_ + ti]);
     }
 }
-
-double Terrain::maxSlopeDeg() const { return std::atan(max_grad_) * 180.0 / M_PI; }
 
 // ---------------------------------------------------------------- objects
 float SceneObject::horizontalRadius() const {

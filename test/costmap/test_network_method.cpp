@@ -191,8 +191,15 @@ TEST(NetworkMethod, BadWeightsAndShapesAreClearErrors) {
   m.patches.patch_size = 1.0;
   EXPECT_NO_THROW(CostmapPipeline(PipelineConfig{}, makeMethod(m)));
   m = MethodConfig{};
-  m.method = "network";
+  EXPECT_EQ(m.method, "network");  // the default everywhere
   EXPECT_THROW(makeMethod(m), std::invalid_argument);  // no weights_path
+  m.weights_path = "/nonexistent/costnet.safetensors";
+  try {
+    makeMethod(m);
+    ADD_FAILURE() << "a network without its weights file was built";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'/nonexistent/costnet.safetensors' does not exist"), std::string::npos) << e.what();
+  }
   m.method = "magic";
   EXPECT_THROW(makeMethod(m), std::invalid_argument);
 }

@@ -102,7 +102,6 @@ class SemanticOctoMap {
   /// @throw std::runtime_error naming the file when it cannot be read or holds another tree type.
   static SemanticOctoMap read(const std::string& path, const SemanticOctoMapConfig& config = {});
 
-  std::size_t numLeaves() const;
   std::size_t numOccupiedLeaves() const;
   /// Mean colour (0x00RRGGBB) and majority class of the leaf containing `point`; false when there is
   /// no leaf there.

@@ -11,7 +11,9 @@
 namespace trav_costmap {
 
 struct MethodConfig {
-  std::string method = "tns";  ///< "tns" (non-learned baseline) or "network" (the learned CostNet)
+  /// "network" (the learned CostNet, the default everywhere: the node, the layer, the tools) or
+  /// "tns" (the non-learned baseline, which needs no weights).
+  std::string method = "network";
   TnsConfig tns;
   PatchConfig patches;                             ///< network: patch size and stride
   ClassMask lethal_classes = impassableClassesFromTable();
@@ -24,7 +26,7 @@ struct MethodConfig {
 };
 
 /// @throw std::invalid_argument naming the method or parameter when it cannot be built (an unknown
-///        name, a missing weights file, ...).
+///        name, no weights_path or a weights file that does not exist for "network", ...).
 std::unique_ptr<TraversabilityMethod> makeMethod(const MethodConfig& config);
 
 }  // namespace trav_costmap

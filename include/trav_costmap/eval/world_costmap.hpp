@@ -59,7 +59,6 @@ class FusedCostmap {
   std::vector<float> latest() const;
   std::vector<std::uint8_t> latestLethal() const;
   /// The latest map itself (the layer's WorldCostmap).
-  const WorldCostmap& latestMap() const { return latest_; }
   std::size_t observed() const;
 
  private:
@@ -89,7 +88,6 @@ class GridPlanner {
   std::vector<Eigen::Vector2d> plan(const Eigen::Vector2d& start, const Eigen::Vector2d& goal);
   bool blocked(int c, int r) const { return cost_[std::size_t(r) * grid_.cols + c] < 0; }
   /// Cost per metre of a cell (negative: blocked).
-  float costPerMetre(std::size_t i) const { return cost_[i]; }
 
  private:
   WorldGrid grid_;

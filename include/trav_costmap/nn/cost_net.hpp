@@ -11,6 +11,7 @@
 
 #include "trav_costmap/nn/layer.hpp"
 #include "trav_costmap/nn/safetensors.hpp"
+#include "trav_costmap/nn/tensor_spec.hpp"
 
 namespace trav_costmap::nn {
 
@@ -34,7 +35,6 @@ struct CostNetConfig {
   int featureDim() const { return 8 * trunk_width; }
   int fourierDim() const { return (use_omega ? 4 : 2) * fourier_m; }
   int velocityDim() const { return mlp_widths.empty() ? fourierDim() : mlp_widths.back(); }
-  int stepDim() const { return featureDim() + velocityDim(); }
   /// Floats of one patch: in_channels * patch_size^2.
   std::size_t patchFloats() const { return static_cast<std::size_t>(in_channels) * patch_size * patch_size; }
 

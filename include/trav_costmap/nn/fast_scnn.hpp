@@ -12,6 +12,7 @@
 
 #include "trav_costmap/nn/layer.hpp"
 #include "trav_costmap/nn/safetensors.hpp"
+#include "trav_costmap/nn/tensor_spec.hpp"
 
 namespace trav_costmap::nn {
 

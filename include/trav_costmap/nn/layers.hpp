@@ -58,7 +58,6 @@ class Conv2d : public Layer {
   /// channels innermost) instead of CPN. For the first convolution: a kernel row's valid taps are then
   /// one contiguous run per patch, gathered with one copy instead of one per tap.
   void setPatchMajorInput(bool on) { patch_major_ = on; }
-  bool patchMajorInput() const { return patch_major_; }
 
   // Layer: in = in_ch x (in_h x in_w) x n patches (CPN, or patch-major, see above); scratch
   // colFloats(n) in ctx.scratch; takes a residual (CPN out_ch x (out_h*out_w*n)).

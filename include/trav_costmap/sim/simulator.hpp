@@ -102,7 +102,6 @@ class Simulator {
 
   std::int64_t timeNs() const;
   double time() const { return double(timeNs()) * 1e-9; }
-  std::int64_t stepNs() const;
   VehicleState state() const;
   const std::vector<SimEvent>& events() const;
   std::uint64_t cameraFrames() const;

@@ -60,8 +60,6 @@ class Terrain {
   void finalize();
   float minHeight() const { return min_h_; }
   float maxHeight() const { return max_h_; }
-  /// Upper bound of |∇h| over the map (used by the ray march).
-  float maxGradient() const { return max_grad_; }
   /// Tiles of kTileVertices × kTileVertices cells: per tile the largest |∇h| and height, so a ray
   /// march can skip a tile the ray passes above and take long steps where the ground is smooth.
   int tilesX() const { return tiles_x_; }
@@ -77,8 +75,6 @@ class Terrain {
   int superTilesX() const { return super_x_; }
   int superTilesY() const { return super_y_; }
   float superMaxHeight(int si, int sj) const { return super_max_[std::size_t(sj) * std::size_t(super_x_) + std::size_t(si)]; }
-  /// Largest slope of any triangle [deg].
-  double maxSlopeDeg() const;
 
  private:
   int nx_ = 0, ny_ = 0;
@@ -91,7 +87,7 @@ class Terrain {
   int super_x_ = 1, super_y_ = 1;
   std::vector<float> h_;
   std::vector<std::uint8_t> label_;
-  float min_h_ = 0, max_h_ = 0, max_grad_ = 0;
+  float min_h_ = 0, max_h_ = 0;
 };
 
 enum class ShapeType : std::uint8_t {
