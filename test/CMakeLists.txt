@@ -41,7 +41,7 @@ trav_add_gtest(test_core
 target_compile_definitions(test_core PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 trav_add_gtest(test_eval eval/test_metrics.cpp eval/test_world_costmap.cpp eval/test_obstacle_causes.cpp
-  eval/test_move_base_trials.cpp)
+  eval/test_move_base_trials.cpp eval/test_report.cpp)
 target_link_libraries(test_eval PRIVATE trav_costmap_eval nlohmann_json::nlohmann_json)
 # The end-to-end navigation test drives the simulator with the shipped weights (tens of seconds).
 trav_add_gtest(test_navigation eval/test_navigation.cpp eval/test_oracle.cpp eval/test_failure_picture.cpp)

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Runs `trav_eval --quick` into a scratch folder and checks its outputs: every table, figure and the
-README exist, the PNGs are real pictures, every metric in results.json is finite and in range, and
-the progress on stderr (a pipe) is whole lines up to [100%].
+README exist, the PNGs are real pictures, every metric in results.json is finite and in range, the
+default methods include the oracle and each navigation row's success_vs_oracle is its success rate
+over the oracle's, and the progress on stderr (a pipe) is whole lines up to [100%].
 Usage: check_quick_eval.py TRAV_EVAL OUT_DIR"""
 import json
 import math
@@ -49,10 +50,14 @@ def main():
     res = json.load(open(os.path.join(out, "results.json")))
     rows = res.get("costmap", [])
     methods = res["methods"]
+    # The default methods with the internal navigator include the oracle, which has no costmap.
+    if "oracle" not in methods:
+        fail(f"the default methods {methods} have no oracle")
+    scored = [m for m in methods if m != "oracle"]
     with_net = [m for m in methods if m in ("ours", "ours_seg")]
-    expected = 2 * (len(methods) + len(with_net))
+    expected = 2 * (len(scored) + len(with_net))
     if len(rows) != expected:
-        fail(f"expected {expected} costmap rows (2 scenes x {len(methods)} methods and {len(with_net)} before the safety net), got {len(rows)}")
+        fail(f"expected {expected} costmap rows (2 scenes x {len(scored)} methods and {len(with_net)} before the safety net), got {len(rows)}")
     names = {r["method"] for r in rows}
     for m in with_net:
         if m + "_no_safety_net" not in names:
@@ -98,6 +103,19 @@ def main():
                 fail(f"navigation {r['scene']}/{r['method']}: {k} = {v!r}")
         if r["norm_length"] is not None and r["norm_length"] < 0.9:
             fail(f"navigation {r['scene']}/{r['method']}: trajectory shorter than the straight line ({r['norm_length']})")
+    # Each row's success beside the oracle's on the same scene and navigator (null when the oracle
+    # reached no goal there). Both are quotients of small integers, computed the same way.
+    oracle = {(r["scene"], r["navigator"]): r for r in nav if r["method"] == "oracle"}
+    for r in nav:
+        o = oracle.get((r["scene"], r["navigator"]))
+        if o is None:
+            fail(f"navigation {r['scene']}/{r['navigator']}: no oracle row")
+        want = r["success_rate"] / o["success_rate"] if o["success_rate"] > 0 else None
+        got = r.get("success_vs_oracle", "absent")
+        if (want is None) != (got is None) or (want is not None and abs(got - want) > 1e-12):
+            fail(f"navigation {r['scene']}/{r['method']}: success_vs_oracle {got!r}, expected {want!r}")
+    if "| vs oracle |" not in open(os.path.join(out, "table2.md")).read():
+        fail("table2.md has no column with the success beside the oracle's")
     trials = res.get("trials", [])
     if len(trials) != 2 * 2 * len(methods):
         fail(f"expected {4 * len(methods)} trials, got {len(trials)}")
