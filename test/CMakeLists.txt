@@ -75,11 +75,6 @@ if(Python3_Interpreter_FOUND)
   # trav_eval --navigator move_base's trial client, its message handling without ROS.
   add_test(NAME python_trav_eval_move_base
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_trav_eval_move_base.py ${PROJECT_SOURCE_DIR})
-  # tools/pool_trials.py: trials of several trav_eval runs in one success table.
-  add_test(NAME python_pool_trials
-    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_pool_trials.py ${PROJECT_SOURCE_DIR})
-  add_test(NAME pool_trials_help COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/pool_trials.py --help)
-  set_tests_properties(pool_trials_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: pool_trials.py")
   # launch_docs/architecture.md's rule, read from the CMake links: every part links only lower parts.
   add_test(NAME architecture_dependencies
     COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/plot_dependencies.py --check --root ${PROJECT_SOURCE_DIR})
@@ -97,6 +92,11 @@ add_test(NAME trav_eval_quick
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/eval/check_quick_eval.py $<TARGET_FILE:trav_eval>
           ${CMAKE_CURRENT_BINARY_DIR}/trav_eval_quick)
 set_tests_properties(trav_eval_quick PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "check_quick_eval: ok")
+# trav_eval --pool: the trials of several runs in one table, and its refusals.
+add_test(NAME trav_eval_pool
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/eval/check_pool_eval.py $<TARGET_FILE:trav_eval>
+          ${CMAKE_CURRENT_BINARY_DIR}/trav_eval_pool)
+set_tests_properties(trav_eval_pool PROPERTIES PASS_REGULAR_EXPRESSION "check_pool_eval: ok")
 add_test(NAME trav_eval_bad_method COMMAND trav_eval --methods ours,magic --out ${CMAKE_CURRENT_BINARY_DIR}/trav_eval_bad)
 set_tests_properties(trav_eval_bad_method PROPERTIES PASS_REGULAR_EXPRESSION "unknown evaluation method 'magic'")
 add_test(NAME trav_eval_octomap_needs_internal_navigator

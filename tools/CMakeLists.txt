@@ -91,5 +91,3 @@ foreach(tool ${TRAV_TOOLS})
   set_target_properties(${tool} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${TRAV_TOOLS_OUTPUT_DIR})
 endforeach()
 install(TARGETS ${TRAV_TOOLS} RUNTIME DESTINATION ${TRAV_TOOLS_INSTALL_DIR})
-# Pools the navigation trials of several trav_eval runs (Python, no ROS).
-install(PROGRAMS pool_trials.py DESTINATION ${TRAV_TOOLS_INSTALL_DIR})
