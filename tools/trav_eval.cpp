@@ -31,8 +31,8 @@ folder: table1.md (costmap quality: Trav. accuracy, all-cell accuracy, AUC, MSE 
 method observed, with 95 % bootstrap intervals over the drives), obstacle_causes.md (the mean t
 on obstacle cells of the methods with the safety net, split by why a cell was not lethal),
 roc_<scene>.png, costmaps_<scene>.png (camera and the methods' costmaps at one place), table2.md (navigation:
-success rate with its Wilson interval, normalised trajectory length, time relative to ours, mean
-stability, with bootstrap intervals over the trials), trajectories_<scene>.png, table3.md (the
+success rate with its Wilson interval and over the oracle's, normalised trajectory length, time
+relative to ours, mean stability, with bootstrap intervals over the trials), trajectories_<scene>.png, table3.md (the
 training's ablation), results.json (every number and trial) and README.md (our tables beside the
 paper's, and the orderings the intervals support). See launch_docs/evaluation.md.
 With --pool, writes no experiment: it pools the trials of earlier runs into one table.

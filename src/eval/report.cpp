@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
-#include <iterator>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -166,14 +165,17 @@ json trialJson(const TrialRecord& t) {
   return j;
 }
 
+/// The draw's rejections by reason, in the order the draw tries its rules.
+std::vector<std::pair<const char*, std::size_t>> rejections(const TrialDrawCounts& n) {
+  return {{"off_map", n.off_map}, {"near_obstacle", n.near_obstacle}, {"steep_start_or_goal", n.steep_start_or_goal},
+          {"near_other_trial", n.near_other_trial}, {"straight_line_easy", n.straight_line_easy},
+          {"no_path", n.no_path}, {"not_climbable", n.not_climbable}};
+}
+
 json drawJson(const DrawRecord& d) {
-  const TrialDrawCounts& n = d.counts;
-  return {{"scene", d.scene}, {"seed", d.seed}, {"trials", d.trials},
-          {"candidates", n.candidates}, {"off_map", n.off_map},
-          {"near_obstacle", n.near_obstacle}, {"steep_start_or_goal", n.steep_start_or_goal},
-          {"near_other_trial", n.near_other_trial},
-          {"straight_line_easy", n.straight_line_easy}, {"no_path", n.no_path},
-          {"not_climbable", n.not_climbable}};
+  json j = {{"scene", d.scene}, {"seed", d.seed}, {"trials", d.trials}, {"candidates", d.counts.candidates}};
+  for (const auto& [reason, n] : rejections(d.counts)) j[reason] = n;
+  return j;
 }
 
 Eigen::Vector2d pointOf(const json& t, const char* key) {
@@ -444,25 +446,28 @@ std::string failureTable(const std::vector<TrialRecord>& trials) {
 }
 
 std::string trialDrawTable(const std::vector<DrawRecord>& draws) {
-  static const char* kReasons[] = {"off_map", "near_obstacle", "steep_start_or_goal", "near_other_trial",
-                                   "straight_line_easy", "no_path", "not_climbable"};
-  std::map<std::string, std::map<std::string, std::size_t>> by_scene;
+  struct Sum {
+    std::size_t trials = 0, candidates = 0;
+    std::vector<std::size_t> rejected = std::vector<std::size_t>(rejections({}).size(), 0);
+  };
+  std::map<std::string, Sum> by_scene;
   for (const DrawRecord& d : draws) {
-    const json j = drawJson(d);
-    auto& sum = by_scene[d.scene];
-    for (const char* k : {"trials", "candidates"}) sum[k] += j[k].get<std::size_t>();
-    for (const char* k : kReasons) sum[k] += j[k].get<std::size_t>();
+    Sum& sum = by_scene[d.scene];
+    sum.trials += d.trials;
+    sum.candidates += d.counts.candidates;
+    const auto r = rejections(d.counts);
+    for (std::size_t k = 0; k < r.size(); ++k) sum.rejected[k] += r[k].second;
   }
   if (by_scene.empty()) return "";
   std::ostringstream t;
   t << "| scene | trials | candidates |";
-  for (const char* k : kReasons) t << " " << k << " |";
+  for (const auto& [reason, n] : rejections({})) t << " " << reason << " |";
   t << "\n|---|---|---|";
-  for (std::size_t i = 0; i < std::size(kReasons); ++i) t << "---|";
+  for (std::size_t i = 0; i < rejections({}).size(); ++i) t << "---|";
   t << "\n";
-  for (auto& [scene, sum] : by_scene) {
-    t << "| " << scene << " | " << sum["trials"] << " | " << sum["candidates"] << " |";
-    for (const char* k : kReasons) t << " " << sum[k] << " |";
+  for (const auto& [scene, sum] : by_scene) {
+    t << "| " << scene << " | " << sum.trials << " | " << sum.candidates << " |";
+    for (std::size_t n : sum.rejected) t << " " << n << " |";
     t << "\n";
   }
   return t.str();

@@ -120,7 +120,8 @@ struct EvalReport {
   std::vector<DrawRecord> draws;
 };
 
-/// results.json's text (launch_docs/evaluation.md lists its keys).
+/// results.json's text: the run's settings, every costmap and navigation row (with its intervals),
+/// every trial (a failed one with its cause) and every draw.
 std::string resultsJson(const EvalReport& report);
 
 /// The trials of a results.json file and its settings that make runs comparable.
