@@ -244,7 +244,7 @@ ByMethod runInternalNavigation(const std::string& scene, const EvalSettings& set
 
 /// The same trials as runInternalNavigation, each method on a ROS graph of its own per seed,
 /// through `move_base`; a failed trial's cause from where it stopped (move_base keeps the layer's
-/// costmap, so the method's t is unknown there).
+/// costmap, so the method's t is unknown there) with move_base's last warnings and errors.
 ByMethod runMoveBaseNavigation(const std::string& scene, const EvalSettings& settings,
                                const std::vector<EvalMethod>& methods, const RiskCalibration& calibration,
                                ProgressReport& progress, EvalReport& report, const MoveBaseNavigator& move_base) {
@@ -268,9 +268,12 @@ ByMethod runMoveBaseNavigation(const std::string& scene, const EvalSettings& set
       auto on_wait = [&](const std::string& what) { progress.line(tag + ": " + what); };
       const MoveBaseJob job{scene, seed, w.trials, methods[k], w.nav, w.gt, calibration};
       for (MoveBaseTrial& t : move_base(job, on_trial, on_wait)) {
-        if (!t.result.success && !t.result.cause && !t.result.trajectory.empty())
+        if (!t.result.success && !t.result.cause && !t.result.trajectory.empty()) {
           t.result.cause = failureCause(t.result.outcome, t.result.trajectory.back(), w.world.terrain(), w.gt, wg,
                                         unobserved, moveBaseStateName(t.move_base_state));
+          t.result.cause->messages = t.messages;
+          if (!t.messages.empty()) t.result.cause->summary += "; move_base last said: " + t.messages.back();
+        }
         sr.results[k * n + t.index] = std::move(t.result);
         sr.move_base[k * n + t.index] = std::move(t);
       }
@@ -317,7 +320,7 @@ void checkEvalSettings(const EvalSettings& s, const std::vector<std::string>& me
   // silently run as the plain one there.
   if (usesNavigator(s, "move_base"))
     for (const std::string& m : methods)
-      if (m.find("_octomap") != std::string::npos || m == "oracle")
+      if (m.find("_octomap") != std::string::npos)
         throw std::invalid_argument("--navigator move_base does not run '" + m +
                                     "' (use --navigator internal or --no-navigation)");
   if (s.trials < 0 || !(s.route_seconds > 0) || s.threads < 1 || s.jobs < 1)

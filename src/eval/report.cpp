@@ -144,7 +144,8 @@ json causeJson(const TrialResult& r) {
   const FailureCause& c = *r.cause;
   return {{"where", {c.where.x(), c.where.y()}}, {"slope_deg", c.slope_deg}, {"ground_class", c.ground_class},
           {"truth_traversable", c.truth_traversable}, {"method_t", jsonNumber(c.method_t)},
-          {"obstacle_t", jsonNumber(c.obstacle_t)}, {"navigator", c.navigator}, {"summary", c.summary}};
+          {"obstacle_t", jsonNumber(c.obstacle_t)}, {"navigator", c.navigator}, {"messages", c.messages},
+          {"summary", c.summary}};
 }
 
 json trialJson(const TrialRecord& t) {
@@ -207,6 +208,7 @@ TrialRecord trialFromJson(const json& t) {
     FailureCause c;
     c.navigator = t["cause"].value("navigator", std::string());
     c.summary = t["cause"].value("summary", std::string());
+    c.messages = t["cause"].value("messages", std::vector<std::string>());
     r.cause = c;
   }
   return rec;

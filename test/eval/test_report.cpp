@@ -201,6 +201,7 @@ TEST(Report, ResultsJsonTrialsReadBack) {
   report.footprint_guard = false;
   TrialResult hit = result("ours", "collision", 4.0, 10.0, 7.5, 0.3, 40);
   hit.cause = cause("guard_stopped", "collision at (3.0, 4.0)");
+  hit.cause->messages = {"t=3.0 s warn: DWA planner failed to produce path. (x4)"};
   hit.max_tilt_deg = 31.5;
   report.trials = {record(500, 2, hit, "move_base")};
   report.trials[0].wall_s = 9.0;
@@ -220,6 +221,7 @@ TEST(Report, ResultsJsonTrialsReadBack) {
             std::make_tuple(4.0, 10.0, 7.5, 0.3, std::size_t(40), 31.5, 0.8));
   ASSERT_TRUE(t.result.cause.has_value());
   EXPECT_EQ(t.result.cause->summary, "collision at (3.0, 4.0)");
+  EXPECT_EQ(t.result.cause->messages, hit.cause->messages);
   EXPECT_EQ(t.pose.goal, Eigen::Vector2d(10.0, 0.0));
   const nlohmann::json j = nlohmann::json::parse(resultsJson(report));
   EXPECT_EQ(j["trials"][0]["wall_s"].get<double>(), 9.0);
@@ -296,10 +298,12 @@ TEST(Evaluation, OracleInTheDefaultMethodsOnlyWithoutMoveBase) {
   s.seeds = {104};
   s.navigators = {"move_base"};
   EXPECT_NO_THROW(checkEvalSettings(s, defaultEvalMethods(s.navigators)));
-  EXPECT_THROW(checkEvalSettings(s, with_oracle), std::invalid_argument);
+  EXPECT_NO_THROW(checkEvalSettings(s, with_oracle));  // named, the oracle runs through move_base
+  EXPECT_THROW(checkEvalSettings(s, {"ours", "ours_octomap"}), std::invalid_argument);
   s.navigators = {"internal"};
   EXPECT_NO_THROW(checkEvalSettings(s, defaultEvalMethods(s.navigators)));
+  EXPECT_NO_THROW(checkEvalSettings(s, {"ours", "ours_octomap"}));
   s.navigation = false;  // without trials move_base runs nothing
   s.navigators = {"move_base"};
-  EXPECT_NO_THROW(checkEvalSettings(s, with_oracle));
+  EXPECT_NO_THROW(checkEvalSettings(s, {"ours", "ours_octomap"}));
 }

@@ -37,8 +37,8 @@ struct EvalSettings {
   double real_time_factor = 1.0;          ///< move_base: trav_sim_node's simulated seconds per wall second
 };
 
-/// The default --methods: ours, tns, hdif, ours_seg, and the oracle where every navigator of
-/// `navigators` runs it (the internal one; move_base does not).
+/// The default --methods: ours, tns, hdif, ours_seg, and the oracle unless `navigators` has
+/// move_base (whose graphs, one per method, run near real time; the oracle runs there when named).
 std::vector<std::string> defaultEvalMethods(const std::vector<std::string>& navigators);
 
 /// "internal", "move_base" or both from a comma-separated list, each once in the order given.
@@ -47,7 +47,7 @@ std::vector<std::string> parseNavigators(const std::string& text);
 
 /// @throw std::invalid_argument for settings no run can have (no scene or seed, trials < 0,
 /// route_seconds ≤ 0, threads or jobs < 1, a real-time factor outside (0, 20]) and for methods the
-/// move_base navigator does not run (the oracle and the OctoMap-accumulating ones).
+/// move_base navigator does not run (the OctoMap-accumulating ones).
 void checkEvalSettings(const EvalSettings& settings, const std::vector<std::string>& methods);
 
 /// Whether the run's navigation trials use `navigator`.
