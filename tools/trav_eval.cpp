@@ -44,7 +44,7 @@ options:
                      launch_docs/evaluation.md for which seeds are reserved for what)
   --methods LIST     ours, tns, hdif, ours_seg (ours on Fast-SCNN's semantics from the RGB image),
                      ours_no_safety_net, ours_seg_no_safety_net (default: ours,tns,hdif,ours_seg,
-                     and oracle unless the move_base navigator runs);
+                     oracle);
                      ours_octomap, ours_seg_octomap (and their _no_safety_net): the clouds
                      accumulated in a semantic OctoMap over the drive, as the node's
                      accumulate: octomap. oracle: the navigation upper bound (planner and guard on
@@ -189,7 +189,7 @@ int run(const cli::Options& opt) {
   if (opt.has("pool")) return pool(opt);
   const EvalSettings settings = parseSettings(opt);
   const std::vector<std::string> names =
-      opt.has("methods") ? splitList(opt.get("methods", "")) : defaultEvalMethods(settings.navigators);
+      opt.has("methods") ? splitList(opt.get("methods", "")) : defaultEvalMethods();
   checkEvalSettings(settings, names);
   const std::string weights_dir = opt.get("weights-dir", (fs::path(TRAV_SOURCE_DIR) / "weights").string());
   std::vector<EvalMethod> methods;

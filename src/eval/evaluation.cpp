@@ -287,11 +287,7 @@ ByMethod runMoveBaseNavigation(const std::string& scene, const EvalSettings& set
 
 // --- Settings ------------------------------------------------------------------------------------------------
 
-std::vector<std::string> defaultEvalMethods(const std::vector<std::string>& navigators) {
-  std::vector<std::string> methods{"ours", "tns", "hdif", "ours_seg"};
-  if (std::find(navigators.begin(), navigators.end(), "move_base") == navigators.end()) methods.push_back("oracle");
-  return methods;
-}
+std::vector<std::string> defaultEvalMethods() { return {"ours", "tns", "hdif", "ours_seg", "oracle"}; }
 
 std::vector<std::string> parseNavigators(const std::string& text) {
   std::vector<std::string> out;

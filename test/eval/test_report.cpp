@@ -286,22 +286,17 @@ TEST(Report, PoolingRefusesRepeatsOtherDrawsAndOtherSettings) {
   EXPECT_THROW(poolTrials({a, run({record(501, 1, result("ours", "goal"))}, false)}, false), std::runtime_error);
 }
 
-TEST(Evaluation, OracleInTheDefaultMethodsOnlyWithoutMoveBase) {
-  const std::vector<std::string> base{"ours", "tns", "hdif", "ours_seg"};
-  std::vector<std::string> with_oracle = base;
-  with_oracle.push_back("oracle");
-  EXPECT_EQ(defaultEvalMethods({"internal"}), with_oracle);
-  EXPECT_EQ(defaultEvalMethods({"move_base"}), base);
-  EXPECT_EQ(defaultEvalMethods({"internal", "move_base"}), base);
+TEST(Evaluation, OracleInTheDefaultMethodsForBothNavigators) {
+  const std::vector<std::string> with_oracle{"ours", "tns", "hdif", "ours_seg", "oracle"};
+  EXPECT_EQ(defaultEvalMethods(), with_oracle);
   EvalSettings s;
   s.scenes = {"forest"};
   s.seeds = {104};
   s.navigators = {"move_base"};
-  EXPECT_NO_THROW(checkEvalSettings(s, defaultEvalMethods(s.navigators)));
-  EXPECT_NO_THROW(checkEvalSettings(s, with_oracle));  // named, the oracle runs through move_base
+  EXPECT_NO_THROW(checkEvalSettings(s, defaultEvalMethods()));  // the oracle runs through move_base
   EXPECT_THROW(checkEvalSettings(s, {"ours", "ours_octomap"}), std::invalid_argument);
   s.navigators = {"internal"};
-  EXPECT_NO_THROW(checkEvalSettings(s, defaultEvalMethods(s.navigators)));
+  EXPECT_NO_THROW(checkEvalSettings(s, defaultEvalMethods()));
   EXPECT_NO_THROW(checkEvalSettings(s, {"ours", "ours_octomap"}));
   s.navigation = false;  // without trials move_base runs nothing
   s.navigators = {"move_base"};

@@ -37,9 +37,9 @@ struct EvalSettings {
   double real_time_factor = 1.0;          ///< move_base: trav_sim_node's simulated seconds per wall second
 };
 
-/// The default --methods: ours, tns, hdif, ours_seg, and the oracle unless `navigators` has
-/// move_base (whose graphs, one per method, run near real time; the oracle runs there when named).
-std::vector<std::string> defaultEvalMethods(const std::vector<std::string>& navigators);
+/// The default --methods: ours, tns, hdif, ours_seg and the oracle, the upper bound every
+/// navigation table shows (both navigators).
+std::vector<std::string> defaultEvalMethods();
 
 /// "internal", "move_base" or both from a comma-separated list, each once in the order given.
 /// @throw std::invalid_argument for another name or an empty list.
