@@ -14,6 +14,7 @@
 
 #include "trav_costmap/core/grid_image.hpp"
 #include "trav_costmap/eval/figures.hpp"
+#include "trav_costmap/eval/oracle_grid.hpp"
 
 namespace trav_costmap::eval {
 namespace {
@@ -185,6 +186,72 @@ struct SeedResults {
 
 using ByMethod = std::map<std::string, std::vector<TrialResult>>;
 
+/// Two lines for a failed trial's picture: who, where and how; the ground and the navigator.
+std::string failureCaption(const std::string& scene, std::uint64_t seed, std::size_t trial, const std::string& method,
+                           const TrialResult& r, bool oracle_costmap) {
+  const FailureCause& c = *r.cause;
+  char line[200];
+  std::snprintf(line, sizeof line, "%s, %s seed %llu trial %zu: %s after %.0f s; %s %.0f deg, t %s, %s%s", method.c_str(),
+                scene.c_str(), static_cast<unsigned long long>(seed), trial, r.outcome.c_str(), r.time,
+                c.ground_class.c_str(), c.slope_deg, std::isnan(c.method_t) ? "-" : fmt("%.2f", c.method_t).c_str(),
+                c.navigator.c_str(), oracle_costmap ? " (oracle's costmap)" : "");
+  return line;
+}
+
+/// A picture of the failed trials of one seed that the report may show (worstFailures).
+void addFailureShots(const std::string& scene, const std::vector<EvalMethod>& methods, const SeedWorld& w,
+                     const SeedResults& sr, std::vector<FailureShot>& shots) {
+  const std::size_t n = w.trials.size();
+  std::optional<std::size_t> oracle;
+  for (std::size_t k = 0; k < methods.size(); ++k)
+    if (methods[k].oracle) oracle = k;
+  std::optional<WorldOracle> truth;  // move_base keeps the layer's costmap: the oracle's is shown instead
+  for (std::size_t k = 0; k < methods.size(); ++k) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const TrialResult& r = sr.results[k * n + i];
+      if (r.success || !r.cause || r.trajectory.empty()) continue;
+      FailureShot s;
+      s.method = methods[k].name;
+      s.seed = sr.seed;
+      s.trial = i + 1;
+      s.pose = w.trials[i];
+      s.path = r.trajectory;
+      s.oracle_succeeded = oracle && *oracle != k && sr.results[*oracle * n + i].success;
+      s.remaining = (r.trajectory.back() - s.pose.goal).norm() / std::max(r.straight, 1e-6);
+      if (r.cause->costmap) {
+        s.costmap = *r.cause->costmap;
+      } else {
+        if (!truth) truth = worldOracle(w.config, w.world, sim::loadVehicleModel(w.config.vehicle.urdf));
+        std::vector<Eigen::Vector2d> around = r.trajectory;
+        around.push_back(s.pose.start);
+        around.push_back(s.pose.goal);
+        s.costmap = costmapWindow(truth->grid, truth->costmap.traversability, truth->costmap.lethal, around, 2.0);
+      }
+      s.caption = failureCaption(scene, sr.seed, s.trial, s.method, r, !r.cause->costmap.has_value());
+      shots.push_back(std::move(s));
+    }
+  }
+}
+
+/// failures_<scene>[_<navigator>].png: the worst failed trials (worstFailures: two per method, nine
+/// in all) with the costmap under their paths; nothing when every trial reached its goal.
+void writeFailurePictures(const std::string& scene, const std::string& navigator, const EvalSettings& settings,
+                          const std::vector<FailureShot>& shots, const std::map<std::uint64_t, sim::GroundTruthGrid>& gts) {
+  const std::vector<std::size_t> worst = worstFailures(shots, 2, 9);
+  if (worst.empty()) return;
+  std::vector<cv::Mat> panels;
+  for (std::size_t i : worst) {
+    const FailureShot& s = shots[i];
+    panels.push_back(plotFailure(s.costmap, gts.at(s.seed), s.path, s.pose, s.caption));
+  }
+  const std::string file = "failures_" + scene + (navigator == "internal" ? "" : "_" + navigator) + ".png";
+  writePng(tilePictures(panels, "the worst failed trials, " + scene + " (" + navigator +
+                                    "): the costmap under the path at the end\n"
+                                    "t from red 0 to purple 1, black lethal, grey unseen, magenta obstacles not lethal; "
+                                    "ring start, disc goal, x where it stopped"),
+           (settings.out / file).string(), "trav_eval");
+}
+
 /// Files one seed's results by method (in trial order), into the report's trials and the trajectory plot.
 void collectSeed(const std::string& scene, const EvalSettings& settings, const std::vector<EvalMethod>& methods,
                  const SeedWorld& w, SeedResults& sr, ByMethod& by_method, EvalReport& report) {
@@ -221,6 +288,8 @@ ByMethod runInternalNavigation(const std::string& scene, const EvalSettings& set
                                const std::vector<EvalMethod>& methods, const RiskCalibration& calibration,
                                ProgressReport& progress, EvalReport& report) {
   ByMethod by_method;
+  std::vector<FailureShot> shots;
+  std::map<std::uint64_t, sim::GroundTruthGrid> gts;
   for (std::uint64_t seed : settings.seeds) {
     const SeedWorld w = drawSeed(scene, seed, settings, report);
     const std::size_t n = w.trials.size();
@@ -237,8 +306,11 @@ ByMethod runInternalNavigation(const std::string& scene, const EvalSettings& set
       progress.finish(tag + ": " + r.outcome + fmt(" after %.1f s", r.time) + fmt(", %.1f m", r.length) +
                       fmt(" (straight %.1f m)", r.straight));
     });
+    addFailureShots(scene, methods, w, sr, shots);
+    gts[seed] = w.gt;
     collectSeed(scene, settings, methods, w, sr, by_method, report);
   }
+  writeFailurePictures(scene, "internal", settings, shots, gts);
   return by_method;
 }
 
@@ -250,6 +322,8 @@ ByMethod runMoveBaseNavigation(const std::string& scene, const EvalSettings& set
                                ProgressReport& progress, EvalReport& report, const MoveBaseNavigator& move_base) {
   if (!move_base) throw std::invalid_argument("navigateScene: the move_base navigator is not given");
   ByMethod by_method;
+  std::vector<FailureShot> shots;
+  std::map<std::uint64_t, sim::GroundTruthGrid> gts;
   for (std::uint64_t seed : settings.seeds) {
     const SeedWorld w = drawSeed(scene, seed, settings, report);
     const WorldGrid wg = worldGridOf(w.gt);
@@ -278,8 +352,11 @@ ByMethod runMoveBaseNavigation(const std::string& scene, const EvalSettings& set
         sr.move_base[k * n + t.index] = std::move(t);
       }
     }
+    addFailureShots(scene, methods, w, sr, shots);
+    gts[seed] = w.gt;
     collectSeed(scene, settings, methods, w, sr, by_method, report);
   }
+  writeFailurePictures(scene, "move_base", settings, shots, gts);
   return by_method;
 }
 

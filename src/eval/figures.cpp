@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 
 #include <opencv2/imgproc.hpp>
 
@@ -185,11 +186,15 @@ cv::Mat tilePictures(const std::vector<cv::Mat>& pictures, const std::string& ti
     width = std::max(width, row.cols);
     rows.push_back(row);
   }
-  int height = 36;
+  std::vector<std::string> lines;
+  std::stringstream ss(title);
+  for (std::string line; std::getline(ss, line, '\n');) lines.push_back(line);
+  const int head = 12 + 24 * int(std::max<std::size_t>(lines.size(), 1));
+  int height = head;
   for (const cv::Mat& r : rows) height += r.rows;
   cv::Mat img(height, width, CV_8UC3, kWhite);
-  text(img, title, cv::Point(8, 24), 0.6);
-  int y = 36;
+  for (std::size_t i = 0; i < lines.size(); ++i) text(img, lines[i], cv::Point(8, 24 + 24 * int(i)), i ? 0.45 : 0.6);
+  int y = head;
   for (const cv::Mat& r : rows) {
     r.copyTo(img(cv::Rect(0, y, r.cols, r.rows)));
     y += r.rows;

@@ -289,7 +289,11 @@ void writeReadme(const EvalReport& report, const ReportTexts& t, const fs::path&
               "and navigator. Trajectories (first seed): trajectories_<scene>.png "
               "(internal), trajectories_<scene>_move_base.png.\n\n";
   }
-  if (!t.failures.empty()) readme << "## Why trials failed (this run)\n\n" << t.failures << "\n";
+  if (!t.failures.empty())
+    readme << "## Why trials failed (this run)\n\n" << t.failures
+           << "\nThe worst failed trials with the costmap under their paths: failures_<scene>.png (internal: the "
+              "method's own costmap), failures_<scene>_move_base.png (move_base keeps the layer's costmap: the "
+              "oracle's is drawn instead).\n\n";
   readme << t.orderings;
   if (fs::exists(out / "table3.md")) readme << "## Table 3: ablation (from training)\n\n" << readText(out / "table3.md") << "\n";
   readme << "## The paper's Tables 1 and 2\n\n" << kPaperTables << "\n";
@@ -493,6 +497,24 @@ std::string orderingsSection(const std::vector<CostmapRow>& costmap, const std::
   if (lines.empty()) o << "- none\n";
   for (const auto& l : lines) o << "- " << l << "\n";
   return o.str() + "\n";
+}
+
+std::vector<std::size_t> worstFailures(const std::vector<FailureShot>& shots, std::size_t per_method, std::size_t total) {
+  std::vector<std::size_t> order(shots.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    if (shots[a].oracle_succeeded != shots[b].oracle_succeeded) return shots[a].oracle_succeeded;
+    return shots[a].remaining > shots[b].remaining;
+  });
+  std::map<std::string, std::size_t> taken;
+  std::vector<std::size_t> out;
+  for (std::size_t i : order) {
+    if (out.size() >= total) break;
+    if (taken[shots[i].method] >= per_method) continue;
+    ++taken[shots[i].method];
+    out.push_back(i);
+  }
+  return out;
 }
 
 // --- results.json and the README -----------------------------------------------------------------------------

@@ -126,6 +126,11 @@ def main():
         cause = t.get("cause")
         if t["success"] != (cause is None) or (cause is not None and not cause.get("summary", "").startswith(t["outcome"])):
             fail(f"trial {t['scene']} seed {t['seed']} #{t['trial']} {t['method']}: outcome {t['outcome']}, cause {cause!r}")
+    # A scene with a failed trial has its picture of the worst ones, a scene without none.
+    for scene in ("forest", "hill"):
+        failed = any(not t["success"] and t["scene"] == scene for t in trials)
+        if os.path.exists(os.path.join(out, f"failures_{scene}.png")) != failed:
+            fail(f"failures_{scene}.png {'missing' if failed else 'written'} with {'a' if failed else 'no'} failed trial")
     draws = res.get("trial_draw", [])
     if len(draws) != 2 or any(d["trials"] != 2 or d["candidates"] < 2 for d in draws):
         fail(f"trial_draw: {draws!r}")

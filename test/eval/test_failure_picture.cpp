@@ -85,7 +85,7 @@ TEST(FailurePicture, ShowsTheCostmapTheMissedObstacleAndWhereItStopped) {
   const cv::Vec3b stop = at(1.5, 2.5);                            // the red cross where it stopped
   EXPECT_GT(stop[2], 200);
   EXPECT_LT(stop[1], 60);
-  const cv::Mat sheet = tilePictures({img, img, img, img}, "failures", 3);
+  const cv::Mat sheet = tilePictures({img, img, img, img}, "failures\nlegend", 3);
   EXPECT_EQ(sheet.cols, 3 * (img.cols + 8));
-  EXPECT_EQ(sheet.rows, 36 + 2 * (img.rows + 8));
+  EXPECT_EQ(sheet.rows, 12 + 2 * 24 + 2 * (img.rows + 8));  // two title lines, two rows
 }

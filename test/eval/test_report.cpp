@@ -136,6 +136,24 @@ TEST(Report, SuccessBesideTheOracleOfTheSameSceneAndNavigator) {
   EXPECT_TRUE(j["navigation"][3]["success_vs_oracle"].is_null());
 }
 
+TEST(Report, WorstFailuresTheCostmapsFirstThenTheFurthestFromTheGoal) {
+  auto shot = [](const std::string& method, bool oracle_succeeded, double remaining) {
+    FailureShot s;
+    s.method = method;
+    s.oracle_succeeded = oracle_succeeded;
+    s.remaining = remaining;
+    return s;
+  };
+  const std::vector<FailureShot> shots{shot("ours", false, 0.9), shot("ours", true, 0.2), shot("tns", true, 0.5),
+                                       shot("ours", true, 0.7),  shot("tns", false, 1.0), shot("oracle", false, 0.8)};
+  // Where the oracle got through first (its failure is the costmap's), then the most left to go.
+  EXPECT_EQ(worstFailures(shots, 5, 10), (std::vector<std::size_t>{3, 2, 1, 4, 0, 5}));
+  // At most per_method of each method, total in all.
+  EXPECT_EQ(worstFailures(shots, 1, 10), (std::vector<std::size_t>{3, 2, 5}));
+  EXPECT_EQ(worstFailures(shots, 2, 3), (std::vector<std::size_t>{3, 2, 1}));
+  EXPECT_TRUE(worstFailures({}, 2, 9).empty());
+}
+
 TEST(Report, FailureTableListsEveryFailedTrialWithItsCause) {
   TrialResult stuck = result("ours", "stuck");
   stuck.cause = cause("no_path", "stuck at (1.0, 2.0) on grass, 30 deg");

@@ -41,7 +41,8 @@ cv::Mat sideBySide(const cv::Mat& camera, const std::vector<cv::Mat>& costmaps, 
 cv::Mat plotFailure(const CostmapWindow& window, const sim::GroundTruthGrid& gt, const std::vector<Eigen::Vector2d>& path,
                     const Trial& trial, const std::string& caption);
 
-/// Pictures tiled `per_row` to a row under `title`, each row as high as its highest picture.
+/// Pictures tiled `per_row` to a row under `title` (one line per '\n'), each row as high as its
+/// highest picture.
 cv::Mat tilePictures(const std::vector<cv::Mat>& pictures, const std::string& title, int per_row = 3);
 
 }  // namespace trav_costmap::eval

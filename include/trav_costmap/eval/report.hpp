@@ -56,6 +56,24 @@ struct TrialRecord {
   std::optional<int> move_base_state;    ///< move_base: actionlib GoalStatus at the end
 };
 
+/// A failed trial with what its picture needs (figures.hpp plotFailure).
+struct FailureShot {
+  std::string method;
+  std::uint64_t seed = 0;
+  std::size_t trial = 0;                 ///< 1-based, as in TrialRecord
+  Trial pose;
+  std::vector<Eigen::Vector2d> path;
+  CostmapWindow costmap;                 ///< the method's (internal navigator) or the oracle's (move_base)
+  std::string caption;
+  bool oracle_succeeded = false;         ///< the oracle reached this trial's goal: the costmap's failure
+  double remaining = 0.0;                ///< distance left to the goal / straight distance
+};
+
+/// The worst of `shots`, at most `per_method` per method and `total` in all: trials the oracle
+/// reached first (their failure is the costmap's), then the most distance left to the goal; ties in
+/// the order given. Returns indices into `shots`.
+std::vector<std::size_t> worstFailures(const std::vector<FailureShot>& shots, std::size_t per_method, std::size_t total);
+
 /// What the trial draw of one scene and seed rejected.
 struct DrawRecord {
   std::string scene;
