@@ -43,6 +43,7 @@ target_compile_definitions(test_core PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_D
 trav_add_gtest(test_eval eval/test_metrics.cpp eval/test_world_costmap.cpp eval/test_obstacle_causes.cpp
   eval/test_move_base_trials.cpp eval/test_report.cpp)
 target_link_libraries(test_eval PRIVATE trav_costmap_eval nlohmann_json::nlohmann_json)
+target_compile_definitions(test_eval PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The end-to-end navigation test drives the simulator with the shipped weights (tens of seconds).
 trav_add_gtest(test_navigation eval/test_navigation.cpp eval/test_oracle.cpp eval/test_failure_picture.cpp)
 target_link_libraries(test_navigation PRIVATE trav_costmap_eval)

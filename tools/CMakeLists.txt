@@ -65,7 +65,7 @@ add_executable(trav_infer trav_infer.cpp)
 target_link_libraries(trav_infer PRIVATE trav_costmap_nn)
 
 # trav_eval: the paper's experiments with one command (launch_docs/evaluation.md).
-add_executable(trav_eval trav_eval.cpp move_base_navigator.cpp)
+add_executable(trav_eval trav_eval.cpp)
 target_link_libraries(trav_eval PRIVATE trav_costmap_eval trav_costmap_nn nlohmann_json::nlohmann_json)
 target_compile_definitions(trav_eval PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -1,6 +1,6 @@
 // trav_eval: the paper's experiments in the simulator with one command (launch_docs/evaluation.md).
 // Parses the options, runs eval::runEvaluation (evaluation.hpp) with the move_base navigator of
-// move_base_navigator.hpp, and writes the results folder with eval::writeReport (report.hpp); with
+// eval/move_base_navigator.hpp, and writes the results folder with eval::writeReport (report.hpp); with
 // --pool it pools the trials of earlier runs instead.
 #include <algorithm>
 #include <cstdio>
@@ -16,7 +16,7 @@
 #include "trav_costmap/eval/evaluation.hpp"
 #include "trav_costmap/eval/report.hpp"
 #include "trav_costmap/nn/safetensors.hpp"
-#include "move_base_navigator.hpp"
+#include "trav_costmap/eval/move_base_navigator.hpp"
 
 using namespace trav_costmap;
 using namespace trav_costmap::eval;

@@ -11,6 +11,7 @@ trav_add_part(eval
   oracle.cpp
   oracle_grid.cpp
   move_base_trials.cpp
+  move_base_navigator.cpp
   report.cpp
   evaluation.cpp
   figures.cpp)

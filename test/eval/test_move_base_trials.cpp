@@ -2,12 +2,14 @@
 // record → TrialResult (length, closest approach, stability, outcome), and bad records refused.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
 #include <nlohmann/json.hpp>
 
 #include "trav_costmap/core/semantic_classes.hpp"
+#include "trav_costmap/eval/move_base_navigator.hpp"
 #include "trav_costmap/eval/move_base_trials.hpp"
 
 using namespace trav_costmap;
@@ -142,4 +144,23 @@ TEST(MoveBaseTrials, RequestsCarryTheInternalNavigatorsLimits) {
   EXPECT_DOUBLE_EQ(j[1]["goal"][1].get<double>(), 5.0);
   EXPECT_DOUBLE_EQ(j[0]["goal_tolerance"].get<double>(), nav.goal_tolerance);
   EXPECT_DOUBLE_EQ(trialTimeout(trials[0], nav), 80.0);
+}
+
+TEST(MoveBaseTrials, LaunchArgumentsRunTheMethodsSource) {
+  auto has = [](const std::vector<std::string>& args, const std::string& a) {
+    return std::find(args.begin(), args.end(), a) != args.end();
+  };
+  const std::string weights = TRAV_SOURCE_DIR "/weights";
+  const std::vector<std::string> oracle = moveBaseLaunchArgs(makeEvalMethod("oracle", weights));
+  EXPECT_EQ(oracle, std::vector<std::string>{"method:=oracle"});  // oracle_grid_node, nothing predicted
+  const std::vector<std::string> ours = moveBaseLaunchArgs(makeEvalMethod("ours", weights));
+  EXPECT_TRUE(has(ours, "method:=network"));
+  EXPECT_TRUE(has(ours, "weights_path:=" + weights + "/costnet.safetensors"));
+  EXPECT_TRUE(has(ours, "safety_net:=true"));
+  const std::vector<std::string> hdif = moveBaseLaunchArgs(makeEvalMethod("hdif", weights));
+  EXPECT_TRUE(has(hdif, "impassable_classes:=[]"));
+  EXPECT_TRUE(has(hdif, "safety_net:=false"));
+  const std::vector<std::string> seg = moveBaseLaunchArgs(makeEvalMethod("ours_seg", weights));
+  EXPECT_TRUE(std::any_of(seg.begin(), seg.end(), [](const std::string& a) { return a.rfind("segmenter_weights:=", 0) == 0; }));
+  EXPECT_FALSE(std::any_of(ours.begin(), ours.end(), [](const std::string& a) { return a.rfind("segmenter_weights:=", 0) == 0; }));
 }

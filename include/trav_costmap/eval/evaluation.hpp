@@ -80,7 +80,7 @@ void parallelFor(std::size_t n, int jobs, const std::function<void(std::size_t)>
 /// The progress units of a run: one per costmap drive, one per trial, method and navigator.
 double progressUnits(const EvalSettings& settings, std::size_t methods);
 
-/// One graph's trials through move_base (tools/move_base_navigator.hpp's runMoveBaseTrials):
+/// One graph's trials through move_base (move_base_navigator.hpp's runMoveBaseTrials):
 /// `trials` of `method` in (scene, seed); on_trial as each finishes, on_wait while waiting.
 struct MoveBaseJob {
   const std::string& scene;

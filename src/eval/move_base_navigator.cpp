@@ -1,4 +1,4 @@
-#include "move_base_navigator.hpp"
+#include "trav_costmap/eval/move_base_navigator.hpp"
 
 #include <algorithm>
 #include <chrono>
