@@ -183,9 +183,10 @@ DatasetBuilder::DatasetBuilder(const DatasetConfig& config, int first_trajectory
   data_.patch_cells = static_cast<int>(std::lround(config_.patch_size / config_.resolution));
 }
 
-void DatasetBuilder::beginTrajectory(const std::string& name) {
+void DatasetBuilder::beginTrajectory(const std::string& name, Semantics semantics) {
   if (open_) endTrajectory();
   data_.trajectory_names.push_back(name);
+  data_.trajectory_semantics.push_back(semantics);
   drives_.emplace_back();
   map_.clear();
   odom_.clear();
@@ -424,6 +425,7 @@ void DatasetBuilder::appendDrives(DatasetBuilder&& other) {
   append(data_.time, other.data_.time);
   append(data_.view_distance, other.data_.view_distance);
   append(data_.trajectory_names, other.data_.trajectory_names);
+  append(data_.trajectory_semantics, other.data_.trajectory_semantics);
   for (std::int32_t t : other.data_.trajectory) data_.trajectory.push_back(t + offset);
   for (Pending p : other.pending_) {
     p.trajectory += offset;
@@ -448,6 +450,7 @@ Dataset DatasetBuilder::finish() {
   Dataset out;
   out.patch_cells = data_.patch_cells;
   out.trajectory_names = data_.trajectory_names;
+  out.trajectory_semantics = data_.trajectory_semantics;
   for (const DriveRisk& r : risk) out.imu_rate.push_back(r.rate);
   out.calibration = data_.calibration;
   out.counts = data_.counts;
@@ -601,6 +604,8 @@ Dataset keepSequences(const Dataset& data, const std::vector<bool>& keep, std::s
   Dataset out;
   out.patch_cells = data.patch_cells;
   out.trajectory_names = data.trajectory_names;
+  out.trajectory_semantics = data.trajectory_semantics;
+  out.segmenter = data.segmenter;
   out.calibration = data.calibration;
   out.hdif_normalization = data.hdif_normalization;
   out.counts = data.counts;

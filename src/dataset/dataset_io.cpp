@@ -24,6 +24,21 @@ std::string countsJson(const DatasetCounts& c) {
   return j.dump();
 }
 
+namespace {
+
+// Per drive, "truth" or "segmenter"; a data set assembled by hand without them: every drive truth.
+std::string semanticsJson(const Dataset& d) {
+  if (!d.trajectory_semantics.empty() && d.trajectory_semantics.size() != d.trajectory_names.size())
+    throw std::invalid_argument("writeDataset: " + std::to_string(d.trajectory_semantics.size()) +
+                                " drive semantics for " + std::to_string(d.trajectory_names.size()) + " drives");
+  std::vector<std::string> names;
+  for (std::size_t k = 0; k < d.trajectory_names.size(); ++k)
+    names.push_back(semanticsName(d.trajectory_semantics.empty() ? Semantics::kTruth : d.trajectory_semantics[k]));
+  return nlohmann::json(names).dump();
+}
+
+}  // namespace
+
 void writeDataset(const Dataset& d, const DatasetConfig& config, const std::string& path) {
   using nn::DType;
   using nn::TensorToWrite;
@@ -62,7 +77,9 @@ void writeDataset(const Dataset& d, const DatasetConfig& config, const std::stri
       {"hdif_min", std::to_string(d.hdif_normalization.min)},
       {"hdif_max", std::to_string(d.hdif_normalization.max)},
       {"trajectories", nlohmann::json(d.trajectory_names).dump()},
+      {"trajectory_semantics", semanticsJson(d)},
       {"counts", countsJson(d.counts)}};
+  if (!d.segmenter.empty()) meta["segmenter"] = d.segmenter;
   nn::saveSafetensors(path, t, meta);
 }
 
@@ -84,6 +101,16 @@ Dataset readDataset(const std::string& path) {
   for (auto v : f.ints("trajectory")) d.trajectory.push_back(static_cast<std::int32_t>(v));
   for (auto v : f.ints("sequences")) d.sequences.push_back(static_cast<std::int32_t>(v));
   d.trajectory_names = nlohmann::json::parse(f.metadata("trajectories")).get<std::vector<std::string>>();
+  // Files written before the semantics were recorded: every drive has the recording's classes.
+  d.trajectory_semantics.assign(d.trajectory_names.size(), Semantics::kTruth);
+  if (f.metadata().count("trajectory_semantics")) {
+    const auto names = nlohmann::json::parse(f.metadata("trajectory_semantics")).get<std::vector<std::string>>();
+    if (names.size() != d.trajectory_names.size())
+      throw nn::WeightsError(path + ": " + std::to_string(names.size()) + " drive semantics for " +
+                             std::to_string(d.trajectory_names.size()) + " drives");
+    for (std::size_t k = 0; k < names.size(); ++k) d.trajectory_semantics[k] = parseSemantics(names[k]);
+  }
+  if (f.metadata().count("segmenter")) d.segmenter = f.metadata("segmenter");
   try {
     d.calibration = RiskCalibration(std::stod(f.metadata("calibration_mu")), std::stod(f.metadata("calibration_sigma")));
   } catch (const std::invalid_argument& e) {

@@ -40,6 +40,7 @@
 #include "trav_costmap/core/grid_features.hpp"
 #include "trav_costmap/core/labels.hpp"
 #include "trav_costmap/costmap/patches.hpp"
+#include "trav_costmap/dataset/semantics.hpp"
 
 namespace trav_costmap {
 
@@ -128,6 +129,8 @@ struct Dataset {
   std::vector<float> view_distance;         ///< N: kFrame: robot's distance from the patch in its view [m]; 0 for kGlobalMap
   std::vector<std::int32_t> sequences;      ///< M × T sample indices
   std::vector<std::string> trajectory_names;
+  std::vector<Semantics> trajectory_semantics;  ///< per drive: where its patches' classes come from (semantics.hpp)
+  std::string segmenter;                    ///< the segmenter's weights file of the kSegmenter drives ("" without)
   std::vector<double> imu_rate;             ///< per drive: IMU rate [Hz] (1 / median interval), 0 without IMU
   RiskCalibration calibration;
   HdifNormalization hdif_normalization;
@@ -166,8 +169,10 @@ class DatasetBuilder {
   /// @throw std::invalid_argument for an invalid config or a negative first_trajectory.
   explicit DatasetBuilder(const DatasetConfig& config = {}, int first_trajectory = 0);
 
-  /// Starts a new drive (its own global map and time base).
-  void beginTrajectory(const std::string& name);
+  /// Starts a new drive (its own global map and time base). `semantics`: where the classes of the
+  /// clouds it is given come from, recorded per drive (Dataset::trajectory_semantics); a drive begun
+  /// by addCloud/addOdometry/addImu without this call has kTruth.
+  void beginTrajectory(const std::string& name, Semantics semantics = Semantics::kTruth);
   /// A cloud with the pose of its frame in odom (points in the cloud's own frame) and its stamp [s],
   /// on the odometry's clock. kFrame needs the stamp (the robot's pose then, from odometry, is the
   /// view's frame): @throw std::invalid_argument for a non-finite stamp under kFrame.

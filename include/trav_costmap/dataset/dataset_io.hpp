@@ -9,7 +9,10 @@
 //   time            F32 [N]           seconds since the drive's start
 //   sequences       I32 [M, T]        indices of T consecutive samples of one drive
 // __metadata__: format ("trav_costmap.dataset.v1"), config (JSON), calibration_mu, calibration_sigma,
-// hdif_min, hdif_max, trajectories (JSON list of names), counts (JSON).
+// hdif_min, hdif_max, trajectories (JSON list of names), trajectory_semantics (JSON list, per drive:
+// "truth" or "segmenter", where its patches' classes come from, semantics.hpp; absent in older
+// files: every drive "truth"), segmenter (the weights file of the segmenter drives, only when there
+// are any), counts (JSON).
 #pragma once
 
 #include <string>
