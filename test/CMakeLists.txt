@@ -405,8 +405,12 @@ trav_add_gtest(test_seg seg/test_segmenter.cpp seg/test_semantic_cloud.cpp seg/t
 target_link_libraries(test_seg PRIVATE trav_costmap_seg trav_costmap_sim)
 target_compile_definitions(test_seg PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-trav_add_gtest(test_dataset dataset/test_dataset_builder.cpp)
+trav_add_gtest(test_dataset dataset/test_dataset_builder.cpp dataset/test_dataset_semantics.cpp)
 target_link_libraries(test_dataset PRIVATE trav_costmap_dataset)
+# trav_dataset --semantics segmenter: Fast-SCNN's clouds against the true classes' (shipped weights).
+trav_add_gtest(test_dataset_segmenter dataset/test_segmenter_patches.cpp)
+target_link_libraries(test_dataset_segmenter PRIVATE trav_costmap_dataset trav_costmap_seg trav_costmap_sim)
+target_compile_definitions(test_dataset_segmenter PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # --- nn: the inference engine (parity with PyTorch on committed fixtures, bad input, fuzzing) -------
 trav_add_gtest(test_nn
   nn/test_safetensors.cpp
@@ -465,7 +469,7 @@ if(TRAV_HAVE_ROS)
   set_tests_properties(trav_dataset_bag PROPERTIES FIXTURES_SETUP dataset_bag PASS_REGULAR_EXPRESSION "8.0 s simulated")
   add_test(NAME trav_dataset_runs COMMAND trav_dataset --out ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_test.safetensors
     ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_test.bag)
-  set_tests_properties(trav_dataset_runs PROPERTIES FIXTURES_REQUIRED dataset_bag
+  set_tests_properties(trav_dataset_runs PROPERTIES FIXTURES_REQUIRED dataset_bag FIXTURES_SETUP dataset_truth_file
     PASS_REGULAR_EXPRESSION "trav_dataset: [1-9][0-9]+ samples, [1-9][0-9]+ sequences of 5 from 1 drives")
   add_test(NAME trav_dataset_missing_topic COMMAND trav_dataset --imu-topic /no_imu
     --out ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_none.safetensors ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_test.bag)
@@ -513,6 +517,33 @@ if(TRAV_HAVE_ROS)
   set_tests_properties(trav_dataset_bad_jobs PROPERTIES PASS_REGULAR_EXPRESSION "--jobs must be at least 1, got 0")
   add_test(NAME trav_dataset_help COMMAND trav_dataset --help)
   set_tests_properties(trav_dataset_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: trav_dataset")
+  # --semantics mix: a drive recorded with its camera images gives a drive with the true classes and
+  # one with Fast-SCNN's; the same file again with --jobs 2 (reproducible); the file through the
+  # training side's reader; the needed topics and a bad name are named.
+  add_test(NAME trav_dataset_camera_bag COMMAND trav_sim --scene forest --route trail --duration 8 --width 320
+    --height 240 --out ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_camera.bag)
+  set_tests_properties(trav_dataset_camera_bag PROPERTIES FIXTURES_SETUP dataset_camera_bag PASS_REGULAR_EXPRESSION "8.0 s simulated")
+  foreach(jobs 1 2)
+    add_test(NAME trav_dataset_mix${jobs} COMMAND trav_dataset --semantics mix --principal-point-offset -0.5 --jobs ${jobs}
+      --out ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_mix${jobs}.safetensors ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_camera.bag)
+    set_tests_properties(trav_dataset_mix${jobs} PROPERTIES FIXTURES_REQUIRED dataset_camera_bag FIXTURES_SETUP dataset_mix${jobs}
+      PASS_REGULAR_EXPRESSION "semantics mix: [1-9][0-9]+ samples of 1 drives with the recording's classes, [1-9][0-9]+ of 1 with the segmenter's.*segmenter .*fastscnn.safetensors: [1-9][0-9]+ camera frames .* ms per frame.*agree with the recording's semantic images on [1-9][0-9.]+ %")
+  endforeach()
+  add_test(NAME trav_dataset_mix_same_file COMMAND ${CMAKE_COMMAND} -E compare_files
+    ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_mix1.safetensors ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_mix2.safetensors)
+  set_tests_properties(trav_dataset_mix_same_file PROPERTIES FIXTURES_REQUIRED "dataset_mix1;dataset_mix2")
+  add_test(NAME trav_dataset_semantics_file
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/check_dataset_semantics.py
+            ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_mix1.safetensors ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_test.safetensors)
+  set_tests_properties(trav_dataset_semantics_file PROPERTIES FIXTURES_REQUIRED "dataset_mix1;dataset_truth_file"
+    SKIP_RETURN_CODE 77)
+  add_test(NAME trav_dataset_segmenter_needs_images COMMAND trav_dataset --semantics segmenter
+    --out ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_none.safetensors ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_test.bag)
+  set_tests_properties(trav_dataset_segmenter_needs_images PROPERTIES FIXTURES_REQUIRED dataset_bag
+    PASS_REGULAR_EXPRESSION "has no messages on /camera/color/image_raw \\(--semantics segmenter reads the camera's images")
+  add_test(NAME trav_dataset_bad_semantics COMMAND trav_dataset --semantics lidar ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_test.bag)
+  set_tests_properties(trav_dataset_bad_semantics PROPERTIES
+    PASS_REGULAR_EXPRESSION "semantics 'lidar' is not one of: truth, segmenter, mix")
 endif()
 
 # The training side's own pytest suite (data reader, model shapes, export round trip, a tiny

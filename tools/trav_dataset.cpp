@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -21,6 +22,8 @@
 #include <nav_msgs/Odometry.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <tf2/buffer_core.h>
@@ -35,7 +38,10 @@
 #include "trav_costmap/core/semantic_classes.hpp"
 #include "trav_costmap/dataset/dataset_builder.hpp"
 #include "trav_costmap/dataset/dataset_io.hpp"
+#include "trav_costmap/dataset/semantics.hpp"
 #include "trav_costmap/ros/cloud_conversion.hpp"
+#include "trav_costmap/ros/image_conversion.hpp"
+#include "trav_costmap/seg/frame_segmenter.hpp"
 #include "trav_costmap/sim/sim_config.hpp"
 #include "trav_costmap/sim/vehicle_model.hpp"
 
@@ -57,6 +63,29 @@ include/trav_costmap/dataset/dataset_io.hpp) and prints a summary.
 options:
   --out FILE            output file (default: dataset.safetensors)
   --cloud-topic T       sensor_msgs/PointCloud2 with x, y, z, rgb, label (default: /camera/depth/points)
+  --semantics S         where the patches' classes come from (launch_docs/labels.md, "The patches'
+                        semantics"): truth (default): the clouds of --cloud-topic (trav_sim's: the
+                        simulator's true classes); segmenter: Fast-SCNN (--segmenter-weights) on
+                        every colour image of --rgb-topic, the cloud built from its labels and the
+                        depth image of --depth-topic as trav_eval's ours_seg and the segmentation
+                        node build it at run time (obstacle labels spread by depth, returns 0.1-8 m);
+                        mix: every bag twice, first as truth, then as segmenter (two drives with the
+                        same name and labels; each drive's semantics is stored in the file)
+  --segmenter-weights F Fast-SCNN weights for segmenter/mix (default: the shipped
+                        weights/fastscnn.safetensors, trained on the simulator's seeds 1-4)
+  --segmenter-threads N inference threads per bag being read (default: 1; the labels do not depend on it)
+  --rgb-topic T         segmenter/mix: sensor_msgs/Image rgb8, bgr8, rgba8 or bgra8 (default:
+                        /camera/color/image_raw)
+  --depth-topic T       segmenter/mix: registered depth, sensor_msgs/Image 32FC1 [m] or 16UC1 [mm]
+                        (default: /camera/depth/image_raw); the one nearest in stamp within 0.05 s
+  --camera-info-topic T segmenter/mix: sensor_msgs/CameraInfo of the colour image (default:
+                        /camera/color/camera_info); the one nearest in stamp within 0.05 s
+  --principal-point-offset PX  segmenter/mix: added to camera_info's cx and cy (default: 0).
+                        trav_sim's bags need -0.5: its rays pass through pixel centres at
+                        u + 0.5 - cx (launch_docs/segmentation.md); scripts/make_dataset.sh passes it
+  --truth-image-topic T segmenter/mix, where the bag has it: a mono8 image of true classes (default:
+                        trav_sim's /camera/semantic/image_raw); only to report how often the
+                        segmenter's labels agree with it (per drive and in the summary)
   --imu-topic T         sensor_msgs/Imu (default: /imu/data)
   --odom-topic T        nav_msgs/Odometry, pose in the odom frame, twist in base_link (default: /odom)
   --odom-frame F        frame clouds are placed in through /tf (default: odom)
@@ -230,6 +259,13 @@ std::vector<BalanceRule> parseBalance(const std::string& text) {
 struct BagReport {
   std::size_t clouds = 0, imu = 0, odom = 0, tf_failures = 0, unlabelled_clouds = 0, unmapped_points = 0;
   std::size_t imu_gaps = 0, odom_gaps = 0;
+  // Segmenter drives: colour images turned into clouds, the time that took, and the images skipped
+  // (no depth image or camera_info near their stamp, or a frame the segmenter refused).
+  std::size_t segmented_frames = 0, unmatched_frames = 0, bad_frames = 0;
+  double segmenter_seconds = 0.0;
+  // Where the recording has a semantic image (trav_sim's true classes): pixels with a depth return
+  // compared with the segmenter's labels, and how many agree.
+  std::size_t compared_pixels = 0, agreeing_pixels = 0;
 };
 
 // A stamp as a reader finds it in `rosbag info` or rqt_bag: seconds with millisecond digits
@@ -275,11 +311,32 @@ void progress(const DriveLog& log, const std::string& bag, std::size_t i, std::s
 
 struct Topics {
   std::string cloud, imu, odom, odom_frame;
+  std::string rgb, depth, info;  // the camera's, for the segmenter
+  std::string truth_image;       // a semantic image of true classes, only to report the segmenter's agreement
 };
 
 Topics topicsFrom(const cli::Options& opt) {
   return {opt.get("cloud-topic", "/camera/depth/points"), opt.get("imu-topic", "/imu/data"), opt.get("odom-topic", "/odom"),
-          opt.get("odom-frame", "odom")};
+          opt.get("odom-frame", "odom"), opt.get("rgb-topic", "/camera/color/image_raw"),
+          opt.get("depth-topic", "/camera/depth/image_raw"), opt.get("camera-info-topic", "/camera/color/camera_info"),
+          opt.get("truth-image-topic", "/camera/semantic/image_raw")};
+}
+
+// The segmenter drives' settings (--semantics segmenter or mix).
+struct SegmenterSettings {
+  std::string weights;
+  int threads = 1;
+  double principal_point_offset = 0.0;  // [px] added to camera_info's cx and cy
+};
+
+SegmenterSettings segmenterSettings(const cli::Options& opt) {
+  SegmenterSettings s;
+  s.weights = opt.get("segmenter-weights", sim::defaultDataDir() + "/weights/fastscnn.safetensors");
+  s.threads = static_cast<int>(opt.getInt("segmenter-threads", 1));
+  if (s.threads < 1) throw std::invalid_argument("--segmenter-threads must be at least 1, got " + std::to_string(s.threads));
+  s.principal_point_offset = opt.getDouble("principal-point-offset", 0.0);
+  if (!std::isfinite(s.principal_point_offset)) throw std::invalid_argument("--principal-point-offset must be finite");
+  return s;
 }
 
 // What every drive is read with.
@@ -288,21 +345,34 @@ struct Context {
   Topics topics;
   DatasetConfig config;
   const LabelMap* label_map;
+  SemanticsChoice semantics;
+  SegmenterSettings segmenter;
 };
 
 // Whether a bag opens and has every needed topic; else a message says why and the bag is skipped.
 // @throw std::invalid_argument for a topic of the wrong type.
-bool bagUsable(const std::string& path, const Topics& topics) {
+bool bagUsable(const std::string& path, const Topics& topics, SemanticsChoice semantics) {
   try {
     rosbag::Bag bag(path, rosbag::bagmode::Read);
-    checkTopicTypes(bag, path, {{topics.cloud, "sensor_msgs/PointCloud2"}, {topics.imu, "sensor_msgs/Imu"},
-                                {topics.odom, "nav_msgs/Odometry"}});
+    std::vector<std::pair<std::string, std::string>> wanted = {{topics.imu, "sensor_msgs/Imu"},
+                                                               {topics.odom, "nav_msgs/Odometry"}};
+    if (semantics != SemanticsChoice::kSegmenter) wanted.push_back({topics.cloud, "sensor_msgs/PointCloud2"});
+    if (needsSegmenter(semantics)) {
+      wanted.insert(wanted.end(), {{topics.rgb, "sensor_msgs/Image"}, {topics.depth, "sensor_msgs/Image"},
+                                   {topics.info, "sensor_msgs/CameraInfo"}});
+    }
+    checkTopicTypes(bag, path, wanted);
     rosbag::View all(bag);
     std::set<std::string> present;
     for (const auto* c : all.getConnections()) present.insert(c->topic);
-    for (const std::string& needed : {topics.cloud, topics.imu, topics.odom}) {
+    for (const auto& [needed, type] : wanted) {
       if (!present.count(needed)) {
-        std::cerr << "trav_dataset: " << path << " has no messages on " << needed << "; skipping this bag\n";
+        std::cerr << "trav_dataset: " << path << " has no messages on " << needed
+                  << (type == "sensor_msgs/PointCloud2" || topics.cloud == needed
+                          ? ""
+                          : " (--semantics " + semanticsChoiceName(semantics) +
+                                " reads the camera's images: record them, e.g. trav_sim without --no-images)")
+                  << "; skipping this bag\n";
         return false;
       }
     }
@@ -420,6 +490,164 @@ void readClouds(rosbag::Bag& bag, const Context& ctx, const std::string& name, c
   }
 }
 
+// Frames of the camera's streams are matched by stamp: the depth image and camera_info nearest to
+// the colour image's, within this (the segmentation node's default sync_slop).
+constexpr double kSyncSlop = 0.05;  // [s]
+// A colour image's depth image and camera_info are looked for among the messages recorded up to
+// this long before or after it (a recorder stamps messages on arrival, after the driver's stamp).
+constexpr double kRecordWindow = 1.0;  // [s]
+
+// One message as read from the bag, with the time it was recorded.
+template <typename M>
+struct Recorded {
+  ros::Time recorded;
+  boost::shared_ptr<M> msg;
+};
+
+// Of `queue`, the message whose header stamp is nearest to `stamp`, within kSyncSlop; null if none.
+template <typename M>
+boost::shared_ptr<M> nearestInStamp(const std::deque<Recorded<M>>& queue, double stamp) {
+  boost::shared_ptr<M> best;
+  double best_dt = kSyncSlop;
+  for (const Recorded<M>& r : queue) {
+    const double dt = std::abs(r.msg->header.stamp.toSec() - stamp);
+    if (dt <= best_dt) {
+      best = r.msg;
+      best_dt = dt;
+    }
+  }
+  return best;
+}
+
+template <typename M>
+void dropRecordedBefore(std::deque<Recorded<M>>& queue, const ros::Time& t) {
+  while (!queue.empty() && queue.front().recorded < t) queue.pop_front();
+}
+
+// Counts the pixels with a depth return where `labels` agree with the recording's semantic image
+// (mono8 class ids of the same size; others are not compared).
+void compareWithTruth(const cv::Mat& labels, const cv::Mat& depth, const sensor_msgs::Image& truth, BagReport& r) {
+  if (truth.encoding != "mono8" || int(truth.width) != labels.cols || int(truth.height) != labels.rows ||
+      truth.step < truth.width || truth.data.size() < std::size_t(truth.step) * truth.height)
+    return;
+  for (int v = 0; v < labels.rows; ++v) {
+    const std::uint8_t* ours = labels.ptr<std::uint8_t>(v);
+    const std::uint8_t* theirs = truth.data.data() + std::size_t(v) * truth.step;
+    for (int u = 0; u < labels.cols; ++u) {
+      const double z = depth.type() == CV_32FC1 ? double(depth.ptr<float>(v)[u]) : double(depth.ptr<std::uint16_t>(v)[u]);
+      if (!(z > 0.0) || !std::isfinite(z)) continue;
+      ++r.compared_pixels;
+      r.agreeing_pixels += ours[u] == theirs[u];
+    }
+  }
+}
+
+// A segmenter drive's camera streams, read in one pass (every message once): a colour image waits
+// until everything recorded within kRecordWindow after it has been read, then takes the depth image
+// and camera_info nearest to its stamp and becomes a semantic cloud with the segmenter's classes
+// (seg::FrameSegmenter: as at run time), placed in the odometry frame through tf like the recorded
+// clouds.
+class CameraFrameReader {
+ public:
+  CameraFrameReader(const Context& ctx, const std::string& name, const tf2::BufferCore& tf, DatasetBuilder& builder,
+                    BagReport& r, const DriveLog& log)
+      : ctx_(ctx), name_(name), tf_(tf), builder_(builder), r_(r), log_(log),
+        segmenter_(ctx.segmenter.weights, ctx.segmenter.threads) {}
+
+  void read(rosbag::Bag& bag) {
+    const Topics& t = ctx_.topics;
+    rosbag::View view(bag, rosbag::TopicQuery({t.rgb, t.depth, t.info, t.truth_image}));
+    std::size_t i = 0;
+    const std::size_t n = view.size();
+    for (const rosbag::MessageInstance& m : view) {
+      progress(log_, name_, i++, n, "camera     ");
+      const ros::Time now = m.getTime();
+      if (m.getTopic() == t.rgb) {
+        if (auto msg = m.instantiate<sensor_msgs::Image>()) colour_.push_back({now, msg});
+      } else if (m.getTopic() == t.depth) {
+        if (auto msg = m.instantiate<sensor_msgs::Image>()) depth_.push_back({now, msg});
+      } else if (m.getTopic() == t.info) {
+        if (auto msg = m.instantiate<sensor_msgs::CameraInfo>()) info_.push_back({now, msg});
+      } else if (auto msg = m.instantiate<sensor_msgs::Image>()) {
+        truth_.push_back({now, msg});
+      }
+      while (!colour_.empty() && (now - colour_.front().recorded).toSec() > kRecordWindow) processOldest();
+      const ros::Time oldest = colour_.empty() ? now : colour_.front().recorded;
+      const ros::Time keep_from = oldest.toSec() > kRecordWindow ? oldest - ros::Duration(kRecordWindow) : ros::Time(0);
+      dropRecordedBefore(depth_, keep_from);
+      dropRecordedBefore(info_, keep_from);
+      dropRecordedBefore(truth_, keep_from);
+    }
+    while (!colour_.empty()) processOldest();
+    r_.segmented_frames = segmenter_.frames();
+    r_.segmenter_seconds = segmenter_.seconds();
+    char line[200];
+    std::snprintf(line, sizeof line, "  %s: segmenter on %zu camera frames, %.1f ms per frame", name_.c_str(),
+                  r_.segmented_frames, r_.segmented_frames ? 1e3 * r_.segmenter_seconds / double(r_.segmented_frames) : 0.0);
+    log_.out << line;
+    if (r_.compared_pixels) {
+      std::snprintf(line, sizeof line, "; its labels agree with %s on %.1f %% of the pixels with a depth return",
+                    ctx_.topics.truth_image.c_str(), 100.0 * double(r_.agreeing_pixels) / double(r_.compared_pixels));
+      log_.out << line;
+    }
+    log_.out << "\n";
+  }
+
+ private:
+  void processOldest() {
+    const sensor_msgs::Image& rgb = *colour_.front().msg;
+    const double t = rgb.header.stamp.toSec();
+    const auto depth = nearestInStamp(depth_, t);
+    const auto info = nearestInStamp(info_, t);
+    const auto truth = nearestInStamp(truth_, t);
+    if (depth && info) addFrame(rgb, *depth, *info, truth.get());
+    else if (r_.unmatched_frames++ < 5)
+      log_.out << "\ntrav_dataset: " << name_ << ": no " << (depth ? ctx_.topics.info : ctx_.topics.depth) << " within "
+               << kSyncSlop << " s of the colour image at t = " << stampText(t) << " (skipped)\n";
+    colour_.pop_front();
+  }
+
+  void addFrame(const sensor_msgs::Image& rgb, const sensor_msgs::Image& depth, const sensor_msgs::CameraInfo& info,
+                const sensor_msgs::Image* truth) {
+    const double t = rgb.header.stamp.toSec();
+    SemanticCloud cloud;
+    try {
+      bool bgr = false;
+      const cv::Mat image = ros_adapter::colourImage(rgb, bgr);
+      const double offset = ctx_.segmenter.principal_point_offset;
+      const seg::PinholeIntrinsics k{info.K[0], info.K[4], info.K[2] + offset, info.K[5] + offset};
+      const cv::Mat depth_image = ros_adapter::depthImage(depth);
+      cloud = segmenter_.cloud(image, depth_image, k, bgr ? seg::ChannelOrder::kBgr : seg::ChannelOrder::kRgb);
+      if (truth) compareWithTruth(segmenter_.labels(), depth_image, *truth, r_);
+    } catch (const std::invalid_argument& e) {
+      if (r_.bad_frames++ < 5)
+        log_.out << "\ntrav_dataset: " << name_ << ": camera frame at t = " << stampText(t) << ": " << e.what() << " (skipped)\n";
+      return;
+    }
+    try {
+      const auto T = tf_.lookupTransform(ctx_.topics.odom_frame, rgb.header.frame_id, rgb.header.stamp);
+      builder_.addCloud(cloud, tf2::transformToEigen(T), t);
+      ++r_.clouds;
+    } catch (const tf2::TransformException& e) {
+      if (r_.tf_failures++ < 5) {
+        log_.out << "\ntrav_dataset: " << name_ << ": no transform " << ctx_.topics.odom_frame << " <- "
+                 << rgb.header.frame_id << " for the colour image at t = " << stampText(t) << ": " << e.what()
+                 << " (skipped)\n";
+      }
+    }
+  }
+
+  const Context& ctx_;
+  const std::string& name_;
+  const tf2::BufferCore& tf_;
+  DatasetBuilder& builder_;
+  BagReport& r_;
+  const DriveLog& log_;
+  seg::FrameSegmenter segmenter_;
+  std::deque<Recorded<sensor_msgs::Image>> colour_, depth_, truth_;
+  std::deque<Recorded<sensor_msgs::CameraInfo>> info_;
+};
+
 // A bag opened for reading from any thread. rosbag::Bag loads and unloads its encryptor plugin
 // through class_loader when it opens and closes, and class_loader's registry is not thread safe:
 // two drives opening at once (--jobs) made one fail ("Could not create object of class type
@@ -446,25 +674,31 @@ class ReadBag {
   std::unique_ptr<rosbag::Bag> bag_;
 };
 
-// Reads one bag (one drive) into the builder and cuts its samples.
-void readBag(const std::string& path, const Context& ctx, DatasetBuilder& builder, BagReport& r, const DriveLog& log) {
+// Reads one bag (one drive, with the given semantics) into the builder and cuts its samples.
+void readBag(const std::string& path, Semantics semantics, const Context& ctx, DatasetBuilder& builder, BagReport& r,
+             const DriveLog& log) {
   const std::string name = std::filesystem::path(path).stem().string();
   ReadBag opened(path);
   rosbag::Bag& bag = opened.get();
-  builder.beginTrajectory(name);
+  builder.beginTrajectory(name, semantics);
   tf2::BufferCore tf(ros::Duration(1e6));
   std::vector<RawImu> raw_imu;
   std::string imu_frame;
   readMotion(bag, ctx.topics, name, tf, builder, r, log, raw_imu, imu_frame);
   addImuSamples(raw_imu, imu_frame, name, tf, ctx.opt, builder, log.out);
-  readClouds(bag, ctx, name, tf, builder, r, log);
+  if (semantics == Semantics::kSegmenter)
+    CameraFrameReader(ctx, name, tf, builder, r, log).read(bag);
+  else
+    readClouds(bag, ctx, name, tf, builder, r, log);
   builder.endTrajectory();
 }
 
-// A usable bag and the index its drive gets in the data set (it seeds the drive's choice of views).
+// A usable bag, the index its drive gets in the data set (it seeds the drive's choice of views) and
+// the drive's semantics (under --semantics mix a bag gives two drives).
 struct DriveJob {
   std::string path;
   int trajectory;
+  Semantics semantics;
 };
 
 // One drive, built in a builder of its own.
@@ -484,7 +718,7 @@ DriveResult buildDrive(const DriveJob& job, const Context& ctx, bool live) {
   const DriveLog log{live ? std::cerr : buffer, live};
   try {
     result.builder = std::make_unique<DatasetBuilder>(ctx.config, job.trajectory);
-    readBag(job.path, ctx, *result.builder, result.report, log);
+    readBag(job.path, job.semantics, ctx, *result.builder, result.report, log);
   } catch (const rosbag::BagException& e) {
     log.out << "trav_dataset: cannot read " << job.path << ": " << e.what() << "; skipping this bag\n";
     result.read_failed = true;
@@ -501,7 +735,8 @@ std::vector<DriveResult> buildDrives(const std::vector<DriveJob>& jobs, const Co
   std::vector<DriveResult> results(jobs.size());
   if (threads <= 1) {
     for (std::size_t i = 0; i < jobs.size(); ++i) {
-      std::fprintf(stderr, "[%zu/%zu] %s\n", i + 1, jobs.size(), jobs[i].path.c_str());
+      std::fprintf(stderr, "[%zu/%zu] %s (%s)\n", i + 1, jobs.size(), jobs[i].path.c_str(),
+                   semanticsName(jobs[i].semantics).c_str());
       results[i] = buildDrive(jobs[i], ctx, true);
       if (results[i].error) break;
     }
@@ -539,18 +774,27 @@ BagReport mergeDrives(std::vector<DriveResult>& results, DatasetBuilder& builder
     total.unmapped_points += d.report.unmapped_points;
     total.imu_gaps += d.report.imu_gaps;
     total.odom_gaps += d.report.odom_gaps;
+    total.segmented_frames += d.report.segmented_frames;
+    total.unmatched_frames += d.report.unmatched_frames;
+    total.bad_frames += d.report.bad_frames;
+    total.segmenter_seconds += d.report.segmenter_seconds;
+    total.compared_pixels += d.report.compared_pixels;
+    total.agreeing_pixels += d.report.agreeing_pixels;
   }
   return total;
 }
 
-// The bags that can be read, numbered as drives; the others counted in `skipped`.
-std::vector<DriveJob> usableBags(const std::vector<std::string>& bags, const Topics& topics, std::size_t& skipped) {
+// The bags that can be read, numbered as drives (one per copy of driveCopies); the others counted
+// in `skipped`.
+std::vector<DriveJob> usableBags(const std::vector<std::string>& bags, const Topics& topics, SemanticsChoice semantics,
+                                 std::size_t& skipped) {
   std::vector<DriveJob> jobs;
   for (const std::string& path : bags) {
-    if (bagUsable(path, topics))
-      jobs.push_back({path, static_cast<int>(jobs.size())});
-    else
+    if (!bagUsable(path, topics, semantics)) {
       ++skipped;
+      continue;
+    }
+    for (Semantics s : driveCopies(semantics)) jobs.push_back({path, static_cast<int>(jobs.size()), s});
   }
   return jobs;
 }
@@ -659,14 +903,36 @@ void printCounts(const Dataset& data, const DatasetConfig& config, const BagRepo
               data.counts.clouds, total.tf_failures, total.unlabelled_clouds, total.imu_gaps, total.odom_gaps);
   for (std::size_t d = 0; d < data.imu_rate.size() && d < data.trajectory_names.size(); ++d) {
     const double rate = data.imu_rate[d];
-    std::printf("  IMU rate %s: %.1f Hz, risk label over %.3f s = %zu samples\n", data.trajectory_names[d].c_str(), rate,
+    const bool seg = d < data.trajectory_semantics.size() && data.trajectory_semantics[d] == Semantics::kSegmenter;
+    std::printf("  IMU rate %s%s: %.1f Hz, risk label over %.3f s = %zu samples\n", data.trajectory_names[d].c_str(),
+                seg ? " (segmenter)" : "", rate,
                 config.label_window, rate > 0.0 ? labelWindowSamples(config.label_window, rate) : std::size_t{0});
   }
   if (label_map) {
     std::printf("  label map '%s': %zu ids mapped; %zu points carried an id it does not map (taken as unknown)\n",
                 label_map->name().c_str(), label_map->size(), total.unmapped_points);
   }
+  if (total.segmented_frames + total.unmatched_frames + total.bad_frames > 0) {
+    std::printf("  segmenter %s: %zu camera frames in %.1f s, %.1f ms per frame (Fast-SCNN, obstacle spreading, "
+                "cloud); skipped: %zu without depth or camera_info within %.2f s, %zu refused\n",
+                data.segmenter.c_str(), total.segmented_frames, total.segmenter_seconds,
+                total.segmented_frames ? 1e3 * total.segmenter_seconds / double(total.segmented_frames) : 0.0,
+                total.unmatched_frames, kSyncSlop, total.bad_frames);
+    if (total.compared_pixels) {
+      std::printf("  segmenter labels agree with the recording's semantic images on %.1f %% of the pixels with a depth return\n",
+                  100.0 * double(total.agreeing_pixels) / double(total.compared_pixels));
+    }
+  }
   std::printf("%s\n", countsJson(data.counts).c_str());
+}
+
+// Samples per semantics (truth / segmenter), for the summary.
+void printSemantics(const Dataset& data, SemanticsChoice choice) {
+  std::size_t n[2] = {0, 0}, drives[2] = {0, 0};
+  for (std::int32_t t : data.trajectory) ++n[static_cast<int>(data.trajectory_semantics.at(std::size_t(t)))];
+  for (Semantics s : data.trajectory_semantics) ++drives[static_cast<int>(s)];
+  std::printf("  semantics %s: %zu samples of %zu drives with the recording's classes, %zu of %zu with the segmenter's\n",
+              semanticsChoiceName(choice).c_str(), n[0], drives[0], n[1], drives[1]);
 }
 
 // Splits the command line into options (for cli::Options) and bag paths.
@@ -696,7 +962,9 @@ int main(int argc, char** argv) {
                            {"out", "cloud-topic", "imu-topic", "odom-topic", "odom-frame", "sample-period",
                             "sequence-length", "high-cost-below", "reference", "balance", "patch-view", "view-distance",
                             "view-seed", "label-map", "base-frame", "imu-rotation", "hdif-band", "label-window",
-                            "vehicle", "unbalanced-out", "jobs"},
+                            "vehicle", "unbalanced-out", "jobs", "semantics", "segmenter-weights",
+                            "segmenter-threads", "rgb-topic", "depth-topic", "camera-info-topic",
+                            "principal-point-offset", "truth-image-topic"},
                            {"no-rollover"});
     if (opt.helpRequested()) return 0;
     if (bags.empty()) throw std::invalid_argument("no bag given (see --help)");
@@ -704,9 +972,15 @@ int main(int argc, char** argv) {
     const DatasetConfig config = datasetConfig(opt);
     std::optional<LabelMap> label_map;
     if (opt.has("label-map")) label_map = LabelMap::fromYamlFile(opt.get("label-map", ""));
-    const Context ctx{opt, topicsFrom(opt), config, label_map ? &*label_map : nullptr};
+    const SemanticsChoice semantics = parseSemanticsChoice(opt.get("semantics", "truth"));
+    SegmenterSettings segmenter;
+    if (needsSegmenter(semantics)) {
+      segmenter = segmenterSettings(opt);
+      seg::FrameSegmenter check(segmenter.weights);  // a bad weights file stops here, before any bag is read
+    }
+    const Context ctx{opt, topicsFrom(opt), config, label_map ? &*label_map : nullptr, semantics, segmenter};
     std::size_t skipped = 0;
-    std::vector<DriveResult> drives = buildDrives(usableBags(bags, ctx.topics, skipped), ctx, jobs);
+    std::vector<DriveResult> drives = buildDrives(usableBags(bags, ctx.topics, semantics, skipped), ctx, jobs);
     DatasetBuilder builder(config);
     const BagReport total = mergeDrives(drives, builder, skipped);
     if (skipped == bags.size()) {
@@ -716,6 +990,7 @@ int main(int argc, char** argv) {
     }
     drives.clear();
     Dataset data = builder.finish();
+    if (needsSegmenter(semantics)) data.segmenter = segmenter.weights;
     const double high_below = opt.getDouble("high-cost-below", 0.5);
     std::vector<BalanceReport> balance;
     if (opt.has("unbalanced-out")) writeDataset(data, config, opt.get("unbalanced-out", ""));
@@ -726,6 +1001,7 @@ int main(int argc, char** argv) {
     std::printf("trav_dataset: %zu samples, %zu sequences of %d from %zu drives (%zu bags skipped) -> %s\n", data.size(),
                 data.sequences.size() / std::max(1, config.sequence_length), config.sequence_length,
                 data.trajectory_names.size(), skipped, out.c_str());
+    printSemantics(data, semantics);
     printLabels(data, opt, high_below, balance);
     printCounts(data, config, total, ctx.label_map);
     return 0;

@@ -1,6 +1,7 @@
 # ROS glue: the only part that includes ROS headers. Built when catkin and the ROS packages are found.
 add_library(trav_costmap_ros
   cloud_conversion.cpp
+  image_conversion.cpp
   pipeline_params.cpp
   frames.cpp
   grid_message.cpp
