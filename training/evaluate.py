@@ -14,7 +14,7 @@ from pathlib import Path
 import torch
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from train import constant_mse, evaluate, per_scene  # noqa: E402
+from train import constant_mse, evaluate, per_scene, per_semantics  # noqa: E402
 from trav_costmap import data as dataset  # noqa: E402
 from trav_costmap.export import load  # noqa: E402
 
@@ -55,6 +55,7 @@ def main() -> int:
     result = {"weights": args.weights, "test_loss": evaluate(model, test, args.variant, 256),
               "test_loss_constant": constant_mse(train, test, args.variant),
               "per_scene": per_scene(model, train, test, args.variant),
+              "per_semantics": per_semantics(model, test, args.variant),
               "calibration": calibration(model, test, args.variant)}
     print(json.dumps(result, indent=2))
     return 0

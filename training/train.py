@@ -228,6 +228,25 @@ def per_scene(model: CostNet, train: dataset.TrajectoryData, test: dataset.Traje
     return out
 
 
+def per_semantics(model: CostNet, test: dataset.TrajectoryData, variant: str) -> Dict[str, Dict[str, float]]:
+    """Test MSE per semantics of the sequences' drives (truth / segmenter, trav_dataset --semantics),
+    only when the test set has more than one kind (a mixed data set: the same drives both ways)."""
+    kinds = test.sample_semantics()[test.sequences[:, -1]]
+    present = sorted(set(int(k) for k in torch.unique(kinds)))
+    if len(present) < 2:
+        return {}
+    target = test.target(variant)
+    model.eval()
+    out: Dict[str, Dict[str, float]] = {}
+    for k in present:
+        seq = test.sequences[kinds == k]
+        with torch.no_grad():
+            pred = torch.cat([batch_forward(model, test, seq[i:i + 256]) for i in range(0, seq.shape[0], 256)])
+        out[dataset.SEMANTICS[k]] = {"sequences": int(seq.shape[0]),
+                                     "test_loss": float(((pred - target[seq[:, -1]]) ** 2).mean())}
+    return out
+
+
 def parse_args(argv: Optional[List[str]] = None) -> argparse.Namespace:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--train", nargs="+", required=True, help="training data set file(s)")
@@ -332,7 +351,8 @@ def write_results(args: argparse.Namespace, cfg: CostNetConfig, model: CostNet, 
     test_loss = evaluate(model, test, args.variant, 256)
     metrics = {"variant": args.variant, "best_epoch": best_epoch, "val_loss": best, "test_loss": test_loss,
                "test_loss_constant": constant_mse(train, test, args.variant),
-               "per_scene": per_scene(model, train, test, args.variant), "train_sequences": len(train),
+               "per_scene": per_scene(model, train, test, args.variant),
+               "per_semantics": per_semantics(model, test, args.variant), "train_sequences": len(train),
                "val_sequences": len(val), "test_sequences": len(test), "epochs": args.epochs, "batch": args.batch,
                "seconds": seconds, "seed": args.seed, "balance_bins": args.balance_bins, "mirror": args.mirror,
                "device": procs.device.type, "processes": procs.world, "config": cfg.to_dict()}

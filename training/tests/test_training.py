@@ -51,6 +51,29 @@ def test_reader_concatenates_files_and_offsets_indices(tmp_path: Path) -> None:
     assert torch.allclose(d.target("hdif"), 1 - d.hdif_cost)
 
 
+def test_reader_gives_each_sample_its_drives_semantics(tmp_path: Path) -> None:
+    # A file with the drives' semantics (trav_dataset --semantics mix: truth, then segmenter) and one
+    # written before they were recorded (every drive truth).
+    fake_dataset(tmp_path / "old.safetensors", n=20, drives=1)
+    fake_dataset(tmp_path / "mix.safetensors", n=30, drives=2, seed=1)
+    tensors, meta = safetensors_io.load(str(tmp_path / "mix.safetensors"))
+    meta["trajectory_semantics"] = json.dumps(["truth", "segmenter"])
+    safetensors_io.save(str(tmp_path / "mix.safetensors"), tensors, meta)
+    d = dataset.load([tmp_path / "old.safetensors", tmp_path / "mix.safetensors"])
+    expected = torch.tensor([0] * 20 + [0] * 15 + [1] * 15)
+    assert torch.equal(d.sample_semantics(), expected)
+    assert torch.equal(d.to(torch.device("cpu")).sample_semantics(), expected)
+    assert [dataset.SEMANTICS[int(k)] for k in d.semantics[[0, 25, 49]]] == ["truth", "truth", "segmenter"]
+    meta["trajectory_semantics"] = json.dumps(["truth"])
+    safetensors_io.save(str(tmp_path / "bad.safetensors"), tensors, meta)
+    with pytest.raises(ValueError, match="1 drive semantics for 2 drives"):
+        dataset.load([tmp_path / "bad.safetensors"])
+    meta["trajectory_semantics"] = json.dumps(["truth", "lidar"])
+    safetensors_io.save(str(tmp_path / "bad.safetensors"), tensors, meta)
+    with pytest.raises(ValueError, match="unknown drive semantics"):
+        dataset.load([tmp_path / "bad.safetensors"])
+
+
 def test_reader_refuses_other_files(tmp_path: Path) -> None:
     safetensors_io.save(str(tmp_path / "w.safetensors"), {"x": np.zeros(2, np.float32)}, {"format": "weights"})
     with pytest.raises(ValueError, match="not a trav_costmap data set"):

@@ -8,7 +8,7 @@ import dataclasses
 import json
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Dict, List, Sequence
+from typing import Dict, List, Optional, Sequence
 
 import numpy as np
 import torch
@@ -16,6 +16,9 @@ import torch
 from . import safetensors_io
 
 FORMAT = "trav_costmap.dataset.v1"
+# Where a drive's patches' classes come from (include/trav_costmap/dataset/semantics.hpp): index =
+# the value of TrajectoryData.semantics.
+SEMANTICS = ("truth", "segmenter")
 
 
 @dataclass
@@ -30,6 +33,15 @@ class TrajectoryData:
     sequences: torch.Tensor    # [M, T] int64
     names: List[str]           # per trajectory id: "<file>:<drive>"
     meta: List[Dict[str, str]]
+    # [N] int64, per sample: index into SEMANTICS, the semantics of its drive (the file's
+    # trajectory_semantics; files without it: 0, truth). None: every sample truth.
+    semantics: Optional[torch.Tensor] = None
+
+    def sample_semantics(self) -> torch.Tensor:
+        """Per sample, the index into SEMANTICS of its patches' classes (0 = truth)."""
+        if self.semantics is None:
+            return torch.zeros(self.label.shape[0], dtype=torch.long, device=self.label.device)
+        return self.semantics
 
     def __len__(self) -> int:
         return int(self.sequences.shape[0])
@@ -42,6 +54,8 @@ class TrajectoryData:
         """The same data with every tensor on `device` (itself when they are there already)."""
         moved = {f: getattr(self, f).to(device) for f in ("patches", "velocity", "label", "hdif_cost",
                                                           "trajectory", "sequences")}
+        if self.semantics is not None:
+            moved["semantics"] = self.semantics.to(device)
         return dataclasses.replace(self, **moved)
 
 
@@ -55,7 +69,7 @@ def load(paths: Sequence[str]) -> TrajectoryData:
         parts.append((Path(p).stem, tensors, meta))
     if not parts:
         raise ValueError("no data set files given")
-    patches, velocity, label, hdif, traj, seqs, names, metas = [], [], [], [], [], [], [], []
+    patches, velocity, label, hdif, traj, seqs, names, metas, sem = [], [], [], [], [], [], [], [], []
     offset, traj_offset = 0, 0
     for stem, t, meta in parts:
         n = t["label"].shape[0]
@@ -67,11 +81,27 @@ def load(paths: Sequence[str]) -> TrajectoryData:
         traj.append(torch.from_numpy(t["trajectory"].astype(np.int64)) + traj_offset)
         seqs.append(torch.from_numpy(t["sequences"].astype(np.int64)) + offset)
         names += [f"{stem}:{d}" for d in drives]
+        sem.append(torch.tensor(drive_semantics(meta, len(drives), stem), dtype=torch.long)[traj[-1] - traj_offset]
+                   if drives else torch.zeros(n, dtype=torch.long))
         metas.append(meta)
         offset += n
         traj_offset += len(drives)
     return TrajectoryData(torch.cat(patches), torch.cat(velocity), torch.cat(label), torch.cat(hdif),
-                          torch.cat(traj), torch.cat(seqs), names, metas)
+                          torch.cat(traj), torch.cat(seqs), names, metas, torch.cat(sem))
+
+
+def drive_semantics(meta: Dict[str, str], drives: int, path: object = "") -> List[int]:
+    """Per drive of one file, the index into SEMANTICS (metadata trajectory_semantics; a file
+    without it: every drive truth). Raises ValueError for an unknown name or a wrong count."""
+    if "trajectory_semantics" not in meta:
+        return [0] * drives
+    names = json.loads(meta["trajectory_semantics"])
+    if len(names) != drives:
+        raise ValueError(f"{path}: {len(names)} drive semantics for {drives} drives")
+    unknown = sorted(set(names) - set(SEMANTICS))
+    if unknown:
+        raise ValueError(f"{path}: unknown drive semantics {unknown} (expected one of {list(SEMANTICS)})")
+    return [SEMANTICS.index(s) for s in names]
 
 
 def balance_weights(targets: torch.Tensor, bins: int = 10) -> torch.Tensor:
