@@ -2,9 +2,13 @@
 # The whole training chain: the data set (scripts/make_dataset.sh), the four trainings (ours, ours
 # without ω, ours without LSTM, HDIF), the exported weights under weights/, Table 3, the label
 # statistics per speed and the test fixtures that belong to the shipped weights (test/data/).
-#   scripts/train_all.sh [--quick] [--reuse-data]
+#   scripts/train_all.sh [--quick] [--reuse-data] [--semantics S]
 #     --quick: the quick data set and 2 epochs, a smoke test
 #     --reuse-data: train on the data set already in data/ (skips scripts/make_dataset.sh)
+#     --semantics S: the data set's classes, passed to scripts/make_dataset.sh: truth (the default,
+#       as the shipped weights were trained), segmenter, or mix (every drive once with the true
+#       classes and once with Fast-SCNN's; twice the samples, so twice the time per epoch). Each
+#       training's metrics.json then has the test MSE of both halves (per_semantics).
 # Extra arguments after --: passed to every train.py (e.g. -- --epochs 30 --set trunk_width=32, or
 # -- --device cuda). TRAV_TRAIN_PROCS=N: each training runs as N data-parallel processes under
 # torchrun (launch_docs/real_robot.md, "Training"); TRAV_DATASET_JOBS=N: trav_dataset reads N bags at once.
@@ -12,10 +16,17 @@ set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 quick=()
 epochs=(--epochs 50)  # the paper's
-if [[ "${1:-}" == "--quick" ]]; then quick=(--quick); epochs=(--epochs 2); shift; fi
 reuse=0
-if [[ "${1:-}" == "--reuse-data" ]]; then reuse=1; shift; fi
-if [[ "${1:-}" == "--" ]]; then shift; fi
+semantics=(--semantics truth)
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --quick) quick=(--quick); epochs=(--epochs 2); shift ;;
+    --reuse-data) reuse=1; shift ;;
+    --semantics) semantics=(--semantics "${2:?--semantics needs truth, segmenter or mix}"); shift 2 ;;
+    --) shift; break ;;
+    *) break ;;
+  esac
+done
 data=$root/data
 runs=$root/training/runs
 weights=$root/weights
@@ -29,7 +40,7 @@ trainer=(/usr/bin/python3)
 
 start=$(date +%s)
 if [[ $reuse == 0 ]]; then
-  "$root/scripts/make_dataset.sh" "${quick[@]}" "$data"
+  "$root/scripts/make_dataset.sh" "${quick[@]}" "${semantics[@]}" "$data"
 else
   for f in train val test train_unbalanced; do
     [[ -s "$data/$f.safetensors" ]] || { echo "train_all.sh: --reuse-data, but $data/$f.safetensors is missing" >&2; exit 2; }

@@ -70,7 +70,9 @@ options:
                         depth image of --depth-topic as trav_eval's ours_seg and the segmentation
                         node build it at run time (obstacle labels spread by depth, returns 0.1-8 m);
                         mix: every bag twice, first as truth, then as segmenter (two drives with the
-                        same name and labels; each drive's semantics is stored in the file)
+                        same name and labels, each bag read once per drive; each drive's semantics
+                        is stored in the file). Keep the bags' seeds apart from the segmenter's own
+                        training seeds, or the segmenter's classes are better than on new ground
   --segmenter-weights F Fast-SCNN weights for segmenter/mix (default: the shipped
                         weights/fastscnn.safetensors, trained on the simulator's seeds 1-4)
   --segmenter-threads N inference threads per bag being read (default: 1; the labels do not depend on it)
