@@ -526,24 +526,6 @@ void dropRecordedBefore(std::deque<Recorded<M>>& queue, const ros::Time& t) {
   while (!queue.empty() && queue.front().recorded < t) queue.pop_front();
 }
 
-// Counts the pixels with a depth return where `labels` agree with the recording's semantic image
-// (mono8 class ids of the same size; others are not compared).
-void compareWithTruth(const cv::Mat& labels, const cv::Mat& depth, const sensor_msgs::Image& truth, BagReport& r) {
-  if (truth.encoding != "mono8" || int(truth.width) != labels.cols || int(truth.height) != labels.rows ||
-      truth.step < truth.width || truth.data.size() < std::size_t(truth.step) * truth.height)
-    return;
-  for (int v = 0; v < labels.rows; ++v) {
-    const std::uint8_t* ours = labels.ptr<std::uint8_t>(v);
-    const std::uint8_t* theirs = truth.data.data() + std::size_t(v) * truth.step;
-    for (int u = 0; u < labels.cols; ++u) {
-      const double z = depth.type() == CV_32FC1 ? double(depth.ptr<float>(v)[u]) : double(depth.ptr<std::uint16_t>(v)[u]);
-      if (!(z > 0.0) || !std::isfinite(z)) continue;
-      ++r.compared_pixels;
-      r.agreeing_pixels += ours[u] == theirs[u];
-    }
-  }
-}
-
 // A segmenter drive's camera streams, read in one pass (every message once): a colour image waits
 // until everything recorded within kRecordWindow after it has been read, then takes the depth image
 // and camera_info nearest to its stamp and becomes a semantic cloud with the segmenter's classes
@@ -620,7 +602,12 @@ class CameraFrameReader {
       const seg::PinholeIntrinsics k{info.K[0], info.K[4], info.K[2] + offset, info.K[5] + offset};
       const cv::Mat depth_image = ros_adapter::depthImage(depth);
       cloud = segmenter_.cloud(image, depth_image, k, bgr ? seg::ChannelOrder::kBgr : seg::ChannelOrder::kRgb);
-      if (truth) compareWithTruth(segmenter_.labels(), depth_image, *truth, r_);
+      if (truth && truth->encoding == "mono8" && truth->width == rgb.width && truth->height == rgb.height) {
+        seg::LabelAgreement agreement;
+        agreement.add(segmenter_.labels(), ros_adapter::labelImage(*truth), depth_image);
+        r_.compared_pixels += agreement.compared;
+        r_.agreeing_pixels += agreement.agreeing;
+      }
     } catch (const std::invalid_argument& e) {
       if (r_.bad_frames++ < 5)
         log_.out << "\ntrav_dataset: " << name_ << ": camera frame at t = " << stampText(t) << ": " << e.what() << " (skipped)\n";

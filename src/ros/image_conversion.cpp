@@ -47,4 +47,9 @@ cv::Mat depthImage(const sensor_msgs::Image& msg) {
   throw std::invalid_argument("depth encoding '" + msg.encoding + "' is not supported (32FC1 [m], 16UC1 [mm])");
 }
 
+cv::Mat labelImage(const sensor_msgs::Image& msg) {
+  if (msg.encoding == enc::MONO8 || msg.encoding == enc::TYPE_8UC1) return view(msg, CV_8UC1, 1);
+  throw std::invalid_argument("label encoding '" + msg.encoding + "' is not supported (mono8)");
+}
+
 }  // namespace trav_costmap::ros_adapter

@@ -152,6 +152,22 @@ TEST(SegmenterPatches, DifferFromTheTrueClassesExactlyWhereFastScnnErrs) {
   }
   EXPECT_GT(colour_floats, 0u);
   EXPECT_EQ(geometry_floats, 0u) << "the geometry channels must not depend on the classes";
+  // What trav_dataset reports of a segmenter drive: the share of pixels with a depth return where
+  // the labels agree with the simulator's semantic image.
+  seg::LabelAgreement agreement;
+  agreement.add(frames.labels(), truth_labels, depth);
+  std::size_t with_depth = 0, agreeing = 0;
+  for (int v = 0; v < depth.rows; ++v) {
+    for (int u = 0; u < depth.cols; ++u) {
+      if (!(depth.at<float>(v, u) > 0.0f)) continue;
+      ++with_depth;
+      agreeing += node_labels.at<std::uint8_t>(v, u) == truth_labels.at<std::uint8_t>(v, u);
+    }
+  }
+  EXPECT_EQ(agreement.compared, with_depth);
+  EXPECT_EQ(agreement.agreeing, agreeing);
+  EXPECT_THROW(agreement.add(frames.labels(), truth_labels(cv::Rect(0, 0, 8, 8)), depth), std::invalid_argument);
+  RecordProperty("agreement", std::to_string(agreement.share()));
   RecordProperty("mislabelled_point_share", std::to_string(wrong_share));
   RecordProperty("spread_pixels", std::to_string(spread));
   RecordProperty("differing_cells", std::to_string(differing));

@@ -17,4 +17,8 @@ cv::Mat colourImage(const sensor_msgs::Image& msg, bool& bgr);
 /// does not fit the data
 cv::Mat depthImage(const sensor_msgs::Image& msg);
 
+/// A mono8 image (class ids) as CV_8UC1, a view of the message's data.
+/// @throw std::invalid_argument naming the encoding, or a step or size that does not fit the data
+cv::Mat labelImage(const sensor_msgs::Image& msg);
+
 }  // namespace trav_costmap::ros_adapter

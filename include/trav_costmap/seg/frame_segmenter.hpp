@@ -14,6 +14,15 @@
 
 namespace trav_costmap::seg {
 
+/// Pixels with a depth return (finite, > 0) and how many of them `labels` and `truth` (CV_8UC1 class
+/// ids, e.g. the simulator's semantic image) agree on. @throw std::invalid_argument for other types
+/// or sizes that differ
+struct LabelAgreement {
+  std::size_t compared = 0, agreeing = 0;
+  void add(const cv::Mat& labels, const cv::Mat& truth, const cv::Mat& depth);
+  double share() const { return compared ? double(agreeing) / double(compared) : 0.0; }
+};
+
 class FrameSegmenter {
  public:
   /// Loads a Fast-SCNN weights file (as Segmenter). @throw nn::WeightsError naming the file;
