@@ -228,7 +228,8 @@ add_test(NAME install_consumer
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer.cmake)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "consumer: ok.*example: ok")
 
-trav_add_gtest(test_costmap costmap/test_costmap.cpp costmap/test_network_method.cpp costmap/test_world_costmap.cpp)
+trav_add_gtest(test_costmap costmap/test_costmap.cpp costmap/test_network_method.cpp costmap/test_world_costmap.cpp
+               costmap/test_vertical_structure.cpp)
 target_link_libraries(test_costmap PRIVATE trav_costmap_costmap)
 target_compile_definitions(test_costmap PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -13,7 +13,7 @@ namespace trav_costmap::tools {
 
 std::vector<std::string> offlineConfigOptions() {
   return {"map-size", "resolution", "window", "max-height", "method", "weights", "threads", "lethal-threshold",
-          "label-map", "max-step"};
+          "label-map", "max-step", "column-height", "overhang-height"};
 }
 
 OfflineConfig offlineConfig(const cli::Options& opt, const std::string& default_weights) {
@@ -27,9 +27,11 @@ OfflineConfig offlineConfig(const cli::Options& opt, const std::string& default_
   c.pipeline.geometry.validate();
   c.pipeline.features.window_size = opt.getDouble("window", c.pipeline.features.window_size);
   c.pipeline.features.max_height = opt.getDouble("max-height", c.pipeline.features.max_height);
+  c.pipeline.features.overhang_height = opt.getDouble("overhang-height", c.pipeline.features.overhang_height);
   c.pipeline.features.validate(resolution);
   c.pipeline.safety_net.enabled = !opt.has("no-safety-net");
   c.pipeline.safety_net.max_step = opt.getDouble("max-step", c.pipeline.safety_net.max_step);
+  c.pipeline.safety_net.column_height = opt.getDouble("column-height", c.pipeline.safety_net.column_height);
   c.pipeline.safety_net.validate();
   c.method.weights_path = opt.get("weights", default_weights);
   c.method.method = opt.get("method", std::filesystem::exists(c.method.weights_path) ? "network" : "tns");

@@ -29,7 +29,8 @@ struct OfflineConfig {
 std::vector<std::string> offlineConfigOptions();
 
 /// Reads --map-size, --resolution, --window, --max-height, --method, --weights, --threads,
-/// --lethal-threshold, --label-map, --max-step and --no-safety-net. The method defaults to the network with `default_weights`
+/// --lethal-threshold, --label-map, --max-step, --column-height, --overhang-height and
+/// --no-safety-net. The method defaults to the network with `default_weights`
 /// where that file exists, else TNS. @throw std::invalid_argument naming the option.
 OfflineConfig offlineConfig(const cli::Options& opt, const std::string& default_weights);
 

@@ -58,6 +58,10 @@ options (both):
   --max-height H         points above H [m, robot frame] are dropped (default: 2)
   --threads N            inference threads (default: 2)
   --max-step S           the safety net's highest climbable step [m] (default: 0.13, launch_docs/method.md 8a)
+  --column-height H      the safety net's column rule: a stack of points this high above the ground
+                         is lethal [m] (default: 0.6; 0: off; launch_docs/method.md 8a)
+  --overhang-height H    points more than H above the ground and apart from what stands on it are
+                         overhangs the robot passes under, left out of the grid [m] (default: 0.6; 0: none)
   --no-safety-net        the method's prediction without the geometric safety net
   --velocity V,W         v [m/s] and omega [rad/s] (file default: 0.8,0; bag: instead of odometry)
 options (file with a map):

@@ -3,6 +3,7 @@ trav_add_part(core
   semantic_classes.cpp
   local_grid.cpp
   grid_features.cpp
+  vertical_structure.cpp
   grid_features_reference.cpp
   global_map.cpp
   synthetic_scene.cpp

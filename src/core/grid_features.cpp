@@ -27,6 +27,22 @@ void GridFeatureConfig::validate(double resolution) const {
   if (!std::isfinite(max_height)) {
     throw std::invalid_argument("GridFeatureConfig: max_height must be finite [m]");
   }
+  if (!(overhang_height == 0.0 || (overhang_height >= 0.1 && overhang_height <= 10.0))) {
+    throw std::invalid_argument("GridFeatureConfig: overhang_height must be 0 or lie in [0.1, 10] m, got " +
+                                std::to_string(overhang_height));
+  }
+  if (!(ground_reach >= 0.0 && ground_reach <= 2.0)) {
+    throw std::invalid_argument("GridFeatureConfig: ground_reach must lie in [0, 2] m, got " +
+                                std::to_string(ground_reach));
+  }
+  if (!(ground_slope_deg >= 0.0 && ground_slope_deg <= 80.0)) {
+    throw std::invalid_argument("GridFeatureConfig: ground_slope_deg must lie in [0, 80], got " +
+                                std::to_string(ground_slope_deg));
+  }
+  if (!(stack_max_gap >= 0.0 && stack_max_gap <= 2.0)) {
+    throw std::invalid_argument("GridFeatureConfig: stack_max_gap must lie in [0, 2] m, got " +
+                                std::to_string(stack_max_gap));
+  }
   if (min_normal_points < 3) {
     throw std::invalid_argument("GridFeatureConfig: min_normal_points must be at least 3, got " +
                                 std::to_string(min_normal_points));
@@ -39,6 +55,7 @@ std::string GridStats::toJson() const {
     << ", \"dropped_nonfinite\": " << dropped_nonfinite
     << ", \"dropped_too_high\": " << dropped_too_high
     << ", \"dropped_outside\": " << dropped_outside
+    << ", \"dropped_overhang\": " << dropped_overhang
     << ", \"unknown_label_points\": " << unknown_label_points
     << ", \"known_cells\": " << known_cells << "}";
   return s.str();
@@ -89,6 +106,7 @@ GridStats GridFeatureExtractor::compute(const SemanticCloud& cloud, LocalGrid& g
   sumRowWindows(k);
   computeCellFeatures(k, grid, stats);
   computeHeightDifferences(cloud, cx, cy, grid);
+  vertical_.writeLayers(grid);
   return stats;
 }
 
@@ -114,8 +132,13 @@ void GridFeatureExtractor::binPoints(const SemanticCloud& cloud, const LocalGrid
       ++stats.dropped_outside;
       continue;
     }
-    const std::size_t c = grid.index(ix, iy);
-    point_cell_[i] = static_cast<std::int32_t>(c);
+    point_cell_[i] = static_cast<std::int32_t>(grid.index(ix, iy));
+  }
+  stats.dropped_overhang = vertical_.run(cloud, point_cell_, cols_, rows_, geometry_.resolution, config_);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (point_cell_[i] < 0) continue;
+    const SemanticPoint& p = cloud[i];
+    const std::size_t c = static_cast<std::size_t>(point_cell_[i]);
     ++stats.used_points;
     const double x = p.x - cx, y = p.y - cy, z = p.z;
     Moments& m = cell_moments_[c];

@@ -1,6 +1,7 @@
 // Reference grid features: the paper's procedure taken literally. An octree over the kept points
 // answers a box query per cell and per window; PCA and the per-cell sums run on the retrieved points.
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -21,10 +22,10 @@ GridStats computeGridFeaturesReference(const SemanticCloud& cloud, const GridGeo
   GridStats stats;
   stats.input_points = cloud.size();
 
-  // Keep the points the fast path keeps, in the same order.
-  auto kept = std::make_shared<SemanticCloud>();
-  kept->reserve(cloud.size());
-  for (const auto& p : cloud) {
+  // Keep the points the fast path keeps, in the same order; the overhangs by the same code.
+  std::vector<std::int32_t> point_cell(cloud.size(), -1);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const auto& p = cloud[i];
     int ix, iy;
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
       ++stats.dropped_nonfinite;
@@ -33,9 +34,17 @@ GridStats computeGridFeaturesReference(const SemanticCloud& cloud, const GridGeo
     } else if (!grid.cellOf(p.x, p.y, ix, iy)) {
       ++stats.dropped_outside;
     } else {
-      kept->push_back(p);
-      if (!isValidClassId(p.label)) ++stats.unknown_label_points;
+      point_cell[i] = static_cast<std::int32_t>(grid.index(ix, iy));
     }
+  }
+  detail::VerticalStructure vertical;
+  stats.dropped_overhang = vertical.run(cloud, point_cell, grid.cols(), grid.rows(), geometry.resolution, config);
+  auto kept = std::make_shared<SemanticCloud>();
+  kept->reserve(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (point_cell[i] < 0) continue;
+    kept->push_back(cloud[i]);
+    if (!isValidClassId(cloud[i].label)) ++stats.unknown_label_points;
   }
   stats.used_points = kept->size();
   if (kept->empty()) return stats;
@@ -127,6 +136,7 @@ GridStats computeGridFeaturesReference(const SemanticCloud& cloud, const GridGeo
       grid.layer(GridLayer::kNormalZ)[c] = static_cast<float>(n.z());
     }
   }
+  vertical.writeLayers(grid);
   return stats;
 }
 

@@ -59,6 +59,9 @@ std::string_view gridLayerName(GridLayer layer) {
     case GridLayer::kNormalX: return "normal_x";
     case GridLayer::kNormalY: return "normal_y";
     case GridLayer::kNormalZ: return "normal_z";
+    case GridLayer::kGroundZ: return "ground_z";
+    case GridLayer::kMinZ: return "min_z";
+    case GridLayer::kStackTopZ: return "stack_top_z";
     case GridLayer::kNumLayers: break;
   }
   return "invalid";

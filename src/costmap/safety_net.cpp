@@ -121,6 +121,21 @@ void SafetyNetConfig::validate() const {
   if (!(top_slope_deg >= 0.0 && top_slope_deg <= 60.0))
     throw std::invalid_argument("SafetyNetConfig: top_slope_deg must lie in [0, 60], got " + std::to_string(top_slope_deg));
   if (top_min_points < 1) throw std::invalid_argument("SafetyNetConfig: top_min_points must be >= 1");
+  if (!(column_height == 0.0 || (column_height >= 0.2 && column_height <= 5.0)))
+    throw std::invalid_argument("SafetyNetConfig: column_height must be 0 or lie in [0.2, 5] m, got " +
+                                std::to_string(column_height));
+  if (!(column_base >= 0.0 && column_base <= 1.0 && (column_height == 0.0 || column_base < column_height)))
+    throw std::invalid_argument("SafetyNetConfig: column_base must lie in [0, 1] m and below column_height, got " +
+                                std::to_string(column_base));
+  if (column_min_points < 1) throw std::invalid_argument("SafetyNetConfig: column_min_points must be >= 1");
+}
+
+bool isColumn(const LocalGrid& grid, std::size_t i, const SafetyNetConfig& config) {
+  if (config.column_height <= 0.0 || grid.layer(GridLayer::kCount)[i] < float(config.column_min_points)) return false;
+  const float ground = grid.layer(GridLayer::kGroundZ)[i];
+  // NaN layers (no points) compare false.
+  return grid.layer(GridLayer::kMinZ)[i] - ground <= float(config.column_base) &&
+         grid.layer(GridLayer::kStackTopZ)[i] - ground >= float(config.column_height);
 }
 
 std::size_t applySafetyNet(const LocalGrid& grid, const SafetyNetConfig& config, TraversabilityGrid& out) {
@@ -140,7 +155,16 @@ std::size_t applySafetyNet(const LocalGrid& grid, const SafetyNetConfig& config,
   for (int iy = 0; iy < grid.rows(); ++iy) {
     for (int ix = 0; ix < grid.cols(); ++ix) {
       const std::size_t i = grid.index(ix, iy);
-      if (safetyNetExemption(count[i], semantic[i], config) != SafetyNetExemption::kJudged) continue;
+      // Pushable classes are left alone by both rules; the column rule has its own minimum of
+      // points (a sparse lidar's trunk has one per ring), so it comes before the step rule's.
+      if (safetyNetExemption(std::max(count[i], float(config.min_points)), semantic[i], config) ==
+          SafetyNetExemption::kPushable)
+        continue;
+      if (isColumn(grid, i, config)) {
+        if (out.state(i) != cost::CellState::kLethal) ++marked;
+        out.setLethal(i);
+      }
+      if (count[i] < float(config.min_points)) continue;
       std::ptrdiff_t f = -1;
       if (stepOf(grid, near, ix, iy, config.min_points, config.cell_height_difference, f) <= max_step) continue;
       if (out.state(i) != cost::CellState::kLethal) ++marked;

@@ -180,6 +180,11 @@ PipelineParams loadPipelineParams(const ros::NodeHandle& nh) {
   p.pipeline.geometry.validate();
   p.pipeline.features.max_height = param(nh, "max_height", p.pipeline.features.max_height);
   p.pipeline.features.window_size = positive(nh, "normal_window", p.pipeline.features.window_size);
+  // The grid's vertical structure (core/grid_features.hpp): overhangs and the ground beneath a cell.
+  p.pipeline.features.overhang_height = param(nh, "overhang_height", p.pipeline.features.overhang_height);
+  p.pipeline.features.ground_reach = param(nh, "ground_reach", p.pipeline.features.ground_reach);
+  p.pipeline.features.ground_slope_deg = param(nh, "ground_slope_deg", p.pipeline.features.ground_slope_deg);
+  p.pipeline.features.stack_max_gap = param(nh, "stack_max_gap", p.pipeline.features.stack_max_gap);
   p.pipeline.features.validate(resolution);
 
   // The learned network with the shipped weights by default; "tns" for the non-learned baseline.
@@ -213,6 +218,9 @@ PipelineParams loadPipelineParams(const ros::NodeHandle& nh) {
   net.top_reach = param(nh, "safety_net/top_reach", net.top_reach);
   net.top_slope_deg = param(nh, "safety_net/top_slope_deg", net.top_slope_deg);
   net.top_min_points = param(nh, "safety_net/top_min_points", net.top_min_points);
+  net.column_height = param(nh, "safety_net/column_height", net.column_height);
+  net.column_base = param(nh, "safety_net/column_base", net.column_base);
+  net.column_min_points = param(nh, "safety_net/column_min_points", net.column_min_points);
   try {
     net.validate();
   } catch (const std::invalid_argument& e) {

@@ -69,6 +69,8 @@ void expectSameGrids(const LocalGrid& a, const LocalGrid& b) {
     EXPECT_NEAR(a.layer(GridLayer::kMeanZ)[i], b.layer(GridLayer::kMeanZ)[i], 1e-6) << "cell " << i;
     for (auto l : {GridLayer::kRed, GridLayer::kGreen, GridLayer::kBlue})
       EXPECT_NEAR(a.layer(l)[i], b.layer(l)[i], 1e-3) << "cell " << i;
+    for (auto l : {GridLayer::kGroundZ, GridLayer::kMinZ, GridLayer::kStackTopZ})  // the same code in both
+      EXPECT_EQ(a.layer(l)[i], b.layer(l)[i]) << gridLayerName(l) << ", cell " << i;
   }
   EXPECT_GT(compared, 0u);
 }
@@ -192,7 +194,9 @@ TEST(GridFeatures, DropsAndCountsBadPoints) {
   cloud.push_back(point(5.0, 0.0, 0.0));   // outside the 2 m grid
   cloud.push_back(point(0.3, 0.3, 0.0));
   cloud.back().label = 200;                // not in the table: counted, used as unknown
-  GridFeatureExtractor ex(smallGrid());
+  GridFeatureConfig keep_all;
+  keep_all.overhang_height = 0.0;  // the point at 2 m would be an overhang
+  GridFeatureExtractor ex(smallGrid(), keep_all);
   LocalGrid grid;
   const GridStats s = ex.compute(cloud, grid);
   EXPECT_EQ(s.input_points, cloud.size());
@@ -201,7 +205,7 @@ TEST(GridFeatures, DropsAndCountsBadPoints) {
   EXPECT_EQ(s.dropped_outside, 1u);
   EXPECT_EQ(s.unknown_label_points, 1u);
   EXPECT_EQ(s.used_points, 1000u + 2u);
-  const GridStats r = computeGridFeaturesReference(cloud, smallGrid(), {}, grid);
+  const GridStats r = computeGridFeaturesReference(cloud, smallGrid(), keep_all, grid);
   EXPECT_EQ(r.dropped_nonfinite, s.dropped_nonfinite);
   EXPECT_EQ(r.dropped_too_high, s.dropped_too_high);
   EXPECT_EQ(r.dropped_outside, s.dropped_outside);
@@ -397,4 +401,110 @@ TEST(GridFeatures, WindowOfOneCell) {
   cfg.window_size = 0.1;
   const Both b = computeBoth(plane(20.0, 45.0, 1.0, 20000, 0.003, 4), smallGrid(), cfg);
   expectSameGrids(b.fast, b.ref);
+}
+
+namespace {
+// Flat ground at z = -1 m (4 points per cell) over the 2 m grid, except where `hidden` is true.
+template <typename Hidden>
+SemanticCloud groundAtMinusOne(Hidden&& hidden) {
+  SemanticCloud cloud;
+  for (double x = -0.975; x < 1.0; x += 0.05)
+    for (double y = -0.975; y < 1.0; y += 0.05)
+      if (!hidden(x, y)) cloud.push_back(point(x, y, -1.0));
+  return cloud;
+}
+}  // namespace
+
+TEST(GridVerticalStructure, CanopyOverTheGroundIsDroppedAndHiddenGroundTakenFromTheNeighbours) {
+  // Canopy 2.5–3 m above the ground over x > 0; under x in (0.3, 0.5) the ground is hidden.
+  auto hidden = [](double x, double) { return x > 0.3 && x < 0.5; };
+  SemanticCloud cloud = groundAtMinusOne(hidden);
+  std::size_t canopy = 0;
+  for (double x = 0.025; x < 1.0; x += 0.05)
+    for (double y = -0.975; y < 1.0; y += 0.05)
+      for (double h : {2.5, 2.75, 3.0}) {
+        cloud.push_back(point(x, y, -1.0 + h, semantic::kCanopy));
+        ++canopy;
+      }
+  const Both b = computeBoth(cloud, smallGrid());
+  expectSameGrids(b.fast, b.ref);
+  EXPECT_EQ(b.fast_stats.dropped_overhang, canopy);
+  EXPECT_EQ(b.ref_stats.dropped_overhang, canopy);
+  int ix, iy;
+  ASSERT_TRUE(b.fast.cellOf(0.75, 0.05, ix, iy));
+  EXPECT_EQ(b.fast.at(GridLayer::kMeanZ, ix, iy), -1.0f) << "the canopy does not raise the ground";
+  EXPECT_EQ(b.fast.at(GridLayer::kSemantic, ix, iy), semantic::kGround);
+  EXPECT_EQ(b.fast.at(GridLayer::kStackTopZ, ix, iy), -1.0f);
+  ASSERT_TRUE(b.fast.cellOf(0.35, 0.05, ix, iy));
+  EXPECT_FALSE(b.fast.known(ix, iy)) << "canopy alone, joined to the canopy over the ground: an overhang";
+  // The hidden ground's neighbours give its ground: 0.1 m away along x at 45°.
+  GridFeatureConfig keep_all;
+  keep_all.overhang_height = 0.0;
+  GridFeatureExtractor ex(smallGrid(), keep_all);
+  LocalGrid all;
+  EXPECT_EQ(ex.compute(cloud, all).dropped_overhang, 0u);
+  EXPECT_NEAR(all.at(GridLayer::kGroundZ, ix, iy), -1.0 + 0.1, 1e-6);
+  EXPECT_NEAR(all.at(GridLayer::kMinZ, ix, iy), -1.0 + 2.5, 1e-6);
+  EXPECT_GT(all.at(GridLayer::kMeanZ, ix, iy), 1.0f);
+}
+
+TEST(GridVerticalStructure, TheTopOfABlockSeenFromItsSideKeepsItsPoints) {
+  // A block 1 m tall over x in (0.2, 0.6): its front face (x = 0.21) from the ground up and its top;
+  // the ground behind the face is hidden. The top's cells hold points 1 m above the ground beside
+  // them, like canopy, but join no overhang seen over the ground: they are kept.
+  SemanticCloud cloud = groundAtMinusOne([](double x, double) { return x > 0.2 && x < 0.6; });
+  for (double y = -0.975; y < 1.0; y += 0.05) {
+    for (double h = 0.0; h <= 1.0 + 1e-9; h += 0.05) cloud.push_back(point(0.21, y, -1.0 + h));
+    for (double x = 0.225; x < 0.6; x += 0.05) cloud.push_back(point(x, y, 0.0));
+  }
+  const Both b = computeBoth(cloud, smallGrid());
+  expectSameGrids(b.fast, b.ref);
+  EXPECT_EQ(b.fast_stats.dropped_overhang, 0u);
+  int ix, iy;
+  ASSERT_TRUE(b.fast.cellOf(0.45, 0.05, ix, iy));
+  EXPECT_EQ(b.fast.at(GridLayer::kMeanZ, ix, iy), 0.0f);
+  ASSERT_TRUE(b.fast.cellOf(0.21, 0.05, ix, iy));
+  EXPECT_EQ(b.fast.at(GridLayer::kMinZ, ix, iy), -1.0f);
+  EXPECT_NEAR(b.fast.at(GridLayer::kStackTopZ, ix, iy), 0.0, 1e-6) << "the face is one stack";
+}
+
+TEST(GridVerticalStructure, StacksJoinAcrossGapsUpToStackMaxGap) {
+  // One cell: ground, then points 0.3 m apart up to 0.9 m, then a gap of 0.6 m and points at 1.5 m.
+  SemanticCloud cloud = groundAtMinusOne([](double, double) { return false; });
+  for (double h : {0.3, 0.6, 0.9, 1.5}) cloud.push_back(point(0.05, 0.05, -1.0 + h));
+  GridFeatureExtractor ex(smallGrid());
+  LocalGrid grid;
+  EXPECT_EQ(ex.compute(cloud, grid).dropped_overhang, 1u) << "the point above the gap";
+  int ix, iy;
+  ASSERT_TRUE(grid.cellOf(0.05, 0.05, ix, iy));
+  EXPECT_NEAR(grid.at(GridLayer::kStackTopZ, ix, iy), -1.0 + 0.9, 1e-6);
+  GridFeatureConfig tight;
+  tight.stack_max_gap = 0.1;  // the 0.3 m gaps now separate
+  GridFeatureExtractor ex2(smallGrid(), tight);
+  EXPECT_EQ(ex2.compute(cloud, grid).dropped_overhang, 2u) << "0.9 and 1.5 m; 0.3 and 0.6 m are below 0.6 m";
+  EXPECT_NEAR(grid.at(GridLayer::kStackTopZ, ix, iy), -1.0, 1e-6);
+}
+
+TEST(GridVerticalStructure, BadParametersNameThemselves) {
+  auto message = [](const GridFeatureConfig& c) {
+    try {
+      c.validate(0.1);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no exception");
+  };
+  GridFeatureConfig c;
+  EXPECT_EQ(message(c), "no exception");
+  c.overhang_height = 0.05;
+  EXPECT_NE(message(c).find("overhang_height"), std::string::npos);
+  c = GridFeatureConfig{};
+  c.ground_reach = -0.1;
+  EXPECT_NE(message(c).find("ground_reach"), std::string::npos);
+  c = GridFeatureConfig{};
+  c.ground_slope_deg = 90.0;
+  EXPECT_NE(message(c).find("ground_slope_deg"), std::string::npos);
+  c = GridFeatureConfig{};
+  c.stack_max_gap = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(message(c).find("stack_max_gap"), std::string::npos);
 }

@@ -28,6 +28,29 @@
 //    the network never saw, so two clouds that differ only in rgb give the same grid. A cloud whose
 //    rgb is the display colour of its label (the simulator's, the segmentation node's) gives the
 //    same colour layers as the rgb would.
+//
+// Vertical structure (both implementations, one shared code path, detail::VerticalStructure):
+//  - The ground beneath cell c is the lowest height that the cells j within ground_reach (a square,
+//    Chebyshev distance) allow along a cone of ground_slope_deg:
+//        g_c = min_j ( zmin_j + tan(ground_slope) · r · (|dx_cj| + |dy_cj|) )
+//    with zmin_j the lowest point of cell j, r the resolution, and j = c included (so g_c ≤ zmin_c).
+//    A cell that holds only canopy takes its ground from the ground seen beside it; on terrain no
+//    steeper than ground_slope the cone never reaches below a cell's own lowest point.
+//  - The cell's points are put into 0.1 m bins of height above g_c (kStackBin; 64 bins, the last one
+//    takes everything higher). The cell's stack is the run of bins from its lowest point upwards in
+//    which no gap of empty bins is wider than stack_max_gap (to the bin: a gap of round(stack_max_gap
+//    / 0.1) empty bins still joins). kStackTopZ is the highest point in the stack.
+//  - Overhangs (overhang_height H > 0): in a cell whose lowest point lies within H of g_c, the points
+//    more than H above g_c and outside the stack are an overhang seen over the ground (canopy,
+//    branches), with free space below it down to the stack. A cell whose points all lie more than H
+//    above g_c (a hanging cell: the ground beneath is hidden) is an overhang when it joins such a
+//    cell across the 8 neighbours, directly or through other hanging cells, and its lowest point
+//    lies no lower than that overhang's bottom less stack_max_gap. Overhang points are dropped (and
+//    counted in dropped_overhang): they count in no feature of the cell (mean height, class, slope,
+//    ...), and a hanging cell that is an overhang becomes unknown. A trunk, a wall or tall grass
+//    keeps its whole stack. Hanging cells that join no seen overhang keep their points: the top of
+//    a bush or a rock seen from its side, or the upper side of a drop-off, are not told from canopy
+//    by their own points, and a wrong drop would hide an obstacle. H = 0 keeps every point.
 #pragma once
 
 #include <cstddef>
@@ -40,16 +63,59 @@
 
 namespace trav_costmap {
 
+struct GridFeatureConfig;
+
+namespace detail {
+/// Height bins of a cell's points above its ground [m]; 64 bins, the last takes everything higher.
+inline constexpr double kStackBin = 0.1;
+
+/// The vertical structure's pass (see above), shared by both implementations. Not thread-safe;
+/// buffers are kept between calls.
+class VerticalStructure {
+ public:
+  /// Per point i with point_cell[i] >= 0 (its cell in a cols × rows grid): finds each cell's ground,
+  /// stack and overhangs, sets point_cell[i] = -1 for the points dropped as overhangs, and returns
+  /// how many it dropped.
+  std::size_t run(const SemanticCloud& cloud, std::vector<std::int32_t>& point_cell, int cols, int rows,
+                  double resolution, const GridFeatureConfig& config);
+  /// Writes kGroundZ, kMinZ and kStackTopZ of the cells that kept points (count > 0 in `grid`).
+  void writeLayers(LocalGrid& grid) const;
+
+ private:
+  std::vector<float> cell_min_;            // lowest point of each cell, before the drop; +inf if none
+  std::vector<float> row_min_;             // the cone's minimum along x
+  std::vector<float> ground_;              // g_c
+  std::vector<std::uint64_t> occupancy_;   // bit b: a point in bin b above g_c
+  std::vector<std::int8_t> top_bin_;       // the stack's highest bin
+  std::vector<float> stack_top_;           // the stack's highest point
+  std::vector<float> overhang_bottom_;     // lowest overhang point of a cell with ground; +inf if none
+  std::vector<float> reference_;           // overhang cells: the bottom of the overhang seen over ground
+  std::vector<std::size_t> queue_;
+};
+
+}  // namespace detail
+
 struct GridFeatureConfig {
   double window_size = 0.5;  ///< edge of the square used for the normal [m]; ≥ one cell
   double max_height = 2.0;   ///< points with z above this [m, robot frame] are dropped
   int min_normal_points = 3;  ///< fewer points in a window give the default normal e_z
+  /// Points higher than this above the ground and apart from the stack of the ground are overhangs,
+  /// dropped [m]; 0: none dropped. 0.6: the Husky-like vehicle's highest part, its camera, is 0.56 m
+  /// above the ground (urdf/husky_like.urdf), and the vehicle passes under what is higher.
+  double overhang_height = 0.6;
+  double ground_reach = 0.5;       ///< cells up to this far along x and y give a cell its ground [m]
+  double ground_slope_deg = 45.0;  ///< the cone's slope: terrain up to this steep is ground [deg]
+  /// The widest vertical gap inside a stack [m]: a sparse lidar's rings are 0.1–0.35 m apart on a
+  /// trunk 3–10 m away; a gap wider than this separates an overhang from what stands below it.
+  double stack_max_gap = 0.4;
 
   /// Half window in cells, k = floor(round(window_size / resolution) / 2).
   int halfWindowCells(double resolution) const;
 
   /// @throw std::invalid_argument naming the parameter: window_size smaller than one cell of
-  ///        `resolution` or not finite, max_height not finite, min_normal_points < 3.
+  ///        `resolution` or not finite, max_height not finite, min_normal_points < 3,
+  ///        overhang_height outside {0} ∪ [0.1, 10] m, ground_reach outside [0, 2] m,
+  ///        ground_slope_deg outside [0, 80], stack_max_gap outside [0, 2] m.
   void validate(double resolution) const;
 };
 
@@ -60,6 +126,7 @@ struct GridStats {
   std::size_t dropped_nonfinite = 0;
   std::size_t dropped_too_high = 0;
   std::size_t dropped_outside = 0;
+  std::size_t dropped_overhang = 0;      ///< above overhang_height, apart from the ground's stack
   std::size_t unknown_label_points = 0;  ///< used, with a label outside the class table
   std::size_t known_cells = 0;
 
@@ -109,6 +176,7 @@ class GridFeatureExtractor {
   std::vector<double> color_sums_;              // 3 per cell
   std::vector<double> proj_min_, proj_max_;     // per cell, n·p extremes
   std::vector<double> normals_;                 // 3 per cell, the window normal in double
+  detail::VerticalStructure vertical_;          // ground, stacks, overhangs
 };
 
 /// The reference implementation (PCL octree retrieval + PCA per cell). Same conventions and output

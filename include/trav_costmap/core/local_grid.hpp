@@ -56,6 +56,11 @@ enum class GridLayer : int {
   kNormalX,         ///< unit normal of the window (n_z ≥ 0)
   kNormalY,
   kNormalZ,
+  kGroundZ,         ///< the ground beneath the cell: the lowest height the cone of the cells within
+                    ///< ground_reach allows (grid_features.hpp, "Vertical structure") [m]
+  kMinZ,            ///< lowest kept point [m]
+  kStackTopZ,       ///< highest point of the cell's stack: the points above its lowest one with no
+                    ///< vertical gap wider than stack_max_gap (grid_features.hpp) [m]
   kNumLayers
 };
 

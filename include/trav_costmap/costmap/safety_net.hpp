@@ -65,11 +65,17 @@ struct SafetyNetConfig {
   double top_reach = 1.0;      ///< how far from a step's foot its obstacle's top is followed [m]; 0: not at all
   double top_slope_deg = 15.0; ///< slope whose rise from the foot is not the obstacle's top [deg]
   int top_min_points = 1;      ///< the top's cells need this many points
+  /// The column rule (see above): a stack reaching this high above the ground is lethal [m]; 0: off.
+  double column_height = 0.6;
+  double column_base = 0.3;    ///< the stack's lowest point may lie this high above the ground [m]
+  int column_min_points = 2;   ///< cells with fewer points are not judged by the column rule
   ClassMask pushable_classes = pushableClassesDefault();
 
   /// @throw std::invalid_argument naming the parameter: max_step not finite and > 0, min_points < 1,
   ///        reach not finite or outside [0, 2] m, slope_allowance_deg outside [0, 60], top_reach not
-  ///        finite or outside [0, 3] m, top_slope_deg outside [0, 60], top_min_points < 1.
+  ///        finite or outside [0, 3] m, top_slope_deg outside [0, 60], top_min_points < 1,
+  ///        column_height outside {0} ∪ [0.2, 5] m, column_base outside [0, 1] m or not below
+  ///        column_height, column_min_points < 1.
   void validate() const;
 };
 
@@ -79,7 +85,13 @@ enum class SafetyNetExemption : std::uint8_t { kJudged, kSparse, kPushable };
 /// `count` and `semantic` are the cell's kCount and kSemantic layer values.
 SafetyNetExemption safetyNetExemption(float count, float semantic, const SafetyNetConfig& config);
 
-/// Marks the cells of `out` (same geometry as `grid`) that fail the step rule as lethal. Returns how
+/// True when the column rule calls the cell (index i of `grid`) an obstacle, whatever its class:
+/// at least column_min_points points, a stack from within column_base of the ground up to at least
+/// column_height above it (grid_features.hpp, "Vertical structure"); false when the rule is off.
+bool isColumn(const LocalGrid& grid, std::size_t i, const SafetyNetConfig& config);
+
+/// Marks the cells of `out` (same geometry as `grid`) that fail the step rule or the column rule as
+/// lethal (pushable classes excepted). Returns how
 /// many cells it made lethal that were not before. Does nothing when disabled.
 /// @throw std::invalid_argument when the geometries differ.
 std::size_t applySafetyNet(const LocalGrid& grid, const SafetyNetConfig& config, TraversabilityGrid& out);
