@@ -174,18 +174,20 @@ TEST(ColumnRule, HighGrassLabelledSoIsLeftToTheClassRule) {
 TEST(ColumnRule, ASparseLidarsTrunkCounts) {
   // One ground point per cell (a lidar's ring far from the robot: the step rule's 3 points are
   // never there), a trunk with one point every 0.3 m of height, a lone return 0.7 m above one
-  // ground point, and two returns 0.2 m and 0.62 m above another.
+  // ground point, and in a cell whose ground is hidden two returns 0.35 m and 0.72 m above the
+  // ground (its ground from the neighbours, 0.1 m higher at 45°: 0.25 m and 0.62 m above it).
   SemanticCloud cloud;
   for (double x = -4.95; x < 5.0; x += 0.1)
-    for (double y = -4.95; y < 5.0; y += 0.1) cloud.push_back(point(x, y, kGround));
+    for (double y = -4.95; y < 5.0; y += 0.1)
+      if (std::hypot(x + 2.05, y - 1.05) > 0.01) cloud.push_back(point(x, y, kGround));
   column(cloud, 1.05, -1.05, 0.05, 2.9, 0.3);
   cloud.push_back(point(-1.05, 1.05, kGround + 0.7));
-  cloud.push_back(point(-2.05, 1.05, kGround + 0.2));
-  cloud.push_back(point(-2.05, 1.05, kGround + 0.62));
+  cloud.push_back(point(-2.05, 1.05, kGround + 0.35));
+  cloud.push_back(point(-2.05, 1.05, kGround + 0.72));
   const NetRun run(PipelineConfig{}, cloud);
   EXPECT_EQ(run.state(1.05, -1.05), CellState::kLethal);
   EXPECT_EQ(run.state(-1.05, 1.05), CellState::kTraversable) << "a lone return above the robot is an overhang";
-  EXPECT_EQ(run.state(-2.05, 1.05), CellState::kLethal) << "a stack from the ground past 0.6 m, gaps of 0.2 and 0.42 m";
+  EXPECT_EQ(run.state(-2.05, 1.05), CellState::kLethal) << "two points, from near the ground past 0.6 m";
   EXPECT_EQ(run.lethal(), 2u);
 
   // The same trunk as an accumulated map gives it: one point per 0.1 m leaf, the step rule from one
