@@ -7,6 +7,10 @@ map_size: 10.0                  # [m] edge of the square local window, centred o
 resolution: 0.1                 # [m] cell edge of the local window
 max_height: 2.0                 # [m] points higher above base_link are ignored (no contact)
 normal_window: 0.5              # [m] edge of the square used for each cell's normal (slope)
+overhang_height: 0.6            # [m] points this far above the ground, apart from what stands on it, are overhangs (0: none)
+ground_reach: 0.5               # [m] cells this far along x and y give a cell its ground
+ground_slope_deg: 45.0          # [deg] the ground's cone: terrain up to this steep is ground
+stack_max_gap: 0.4              # [m] the widest vertical gap inside a cell's stack of points
 patch_size: 1.0                 # [m] network patch edge (a whole number of cells)
 patch_stride: 0.2               # [m] distance between patch centres (a whole number of cells)
 impassable_classes: [rock, bush, trunk, fallen_trunk]   # cells whose class is one of these are lethal
@@ -37,3 +41,6 @@ safety_net:                     # steps beyond the robot's reach are lethal what
   top_reach: 1.0               # [m] follow an obstacle's top this far from its step's foot (0: steps only)
   top_slope_deg: 15.0           # [deg] the rise of this slope from the foot is not the top
   top_min_points: 1             # the top's cells need this many points
+  column_height: 0.6            # [m] a stack of points from the ground this high is lethal (0: off)
+  column_base: 0.3              # [m] the stack's lowest point at most this far above the ground
+  column_min_points: 2          # the column rule's cells need this many points

@@ -155,6 +155,11 @@ TEST(ColumnRule, ADenseHillsideOf25DegreesHasNoLethalCell) {
   EXPECT_EQ(run.lethal(), 0u);
   EXPECT_EQ(run.pipeline->gridStats().dropped_overhang, 0u);
   EXPECT_GT(run.pipeline->grid().numKnownCells(), 8000u);
+  // Below the cone's 45° the ground beneath each cell is its own lowest point.
+  const LocalGrid& grid = run.pipeline->grid();
+  for (std::size_t i = 0; i < grid.numCells(); ++i)
+    if (grid.layer(GridLayer::kCount)[i] > 0.0f)
+      ASSERT_EQ(grid.layer(GridLayer::kGroundZ)[i], grid.layer(GridLayer::kMinZ)[i]) << "cell " << i;
 }
 
 TEST(ColumnRule, HighGrassLabelledSoIsLeftToTheClassRule) {

@@ -1,5 +1,6 @@
-// The geometric safety net: cells that rise above a neighbour by more than the
-// vehicle can climb are lethal whatever their class and whatever the method predicted
+// The geometric safety net: cells that rise above a neighbour by more than the vehicle can climb,
+// and cells whose points stand from the ground up past the vehicle's height (the column rule,
+// below), are lethal whatever their class and whatever the method predicted
 // (launch_docs/method.md §8a). It catches obstacles the semantics miss: a rock that the segmentation
 // calls ground is still a 0.4 m step. Applied by CostmapPipeline after the method, on by default.
 //
@@ -42,6 +43,25 @@
 // Pushable classes (high grass by default) are tall and porous: their points spread over the grass
 // height, which is not a step the wheels must climb. They keep the method's prediction; a rock that
 // the segmentation labels high grass is therefore not caught (the net's known gap).
+//
+// The column rule: vertical structure that the step rule misses (a trunk seen by a sparse lidar has
+// too few points per cell, or neighbours as high as itself). The grid gives each cell its ground g,
+// its lowest point zmin and the top of its stack, the points above zmin without a vertical gap
+// wider than stack_max_gap (grid_features.hpp, "Vertical structure"). A cell with at least
+// column_min_points points is lethal, whatever its class unless pushable, when
+//
+//   zmin − g ≤ column_base   and   stack_top − g ≥ column_height
+//
+// its points stand from near the ground up past the vehicle's height: a trunk, a pole, a wall.
+// column_height (0.6 m) is the vehicle's height: the Husky-like vehicle's highest part, its camera,
+// is about 0.56 m above the ground (urdf/husky_like.urdf: base_link 0.132 m above the ground, the
+// camera 0.42 m above base_link); what stands higher in its way hits it. column_base (0.3 m) allows
+// for a trunk's foot hidden by grass or between two lidar rings. column_min_points is 2, not the
+// step rule's 3: a column needs two points by its geometry, so one stray return cannot make one,
+// and a sparse lidar gives a trunk one point per ring; an accumulated map's cloud (one point per
+// 0.1 m leaf) gives a 0.6 m column six or more. Overhangs (canopy the vehicle passes under, with
+// free space below it) never reach the net: the grid build drops them (overhang_height, same 0.6 m),
+// so they neither make a cell lethal nor raise the heights the step rule compares.
 #pragma once
 
 #include <cstdint>
