@@ -116,6 +116,7 @@ void GridFeatureExtractor::binPoints(const SemanticCloud& cloud, const LocalGrid
   std::fill(class_counts_.begin(), class_counts_.end(), 0u);
   std::fill(color_sums_.begin(), color_sums_.end(), 0.0);
   point_cell_.resize(cloud.size());
+  vertical_.begin(cell_moments_.size());
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const SemanticPoint& p = cloud[i];
     point_cell_[i] = -1;
@@ -133,6 +134,7 @@ void GridFeatureExtractor::binPoints(const SemanticCloud& cloud, const LocalGrid
       continue;
     }
     point_cell_[i] = static_cast<std::int32_t>(grid.index(ix, iy));
+    vertical_.addPoint(grid.index(ix, iy), p.z);
   }
   stats.dropped_overhang = vertical_.run(cloud, point_cell_, cols_, rows_, geometry_.resolution, config_);
   for (std::size_t i = 0; i < cloud.size(); ++i) {

@@ -17,22 +17,20 @@ int binOf(float h) {
 
 }  // namespace
 
+void VerticalStructure::begin(std::size_t cells) {
+  cell_min_.assign(cells, std::numeric_limits<float>::infinity());
+}
+
 std::size_t VerticalStructure::run(const SemanticCloud& cloud, std::vector<std::int32_t>& point_cell, int cols,
                                    int rows, double resolution, const GridFeatureConfig& config) {
   const std::size_t cells = std::size_t(cols) * std::size_t(rows);
   const float inf = std::numeric_limits<float>::infinity();
-  cell_min_.assign(cells, inf);
   occupancy_.assign(cells, 0);
   top_bin_.resize(cells);
   stack_top_.assign(cells, -inf);
   row_min_.resize(cells);
   ground_.resize(cells);
-
-  // The lowest point of each cell.
-  for (std::size_t i = 0; i < point_cell.size(); ++i) {
-    const std::int32_t c = point_cell[i];
-    if (c >= 0) cell_min_[std::size_t(c)] = std::min(cell_min_[std::size_t(c)], cloud[i].z);
-  }
+  // cell_min_: the lowest point of each cell, from addPoint.
 
   // g_c = min over the square of half side n of zmin_j + a (|dx| + |dy|): separable, x then y.
   const int n = int(std::lround(config.ground_reach / resolution));
@@ -96,6 +94,8 @@ std::size_t VerticalStructure::run(const SemanticCloud& cloud, std::vector<std::
     }
   }
   if (!(H > 0.0f)) return 0;
+  if (std::all_of(overhang_bottom_.begin(), overhang_bottom_.end(), [inf](float b) { return b == inf; }))
+    return 0;  // no overhang seen over the ground, so none at all
 
   // Cells whose points all lie more than H above their ground (no ground of their own) are
   // overhangs when they join, across the 8 neighbours, an overhang seen over the ground, and lie no

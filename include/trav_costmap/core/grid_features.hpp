@@ -53,6 +53,7 @@
 //    by their own points, and a wrong drop would hide an obstacle. H = 0 keeps every point.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -73,9 +74,12 @@ inline constexpr double kStackBin = 0.1;
 /// buffers are kept between calls.
 class VerticalStructure {
  public:
-  /// Per point i with point_cell[i] >= 0 (its cell in a cols × rows grid): finds each cell's ground,
-  /// stack and overhangs, sets point_cell[i] = -1 for the points dropped as overhangs, and returns
-  /// how many it dropped.
+  /// Starts a cloud on a grid of `cells` cells; then addPoint for each point that a cell keeps.
+  void begin(std::size_t cells);
+  void addPoint(std::size_t cell, float z) { cell_min_[cell] = std::min(cell_min_[cell], z); }
+  /// Per point i with point_cell[i] >= 0 (its cell in a cols × rows grid, each added once): finds
+  /// each cell's ground, stack and overhangs, sets point_cell[i] = -1 for the points dropped as
+  /// overhangs, and returns how many it dropped.
   std::size_t run(const SemanticCloud& cloud, std::vector<std::int32_t>& point_cell, int cols, int rows,
                   double resolution, const GridFeatureConfig& config);
   /// Writes kGroundZ, kMinZ and kStackTopZ of the cells that kept points (count > 0 in `grid`).
