@@ -116,7 +116,21 @@ void GridFeatureExtractor::binPoints(const SemanticCloud& cloud, const LocalGrid
   std::fill(class_counts_.begin(), class_counts_.end(), 0u);
   std::fill(color_sums_.begin(), color_sums_.end(), 0.0);
   point_cell_.resize(cloud.size());
-  vertical_.begin(cell_moments_.size());
+  vertical_.begin(cloud.size(), cell_moments_.size());
+  auto accumulate = [&](const SemanticPoint& p, std::size_t c) {
+    const double x = p.x - cx, y = p.y - cy, z = p.z;
+    Moments& m = cell_moments_[c];
+    m.n += 1.0;
+    m.sx += x; m.sy += y; m.sz += z;
+    m.sxx += x * x; m.sxy += x * y; m.sxz += x * z;
+    m.syy += y * y; m.syz += y * z; m.szz += z * z;
+    const std::uint32_t label = isValidClassId(p.label) ? p.label : semantic::kUnknown;
+    ++class_counts_[c * kNumSemanticClasses + label];
+    const auto rgb = detail::classColor(label);
+    color_sums_[3 * c] += rgb[0];
+    color_sums_[3 * c + 1] += rgb[1];
+    color_sums_[3 * c + 2] += rgb[2];
+  };
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const SemanticPoint& p = cloud[i];
     point_cell_[i] = -1;
@@ -133,31 +147,27 @@ void GridFeatureExtractor::binPoints(const SemanticCloud& cloud, const LocalGrid
       ++stats.dropped_outside;
       continue;
     }
-    point_cell_[i] = static_cast<std::int32_t>(grid.index(ix, iy));
-    vertical_.addPoint(grid.index(ix, iy), p.z);
-  }
-  stats.dropped_overhang = vertical_.run(cloud, point_cell_, cols_, rows_, geometry_.resolution, config_);
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    if (point_cell_[i] < 0) continue;
-    const SemanticPoint& p = cloud[i];
-    const std::size_t c = static_cast<std::size_t>(point_cell_[i]);
+    const std::size_t c = grid.index(ix, iy);
+    point_cell_[i] = static_cast<std::int32_t>(c);
+    vertical_.addPoint(i, c, p.z);
     ++stats.used_points;
-    const double x = p.x - cx, y = p.y - cy, z = p.z;
-    Moments& m = cell_moments_[c];
-    m.n += 1.0;
-    m.sx += x; m.sy += y; m.sz += z;
-    m.sxx += x * x; m.sxy += x * y; m.sxz += x * z;
-    m.syy += y * y; m.syz += y * z; m.szz += z * z;
-    std::uint32_t label = p.label;
-    if (!isValidClassId(label)) {
-      ++stats.unknown_label_points;
-      label = semantic::kUnknown;
-    }
-    ++class_counts_[c * kNumSemanticClasses + label];
-    const auto rgb = detail::classColor(label);
-    color_sums_[3 * c] += rgb[0];
-    color_sums_[3 * c + 1] += rgb[1];
-    color_sums_[3 * c + 2] += rgb[2];
+    if (!isValidClassId(p.label)) ++stats.unknown_label_points;
+    accumulate(p, c);
+  }
+  // Overhangs are rare: the cells that lost points are summed again from their kept points, in the
+  // same order, so a cell's sums never depend on what was dropped from it.
+  stats.dropped_overhang = vertical_.run(point_cell_, cols_, rows_, geometry_.resolution, config_);
+  if (stats.dropped_overhang == 0) return;
+  stats.used_points -= stats.dropped_overhang;
+  for (const auto& [i, c] : vertical_.dropped()) {
+    if (!isValidClassId(cloud[i].label)) --stats.unknown_label_points;
+    cell_moments_[c] = Moments{};
+    std::fill_n(&class_counts_[c * kNumSemanticClasses], kNumSemanticClasses, 0u);
+    std::fill_n(&color_sums_[3 * c], 3, 0.0);
+  }
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const std::int32_t c = point_cell_[i];
+    if (c >= 0 && vertical_.lostPoints(static_cast<std::size_t>(c))) accumulate(cloud[i], static_cast<std::size_t>(c));
   }
 }
 

@@ -25,7 +25,7 @@ GridStats computeGridFeaturesReference(const SemanticCloud& cloud, const GridGeo
   // Keep the points the fast path keeps, in the same order; the overhangs by the same code.
   std::vector<std::int32_t> point_cell(cloud.size(), -1);
   detail::VerticalStructure vertical;
-  vertical.begin(grid.numCells());
+  vertical.begin(cloud.size(), grid.numCells());
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const auto& p = cloud[i];
     int ix, iy;
@@ -37,10 +37,10 @@ GridStats computeGridFeaturesReference(const SemanticCloud& cloud, const GridGeo
       ++stats.dropped_outside;
     } else {
       point_cell[i] = static_cast<std::int32_t>(grid.index(ix, iy));
-      vertical.addPoint(grid.index(ix, iy), p.z);
+      vertical.addPoint(i, grid.index(ix, iy), p.z);
     }
   }
-  stats.dropped_overhang = vertical.run(cloud, point_cell, grid.cols(), grid.rows(), geometry.resolution, config);
+  stats.dropped_overhang = vertical.run(point_cell, grid.cols(), grid.rows(), geometry.resolution, config);
   auto kept = std::make_shared<SemanticCloud>();
   kept->reserve(cloud.size());
   for (std::size_t i = 0; i < cloud.size(); ++i) {

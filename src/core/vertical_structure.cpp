@@ -17,12 +17,13 @@ int binOf(float h) {
 
 }  // namespace
 
-void VerticalStructure::begin(std::size_t cells) {
+void VerticalStructure::begin(std::size_t points, std::size_t cells) {
+  point_z_.resize(points);
   cell_min_.assign(cells, std::numeric_limits<float>::infinity());
 }
 
-std::size_t VerticalStructure::run(const SemanticCloud& cloud, std::vector<std::int32_t>& point_cell, int cols,
-                                   int rows, double resolution, const GridFeatureConfig& config) {
+std::size_t VerticalStructure::run(std::vector<std::int32_t>& point_cell, int cols, int rows, double resolution,
+                                   const GridFeatureConfig& config) {
   const std::size_t cells = std::size_t(cols) * std::size_t(rows);
   const float inf = std::numeric_limits<float>::infinity();
   occupancy_.assign(cells, 0);
@@ -61,7 +62,7 @@ std::size_t VerticalStructure::run(const SemanticCloud& cloud, std::vector<std::
   // than max_gap empty bins.
   for (std::size_t i = 0; i < point_cell.size(); ++i) {
     const std::int32_t c = point_cell[i];
-    if (c >= 0) occupancy_[std::size_t(c)] |= std::uint64_t(1) << binOf(cloud[i].z - ground_[std::size_t(c)]);
+    if (c >= 0) occupancy_[std::size_t(c)] |= std::uint64_t(1) << binOf(point_z_[i] - ground_[std::size_t(c)]);
   }
   const int max_gap = int(std::lround(config.stack_max_gap / kStackBin));
   for (std::size_t c = 0; c < cells; ++c) {
@@ -86,13 +87,15 @@ std::size_t VerticalStructure::run(const SemanticCloud& cloud, std::vector<std::
     const std::int32_t ci = point_cell[i];
     if (ci < 0) continue;
     const std::size_t c = std::size_t(ci);
-    const float z = cloud[i].z, h = z - ground_[c];
+    const float z = point_z_[i], h = z - ground_[c];
     if (binOf(h) <= top_bin_[c]) {
       stack_top_[c] = std::max(stack_top_[c], z);
     } else if (H > 0.0f && h > H && cell_min_[c] - ground_[c] <= H) {
       overhang_bottom_[c] = std::min(overhang_bottom_[c], z);
     }
   }
+  dropped_.clear();
+  reference_.assign(cells, inf);  // per overhang cell: the bottom of the overhang it joins
   if (!(H > 0.0f)) return 0;
   if (std::all_of(overhang_bottom_.begin(), overhang_bottom_.end(), [inf](float b) { return b == inf; }))
     return 0;  // no overhang seen over the ground, so none at all
@@ -102,7 +105,6 @@ std::size_t VerticalStructure::run(const SemanticCloud& cloud, std::vector<std::
   // lower than its bottom less the gap: canopy whose ground is hidden. Others (the top of a bush or
   // a rock seen from its side, the upper side of a drop-off) keep their points.
   const float gap = float(config.stack_max_gap);
-  reference_.assign(cells, inf);  // per overhang cell: the bottom of the overhang it joins
   queue_.clear();
   for (std::size_t c = 0; c < cells; ++c) {
     if (overhang_bottom_[c] < inf) {
@@ -132,10 +134,11 @@ std::size_t VerticalStructure::run(const SemanticCloud& cloud, std::vector<std::
     if (ci < 0) continue;
     const std::size_t c = std::size_t(ci);
     if (!(reference_[c] < inf)) continue;
-    const float h = cloud[i].z - ground_[c];
+    const float h = point_z_[i] - ground_[c];
     // A hanging cell drops all its points; a cell with ground those above H outside its stack.
     if (cell_min_[c] - ground_[c] > H || (h > H && binOf(h) > top_bin_[c])) {
       point_cell[i] = -1;
+      dropped_.emplace_back(i, c);
       ++dropped;
     }
   }

@@ -56,7 +56,9 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "trav_costmap/core/local_grid.hpp"
@@ -74,18 +76,26 @@ inline constexpr double kStackBin = 0.1;
 /// buffers are kept between calls.
 class VerticalStructure {
  public:
-  /// Starts a cloud on a grid of `cells` cells; then addPoint for each point that a cell keeps.
-  void begin(std::size_t cells);
-  void addPoint(std::size_t cell, float z) { cell_min_[cell] = std::min(cell_min_[cell], z); }
-  /// Per point i with point_cell[i] >= 0 (its cell in a cols × rows grid, each added once): finds
-  /// each cell's ground, stack and overhangs, sets point_cell[i] = -1 for the points dropped as
-  /// overhangs, and returns how many it dropped.
-  std::size_t run(const SemanticCloud& cloud, std::vector<std::int32_t>& point_cell, int cols, int rows,
-                  double resolution, const GridFeatureConfig& config);
+  /// Starts a cloud of `points` points on a grid of `cells` cells; then addPoint(i, cell, z) for
+  /// each point i that a cell keeps.
+  void begin(std::size_t points, std::size_t cells);
+  void addPoint(std::size_t i, std::size_t cell, float z) {
+    point_z_[i] = z;
+    cell_min_[cell] = std::min(cell_min_[cell], z);
+  }
+  /// Per point i with point_cell[i] >= 0 (its cell in a cols × rows grid, added with addPoint):
+  /// finds each cell's ground, stack and overhangs, sets point_cell[i] = -1 for the points dropped
+  /// as overhangs, and returns how many it dropped.
+  std::size_t run(std::vector<std::int32_t>& point_cell, int cols, int rows, double resolution,
+                  const GridFeatureConfig& config);
   /// Writes kGroundZ, kMinZ and kStackTopZ of the cells that kept points (count > 0 in `grid`).
   void writeLayers(LocalGrid& grid) const;
+  /// After run: the dropped points (index, cell), and whether a cell lost any.
+  const std::vector<std::pair<std::size_t, std::size_t>>& dropped() const { return dropped_; }
+  bool lostPoints(std::size_t cell) const { return reference_[cell] < std::numeric_limits<float>::infinity(); }
 
  private:
+  std::vector<float> point_z_;             // the points' heights, packed (the passes read only these)
   std::vector<float> cell_min_;            // lowest point of each cell, before the drop; +inf if none
   std::vector<float> row_min_;             // the cone's minimum along x
   std::vector<float> ground_;              // g_c
@@ -95,6 +105,7 @@ class VerticalStructure {
   std::vector<float> overhang_bottom_;     // lowest overhang point of a cell with ground; +inf if none
   std::vector<float> reference_;           // overhang cells: the bottom of the overhang seen over ground
   std::vector<std::size_t> queue_;
+  std::vector<std::pair<std::size_t, std::size_t>> dropped_;
 };
 
 }  // namespace detail
