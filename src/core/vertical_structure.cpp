@@ -20,6 +20,7 @@ int binOf(float h) {
 void VerticalStructure::begin(std::size_t points, std::size_t cells) {
   point_z_.resize(points);
   cell_min_.assign(cells, std::numeric_limits<float>::infinity());
+  cell_max_.assign(cells, -std::numeric_limits<float>::infinity());
 }
 
 std::size_t VerticalStructure::run(std::vector<std::int32_t>& point_cell, int cols, int rows, double resolution,
@@ -28,7 +29,8 @@ std::size_t VerticalStructure::run(std::vector<std::int32_t>& point_cell, int co
   const float inf = std::numeric_limits<float>::infinity();
   occupancy_.assign(cells, 0);
   top_bin_.resize(cells);
-  stack_top_.assign(cells, -inf);
+  split_.assign(cells, 0);
+  stack_top_.resize(cells);
   row_min_.resize(cells);
   ground_.resize(cells);
   // cell_min_: the lowest point of each cell, from addPoint.
@@ -65,6 +67,7 @@ std::size_t VerticalStructure::run(std::vector<std::int32_t>& point_cell, int co
     if (c >= 0) occupancy_[std::size_t(c)] |= std::uint64_t(1) << binOf(point_z_[i] - ground_[std::size_t(c)]);
   }
   const int max_gap = int(std::lround(config.stack_max_gap / kStackBin));
+  bool any_split = false;
   for (std::size_t c = 0; c < cells; ++c) {
     const std::uint64_t occ = occupancy_[c];
     if (occ == 0) continue;
@@ -77,15 +80,19 @@ std::size_t VerticalStructure::run(std::vector<std::int32_t>& point_cell, int co
       top += gap + 1;
     }
     top_bin_[c] = std::int8_t(top);
+    // Most cells are one stack: its top is the cell's highest point.
+    split_[c] = top < 63 && (occ >> (top + 1)) != 0;
+    stack_top_[c] = split_[c] ? -inf : cell_max_[c];
+    any_split = any_split || split_[c];
   }
 
   // Overhangs seen over the ground: in a cell whose stack starts within H of its ground, the points
   // more than H above the ground and outside the stack; their lowest height per cell.
   const float H = float(config.overhang_height);
   overhang_bottom_.assign(cells, inf);
-  for (std::size_t i = 0; i < point_cell.size(); ++i) {
+  for (std::size_t i = 0; any_split && i < point_cell.size(); ++i) {
     const std::int32_t ci = point_cell[i];
-    if (ci < 0) continue;
+    if (ci < 0 || !split_[std::size_t(ci)]) continue;
     const std::size_t c = std::size_t(ci);
     const float z = point_z_[i], h = z - ground_[c];
     if (binOf(h) <= top_bin_[c]) {

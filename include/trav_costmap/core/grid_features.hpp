@@ -82,6 +82,7 @@ class VerticalStructure {
   void addPoint(std::size_t i, std::size_t cell, float z) {
     point_z_[i] = z;
     cell_min_[cell] = std::min(cell_min_[cell], z);
+    cell_max_[cell] = std::max(cell_max_[cell], z);
   }
   /// Per point i with point_cell[i] >= 0 (its cell in a cols × rows grid, added with addPoint):
   /// finds each cell's ground, stack and overhangs, sets point_cell[i] = -1 for the points dropped
@@ -97,6 +98,8 @@ class VerticalStructure {
  private:
   std::vector<float> point_z_;             // the points' heights, packed (the passes read only these)
   std::vector<float> cell_min_;            // lowest point of each cell, before the drop; +inf if none
+  std::vector<float> cell_max_;            // highest point of each cell, before the drop
+  std::vector<std::uint8_t> split_;        // the cell has points above its stack
   std::vector<float> row_min_;             // the cone's minimum along x
   std::vector<float> ground_;              // g_c
   std::vector<std::uint64_t> occupancy_;   // bit b: a point in bin b above g_c
