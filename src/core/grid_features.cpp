@@ -27,6 +27,22 @@ void GridFeatureConfig::validate(double resolution) const {
   if (!std::isfinite(max_height)) {
     throw std::invalid_argument("GridFeatureConfig: max_height must be finite [m]");
   }
+  if (!(overhang_height == 0.0 || (overhang_height >= 0.1 && overhang_height <= 10.0))) {
+    throw std::invalid_argument("GridFeatureConfig: overhang_height must be 0 or lie in [0.1, 10] m, got " +
+                                std::to_string(overhang_height));
+  }
+  if (!(ground_reach >= 0.0 && ground_reach <= 2.0)) {
+    throw std::invalid_argument("GridFeatureConfig: ground_reach must lie in [0, 2] m, got " +
+                                std::to_string(ground_reach));
+  }
+  if (!(ground_slope_deg >= 0.0 && ground_slope_deg <= 80.0)) {
+    throw std::invalid_argument("GridFeatureConfig: ground_slope_deg must lie in [0, 80], got " +
+                                std::to_string(ground_slope_deg));
+  }
+  if (!(stack_max_gap >= 0.0 && stack_max_gap <= 2.0)) {
+    throw std::invalid_argument("GridFeatureConfig: stack_max_gap must lie in [0, 2] m, got " +
+                                std::to_string(stack_max_gap));
+  }
   if (min_normal_points < 3) {
     throw std::invalid_argument("GridFeatureConfig: min_normal_points must be at least 3, got " +
                                 std::to_string(min_normal_points));
@@ -39,6 +55,7 @@ std::string GridStats::toJson() const {
     << ", \"dropped_nonfinite\": " << dropped_nonfinite
     << ", \"dropped_too_high\": " << dropped_too_high
     << ", \"dropped_outside\": " << dropped_outside
+    << ", \"dropped_overhang\": " << dropped_overhang
     << ", \"unknown_label_points\": " << unknown_label_points
     << ", \"known_cells\": " << known_cells << "}";
   return s.str();
@@ -89,6 +106,7 @@ GridStats GridFeatureExtractor::compute(const SemanticCloud& cloud, LocalGrid& g
   sumRowWindows(k);
   computeCellFeatures(k, grid, stats);
   computeHeightDifferences(cloud, cx, cy, grid);
+  vertical_.writeLayers(grid);
   return stats;
 }
 
@@ -98,6 +116,21 @@ void GridFeatureExtractor::binPoints(const SemanticCloud& cloud, const LocalGrid
   std::fill(class_counts_.begin(), class_counts_.end(), 0u);
   std::fill(color_sums_.begin(), color_sums_.end(), 0.0);
   point_cell_.resize(cloud.size());
+  vertical_.begin(cloud.size(), cell_moments_.size());
+  auto accumulate = [&](const SemanticPoint& p, std::size_t c) {
+    const double x = p.x - cx, y = p.y - cy, z = p.z;
+    Moments& m = cell_moments_[c];
+    m.n += 1.0;
+    m.sx += x; m.sy += y; m.sz += z;
+    m.sxx += x * x; m.sxy += x * y; m.sxz += x * z;
+    m.syy += y * y; m.syz += y * z; m.szz += z * z;
+    const std::uint32_t label = isValidClassId(p.label) ? p.label : semantic::kUnknown;
+    ++class_counts_[c * kNumSemanticClasses + label];
+    const auto rgb = detail::classColor(label);
+    color_sums_[3 * c] += rgb[0];
+    color_sums_[3 * c + 1] += rgb[1];
+    color_sums_[3 * c + 2] += rgb[2];
+  };
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const SemanticPoint& p = cloud[i];
     point_cell_[i] = -1;
@@ -116,23 +149,25 @@ void GridFeatureExtractor::binPoints(const SemanticCloud& cloud, const LocalGrid
     }
     const std::size_t c = grid.index(ix, iy);
     point_cell_[i] = static_cast<std::int32_t>(c);
+    vertical_.addPoint(i, c, p.z);
     ++stats.used_points;
-    const double x = p.x - cx, y = p.y - cy, z = p.z;
-    Moments& m = cell_moments_[c];
-    m.n += 1.0;
-    m.sx += x; m.sy += y; m.sz += z;
-    m.sxx += x * x; m.sxy += x * y; m.sxz += x * z;
-    m.syy += y * y; m.syz += y * z; m.szz += z * z;
-    std::uint32_t label = p.label;
-    if (!isValidClassId(label)) {
-      ++stats.unknown_label_points;
-      label = semantic::kUnknown;
-    }
-    ++class_counts_[c * kNumSemanticClasses + label];
-    const auto rgb = detail::classColor(label);
-    color_sums_[3 * c] += rgb[0];
-    color_sums_[3 * c + 1] += rgb[1];
-    color_sums_[3 * c + 2] += rgb[2];
+    if (!isValidClassId(p.label)) ++stats.unknown_label_points;
+    accumulate(p, c);
+  }
+  // Overhangs are rare: the cells that lost points are summed again from their kept points, in the
+  // same order, so a cell's sums never depend on what was dropped from it.
+  stats.dropped_overhang = vertical_.run(point_cell_, cols_, rows_, geometry_.resolution, config_);
+  if (stats.dropped_overhang == 0) return;
+  stats.used_points -= stats.dropped_overhang;
+  for (const auto& [i, c] : vertical_.dropped()) {
+    if (!isValidClassId(cloud[i].label)) --stats.unknown_label_points;
+    cell_moments_[c] = Moments{};
+    std::fill_n(&class_counts_[c * kNumSemanticClasses], kNumSemanticClasses, 0u);
+    std::fill_n(&color_sums_[3 * c], 3, 0.0);
+  }
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const std::int32_t c = point_cell_[i];
+    if (c >= 0 && vertical_.lostPoints(static_cast<std::size_t>(c))) accumulate(cloud[i], static_cast<std::size_t>(c));
   }
 }
 
