@@ -1,11 +1,17 @@
 // trav_sim: runs a simulator scene along a scripted route and writes a rosbag of what the robot
-// sensed; or, with --benchmark, measures the real-time factor (no ROS needed at run time).
+// sensed; or, with --benchmark, measures the real-time factor; or, with --climb, measures the
+// steepest slope the vehicle climbs per ground condition (no ROS needed at run time).
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -15,6 +21,7 @@
 #include "trav_costmap/core/grid_image.hpp"
 #include "trav_costmap/core/semantic_classes.hpp"
 #include "trav_costmap/ros/sim_bag_writer.hpp"
+#include "trav_costmap/sim/climb.hpp"
 #include "trav_costmap/sim/route.hpp"
 #include "trav_costmap/sim/simulator.hpp"
 
@@ -61,6 +68,15 @@ options:
                      320x240, physics and IMU 200 Hz, one thread) and print one JSON line;
                      --override applies (e.g. camera: {shadows: false})
   --bench-seconds S  simulated seconds per benchmark run (default: 20)
+  --climb            measure the steepest slope the scene's vehicle climbs straight uphill, per
+                     ground condition and speed (sim::measureClimbLimit: an inclined plane, bisection
+                     on its slope), and print one JSON object; uses --scene, --seed, --override
+  --climb-speeds L   with --climb: commanded speeds [m/s], comma-separated (default: 0.5,0.8,1.0)
+  --climb-conditions L  with --climb: bare, high_grass or both, comma-separated (default: both)
+  --climb-slopes L   with --climb: also drive these slopes [deg] (comma-separated) and print their
+                     speed and slip
+  --climb-tolerance D  with --climb: bisection step [deg] (default: 0.25)
+  --climb-min-speed F  with --climb: progress = mean ground speed >= F x commanded (default: 0.25)
   --help             this text
 )";
 
@@ -167,6 +183,77 @@ void printBenchmark(const cli::Options& opt, const std::string& data_dir) {
   std::printf("{\"realtime_factor_640x480\": %.3f, \"realtime_factor_320x240\": %.3f, \"scene\": \"forest\", "
               "\"route\": \"loop\", \"sim_seconds\": %.1f, \"camera_hz\": 10, \"physics_hz\": 200, \"threads\": 1}\n",
               rtf640, rtf320, secs);
+}
+
+std::vector<double> parseNumberList(const std::string& text, const std::string& option) {
+  std::vector<double> out;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', pos), text.size());
+    const std::string item = text.substr(pos, comma - pos);
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0' || !std::isfinite(v))
+      throw std::invalid_argument("--" + option + " needs comma-separated numbers, got '" + text + "'");
+    out.push_back(v);
+    pos = comma + 1;
+  }
+  return out;
+}
+
+void printSlopeRun(const SlopeRun& r) {
+  std::printf("{\"slope_deg\": %.3f, \"mean_speed\": %.4f, \"slowest_speed\": %.4f, \"slip\": %.4f, \"progress\": %s}",
+              r.slope_deg, r.mean_speed, r.slowest_speed, r.slip, r.progress ? "true" : "false");
+}
+
+/// --climb: the measured climbing limits of the scene's vehicle, one JSON object.
+void printClimbLimits(const cli::Options& opt, const SimConfig& c, long seed) {
+  ClimbOptions co;
+  co.tolerance_deg = opt.getDouble("climb-tolerance", co.tolerance_deg);
+  co.min_speed_fraction = opt.getDouble("climb-min-speed", co.min_speed_fraction);
+  const std::vector<double> speeds = parseNumberList(opt.get("climb-speeds", "0.5,0.8,1.0"), "climb-speeds");
+  const std::vector<double> slopes =
+      opt.has("climb-slopes") ? parseNumberList(opt.get("climb-slopes", ""), "climb-slopes") : std::vector<double>{};
+  std::vector<GroundCondition> conditions;
+  {
+    const std::string text = opt.get("climb-conditions", "bare,high_grass");
+    std::size_t pos = 0;
+    while (pos <= text.size()) {
+      const std::size_t comma = std::min(text.find(',', pos), text.size());
+      conditions.push_back(parseGroundCondition(text.substr(pos, comma - pos)));
+      pos = comma + 1;
+    }
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  std::printf("{\"scene\": \"%s\", \"seed\": %ld, \"friction_long\": %.3f, \"motor_force\": %.1f, "
+              "\"grass_drag\": %.1f, \"grass_drag_const\": %.1f, \"tolerance_deg\": %.3f, \"min_speed_fraction\": %.3f, "
+              "\"window_s\": %.1f, \"limits\": [",
+              c.preset.c_str(), seed, c.vehicle.friction_long, c.vehicle.motor_force, c.vehicle.grass_drag,
+              c.vehicle.grass_drag_const, co.tolerance_deg, co.min_speed_fraction, co.window_s);
+  bool first = true;
+  for (const GroundCondition g : conditions)
+    for (const double v : speeds) {
+      co.speed = v;
+      const ClimbLimit l = measureClimbLimit(c, g, co);
+      std::printf("%s\n  {\"condition\": \"%s\", \"speed\": %.3f, \"limit_deg\": %.3f, \"failed_deg\": %.3f, "
+                  "\"reached_max\": %s, \"slopes\": [",
+                  first ? "" : ",", groundConditionName(g).c_str(), v, l.limit_deg, l.failed_deg,
+                  l.reached_max ? "true" : "false");
+      first = false;
+      std::vector<SlopeRun> runs = l.runs;
+      for (const double s : slopes)
+        if (std::none_of(runs.begin(), runs.end(), [&](const SlopeRun& r) { return r.slope_deg == s; }))
+          runs.push_back(driveUphill(c, g, s, co));
+      std::sort(runs.begin(), runs.end(), [](const SlopeRun& a, const SlopeRun& b) { return a.slope_deg < b.slope_deg; });
+      for (std::size_t k = 0; k < runs.size(); ++k) {
+        std::printf(k ? ",\n    " : "\n    ");
+        printSlopeRun(runs[k]);
+      }
+      std::printf("]}");
+    }
+  std::printf("\n]}\n");
+  std::fprintf(stderr, "trav_sim: climb limits measured in %.2f s\n",
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
 }
 
 void printRoutes(const SimConfig& c) {
@@ -280,8 +367,9 @@ int main(int argc, char** argv) {
   try {
     cli::Options opt(argc, argv, 1, kUsage,
                      {"scene", "seed", "override", "route", "duration", "vary-speed", "sharp-turns", "out", "width", "height", "camera-rate", "threads",
-                      "data-dir", "bench-seconds", "ground-truth", "image-dir", "image-prefix"},
-                     {"no-images", "list-routes", "benchmark", "no-bag"});
+                      "data-dir", "bench-seconds", "ground-truth", "image-dir", "image-prefix", "climb-speeds",
+                      "climb-conditions", "climb-slopes", "climb-tolerance", "climb-min-speed"},
+                     {"no-images", "list-routes", "benchmark", "no-bag", "climb"});
     if (opt.helpRequested()) return 0;
     const std::string data_dir = opt.get("data-dir", defaultDataDir());
     if (opt.has("benchmark")) {
@@ -293,6 +381,10 @@ int main(int argc, char** argv) {
     SimConfig c = loadSimConfig(opt.get("scene", "forest"), std::uint64_t(seed), opt.get("override", ""), data_dir);
     if (opt.has("list-routes")) {
       printRoutes(c);
+      return 0;
+    }
+    if (opt.has("climb")) {
+      printClimbLimits(opt, c, seed);
       return 0;
     }
     applyCameraOptions(opt, c);

@@ -11,6 +11,7 @@ trav_add_part(sim
   camera.cpp
   vehicle_model.cpp
   simulator.cpp
+  climb.cpp
   route.cpp)
 # Bullet, urdfdom and yaml-cpp stay private: the public headers only use Eigen and the core types.
 # BulletConfig.cmake gives paths relative to its root.
