@@ -31,18 +31,41 @@ sim::SceneObject rockAt(float x, float radius, float height) {
 
 }  // namespace
 
-TEST(VehicleLimits, FrictionLimitsTheClimbAndTheStart) {
+TEST(VehicleLimits, FrictionBoundsTheMeasuredClimbAndLimitsTheStart) {
   const sim::VehicleConfig v;  // μ_long 0.8, 110 N per wheel, 3 m/s²
   const sim::EventConfig e;
   const VehicleLimits l = vehicleLimits(v, husky(), e);
-  // 4 × 110 N exceeds friction's μ·m·g·cos θ before gravity's pull wins: tan θ = μ.
-  EXPECT_NEAR(l.climb_deg, std::atan(0.8) / kDeg, 1e-6);  // bisection to 2^-60 rad
+  // Static: 4 × 110 N exceeds friction's μ·m·g·cos θ before gravity's pull wins: tan θ = μ.
+  EXPECT_NEAR(l.static_climb_deg, std::atan(0.8) / kDeg, 1e-6);  // bisection to 2^-60 rad
+  // Measured on bare ground: below it (the front wheels lose their load first), far above 10°.
+  const double step = sim::ClimbOptions{}.tolerance_deg;
+  EXPECT_LT(l.climb_deg, l.static_climb_deg - 1.0);
+  EXPECT_GT(l.climb_deg, 30.0);
+  // In high grass the drag takes most of the motors' force.
+  EXPECT_LT(l.climb_grass_deg, l.climb_deg - 5.0);
+  EXPECT_GT(l.climb_grass_deg, 10.0);
+  EXPECT_DOUBLE_EQ(l.climbDeg(true), l.climb_grass_deg);
+  EXPECT_DOUBLE_EQ(l.climbDeg(false), l.climb_deg);
   // Starting uphill at 3 m/s²: sin θ + a / g = μ cos θ at the limit.
   const double s = l.start_deg * kDeg;
   EXPECT_NEAR(std::sin(s) + 3.0 / 9.81, 0.8 * std::cos(s), 1e-9);
   EXPECT_GT(l.start_deg, 20.0);
   EXPECT_LT(l.start_deg, l.climb_deg);
   EXPECT_DOUBLE_EQ(l.rollover_deg, 45.0);  // copied
+  // Cached: the same numbers again; a slower commanded speed climbs more grass (the motors, not
+  // the command, set the speed in grass, and the progress criterion is a fraction of the command).
+  const VehicleLimits again = vehicleLimits(v, husky(), e);
+  EXPECT_EQ(again.climb_deg, l.climb_deg);
+  EXPECT_EQ(again.climb_grass_deg, l.climb_grass_deg);
+  sim::ClimbOptions slow;
+  slow.speed = 0.5;
+  EXPECT_GT(vehicleLimits(v, husky(), e, slow).climb_grass_deg, l.climb_grass_deg + 2 * step);
+  // More drag, less grass climbed; bare ground unchanged.
+  sim::VehicleConfig draggy = v;
+  draggy.grass_drag = 800.0;
+  const VehicleLimits d = vehicleLimits(draggy, husky(), e);
+  EXPECT_LT(d.climb_grass_deg, l.climb_grass_deg - 2 * step);
+  EXPECT_NEAR(d.climb_deg, l.climb_deg, 2 * step);
 }
 
 TEST(VehicleLimits, WeakMotorsLimitTheClimb) {
@@ -50,14 +73,20 @@ TEST(VehicleLimits, WeakMotorsLimitTheClimb) {
   v.motor_force = 60.0;  // 240 N for m·g ≈ 555 N
   const sim::VehicleModel m = husky();
   const VehicleLimits l = vehicleLimits(v, m, sim::EventConfig{});
-  EXPECT_NEAR(std::sin(l.climb_deg * kDeg), 240.0 / (m.totalMass() * 9.81), 1e-9);
-  EXPECT_LT(l.climb_deg, std::atan(0.8) / kDeg - 5.0);
+  EXPECT_NEAR(std::sin(l.static_climb_deg * kDeg), 240.0 / (m.totalMass() * 9.81), 1e-9);
+  EXPECT_LT(l.static_climb_deg, std::atan(0.8) / kDeg - 5.0);
+  // All four wheels at the motors' limit: the measured climb is near the static one, a little
+  // below because it starts from rest and near the limit the spare force accelerates it slowly
+  // (24.3 deg measured against 25.6 deg here).
+  EXPECT_LT(l.climb_deg, l.static_climb_deg + sim::ClimbOptions{}.tolerance_deg);
+  EXPECT_GT(l.climb_deg, l.static_climb_deg - 2.5);
   v.motor_force = 0.0;
   EXPECT_THROW(vehicleLimits(v, m, sim::EventConfig{}), std::invalid_argument);
 }
 
 TEST(OracleCostmap, ObstaclesAndSlopesBeyondTheClimbAreLethalAndSteepGroundIsDear) {
-  for (double tilt : {10.0, 30.0, 42.0}) {
+  const VehicleLimits limits = vehicleLimits(sim::VehicleConfig{}, husky(), sim::EventConfig{});
+  for (double tilt : {10.0, 30.0, 37.0, 42.0}) {
     const sim::World world = sim::makeFlatWorld(12.0, tilt);
     sim::GroundTruthGrid gt = sim::groundTruthGrid(world);
     const WorldGrid wg = worldGridOf(gt);
@@ -65,7 +94,6 @@ TEST(OracleCostmap, ObstaclesAndSlopesBeyondTheClimbAreLethalAndSteepGroundIsDea
     const std::size_t centre = std::size_t(gt.rows / 2) * gt.cols + gt.cols / 2;
     EXPECT_NEAR(slope[centre], tilt, 0.5) << tilt;  // the terrain's normal from its 0.1 m mesh
     gt.traversable[centre + 3] = 0;                // a solid obstacle
-    const VehicleLimits limits = vehicleLimits(sim::VehicleConfig{}, husky(), sim::EventConfig{});
     const OracleCostmap o = oracleCostmap(gt, slope, limits);
     EXPECT_EQ(o.lethal[centre + 3], 1) << tilt;
     if (tilt < limits.climb_deg) {
@@ -75,8 +103,58 @@ TEST(OracleCostmap, ObstaclesAndSlopesBeyondTheClimbAreLethalAndSteepGroundIsDea
       EXPECT_EQ(o.lethal[centre], 1) << tilt << " deg is steeper than the " << limits.climb_deg << " deg it climbs";
     }
   }
+  // 37°: below the static friction bound, above what the vehicle measurably climbs.
+  EXPECT_LT(37.0, limits.static_climb_deg);
+  EXPECT_GT(37.0, limits.climb_deg + 1.0);
   sim::GroundTruthGrid empty;
   EXPECT_THROW(oracleCostmap(empty, {1.0f}, VehicleLimits{30.0, 20.0, 45.0}), std::invalid_argument);
+}
+
+TEST(OracleCostmap, HighGrassHasItsOwnClimbingLimit) {
+  const VehicleLimits limits = vehicleLimits(sim::VehicleConfig{}, husky(), sim::EventConfig{});
+  sim::SceneObject grass;
+  grass.shape = sim::ShapeType::kGrass;
+  grass.label = semantic::kHighGrass;
+  grass.solid = false;
+  grass.size = Eigen::Vector3f(1.5f, 1.5f, 1.0f);  // a volume 1 m up and down from its centre
+  grass.grass_height = 0.8f;
+  // One slope between the two limits, one below both.
+  const double between = 0.5 * (limits.climb_grass_deg + limits.climb_deg);
+  const double below = 0.5 * limits.climb_grass_deg;
+  for (double tilt : {between, below}) {
+    grass.center = Eigen::Vector3f(2.0f, 0.0f, float(2.0 * std::tan(tilt * kDeg)));  // on the ground there
+    const sim::World world = sim::makeFlatWorld(12.0, tilt, {grass});
+    const sim::GroundTruthGrid gt = sim::groundTruthGrid(world);
+    const WorldGrid wg = worldGridOf(gt);
+    const std::vector<float> slope = groundSlopeDeg(world.terrain(), wg, 0.3);
+    const OracleCostmap o = oracleCostmap(gt, slope, limits);
+    const std::size_t in_grass = std::size_t(gt.rows / 2) * gt.cols + std::size_t((2.0 - gt.x0) / gt.resolution);
+    const std::size_t bare = std::size_t(gt.rows / 2) * gt.cols + std::size_t((-2.0 - gt.x0) / gt.resolution);
+    ASSERT_EQ(gt.label[in_grass], semantic::kHighGrass);
+    ASSERT_NE(gt.label[bare], semantic::kHighGrass);
+    EXPECT_EQ(o.lethal[bare], 0) << tilt;
+    EXPECT_NEAR(o.traversability[bare], 1.0 - slope[bare] / limits.climb_deg, 1e-6) << tilt;
+    // 0.15 m outside the patch: part of the footprint is in grass there.
+    const std::size_t beside = std::size_t(gt.rows / 2) * gt.cols + std::size_t((0.35 - gt.x0) / gt.resolution);
+    ASSERT_NE(gt.label[beside], semantic::kHighGrass);
+    EXPECT_EQ(o.lethal[beside], o.lethal[in_grass]) << tilt;
+    const OracleCostmap class_only = oracleCostmap(gt, slope, limits, 0.0);
+    EXPECT_EQ(class_only.lethal[beside], 0) << tilt;
+    EXPECT_EQ(class_only.lethal[in_grass], o.lethal[in_grass]) << tilt;
+    if (tilt == between) {
+      EXPECT_EQ(o.lethal[in_grass], 1) << tilt << " deg of grass is steeper than the " << limits.climb_grass_deg
+                                       << " deg it climbs there";
+    } else {
+      EXPECT_EQ(o.lethal[in_grass], 0) << tilt;
+      EXPECT_NEAR(o.traversability[in_grass], 1.0 - slope[in_grass] / limits.climb_grass_deg, 1e-6) << tilt;
+      EXPECT_LT(o.traversability[in_grass], o.traversability[bare] - 0.1) << "grass is dearer at the same slope";
+    }
+    // Limits assembled by hand without a grass limit (the trial draw's): grass as bare ground.
+    const OracleCostmap plain = oracleCostmap(gt, slope, VehicleLimits{limits.climb_deg, limits.start_deg, 90.0});
+    EXPECT_EQ(plain.lethal[in_grass], 0) << tilt;
+  }
+  EXPECT_THROW(oracleCostmap(sim::groundTruthGrid(sim::makeFlatWorld(4.0)), std::vector<float>(1600, 0.0f), limits, -1.0),
+               std::invalid_argument);
 }
 
 TEST(Oracle, DrivesAroundAnObstacleAndIsNavigationOnly) {
