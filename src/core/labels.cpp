@@ -277,6 +277,39 @@ double imuRate(const std::vector<double>& stamps) {
   return m > 0.0 ? 1.0 / m : 0.0;
 }
 
+double slipRatio(double ground_speed, double reference_speed, double min_reference) {
+  if (!(min_reference > 0.0) || !std::isfinite(min_reference))
+    throw std::invalid_argument("slipRatio: min_reference must be a positive finite speed, got " +
+                                std::to_string(min_reference));
+  if (!std::isfinite(ground_speed) || !std::isfinite(reference_speed) || std::abs(reference_speed) < min_reference)
+    return std::numeric_limits<double>::quiet_NaN();
+  return 1.0 - ground_speed / reference_speed;
+}
+
+double slipAt(const std::vector<double>& t, const std::vector<double>& ground_speed,
+              const std::vector<double>& reference_speed, double at, double window, double min_reference) {
+  if (ground_speed.size() != t.size() || reference_speed.size() != t.size())
+    throw std::invalid_argument("slipAt: " + std::to_string(t.size()) + " times, " +
+                                std::to_string(ground_speed.size()) + " ground speeds and " +
+                                std::to_string(reference_speed.size()) + " reference speeds");
+  if (!(window >= 0.0) || !std::isfinite(window))
+    throw std::invalid_argument("slipAt: window must be >= 0 and finite, got " + std::to_string(window));
+  for (std::size_t i = 1; i < t.size(); ++i)
+    if (!(t[i] >= t[i - 1])) throw std::invalid_argument("slipAt: times not sorted at index " + std::to_string(i));
+  const auto first = std::lower_bound(t.begin(), t.end(), at - 0.5 * window);
+  double ground = 0.0, reference = 0.0;
+  std::size_t n = 0;
+  for (auto it = first; it != t.end() && *it <= at + 0.5 * window; ++it) {
+    const std::size_t i = std::size_t(it - t.begin());
+    if (!std::isfinite(ground_speed[i]) || !std::isfinite(reference_speed[i])) continue;
+    ground += ground_speed[i];
+    reference += reference_speed[i];
+    ++n;
+  }
+  if (n == 0) return slipRatio(0.0, std::numeric_limits<double>::quiet_NaN(), min_reference);  // NaN, or the throw
+  return slipRatio(ground / double(n), reference / double(n), min_reference);
+}
+
 GravityCheck checkGravityUp(const std::vector<std::array<double, 3>>& f, const std::string& frame,
                             double tolerance_deg) {
   GravityCheck g;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -310,4 +311,51 @@ TEST(RiskLabels, SteadyMotionToleratesNoisyLowRateWheelSpeed) {
   EXPECT_EQ(share(filtered, 9.6, 10.4), 0.0);  // the speed change is inside every window here
   raw.speed_median_samples = 4;
   EXPECT_THROW(steadyMotionMask(m, raw), std::invalid_argument);
+}
+
+TEST(Slip, RatioOfGroundToReferenceSpeedAndNaNWhenStanding) {
+  EXPECT_DOUBLE_EQ(slipRatio(0.8, 0.8), 0.0);     // rolling
+  EXPECT_DOUBLE_EQ(slipRatio(0.0, 0.8), 1.0);     // spinning in place
+  EXPECT_NEAR(slipRatio(0.6, 0.8), 0.25, 1e-12);
+  EXPECT_NEAR(slipRatio(-0.2, 0.8), 1.25, 1e-12);  // sliding back against the wheels
+  EXPECT_NEAR(slipRatio(1.0, 0.8), -0.25, 1e-12);  // faster than the wheels
+  EXPECT_NEAR(slipRatio(-0.4, -0.5), 0.2, 1e-12);  // reversing
+  // No division by about 0: standing, turning in place, starting off.
+  for (double ref : {0.0, 1e-12, -1e-9, 0.0999, -0.05}) {
+    EXPECT_TRUE(std::isnan(slipRatio(0.01, ref))) << ref;
+    EXPECT_TRUE(std::isnan(slipRatio(0.0, ref))) << ref;
+  }
+  EXPECT_NEAR(slipRatio(0.05, 0.1), 0.5, 1e-12);  // at the threshold it counts
+  EXPECT_NEAR(slipRatio(0.01, 0.02, 0.01), 0.5, 1e-12);
+  EXPECT_TRUE(std::isnan(slipRatio(std::nan(""), 0.5)));
+  EXPECT_TRUE(std::isnan(slipRatio(0.5, std::numeric_limits<double>::infinity())));
+  EXPECT_THROW(slipRatio(0.5, 0.5, 0.0), std::invalid_argument);
+  EXPECT_THROW(slipRatio(0.5, 0.5, std::nan("")), std::invalid_argument);
+}
+
+TEST(Slip, WindowAveragesSpeedsBeforeTheRatio) {
+  // 50 Hz odometry, commanded 0.5 m/s, ground 0.4 m/s with one sample at 0 (a glitch).
+  std::vector<double> t, ground, ref;
+  for (int i = 0; i <= 100; ++i) {
+    t.push_back(0.02 * i);
+    ground.push_back(i == 50 ? 0.0 : 0.4);
+    ref.push_back(0.5);
+  }
+  // The glitch alone would read slip 1; over the 0.5 s window (25 samples) it moves the mean a little.
+  const double s = slipAt(t, ground, ref, 1.0);
+  EXPECT_NEAR(s, 1.0 - (0.4 * 24 / 25) / 0.5, 1e-9);
+  EXPECT_NEAR(slipAt(t, ground, ref, 0.2), 0.2, 1e-9);
+  EXPECT_NEAR(slipAt(t, ground, ref, t[50], 0.0), 1.0, 1e-9);  // window 0: the sample at t alone
+  // Nothing in the window, or the command too small on average: NaN.
+  EXPECT_TRUE(std::isnan(slipAt(t, ground, ref, 5.0)));
+  std::vector<double> stopping(ref.size(), 0.05);
+  EXPECT_TRUE(std::isnan(slipAt(t, ground, stopping, 1.0)));
+  // Non-finite samples are skipped.
+  ground[10] = std::nan("");
+  EXPECT_NEAR(slipAt(t, ground, ref, 0.2), 0.2, 1e-9);
+  EXPECT_THROW(slipAt(t, {0.4}, ref, 1.0), std::invalid_argument);
+  std::vector<double> unsorted = t;
+  std::swap(unsorted[3], unsorted[4]);
+  EXPECT_THROW(slipAt(unsorted, ground, ref, 1.0), std::invalid_argument);
+  EXPECT_THROW(slipAt(t, ground, ref, 1.0, -1.0), std::invalid_argument);
 }

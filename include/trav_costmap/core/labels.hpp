@@ -112,6 +112,27 @@ std::size_t labelWindowSamples(double window, double rate);
 /// The IMU rate [Hz] of sorted stamps: 1 / the median interval; 0 for fewer than 2 stamps.
 double imuRate(const std::vector<double>& stamps);
 
+// --- Slip (recorded for the next label, not part of it yet; launch_docs/labels.md) ----------------
+
+/// Longitudinal slip: s = 1 − v_ground / v_ref, with v_ground the true ground speed along the
+/// heading (signed; ground-truth odometry) and v_ref the commanded speed, or the wheels' surface
+/// speed where the robot reports it (signed). 0: the wheels roll; 1: they spin and the robot stands;
+/// above 1: it slides back against its wheels; below 0: it moves faster than its wheels (skidding
+/// downhill). Where |v_ref| < min_reference [m/s] (standing, turning in place, starting off) the ratio
+/// says nothing and would divide by about 0: NaN, as for a non-finite input.
+/// @throw std::invalid_argument when min_reference is not a positive finite number.
+double slipRatio(double ground_speed, double reference_speed, double min_reference = 0.1);
+
+/// The slip at time `at` from series sampled at the sorted times `t`: slipRatio of the mean ground
+/// and the mean reference speed over the samples within window / 2 of `at`, so that one noisy
+/// odometry sample does not decide it. NaN when no sample lies in the window or the mean reference
+/// is below min_reference.
+/// @throw std::invalid_argument when the sizes differ, `t` is not sorted (naming the index), the
+/// window is not ≥ 0 and finite, or min_reference is invalid.
+double slipAt(const std::vector<double>& t, const std::vector<double>& ground_speed,
+              const std::vector<double>& reference_speed, double at, double window = 0.5,
+              double min_reference = 0.1);
+
 // --- Gravity sanity check --------------------------------------------------------------------------
 
 /// What checkGravityUp found.
