@@ -199,6 +199,11 @@ if(TRAV_HAVE_ROS)
   add_test(NAME trav_sim_records COMMAND trav_sim --scene hill --route climb --duration 2 --width 80 --height 60
     --out ${CMAKE_CURRENT_BINARY_DIR}/trav_sim_test.bag)
   set_tests_properties(trav_sim_records PROPERTIES PASS_REGULAR_EXPRESSION "2.0 s simulated")
+  add_test(NAME trav_sim_climb COMMAND trav_sim --scene hill --climb --climb-speeds 0.8 --climb-slopes 10)
+  set_tests_properties(trav_sim_climb PROPERTIES PASS_REGULAR_EXPRESSION
+    "\"condition\": \"bare\", \"speed\": 0.800, \"limit_deg\": 3[0-9][.].*\"condition\": \"high_grass\"")
+  add_test(NAME trav_sim_climb_bad_condition COMMAND trav_sim --climb --climb-conditions mud)
+  set_tests_properties(trav_sim_climb_bad_condition PROPERTIES PASS_REGULAR_EXPRESSION "unknown ground condition 'mud'")
   # The offline runner on a bag written by the test: one grid per cloud, the occupancy bag, the same
   # grid as the file mode, and wrong-type / missing topics and a missing transform named.
   add_test(NAME trav_costmap_bag

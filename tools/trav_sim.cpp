@@ -224,6 +224,13 @@ void printClimbLimits(const cli::Options& opt, const SimConfig& c, long seed) {
       pos = comma + 1;
     }
   }
+  for (const double s : slopes)
+    if (!(s >= 0.0 && s <= 80.0)) throw std::invalid_argument("--climb-slopes: each slope must be in [0, 80] deg");
+  for (const double v : speeds) {  // every option checked before any output
+    ClimbOptions check = co;
+    check.speed = v;
+    check.validate();
+  }
   const auto t0 = std::chrono::steady_clock::now();
   std::printf("{\"scene\": \"%s\", \"seed\": %ld, \"friction_long\": %.3f, \"motor_force\": %.1f, "
               "\"grass_drag\": %.1f, \"grass_drag_const\": %.1f, \"tolerance_deg\": %.3f, \"min_speed_fraction\": %.3f, "
