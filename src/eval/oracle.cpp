@@ -76,13 +76,19 @@ VehicleLimits vehicleLimits(const sim::VehicleConfig& vehicle, const sim::Vehicl
     throw std::invalid_argument("vehicleLimits: needs a positive mass, motor force and friction, an acceleration "
                                 "limit >= 0 and a rollover limit in (0, 90] deg");
   }
+  if (!(events.stuck_time > 0.0) || !(events.stuck_distance > 0.0))
+    throw std::invalid_argument("vehicleLimits: needs a positive stuck_time and stuck_distance");
   const double drive = 4.0 * vehicle.motor_force;  // four driven wheels (skid steer)
-  climb.validate();
+  // Climbing means moving faster than the simulator's stuck rule (stuck_distance in stuck_time):
+  // slower than that on a slope, a trial ends "stuck".
+  sim::ClimbOptions options = climb;
+  options.min_speed_fraction = std::min(1.0, events.stuck_distance / events.stuck_time / climb.speed);
+  options.validate();
   VehicleLimits l;
   l.static_climb_deg = steepestWith(0.0, vehicle.friction_long, drive, mass) * kDeg;
   l.start_deg = steepestWith(vehicle.max_accel, vehicle.friction_long, drive, mass) * kDeg;
   l.rollover_deg = events.rollover_deg;
-  std::tie(l.climb_deg, l.climb_grass_deg) = measuredClimb(vehicle, climb);
+  std::tie(l.climb_deg, l.climb_grass_deg) = measuredClimb(vehicle, options);
   if (!(l.climb_deg > 0.0))
     throw std::invalid_argument("vehicleLimits: the vehicle makes no progress uphill even on flat ground");
   // In grass not even flat ground at the required pace: nothing in grass is climbable, which

@@ -41,9 +41,10 @@ TEST(VehicleLimits, FrictionBoundsTheMeasuredClimbAndLimitsTheStart) {
   const double step = sim::ClimbOptions{}.tolerance_deg;
   EXPECT_LT(l.climb_deg, l.static_climb_deg - 1.0);
   EXPECT_GT(l.climb_deg, 30.0);
-  // In high grass the drag takes most of the motors' force.
-  EXPECT_LT(l.climb_grass_deg, l.climb_deg - 5.0);
-  EXPECT_GT(l.climb_grass_deg, 10.0);
+  // In high grass the drag takes most of the motors' force: at the stuck rule's 0.04 m/s it climbs
+  // about 4 degrees less than on bare ground.
+  EXPECT_LT(l.climb_grass_deg, l.climb_deg - 2.0);
+  EXPECT_GT(l.climb_grass_deg, 20.0);
   EXPECT_DOUBLE_EQ(l.climbDeg(true), l.climb_grass_deg);
   EXPECT_DOUBLE_EQ(l.climbDeg(false), l.climb_deg);
   // Starting uphill at 3 m/s²: sin θ + a / g = μ cos θ at the limit.
@@ -52,14 +53,18 @@ TEST(VehicleLimits, FrictionBoundsTheMeasuredClimbAndLimitsTheStart) {
   EXPECT_GT(l.start_deg, 20.0);
   EXPECT_LT(l.start_deg, l.climb_deg);
   EXPECT_DOUBLE_EQ(l.rollover_deg, 45.0);  // copied
-  // Cached: the same numbers again; a slower commanded speed climbs more grass (the motors, not
-  // the command, set the speed in grass, and the progress criterion is a fraction of the command).
+  // Cached: the same numbers again. A stricter stuck rule (0.5 m in 5 s: 0.1 m/s) leaves less grass
+  // climbable; on bare ground the grip gives out suddenly, whatever the pace.
   const VehicleLimits again = vehicleLimits(v, husky(), e);
   EXPECT_EQ(again.climb_deg, l.climb_deg);
   EXPECT_EQ(again.climb_grass_deg, l.climb_grass_deg);
-  sim::ClimbOptions slow;
-  slow.speed = 0.5;
-  EXPECT_GT(vehicleLimits(v, husky(), e, slow).climb_grass_deg, l.climb_grass_deg + 2 * step);
+  sim::EventConfig strict = e;
+  strict.stuck_distance = 0.5;
+  const VehicleLimits strict_limits = vehicleLimits(v, husky(), strict);
+  EXPECT_LT(strict_limits.climb_grass_deg, l.climb_grass_deg - 2 * step);
+  EXPECT_NEAR(strict_limits.climb_deg, l.climb_deg, 2 * step);
+  strict.stuck_time = 0.0;
+  EXPECT_THROW(vehicleLimits(v, husky(), strict), std::invalid_argument);
   // More drag, less grass climbed; bare ground unchanged.
   sim::VehicleConfig draggy = v;
   draggy.grass_drag = 800.0;
@@ -147,7 +152,7 @@ TEST(OracleCostmap, HighGrassHasItsOwnClimbingLimit) {
     } else {
       EXPECT_EQ(o.lethal[in_grass], 0) << tilt;
       EXPECT_NEAR(o.traversability[in_grass], 1.0 - slope[in_grass] / limits.climb_grass_deg, 1e-6) << tilt;
-      EXPECT_LT(o.traversability[in_grass], o.traversability[bare] - 0.1) << "grass is dearer at the same slope";
+      EXPECT_LT(o.traversability[in_grass], o.traversability[bare] - 0.03) << "grass is dearer at the same slope";
     }
     // Limits assembled by hand without a grass limit (the trial draw's): grass as bare ground.
     const OracleCostmap plain = oracleCostmap(gt, slope, VehicleLimits{limits.climb_deg, limits.start_deg, 90.0});

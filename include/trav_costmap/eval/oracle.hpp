@@ -47,13 +47,15 @@ struct VehicleLimits {
   }
 };
 
-/// The limits of `vehicle` / `model` under `events`; the climbing limits measured in the simulator
-/// with `climb` (its default speed, 0.8 m/s, is the navigation trials' preset speed, and its progress
-/// criterion, a quarter of it, the pace their timeout allows), on the vehicle of `vehicle` (its
-/// URDF, the default 200 Hz physics). Measured once per distinct (vehicle, climb) in the process
-/// and cached (about 0.3 s for both conditions; thread-safe).
-/// @throw std::invalid_argument for non-positive masses, forces, friction or rollover limit, or
-/// invalid climb options.
+/// The limits of `vehicle` / `model` under `events`. The climbing limits are measured in the
+/// simulator on the vehicle of `vehicle` (its URDF, the default 200 Hz physics) with `climb`'s speed
+/// (default 0.8 m/s, the navigation trials' preset speed), windows and bisection step; progress
+/// means moving faster than the stuck rule of `events` (stuck_distance in stuck_time: 0.2 m in 5 s,
+/// 0.04 m/s), which replaces climb.min_speed_fraction: on steeper ground a trial ends "stuck".
+/// Measured once per distinct (vehicle, options) in the process and cached (about 0.3 s for both
+/// conditions; thread-safe).
+/// @throw std::invalid_argument for non-positive masses, forces, friction, rollover limit or stuck
+/// rule, or invalid climb options.
 VehicleLimits vehicleLimits(const sim::VehicleConfig& vehicle, const sim::VehicleModel& model,
                             const sim::EventConfig& events, const sim::ClimbOptions& climb = {});
 
