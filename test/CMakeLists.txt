@@ -49,7 +49,7 @@ trav_add_gtest(test_navigation eval/test_navigation.cpp eval/test_oracle.cpp eva
 target_link_libraries(test_navigation PRIVATE trav_costmap_eval)
 target_compile_definitions(test_navigation PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-trav_add_gtest(test_sim sim/test_sim.cpp sim/test_bullet_terrain.cpp)
+trav_add_gtest(test_sim sim/test_sim.cpp sim/test_bullet_terrain.cpp sim/test_climb.cpp)
 find_package(Bullet REQUIRED)
 target_include_directories(test_sim SYSTEM PRIVATE ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})
 target_link_libraries(test_sim PRIVATE trav_costmap_sim trav_costmap_costmap BulletDynamics BulletCollision LinearMath)
@@ -201,6 +201,11 @@ if(TRAV_HAVE_ROS)
   add_test(NAME trav_sim_records COMMAND trav_sim --scene hill --route climb --duration 2 --width 80 --height 60
     --out ${CMAKE_CURRENT_BINARY_DIR}/trav_sim_test.bag)
   set_tests_properties(trav_sim_records PROPERTIES PASS_REGULAR_EXPRESSION "2.0 s simulated")
+  add_test(NAME trav_sim_climb COMMAND trav_sim --scene hill --climb --climb-speeds 0.8 --climb-slopes 10)
+  set_tests_properties(trav_sim_climb PROPERTIES PASS_REGULAR_EXPRESSION
+    "\"condition\": \"bare\", \"speed\": 0.800, \"limit_deg\": 3[0-9][.].*\"condition\": \"high_grass\"")
+  add_test(NAME trav_sim_climb_bad_condition COMMAND trav_sim --climb --climb-conditions mud)
+  set_tests_properties(trav_sim_climb_bad_condition PROPERTIES PASS_REGULAR_EXPRESSION "unknown ground condition 'mud'")
   # The offline runner on a bag written by the test: one grid per cloud, the occupancy bag, the same
   # grid as the file mode, and wrong-type / missing topics and a missing transform named.
   add_test(NAME trav_costmap_bag
