@@ -82,6 +82,9 @@ options:
                      largest tilt), written to <out>/pooled.md and printed; a trial in two runs is
                      refused, as are runs of different trial draws or settings
   --replace          --pool: a trial found again in a later run replaces the earlier one
+  --compare A,B      two results folders (or results.json files) of the same trials run twice:
+                     per scene, navigator and method, how many trials ended differently
+                     (<out>/run_to_run.md, printed): how far apart two rows must be to differ
   --help             this text
 )";
 
@@ -174,6 +177,22 @@ int pool(const cli::Options& opt) {
   return 0;
 }
 
+// --compare: the same trials of two runs, side by side.
+int compare(const cli::Options& opt) {
+  std::vector<ResultsFile> runs;
+  for (const std::string& p : splitList(opt.get("compare", ""))) {
+    const fs::path path = fs::is_directory(p) ? fs::path(p) / "results.json" : fs::path(p);
+    runs.push_back(readResultsFile(path));
+  }
+  if (runs.size() != 2) throw std::invalid_argument("--compare needs two results folders, A,B");
+  const std::string table = runToRunTable(compareRuns(runs[0], runs[1]), runs[0], runs[1]);
+  const fs::path out = opt.get("out", "results");
+  fs::create_directories(out);
+  std::ofstream(out / "run_to_run.md") << table;
+  std::printf("%s", table.c_str());
+  return 0;
+}
+
 // One move_base graph per scene, seed and method, its logs under <out>/move_base/.
 MoveBaseNavigator moveBaseNavigator(const EvalSettings& settings) {
   return [settings](const MoveBaseJob& job, const std::function<void(const MoveBaseTrial&)>& on_trial,
@@ -187,6 +206,7 @@ MoveBaseNavigator moveBaseNavigator(const EvalSettings& settings) {
 
 int run(const cli::Options& opt) {
   if (opt.has("pool")) return pool(opt);
+  if (opt.has("compare")) return compare(opt);
   const EvalSettings settings = parseSettings(opt);
   const std::vector<std::string> names =
       opt.has("methods") ? splitList(opt.get("methods", "")) : defaultEvalMethods();
@@ -216,7 +236,7 @@ int main(int argc, char** argv) {
   try {
     cli::Options opt(argc, argv, 1, kUsage,
                      {"out", "scenes", "seeds", "methods", "trials", "routes", "route-seconds", "weights-dir", "threads",
-                      "jobs", "calibration", "navigator", "real-time-factor", "pool"},
+                      "jobs", "calibration", "navigator", "real-time-factor", "pool", "compare"},
                      {"quick", "no-navigation", "no-costmap", "no-footprint-guard", "replace"});
     if (opt.helpRequested()) return 0;
     return run(opt);

@@ -672,4 +672,66 @@ std::string pooledTable(const std::vector<PooledRow>& rows) {
   return t.str();
 }
 
+// --- The same trials run twice -------------------------------------------------------------------------------
+
+namespace {
+
+std::map<TrialKey, const TrialRecord*> byKey(const ResultsFile& run) {
+  std::map<TrialKey, const TrialRecord*> out;
+  for (const TrialRecord& t : run.trials) out[keyOf(t)] = &t;
+  return out;
+}
+
+}  // namespace
+
+std::vector<RunToRunRow> compareRuns(const ResultsFile& a, const ResultsFile& b) {
+  const auto in_b = byKey(b);
+  std::map<std::tuple<std::string, std::string, std::string>, RunToRunRow> rows;
+  for (const TrialRecord& t : a.trials) {
+    const auto it = in_b.find(keyOf(t));
+    if (it == in_b.end()) continue;
+    const TrialRecord& u = *it->second;
+    if ((t.pose.start - u.pose.start).norm() > 1e-6 || (t.pose.goal - u.pose.goal).norm() > 1e-6)
+      throw std::runtime_error(t.scene + " seed " + std::to_string(t.seed) + " trial " + std::to_string(t.trial) +
+                               ": another start or goal in the second run (another trial draw)");
+    RunToRunRow& r = rows[{t.scene, t.navigator, t.result.method}];
+    r.scene = t.scene;
+    r.navigator = t.navigator;
+    r.method = t.result.method;
+    ++r.trials;
+    r.outcome_changed += t.result.outcome != u.result.outcome;
+    r.success_changed += t.result.success != u.result.success;
+  }
+  if (rows.empty()) throw std::runtime_error("the two runs share no trial");
+  std::vector<RunToRunRow> out;
+  for (auto& [key, r] : rows) {
+    r.success_changed_ci = wilsonInterval(r.success_changed, r.trials);
+    out.push_back(r);
+  }
+  return out;
+}
+
+std::string runToRunTable(const std::vector<RunToRunRow>& rows, const ResultsFile& a, const ResultsFile& b) {
+  std::ostringstream t;
+  t << "| scene | navigator | method | trials in both | outcome changed | success changed [95 % CI] |\n"
+       "|---|---|---|---|---|---|\n";
+  for (const RunToRunRow& r : rows) {
+    char ci[64];
+    std::snprintf(ci, sizeof ci, "%d (%.0f %% [%.0f, %.0f])", r.success_changed, 100.0 * r.success_changed / r.trials,
+                  100.0 * r.success_changed_ci.lo, 100.0 * r.success_changed_ci.hi);
+    t << "| " << r.scene << " | " << r.navigator << " | " << r.method << " | " << r.trials << " | "
+      << r.outcome_changed << " | " << ci << " |\n";
+  }
+  const auto in_b = byKey(b);
+  std::ostringstream changed;
+  for (const TrialRecord& x : a.trials) {
+    const auto it = in_b.find(keyOf(x));
+    if (it == in_b.end() || x.result.outcome == it->second->result.outcome) continue;
+    changed << "- " << x.scene << " seed " << x.seed << " trial " << x.trial << " " << x.navigator << " "
+            << x.result.method << ": " << x.result.outcome << " → " << it->second->result.outcome << "\n";
+  }
+  if (!changed.str().empty()) t << "\nTrials whose outcome changed (first run → second):\n\n" << changed.str();
+  return t.str();
+}
+
 }  // namespace trav_costmap::eval

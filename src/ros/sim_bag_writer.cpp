@@ -1,6 +1,7 @@
 // rosbag recording of the simulator (see sim_bag_writer.hpp).
 #include "trav_costmap/ros/sim_bag_writer.hpp"
 
+#include <geometry_msgs/Twist.h>
 #include <stdexcept>
 
 #include <rosbag/bag.h>
@@ -78,6 +79,10 @@ void SimBagWriter::onOdometry(const sim::OdometrySample& s) {
   tf2_msgs::TFMessage tf;
   tf.transforms.push_back(sim_ros::toOdomTransform(m));
   impl_->write("tf", m.header.stamp, tf);
+  geometry_msgs::Twist cmd;
+  cmd.linear.x = s.command.x();
+  cmd.angular.z = s.command.y();
+  impl_->write(sim_ros::kCmdVelTopic, m.header.stamp, cmd);
 }
 
 void SimBagWriter::onCamera(const sim::CameraFrame& f) {

@@ -500,6 +500,7 @@ struct Simulator::Impl {
       o.pose = P;
       o.linear_velocity = R.transpose() * v;
       o.angular_velocity = R.transpose() * w;
+      o.command = Eigen::Vector2d(v_cmd, w_cmd);
       sink->onOdometry(o);
     }
     if (config.camera.enabled && steps % std::uint64_t(camera_every) == 0 && sink) {

@@ -320,3 +320,29 @@ TEST(Evaluation, OracleInTheDefaultMethodsForBothNavigators) {
   s.navigators = {"move_base"};
   EXPECT_NO_THROW(checkEvalSettings(s, {"ours", "ours_octomap"}));
 }
+
+TEST(Report, RunToRunCountsTheSameTrialsThatEndedDifferently) {
+  const ResultsFile a = run({record(500, 1, result("ours", "goal")), record(500, 2, result("ours", "stuck")),
+                             record(500, 3, result("ours", "collision")), record(500, 4, result("ours", "goal")),
+                             record(500, 1, result("tns", "goal")), record(501, 9, result("ours", "goal"))});
+  const ResultsFile b = run({record(500, 1, result("ours", "goal")), record(500, 2, result("ours", "goal")),
+                             record(500, 3, result("ours", "stuck")), record(500, 4, result("ours", "goal")),
+                             record(500, 1, result("tns", "goal"))});
+  const std::vector<RunToRunRow> rows = compareRuns(a, b);
+  ASSERT_EQ(rows.size(), 2u);  // hill/move_base/ours and hill/move_base/tns; seed 501 only in a
+  const RunToRunRow& ours = rows[0].method == "ours" ? rows[0] : rows[1];
+  EXPECT_EQ(ours.trials, 4);
+  EXPECT_EQ(ours.outcome_changed, 2);  // stuck → goal, collision → stuck
+  EXPECT_EQ(ours.success_changed, 1);  // only the first changed success
+  const Interval w = wilsonInterval(1, 4);
+  EXPECT_DOUBLE_EQ(ours.success_changed_ci.lo, w.lo);
+  EXPECT_DOUBLE_EQ(ours.success_changed_ci.hi, w.hi);
+  const std::string table = runToRunTable(rows, a, b);
+  EXPECT_NE(table.find("| hill | move_base | ours | 4 | 2 | 1 (25 %"), std::string::npos) << table;
+  EXPECT_NE(table.find("seed 500 trial 3 move_base ours: collision → stuck"), std::string::npos) << table;
+  // Another draw, or nothing in common, is refused.
+  TrialRecord moved = record(500, 1, result("ours", "goal"));
+  moved.pose.goal = {5.0, 5.0};
+  EXPECT_THROW(compareRuns(a, run({moved})), std::runtime_error);
+  EXPECT_THROW(compareRuns(a, run({record(502, 1, result("ours", "goal"))})), std::runtime_error);
+}

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <map>
 
+#include <geometry_msgs/Twist.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <sensor_msgs/Image.h>
@@ -55,6 +56,12 @@ TEST(SimBag, WritesTheTopicsARobotWould) {
       EXPECT_EQ(im->data.size(), 64u * 48u * 4u);
       depth_ok = true;
     }
+    if (m.getTopic() == "/cmd_vel") {
+      const auto cmd = m.instantiate<geometry_msgs::Twist>();
+      ASSERT_TRUE(cmd);
+      EXPECT_DOUBLE_EQ(cmd->linear.x, 0.5);  // the command in force
+      EXPECT_DOUBLE_EQ(cmd->angular.z, 0.0);
+    }
     if (m.getTopic() == "/imu/data") {
       const auto imu = m.instantiate<sensor_msgs::Imu>();
       ASSERT_TRUE(imu);
@@ -67,6 +74,7 @@ TEST(SimBag, WritesTheTopicsARobotWould) {
   EXPECT_NEAR(fz_sum / 200, 9.81, 0.5);
   EXPECT_EQ(count["/odom"], 50);
   EXPECT_EQ(count["/tf"], 50);
+  EXPECT_EQ(count["/cmd_vel"], 50);
   EXPECT_EQ(count["/tf_static"], 1);
   EXPECT_EQ(count["/camera/color/image_raw"], 10);
   EXPECT_EQ(count["/camera/semantic/image_raw"], 10);

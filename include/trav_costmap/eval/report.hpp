@@ -190,4 +190,21 @@ std::vector<PooledRow> pooledRows(const std::vector<TrialRecord>& trials);
 /// The pooled rows as a Markdown table.
 std::string pooledTable(const std::vector<PooledRow>& rows);
 
+// --- The same trials run twice ---------------------------------------------------------------------
+
+/// How often the same trial (scene, seed, trial, navigator, method) ended differently in two runs:
+/// per scene, navigator and method, the trials both runs hold, those whose outcome differs, those
+/// whose success differs, and the Wilson interval of the share that differs in success (trav_eval
+/// --compare: how far apart two success rates must be before they differ).
+struct RunToRunRow {
+  std::string scene, navigator, method;
+  int trials = 0, outcome_changed = 0, success_changed = 0;
+  Interval success_changed_ci;
+};
+/// @throw std::runtime_error when the runs share no trial or a shared trial has another start or goal.
+std::vector<RunToRunRow> compareRuns(const ResultsFile& a, const ResultsFile& b);
+
+/// The rows as a Markdown table, with the trials whose outcome changed listed below.
+std::string runToRunTable(const std::vector<RunToRunRow>& rows, const ResultsFile& a, const ResultsFile& b);
+
 }  // namespace trav_costmap::eval

@@ -9,6 +9,7 @@
 //   /imu/data                    sensor_msgs/Imu, frame imu_link
 //   /odom                        nav_msgs/Odometry odom → base_link (twist in base_link)
 //   /tf                          odom → base_link at the odometry rate
+//   /cmd_vel                     geometry_msgs/Twist, the command in force, at the odometry rate
 //   /tf_static                   base_link → camera_link → camera_color_optical_frame, base_link → imu_link
 //   /sim/events                  std_msgs/String, one line per collision / rollover / stuck
 #pragma once

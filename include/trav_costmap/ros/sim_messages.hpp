@@ -33,6 +33,8 @@ inline constexpr const char* kSemanticInfoTopic = "camera/semantic/camera_info";
 inline constexpr const char* kCloudTopic = "camera/depth/points";
 inline constexpr const char* kImuTopic = "imu/data";
 inline constexpr const char* kOdomTopic = "odom";
+/// The command in force, as a robot's bag records it (geometry_msgs/Twist, at the odometry's rate).
+inline constexpr const char* kCmdVelTopic = "cmd_vel";
 inline constexpr const char* kEventsTopic = "sim/events";
 inline constexpr const char* kGroundTruthTopic = "sim/ground_truth";
 

@@ -37,6 +37,9 @@ struct OdometrySample {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();   ///< body frame [m/s]
   Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();  ///< body frame [rad/s]
+  /// The command in force (setCommand, after its clamping): v [m/s] and ω [rad/s]. Against the
+  /// true speed above it gives the wheels' slip (core/labels.hpp slipRatio).
+  Eigen::Vector2d command = Eigen::Vector2d::Zero();
 };
 
 /// kLeftMap: the vehicle drove off the terrain's edge (nothing beyond it holds it up).
