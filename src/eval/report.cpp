@@ -297,7 +297,10 @@ void writeReadme(const EvalReport& report, const ReportTexts& t, const fs::path&
   readme << t.orderings;
   if (fs::exists(out / "table3.md")) readme << "## Table 3: ablation (from training)\n\n" << readText(out / "table3.md") << "\n";
   readme << "## The paper's Tables 1 and 2\n\n" << kPaperTables << "\n";
-  if (!findings.empty() && fs::exists(findings)) readme << readText(findings);
+  // One copy of the findings, in the source tree: the README links to it.
+  if (!findings.empty() && fs::exists(findings))
+    readme << "## What the results say\n\n" << findings.filename().string() << " in the source tree's launch_docs/ "
+           << "(launch_docs/" << findings.filename().string() << ") says what the committed results in results/ show.\n";
   writeText(out / "README.md", readme.str());
 }
 

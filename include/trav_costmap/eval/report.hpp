@@ -158,8 +158,8 @@ ReportTexts reportTexts(const EvalReport& report);
 
 /// Writes table1.md, obstacle_causes.md, table2.md, trial_draw.md, failures.md (the non-empty
 /// ones), results.json and README.md into `out`; `table3` (the training's ablation, TABLE3.md) is
-/// copied as table3.md where it exists, and `findings` (evaluation_findings.md) appended to the
-/// README where it exists.
+/// copied as table3.md where it exists, and the README ends with a pointer to `findings`
+/// (evaluation_findings.md, which says what the committed results show) where it exists.
 ReportTexts writeReport(const EvalReport& report, const std::filesystem::path& out, const std::filesystem::path& table3,
                         const std::filesystem::path& findings);
 
