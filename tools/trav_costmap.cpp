@@ -164,7 +164,7 @@ int reportNothingObserved(const std::string& path, const GridStats& stats) {
 int runFile(const std::string& path, const cli::Options& opt) {
   tools::OfflineConfig config = tools::offlineConfig(opt, kShippedWeights);
   // One point per leaf stands for every hit of the leaf: the net judges cells from one point on.
-  if (isMapFile(path)) config.pipeline.safety_net.min_points = kMapCloudMinPoints;
+  if (isMapFile(path)) useMapCloud(config.pipeline.safety_net);
   const Velocity velocity = opt.has("velocity") ? tools::parseVelocity(opt.get("velocity", ""), "--velocity")
                                                 : Velocity{0.8, 0.0};
   if (opt.has("pose") && !isMapFile(path)) throw std::invalid_argument("--pose needs a map file (.ot or .bt)");

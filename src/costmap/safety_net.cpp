@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "trav_costmap/core/semantic_classes.hpp"
+#include "trav_costmap/core/semantic_octomap.hpp"
 
 namespace trav_costmap {
 namespace {
@@ -98,6 +99,8 @@ ClassMask pushableClassesDefault() {
   m[semantic::kHighGrass] = true;
   return m;
 }
+
+void useMapCloud(SafetyNetConfig& config) { config.min_points = kMapCloudMinPoints; }
 
 SafetyNetExemption safetyNetExemption(float count, float semantic, const SafetyNetConfig& config) {
   if (count < float(config.min_points)) return SafetyNetExemption::kSparse;

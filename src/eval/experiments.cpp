@@ -259,7 +259,7 @@ PipelineConfig pipelineConfigOf(const EvalMethod& method) {
   PipelineConfig p;
   p.safety_net.enabled = method.safety_net;
   // A cloud drawn from the map has one point per leaf, standing for all of its hits (as in the node).
-  if (method.accumulate_octomap) p.safety_net.min_points = kMapCloudMinPoints;
+  if (method.accumulate_octomap) useMapCloud(p.safety_net);
   return p;
 }
 

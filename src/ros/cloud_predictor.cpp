@@ -46,7 +46,7 @@ namespace {
 // With accumulation every point of the grid's cloud is one OctoMap leaf standing for all of its
 // hits, so the safety net judges cells from one point on.
 PipelineParams withAccumulation(PipelineParams p) {
-  if (p.accumulate == "octomap") p.pipeline.safety_net.min_points = kMapCloudMinPoints;
+  if (p.accumulate == "octomap") useMapCloud(p.pipeline.safety_net);
   return p;
 }
 }  // namespace

@@ -13,6 +13,7 @@
 #include "trav_costmap/costmap/cost_conversion.hpp"
 #include "trav_costmap/costmap/patches.hpp"
 #include "trav_costmap/costmap/pipeline.hpp"
+#include "trav_costmap/core/semantic_octomap.hpp"
 #include "trav_costmap/costmap/safety_net.hpp"
 #include "trav_costmap/costmap/tns.hpp"
 #include "trav_costmap/costmap/traversability_grid.hpp"
@@ -322,6 +323,16 @@ SemanticCloud missedObstacleScene() {
   return cloud;
 }
 }  // namespace
+
+TEST(SafetyNet, AMapCloudIsJudgedFromOnePointOn) {
+  SafetyNetConfig net;
+  ASSERT_GT(net.min_points, 1);
+  const int column_min = net.column_min_points;
+  useMapCloud(net);
+  EXPECT_EQ(net.min_points, kMapCloudMinPoints);
+  EXPECT_EQ(net.column_min_points, column_min);  // the column rule keeps its own minimum
+  EXPECT_NO_THROW(net.validate());
+}
 
 TEST(SafetyNet, StepsBeyondTheVehicleAreLethalWhateverTheClass) {
   CostmapPipeline pipeline(PipelineConfig{}, std::make_unique<ConstantMethod>());

@@ -99,6 +99,12 @@ struct SafetyNetConfig {
   void validate() const;
 };
 
+/// The net for a cloud drawn from an accumulated map (the node's `accumulate: octomap`, an OctoMap
+/// file): each point stands for every hit of its leaf, so the step rule judges cells from one point
+/// on (min_points = kMapCloudMinPoints); the column rule keeps its own minimum. The one place this
+/// rule is written: the node, the evaluation and the offline runner call it.
+void useMapCloud(SafetyNetConfig& config);
+
 /// Why the net leaves a cell unjudged: fewer than min_points points, or a pushable majority class
 /// (in that order); kJudged when the step rule applies to it.
 enum class SafetyNetExemption : std::uint8_t { kJudged, kSparse, kPushable };
