@@ -127,17 +127,21 @@ class TraversabilityNodeTest(unittest.TestCase):
     def publish_tf(self, stamp: rospy.Time) -> None:
         self.tf_pub.publish(robot_tf(stamp))
 
+    def publish_pose(self, stamp: rospy.Time) -> None:
+        """tf and odometry (0.5 m/s ahead) at `stamp`, as a robot publishes them beside its cloud."""
+        self.publish_tf(stamp)
+        odom = Odometry()
+        odom.header.stamp, odom.header.frame_id, odom.child_frame_id = stamp, "odom", "base_link"
+        odom.twist.twist.linear.x = 0.5
+        self.odom_pub.publish(odom)
+
     def send(self, make_msg, settle: float = 0.3, timeout: float = 10.0) -> OccupancyGrid | None:
         """Publishes tf + odom + a cloud until a new grid arrives (or `timeout` seconds pass)."""
         before = len(self.grids)
         deadline = time.time() + timeout
         while time.time() < deadline:
             stamp = rospy.Time.now()
-            self.publish_tf(stamp)
-            odom = Odometry()
-            odom.header.stamp, odom.header.frame_id, odom.child_frame_id = stamp, "odom", "base_link"
-            odom.twist.twist.linear.x = 0.5
-            self.odom_pub.publish(odom)
+            self.publish_pose(stamp)
             time.sleep(0.05)
             self.cloud_pub.publish(make_msg(stamp))
             time.sleep(settle)
@@ -153,11 +157,7 @@ class TraversabilityNodeTest(unittest.TestCase):
         self.wait_until_idle()
         before = len(self.grids)
         stamp = rospy.Time.now()
-        self.publish_tf(stamp)
-        odom = Odometry()
-        odom.header.stamp, odom.header.frame_id, odom.child_frame_id = stamp, "odom", "base_link"
-        odom.twist.twist.linear.x = 0.5
-        self.odom_pub.publish(odom)
+        self.publish_pose(stamp)
         time.sleep(0.05)
         self.cloud_pub.publish(msg_of_stamp(stamp))
         deadline = time.time() + timeout
