@@ -19,6 +19,8 @@
 #include <tuple>
 #include <vector>
 
+#include <geometry_msgs/Twist.h>
+#include <geometry_msgs/TwistStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
@@ -120,6 +122,15 @@ options:
                         static stability angle from track, wheelbase and centre-of-mass height
                         (default: the shipped urdf/husky_like.urdf; launch_docs/labels.md)
   --no-rollover         bumpiness alpha alone, without the rollover term
+  --reference-topic T   the speed the wheels were asked for, for the slip of the traction term
+                        (launch_docs/labels.md, "Traction"): geometry_msgs/Twist or TwistStamped,
+                        linear.x, the command in force (default: /cmd_vel, which trav_sim records).
+                        A command counts only once it has held for 1 s (the speed controller's lag
+                        is not slip). A bag without the topic gets no traction term (said per bag)
+  --wheel-odom-topic T  instead of the command: the wheels' own speed, nav_msgs/Odometry twist
+                        linear.x of the wheel encoders; --odom-topic must then be a localisation
+                        that does not come from the wheels (GPS, lidar or visual odometry)
+  --no-traction         the label without the traction term (the slip is still stored)
   --unbalanced-out FILE also write the data set before --balance to FILE (label statistics:
                         training/label_stats.py)
   --jobs N              read and cut N bags at once, one thread each (default: 1); the data set is
@@ -261,6 +272,7 @@ std::vector<BalanceRule> parseBalance(const std::string& text) {
 struct BagReport {
   std::size_t clouds = 0, imu = 0, odom = 0, tf_failures = 0, unlabelled_clouds = 0, unmapped_points = 0;
   std::size_t imu_gaps = 0, odom_gaps = 0;
+  std::size_t reference = 0;  // reference speed samples (--reference-topic / --wheel-odom-topic)
   // Segmenter drives: colour images turned into clouds, the time that took, and the images skipped
   // (no depth image or camera_info near their stamp, or a frame the segmenter refused).
   std::size_t segmented_frames = 0, unmatched_frames = 0, bad_frames = 0;
@@ -315,13 +327,15 @@ struct Topics {
   std::string cloud, imu, odom, odom_frame;
   std::string rgb, depth, info;  // the camera's, for the segmenter
   std::string truth_image;       // a semantic image of true classes, only to report the segmenter's agreement
+  std::string reference;         // the slip's reference speed: a command (Twist) or wheel odometry
 };
 
 Topics topicsFrom(const cli::Options& opt) {
   return {opt.get("cloud-topic", "/camera/depth/points"), opt.get("imu-topic", "/imu/data"), opt.get("odom-topic", "/odom"),
           opt.get("odom-frame", "odom"), opt.get("rgb-topic", "/camera/color/image_raw"),
           opt.get("depth-topic", "/camera/depth/image_raw"), opt.get("camera-info-topic", "/camera/color/camera_info"),
-          opt.get("truth-image-topic", "/camera/semantic/image_raw")};
+          opt.get("truth-image-topic", "/camera/semantic/image_raw"),
+          opt.has("wheel-odom-topic") ? opt.get("wheel-odom-topic", "") : opt.get("reference-topic", "/cmd_vel")};
 }
 
 // The segmenter drives' settings (--semantics segmenter or mix).
@@ -366,7 +380,13 @@ bool bagUsable(const std::string& path, const Topics& topics, SemanticsChoice se
     checkTopicTypes(bag, path, wanted);
     rosbag::View all(bag);
     std::set<std::string> present;
-    for (const auto* c : all.getConnections()) present.insert(c->topic);
+    for (const auto* c : all.getConnections()) {
+      present.insert(c->topic);
+      if (c->topic == topics.reference && c->datatype != "geometry_msgs/Twist" &&
+          c->datatype != "geometry_msgs/TwistStamped" && c->datatype != "nav_msgs/Odometry")
+        throw std::invalid_argument(path + ": the reference speed's topic " + topics.reference + " carries " +
+                                    c->datatype + ", not geometry_msgs/Twist, TwistStamped or nav_msgs/Odometry");
+    }
     for (const auto& [needed, type] : wanted) {
       if (!present.count(needed)) {
         std::cerr << "trav_dataset: " << path << " has no messages on " << needed
@@ -398,12 +418,23 @@ void addTransforms(const rosbag::MessageInstance& m, const std::string& name, tf
   }
 }
 
+// A reference speed message: (stamp, linear.x) of a command (Twist: the bag's receipt time, as it
+// has no header; TwistStamped) or of wheel odometry; nullopt for another type.
+std::optional<std::pair<double, double>> referenceSpeed(const rosbag::MessageInstance& m) {
+  if (auto twist = m.instantiate<geometry_msgs::Twist>()) return std::make_pair(m.getTime().toSec(), twist->linear.x);
+  if (auto stamped = m.instantiate<geometry_msgs::TwistStamped>())
+    return std::make_pair(stamped->header.stamp.toSec(), stamped->twist.linear.x);
+  if (auto odom = m.instantiate<nav_msgs::Odometry>())
+    return std::make_pair(odom->header.stamp.toSec(), odom->twist.twist.linear.x);
+  return std::nullopt;
+}
+
 // Pass 1: tf, odometry (into the builder) and the raw IMU messages (clouds need the whole tf
 // history of the drive, the IMU its mounting from tf).
 void readMotion(rosbag::Bag& bag, const Topics& topics, const std::string& name, tf2::BufferCore& tf,
                 DatasetBuilder& builder, BagReport& r, const DriveLog& log, std::vector<RawImu>& raw_imu,
                 std::string& imu_frame) {
-  rosbag::View pass1(bag, rosbag::TopicQuery({"/tf", "/tf_static", topics.imu, topics.odom}));
+  rosbag::View pass1(bag, rosbag::TopicQuery({"/tf", "/tf_static", topics.imu, topics.odom, topics.reference}));
   std::size_t i = 0;
   const std::size_t n1 = pass1.size();
   StampWatch imu_watch{name, topics.imu, 0.1, log.out}, odom_watch{name, topics.odom, 0.2, log.out};
@@ -418,18 +449,26 @@ void readMotion(rosbag::Bag& bag, const Topics& topics, const std::string& name,
         raw_imu.push_back(rawImu(*msg));
         ++r.imu;
       }
+    } else if (m.getTopic() == topics.reference) {
+      if (auto speed = referenceSpeed(m)) {
+        builder.addReferenceSpeed(speed->first, speed->second);
+        ++r.reference;
+      }
     } else if (auto msg = m.instantiate<nav_msgs::Odometry>()) {
       const double t = msg->header.stamp.toSec();
       odom_watch.check(t);
       Eigen::Isometry3d pose;
       tf2::fromMsg(msg->pose.pose, pose);
       builder.addOdometry({t, pose, std::hypot(msg->twist.twist.linear.x, msg->twist.twist.linear.y),
-                           msg->twist.twist.angular.z});
+                           msg->twist.twist.angular.z, msg->twist.twist.linear.x});
       ++r.odom;
     }
   }
   r.imu_gaps = imu_watch.gaps;
   r.odom_gaps = odom_watch.gaps;
+  if (r.reference == 0)
+    log.out << "trav_dataset: " << name << ": no reference speed on " << topics.reference
+            << ": no traction term for this drive (launch_docs/labels.md, \"Traction\")\n";
 }
 
 // One cloud message as the builder takes it (labels mapped, or from display colours); nullopt
@@ -836,6 +875,8 @@ DatasetConfig datasetConfig(const cli::Options& opt) {
     std::tie(config.bandpower.f_min, config.bandpower.f_max) = parsePair(opt.get("hdif-band", ""), "hdif-band", "Hz");
   config.view_seed = static_cast<std::uint64_t>(opt.getInt("view-seed", static_cast<long>(config.view_seed)));
   setRollover(opt, config);
+  config.traction = !opt.has("no-traction");
+  if (opt.has("wheel-odom-topic")) config.slip.settle = 0.0;  // the wheels' speed has no controller lag
   config.validate();
   setReference(opt, config);
   return config;
@@ -888,6 +929,9 @@ void printCounts(const Dataset& data, const DatasetConfig& config, const BagRepo
     std::printf("  patch views: one frame each, from %.1f / %.1f / %.1f m away (10th / 50th / 90th percentile)\n",
                 d[d.size() / 10], d[d.size() / 2], d[d.size() * 9 / 10]);
   }
+  std::printf("  traction: %zu reference speeds; %zu labels with a slip, %zu of them lowered by the traction margin%s\n",
+              data.counts.reference_speeds, data.counts.labels_with_slip, data.counts.labels_lowered_by_traction,
+              config.traction ? "" : " (--no-traction: not applied)");
   std::printf("  clouds: %zu placed, %zu without transform, %zu without labels; gaps: %zu IMU, %zu odometry\n",
               data.counts.clouds, total.tf_failures, total.unlabelled_clouds, total.imu_gaps, total.odom_gaps);
   for (std::size_t d = 0; d < data.imu_rate.size() && d < data.trajectory_names.size(); ++d) {
@@ -953,8 +997,8 @@ int main(int argc, char** argv) {
                             "view-seed", "label-map", "base-frame", "imu-rotation", "hdif-band", "label-window",
                             "vehicle", "unbalanced-out", "jobs", "semantics", "segmenter-weights",
                             "segmenter-threads", "rgb-topic", "depth-topic", "camera-info-topic",
-                            "principal-point-offset", "truth-image-topic"},
-                           {"no-rollover"});
+                            "principal-point-offset", "truth-image-topic", "reference-topic", "wheel-odom-topic"},
+                           {"no-rollover", "no-traction"});
     if (opt.helpRequested()) return 0;
     if (bags.empty()) throw std::invalid_argument("no bag given (see --help)");
     const std::size_t jobs = jobCount(opt);

@@ -310,6 +310,46 @@ double slipAt(const std::vector<double>& t, const std::vector<double>& ground_sp
   return slipRatio(ground / double(n), reference / double(n), min_reference);
 }
 
+void SlipConfig::validate() const {
+  if (!(window >= 0.0) || !std::isfinite(window))
+    throw std::invalid_argument("SlipConfig: window must be >= 0 and finite, got " + std::to_string(window));
+  if (!(settle >= 0.0) || !std::isfinite(settle))
+    throw std::invalid_argument("SlipConfig: settle must be >= 0 and finite, got " + std::to_string(settle));
+  if (!(min_reference > 0.0) || !std::isfinite(min_reference))
+    throw std::invalid_argument("SlipConfig: min_reference must be > 0 and finite, got " +
+                                std::to_string(min_reference));
+  if (!(settle_tolerance > 0.0) || !std::isfinite(settle_tolerance))
+    throw std::invalid_argument("SlipConfig: settle_tolerance must be > 0 and finite, got " +
+                                std::to_string(settle_tolerance));
+}
+
+double settledSlipAt(const std::vector<double>& t, const std::vector<double>& ground_speed,
+                     const std::vector<double>& reference_speed, double at, const SlipConfig& config) {
+  config.validate();
+  const double slip = slipAt(t, ground_speed, reference_speed, at, config.window, config.min_reference);
+  if (std::isnan(slip) || t.empty()) return std::numeric_limits<double>::quiet_NaN();
+  const double from = at - 0.5 * config.window - config.settle, to = at + 0.5 * config.window;
+  if (t.front() > from) return std::numeric_limits<double>::quiet_NaN();  // not seen for long enough
+  const auto nearest = std::lower_bound(t.begin(), t.end(), at);
+  const std::size_t k = std::min<std::size_t>(std::size_t(nearest - t.begin()), t.size() - 1);
+  const double value = reference_speed[k];
+  for (auto it = std::lower_bound(t.begin(), t.end(), from); it != t.end() && *it <= to; ++it) {
+    const double r = reference_speed[std::size_t(it - t.begin())];
+    if (!std::isfinite(r) || std::abs(r - value) > config.settle_tolerance) return std::numeric_limits<double>::quiet_NaN();
+  }
+  return slip;
+}
+
+double tractionMargin(double slip) {
+  if (std::isnan(slip)) return slip;
+  return std::clamp(1.0 - slip, 0.0, 1.0);
+}
+
+double withTraction(double label, double slip) {
+  const double margin = tractionMargin(slip);
+  return std::isnan(margin) ? label : std::min(label, margin);
+}
+
 GravityCheck checkGravityUp(const std::vector<std::array<double, 3>>& f, const std::string& frame,
                             double tolerance_deg) {
   GravityCheck g;

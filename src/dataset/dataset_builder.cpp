@@ -169,6 +169,8 @@ void DatasetConfig::validate() const {
   if (rollover_stability_angle && !(*rollover_stability_angle > 0 && *rollover_stability_angle < M_PI / 2))
     throw std::invalid_argument("DatasetConfig: rollover_stability_angle must lie in (0, pi/2) rad");
   if (view_tries < 1) throw std::invalid_argument("DatasetConfig: view_tries must be ≥ 1");
+  slip.validate();
+  requirePositive(reference_max_age, "DatasetConfig: reference_max_age [s]");
   features.validate(resolution);
 }
 
@@ -191,6 +193,7 @@ void DatasetBuilder::beginTrajectory(const std::string& name, Semantics semantic
   map_.clear();
   odom_.clear();
   imu_.clear();
+  reference_.clear();
   clouds_.clear();
   open_ = true;
 }
@@ -238,6 +241,16 @@ void DatasetBuilder::addImu(const ImuSample& s) {
   }
   data_.counts.imu++;
   imu_.push_back(s);
+}
+
+void DatasetBuilder::addReferenceSpeed(double t, double speed) {
+  if (!open_) beginTrajectory("drive" + std::to_string(first_trajectory_ + trajectoryCount()));
+  if (!reference_.empty() && !(t > reference_.back().first)) {
+    data_.counts.out_of_order++;
+    return;
+  }
+  data_.counts.reference_speeds++;
+  reference_.emplace_back(t, speed);
 }
 
 // Cuts the patches of one drive's samples, from the global map or from one earlier cloud
@@ -354,6 +367,7 @@ void DatasetBuilder::endTrajectory() {
   Drive& drive = drives_.back();
   drive.imu = imu_;
   for (const auto& o : odom_) drive.motion.push_back(motionOf(o));
+  slipSeries(drive);
   if (odom_.empty()) {
     clouds_.clear();
     return;
@@ -369,6 +383,20 @@ void DatasetBuilder::endTrajectory() {
   }
   clouds_.clear();
   clouds_.shrink_to_fit();
+}
+
+// The open drive's ground and reference speeds at its odometry's times: the reference is the
+// latest at or before each time, none (NaN) when there is none or it is older than reference_max_age.
+void DatasetBuilder::slipSeries(Drive& drive) const {
+  if (reference_.empty()) return;
+  std::size_t r = 0;
+  for (const OdometrySample& o : odom_) {
+    while (r + 1 < reference_.size() && reference_[r + 1].first <= o.t) ++r;
+    const bool fresh = reference_[r].first <= o.t && o.t - reference_[r].first <= config_.reference_max_age;
+    drive.odom_t.push_back(o.t);
+    drive.ground_speed.push_back(std::isnan(o.forward_speed) ? o.v : o.forward_speed);
+    drive.reference_speed.push_back(fresh ? reference_[r].second : std::numeric_limits<double>::quiet_NaN());
+  }
 }
 
 void DatasetBuilder::appendSample(const float* patch, std::size_t floats, const OdometrySample& o, double t, double t0,
@@ -399,6 +427,9 @@ void addCounts(DatasetCounts& a, const DatasetCounts& b) {
   a.driving_imu += b.driving_imu;
   a.imu_without_orientation += b.imu_without_orientation;
   a.dropped_balance += b.dropped_balance;
+  a.reference_speeds += b.reference_speeds;
+  a.labels_with_slip += b.labels_with_slip;
+  a.labels_lowered_by_traction += b.labels_lowered_by_traction;
 }
 
 template <typename T>
@@ -467,7 +498,14 @@ Dataset DatasetBuilder::finish() {
       out.counts.dropped_no_hdif++;
       continue;
     }
-    appendLabelledSample(i, label, bandpower, out);
+    const Drive& drive = drives_[p.trajectory];
+    const double slip = drive.odom_t.empty() ? NAN
+                                             : settledSlipAt(drive.odom_t, drive.ground_speed, drive.reference_speed,
+                                                             p.t_abs, config_.slip);
+    const double labelled = config_.traction ? withTraction(label, slip) : label;
+    if (!std::isnan(slip)) out.counts.labels_with_slip++;
+    if (withTraction(label, slip) < label) out.counts.labels_lowered_by_traction++;
+    appendLabelledSample(i, labelled, bandpower, slip, out);
     bandpowers.push_back(bandpower);
   }
   out.counts.samples = out.size();
@@ -506,12 +544,14 @@ void DatasetBuilder::calibrateRisk() {
   }
 }
 
-void DatasetBuilder::appendLabelledSample(std::size_t i, double label, double bandpower, Dataset& out) const {
+void DatasetBuilder::appendLabelledSample(std::size_t i, double label, double bandpower, double slip,
+                                          Dataset& out) const {
   const std::size_t floats = data_.patches.size() / std::max<std::size_t>(1, pending_.size());
   out.patches.insert(out.patches.end(), data_.patches.begin() + i * floats, data_.patches.begin() + (i + 1) * floats);
   out.velocity.push_back(data_.velocity[2 * i]);
   out.velocity.push_back(data_.velocity[2 * i + 1]);
   out.label.push_back(static_cast<float>(label));
+  out.slip.push_back(static_cast<float>(slip));
   out.hdif_bandpower.push_back(static_cast<float>(bandpower));
   out.trajectory.push_back(pending_[i].trajectory);
   out.time.push_back(pending_[i].t);
@@ -621,6 +661,7 @@ Dataset keepSequences(const Dataset& data, const std::vector<bool>& keep, std::s
     out.trajectory.push_back(data.trajectory[i]);
     out.time.push_back(data.time[i]);
     out.view_distance.push_back(i < data.view_distance.size() ? data.view_distance[i] : 0.0f);
+    out.slip.push_back(i < data.slip.size() ? data.slip[i] : NAN);
   }
   for (std::size_t m = 0; m < M; ++m)
     if (keep[m])

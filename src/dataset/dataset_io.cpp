@@ -1,5 +1,7 @@
 #include "trav_costmap/dataset/dataset_io.hpp"
 
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 
 #include "trav_costmap/nn/safetensors.hpp"
@@ -20,7 +22,10 @@ std::string countsJson(const DatasetCounts& c) {
                       {"steady_imu", c.steady_imu},
                       {"driving_imu", c.driving_imu},
                       {"imu_without_orientation", c.imu_without_orientation},
-                      {"dropped_balance", c.dropped_balance}};
+                      {"dropped_balance", c.dropped_balance},
+                      {"reference_speeds", c.reference_speeds},
+                      {"labels_with_slip", c.labels_with_slip},
+                      {"labels_lowered_by_traction", c.labels_lowered_by_traction}};
   return j.dump();
 }
 
@@ -54,6 +59,8 @@ void writeDataset(const Dataset& d, const DatasetConfig& config, const std::stri
   t.push_back({"time", {n}, d.time, {}, DType::F32});
   // A data set assembled by hand may have no view distances: written as 0 (global map).
   t.push_back({"view_distance", {n}, d.view_distance.size() == d.size() ? d.view_distance : std::vector<float>(d.size(), 0.0f), {}, DType::F32});
+  // Hand-assembled data sets and those of drives without a reference speed: NaN (no slip known).
+  t.push_back({"slip", {n}, d.slip.size() == d.size() ? d.slip : std::vector<float>(d.size(), NAN), {}, DType::F32});
   t.push_back({"sequences", {static_cast<std::int64_t>(d.sequences.size()) / std::max<std::int64_t>(1, T), T}, {},
                d.sequences, DType::I32});
   nlohmann::json cfg = {{"sample_period", config.sample_period},
@@ -68,6 +75,9 @@ void writeDataset(const Dataset& d, const DatasetConfig& config, const std::stri
                         {"patch_view", patchViewName(config.patch_view)},
                         {"view_distance", {config.view_min_distance, config.view_max_distance}},
                         {"min_patch_valid", config.min_patch_valid},
+                        {"traction", config.traction},
+                        {"slip", {{"window", config.slip.window}, {"min_reference", config.slip.min_reference},
+                                  {"settle", config.slip.settle}, {"settle_tolerance", config.slip.settle_tolerance}}},
                         {"hdif_band", {config.bandpower.f_min, config.bandpower.f_max}}};
   std::map<std::string, std::string> meta = {
       {"format", "trav_costmap.dataset.v1"},
@@ -98,6 +108,8 @@ Dataset readDataset(const std::string& path) {
   d.time = f.floats("time");
   // Data sets written before the per-frame views have no view distances: 0 (global map).
   d.view_distance = f.has("view_distance") ? f.floats("view_distance") : std::vector<float>(d.time.size(), 0.0f);
+  // Data sets written before the slip was recorded: NaN.
+  d.slip = f.has("slip") ? f.floats("slip") : std::vector<float>(d.time.size(), NAN);
   for (auto v : f.ints("trajectory")) d.trajectory.push_back(static_cast<std::int32_t>(v));
   for (auto v : f.ints("sequences")) d.sequences.push_back(static_cast<std::int32_t>(v));
   d.trajectory_names = nlohmann::json::parse(f.metadata("trajectories")).get<std::vector<std::string>>();

@@ -19,8 +19,8 @@ constexpr double kPartSeconds = 0.5;  // the window's parts checked for sliding 
 constexpr double kPlaneWidth = 4.0;   // across the slope [m]
 constexpr double kMargin = 3.0;       // plane beyond the start (room to slide back) and the end [m]
 
-/// A plane `length` [m] long along x (x from 0), kPlaneWidth wide, rising at `slope_deg`; in
-/// high grass everywhere for kHighGrass.
+}  // namespace
+
 World inclinedPlane(double length, double slope_deg, GroundCondition condition) {
   constexpr double kRes = 0.1;
   const int nx = int(std::ceil(length / kRes)) + 1, ny = int(std::ceil(kPlaneWidth / kRes)) + 1;
@@ -43,8 +43,6 @@ World inclinedPlane(double length, double slope_deg, GroundCondition condition) 
   }
   return World(std::move(t), std::move(objects));
 }
-
-}  // namespace
 
 std::string groundConditionName(GroundCondition condition) {
   switch (condition) {

@@ -333,6 +333,50 @@ TEST(Slip, RatioOfGroundToReferenceSpeedAndNaNWhenStanding) {
   EXPECT_THROW(slipRatio(0.5, 0.5, std::nan("")), std::invalid_argument);
 }
 
+TEST(Slip, ACommandCountsOnlyOnceItHasSettled) {
+  // 50 Hz: commanded 0.2 m/s until 4 s, then 0.8 m/s; the ground lags the step by 0.4 s, then
+  // follows at 0.6 m/s (slip 0.25).
+  std::vector<double> t, ground, ref;
+  for (int i = 0; i <= 500; ++i) {
+    t.push_back(0.02 * i);
+    ref.push_back(t.back() < 4.0 ? 0.2 : 0.8);
+    ground.push_back(t.back() < 4.4 ? 0.2 : 0.6);
+  }
+  SlipConfig c;  // window 0.5 s, settle 1 s
+  EXPECT_NEAR(settledSlipAt(t, ground, ref, 2.0, c), 0.0, 1e-9);
+  // During the lag, and until the command has held for 1 s before the window: none.
+  for (double at : {3.8, 4.2, 4.5, 5.0, 5.2}) EXPECT_TRUE(std::isnan(settledSlipAt(t, ground, ref, at, c))) << at;
+  EXPECT_NEAR(settledSlipAt(t, ground, ref, 5.3, c), 0.25, 1e-9);
+  // The start of a recording has not settled either.
+  EXPECT_TRUE(std::isnan(settledSlipAt(t, ground, ref, 1.0, c)));
+  EXPECT_NEAR(settledSlipAt(t, ground, ref, 1.3, c), 0.0, 1e-9);
+  // A wheel-speed reference needs no settling: the lag is then slip as the wheels see it.
+  c.settle = 0.0;
+  EXPECT_FALSE(std::isnan(settledSlipAt(t, ground, ref, 4.3, c)));
+  // Small changes of the command within the tolerance keep it settled.
+  std::vector<double> jitter = ref;
+  for (std::size_t i = 0; i < jitter.size(); i += 2) jitter[i] += 0.03;
+  EXPECT_FALSE(std::isnan(settledSlipAt(t, ground, jitter, 2.0, SlipConfig{})));
+  SlipConfig bad;
+  bad.settle = -1.0;
+  EXPECT_THROW(settledSlipAt(t, ground, ref, 2.0, bad), std::invalid_argument);
+  bad = SlipConfig{};
+  bad.settle_tolerance = 0.0;
+  EXPECT_THROW(settledSlipAt(t, ground, ref, 2.0, bad), std::invalid_argument);
+}
+
+TEST(Slip, TractionMarginCapsTheLabel) {
+  EXPECT_DOUBLE_EQ(tractionMargin(0.0), 1.0);
+  EXPECT_DOUBLE_EQ(tractionMargin(0.25), 0.75);
+  EXPECT_DOUBLE_EQ(tractionMargin(1.0), 0.0);
+  EXPECT_DOUBLE_EQ(tractionMargin(1.4), 0.0);   // sliding back
+  EXPECT_DOUBLE_EQ(tractionMargin(-0.3), 1.0);  // faster than the wheels: no loss of traction
+  EXPECT_TRUE(std::isnan(tractionMargin(std::nan(""))));
+  EXPECT_DOUBLE_EQ(withTraction(0.8, 0.5), 0.5);
+  EXPECT_DOUBLE_EQ(withTraction(0.3, 0.5), 0.3);  // the rougher danger wins
+  EXPECT_DOUBLE_EQ(withTraction(0.8, std::nan("")), 0.8);  // no reference: the label as it was
+}
+
 TEST(Slip, WindowAveragesSpeedsBeforeTheRatio) {
   // 50 Hz odometry, commanded 0.5 m/s, ground 0.4 m/s with one sample at 0 (a glitch).
   std::vector<double> t, ground, ref;

@@ -112,7 +112,7 @@ std::size_t labelWindowSamples(double window, double rate);
 /// The IMU rate [Hz] of sorted stamps: 1 / the median interval; 0 for fewer than 2 stamps.
 double imuRate(const std::vector<double>& stamps);
 
-// --- Slip (recorded for the next label, not part of it yet; launch_docs/labels.md) ----------------
+// --- Slip and the traction term of the label (launch_docs/labels.md, "Traction") -----------------
 
 /// Longitudinal slip: s = 1 − v_ground / v_ref, with v_ground the true ground speed along the
 /// heading (signed; ground-truth odometry) and v_ref the commanded speed, or the wheels' surface
@@ -132,6 +132,36 @@ double slipRatio(double ground_speed, double reference_speed, double min_referen
 double slipAt(const std::vector<double>& t, const std::vector<double>& ground_speed,
               const std::vector<double>& reference_speed, double at, double window = 0.5,
               double min_reference = 0.1);
+
+/// Where and how slip is taken for the label's traction term.
+struct SlipConfig {
+  double window = 0.5;         ///< [s] the speeds are averaged over this span, centred (slipAt)
+  double min_reference = 0.1;  ///< [m/s] below it the ratio says nothing (NaN)
+  /// [s] a commanded reference must have held within settle_tolerance of its value for this long
+  /// before the window, or the slip is NaN: after a new command the robot needs a moment to reach
+  /// it, and that lag is the speed controller's, not the ground's. 0 for a wheel-speed reference,
+  /// which measures what the wheels do.
+  double settle = 1.0;
+  double settle_tolerance = 0.05;  ///< [m/s]
+  /// @throw std::invalid_argument naming the field: a window or settle < 0 or not finite, a
+  /// min_reference or settle_tolerance ≤ 0 or not finite.
+  void validate() const;
+};
+
+/// slipAt over `config.window`, NaN unless the reference has stayed within settle_tolerance of its
+/// value at `at` over [at − window/2 − settle, at + window/2] (a series that starts inside that
+/// span has not settled either). Same checks as slipAt, plus SlipConfig::validate.
+double settledSlipAt(const std::vector<double>& t, const std::vector<double>& ground_speed,
+                     const std::vector<double>& reference_speed, double at, const SlipConfig& config = {});
+
+/// The traction margin of a slip, clip(1 − slip, 0, 1) = clip(v_ground / v_ref, 0, 1): the share of
+/// the reference speed the ground gives back. 1 rolling (and faster than the wheels: skidding
+/// downhill is not a loss of traction), 0 stalled or sliding back. NaN for a NaN slip.
+double tractionMargin(double slip);
+
+/// The label with its traction term: min(label, tractionMargin(slip)); `label` unchanged for a NaN
+/// slip (no reference there).
+double withTraction(double label, double slip);
 
 // --- Gravity sanity check --------------------------------------------------------------------------
 

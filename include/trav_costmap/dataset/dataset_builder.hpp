@@ -22,6 +22,9 @@
 //    straight, constant speed, level, judged from odometry) and σ the RMS of the tilt-compensated
 //    residual over all steady driving (the same criteria without the level one), every drive
 //    together (calibrateRiskOnDriving; launch_docs/labels.md says why);
+//    and capped by the traction margin clip(1 − slip, 0, 1) where the drive has a reference speed
+//    (commanded or wheel speed; slip = 1 − ground speed / reference over 0.5 s, the reference
+//    settled; launch_docs/labels.md, "Traction");
 //  - HDIF: the 1–30 Hz band power of a_z over the 1 s window centred on the sample, min–max
 //    normalised over the data set.
 // Sequences: for every sample with T − 1 predecessors in the same drive, the indices of those T
@@ -82,6 +85,14 @@ struct DatasetConfig {
   /// Side-slope / rollover risk (core/rollover_risk.hpp): when set, the vehicle's static stability
   /// angle [rad], and every IMU sample's α becomes min(α, rollover margin of its tilt).
   std::optional<double> rollover_stability_angle;
+  /// Traction (launch_docs/labels.md, "Traction"): a drive given reference speeds (addReferenceSpeed)
+  /// has each label lowered to its traction margin, min(label, clip(1 − slip, 0, 1)), the slip taken
+  /// as `slip` says. false: the label without it (the slip is still recorded per sample).
+  bool traction = true;
+  SlipConfig slip;
+  /// [s] a reference speed older than this at an odometry sample is none (a gap, or a command
+  /// topic that stopped): no slip there.
+  double reference_max_age = 0.5;
 
   /// @throw std::invalid_argument naming the parameter.
   void validate() const;
@@ -92,6 +103,8 @@ struct OdometrySample {
   Eigen::Isometry3d pose;     ///< odom ← base_link
   double v;                   ///< ‖(v_x, v_y)‖ [m/s]
   double omega;               ///< yaw rate [rad/s]
+  /// Signed speed along the heading (the base frame's x) [m/s], for the slip; NaN: taken as v.
+  double forward_speed = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct ImuSample {
@@ -114,6 +127,9 @@ struct DatasetCounts {
   std::size_t driving_imu = 0;               ///< IMU samples of steady driving, any tilt (σ)
   std::size_t imu_without_orientation = 0;   ///< labelled as if level (no tilt compensation)
   std::size_t dropped_balance = 0;           ///< samples no kept sequence uses after balancing
+  std::size_t reference_speeds = 0;          ///< reference speed samples (addReferenceSpeed)
+  std::size_t labels_with_slip = 0;          ///< kept samples whose slip could be taken
+  std::size_t labels_lowered_by_traction = 0;  ///< of those, labels the traction margin lowered
 };
 
 /// The data set, in memory; `writeDataset` (dataset_io.hpp) stores it.
@@ -121,7 +137,8 @@ struct Dataset {
   int patch_cells = 10;
   std::vector<float> patches;               ///< N × 7 × P × P (PatchChannel order)
   std::vector<float> velocity;              ///< N × 2: v [m/s], ω [rad/s]
-  std::vector<float> label;                 ///< N: mean α (ours)
+  std::vector<float> label;                 ///< N: ours: mean α, capped by the traction margin
+  std::vector<float> slip;                  ///< N: slip at the sample (NaN: no reference there)
   std::vector<float> hdif_bandpower;        ///< N: raw band power [(m/s²)²]
   std::vector<float> hdif_cost;             ///< N: min–max normalised, clipped (HDIF's label is 1 − this)
   std::vector<std::int32_t> trajectory;     ///< N: drive index
@@ -180,6 +197,10 @@ class DatasetBuilder {
                 double stamp = std::numeric_limits<double>::quiet_NaN());
   void addOdometry(const OdometrySample& sample);
   void addImu(const ImuSample& sample);
+  /// The reference the ground speed is compared with for the slip: the commanded speed (/cmd_vel)
+  /// or the wheels' surface speed (wheel odometry), signed, at time t [s] on the odometry's clock.
+  /// Out-of-order samples are skipped and counted; a drive without any has no traction term.
+  void addReferenceSpeed(double t, double speed);
   /// Cuts the drive's samples (patches, velocities, raw IMU windows). Called by beginTrajectory and
   /// finish for the open drive.
   void endTrajectory();
@@ -211,6 +232,7 @@ class DatasetBuilder {
   struct Drive {
     std::vector<ImuSample> imu;
     std::vector<MotionSample> motion;
+    std::vector<double> odom_t, ground_speed, reference_speed;  // the slip's series, at the odometry's times
   };
   class DriveSampler;  // cuts the open drive's patches (dataset_builder.cpp)
   void appendSample(const float* patch, std::size_t floats, const OdometrySample& o, double t, double t0, int traj,
@@ -218,7 +240,8 @@ class DatasetBuilder {
   /// μ and σ of the risk levels from every drive's steady motion (or the fixed calibration).
   void calibrateRisk();
   /// Sample i of the drives' samples into `out` with its labels.
-  void appendLabelledSample(std::size_t i, double label, double bandpower, Dataset& out) const;
+  void appendLabelledSample(std::size_t i, double label, double bandpower, double slip, Dataset& out) const;
+  void slipSeries(Drive& drive) const;
   DatasetConfig config_;
   int first_trajectory_ = 0;
   Dataset data_;
@@ -228,6 +251,7 @@ class DatasetBuilder {
   GlobalMap map_;
   std::vector<OdometrySample> odom_;
   std::vector<ImuSample> imu_;
+  std::vector<std::pair<double, double>> reference_;  // the open drive's (t, reference speed)
   std::vector<CloudInOdom> clouds_;
 };
 

@@ -67,6 +67,12 @@ struct ClimbLimit {
   std::vector<SlopeRun> runs;    ///< every slope driven, in the order of the bisection
 };
 
+class World;
+
+/// The plane the climbs are driven on: `length` [m] along x (from x = 0), 4 m wide (y from −2 to
+/// 2), rising at `slope_deg` [deg] along +x; in high grass everywhere for kHighGrass.
+World inclinedPlane(double length, double slope_deg, GroundCondition condition);
+
 /// Drives the vehicle of `config` (its vehicle parameters, URDF, empty for the shipped one, and
 /// physics rate; terrain, objects, camera and routes are ignored) straight up a plane of `slope_deg` [deg] of `condition`.
 /// @throw std::invalid_argument for an invalid config or options, or a slope outside [0, 80] deg.
