@@ -8,5 +8,6 @@ trav_add_part(costmap
   safety_net.cpp
   methods.cpp
   network_method.cpp
+  output_calibration.cpp
   world_costmap.cpp)
 target_link_libraries(trav_costmap_costmap PUBLIC trav_costmap_core trav_costmap_nn)

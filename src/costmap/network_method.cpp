@@ -56,6 +56,8 @@ NetworkMethod::NetworkMethod(const NetworkMethodConfig& config)
     throw std::invalid_argument("NetworkMethod: sparse_patch_traversability must be in [0, 1], or negative for the "
                                 "mean of the patches, got " + std::to_string(config.sparse_patch_traversability));
   length_ = config.use_lstm && c.use_lstm ? c.seq_len : 1;
+  if (config.use_calibration && !net_->outputCalibration().empty())
+    calibration_ = OutputCalibration::fromJson(net_->outputCalibration(), config.weights_path);
 }
 
 void NetworkMethod::checkGeometry(const GridGeometry& geometry) const {
@@ -118,6 +120,7 @@ void NetworkMethod::predict(const LocalGrid& grid, const Velocity& velocity, Tra
     runSeen(velocity);
   else
     runAll(velocity);
+  if (calibration_) calibration_->apply(predictions_.data(), predictions_.size());
   times.add("inference", msSince(t0));
 
   t0 = Clock::now();

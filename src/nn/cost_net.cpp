@@ -106,6 +106,7 @@ struct CostNet::Impl {
 
   CostNetConfig cfg;
   std::string origin;
+  std::string output_calibration;  // __metadata__["calibration"], or ""
   std::optional<Conv2d> stem;
   std::optional<MaxPool2d> max_pool;
   std::vector<Block> blocks;
@@ -157,6 +158,7 @@ struct CostNet::Impl {
     origin = f.origin();
     detail::checkArchitecture(f, CostNet::kArchitecture, CostNet::kFormatVersion);
     cfg = CostNetConfig::fromJson(f.metadata("config"), origin);
+    output_calibration = f.metadata().count("calibration") ? f.metadata("calibration") : std::string();
     source = [&](const TensorSpec& t) { return detail::finiteTensor(f, t.name, t.shape); };
     try {
       build();
@@ -511,6 +513,8 @@ CostNet& CostNet::operator=(CostNet&&) noexcept = default;
 CostNet::~CostNet() = default;
 
 const CostNetConfig& CostNet::config() const { return impl_->cfg; }
+const std::string& CostNet::outputCalibration() const { return impl_->output_calibration; }
+const std::string& CostNet::origin() const { return impl_->origin; }
 int CostNet::threads() const { return impl_->thread_pool->size(); }
 void CostNet::setThreads(int threads) { impl_->setThreads(threads); }
 void CostNet::reserve(std::size_t patches, std::size_t) { impl_->reserve(patches); }

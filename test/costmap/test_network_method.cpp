@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <set>
 
 #include "../common/clouds.hpp"
@@ -400,4 +401,101 @@ TEST(NetworkMethod, SelectSeenPatchesSharesOneEmptyPatch) {
   selectSeenPatches(std::vector<float>(4, 0.0f), std::vector<std::int32_t>(4, 0), 1, s);
   EXPECT_TRUE(s.outputs.empty());
   EXPECT_TRUE(s.patches.empty());
+}
+
+namespace {
+// A copy of `from` whose metadata holds `calibration` (JSON), as training/calibrate.py writes it.
+std::string withCalibration(const std::string& from, const std::string& calibration, const std::string& name) {
+  const nn::SafetensorsFile f = nn::SafetensorsFile::load(from);
+  std::vector<nn::TensorToWrite> tensors;
+  for (const std::string& n : f.names()) tensors.push_back({n, f.info(n).shape, f.floats(n), {}, nn::DType::F32});
+  std::map<std::string, std::string> meta = f.metadata();
+  meta["calibration"] = calibration;
+  const std::string path = (std::filesystem::temp_directory_path() / name).string();
+  nn::saveSafetensors(path, tensors, meta);
+  return path;
+}
+}  // namespace
+
+TEST(OutputCalibration, IsLinearBetweenKnotsAndClampedBeyond) {
+  const OutputCalibration c({0.2f, 0.4f, 0.8f}, {0.1f, 0.5f, 0.9f}, 0.25);
+  EXPECT_FLOAT_EQ(c.apply(0.3f), 0.3f);
+  EXPECT_FLOAT_EQ(c.apply(0.6f), 0.7f);
+  EXPECT_FLOAT_EQ(c.apply(0.4f), 0.5f);
+  EXPECT_FLOAT_EQ(c.apply(-1.0f), 0.1f);
+  EXPECT_FLOAT_EQ(c.apply(2.0f), 0.9f);
+  EXPECT_TRUE(std::isnan(c.apply(std::nanf(""))));
+  // A flat stretch (isotonic regression makes them) is fine; a falling one, unsorted x, y outside
+  // [0, 1], one knot or a threshold outside (0, 1) are not.
+  EXPECT_NO_THROW(OutputCalibration({0.0f, 0.5f, 1.0f}, {0.2f, 0.2f, 0.9f}, 0.25));
+  EXPECT_THROW(OutputCalibration({0.0f, 1.0f}, {0.9f, 0.2f}, 0.25), std::invalid_argument);
+  EXPECT_THROW(OutputCalibration({0.5f, 0.5f}, {0.2f, 0.3f}, 0.25), std::invalid_argument);
+  EXPECT_THROW(OutputCalibration({0.0f, 1.0f}, {0.2f, 1.3f}, 0.25), std::invalid_argument);
+  EXPECT_THROW(OutputCalibration({0.0f}, {0.2f}, 0.25), std::invalid_argument);
+  EXPECT_THROW(OutputCalibration({0.0f, 1.0f}, {0.2f, 0.3f}, 1.0), std::invalid_argument);
+  EXPECT_THROW(OutputCalibration({0.0f, std::nanf("")}, {0.2f, 0.3f}, 0.25), std::invalid_argument);
+}
+
+TEST(OutputCalibration, ReadsTheWeightsMetadataAndNamesWhatIsWrong) {
+  const OutputCalibration c = OutputCalibration::fromJson(R"({"threshold": 0.25, "x": [0, 1], "y": [0.2, 0.8]})", "w.st");
+  EXPECT_DOUBLE_EQ(c.threshold(), 0.25);
+  EXPECT_FLOAT_EQ(c.apply(0.5f), 0.5f);
+  auto message = [](const std::string& json) {
+    try {
+      OutputCalibration::fromJson(json, "w.st");
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message("{").find("not valid JSON"), std::string::npos);
+  EXPECT_NE(message(R"({"threshold": 0.25, "x": [0, 1]})").find("no 'y'"), std::string::npos);
+  EXPECT_NE(message(R"({"threshold": "a", "x": [0, 1], "y": [0, 1]})").find("wrong type"), std::string::npos);
+  EXPECT_NE(message(R"({"threshold": 0.25, "x": [0, 1], "y": [1, 0]})").find("w.st"), std::string::npos);
+}
+
+TEST(NetworkMethod, AppliesTheCalibrationOfItsWeightsFile) {
+  const LocalGrid grid = scene();
+  // A constant map: every calibrated prediction is 0.3, so is every traversable cell's mean.
+  const std::string path =
+      withCalibration(kWeights, R"({"threshold": 0.25, "x": [0, 1], "y": [0.3, 0.3]})", "costnet_w8_calibrated.safetensors");
+  NetworkMethodConfig cfg;
+  cfg.weights_path = path;
+  cfg.sparse_patch_traversability = -1.0f;  // the mean of the patches there too
+  NetworkMethod calibrated(cfg);
+  ASSERT_NE(calibrated.calibration(), nullptr);
+  cfg.use_calibration = false;
+  NetworkMethod raw(cfg);
+  EXPECT_EQ(raw.calibration(), nullptr);
+  TraversabilityGrid a, b;
+  StageTimes times;
+  calibrated.predict(grid, {0.8, 0.2}, a, times);
+  raw.predict(grid, {0.8, 0.2}, b, times);
+  std::size_t traversable = 0, raw_differs = 0;
+  for (std::size_t i = 0; i < a.numCells(); ++i) {
+    ASSERT_EQ(a.state(i), b.state(i));
+    if (a.state(i) != CellState::kTraversable) continue;
+    ++traversable;
+    EXPECT_NEAR(a.value(i), 0.3f, 1e-6f);
+    raw_differs += std::abs(b.value(i) - 0.3f) > 1e-3f;
+  }
+  EXPECT_GT(traversable, 9000u);
+  EXPECT_GT(raw_differs, traversable / 2);
+  // The shipped fixture has none: used as it is.
+  NetworkMethodConfig plain;
+  plain.weights_path = kWeights;
+  EXPECT_EQ(NetworkMethod(plain).calibration(), nullptr);
+  // A broken table stops the loading, naming the file.
+  const std::string broken =
+      withCalibration(kWeights, R"({"threshold": 0.25, "x": [0, 1], "y": [0.9, 0.1]})", "costnet_w8_badcal.safetensors");
+  cfg.weights_path = broken;
+  cfg.use_calibration = true;
+  try {
+    NetworkMethod bad(cfg);
+    ADD_FAILURE() << "a falling calibration was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("costnet_w8_badcal"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+  std::filesystem::remove(broken);
 }

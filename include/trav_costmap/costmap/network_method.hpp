@@ -19,8 +19,10 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
+#include "trav_costmap/costmap/output_calibration.hpp"
 #include "trav_costmap/costmap/patches.hpp"
 #include "trav_costmap/costmap/pipeline.hpp"
 #include "trav_costmap/nn/cost_net.hpp"
@@ -45,6 +47,10 @@ struct NetworkMethodConfig {
   /// Run the network only on the patches the costmap reads (see the top of this file); false runs
   /// every patch of the layout, with the same costmap up to float rounding.
   bool skip_unseen_patches = true;
+  /// Turn the network's output into the calibrated t of the weights' metadata
+  /// (costmap/output_calibration.hpp) before the averaging. Weights without a calibration are used
+  /// as they are, either way (say so: NetworkMethod::calibration() is then null).
+  bool use_calibration = true;
 };
 
 /// The part of a frame's patch batch that the costmap reads (see the top of this file).
@@ -74,6 +80,8 @@ class NetworkMethod : public TraversabilityMethod {
   void checkGeometry(const GridGeometry& geometry) const override;
 
   const nn::CostNet& net() const { return *net_; }
+  /// The calibration applied to the network's output, or null (none in the file, or not used).
+  const OutputCalibration* calibration() const { return calibration_ ? &*calibration_ : nullptr; }
   /// The sequences used for `layout` (count × length indices), exposed for tests.
   static std::vector<std::int32_t> lineSequences(const PatchLayout& layout, int length);
   /// Patches the last predict() ran through the network (the layout's size without skipping).
@@ -89,6 +97,7 @@ class NetworkMethod : public TraversabilityMethod {
   PatchSubset subset_;
   std::vector<float> subset_patches_, subset_predictions_;
   std::size_t patches_run_ = 0;
+  std::optional<OutputCalibration> calibration_;
 
   void runAll(const Velocity& velocity);
   void runSeen(const Velocity& velocity);

@@ -86,6 +86,11 @@ class CostNet {
   ~CostNet();
 
   const CostNetConfig& config() const;
+  /// The file's __metadata__["calibration"] (JSON written by training/calibrate.py), "" without one.
+  /// predict() does not apply it: it gives the network's own output (costmap/output_calibration.hpp).
+  const std::string& outputCalibration() const;
+  /// Where the weights came from (the file's path), for messages.
+  const std::string& origin() const;
   int threads() const;
   /// @throw std::invalid_argument for threads < 1
   void setThreads(int threads);
