@@ -16,6 +16,7 @@ patch_stride: 0.2               # [m] distance between patch centres (a whole nu
 impassable_classes: [rock, bush, trunk, fallen_trunk]   # cells whose class is one of these are lethal
 lethal_threshold: 0.0           # traversability below this is lethal; 0 disables
 expected_update_rate: 1.0       # [s] a cloud older than this makes the layer not current; 0 disables
+cruise_speed: -1.0              # [m/s] >= 0: predict for (cruise_speed, 0) instead of the odometry's v, w (a global costmap); negative: the odometry's
 max_points: 3000000             # larger clouds are decimated, with a warning
 num_threads: 2                  # network inference threads
 use_lstm: true                  # network: the sequence path (false: the last step only)

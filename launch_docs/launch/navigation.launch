@@ -29,6 +29,8 @@
   <arg name="config" default="$(find trav_costmap)/launch_docs/config"/>
   <arg name="per_layer_prediction" default="false"
        doc="true: each of the two layers runs the network on every cloud (twice the CPU); false: traversability_node predicts once for both"/>
+  <arg name="global_cruise_speed" default="-1"
+       doc="with per_layer_prediction: the speed [m/s] the global costmap's layer predicts for (launch_docs/ros.md, 'The speed the costmap is predicted for'); negative: the odometry's"/>
   <arg name="prediction_threads" default="2" doc="inference threads of traversability_node (or of each layer with per_layer_prediction)"/>
   <arg name="start_traversability_node" default="true"
        doc="false: another node publishes /traversability_node/grid (trav_eval's oracle_grid_node); no effect with per_layer_prediction"/>
@@ -85,6 +87,7 @@
     <param if="$(arg per_layer_prediction)" name="global_costmap/traversability/cloud_topic" value="$(arg cloud_topic)"/>
     <param if="$(arg per_layer_prediction)" name="local_costmap/traversability/method" value="$(arg method)"/>
     <param if="$(arg per_layer_prediction)" name="global_costmap/traversability/method" value="$(arg method)"/>
+    <param if="$(arg per_layer_prediction)" name="global_costmap/traversability/cruise_speed" value="$(arg global_cruise_speed)"/>
     <param if="$(arg per_layer_prediction)" name="local_costmap/traversability/num_threads" value="$(arg prediction_threads)"/>
     <param if="$(arg per_layer_prediction)" name="global_costmap/traversability/num_threads" value="$(arg prediction_threads)"/>
     <param if="$(eval per_layer_prediction and weights_path != '')" name="local_costmap/traversability/weights_path"

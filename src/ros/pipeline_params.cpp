@@ -165,6 +165,13 @@ PipelineParams loadPipelineParams(const ros::NodeHandle& nh) {
     throw std::invalid_argument("parameter " + nh.resolveName("expected_update_rate") + " must be >= 0 [s]");
   }
 
+  p.cruise_speed = param(nh, "cruise_speed", p.cruise_speed);
+  if (!std::isfinite(p.cruise_speed) || p.cruise_speed > 5.0) {
+    throw std::invalid_argument("parameter " + nh.resolveName("cruise_speed") +
+                                " must be a speed up to 5 m/s (negative: the odometry's), got " +
+                                std::to_string(p.cruise_speed));
+  }
+
   const std::string label_map = param(nh, "label_map", std::string());
   if (!label_map.empty()) {
     try {

@@ -291,9 +291,9 @@ bool TraversabilityLayer::takeWaiting(Source*& source, sensor_msgs::PointCloud2:
   cloud.swap(source->cloud);
   grid.swap(source->grid);
   received = source->waiting_received;
-  velocity = velocity_;
+  velocity = conditioningVelocity(velocity_, params_.cruise_speed);
   generation = generation_;
-  if (cloud && !have_odom_ && odom_log_.ready(10.0)) {
+  if (cloud && !have_odom_ && params_.cruise_speed < 0.0 && odom_log_.ready(10.0)) {
     ROS_WARN("%s: no odometry on %s yet, predicting with v = 0, w = 0", name_.c_str(), params_.odom_topic.c_str());
   }
   return true;

@@ -80,8 +80,8 @@ void TraversabilityNode::workerLoop() {
       wake_.wait(lock, [this] { return stop_ || waiting_; });
       if (stop_) return;
       msg.swap(waiting_);
-      v = velocity_;
-      if (!have_odom_) {
+      v = conditioningVelocity(velocity_, predictor_->params().cruise_speed);
+      if (!have_odom_ && predictor_->params().cruise_speed < 0.0) {
         ROS_WARN_THROTTLE(10.0, "%s: no odometry on %s yet, using v = 0, w = 0", name_.c_str(),
                           predictor_->params().odom_topic.c_str());
       }

@@ -9,6 +9,7 @@
 #include <ros/ros.h>
 
 #include "trav_costmap/costmap/patches.hpp"
+#include "trav_costmap/costmap/pipeline.hpp"
 #include "trav_costmap/ros/pipeline_params.hpp"
 
 using namespace trav_costmap;
@@ -81,6 +82,23 @@ TEST(PipelineParams, EveryKindOfWrongTypeIsNamed) {
   const PipelineParams p = loadPipelineParams(nh);
   EXPECT_DOUBLE_EQ(p.pipeline.geometry.size_x, 12.0);  // an integer read as double: exact
   EXPECT_EQ(p.pipeline.safety_net.top_min_points, 2);
+}
+
+TEST(PipelineParams, ACruiseSpeedReplacesTheOdometrysVelocity) {
+  ros::NodeHandle nh("~/cruise");
+  EXPECT_LT(loadPipelineParams(nh).cruise_speed, 0.0);  // by default: the odometry's
+  const Velocity odometry{0.1, 0.7};
+  EXPECT_DOUBLE_EQ(conditioningVelocity(odometry, loadPipelineParams(nh).cruise_speed).v, 0.1);
+  nh.setParam("cruise_speed", 0.8);
+  const Velocity used = conditioningVelocity(odometry, loadPipelineParams(nh).cruise_speed);
+  EXPECT_DOUBLE_EQ(used.v, 0.8);
+  EXPECT_DOUBLE_EQ(used.omega, 0.0);
+  nh.setParam("cruise_speed", 0.0);  // a standing robot's costmap is a valid request
+  EXPECT_DOUBLE_EQ(conditioningVelocity(odometry, loadPipelineParams(nh).cruise_speed).v, 0.0);
+  nh.setParam("cruise_speed", 40.0);
+  EXPECT_NE(refusal(nh).find("cruise/cruise_speed must be a speed up to 5 m/s"), std::string::npos) << refusal(nh);
+  nh.setParam("cruise_speed", std::string("fast"));
+  EXPECT_NE(refusal(nh).find("cruise_speed must be a number, got a string"), std::string::npos) << refusal(nh);
 }
 
 TEST(PipelineParams, ReadParamFallsBackOnlyWhenUnset) {

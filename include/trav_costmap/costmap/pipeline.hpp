@@ -56,6 +56,15 @@ class TnsMethod : public TraversabilityMethod {
   TnsConfig config_;
 };
 
+/// The velocity the network is conditioned on: the odometry's (v, ω), or, with a cruise speed ≥ 0,
+/// (cruise_speed, 0) whatever the robot does now. A global costmap holds ground the robot will
+/// drive over later, at the speed it plans to drive, and straight; conditioned on the current
+/// speed it would look easy whenever the robot stands (slower reads smoother) (launch_docs/ros.md,
+/// "The speed the costmap is predicted for").
+inline Velocity conditioningVelocity(const Velocity& odometry, double cruise_speed) {
+  return cruise_speed >= 0.0 ? Velocity{cruise_speed, 0.0} : odometry;
+}
+
 struct PipelineConfig {
   GridGeometry geometry = GridGeometry::centered(10.0, 10.0, 0.1);
   GridFeatureConfig features;

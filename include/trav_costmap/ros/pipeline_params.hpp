@@ -29,6 +29,9 @@ struct PipelineParams {
   std::size_t max_points = 3000000;     ///< larger clouds are decimated (with a warning)
   float lethal_threshold = 0.0f;        ///< traversability below this is lethal (0 disables)
   double expected_update_rate = 1.0;    ///< [s] a cloud older than this makes the output stale (0 off)
+  /// [m/s] `cruise_speed`: ≥ 0 conditions every prediction on (cruise_speed, 0) instead of the
+  /// odometry's (v, ω) (conditioningVelocity; for a global costmap); negative: the odometry's.
+  double cruise_speed = -1.0;
   /// From the `label_map` parameter (a YAML file, core/label_map.hpp); null: the cloud's labels are
   /// already class ids of the table. Pass it to fromPointCloud2.
   std::shared_ptr<const LabelMap> label_map;
