@@ -418,8 +418,8 @@ target_link_libraries(test_dataset PRIVATE trav_costmap_dataset)
 # The label's traction term on drives of the simulator (a stalled climb, level driving).
 trav_add_gtest(test_dataset_traction dataset/test_traction_label.cpp)
 target_link_libraries(test_dataset_traction PRIVATE trav_costmap_dataset trav_costmap_sim)
-# trav_dataset --semantics segmenter: Fast-SCNN's clouds against the true classes' (shipped weights).
 
+# trav_dataset --semantics segmenter: Fast-SCNN's clouds against the true classes' (shipped weights).
 trav_add_gtest(test_dataset_segmenter dataset/test_segmenter_patches.cpp)
 target_link_libraries(test_dataset_segmenter PRIVATE trav_costmap_dataset trav_costmap_seg trav_costmap_sim)
 target_compile_definitions(test_dataset_segmenter PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
