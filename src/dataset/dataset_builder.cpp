@@ -379,7 +379,9 @@ void DatasetBuilder::endTrajectory() {
     const OdometrySample& o = nearestOdometry(odom_, t, hint);
     double view_distance = 0.0;
     if (!sampler.cutPatch(o, t, view_distance)) continue;
-    appendSample(sampler.centrePatch(), sampler.patchFloats(), o, t, t0, traj, view_distance);
+    OdometrySample driven = o;
+    driven.v = drivenSpeed(drive, o);
+    appendSample(sampler.centrePatch(), sampler.patchFloats(), driven, t, t0, traj, view_distance);
   }
   clouds_.clear();
   clouds_.shrink_to_fit();
@@ -397,6 +399,16 @@ void DatasetBuilder::slipSeries(Drive& drive) const {
     drive.ground_speed.push_back(std::isnan(o.forward_speed) ? o.v : o.forward_speed);
     drive.reference_speed.push_back(fresh ? reference_[r].second : std::numeric_limits<double>::quiet_NaN());
   }
+}
+
+// The speed the sample is conditioned on: |reference| where the drive has a fresh one at the odometry
+// sample (the speed the robot was driven at), else the odometry's own v (DatasetConfig::velocity_from_reference).
+double DatasetBuilder::drivenSpeed(const Drive& drive, const OdometrySample& o) const {
+  if (!config_.velocity_from_reference || drive.odom_t.empty()) return o.v;
+  const auto it = std::lower_bound(drive.odom_t.begin(), drive.odom_t.end(), o.t);
+  if (it == drive.odom_t.end() || *it != o.t) return o.v;
+  const double reference = drive.reference_speed[std::size_t(it - drive.odom_t.begin())];
+  return std::isfinite(reference) ? std::abs(reference) : o.v;
 }
 
 void DatasetBuilder::appendSample(const float* patch, std::size_t floats, const OdometrySample& o, double t, double t0,

@@ -50,12 +50,12 @@ SemanticCloud planeCloud(double slope_deg) {
   return cloud;
 }
 
-// The mean label of a drive's samples from 2 s on (the command has settled, the robot is on the
-// slope), straight up a bare plane of `slope_deg` at 0.8 m/s for 6 s.
-double meanLabelUphill(double slope_deg, bool traction) {
+// The data set of a drive straight up a bare plane of `slope_deg` at 0.8 m/s for 6 s.
+Dataset driveUphill(double slope_deg, bool traction, bool velocity_from_reference = true) {
   DatasetConfig config;
   config.patch_view = PatchView::kGlobalMap;
   config.traction = traction;
+  config.velocity_from_reference = velocity_from_reference;
   config.fixed_calibration = RiskCalibration(9.81, 0.117);  // the ride's scale; a climb has no level driving
   DatasetBuilder builder(config);
   builder.beginTrajectory("climb");
@@ -70,7 +70,13 @@ double meanLabelUphill(double slope_deg, bool traction) {
   simulator.resetPose(kStartX, 0.0, 0.0);
   simulator.setCommand(0.8, 0.0);
   while (simulator.timeNs() < 6'000'000'000) simulator.step();
-  const Dataset data = builder.finish();
+  return builder.finish();
+}
+
+// The mean label of a drive's samples from 2 s on (the command has settled, the robot is on the
+// slope).
+double meanLabelUphill(double slope_deg, bool traction) {
+  const Dataset data = driveUphill(slope_deg, traction);
   double sum = 0.0;
   int n = 0;
   for (std::size_t i = 0; i < data.size(); ++i) {
@@ -96,4 +102,20 @@ TEST(TractionLabel, AStalledClimbIsCostlyAndLevelDrivingIsNot) {
   EXPECT_GT(stalled_without_traction, 0.5);
   // On level ground the wheels roll: the term changes nothing there.
   EXPECT_NEAR(meanLabelUphill(0.0, false), level, 0.02);
+}
+
+// The stalled robot was driven at 0.8 m/s: its samples are conditioned on that speed, not on its
+// ground speed, which would hand the network the label (a stall's ground speed is about 0, so
+// slow would mean costly).
+TEST(TractionLabel, SamplesAreConditionedOnTheSpeedTheRobotWasDrivenAt) {
+  auto meanSpeed = [](const Dataset& data) {
+    double sum = 0.0;
+    int n = 0;
+    for (std::size_t i = 0; i < data.size(); ++i)
+      if (data.time[i] >= 2.0) sum += data.velocity[2 * i], ++n;
+    return n ? sum / n : NAN;
+  };
+  EXPECT_NEAR(meanSpeed(driveUphill(37.0, true)), 0.8, 1e-3);
+  // Conditioned on the odometry instead: the speed of its slide back, nothing like the command.
+  EXPECT_GT(std::abs(meanSpeed(driveUphill(37.0, true, false)) - 0.8), 0.2);
 }

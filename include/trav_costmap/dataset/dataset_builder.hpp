@@ -93,6 +93,12 @@ struct DatasetConfig {
   /// [s] a reference speed older than this at an odometry sample is none (a gap, or a command
   /// topic that stopped): no slip there.
   double reference_max_age = 0.5;
+  /// The velocity a sample is conditioned on: true: |reference speed| where the drive has one (the
+  /// speed the robot was driven at), the odometry's v elsewhere; false: always the odometry's.
+  /// With the traction term the measured speed would give the label away: a stalled robot's ground
+  /// speed is about 0, so a network conditioned on it learns "slow means costly", while at run time
+  /// the question is what a drive at the planned speed would meet (launch_docs/labels.md, "Traction").
+  bool velocity_from_reference = true;
 
   /// @throw std::invalid_argument naming the parameter.
   void validate() const;
@@ -136,7 +142,7 @@ struct DatasetCounts {
 struct Dataset {
   int patch_cells = 10;
   std::vector<float> patches;               ///< N × 7 × P × P (PatchChannel order)
-  std::vector<float> velocity;              ///< N × 2: v [m/s], ω [rad/s]
+  std::vector<float> velocity;              ///< N × 2: v [m/s] (the reference speed where known), ω [rad/s]
   std::vector<float> label;                 ///< N: ours: mean α, capped by the traction margin
   std::vector<float> slip;                  ///< N: slip at the sample (NaN: no reference there)
   std::vector<float> hdif_bandpower;        ///< N: raw band power [(m/s²)²]
@@ -242,6 +248,7 @@ class DatasetBuilder {
   /// Sample i of the drives' samples into `out` with its labels.
   void appendLabelledSample(std::size_t i, double label, double bandpower, double slip, Dataset& out) const;
   void slipSeries(Drive& drive) const;
+  double drivenSpeed(const Drive& drive, const OdometrySample& o) const;
   DatasetConfig config_;
   int first_trajectory_ = 0;
   Dataset data_;
