@@ -92,7 +92,7 @@ if(TRAV_COSTMAP_WITH_ROS)
     catkin_package(
       INCLUDE_DIRS include
       LIBRARIES trav_costmap_core trav_costmap_nn trav_costmap_costmap trav_costmap_dataset trav_costmap_seg trav_costmap_sim
-                trav_costmap_ros trav_costmap_sim_bag
+                trav_costmap_ros trav_costmap_sim_bag trav_costmap_ros_bag
       CATKIN_DEPENDS ${TRAV_ROS_COMPONENTS} message_runtime
       DEPENDS EIGEN3 PCL OpenCV)
   else()

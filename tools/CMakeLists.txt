@@ -79,7 +79,7 @@ if(TRAV_HAVE_ROS)
   target_link_libraries(trav_sim PRIVATE trav_costmap_sim_bag)
   list(APPEND TRAV_TOOLS trav_sim)
   add_executable(trav_dataset trav_dataset.cpp)
-  target_link_libraries(trav_dataset PRIVATE trav_costmap_dataset trav_costmap_ros trav_costmap_seg trav_costmap_sim)
+  target_link_libraries(trav_dataset PRIVATE trav_costmap_ros_bag trav_costmap_sim)
   list(APPEND TRAV_TOOLS trav_dataset)
   # The oracle's costmap for move_base's layers (trav_eval --navigator move_base --methods oracle).
   add_executable(oracle_grid_node oracle_grid_node.cpp)

@@ -31,7 +31,7 @@ EXTERNAL = {"Eigen3::Eigen": "Eigen", "PCL_LIBRARIES": "PCL", "OpenCV_LIBS": "Op
             "costmap_2d_LIBRARIES": "costmap_2d", "cv_bridge_LIBRARIES": "cv_bridge",
             "OCTOMAP_LIBRARIES": "OctoMap"}
 # Rows of the picture, bottom to top; a part's place in its row is its index.
-ROWS = [["nn", "core"], ["seg", "costmap", "sim"], ["dataset", "eval", "ros"], ["tools", "training"]]
+ROWS = [["nn", "core"], ["seg", "costmap", "sim"], ["eval", "dataset"], ["ros"], ["tools", "training"]]
 DATA_EDGES = [("training", "nn", "weights (.safetensors)"), ("dataset", "training", "data set (.safetensors)")]
 
 

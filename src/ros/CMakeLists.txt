@@ -93,6 +93,18 @@ install(TARGETS trav_costmap_sim_bag
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
+# Rosbags of drives into the data set builder (trav_dataset; rosbag_storage and tf2 from the catkin
+# libraries). Its own target, so the ROS glue above does not pull in the data set and the segmenter.
+add_library(trav_costmap_ros_bag bag_drives.cpp)
+target_include_directories(trav_costmap_ros_bag PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+target_include_directories(trav_costmap_ros_bag SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_link_libraries(trav_costmap_ros_bag PUBLIC trav_costmap_ros trav_costmap_dataset trav_costmap_seg
+  ${catkin_LIBRARIES})
+target_compile_options(trav_costmap_ros_bag PRIVATE ${TRAV_WARNINGS})
+install(TARGETS trav_costmap_ros_bag
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+
 # The simulator as a ROS node (a Gazebo stand-in): clock, sensors, tf, ground truth, cmd_vel.
 add_executable(trav_sim_node trav_sim_node.cpp)
 target_link_libraries(trav_sim_node PRIVATE trav_costmap_sim_bag)
