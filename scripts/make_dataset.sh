@@ -5,10 +5,10 @@
 #   scripts/make_dataset.sh [--quick] [--semantics S] [OUT_DIR]      (default OUT_DIR: data/)
 #   --quick: 8 s drives, one seed per split (a smoke test of the chain, minutes instead of ~25)
 #   --semantics S: where the patches' classes come from (trav_dataset --semantics;
-#     launch_docs/labels.md, "The patches' semantics"): truth (the default, what the shipped weights
-#     were trained on): the simulator's true classes; segmenter: Fast-SCNN's
-#     (weights/fastscnn.safetensors) on every recorded camera image, as at run time; mix: every drive
-#     twice, once each way, in every split. segmenter and mix record the drives with their camera
+#     launch_docs/labels.md, "The patches' semantics"): truth (the default): the simulator's true
+#     classes; segmenter: Fast-SCNN's (weights/fastscnn.safetensors) on every recorded camera image,
+#     as at run time; mix (what the shipped weights were trained on): every drive twice, once each
+#     way, in every split. segmenter and mix record the drives with their camera
 #     images (OUT_DIR/bags_camera/, several times the size of the bags without them), and their
 #     training split on seeds 5-10 instead of 1-6: Fast-SCNN was trained on seeds 1-4, where it errs
 #     less than on new ground, so the cost network would see too few of its mistakes there.

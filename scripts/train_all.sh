@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # The whole training chain: the data set (scripts/make_dataset.sh), the four trainings (ours, ours
-# without ω, ours without LSTM, HDIF), the exported weights under weights/, Table 3, the label
+# without ω, ours without LSTM, HDIF), the exported weights under weights/ (ours calibrated:
+# training/calibrate.py), Table 3, the label
 # statistics per speed and the test fixtures that belong to the shipped weights (test/data/).
 #   scripts/train_all.sh [--quick] [--reuse-data] [--semantics S]
 #     --quick: the quick data set and 2 epochs, a smoke test
 #     --reuse-data: train on the data set already in data/ (skips scripts/make_dataset.sh)
-#     --semantics S: the data set's classes, passed to scripts/make_dataset.sh: truth (the default,
-#       as the shipped weights were trained), segmenter, or mix (every drive once with the true
-#       classes and once with Fast-SCNN's; twice the samples, so twice the time per epoch). Each
-#       training's metrics.json then has the test MSE of both halves (per_semantics).
+#     --semantics S: the data set's classes, passed to scripts/make_dataset.sh: truth (the default:
+#       the simulator's true classes), segmenter, or mix (every drive once with the true classes and
+#       once with Fast-SCNN's; twice the samples, so twice the time per epoch; the shipped weights'
+#       data set). Each training's metrics.json then has the test MSE of both halves (per_semantics).
 # Extra arguments after --: passed to every train.py (e.g. -- --epochs 30 --set trunk_width=32, or
 # -- --device cuda). TRAV_TRAIN_PROCS=N: each training runs as N data-parallel processes under
 # torchrun (launch_docs/real_robot.md, "Training"); TRAV_DATASET_JOBS=N: trav_dataset reads N bags at once.
@@ -56,9 +57,19 @@ for variant in ours no_omega no_lstm hdif; do
     --train "$data/train.safetensors" --val "$data/val.safetensors" --test "$data/test.safetensors" \
     --out-dir "$runs/$variant" --export "$weights/$name.safetensors" "$@"
   echo "$variant: $(( $(date +%s) - t0 )) s"
+  if [[ $variant == ours ]]; then
+    # What t means: P(label >= 0.25), fitted on the validation split and stored in the weights
+    # (launch_docs/method.md §7a); the reliability diagram on the test split.
+    plot=$root/results/reliability.png
+    [[ ${#quick[@]} -gt 0 ]] && plot=$runs/reliability.png
+    /usr/bin/python3 "$root/training/calibrate.py" --weights "$weights/$name.safetensors" --val "$data/val.safetensors" \
+      --test "$data/test.safetensors" --plot "$plot" --json "$runs/$variant/calibration.json" \
+      --curve "$([[ ${#quick[@]} -gt 0 ]] && echo "$runs" || echo "$root/launch_docs/images")/calibration_curve.png"
+  fi
   if [[ ${#quick[@]} -eq 0 ]]; then
     mkdir -p "$weights/training_logs/$variant"
     cp "$runs/$variant/metrics.json" "$runs/$variant/log.csv" "$weights/training_logs/$variant/"
+    [[ -f $runs/$variant/calibration.json ]] && cp "$runs/$variant/calibration.json" "$weights/training_logs/$variant/"
   fi
 done
 /usr/bin/python3 "$root/training/make_table3.py" --runs "$runs" --out "$weights/TABLE3.md"
@@ -67,6 +78,8 @@ logs=$weights/training_logs
 mkdir -p "$logs"
 /usr/bin/python3 "$root/training/label_stats.py" "$data/train_unbalanced.safetensors" > "$logs/label_stats.json"
 /usr/bin/python3 "$root/training/label_stats.py" --markdown "$data/train_unbalanced.safetensors"
+/usr/bin/python3 "$root/training/label_stats.py" --by slope "$data/train_unbalanced.safetensors" > "$logs/label_stats_slope.json"
+/usr/bin/python3 "$root/training/label_stats.py" --by slope --markdown "$data/train_unbalanced.safetensors"
 if [[ ${#quick[@]} -eq 0 ]]; then
   # The committed test split and PyTorch's predictions on it (test/nn/test_shipped_weights.cpp).
   cp "$data/test.safetensors" "$root/test/data/test_split.safetensors"

@@ -59,6 +59,35 @@ def plot(path: str, raw_rel: dict, cal_rel: dict, threshold: float, title: str) 
     plt.close(fig)
 
 
+# costmap_2d's highest non-lethal cost, as include/trav_costmap/costmap/cost_conversion.hpp defines
+# it (kMaxNonLethal; the conversion is cost = round((1 - t) * 252)); only for the picture's axis.
+MAX_NON_LETHAL = 252
+
+
+def plot_curve(path: str, x, y, raw_val, threshold: float) -> None:
+    """The map from the network's output to t and to the costmap cost, over the distribution of
+    the validation outputs."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(6.0, 4.2))
+    grid = np.linspace(0.0, 1.0, 501)
+    ax.plot(grid, calibration.apply(x, y, grid), label=f"calibrated t = P(label >= {threshold})")
+    ax.plot(grid, grid, color="0.6", linestyle="--", label="the output used as t (before calibration)")
+    ax.hist(raw_val, bins=60, range=(0, 1), weights=np.full(len(raw_val), 4.0 / len(raw_val)), color="0.85",
+            label="network outputs on the validation split (share x 4)")
+    ax.set_xlabel("network output")
+    ax.set_ylabel("t")
+    ax.set_xlim(0, 1), ax.set_ylim(0, 1)
+    right = ax.twinx()
+    right.set_ylim(MAX_NON_LETHAL, 0)
+    right.set_ylabel("costmap_2d cost = 252 (1 - t)")
+    ax.legend(loc="lower right", fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--weights", required=True, help="CostNet weights file (ours)")
@@ -70,6 +99,7 @@ def main() -> int:
     ap.add_argument("--out", help="write the calibrated file here instead of in place")
     ap.add_argument("--plot", help="reliability diagram (PNG) on the test split")
     ap.add_argument("--json", help="the knots and reliability numbers as JSON")
+    ap.add_argument("--curve", help="the map from output to t and to the costmap cost (PNG)")
     args = ap.parse_args()
     torch.set_num_threads(2)
     model = load(args.weights)
@@ -80,6 +110,9 @@ def main() -> int:
               "x": x, "y": y}
     print(f"calibration: {len(x)} knots fitted on {raw.size} validation sequences; "
           f"t from {y[0]:.3f} (output {x[0]:.3f}) to {y[-1]:.3f} (output {x[-1]:.3f})")
+    if args.curve:
+        plot_curve(args.curve, x, y, raw, args.threshold)
+        print(f"calibration curve: {args.curve}")
     if args.test:
         test = dataset.load(args.test)
         raw_t, label_t = predictions(model, test)
