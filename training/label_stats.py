@@ -53,6 +53,17 @@ def scene_of(name: str) -> str:
     return re.split(r"_s\d+", drive)[0]
 
 
+def cells(scenes: np.ndarray, terrain: np.ndarray, value: np.ndarray, edges: List[float], min_samples: int):
+    """(scene, class name, [lo, hi], mask) for each scene, patch class and bin of `value` with at
+    least min_samples samples."""
+    for scene in sorted(set(scenes)):
+        for cls in sorted(set(terrain[scenes == scene])):
+            for lo, hi in zip(edges[:-1], edges[1:]):
+                m = (scenes == scene) & (terrain == cls) & (value >= lo) & (value < hi)
+                if m.sum() >= min_samples:
+                    yield scene, SEMANTIC_CLASSES[cls].name, [lo, hi], m
+
+
 def stats(paths: List[str], edges: List[float], min_samples: int) -> Dict:
     d = data_mod.load(paths)
     v = d.velocity[:, 0].numpy()
@@ -60,15 +71,10 @@ def stats(paths: List[str], edges: List[float], min_samples: int) -> Dict:
     terrain = terrain_of(d.patches.numpy())
     scenes = np.array([scene_of(d.names[t]) for t in d.trajectory.numpy()])
     rows = []
-    for scene in sorted(set(scenes)):
-        for cls in sorted(set(terrain[scenes == scene])):
-            for lo, hi in zip(edges[:-1], edges[1:]):
-                m = (scenes == scene) & (terrain == cls) & (v >= lo) & (v < hi)
-                if m.sum() < min_samples:
-                    continue
-                rows.append({"scene": scene, "terrain": SEMANTIC_CLASSES[cls].name, "speed": [lo, hi],
-                             "samples": int(m.sum()), "mean_label": round(float(label[m].mean()), 4),
-                             "high_cost_share": round(float((label[m] < 0.5).mean()), 4)})
+    for scene, name, bin_, m in cells(scenes, terrain, v, edges, min_samples):
+        rows.append({"scene": scene, "terrain": name, "speed": bin_,
+                     "samples": int(m.sum()), "mean_label": round(float(label[m].mean()), 4),
+                     "high_cost_share": round(float((label[m] < 0.5).mean()), 4)})
     return {"files": paths, "samples": int(len(label)), "speed_bins": edges, "rows": rows}
 
 
@@ -102,19 +108,14 @@ def stats_by_slope(paths: List[str], edges: List[float], min_samples: int) -> Di
     slip = slips(paths)
     scenes = np.array([scene_of(d.names[t]) for t in d.trajectory.numpy()])
     rows = []
-    for scene in sorted(set(scenes)):
-        for cls in sorted(set(terrain[scenes == scene])):
-            for lo, hi in zip(edges[:-1], edges[1:]):
-                m = (scenes == scene) & (terrain == cls) & (slope >= lo) & (slope < hi)
-                if m.sum() < min_samples:
-                    continue
-                known = m & np.isfinite(slip)
-                rows.append({"scene": scene, "terrain": SEMANTIC_CLASSES[cls].name, "slope_deg": [lo, hi],
-                             "samples": int(m.sum()), "mean_label": round(float(label[m].mean()), 4),
-                             "high_cost_share": round(float((label[m] < 0.5).mean()), 4),
-                             "with_slip": int(known.sum()),
-                             "mean_slip": round(float(slip[known].mean()), 4) if known.any() else None,
-                             "stall_share": round(float((slip[known] > STALL_SLIP).mean()), 4) if known.any() else None})
+    for scene, name, bin_, m in cells(scenes, terrain, slope, edges, min_samples):
+        known = m & np.isfinite(slip)
+        rows.append({"scene": scene, "terrain": name, "slope_deg": bin_,
+                     "samples": int(m.sum()), "mean_label": round(float(label[m].mean()), 4),
+                     "high_cost_share": round(float((label[m] < 0.5).mean()), 4),
+                     "with_slip": int(known.sum()),
+                     "mean_slip": round(float(slip[known].mean()), 4) if known.any() else None,
+                     "stall_share": round(float((slip[known] > STALL_SLIP).mean()), 4) if known.any() else None})
     return {"files": paths, "samples": int(len(label)), "slope_bins": edges, "rows": rows}
 
 
