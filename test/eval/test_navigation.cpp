@@ -50,8 +50,13 @@ void expectArrivedAroundTheField(const TrialResult& r) {
   double max_abs_y = 0.0;
   for (const auto& p : r.trajectory) max_abs_y = std::max(max_abs_y, std::abs(p.y()));
   EXPECT_GT(max_abs_y, 4.1) << r.method;
+  // The way around one end of the field is about 17 m. The calibrated costmap makes the field's
+  // rims (patches holding rock) several times dearer per metre than open ground (t 0.47 against
+  // 0.98: cost per metre 9 against 1.3 in the planner), so ours keeps about 3 m off the field and
+  // meets the goal from its far side: 29.7 m with the shipped weights, under 25 m with their output
+  // uncalibrated. 35 m still fails a robot that wanders or circles the field.
   EXPECT_GT(r.length, 14.0);
-  EXPECT_LT(r.length, 25.0);
+  EXPECT_LT(r.length, 35.0);
   EXPECT_GT(r.frames, 10u);
   EXPECT_GT(r.stability, 0.0);
   EXPECT_LE(r.stability, 1.0);
