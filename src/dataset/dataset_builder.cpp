@@ -514,10 +514,10 @@ Dataset DatasetBuilder::finish() {
     const double slip = drive.odom_t.empty() ? NAN
                                              : settledSlipAt(drive.odom_t, drive.ground_speed, drive.reference_speed,
                                                              p.t_abs, config_.slip);
-    const double labelled = config_.traction ? withTraction(label, slip) : label;
+    const double with_traction = withTraction(label, slip);
     if (!std::isnan(slip)) out.counts.labels_with_slip++;
-    if (withTraction(label, slip) < label) out.counts.labels_lowered_by_traction++;
-    appendLabelledSample(i, labelled, bandpower, slip, out);
+    if (with_traction < label) out.counts.labels_lowered_by_traction++;
+    appendLabelledSample(i, config_.traction ? with_traction : label, bandpower, slip, out);
     bandpowers.push_back(bandpower);
   }
   out.counts.samples = out.size();

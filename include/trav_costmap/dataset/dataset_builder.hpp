@@ -134,8 +134,8 @@ struct DatasetCounts {
   std::size_t imu_without_orientation = 0;   ///< labelled as if level (no tilt compensation)
   std::size_t dropped_balance = 0;           ///< samples no kept sequence uses after balancing
   std::size_t reference_speeds = 0;          ///< reference speed samples (addReferenceSpeed)
-  std::size_t labels_with_slip = 0;          ///< kept samples whose slip could be taken
-  std::size_t labels_lowered_by_traction = 0;  ///< of those, labels the traction margin lowered
+  std::size_t labels_with_slip = 0;          ///< labelled samples (before balancing) whose slip could be taken
+  std::size_t labels_lowered_by_traction = 0;  ///< of those, labels the traction margin lowers (counted with --no-traction too)
 };
 
 /// The data set, in memory; `writeDataset` (dataset_io.hpp) stores it.
