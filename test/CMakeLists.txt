@@ -158,6 +158,22 @@ add_test(NAME trav_costmap_map_file_like_cloud
           ${CMAKE_CURRENT_BINARY_DIR}/trav_costmap_map/map/costmap.safetensors)
 set_tests_properties(trav_costmap_map_file_like_cloud PROPERTIES FIXTURES_REQUIRED costmap_map_read
   PASS_REGULAR_EXPRESSION "check_same_costmap: similar")
+# --config: the node's shipped YAML gives the same costmap as the defaults; a typo is refused by name.
+add_test(NAME trav_costmap_config_file COMMAND trav_costmap file ${CMAKE_CURRENT_BINARY_DIR}/demo_out_file_src/cloud.pcd
+  --config ${PROJECT_SOURCE_DIR}/launch_docs/config/traversability_node.yaml
+  --out ${CMAKE_CURRENT_BINARY_DIR}/trav_costmap_config)
+set_tests_properties(trav_costmap_config_file PROPERTIES FIXTURES_REQUIRED demo_cloud FIXTURES_SETUP costmap_config
+  PASS_REGULAR_EXPRESSION "grid: .*costmap.safetensors")
+add_test(NAME trav_costmap_config_same_as_defaults
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_same_costmap.py
+          ${CMAKE_CURRENT_BINARY_DIR}/trav_costmap_file/costmap.safetensors
+          ${CMAKE_CURRENT_BINARY_DIR}/trav_costmap_config/costmap.safetensors)
+set_tests_properties(trav_costmap_config_same_as_defaults PROPERTIES FIXTURES_REQUIRED "costmap_file;costmap_config"
+  PASS_REGULAR_EXPRESSION "check_same_costmap: ok")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/typo_config.yaml "method: tns\nsafety_net:\n  max_stp: 0.2\n")
+add_test(NAME trav_costmap_config_typo COMMAND trav_costmap file x.pcd --config ${CMAKE_CURRENT_BINARY_DIR}/typo_config.yaml)
+set_tests_properties(trav_costmap_config_typo PROPERTIES
+  PASS_REGULAR_EXPRESSION "typo_config.yaml: unknown parameter safety_net/max_stp: not a key of the pipeline \\(did you mean safety_net/max_step\\?\\)")
 add_test(NAME trav_costmap_map_needs_pose COMMAND trav_costmap file x.ot)
 set_tests_properties(trav_costmap_map_needs_pose PROPERTIES PASS_REGULAR_EXPRESSION "give the robot's place with --pose")
 add_test(NAME trav_costmap_bad_subcommand COMMAND trav_costmap play x.bag)
@@ -236,8 +252,10 @@ add_test(NAME install_consumer
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "consumer: ok.*example: ok")
 
 trav_add_gtest(test_costmap costmap/test_costmap.cpp costmap/test_network_method.cpp costmap/test_world_costmap.cpp
-               costmap/test_vertical_structure.cpp)
-target_link_libraries(test_costmap PRIVATE trav_costmap_costmap)
+               costmap/test_vertical_structure.cpp costmap/test_costmap_config.cpp costmap/test_cloud_front_end.cpp)
+find_package(yaml-cpp REQUIRED)
+target_link_libraries(test_costmap PRIVATE trav_costmap_costmap yaml-cpp)
+target_include_directories(test_costmap PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(test_costmap PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # rostest: the standalone node with a real roscore (rostest starts it).

@@ -100,7 +100,7 @@ LoadedCloud loadCloudFile(const std::string& path) {
   return out;
 }
 
-SemanticCloud loadLabelledCloud(const std::string& path, const LabelMap* label_map, const std::string& program) {
+LoadedCloud loadLabelledCloud(const std::string& path, const LabelMap* label_map, const std::string& program) {
   LoadedCloud loaded = loadCloudFile(path);
   std::printf("%s: %s: %zu points, fields: x y z%s%s\n", program.c_str(), path.c_str(), loaded.cloud.size(),
               loaded.has_label ? " label" : "", loaded.has_rgb ? " rgb" : "");
@@ -115,7 +115,7 @@ SemanticCloud loadLabelledCloud(const std::string& path, const LabelMap* label_m
                 " points got the class of their exact display colour, the others are unknown").c_str()
                                                             : "unknown semantics, geometry only");
   }
-  return std::move(loaded.cloud);
+  return loaded;
 }
 
 void saveCloudFile(const std::string& path, const SemanticCloud& cloud) {

@@ -25,7 +25,7 @@ LoadedCloud loadCloudFile(const std::string& path);
 /// table's), or without a label field the classes of exact display colours, else unknown. Prints
 /// what it found, prefixed by `program`. @throw std::invalid_argument as loadCloudFile, and for a
 /// label map given for a file without a label field.
-SemanticCloud loadLabelledCloud(const std::string& path, const LabelMap* label_map, const std::string& program);
+LoadedCloud loadLabelledCloud(const std::string& path, const LabelMap* label_map, const std::string& program);
 
 /// Writes x, y, z, rgb, label as a binary .pcd (or .ply, by extension). @throw std::invalid_argument.
 void saveCloudFile(const std::string& path, const SemanticCloud& cloud);

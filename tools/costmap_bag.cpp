@@ -25,7 +25,6 @@
 namespace trav_costmap::tools {
 namespace {
 
-using ros_adapter::CloudOutcome;
 
 struct BagOptions {
   std::string cloud_topic, odom_topic, occupancy_topic, grid_topic;
@@ -118,7 +117,7 @@ std::size_t countSelected(const rosbag::Bag& bag, CloudSelection selection) {
 // Where the results go, and what was written.
 class Outputs {
  public:
-  Outputs(const std::filesystem::path& dir, const cli::Options& opt, const BagOptions& b, const OfflineConfig& c)
+  Outputs(const std::filesystem::path& dir, const cli::Options& opt, const BagOptions& b, const CostmapConfig& c)
       : dir_(dir), b_(b), config_(c) {
     std::filesystem::create_directories(dir);
     if (opt.has("occupancy-bag")) {
@@ -170,18 +169,14 @@ class Outputs {
 
   std::filesystem::path dir_;
   BagOptions b_;
-  const OfflineConfig& config_;
+  const CostmapConfig& config_;
   GridStack stack_;
   std::string bag_path_;
   std::unique_ptr<rosbag::Bag> bag_;
 };
 
-ros_adapter::PipelineParams predictorParams(const cli::Options& opt, const OfflineConfig& c, const BagOptions& b) {
-  ros_adapter::PipelineParams p;
-  p.pipeline = c.pipeline;
-  p.method = c.method;
-  p.label_map = c.label_map;
-  p.lethal_threshold = c.lethal_threshold;
+CostmapConfig predictorParams(const cli::Options& opt, const CostmapConfig& c, const BagOptions& b) {
+  CostmapConfig p = c;
   p.cloud_topic = b.cloud_topic;
   p.odom_topic = b.odom_topic;
   p.robot_frame = opt.get("robot-frame", p.robot_frame);
@@ -196,7 +191,7 @@ ros_adapter::PipelineParams predictorParams(const cli::Options& opt, const Offli
 
 // Counts and names (the first few) clouds that gave no grid.
 struct Rejections {
-  ros_adapter::CloudCounts counts;
+  CloudCounts counts;
   std::size_t before_odom = 0;
   void report(CloudOutcome outcome, const std::string& error) {
     counts.add(outcome);
@@ -204,7 +199,7 @@ struct Rejections {
   }
 };
 
-int finish(const Rejections& r, const ros_adapter::PipelineParams& p, const std::string& path) {
+int finish(const Rejections& r, const CostmapConfig& p, const std::string& path) {
   std::printf("trav_costmap: %s: %s\n", path.c_str(), r.counts.summary().c_str());
   if (r.before_odom > 0) {
     std::printf("  %zu clouds came before the first odometry on %s: computed with v = 0, omega = 0\n", r.before_odom,
@@ -225,7 +220,7 @@ int finish(const Rejections& r, const ros_adapter::PipelineParams& p, const std:
 
 }  // namespace
 
-int runCostmapBag(const std::string& path, const cli::Options& opt, const OfflineConfig& config) {
+int runCostmapBag(const std::string& path, const cli::Options& opt, const CostmapConfig& config) {
   const BagOptions b = bagOptions(opt);
   rosbag::Bag bag;
   try {
@@ -236,7 +231,7 @@ int runCostmapBag(const std::string& path, const cli::Options& opt, const Offlin
   const auto types = topicTypes(bag);
   requireTopic(types, path, b.cloud_topic, "sensor_msgs/PointCloud2", "--cloud-topic");
   if (!b.fixed_velocity) requireTopic(types, path, b.odom_topic, "nav_msgs/Odometry", "--odom-topic (or --velocity V,W)");
-  const ros_adapter::PipelineParams params = predictorParams(opt, config, b);
+  const CostmapConfig params = predictorParams(opt, config, b);
   ros_adapter::CloudPredictor predictor(params);
   tf2_ros::Buffer tf(ros::Duration(1e6));
   tf.setUsingDedicatedThread(true);  // all of the bag's tf is in before the first lookup
@@ -269,7 +264,7 @@ int runCostmapBag(const std::string& path, const cli::Options& opt, const Offlin
     rejections.report(outcome, error);
     if (outcome == CloudOutcome::kPredicted) out.add(predictor, v, m.getTime());
     progress.update(rejections.counts.received, "t = " + std::to_string(cloud->header.stamp.toSec()) + " s: " +
-                                                    ros_adapter::cloudOutcomeName(outcome));
+                                                    cloudOutcomeName(outcome));
   }
   progress.finish();
   const int rc = finish(rejections, params, path);

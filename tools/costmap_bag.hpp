@@ -14,6 +14,6 @@ namespace trav_costmap::tools {
 /// Runs over `bag_path`. Returns the exit code: 0 when at least one cloud gave a grid, 1 when none
 /// did (the reasons printed). @throw std::invalid_argument naming the bag, topic or option for an
 /// unreadable bag, a missing or wrong-type topic or a bad option.
-int runCostmapBag(const std::string& bag_path, const cli::Options& opt, const OfflineConfig& config);
+int runCostmapBag(const std::string& bag_path, const cli::Options& opt, const CostmapConfig& config);
 
 }  // namespace trav_costmap::tools

@@ -12,12 +12,14 @@
 namespace trav_costmap::tools {
 
 std::vector<std::string> offlineConfigOptions() {
-  return {"map-size", "resolution", "window", "max-height", "method", "weights", "threads", "lethal-threshold",
-          "label-map", "max-step", "column-height", "overhang-height"};
+  return {"config", "map-size", "resolution", "window", "max-height", "method", "weights", "threads",
+          "lethal-threshold", "label-map", "max-step", "column-height", "overhang-height"};
 }
 
-OfflineConfig offlineConfig(const cli::Options& opt, const std::string& default_weights) {
-  OfflineConfig c;
+CostmapConfig offlineConfig(const cli::Options& opt, const std::string& default_weights) {
+  CostmapConfig c;
+  c.method.weights_path = default_weights;
+  if (opt.has("config")) c = loadCostmapConfigFile(opt.get("config", ""), c);
   const GridGeometry defaults = c.pipeline.geometry;
   const double size = opt.getDouble("map-size", defaults.size_x);
   const double resolution = opt.getDouble("resolution", defaults.resolution);
@@ -29,11 +31,11 @@ OfflineConfig offlineConfig(const cli::Options& opt, const std::string& default_
   c.pipeline.features.max_height = opt.getDouble("max-height", c.pipeline.features.max_height);
   c.pipeline.features.overhang_height = opt.getDouble("overhang-height", c.pipeline.features.overhang_height);
   c.pipeline.features.validate(resolution);
-  c.pipeline.safety_net.enabled = !opt.has("no-safety-net");
+  if (opt.has("no-safety-net")) c.pipeline.safety_net.enabled = false;
   c.pipeline.safety_net.max_step = opt.getDouble("max-step", c.pipeline.safety_net.max_step);
   c.pipeline.safety_net.column_height = opt.getDouble("column-height", c.pipeline.safety_net.column_height);
   c.pipeline.safety_net.validate();
-  c.method.weights_path = opt.get("weights", default_weights);
+  c.method.weights_path = opt.get("weights", c.method.weights_path);
   c.method.method = opt.get("method", c.method.method);
   c.method.num_threads = static_cast<int>(opt.getInt("threads", c.method.num_threads));
   if (c.method.num_threads < 1) throw std::invalid_argument("--threads must be >= 1");

@@ -11,28 +11,19 @@
 #include <vector>
 
 #include "cli.hpp"
-#include "trav_costmap/core/label_map.hpp"
-#include "trav_costmap/costmap/methods.hpp"
-#include "trav_costmap/costmap/pipeline.hpp"
+#include "trav_costmap/costmap/costmap_config.hpp"
 
 namespace trav_costmap::tools {
-
-/// The pipeline as the options set it (every default is the node's, launch_docs/ros.md).
-struct OfflineConfig {
-  PipelineConfig pipeline;
-  MethodConfig method;
-  float lethal_threshold = 0.0f;                ///< OccupancyGrid: traversability below this is 100
-  std::shared_ptr<const LabelMap> label_map;   ///< null: labels are already class ids
-};
 
 /// The option names offlineConfig() reads (for cli::Options' list).
 std::vector<std::string> offlineConfigOptions();
 
-/// Reads --map-size, --resolution, --window, --max-height, --method, --weights, --threads,
-/// --lethal-threshold, --label-map, --max-step, --column-height, --overhang-height and
-/// --no-safety-net. The method defaults to the network with `default_weights`
-/// where that file exists, else TNS. @throw std::invalid_argument naming the option.
-OfflineConfig offlineConfig(const cli::Options& opt, const std::string& default_weights);
+/// The pipeline as the node would run it: its defaults (launch_docs/ros.md), then --config FILE
+/// (the node's YAML, read by readCostmapConfig), then the options that are given: --map-size,
+/// --resolution, --window, --max-height, --method, --weights, --threads, --lethal-threshold,
+/// --label-map, --max-step, --column-height, --overhang-height and --no-safety-net. The weights
+/// default to `default_weights`. @throw std::invalid_argument naming the option or key.
+CostmapConfig offlineConfig(const cli::Options& opt, const std::string& default_weights);
 
 /// "V,OMEGA" → Velocity. @throw std::invalid_argument naming `option`.
 Velocity parseVelocity(const std::string& text, const std::string& option);

@@ -12,6 +12,7 @@
 #include "cloud_file.hpp"
 #include "offline_runner.hpp"
 #include "trav_costmap/core/semantic_octomap.hpp"
+#include "trav_costmap/costmap/cloud_front_end.hpp"
 #ifdef TRAV_COSTMAP_HAVE_BAG
 #include "costmap_bag.hpp"
 #endif
@@ -48,6 +49,9 @@ bag: every cloud of a PointCloud2 topic (--cloud-topic), placed and levelled thr
   node's topics. Needs a build with ROS.
 
 options (both):
+  --config FILE          the node's YAML (launch_docs/config/traversability_node.yaml): every pipeline
+                         key as traversability_node reads it, unknown keys refused; the options
+                         below override it (bag: the topics stay --cloud-topic and --odom-topic)
   --out DIR              output folder (default: trav_costmap_out)
   --method M             network or tns (default: network)
   --weights FILE         network weights (default: the shipped weights/costnet.safetensors)
@@ -145,36 +149,55 @@ void saveMap(const SemanticCloud& cloud, const std::string& path) {
               map.numOccupiedLeaves());
 }
 
-/// Exit status 1 with the reason a cloud gave no observed cell (see the usage's exit status).
-int reportNothingObserved(const std::string& path, const GridStats& stats) {
+/// Exit status 1 with the reason a cloud of `points` points gave no costmap (see the usage's exit
+/// status).
+int reportNoCostmap(const std::string& path, CloudOutcome outcome, std::size_t points, const GridStats& stats,
+                    const std::string& error) {
   std::fprintf(stderr, "trav_costmap: %s: no costmap: ", path.c_str());
-  if (stats.input_points == 0) {
-    std::fprintf(stderr, "the cloud has no points\n");
-  } else if (stats.dropped_nonfinite == stats.input_points) {
-    std::fprintf(stderr, "none of its %zu points has finite x, y and z (all NaN or infinite)\n", stats.input_points);
-  } else {
+  if (outcome == CloudOutcome::kNoFinitePoints) {
+    if (points == 0) std::fprintf(stderr, "the cloud has no points\n");
+    else std::fprintf(stderr, "none of its %zu points has finite x, y and z (all NaN or infinite)\n", points);
+  } else if (outcome == CloudOutcome::kNothingObserved) {
     std::fprintf(stderr,
                  "none of its %zu points lies on the grid (%zu not finite, %zu above --max-height, %zu outside "
                  "the grid around the robot); is the cloud in the robot's frame (x forward, z up)?\n",
                  stats.input_points, stats.dropped_nonfinite, stats.dropped_too_high, stats.dropped_outside);
+  } else {
+    std::fprintf(stderr, "%s\n", error.c_str());
   }
   return 1;
 }
 
+// The cloud or the map's local cloud, with whether it carries classes (an .ot map and a cloud with a
+// label field do; a .bt map has occupancy only).
+tools::LoadedCloud loadInput(const std::string& path, const cli::Options& opt, const CostmapConfig& config) {
+  if (!isMapFile(path)) return tools::loadLabelledCloud(path, config.label_map.get(), "trav_costmap");
+  tools::LoadedCloud loaded;
+  loaded.cloud = loadMapCloud(path, opt, config.pipeline.geometry);
+  loaded.has_label = std::filesystem::path(path).extension() == ".ot";
+  return loaded;
+}
+
 int runFile(const std::string& path, const cli::Options& opt) {
-  tools::OfflineConfig config = tools::offlineConfig(opt, kShippedWeights);
+  CostmapConfig config = tools::offlineConfig(opt, kShippedWeights);
   // One point per leaf stands for every hit of the leaf: the net judges cells from one point on.
   if (isMapFile(path)) useMapCloud(config.pipeline.safety_net);
   const Velocity velocity = opt.has("velocity") ? tools::parseVelocity(opt.get("velocity", ""), "--velocity")
                                                 : Velocity{0.8, 0.0};
   if (opt.has("pose") && !isMapFile(path)) throw std::invalid_argument("--pose needs a map file (.ot or .bt)");
   if (opt.has("save-map") && isMapFile(path)) throw std::invalid_argument("--save-map needs a cloud file, not a map");
-  const SemanticCloud cloud = isMapFile(path) ? loadMapCloud(path, opt, config.pipeline.geometry)
-                                              : tools::loadLabelledCloud(path, config.label_map.get(), "trav_costmap");
-  if (opt.has("save-map")) saveMap(cloud, opt.get("save-map", ""));
-  CostmapPipeline pipeline(config.pipeline, makeMethod(config.method));
-  const TraversabilityGrid& costmap = pipeline.update(cloud, velocity);
-  if (costmap.numKnown() == 0) return reportNothingObserved(path, pipeline.gridStats());
+  tools::LoadedCloud loaded = loadInput(path, opt, config);
+  if (opt.has("save-map")) saveMap(loaded.cloud, opt.get("save-map", ""));
+  // The node's front end, in the robot's frame: the loader has already given the classes.
+  CloudFrontEnd front_end(config);
+  const std::size_t points = loaded.cloud.size();
+  std::string error;
+  const CloudOutcome outcome = front_end.process(std::move(loaded.cloud), CloudFields{loaded.has_label, false, 0},
+                                                 CloudPoses{}, velocity, path, error);
+  const std::string warning = front_end.takeOneTimeWarning();
+  if (!warning.empty()) std::fprintf(stderr, "trav_costmap: %s\n", warning.c_str());
+  if (outcome != CloudOutcome::kPredicted) return reportNoCostmap(path, outcome, points, front_end.gridStats(), error);
+  const TraversabilityGrid& costmap = front_end.result();
   const std::filesystem::path out = opt.get("out", "trav_costmap_out");
   std::filesystem::create_directories(out);
   CostmapImageConfig image;
@@ -182,9 +205,9 @@ int runFile(const std::string& path, const cli::Options& opt) {
   writeTraversabilityPng(costmap, (out / "costmap.png").string(), image);
   tools::writeCostmapFile(costmap, config.method.method, velocity, (out / "costmap.safetensors").string());
   std::printf("trav_costmap: costmap by '%s' at v = %.2f m/s, omega = %.2f rad/s in %.1f ms\n",
-              config.method.method.c_str(), velocity.v, velocity.omega, pipeline.times().total());
+              config.method.method.c_str(), velocity.v, velocity.omega, front_end.times().total());
   std::printf("  cells: %zu known, %zu lethal of %zu; points: %zu used\n", costmap.numKnown(), costmap.numLethal(),
-              costmap.numCells(), pipeline.gridStats().used_points);
+              costmap.numCells(), front_end.gridStats().used_points);
   std::printf("  picture: %s\n  grid: %s\n", (out / "costmap.png").c_str(), (out / "costmap.safetensors").c_str());
   return 0;
 }

@@ -167,7 +167,7 @@ SemanticCloud fileCloud(const cli::Options& opt, Velocity& velocity) {
   if (!opt.has("cloud")) throw std::invalid_argument("--source file needs --cloud FILE (.pcd or .ply)");
   std::unique_ptr<LabelMap> map;
   if (opt.has("label-map")) map = std::make_unique<LabelMap>(LabelMap::fromYamlFile(opt.get("label-map", "")));
-  SemanticCloud cloud = tools::loadLabelledCloud(opt.get("cloud", ""), map.get(), "trav_demo");
+  SemanticCloud cloud = tools::loadLabelledCloud(opt.get("cloud", ""), map.get(), "trav_demo").cloud;
   if (opt.has("velocity")) velocity = tools::parseVelocity(opt.get("velocity", ""), "--velocity");
   return cloud;
 }

@@ -5,12 +5,14 @@ add_library(trav_costmap_ros
   pipeline_params.cpp
   frames.cpp
   grid_message.cpp
-  cloud_predictor.cpp)
+  cloud_predictor.cpp
+  diagnostics.cpp)
 target_include_directories(trav_costmap_ros PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 # The generated headers: dynamic_reconfigure's config and trav_costmap/TraversabilityMap.h.
 target_include_directories(trav_costmap_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS}
   $<BUILD_INTERFACE:${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION}>)
-target_link_libraries(trav_costmap_ros PUBLIC trav_costmap_costmap ${catkin_LIBRARIES})
+find_package(yaml-cpp REQUIRED)
+target_link_libraries(trav_costmap_ros PUBLIC trav_costmap_costmap ${catkin_LIBRARIES} PRIVATE yaml-cpp)
 target_compile_options(trav_costmap_ros PRIVATE ${TRAV_WARNINGS})
 add_dependencies(trav_costmap_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 

@@ -20,10 +20,6 @@ PredictionFrames lookupPredictionFrames(const tf2_ros::Buffer& tf, const std::st
   return f;
 }
 
-void transformCloud(SemanticCloud& cloud, const Eigen::Isometry3f& T) {
-  for (auto& p : cloud) p.getVector3fMap() = T * p.getVector3fMap();
-}
-
 void toMapMetaData(const TraversabilityGrid& grid, const Eigen::Isometry3d& frame_from_levelled, const ros::Time& stamp,
                    nav_msgs::MapMetaData& info) {
   info.map_load_time = stamp;

@@ -13,8 +13,10 @@
 #include <tf2_eigen/tf2_eigen.h>
 
 #include "trav_costmap/costmap/cost_conversion.hpp"
+#include "trav_costmap/ros/diagnostics.hpp"
 #include "trav_costmap/ros/grid_message.hpp"
 #include "trav_costmap/ros/log_text.hpp"
+#include "trav_costmap/ros/pipeline_params.hpp"
 
 namespace trav_costmap {
 
@@ -24,9 +26,22 @@ static_assert(cost::kNoInformation == costmap_2d::NO_INFORMATION);
 static_assert(cost::kInscribed == costmap_2d::INSCRIBED_INFLATED_OBSTACLE);
 static_assert(cost::kFreeSpace == costmap_2d::FREE_SPACE);
 
-using ros_adapter::CloudCounts;
-using ros_adapter::CloudOutcome;
 using Lock = std::lock_guard<std::mutex>;
+
+namespace {
+
+// The layer's own keys beside the pipeline's: its switches (dynamic_reconfigure's among them), its
+// sources, and the obstacle layer's, which it ignores with a warning (warnIgnoredKeys).
+std::vector<std::string> ownKeys(const std::vector<std::string>& sources) {
+  std::vector<std::string> keys = {"enabled",    "track_unknown_space", "broken_is_current", "footprint_clearing_enabled",
+                                   "decay_time", "combination_method",  "observation_sources"};
+  keys.insert(keys.end(), sources.begin(), sources.end());
+  const std::vector<std::string>& ignored = ros_adapter::obstacleLayerKeys();
+  keys.insert(keys.end(), ignored.begin(), ignored.end());
+  return keys;
+}
+
+}  // namespace
 using CostmapLock = std::lock_guard<costmap_2d::Costmap2D::mutex_t>;
 
 TraversabilityLayer::~TraversabilityLayer() {
@@ -60,9 +75,10 @@ void TraversabilityLayer::setUp() {
   try {
     enabled_ = ros_adapter::readParam(nh, "enabled", true);
     readParameters(nh);
-    params_ = ros_adapter::loadPipelineParams(nh);
+    const std::vector<std::string> names = sourceNames(nh);
+    params_ = ros_adapter::loadCostmapConfig(nh, ownKeys(names));
     lethal_threshold_ = params_.lethal_threshold;
-    readSources(nh, params_);
+    readSources(nh, names, params_);
     warnIgnoredKeys(nh);
     const bool any_cloud = std::any_of(sources_.begin(), sources_.end(),
                                        [](const auto& s) { return s->type == SourceType::kCloud; });
@@ -111,11 +127,19 @@ void TraversabilityLayer::readParameters(const ros::NodeHandle& nh) {
   }
 }
 
-void TraversabilityLayer::readSources(const ros::NodeHandle& nh, const ros_adapter::PipelineParams& params) {
-  const std::string names = ros_adapter::readParam(nh, "observation_sources", std::string());
-  std::istringstream in(names);
-  std::string name;
-  while (in >> name) {
+std::vector<std::string> TraversabilityLayer::sourceNames(const ros::NodeHandle& nh) {
+  std::istringstream in(ros_adapter::readParam(nh, "observation_sources", std::string()));
+  std::vector<std::string> names;
+  for (std::string name; in >> name;) names.push_back(name);
+  if (names.empty() && nh.hasParam("observation_sources")) {
+    throw std::invalid_argument("parameter " + nh.resolveName("observation_sources") + " names no source");
+  }
+  return names;
+}
+
+void TraversabilityLayer::readSources(const ros::NodeHandle& nh, const std::vector<std::string>& names,
+                                      const CostmapConfig& params) {
+  for (const std::string& name : names) {
     ros::NodeHandle s(nh, name);
     auto src = std::make_unique<Source>();
     src->name = name;
@@ -129,20 +153,18 @@ void TraversabilityLayer::readSources(const ros::NodeHandle& nh, const ros_adapt
       throw std::invalid_argument("parameter " + s.resolveName("data_type") +
                                   " must be PointCloud2 or TraversabilityMap, got '" + type + "'");
     }
-    src->expected_update_rate = ros_adapter::readParam(s, "expected_update_rate", params.expected_update_rate);
-    if (!(src->expected_update_rate >= 0.0)) {
+    const double rate = ros_adapter::readParam(s, "expected_update_rate", params.expected_update_rate);
+    if (!(rate >= 0.0)) {
       throw std::invalid_argument("parameter " + s.resolveName("expected_update_rate") + " must be >= 0 [s]");
     }
+    src->health = InputHealth(rate);
     sources_.push_back(std::move(src));
-  }
-  if (!names.empty() && sources_.empty()) {
-    throw std::invalid_argument("parameter " + nh.resolveName("observation_sources") + " names no source");
   }
   if (sources_.empty()) {  // no list: one cloud source from cloud_topic
     auto src = std::make_unique<Source>();
     src->name = "cloud";
     src->topic = params.cloud_topic;
-    src->expected_update_rate = params.expected_update_rate;
+    src->health = InputHealth(params.expected_update_rate);
     sources_.push_back(std::move(src));
   }
 }
@@ -187,11 +209,10 @@ void TraversabilityLayer::unsubscribe() {
 bool TraversabilityLayer::admit(Source* source) {
   // Called with mutex_ held. A disabled layer takes no input, so it costs no CPU.
   if (!enabled_) {
-    ++source->counts.disabled;
+    ++source->health.counts().disabled;
     return false;
   }
-  ++source->counts.received;
-  if (source->cloud || source->grid) ++source->counts.superseded;  // only the newest message matters
+  source->health.received(source->cloud || source->grid);  // only the newest message matters
   source->waiting_received = ros::Time::now();
   return true;
 }
@@ -322,19 +343,22 @@ void TraversabilityLayer::workerLoop() {
     cloud.reset();
     grid.reset();
     Lock lock(mutex_);
-    source->counts.add(outcome);
     if (outcome != CloudOutcome::kPredicted) {
+      source->health.record(outcome, received.toSec(), error);
       if (frame_log_.ready(2.0)) ROS_WARN("%s: %s: %s", name_.c_str(), source->topic.c_str(), ros_adapter::asciiLog(error).c_str());
       continue;
     }
-    if (generation != generation_ || !enabled_) continue;  // reset or disabled while predicting
-    source->last_usable = received;
+    if (generation != generation_ || !enabled_) {  // reset or disabled while predicting: not fresh input
+      source->health.counts().add(outcome);
+      continue;
+    }
+    source->health.record(outcome, received.toSec());
     to_place.stamp = received.toSec();  // decay counts from receipt, like the staleness check
     pending_.push_back(std::move(to_place));
   }
 }
 
-ros_adapter::CloudOutcome TraversabilityLayer::predictCloud(const Source& source, const sensor_msgs::PointCloud2& msg,
+CloudOutcome TraversabilityLayer::predictCloud(const Source& source, const sensor_msgs::PointCloud2& msg,
                                                          const Velocity& velocity, GridToPlace& out,
                                                          std::string& error) {
   const CloudOutcome outcome = predictor_->predict(msg, *tf_, velocity, error, source.topic);
@@ -352,7 +376,7 @@ ros_adapter::CloudOutcome TraversabilityLayer::predictCloud(const Source& source
   return outcome;
 }
 
-ros_adapter::CloudOutcome TraversabilityLayer::readGrid(const trav_costmap::TraversabilityMap& msg,
+CloudOutcome TraversabilityLayer::readGrid(const trav_costmap::TraversabilityMap& msg,
                                                      GridToPlace& out, std::string& error) {
   ros_adapter::ReceivedGrid received;
   try {
@@ -409,14 +433,14 @@ bool TraversabilityLayer::sourcesCurrent(const ros::Time& now) {
   bool current = true;
   Lock lock(mutex_);
   for (const auto& s : sources_) {
-    if (s->expected_update_rate <= 0.0) continue;
-    const bool fresh = !s->last_usable.isZero() && (now - s->last_usable).toSec() <= s->expected_update_rate;
-    current = current && fresh;
+    const InputHealth& h = s->health;
+    if (!h.stale(now.toSec())) continue;
+    current = false;
     // Quiet during the start-up grace period: no message could have arrived yet.
-    const ros::Time since = std::max(s->last_usable, started_);
-    if (!fresh && (now - since).toSec() > s->expected_update_rate && stale_log_.ready(5.0)) {
+    const double since = std::max(h.lastUsable(), started_.toSec());
+    if (now.toSec() - since > h.expectedUpdateRate() && stale_log_.ready(5.0)) {
       ROS_WARN("%s: no usable frame from %s for more than expected_update_rate = %.2f s (%s)", name_.c_str(),
-               s->topic.c_str(), s->expected_update_rate, s->counts.summary().c_str());
+               s->topic.c_str(), h.expectedUpdateRate(), h.counts().summary().c_str());
     }
   }
   return current;
@@ -477,38 +501,20 @@ void TraversabilityLayer::reportInput(const ros::Time& now) {
   array.header.stamp = now;
   Lock lock(mutex_);
   for (const auto& s : sources_) {
-    diagnostic_msgs::DiagnosticStatus status;
-    status.name = diagnostics_prefix_ + s->name;
-    status.hardware_id = s->topic;
-    const double age = s->last_usable.isZero() ? -1.0 : (now - s->last_usable).toSec();
-    const bool stale = s->expected_update_rate > 0.0 && (age < 0.0 || age > s->expected_update_rate);
-    status.level = stale ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::OK;
-    status.message = (stale ? "stale; " : "") + s->counts.summary();
-    auto value = [&status](const std::string& key, const std::string& v) {
-      diagnostic_msgs::KeyValue kv;
-      kv.key = key;
-      kv.value = v;
-      status.values.push_back(kv);
-    };
-    value("received", std::to_string(s->counts.received));
-    value("superseded", std::to_string(s->counts.superseded));
-    for (int i = 0; i < ros_adapter::kNumCloudOutcomes; ++i) {
-      value(ros_adapter::cloudOutcomeName(static_cast<CloudOutcome>(i)), std::to_string(s->counts.by_outcome[i]));
-    }
-    value("age_of_last_frame_s", age < 0.0 ? "none" : std::to_string(age));
-    array.status.push_back(status);
+    array.status.push_back(ros_adapter::inputStatus(s->health, now.toSec(), diagnostics_prefix_ + s->name, s->topic));
   }
   diagnostics_pub_.publish(array);
 }
 
-ros_adapter::CloudCounts TraversabilityLayer::inputCounts() const {
+CloudCounts TraversabilityLayer::inputCounts() const {
   CloudCounts total;
   Lock lock(mutex_);
   for (const auto& s : sources_) {
-    for (int i = 0; i < ros_adapter::kNumCloudOutcomes; ++i) total.by_outcome[i] += s->counts.by_outcome[i];
-    total.received += s->counts.received;
-    total.superseded += s->counts.superseded;
-    total.disabled += s->counts.disabled;
+    const CloudCounts& c = s->health.counts();
+    for (int i = 0; i < kNumCloudOutcomes; ++i) total.by_outcome[i] += c.by_outcome[i];
+    total.received += c.received;
+    total.superseded += c.superseded;
+    total.disabled += c.disabled;
   }
   return total;
 }

@@ -6,16 +6,19 @@
 #include <nav_msgs/OccupancyGrid.h>
 #include <std_msgs/String.h>
 
+#include "trav_costmap/ros/diagnostics.hpp"
 #include "trav_costmap/ros/frames.hpp"
 #include "trav_costmap/ros/grid_message.hpp"
 #include "trav_costmap/ros/log_text.hpp"
+#include "trav_costmap/ros/pipeline_params.hpp"
 
 namespace trav_costmap::ros_adapter {
 
 TraversabilityNode::TraversabilityNode(ros::NodeHandle nh, ros::NodeHandle pnh, const std::string& name)
     : name_(name), listener_(tf_) {
-  const PipelineParams params = loadPipelineParams(pnh);
+  const CostmapConfig params = loadCostmapConfig(pnh, {"publish_grid_map"});
   predictor_ = std::make_unique<CloudPredictor>(params);
+  health_ = InputHealth(params.expected_update_rate);
   grid_pub_ = pnh.advertise<trav_costmap::TraversabilityMap>("grid", 2);
   occupancy_pub_ = pnh.advertise<nav_msgs::OccupancyGrid>("traversability", 1);
   cloud_pub_ = pnh.advertise<sensor_msgs::PointCloud2>("cost_cloud", 1);
@@ -64,9 +67,9 @@ void TraversabilityNode::onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
 void TraversabilityNode::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    ++counts_.received;
-    if (waiting_) ++counts_.superseded;  // only the newest cloud matters
+    health_.received(static_cast<bool>(waiting_));  // only the newest cloud matters
     waiting_ = msg;
+    waiting_received_ = ros::Time::now();
   }
   wake_.notify_one();
 }
@@ -74,12 +77,14 @@ void TraversabilityNode::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) 
 void TraversabilityNode::workerLoop() {
   for (;;) {
     sensor_msgs::PointCloud2::ConstPtr msg;
+    ros::Time received;
     Velocity v;
     {
       std::unique_lock<std::mutex> lock(mutex_);
       wake_.wait(lock, [this] { return stop_ || waiting_; });
       if (stop_) return;
       msg.swap(waiting_);
+      received = waiting_received_;
       v = conditioningVelocity(velocity_, predictor_->params().cruise_speed);
       if (!have_odom_ && predictor_->params().cruise_speed < 0.0) {
         ROS_WARN_THROTTLE(10.0, "%s: no odometry on %s yet, using v = 0, w = 0", name_.c_str(),
@@ -87,17 +92,17 @@ void TraversabilityNode::workerLoop() {
       }
     }
     try {
-      predictOne(*msg, v);
+      predictOne(*msg, v, received);
     } catch (const std::exception& e) {  // never out of the thread: that would end the node
       std::lock_guard<std::mutex> lock(mutex_);
-      counts_.add(CloudOutcome::kFailed);
-      last_error_ = e.what();
-      ROS_ERROR_THROTTLE(2.0, "%s: %s", name_.c_str(), asciiLog(last_error_).c_str());
+      health_.record(CloudOutcome::kFailed, received.toSec(), e.what());
+      ROS_ERROR_THROTTLE(2.0, "%s: %s", name_.c_str(), asciiLog(e.what()).c_str());
     }
   }
 }
 
-void TraversabilityNode::predictOne(const sensor_msgs::PointCloud2& msg, const Velocity& v) {
+void TraversabilityNode::predictOne(const sensor_msgs::PointCloud2& msg, const Velocity& v,
+                                    const ros::Time& received) {
   std::string error;
   const CloudOutcome outcome = predictor_->predict(msg, tf_, v, error);
   const std::string warning = predictor_->takeOneTimeWarning();
@@ -105,9 +110,8 @@ void TraversabilityNode::predictOne(const sensor_msgs::PointCloud2& msg, const V
   std::string summary;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    counts_.add(outcome);
-    if (outcome != CloudOutcome::kPredicted) last_error_ = error;
-    summary = counts_.summary();
+    health_.record(outcome, received.toSec(), error);
+    summary = health_.counts().summary();
   }
   if (outcome != CloudOutcome::kPredicted) {
     ROS_WARN_THROTTLE(2.0, "%s: %s (%s)", name_.c_str(), asciiLog(error).c_str(), summary.c_str());
@@ -117,11 +121,7 @@ void TraversabilityNode::predictOne(const sensor_msgs::PointCloud2& msg, const V
 }
 
 void TraversabilityNode::publishResult(const sensor_msgs::PointCloud2& msg, const Velocity& velocity) {
-  const PipelineParams& params = predictor_->params();
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    last_predicted_ = ros::Time::now();
-  }
+  const CostmapConfig& params = predictor_->params();
   trav_costmap::TraversabilityMap grid;
   toGridMessage(predictor_->result(), predictor_->odomFromLevelled(), params.odom_frame, msg.header.stamp, velocity,
                 params.method.method, grid);
@@ -144,38 +144,13 @@ void TraversabilityNode::publishResult(const sensor_msgs::PointCloud2& msg, cons
 }
 
 void TraversabilityNode::publishDiagnostics(const ros::TimerEvent&) {
-  diagnostic_msgs::DiagnosticStatus status;
-  status.name = name_ + ": input";
-  status.hardware_id = predictor_->params().cloud_topic;
-  CloudCounts counts;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    counts = counts_;
-    status.message = counts.summary();
-    const double age = last_predicted_.isZero() ? -1.0 : (ros::Time::now() - last_predicted_).toSec();
-    const double limit = predictor_->params().expected_update_rate;
-    const bool stale = limit > 0.0 && (age < 0.0 || age > limit);
-    status.level = stale ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::OK;
-    if (stale) status.message = "no usable cloud for more than " + std::to_string(limit) + " s; " + status.message;
-    if (!last_error_.empty()) {
-      diagnostic_msgs::KeyValue kv;
-      kv.key = "last_rejection";
-      kv.value = asciiLog(last_error_);
-      status.values.push_back(kv);
-    }
-  }
-  auto value = [&status](const std::string& key, std::uint64_t n) {
-    diagnostic_msgs::KeyValue kv;
-    kv.key = key;
-    kv.value = std::to_string(n);
-    status.values.push_back(kv);
-  };
-  value("received", counts.received);
-  value("superseded", counts.superseded);
-  for (int i = 0; i < kNumCloudOutcomes; ++i) value(cloudOutcomeName(static_cast<CloudOutcome>(i)), counts.by_outcome[i]);
   diagnostic_msgs::DiagnosticArray array;
   array.header.stamp = ros::Time::now();
-  array.status.push_back(status);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    array.status.push_back(
+        inputStatus(health_, array.header.stamp.toSec(), name_ + ": input", predictor_->params().cloud_topic));
+  }
   diagnostics_pub_.publish(array);
 }
 

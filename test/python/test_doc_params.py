@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Every parameter the docs name exists in the code. For each table in launch_docs/*.md whose first
 column is "parameter", each name in backticks in that column (`a`, `b` or `ns/key`; `<source>/key`
-stands for a per-source key) must appear as a string literal in the ROS code that reads parameters
-(src/ros, include/trav_costmap/ros, tools). Also every key of the example YAML files under
+stands for a per-source key) must appear as a string literal in the code that reads parameters
+(src/costmap/costmap_config.cpp, the one reader of the pipeline's keys; src/ros,
+include/trav_costmap/ros and tools for the rest). Also every key of the example YAML files under
 launch_docs/config/ that the project reads (traversability_node.yaml, costmap_common.yaml's
 `traversability` block) must appear in the docs' tables, so a parameter cannot be added to a YAML
 file without being documented.
@@ -42,7 +43,7 @@ def doc_parameters(docs: Path) -> dict[str, str]:
 
 def code_literals(root: Path) -> set[str]:
     text = ""
-    for pattern in ("src/ros/*.cpp", "include/trav_costmap/ros/*.hpp", "tools/*.cpp"):
+    for pattern in ("src/costmap/costmap_config.cpp", "src/ros/*.cpp", "include/trav_costmap/ros/*.hpp", "tools/*.cpp"):
         for f in sorted(root.glob(pattern)):
             text += f.read_text()
     return set(re.findall(r'"([A-Za-z0-9_/]+)"', text))
@@ -68,7 +69,7 @@ def main() -> int:
     for name, where in sorted(documented.items()):
         key = name.split("/", 1)[1] if name.startswith("<") else name
         if key not in literals:
-            problems.append(f"{where}: parameter `{name}` is read nowhere in src/ros, include/trav_costmap/ros or tools")
+            problems.append(f"{where}: parameter `{name}` is read nowhere in src/costmap/costmap_config.cpp, src/ros, include/trav_costmap/ros or tools")
     plain = {n.split("/", 1)[1] if n.startswith("<") else n for n in documented}
     node_yaml = yaml.safe_load((docs / "config" / "traversability_node.yaml").read_text())
     layer_yaml = yaml.safe_load((docs / "config" / "costmap_common.yaml").read_text())["traversability"]

@@ -263,9 +263,9 @@ TEST(LayerLifecycle, CloudsWithoutUsablePointsDoNotRefresh) {
       [&] { return !h.layer->isCurrent(); });
   EXPECT_TRUE(went_stale) << "bad clouds kept the layer current";
   const auto after = h.layer->inputCounts();
-  EXPECT_GT(after.count(ros_adapter::CloudOutcome::kNoFinitePoints), before.count(ros_adapter::CloudOutcome::kNoFinitePoints));
-  EXPECT_GT(after.count(ros_adapter::CloudOutcome::kUnlabelled), before.count(ros_adapter::CloudOutcome::kUnlabelled));
-  EXPECT_EQ(after.count(ros_adapter::CloudOutcome::kPredicted), before.count(ros_adapter::CloudOutcome::kPredicted));
+  EXPECT_GT(after.count(CloudOutcome::kNoFinitePoints), before.count(CloudOutcome::kNoFinitePoints));
+  EXPECT_GT(after.count(CloudOutcome::kUnlabelled), before.count(CloudOutcome::kUnlabelled));
+  EXPECT_EQ(after.count(CloudOutcome::kPredicted), before.count(CloudOutcome::kPredicted));
   // Good clouds again: current again.
   EXPECT_TRUE(feedUntil(h, pub, [](ros::Time t) { return groundCloud(t); }, [&] { return h.layer->isCurrent(); }));
 }
@@ -409,7 +409,7 @@ TEST(LayerLifecycle, DisableAndDeactivate) {
     ros::Duration(0.1).sleep();
   }
   auto after = h.layer->inputCounts();
-  EXPECT_EQ(after.count(ros_adapter::CloudOutcome::kPredicted), before.count(ros_adapter::CloudOutcome::kPredicted));
+  EXPECT_EQ(after.count(CloudOutcome::kPredicted), before.count(CloudOutcome::kPredicted));
   EXPECT_GT(after.disabled, before.disabled);
   ASSERT_TRUE(reconfigure("toggle", "enabled", 1.0, true));
   // Deactivated: not even received.
@@ -424,8 +424,8 @@ TEST(LayerLifecycle, DisableAndDeactivate) {
   EXPECT_EQ(after.disabled, deactivated.disabled);
   h.layer->activate();
   EXPECT_TRUE(feedUntil(h, pub, [](ros::Time t) { return groundCloud(t); }, [&] {
-    return h.layer->inputCounts().count(ros_adapter::CloudOutcome::kPredicted) >
-           deactivated.count(ros_adapter::CloudOutcome::kPredicted);
+    return h.layer->inputCounts().count(CloudOutcome::kPredicted) >
+           deactivated.count(CloudOutcome::kPredicted);
   }));
 }
 
@@ -473,7 +473,6 @@ TEST(LayerLifecycle, ResetDropsTheFrameInFlight) {
   ASSERT_TRUE(h.layer->usable());
   ros::Publisher pub = advertiseAndWait<sensor_msgs::PointCloud2>("/reset/points");
   int dropped_in_flight = 0;
-  using ros_adapter::CloudOutcome;
   for (int attempt = 0; attempt < 8; ++attempt) {
     h.layer->reset();
     const auto before = h.layer->inputCounts();
@@ -573,8 +572,8 @@ TEST(LayerLifecycle, ConcurrentInputResetsAndReconfiguration) {
   ASSERT_TRUE(reconfigure("concurrent", "enabled", 1.0, true));
   ASSERT_TRUE(reconfigure("concurrent", "lethal_threshold", 0.0, false));
   const auto counts = h.layer->inputCounts();
-  EXPECT_GT(counts.count(ros_adapter::CloudOutcome::kPredicted), 0u);
-  EXPECT_GT(counts.count(ros_adapter::CloudOutcome::kUnlabelled), 0u);
+  EXPECT_GT(counts.count(CloudOutcome::kPredicted), 0u);
+  EXPECT_GT(counts.count(CloudOutcome::kUnlabelled), 0u);
   // Still working: a grid after all that is placed where it belongs.
   bool placed = false;
   for (int i = 0; i < 50 && !placed; ++i) {

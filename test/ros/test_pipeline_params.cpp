@@ -1,4 +1,4 @@
-// loadPipelineParams and readParam against a real parameter server (rostest provides the master):
+// loadCostmapConfig and readParam against a real parameter server (rostest provides the master):
 // a set parameter of the wrong type is an error naming it, never a silent fallback to the default;
 // obstacle_layer keys a user copied in are found by name.
 #include <gtest/gtest.h>
@@ -17,10 +17,10 @@ using namespace trav_costmap::ros_adapter;
 
 namespace {
 
-/// The message of loadPipelineParams' refusal, or "" when it accepts the parameters.
+/// The message of loadCostmapConfig' refusal, or "" when it accepts the parameters.
 std::string refusal(const ros::NodeHandle& nh) {
   try {
-    loadPipelineParams(nh);
+    loadCostmapConfig(nh);
   } catch (const std::invalid_argument& e) {
     return e.what();
   }
@@ -29,14 +29,14 @@ std::string refusal(const ros::NodeHandle& nh) {
 
 }  // namespace
 
-TEST(PipelineParams, TheDefaultsLoad) {
+TEST(CostmapConfig, TheDefaultsLoad) {
   ros::NodeHandle nh("~/defaults");
-  const PipelineParams p = loadPipelineParams(nh);
+  const CostmapConfig p = loadCostmapConfig(nh);
   EXPECT_EQ(p.method.lethal_classes, impassableClassesFromTable());
   EXPECT_EQ(p.cloud_topic, "points");
 }
 
-TEST(PipelineParams, AListGivenAsAStringIsAnErrorNamingTheKey) {
+TEST(CostmapConfig, AListGivenAsAStringIsAnErrorNamingTheKey) {
   ros::NodeHandle nh("~/string_list");
   nh.setParam("impassable_classes", std::string("rock"));
   const std::string what = refusal(nh);
@@ -44,12 +44,12 @@ TEST(PipelineParams, AListGivenAsAStringIsAnErrorNamingTheKey) {
       << what;
   // The list form is read, and is not the default.
   nh.setParam("impassable_classes", std::vector<std::string>{"rock"});
-  const PipelineParams p = loadPipelineParams(nh);
+  const CostmapConfig p = loadCostmapConfig(nh);
   EXPECT_EQ(p.method.lethal_classes, classMaskFromNames({"rock"}));
   EXPECT_NE(p.method.lethal_classes, impassableClassesFromTable());
 }
 
-TEST(PipelineParams, EveryKindOfWrongTypeIsNamed) {
+TEST(CostmapConfig, EveryKindOfWrongTypeIsNamed) {
   struct Case {
     const char* key;
     XmlRpc::XmlRpcValue value;
@@ -79,29 +79,29 @@ TEST(PipelineParams, EveryKindOfWrongTypeIsNamed) {
   ros::NodeHandle nh("~/int_for_double");
   nh.setParam("map_size", 12);
   nh.setParam("safety_net/top_min_points", 2.0);
-  const PipelineParams p = loadPipelineParams(nh);
+  const CostmapConfig p = loadCostmapConfig(nh);
   EXPECT_DOUBLE_EQ(p.pipeline.geometry.size_x, 12.0);  // an integer read as double: exact
   EXPECT_EQ(p.pipeline.safety_net.top_min_points, 2);
 }
 
-TEST(PipelineParams, ACruiseSpeedReplacesTheOdometrysVelocity) {
+TEST(CostmapConfig, ACruiseSpeedReplacesTheOdometrysVelocity) {
   ros::NodeHandle nh("~/cruise");
-  EXPECT_LT(loadPipelineParams(nh).cruise_speed, 0.0);  // by default: the odometry's
+  EXPECT_LT(loadCostmapConfig(nh).cruise_speed, 0.0);  // by default: the odometry's
   const Velocity odometry{0.1, 0.7};
-  EXPECT_DOUBLE_EQ(conditioningVelocity(odometry, loadPipelineParams(nh).cruise_speed).v, 0.1);
+  EXPECT_DOUBLE_EQ(conditioningVelocity(odometry, loadCostmapConfig(nh).cruise_speed).v, 0.1);
   nh.setParam("cruise_speed", 0.8);
-  const Velocity used = conditioningVelocity(odometry, loadPipelineParams(nh).cruise_speed);
+  const Velocity used = conditioningVelocity(odometry, loadCostmapConfig(nh).cruise_speed);
   EXPECT_DOUBLE_EQ(used.v, 0.8);
   EXPECT_DOUBLE_EQ(used.omega, 0.0);
   nh.setParam("cruise_speed", 0.0);  // a standing robot's costmap is a valid request
-  EXPECT_DOUBLE_EQ(conditioningVelocity(odometry, loadPipelineParams(nh).cruise_speed).v, 0.0);
+  EXPECT_DOUBLE_EQ(conditioningVelocity(odometry, loadCostmapConfig(nh).cruise_speed).v, 0.0);
   nh.setParam("cruise_speed", 40.0);
   EXPECT_NE(refusal(nh).find("cruise/cruise_speed must be a speed up to 5 m/s"), std::string::npos) << refusal(nh);
   nh.setParam("cruise_speed", std::string("fast"));
   EXPECT_NE(refusal(nh).find("cruise_speed must be a number, got a string"), std::string::npos) << refusal(nh);
 }
 
-TEST(PipelineParams, ReadParamFallsBackOnlyWhenUnset) {
+TEST(CostmapConfig, ReadParamFallsBackOnlyWhenUnset) {
   ros::NodeHandle nh("~/read_param");
   EXPECT_EQ(readParam(nh, "missing", 7), 7);
   nh.setParam("flag", std::string("true"));
@@ -110,7 +110,7 @@ TEST(PipelineParams, ReadParamFallsBackOnlyWhenUnset) {
   EXPECT_TRUE(readParam(nh, "flag", false));
 }
 
-TEST(PipelineParams, ObstacleLayerKeysAreFoundByName) {
+TEST(CostmapConfig, ObstacleLayerKeysAreFoundByName) {
   ros::NodeHandle nh("~/copied");
   nh.setParam("observation_persistence", 0.0);
   nh.setParam("cloud/marking", true);

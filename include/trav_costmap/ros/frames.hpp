@@ -31,9 +31,6 @@ PredictionFrames lookupPredictionFrames(const tf2_ros::Buffer& tf, const std::st
                                         const std::string& robot_frame, const std::string& odom_frame,
                                         const ros::Time& stamp, const ros::Duration& timeout);
 
-/// Applies T to every point (in place; NaN points stay NaN).
-void transformCloud(SemanticCloud& cloud, const Eigen::Isometry3f& T);
-
 /// The grid's geometry as map metadata in `frame`: resolution, size and the pose of cell (0, 0)'s
 /// outer corner (the levelled frame's pose `frame_from_levelled` moved to the grid's corner).
 void toMapMetaData(const TraversabilityGrid& grid, const Eigen::Isometry3d& frame_from_levelled, const ros::Time& stamp,

@@ -62,7 +62,7 @@ class TraversabilityLayer : public costmap_2d::CostmapLayer {
   /// False when the parameters or the weights could not be used (the layer then writes nothing).
   bool usable() const { return usable_; }
   /// Input counts over all sources (a snapshot).
-  ros_adapter::CloudCounts inputCounts() const;
+  CloudCounts inputCounts() const;
   /// The traversability the layer holds, for tests and tools (a copy, under the costmap's lock).
   WorldCostmap worldCostmap();
 
@@ -72,13 +72,11 @@ class TraversabilityLayer : public costmap_2d::CostmapLayer {
   struct Source {
     std::string name, topic;
     SourceType type = SourceType::kCloud;
-    double expected_update_rate = 0.0;  ///< [s] 0: never stale
     ros::Subscriber subscriber;
     sensor_msgs::PointCloud2::ConstPtr cloud;
     trav_costmap::TraversabilityMap::ConstPtr grid;
-    ros::Time waiting_received;   ///< receipt time of the waiting message
-    ros::Time last_usable;        ///< receipt time of the newest message that became a frame
-    ros_adapter::CloudCounts counts;
+    ros::Time waiting_received;  ///< receipt time of the waiting message
+    InputHealth health;          ///< counts, staleness against its expected_update_rate (ROS time)
   };
   /// One grid (predicted from a cloud or received) with its pose, ready to be placed in the world costmap.
   struct GridToPlace {
@@ -90,7 +88,9 @@ class TraversabilityLayer : public costmap_2d::CostmapLayer {
 
   void setUp();
   void readParameters(const ros::NodeHandle& nh);
-  void readSources(const ros::NodeHandle& nh, const ros_adapter::PipelineParams& params);
+  /// The names in `observation_sources` (empty: one cloud source from cloud_topic).
+  static std::vector<std::string> sourceNames(const ros::NodeHandle& nh);
+  void readSources(const ros::NodeHandle& nh, const std::vector<std::string>& names, const CostmapConfig& params);
   void warnIgnoredKeys(const ros::NodeHandle& nh) const;
   void subscribe();
   void unsubscribe();
@@ -105,9 +105,9 @@ class TraversabilityLayer : public costmap_2d::CostmapLayer {
   bool takeWaiting(Source*& source, sensor_msgs::PointCloud2::ConstPtr& cloud,
                    trav_costmap::TraversabilityMap::ConstPtr& grid, ros::Time& received, Velocity& velocity,
                    std::uint64_t& generation);
-  ros_adapter::CloudOutcome predictCloud(const Source& source, const sensor_msgs::PointCloud2& msg,
+  CloudOutcome predictCloud(const Source& source, const sensor_msgs::PointCloud2& msg,
                                       const Velocity& velocity, GridToPlace& out, std::string& error);
-  ros_adapter::CloudOutcome readGrid(const trav_costmap::TraversabilityMap& msg, GridToPlace& out,
+  CloudOutcome readGrid(const trav_costmap::TraversabilityMap& msg, GridToPlace& out,
                                   std::string& error);
   Eigen::Isometry3d globalFrom(const std::string& frame, const ros::Time& stamp) const;
   void dropWaiting();
@@ -130,7 +130,7 @@ class TraversabilityLayer : public costmap_2d::CostmapLayer {
   std::string global_frame_;
   std::string diagnostics_prefix_;  ///< "<layer namespace>: ", each source's status name
   std::unique_ptr<ros_adapter::CloudPredictor> predictor_;  // only with a cloud source
-  ros_adapter::PipelineParams params_;
+  CostmapConfig params_;
   std::vector<std::unique_ptr<Source>> sources_;
 
   // Guarded by mutex_.

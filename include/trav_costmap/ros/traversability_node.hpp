@@ -43,7 +43,7 @@ class TraversabilityNode {
   void onOdom(const nav_msgs::Odometry::ConstPtr& msg);
   void onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg);
   void workerLoop();
-  void predictOne(const sensor_msgs::PointCloud2& msg, const Velocity& velocity);
+  void predictOne(const sensor_msgs::PointCloud2& msg, const Velocity& velocity, const ros::Time& received);
   void publishResult(const sensor_msgs::PointCloud2& msg, const Velocity& velocity);
   void warnRemovedParameters(const ros::NodeHandle& pnh) const;
   void publishDiagnostics(const ros::TimerEvent&);
@@ -53,12 +53,11 @@ class TraversabilityNode {
   std::mutex mutex_;  ///< guards what follows up to predictor_
   std::condition_variable wake_;
   sensor_msgs::PointCloud2::ConstPtr waiting_;  ///< the newest cloud not yet taken by the worker
+  ros::Time waiting_received_;                  ///< its receipt time
   bool stop_ = false;
   Velocity velocity_;
   bool have_odom_ = false;
-  CloudCounts counts_;
-  std::string last_error_;
-  ros::Time last_predicted_;
+  InputHealth health_;  ///< the cloud input: counts, staleness from receipt time, last rejection
 
   std::unique_ptr<CloudPredictor> predictor_;
   tf2_ros::Buffer tf_;
