@@ -60,6 +60,10 @@ options:
   --jobs N           drives and trials run in parallel, each in its own simulator (default: 2);
                      the results do not depend on it
   --threads N        inference threads per job (default: 1)
+  --config FILE      the node's YAML (launch_docs/config/traversability_node.yaml): every method
+                     runs with its grid, feature, safety-net, network and TNS keys, as the node
+                     would (through move_base the node loads the file); each row keeps its method,
+                     weights, segmenter, accumulation and safety-net switch, and HDIF its class rule
   --calibration MU,SIGMA  IMU calibration for the stability metric (default: the one stored in
                      the ours weights by training)
   --quick            one development seed (104), 2 trials per scene, shorter routes and trials: a
@@ -214,6 +218,11 @@ int run(const cli::Options& opt) {
   const std::string weights_dir = opt.get("weights-dir", (fs::path(TRAV_SOURCE_DIR) / "weights").string());
   std::vector<EvalMethod> methods;
   for (const auto& m : names) methods.push_back(makeEvalMethod(m, weights_dir, settings.threads));
+  if (opt.has("config")) {
+    const std::string file = fs::absolute(opt.get("config", "")).string();
+    const CostmapConfig node = loadCostmapConfigFile(file, CostmapConfig{});
+    for (EvalMethod& m : methods) applyNodeConfig(m, node, file);
+  }
   // Before anything runs: a missing navigation stack is reported now, not after Table 1.
   if (usesNavigator(settings, "move_base")) requireMoveBaseStack(TRAV_SOURCE_DIR);
   const RiskCalibration calibration = calibrationFrom(opt, weights_dir + "/costnet.safetensors");
@@ -235,7 +244,7 @@ int run(const cli::Options& opt) {
 int main(int argc, char** argv) {
   try {
     cli::Options opt(argc, argv, 1, kUsage,
-                     {"out", "scenes", "seeds", "methods", "trials", "routes", "route-seconds", "weights-dir", "threads",
+                     {"out", "scenes", "seeds", "methods", "trials", "routes", "route-seconds", "weights-dir", "threads", "config",
                       "jobs", "calibration", "navigator", "real-time-factor", "pool", "compare"},
                      {"quick", "no-navigation", "no-costmap", "no-footprint-guard", "replace"});
     if (opt.helpRequested()) return 0;

@@ -15,6 +15,8 @@
   <arg name="seed" default="104"/>
   <arg name="method" default="network" doc="network, tns or oracle (the ground truth's costmap)"/>
   <arg name="weights_path" default="" doc="network weights (empty: the shipped costnet.safetensors)"/>
+  <arg name="node_params" default="$(find trav_costmap)/launch_docs/config/traversability_node.yaml"
+       doc="the pipeline's YAML (trav_eval --config)"/>
   <arg name="impassable_classes" default="" doc="YAML list of lethal classes, [] for none (empty: the default)"/>
   <arg name="safety_net" default="true"/>
   <arg name="sparse_patch_traversability" default="" doc="-1: the network's own prediction (empty: the default)"/>
@@ -48,6 +50,7 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="method" value="$(arg method)"/>
     <arg name="weights_path" value="$(arg weights_path)"/>
+    <arg name="node_params" value="$(arg node_params)"/>
     <arg name="impassable_classes" value="$(arg impassable_classes)"/>
     <arg name="safety_net" value="$(arg safety_net)"/>
     <arg name="sparse_patch_traversability" value="$(arg sparse_patch_traversability)"/>

@@ -27,6 +27,8 @@
   <arg name="global_planner" default="global_planner/GlobalPlanner" doc="or navfn/NavfnROS"/>
   <arg name="local_planner" default="dwa_local_planner/DWAPlannerROS" doc="or base_local_planner/TrajectoryPlannerROS"/>
   <arg name="config" default="$(find trav_costmap)/launch_docs/config"/>
+  <arg name="node_params" default="$(arg config)/traversability_node.yaml"
+       doc="the pipeline's YAML for traversability_node (and each layer with per_layer_prediction)"/>
   <arg name="per_layer_prediction" default="false"
        doc="true: each of the two layers runs the network on every cloud (twice the CPU); false: traversability_node predicts once for both"/>
   <arg name="global_cruise_speed" default="-1"
@@ -54,7 +56,7 @@
 
   <node if="$(eval not per_layer_prediction and start_traversability_node)" pkg="trav_costmap" type="traversability_node" name="traversability_node"
         output="screen" launch-prefix="$(arg move_base_prefix)">
-    <rosparam file="$(arg config)/traversability_node.yaml" command="load"/>
+    <rosparam file="$(arg node_params)" command="load"/>
     <param name="cloud_topic" value="$(arg cloud_topic)"/>
     <param name="odom_topic" value="/odom"/>
     <param name="method" value="$(arg method)"/>
@@ -77,9 +79,9 @@
          (traversability_node.yaml, then the same overrides as the node), and no observation_sources,
          so that it predicts from cloud_topic. roslaunch allows no <group> inside a <node>: each
          parameter carries the condition itself. -->
-    <rosparam if="$(arg per_layer_prediction)" file="$(arg config)/traversability_node.yaml" command="load"
+    <rosparam if="$(arg per_layer_prediction)" file="$(arg node_params)" command="load"
               ns="local_costmap/traversability"/>
-    <rosparam if="$(arg per_layer_prediction)" file="$(arg config)/traversability_node.yaml" command="load"
+    <rosparam if="$(arg per_layer_prediction)" file="$(arg node_params)" command="load"
               ns="global_costmap/traversability"/>
     <param if="$(arg per_layer_prediction)" name="local_costmap/traversability/observation_sources" value=""/>
     <param if="$(arg per_layer_prediction)" name="global_costmap/traversability/observation_sources" value=""/>

@@ -113,7 +113,7 @@ CloudOutcome CloudFrontEnd::process(SemanticCloud cloud, const CloudFields& fiel
   double octomap_ms = 0.0;
   if (octomap_) {
     const auto t1 = Clock::now();
-    cloud_ = octomap_->accumulate(cloud_, poses.odom_from_levelled, poses.levelled_from_cloud.translation(),
+    cloud_ = octomap_->accumulate(cloud_, poses.odom_from_levelled, poses.sensor(),
                                   gridHalfExtent(config_.pipeline.geometry));
     octomap_ms = msSince(t1);
   }

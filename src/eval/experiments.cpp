@@ -13,7 +13,7 @@
 #include "trav_costmap/core/pose.hpp"
 #include "trav_costmap/core/semantic_classes.hpp"
 #include "trav_costmap/core/semantic_octomap.hpp"
-#include "trav_costmap/costmap/pipeline.hpp"
+#include "trav_costmap/costmap/cloud_front_end.hpp"
 #include "trav_costmap/eval/oracle.hpp"
 #include "trav_costmap/eval/oracle_grid.hpp"
 #include "trav_costmap/seg/segmenter.hpp"
@@ -67,31 +67,35 @@ SemanticCloud segmentedCloud(seg::Segmenter& segmenter, const sim::CameraFrame& 
   return cloud;
 }
 
-// One method's view of a frame: the true semantics, or its segmenter's; with an OctoMap, that
-// frame's cloud integrated into the map and the grid's cloud drawn from it, as the node does with
-// `accumulate: octomap`.
+// One method's view of a frame: the true semantics or its segmenter's, through the node's front end
+// (with `accumulate: octomap` for the _octomap methods: the frame's cloud integrated into the map
+// and the grid's cloud drawn from it).
 struct MethodInput {
   std::unique_ptr<seg::Segmenter> segmenter;
-  std::unique_ptr<SemanticOctoMap> octomap;
-  Eigen::Vector3d half_extent = Eigen::Vector3d::Zero();  ///< the box around the robot the grid reads
+  std::unique_ptr<CloudFrontEnd> front_end;
 
-  SemanticCloud cloud(const sim::CameraFrame& f, const SemanticCloud& truth) {
-    SemanticCloud c = segmenter ? segmentedCloud(*segmenter, f) : truth;
-    if (!octomap) return c;
-    const Eigen::Isometry3d odom_from_levelled = levelledPose(f.world_T_base);
-    const Eigen::Vector3d sensor = (odom_from_levelled.inverse() * f.world_T_base * f.base_T_camera).translation();
-    return octomap->accumulate(c, odom_from_levelled, sensor, half_extent);
+  /// The frame's prediction; false when the front end rejects the cloud (the node would keep its
+  /// previous output).
+  bool predict(const sim::CameraFrame& f, const SemanticCloud& truth, const Velocity& velocity) {
+    CloudPoses poses;
+    poses.odom_from_levelled = levelledPose(f.world_T_base);
+    poses.sensor_origin = (poses.odom_from_levelled.inverse() * f.world_T_base * f.base_T_camera).translation();
+    std::string error;
+    return front_end->process(segmenter ? segmentedCloud(*segmenter, f) : truth, CloudFields{}, poses, velocity,
+                              "the camera", error) == CloudOutcome::kPredicted;
   }
+  CostmapPipeline& pipeline() { return front_end->pipeline(); }
 };
 
 MethodInput makeInput(const EvalMethod& m, const PipelineConfig& p) {
   MethodInput in;
   if (!m.segmenter_weights.empty())
     in.segmenter = std::make_unique<seg::Segmenter>(m.segmenter_weights, m.config.num_threads);
-  if (m.accumulate_octomap) {
-    in.octomap = std::make_unique<SemanticOctoMap>();
-    in.half_extent = gridHalfExtent(p.geometry);
-  }
+  CostmapConfig c;
+  c.pipeline = p;
+  c.method = m.config;
+  c.accumulate = m.accumulate_octomap ? "octomap" : "none";
+  in.front_end = std::make_unique<CloudFrontEnd>(c);
   return in;
 }
 
@@ -127,8 +131,7 @@ bool blockedOrRough(const WorldGrid& wg, const cv::Mat& dist, const sim::GroundT
 // applySafetyNet the pipeline calls).
 struct DriveMethod {
   std::string name;
-  std::unique_ptr<CostmapPipeline> pipeline;
-  MethodInput input;
+  MethodInput input;  ///< its front end runs the pipeline without the net
   SafetyNetConfig net;          ///< the method's own net (pipelineConfigOf), applied to the copy
   TraversabilityGrid with_net;  ///< the copy the net marks, kept between frames to reuse its memory
 };
@@ -141,8 +144,7 @@ std::vector<DriveMethod> driveMethods(const std::vector<EvalMethod>& methods, co
     PipelineConfig without_net = pipelineConfigOf(m);
     const SafetyNetConfig net = without_net.safety_net;
     without_net.safety_net.enabled = false;
-    drive.push_back({m.name, std::make_unique<CostmapPipeline>(without_net, makeMethod(m.config)),
-                     makeInput(m, without_net), net, {}});
+    drive.push_back({m.name, makeInput(m, without_net), net, {}});
     out.methods.push_back(m.name);
     out.fused.emplace_back(wg);
     out.fused_without_net.emplace_back(m.safety_net ? std::optional<FusedCostmap>(FusedCostmap(wg)) : std::nullopt);
@@ -160,15 +162,16 @@ void predictFrame(const sim::CameraFrame& frame, const Velocity& vel, std::vecto
   for (std::size_t k = 0; k < methods.size(); ++k) {
     DriveMethod& m = methods[k];
     const auto t0 = Clock::now();
-    const TraversabilityGrid* g = &m.pipeline->update(m.input.cloud(frame, cloud), vel);
+    if (!m.input.predict(frame, cloud, vel)) continue;
+    const TraversabilityGrid* g = &m.input.pipeline().result();
     if (out.fused_without_net[k]) {  // a method with the net
       out.fused_without_net[k]->add(*g, level);
       m.with_net = *g;
-      applySafetyNet(m.pipeline->grid(), m.net, m.with_net);
+      applySafetyNet(m.input.pipeline().grid(), m.net, m.with_net);
       g = &m.with_net;
     }
     out.update_ms[k] += msSince(t0);
-    if (out.obstacle_causes[k]) out.obstacle_causes[k]->add(m.pipeline->grid(), m.pipeline->result(), *g, m.net, level);
+    if (out.obstacle_causes[k]) out.obstacle_causes[k]->add(m.input.pipeline().grid(), m.input.pipeline().result(), *g, m.net, level);
     out.fused[k].add(*g, level);
     if (snap) {
       CostmapImageConfig ic;
@@ -255,8 +258,23 @@ EvalMethod makeEvalMethod(const std::string& name, const std::string& weights_di
   return m;
 }
 
+void applyNodeConfig(EvalMethod& method, const CostmapConfig& config, const std::string& file) {
+  if (method.oracle) return;
+  method.node_config = file;
+  method.pipeline = config.pipeline;
+  MethodConfig row = config.method;
+  row.method = method.config.method;
+  row.weights_path = method.config.weights_path;
+  row.num_threads = method.config.num_threads;
+  if (method.name == "hdif") {  // HDIF as published: no class rule, every cell the network's own
+    row.lethal_classes = method.config.lethal_classes;
+    row.sparse_patch_traversability = method.config.sparse_patch_traversability;
+  }
+  method.config = row;
+}
+
 PipelineConfig pipelineConfigOf(const EvalMethod& method) {
-  PipelineConfig p;
+  PipelineConfig p = method.pipeline;
   p.safety_net.enabled = method.safety_net;
   // A cloud drawn from the map has one point per leaf, standing for all of its hits (as in the node).
   if (method.accumulate_octomap) useMapCloud(p.safety_net);
@@ -454,9 +472,7 @@ TrialResult runTrial(const sim::SimConfig& config, const sim::World& world, cons
   const sim::GroundTruthGrid gt = sim::groundTruthGrid(simulator.world());
   const WorldGrid wg = worldGridOf(gt);
   const cv::Mat obstacle_distance = obstacleDistance(gt);
-  const PipelineConfig pipeline_config = pipelineConfigOf(method);
-  CostmapPipeline pipeline(pipeline_config, makeMethod(method.config));
-  MethodInput input = makeInput(method, pipeline_config);
+  MethodInput input = makeInput(method, pipelineConfigOf(method));
   FusedCostmap fused(wg);
   GridPlanner planner(wg, nav.planner);
   FootprintGuard guard(wg, nav.guard);
@@ -486,9 +502,9 @@ TrialResult runTrial(const sim::SimConfig& config, const sim::World& world, cons
     if (rec.fresh) {
       rec.fresh = false;
       const auto t0 = Clock::now();
-      const TraversabilityGrid& g = pipeline.update(input.cloud(rec.frame, levelledCloud(rec.frame)), velocityOf(s));
+      const bool predicted = input.predict(rec.frame, levelledCloud(rec.frame), velocityOf(s));
       update_ms += msSince(t0);
-      fused.add(g, levelledPose(rec.frame.world_T_base), simulator.time());
+      if (predicted) fused.add(input.pipeline().result(), levelledPose(rec.frame.world_T_base), simulator.time());
       lethal = fused.latestLethal();  // once per frame, for the guard and the next re-plan
       if (nav.footprint_guard) guard.setLethal(lethal);
       ++r.frames;

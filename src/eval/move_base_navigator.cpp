@@ -197,6 +197,7 @@ void requireMoveBaseStack(const std::string& source_dir) {
 std::vector<std::string> moveBaseLaunchArgs(const EvalMethod& method) {
   if (method.oracle) return {"method:=oracle"};  // oracle_grid_node: the ground truth, no prediction
   std::vector<std::string> args = {"method:=" + method.config.method};
+  if (!method.node_config.empty()) args.push_back("node_params:=" + method.node_config);
   if (method.config.method == "network") args.push_back("weights_path:=" + method.config.weights_path);
   args.push_back("impassable_classes:=" + classList(method.config.lethal_classes));
   args.push_back(std::string("safety_net:=") + (method.safety_net ? "true" : "false"));

@@ -2,6 +2,8 @@
 // record → TrialResult (length, closest approach, stability, outcome), and bad records refused.
 #include <gtest/gtest.h>
 
+#include "trav_costmap/costmap/patches.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -163,4 +165,37 @@ TEST(MoveBaseTrials, LaunchArgumentsRunTheMethodsSource) {
   const std::vector<std::string> seg = moveBaseLaunchArgs(makeEvalMethod("ours_seg", weights));
   EXPECT_TRUE(std::any_of(seg.begin(), seg.end(), [](const std::string& a) { return a.rfind("segmenter_weights:=", 0) == 0; }));
   EXPECT_FALSE(std::any_of(ours.begin(), ours.end(), [](const std::string& a) { return a.rfind("segmenter_weights:=", 0) == 0; }));
+}
+
+// trav_eval --config: every row runs with the node's YAML, and keeps what makes it its method.
+TEST(MoveBaseTrials, TheNodesConfigurationReachesEveryRow) {
+  const std::string weights = TRAV_SOURCE_DIR "/weights";
+  CostmapConfig node;
+  node.pipeline.safety_net.max_step = 0.2;
+  node.pipeline.features.overhang_height = 0.8;
+  node.method.patches.stride = 0.3;
+  node.method.lethal_classes = classMaskFromNames({"rock"});
+  node.method.method = "tns";
+  node.method.weights_path = "/elsewhere.safetensors";
+  EvalMethod ours = makeEvalMethod("ours", weights, 1);
+  EvalMethod hdif = makeEvalMethod("hdif", weights, 1);
+  EvalMethod bare = makeEvalMethod("ours_no_safety_net", weights, 1);
+  const EvalMethod hdif_before = hdif;
+  for (EvalMethod* m : {&ours, &hdif, &bare}) applyNodeConfig(*m, node, "/robot.yaml");
+  EXPECT_DOUBLE_EQ(pipelineConfigOf(ours).safety_net.max_step, 0.2);
+  EXPECT_TRUE(pipelineConfigOf(ours).safety_net.enabled);
+  EXPECT_FALSE(pipelineConfigOf(bare).safety_net.enabled);  // the row's switch
+  EXPECT_DOUBLE_EQ(pipelineConfigOf(ours).features.overhang_height, 0.8);
+  EXPECT_DOUBLE_EQ(ours.config.patches.stride, 0.3);
+  EXPECT_EQ(ours.config.lethal_classes, classMaskFromNames({"rock"}));
+  EXPECT_EQ(ours.config.method, "network");
+  EXPECT_EQ(ours.config.weights_path, weights + "/costnet.safetensors");
+  EXPECT_EQ(ours.config.num_threads, 1);
+  EXPECT_EQ(hdif.config.lethal_classes, hdif_before.config.lethal_classes);  // HDIF: no class rule
+  EXPECT_FLOAT_EQ(hdif.config.sparse_patch_traversability, hdif_before.config.sparse_patch_traversability);
+  const std::vector<std::string> args = moveBaseLaunchArgs(ours);
+  EXPECT_NE(std::find(args.begin(), args.end(), "node_params:=/robot.yaml"), args.end());
+  EvalMethod oracle = makeEvalMethod("oracle", weights);
+  applyNodeConfig(oracle, node, "/robot.yaml");
+  EXPECT_EQ(moveBaseLaunchArgs(oracle), std::vector<std::string>{"method:=oracle"});
 }

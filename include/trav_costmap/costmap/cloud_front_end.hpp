@@ -10,6 +10,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <Eigen/Geometry>
@@ -34,6 +35,10 @@ struct CloudFields {
 struct CloudPoses {
   Eigen::Isometry3d levelled_from_cloud = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d odom_from_levelled = Eigen::Isometry3d::Identity();
+  /// The sensor in the levelled frame, where the OctoMap's rays start; unset: the cloud frame's
+  /// origin (a cloud in its sensor's frame). Set it for a cloud given already levelled.
+  std::optional<Eigen::Vector3d> sensor_origin;
+  Eigen::Vector3d sensor() const { return sensor_origin ? *sensor_origin : levelled_from_cloud.translation(); }
 };
 
 /// Looks the poses up once the cloud's points have passed their checks; false (with `error`) when

@@ -13,6 +13,7 @@
 #include <opencv2/core.hpp>
 
 #include "trav_costmap/core/labels.hpp"
+#include "trav_costmap/costmap/costmap_config.hpp"
 #include "trav_costmap/costmap/methods.hpp"
 #include "trav_costmap/costmap/pipeline.hpp"
 #include "trav_costmap/eval/footprint_guard.hpp"
@@ -43,6 +44,11 @@ struct EvalMethod {
   /// solid obstacles and the vehicle's climbing limit over the whole map from the start; no
   /// camera, no prediction. Navigation only.
   bool oracle = false;
+  /// The grid, features and safety-net settings (the node's defaults; applyNodeConfig).
+  PipelineConfig pipeline;
+  /// The node's YAML the method was configured from (applyNodeConfig); through move_base the
+  /// traversability node loads it too. Empty: the defaults.
+  std::string node_config;
 };
 
 /// "ours" (CostNet with <weights_dir>/costnet.safetensors and the impassable-class rule), "tns"
@@ -57,7 +63,15 @@ struct EvalMethod {
 /// @throw std::invalid_argument for another name.
 EvalMethod makeEvalMethod(const std::string& name, const std::string& weights_dir, int threads = 2);
 
-/// The pipeline configuration the method runs with (the layer's defaults, safety net as the method says).
+/// Configures `method` as the node's YAML `file` (read into `config`) configures the node: the grid,
+/// features and safety-net settings, and the network's and TNS's keys (patches, lethal classes,
+/// LSTM, sparse patches). What makes the row the method it is stays: its method, weights,
+/// segmenter, accumulation, whether its safety net is on, HDIF's lethal classes and sparse patches,
+/// and the inference threads (--threads). The oracle is left alone.
+void applyNodeConfig(EvalMethod& method, const CostmapConfig& config, const std::string& file);
+
+/// The pipeline configuration the method runs with (its pipeline settings, safety net as the method
+/// says, and for accumulated clouds the net's rule for map clouds).
 PipelineConfig pipelineConfigOf(const EvalMethod& method);
 
 /// The camera the experiments use (320 × 240 at `rate`, the training data's resolution).
