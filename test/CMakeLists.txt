@@ -88,6 +88,10 @@ if(Python3_Interpreter_FOUND)
   set_tests_properties(plot_dependencies_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: plot_dependencies.py")
 endif()
 
+# The programs' shared option helpers (tools/cli.hpp, header-only).
+trav_add_gtest(test_tools_cli tools/test_cli.cpp)
+target_include_directories(test_tools_cli PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+
 # Every program answers --help with its usage and exit code 0.
 foreach(tool trav_demo trav_costmap trav_bench trav_eval)
   add_test(NAME ${tool}_help COMMAND ${tool} --help)

@@ -1,12 +1,16 @@
 // A small command-line option parser shared by the trav_* programs: `--name value` and `--flag`,
-// `--help` printing the usage, and errors that name the offending option.
+// `--help` printing the usage, and errors that name the offending option; and parsers of option
+// values made of several numbers (test/tools/test_cli.cpp).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <iostream>
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace trav_costmap::cli {
@@ -72,5 +76,40 @@ class Options {
   bool help_ = false;
   std::map<std::string, std::string> values_;
 };
+
+/// "A,B,C": one or more finite numbers.
+/// @throw std::invalid_argument "--<option> needs comma-separated numbers, got '<text>'" otherwise
+///        (an empty item included).
+inline std::vector<double> parseNumberList(const std::string& text, const std::string& option) {
+  std::vector<double> out;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', pos), text.size());
+    const std::string item = text.substr(pos, comma - pos);
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0' || !std::isfinite(v))
+      throw std::invalid_argument("--" + option + " needs comma-separated numbers, got '" + text + "'");
+    out.push_back(v);
+    pos = comma + 1;
+  }
+  return out;
+}
+
+/// "A,B": two numbers. @throw std::invalid_argument "--<option>: '<text>' is not MIN,MAX in <unit>" otherwise.
+inline std::pair<double, double> parsePair(const std::string& text, const std::string& option, const std::string& unit) {
+  const std::invalid_argument bad("--" + option + ": '" + text + "' is not MIN,MAX in " + unit);
+  const auto comma = text.find(',');
+  if (comma == std::string::npos) throw bad;
+  std::size_t used_a = 0, used_b = 0;
+  std::pair<double, double> v;
+  try {
+    v = {std::stod(text.substr(0, comma), &used_a), std::stod(text.substr(comma + 1), &used_b)};
+  } catch (const std::exception&) {
+    throw bad;
+  }
+  if (used_a != comma || used_b != text.size() - comma - 1) throw bad;
+  return v;
+}
 
 }  // namespace trav_costmap::cli
