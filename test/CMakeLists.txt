@@ -49,7 +49,8 @@ trav_add_gtest(test_navigation eval/test_navigation.cpp eval/test_oracle.cpp eva
 target_link_libraries(test_navigation PRIVATE trav_costmap_eval)
 target_compile_definitions(test_navigation PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-trav_add_gtest(test_sim sim/test_sim.cpp sim/test_bullet_terrain.cpp sim/test_climb.cpp)
+trav_add_gtest(test_sim sim/test_sim.cpp sim/test_bullet_terrain.cpp sim/test_climb.cpp sim/test_route_drive.cpp
+  sim/test_image_files.cpp)
 find_package(Bullet REQUIRED)
 target_include_directories(test_sim SYSTEM PRIVATE ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})
 target_link_libraries(test_sim PRIVATE trav_costmap_sim trav_costmap_costmap BulletDynamics BulletCollision LinearMath)

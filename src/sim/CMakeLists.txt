@@ -12,8 +12,11 @@ trav_add_part(sim
   vehicle_model.cpp
   simulator.cpp
   climb.cpp
-  route.cpp)
+  route.cpp
+  route_drive.cpp
+  image_files.cpp)
 # Bullet, urdfdom and yaml-cpp stay private: the public headers only use Eigen and the core types.
+# (image_files.cpp writes PNGs with OpenCV, which comes with the core library.)
 # BulletConfig.cmake gives paths relative to its root.
 target_include_directories(trav_costmap_sim SYSTEM PRIVATE ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR}
   ${urdfdom_INCLUDE_DIRS})

@@ -58,6 +58,17 @@ GroundCondition parseGroundCondition(const std::string& name) {
   throw std::invalid_argument("unknown ground condition '" + name + "' (bare or high_grass)");
 }
 
+std::vector<GroundCondition> parseGroundConditions(const std::string& names) {
+  std::vector<GroundCondition> out;
+  std::size_t pos = 0;
+  while (pos <= names.size()) {  // `<=`: an empty item (",," or a trailing comma) is refused too
+    const std::size_t comma = std::min(names.find(',', pos), names.size());
+    out.push_back(parseGroundCondition(names.substr(pos, comma - pos)));
+    pos = comma + 1;
+  }
+  return out;
+}
+
 void ClimbOptions::validate() const {
   if (!(speed > 0.0 && speed <= 5.0)) throw std::invalid_argument("ClimbOptions: speed must be in (0, 5] m/s");
   if (!(settle_s >= 0.0 && settle_s <= 60.0)) throw std::invalid_argument("ClimbOptions: settle_s must be in [0, 60] s");
@@ -145,6 +156,38 @@ ClimbLimit measureClimbLimit(const SimConfig& config, GroundCondition condition,
   out.limit_deg = lo;
   out.failed_deg = hi;
   return out;
+}
+
+ClimbLimit measureClimbTable(const SimConfig& config, GroundCondition condition, const ClimbOptions& options,
+                             const std::vector<double>& slopes) {
+  ClimbLimit out = measureClimbLimit(config, condition, options);
+  for (const double s : slopes)
+    if (std::none_of(out.runs.begin(), out.runs.end(), [&](const SlopeRun& r) { return r.slope_deg == s; }))
+      out.runs.push_back(driveUphill(config, condition, s, options));
+  std::sort(out.runs.begin(), out.runs.end(),
+            [](const SlopeRun& a, const SlopeRun& b) { return a.slope_deg < b.slope_deg; });
+  return out;
+}
+
+void ClimbSurvey::validate() const {
+  for (const double s : slopes)
+    if (!(s >= 0.0 && s <= 80.0)) throw std::invalid_argument("ClimbSurvey: each slope must be in [0, 80] deg");
+  for (const double v : speeds) {
+    ClimbOptions check = options;
+    check.speed = v;
+    check.validate();
+  }
+}
+
+void measureClimbSurvey(const SimConfig& config, const ClimbSurvey& survey,
+                        const std::function<void(const ClimbLimit&)>& each) {
+  survey.validate();
+  ClimbOptions o = survey.options;
+  for (const GroundCondition g : survey.conditions)
+    for (const double v : survey.speeds) {
+      o.speed = v;
+      each(measureClimbTable(config, g, o, survey.slopes));
+    }
 }
 
 }  // namespace trav_costmap::sim

@@ -98,6 +98,30 @@ void DriveVariationConfig::validate() const {
           "turn_duration_max must be >= turn_duration_min");
 }
 
+DriveVariationConfig parseSpeedRange(const std::string& text, double max_speed) {
+  const auto colon = text.find(':');
+  DriveVariationConfig v;
+  try {
+    if (colon == std::string::npos) throw std::invalid_argument("no colon");
+    v.min_speed = std::stod(text.substr(0, colon));
+    v.max_speed = std::stod(text.substr(colon + 1));
+  } catch (const std::exception&) {
+    throw std::invalid_argument("--vary-speed needs LO:HI in m/s (e.g. 0.2:1.0), got '" + text + "'");
+  }
+  if (!(v.min_speed > 0) || !(v.max_speed >= v.min_speed) || v.max_speed > max_speed)
+    throw std::invalid_argument("--vary-speed " + text + ": needs 0 < LO <= HI <= vehicle.max_speed (" +
+                                std::to_string(max_speed) + " m/s)");
+  return v;
+}
+
+std::uint64_t driveVariationSeed(std::uint64_t scene_seed, const std::string& route) {
+  // FNV-1a's steps, but an offset basis one digit short of the standard 14695981039346656037: the
+  // seeds of the drives recorded so far came from it, so it stays.
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char ch : route) h = (h ^ ch) * 1099511628211ull;
+  return scene_seed ^ h;
+}
+
 DriveVariation::DriveVariation(const DriveVariationConfig& config, std::uint64_t seed)
     : cfg_(config), state_(detail::splitmix64(seed ^ 0xD21FE5A7ull)) {
   cfg_.validate();

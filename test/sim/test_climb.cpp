@@ -4,8 +4,12 @@
 // differ in the last bits between CPUs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
+#include <string>
+#include <vector>
 
 #include "trav_costmap/sim/climb.hpp"
 #include "trav_costmap/sim/vehicle_model.hpp"
@@ -122,4 +126,60 @@ TEST(ClimbLimit, IsReproducibleAndRejectsBadInput) {
   EXPECT_EQ(parseGroundCondition("high_grass"), GroundCondition::kHighGrass);
   EXPECT_EQ(groundConditionName(GroundCondition::kBare), "bare");
   EXPECT_THROW(parseGroundCondition("mud"), std::invalid_argument);
+}
+
+TEST(ClimbLimit, TableAddsTheAskedSlopesOnceInOrder) {
+  const SimConfig c = testConfig();
+  ClimbOptions o;
+  o.tolerance_deg = 3.0;  // a short bisection: the table, not the limit, is under test
+  const ClimbLimit limit = measureClimbLimit(c, GroundCondition::kBare, o);
+  // 0 and max_deg are always driven by the bisection; 10 never is (45 / 2^n).
+  const ClimbLimit table = measureClimbTable(c, GroundCondition::kBare, o, {10.0, 0.0, 10.0, o.max_deg});
+  EXPECT_EQ(table.limit_deg, limit.limit_deg);
+  EXPECT_EQ(table.failed_deg, limit.failed_deg);
+  ASSERT_EQ(table.runs.size(), limit.runs.size() + 1);
+  for (std::size_t k = 1; k < table.runs.size(); ++k) EXPECT_LT(table.runs[k - 1].slope_deg, table.runs[k].slope_deg);
+  EXPECT_EQ(table.runs.front().slope_deg, 0.0);
+  EXPECT_EQ(table.runs[1].slope_deg, 10.0);
+  EXPECT_TRUE(table.runs[1].progress);
+  EXPECT_THROW(measureClimbTable(c, GroundCondition::kBare, o, {81.0}), std::invalid_argument);
+}
+
+TEST(ClimbLimit, ConditionListsAreCommaSeparatedNames) {
+  EXPECT_EQ(parseGroundConditions("bare,high_grass"),
+            (std::vector<GroundCondition>{GroundCondition::kBare, GroundCondition::kHighGrass}));
+  EXPECT_EQ(parseGroundConditions("high_grass"), std::vector<GroundCondition>{GroundCondition::kHighGrass});
+  for (const std::string bad : {"bare,mud", "", "bare,", ",bare"}) {
+    try {
+      parseGroundConditions(bad);
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("unknown ground condition '"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(ClimbLimit, SurveyGoesThroughConditionsThenSpeedsAndChecksFirst) {
+  ClimbSurvey q;
+  q.speeds = {0.5, 0.8};
+  q.slopes = {10.0};
+  q.options.tolerance_deg = 5.0;
+  std::vector<std::pair<GroundCondition, double>> seen;
+  measureClimbSurvey(testConfig(), q, [&](const ClimbLimit& l) {
+    seen.emplace_back(l.condition, l.speed);
+    EXPECT_EQ(std::count_if(l.runs.begin(), l.runs.end(), [](const SlopeRun& r) { return r.slope_deg == 10.0; }), 1);
+  });
+  const std::vector<std::pair<GroundCondition, double>> order{{GroundCondition::kBare, 0.5},
+                                                              {GroundCondition::kBare, 0.8},
+                                                              {GroundCondition::kHighGrass, 0.5},
+                                                              {GroundCondition::kHighGrass, 0.8}};
+  EXPECT_EQ(seen, order);
+  // A bad value anywhere stops the survey before its first drive.
+  int calls = 0;
+  q.speeds = {0.5, 9.0};
+  EXPECT_THROW(measureClimbSurvey(testConfig(), q, [&](const ClimbLimit&) { ++calls; }), std::invalid_argument);
+  q.speeds = {0.5};
+  q.slopes = {10.0, 81.0};
+  EXPECT_THROW(measureClimbSurvey(testConfig(), q, [&](const ClimbLimit&) { ++calls; }), std::invalid_argument);
+  EXPECT_EQ(calls, 0);
 }

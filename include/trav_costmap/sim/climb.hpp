@@ -14,6 +14,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,9 @@ enum class GroundCondition : std::uint8_t {
 std::string groundConditionName(GroundCondition condition);
 /// @throw std::invalid_argument naming the accepted names.
 GroundCondition parseGroundCondition(const std::string& name);
+/// Comma-separated names, e.g. "bare,high_grass", in their order.
+/// @throw std::invalid_argument like parseGroundCondition for any item, an empty one included.
+std::vector<GroundCondition> parseGroundConditions(const std::string& names);
 
 struct ClimbOptions {
   double speed = 0.8;              ///< commanded speed straight uphill [m/s] (the navigation trials' preset)
@@ -83,5 +87,31 @@ SlopeRun driveUphill(const SimConfig& config, GroundCondition condition, double 
 /// better). About 8 drives of settle_s + window_s each; milliseconds of physics per drive.
 /// @throw std::invalid_argument like driveUphill.
 ClimbLimit measureClimbLimit(const SimConfig& config, GroundCondition condition, const ClimbOptions& options = {});
+
+/// measureClimbLimit, and besides each of `slopes` [deg] the bisection did not drive: `runs` holds
+/// every slope driven once, sorted by slope (a table of speed and slip over the slope).
+/// @throw std::invalid_argument like driveUphill, for a slope outside [0, 80] deg only once the
+///        bisection has been driven.
+ClimbLimit measureClimbTable(const SimConfig& config, GroundCondition condition, const ClimbOptions& options,
+                             const std::vector<double>& slopes);
+
+/// A set of climbing limits (trav_sim --climb): every condition at every speed, each as a
+/// measureClimbTable with `slopes`.
+struct ClimbSurvey {
+  std::vector<GroundCondition> conditions{GroundCondition::kBare, GroundCondition::kHighGrass};
+  std::vector<double> speeds{0.5, 0.8, 1.0};  ///< commanded speeds [m/s]
+  std::vector<double> slopes;                 ///< slopes driven besides the bisection's [deg]
+  ClimbOptions options;                       ///< the speed is replaced by each of `speeds`
+
+  /// Every speed with the options, and every slope, so that nothing is driven before a bad value.
+  /// @throw std::invalid_argument like ClimbOptions::validate, or for a slope outside [0, 80] deg.
+  void validate() const;
+};
+
+/// Measures the survey, conditions in the outer loop and speeds in the inner, and hands each limit
+/// to `each` as soon as it is measured (the whole survey takes seconds).
+/// @throw std::invalid_argument like ClimbSurvey::validate, before anything is driven.
+void measureClimbSurvey(const SimConfig& config, const ClimbSurvey& survey,
+                        const std::function<void(const ClimbLimit&)>& each);
 
 }  // namespace trav_costmap::sim

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -57,6 +58,15 @@ struct DriveVariationConfig {
   /// @throw std::invalid_argument naming the first impossible field.
   void validate() const;
 };
+
+/// A speed range "LO:HI" [m/s] (trav_sim --vary-speed) as a DriveVariationConfig, its other fields
+/// at their defaults. @throw std::invalid_argument naming --vary-speed for text that is not two
+/// numbers around a colon, or unless 0 < LO <= HI <= `max_speed` (the vehicle's).
+DriveVariationConfig parseSpeedRange(const std::string& text, double max_speed);
+
+/// The seed of a route's drive variation: `scene_seed` mixed with a hash of the route's name (FNV-1a's
+/// steps, a non-standard offset basis), so that each route of one seed gets its own variation.
+std::uint64_t driveVariationSeed(std::uint64_t scene_seed, const std::string& route);
 
 class DriveVariation {
  public:
