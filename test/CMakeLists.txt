@@ -60,6 +60,9 @@ if(TRAV_HAVE_ROS)
   target_link_libraries(test_ros_conversion PRIVATE trav_costmap_ros)
   trav_add_gtest(test_sim_bag ros/test_sim_bag.cpp)
   target_link_libraries(test_sim_bag PRIVATE trav_costmap_sim_bag)
+  # trav_dataset's summary of what reading the bags found (no bag is read).
+  trav_add_gtest(test_bag_summary ros/test_bag_summary.cpp)
+  target_link_libraries(test_bag_summary PRIVATE trav_costmap_ros_bag)
 endif()
 
 # The Python mirror of the semantic class table must match the C++ header.
@@ -418,7 +421,8 @@ trav_add_gtest(test_seg seg/test_segmenter.cpp seg/test_semantic_cloud.cpp seg/t
 target_link_libraries(test_seg PRIVATE trav_costmap_seg trav_costmap_sim)
 target_compile_definitions(test_seg PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-trav_add_gtest(test_dataset dataset/test_dataset_builder.cpp dataset/test_dataset_semantics.cpp)
+trav_add_gtest(test_dataset dataset/test_dataset_builder.cpp dataset/test_dataset_semantics.cpp
+  dataset/test_dataset_summary.cpp)
 target_link_libraries(test_dataset PRIVATE trav_costmap_dataset)
 # The label's traction term on drives of the simulator (a stalled climb, level driving).
 trav_add_gtest(test_dataset_traction dataset/test_traction_label.cpp)

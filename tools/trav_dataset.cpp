@@ -1,6 +1,7 @@
 // trav_dataset: rosbags of drives → the training data set (launch_docs/method.md §3–§7). One bag is one drive.
-// Reading the bags is ros_adapter::readDrives (trav_costmap/ros/bag_drives.hpp); this program parses
-// the options, writes the data set and prints the summary.
+// Reading the bags is ros_adapter::readDrives (trav_costmap/ros/bag_drives.hpp), the summary's text
+// dataset/summary.hpp's and ros_adapter::readingSummary; this program parses the options, writes the
+// data set and prints the summary.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -11,16 +12,15 @@
 #include <stdexcept>
 #include <string>
 #include <tuple>
-#include <utility>
 #include <vector>
 
 #include "cli.hpp"
 #include "trav_costmap/core/label_map.hpp"
-#include "trav_costmap/core/labels.hpp"
 #include "trav_costmap/core/rollover_risk.hpp"
 #include "trav_costmap/dataset/dataset_builder.hpp"
 #include "trav_costmap/dataset/dataset_io.hpp"
 #include "trav_costmap/dataset/semantics.hpp"
+#include "trav_costmap/dataset/summary.hpp"
 #include "trav_costmap/ros/bag_drives.hpp"
 #include "trav_costmap/seg/frame_segmenter.hpp"
 #include "trav_costmap/sim/sim_config.hpp"
@@ -122,24 +122,6 @@ options:
   --help                this text
 )";
 
-std::vector<BalanceRule> parseBalance(const std::string& text) {
-  std::vector<BalanceRule> rules;
-  std::size_t start = 0;
-  while (start < text.size()) {
-    const std::size_t end = std::min(text.find(',', start), text.size());
-    const std::string item = text.substr(start, end - start);
-    const std::size_t eq = item.find('=');
-    if (eq == std::string::npos || eq == 0 || eq + 1 == item.size())
-      throw std::invalid_argument("--balance: '" + item + "' is not PATTERN=RATIO");
-    std::size_t used = 0;
-    const double ratio = std::stod(item.substr(eq + 1), &used);
-    if (used != item.size() - eq - 1) throw std::invalid_argument("--balance: '" + item + "' has a bad ratio");
-    rules.push_back({item.substr(0, eq), ratio});
-    start = end + 1;
-  }
-  return rules;
-}
-
 ros_adapter::BagTopics topicsFrom(const cli::Options& opt) {
   ros_adapter::BagTopics t;
   t.cloud = opt.get("cloud-topic", t.cloud);
@@ -163,22 +145,6 @@ ros_adapter::SegmenterSettings segmenterSettings(const cli::Options& opt) {
   s.principal_point_offset = opt.getDouble("principal-point-offset", 0.0);
   if (!std::isfinite(s.principal_point_offset)) throw std::invalid_argument("--principal-point-offset must be finite");
   return s;
-}
-
-// "A,B": two numbers. @throw std::invalid_argument "--<option>: '<text>' is not MIN,MAX in <unit>".
-std::pair<double, double> parsePair(const std::string& text, const std::string& option, const std::string& unit) {
-  const std::invalid_argument bad("--" + option + ": '" + text + "' is not MIN,MAX in " + unit);
-  const auto comma = text.find(',');
-  if (comma == std::string::npos) throw bad;
-  std::size_t used_a = 0, used_b = 0;
-  std::pair<double, double> v;
-  try {
-    v = {std::stod(text.substr(0, comma), &used_a), std::stod(text.substr(comma + 1), &used_b)};
-  } catch (const std::exception&) {
-    throw bad;
-  }
-  if (used_a != comma || used_b != text.size() - comma - 1) throw bad;
-  return v;
 }
 
 // The vehicle's static stability angle for the rollover term (--vehicle), unless --no-rollover.
@@ -208,9 +174,9 @@ DatasetConfig datasetConfig(const cli::Options& opt) {
   config.sequence_length = static_cast<int>(opt.getInt("sequence-length", config.sequence_length));
   config.patch_view = parsePatchView(opt.get("patch-view", patchViewName(config.patch_view)));
   if (opt.has("view-distance"))
-    std::tie(config.view_min_distance, config.view_max_distance) = parsePair(opt.get("view-distance", ""), "view-distance", "metres");
+    std::tie(config.view_min_distance, config.view_max_distance) = cli::parsePair(opt.get("view-distance", ""), "view-distance", "metres");
   if (opt.has("hdif-band"))
-    std::tie(config.bandpower.f_min, config.bandpower.f_max) = parsePair(opt.get("hdif-band", ""), "hdif-band", "Hz");
+    std::tie(config.bandpower.f_min, config.bandpower.f_max) = cli::parsePair(opt.get("hdif-band", ""), "hdif-band", "Hz");
   config.view_seed = static_cast<std::uint64_t>(opt.getInt("view-seed", static_cast<long>(config.view_seed)));
   setRollover(opt, config);
   config.traction = !opt.has("no-traction");
@@ -243,86 +209,6 @@ BagReading bagReading(const cli::Options& opt, std::optional<LabelMap>& label_ma
   how.base_frame = opt.get("base-frame", how.base_frame);
   if (opt.has("imu-rotation")) how.imu_rotation = opt.get("imu-rotation", "");
   return how;
-}
-
-void printLabels(const Dataset& data, const cli::Options& opt, double high_below,
-                 const std::vector<BalanceReport>& balance) {
-  if (opt.has("reference")) {
-    std::printf("  IMU calibration from %s: mu = %.4f, sigma = %.4f m/s^2\n", opt.get("reference", "").c_str(),
-                data.calibration.mu, data.calibration.sigma);
-  } else {
-    std::printf("  IMU calibration: mu = %.4f m/s^2 on %zu level steady samples, sigma = %.4f m/s^2 on %zu steady driving samples\n",
-                data.calibration.mu, data.counts.steady_imu, data.calibration.sigma, data.counts.driving_imu);
-  }
-  if (data.counts.imu_without_orientation)
-    std::printf("  %zu IMU samples had no orientation: labelled as if level (no tilt compensation)\n",
-                data.counts.imu_without_orientation);
-  for (const BalanceReport& b : balance) {
-    std::printf("  balance '%s': %zu drives, %zu high-cost sequences, %zu of %zu low-cost kept -> low:high = %.2f:1\n",
-                b.pattern.c_str(), b.drives, b.high, b.low_kept, b.low_before,
-                b.high ? double(b.low_kept) / double(b.high) : INFINITY);
-  }
-  std::size_t hist[10] = {}, high = 0;
-  for (float l : data.label) {
-    ++hist[std::min(9, static_cast<int>(l * 10))];
-    high += l < high_below;
-  }
-  std::printf("  label histogram (alpha, 0 = rough .. 1 = smooth):\n");
-  for (int b = 0; b < 10; ++b) {
-    const int bar = data.size() ? static_cast<int>(50.0 * hist[b] / data.size()) : 0;
-    std::printf("    %.1f-%.1f %6zu %s\n", b / 10.0, (b + 1) / 10.0, hist[b], std::string(bar, '#').c_str());
-  }
-  std::printf("  low:high cost = %.2f:1 (high cost: label < %.2f, %zu samples)\n",
-              high ? double(data.size() - high) / high : INFINITY, high_below, high);
-}
-
-void printCounts(const Dataset& data, const DatasetConfig& config, const BagReport& total, const LabelMap* label_map) {
-  std::printf("  dropped: %zu without a risk label (IMU gap), %zu without a full HDIF window, %zu sparse patches, %zu without an earlier view, %zu out-of-order stamps, %zu by balancing\n",
-              data.counts.dropped_no_label, data.counts.dropped_no_hdif, data.counts.dropped_sparse_patch,
-              data.counts.dropped_no_view, data.counts.out_of_order, data.counts.dropped_balance);
-  if (config.patch_view == PatchView::kFrame && data.size()) {
-    std::vector<float> d = data.view_distance;
-    std::sort(d.begin(), d.end());
-    std::printf("  patch views: one frame each, from %.1f / %.1f / %.1f m away (10th / 50th / 90th percentile)\n",
-                d[d.size() / 10], d[d.size() / 2], d[d.size() * 9 / 10]);
-  }
-  std::printf("  traction: %zu reference speeds; %zu labels with a slip, %zu of them lowered by the traction margin%s\n",
-              data.counts.reference_speeds, data.counts.labels_with_slip, data.counts.labels_lowered_by_traction,
-              config.traction ? "" : " (--no-traction: not applied)");
-  std::printf("  clouds: %zu placed, %zu without transform, %zu without labels; gaps: %zu IMU, %zu odometry\n",
-              data.counts.clouds, total.tf_failures, total.unlabelled_clouds, total.imu_gaps, total.odom_gaps);
-  for (std::size_t d = 0; d < data.imu_rate.size() && d < data.trajectory_names.size(); ++d) {
-    const double rate = data.imu_rate[d];
-    const bool seg = d < data.trajectory_semantics.size() && data.trajectory_semantics[d] == Semantics::kSegmenter;
-    std::printf("  IMU rate %s%s: %.1f Hz, risk label over %.3f s = %zu samples\n", data.trajectory_names[d].c_str(),
-                seg ? " (segmenter)" : "", rate,
-                config.label_window, rate > 0.0 ? labelWindowSamples(config.label_window, rate) : std::size_t{0});
-  }
-  if (label_map) {
-    std::printf("  label map '%s': %zu ids mapped; %zu points carried an id it does not map (taken as unknown)\n",
-                label_map->name().c_str(), label_map->size(), total.unmapped_points);
-  }
-  if (total.segmented_frames + total.unmatched_frames + total.bad_frames > 0) {
-    std::printf("  segmenter %s: %zu camera frames in %.1f s, %.1f ms per frame (Fast-SCNN, obstacle spreading, "
-                "cloud); skipped: %zu without depth or camera_info within %.2f s, %zu refused\n",
-                data.segmenter.c_str(), total.segmented_frames, total.segmenter_seconds,
-                total.segmented_frames ? 1e3 * total.segmenter_seconds / double(total.segmented_frames) : 0.0,
-                total.unmatched_frames, ros_adapter::kSyncSlop, total.bad_frames);
-    if (total.compared_pixels) {
-      std::printf("  segmenter labels agree with the recording's semantic images on %.1f %% of the pixels with a depth return\n",
-                  100.0 * double(total.agreeing_pixels) / double(total.compared_pixels));
-    }
-  }
-  std::printf("%s\n", countsJson(data.counts).c_str());
-}
-
-// Samples per semantics (truth / segmenter), for the summary.
-void printSemantics(const Dataset& data, SemanticsChoice choice) {
-  std::size_t n[2] = {0, 0}, drives[2] = {0, 0};
-  for (std::int32_t t : data.trajectory) ++n[static_cast<int>(data.trajectory_semantics.at(std::size_t(t)))];
-  for (Semantics s : data.trajectory_semantics) ++drives[static_cast<int>(s)];
-  std::printf("  semantics %s: %zu samples of %zu drives with the recording's classes, %zu of %zu with the segmenter's\n",
-              semanticsChoiceName(choice).c_str(), n[0], drives[0], n[1], drives[1]);
 }
 
 // Splits the command line into options (for cli::Options) and bag paths.
@@ -376,15 +262,15 @@ int main(int argc, char** argv) {
     std::vector<BalanceReport> balance;
     if (opt.has("unbalanced-out")) writeDataset(data, config, opt.get("unbalanced-out", ""));
     if (opt.has("balance"))
-      balance = balanceDataset(data, parseBalance(opt.get("balance", "")), high_below, config.sequence_length);
+      balance = balanceDataset(data, parseBalanceRules(opt.get("balance", "")), high_below, config.sequence_length);
     const std::string out = opt.get("out", "dataset.safetensors");
     writeDataset(data, config, out);
     std::printf("trav_dataset: %zu samples, %zu sequences of %d from %zu drives (%zu bags skipped) -> %s\n", data.size(),
                 data.sequences.size() / std::max(1, config.sequence_length), config.sequence_length,
                 data.trajectory_names.size(), skipped, out.c_str());
-    printSemantics(data, semantics);
-    printLabels(data, opt, high_below, balance);
-    printCounts(data, config, total, how.label_map);
+    std::fputs(semanticsSummary(data, semantics).c_str(), stdout);
+    std::fputs(labelSummary(data, high_below, balance, opt.get("reference", "")).c_str(), stdout);
+    std::fputs(ros_adapter::readingSummary(data, config, total, how.label_map).c_str(), stdout);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "trav_dataset: " << e.what() << "\n";

@@ -683,6 +683,24 @@ Dataset keepSequences(const Dataset& data, const std::vector<bool>& keep, std::s
 
 }  // namespace
 
+std::vector<BalanceRule> parseBalanceRules(const std::string& text) {
+  std::vector<BalanceRule> rules;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    const std::size_t end = std::min(text.find(',', start), text.size());
+    const std::string item = text.substr(start, end - start);
+    const std::size_t eq = item.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == item.size())
+      throw std::invalid_argument("--balance: '" + item + "' is not PATTERN=RATIO");
+    std::size_t used = 0;
+    const double ratio = std::stod(item.substr(eq + 1), &used);
+    if (used != item.size() - eq - 1) throw std::invalid_argument("--balance: '" + item + "' has a bad ratio");
+    rules.push_back({item.substr(0, eq), ratio});
+    start = end + 1;
+  }
+  return rules;
+}
+
 std::vector<BalanceReport> balanceDataset(Dataset& data, const std::vector<BalanceRule>& rules, double high_below,
                                           int sequence_length, std::uint64_t seed) {
   checkBalanceRules(rules);

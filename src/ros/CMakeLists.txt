@@ -95,7 +95,7 @@ install(TARGETS trav_costmap_sim_bag
 
 # Rosbags of drives into the data set builder (trav_dataset; rosbag_storage and tf2 from the catkin
 # libraries). Its own target, so the ROS glue above does not pull in the data set and the segmenter.
-add_library(trav_costmap_ros_bag bag_drives.cpp)
+add_library(trav_costmap_ros_bag bag_drives.cpp bag_summary.cpp)
 target_include_directories(trav_costmap_ros_bag PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 target_include_directories(trav_costmap_ros_bag SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(trav_costmap_ros_bag PUBLIC trav_costmap_ros trav_costmap_dataset trav_costmap_seg

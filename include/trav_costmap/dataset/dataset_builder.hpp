@@ -176,6 +176,12 @@ struct BalanceReport {
   std::size_t drives = 0, high = 0, low_before = 0, low_kept = 0;
 };
 
+/// Rules as trav_dataset --balance takes them: comma-separated PATTERN=RATIO items, e.g.
+/// "hill=2,forest=5"; empty text is no rule. The ratios are checked by balanceDataset.
+/// @throw std::invalid_argument naming --balance and the item that is not PATTERN=RATIO or whose
+///        ratio has trailing text; std::stod's own for a ratio that does not start with a number.
+std::vector<BalanceRule> parseBalanceRules(const std::string& text);
+
 /// Applies the rules (the first matching rule wins; drives no rule matches are left as they are) and
 /// drops the samples no kept sequence uses (counted in counts.dropped_balance). `sequence_length` is
 /// the T the sequences were built with. Deterministic for a seed.

@@ -97,4 +97,12 @@ constexpr double kSyncSlop = 0.05;
 BagReport readDrives(const std::vector<std::string>& bags, const BagReading& how, DatasetBuilder& builder,
                      std::size_t& skipped);
 
+/// The counts part of trav_dataset's summary (dataset/summary.hpp's lines with the bags' among them):
+/// droppedSummary; the clouds placed (`data`'s count), without transform or labels, and the IMU and
+/// odometry gaps (`total`'s); imuRateSummary; the label map's unmapped points (with a `label_map`);
+/// the segmenter's frames, time and skips, and its agreement with the recording's semantic images
+/// (where it ran); and countsJson. Whole lines, each ending in '\n'.
+std::string readingSummary(const Dataset& data, const DatasetConfig& config, const BagReport& total,
+                           const LabelMap* label_map);
+
 }  // namespace trav_costmap::ros_adapter
