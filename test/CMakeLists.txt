@@ -49,7 +49,8 @@ trav_add_gtest(test_navigation eval/test_navigation.cpp eval/test_oracle.cpp eva
 target_link_libraries(test_navigation PRIVATE trav_costmap_eval)
 target_compile_definitions(test_navigation PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-trav_add_gtest(test_sim sim/test_sim.cpp sim/test_bullet_terrain.cpp sim/test_climb.cpp)
+trav_add_gtest(test_sim sim/test_sim.cpp sim/test_bullet_terrain.cpp sim/test_climb.cpp sim/test_route_drive.cpp
+  sim/test_image_files.cpp)
 find_package(Bullet REQUIRED)
 target_include_directories(test_sim SYSTEM PRIVATE ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})
 target_link_libraries(test_sim PRIVATE trav_costmap_sim trav_costmap_costmap BulletDynamics BulletCollision LinearMath)
@@ -59,6 +60,9 @@ if(TRAV_HAVE_ROS)
   target_link_libraries(test_ros_conversion PRIVATE trav_costmap_ros)
   trav_add_gtest(test_sim_bag ros/test_sim_bag.cpp)
   target_link_libraries(test_sim_bag PRIVATE trav_costmap_sim_bag)
+  # trav_dataset's summary of what reading the bags found (no bag is read).
+  trav_add_gtest(test_bag_summary ros/test_bag_summary.cpp)
+  target_link_libraries(test_bag_summary PRIVATE trav_costmap_ros_bag)
 endif()
 
 # The Python mirror of the semantic class table must match the C++ header.
@@ -87,6 +91,10 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME plot_dependencies_help COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/plot_dependencies.py --help)
   set_tests_properties(plot_dependencies_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: plot_dependencies.py")
 endif()
+
+# The programs' shared option helpers (tools/cli.hpp, header-only).
+trav_add_gtest(test_tools_cli tools/test_cli.cpp)
+target_include_directories(test_tools_cli PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 
 # Every program answers --help with its usage and exit code 0.
 foreach(tool trav_demo trav_costmap trav_bench trav_eval)
@@ -431,7 +439,8 @@ trav_add_gtest(test_seg seg/test_segmenter.cpp seg/test_semantic_cloud.cpp seg/t
 target_link_libraries(test_seg PRIVATE trav_costmap_seg trav_costmap_sim)
 target_compile_definitions(test_seg PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-trav_add_gtest(test_dataset dataset/test_dataset_builder.cpp dataset/test_dataset_semantics.cpp)
+trav_add_gtest(test_dataset dataset/test_dataset_builder.cpp dataset/test_dataset_semantics.cpp
+  dataset/test_dataset_summary.cpp)
 target_link_libraries(test_dataset PRIVATE trav_costmap_dataset)
 # The label's traction term on drives of the simulator (a stalled climb, level driving).
 trav_add_gtest(test_dataset_traction dataset/test_traction_label.cpp)
