@@ -510,6 +510,11 @@ if(TRAV_HAVE_ROS)
     ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_test.bag)
   set_tests_properties(trav_dataset_runs PROPERTIES FIXTURES_REQUIRED dataset_bag FIXTURES_SETUP dataset_truth_file
     PASS_REGULAR_EXPRESSION "trav_dataset: [1-9][0-9]+ samples, [1-9][0-9]+ sequences of 5 from 1 drives")
+  # A flag takes no value: an option and the bag may follow it.
+  add_test(NAME trav_dataset_flag_first COMMAND trav_dataset --no-traction
+    --out ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_flag.safetensors --no-rollover ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_test.bag)
+  set_tests_properties(trav_dataset_flag_first PROPERTIES FIXTURES_REQUIRED dataset_bag
+    PASS_REGULAR_EXPRESSION "trav_dataset: [1-9][0-9]+ samples, [1-9][0-9]+ sequences of 5 from 1 drives")
   add_test(NAME trav_dataset_missing_topic COMMAND trav_dataset --imu-topic /no_imu
     --out ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_none.safetensors ${CMAKE_CURRENT_BINARY_DIR}/trav_dataset_test.bag)
   set_tests_properties(trav_dataset_missing_topic PROPERTIES FIXTURES_REQUIRED dataset_bag

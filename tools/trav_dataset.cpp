@@ -212,13 +212,18 @@ BagReading bagReading(const cli::Options& opt, std::optional<LabelMap>& label_ma
 }
 
 // Splits the command line into options (for cli::Options) and bag paths.
+const std::vector<std::string> kFlags = {"no-rollover", "no-traction"};
+
+// Options with their values, and the bags (every other argument). A flag takes no value, so a bag
+// or an option may follow it.
 std::vector<char*> optionArguments(int argc, char** argv, std::vector<std::string>& bags) {
   std::vector<char*> args{argv[0]};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a.rfind("--", 0) == 0 && a != "--help") {
       args.push_back(argv[i]);
-      if (i + 1 < argc) args.push_back(argv[++i]);
+      const bool flag = std::find(kFlags.begin(), kFlags.end(), a.substr(2)) != kFlags.end();
+      if (!flag && i + 1 < argc) args.push_back(argv[++i]);
     } else if (a == "--help" || a == "-h") {
       args.push_back(argv[i]);
     } else {
@@ -241,7 +246,7 @@ int main(int argc, char** argv) {
                             "vehicle", "unbalanced-out", "jobs", "semantics", "segmenter-weights",
                             "segmenter-threads", "rgb-topic", "depth-topic", "camera-info-topic",
                             "principal-point-offset", "truth-image-topic", "reference-topic", "wheel-odom-topic"},
-                           {"no-rollover", "no-traction"});
+                           kFlags);
     if (opt.helpRequested()) return 0;
     if (bags.empty()) throw std::invalid_argument("no bag given (see --help)");
     std::optional<LabelMap> label_map;

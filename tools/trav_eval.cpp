@@ -220,7 +220,8 @@ int run(const cli::Options& opt) {
   for (const auto& m : names) methods.push_back(makeEvalMethod(m, weights_dir, settings.threads));
   if (opt.has("config")) {
     const std::string file = fs::absolute(opt.get("config", "")).string();
-    const CostmapConfig node = loadCostmapConfigFile(file, CostmapConfig{});
+    const CostmapConfig defaults;  // a named default: GCC 12 warns about the temporary's strings
+    const CostmapConfig node = loadCostmapConfigFile(file, defaults);
     for (EvalMethod& m : methods) applyNodeConfig(m, node, file);
   }
   // Before anything runs: a missing navigation stack is reported now, not after Table 1.
