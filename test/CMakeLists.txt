@@ -39,8 +39,9 @@ trav_add_gtest(test_core
   core/test_semantic_octomap.cpp
   core/test_cloud_file_check.cpp)
 target_compile_definitions(test_core PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(test_core PRIVATE trav_costmap_core_testing)
 
-trav_add_gtest(test_eval eval/test_metrics.cpp eval/test_world_costmap.cpp eval/test_obstacle_causes.cpp
+trav_add_gtest(test_eval eval/test_metrics.cpp eval/test_fused_costmap.cpp eval/test_obstacle_causes.cpp
   eval/test_move_base_trials.cpp eval/test_report.cpp)
 target_link_libraries(test_eval PRIVATE trav_costmap_eval nlohmann_json::nlohmann_json)
 target_compile_definitions(test_eval PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

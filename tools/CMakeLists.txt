@@ -51,7 +51,7 @@ add_executable(trav_bench
   bench/bench_octomap.cpp
   bench/bench_accumulation.cpp)
 target_link_libraries(trav_bench PRIVATE trav_costmap_core trav_costmap_costmap trav_costmap_eval trav_costmap_nn
-  trav_costmap_nn_testing)
+  trav_costmap_nn_testing trav_costmap_core_testing)
 # Default config of `trav_bench inference` (generated from the Python defaults by make_golden.py).
 target_compile_definitions(trav_bench PRIVATE
   TRAV_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/test/data/costnet_default_config.json"

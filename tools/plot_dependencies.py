@@ -39,8 +39,8 @@ def part_of(target: str) -> str:
     """trav_costmap_<part> → <part>; the libraries of src/ros (trav_costmap_ros, _sim_bag, _layer,
     _node, _segmentation, _traversability_nodelet, ...) → ros."""
     name = target[len("trav_costmap_"):] if target.startswith("trav_costmap_") else target
-    if name == "nn_testing":  # random weights files for tests and tools: drawn as part of nn
-        return "nn"
+    if name in ("nn_testing", "core_testing"):  # test-only code of a part: drawn as part of it
+        return name[: -len("_testing")]
     ros_libraries = ("sim_bag", "layer", "layer_impl", "node", "traversability_nodelet")
     return "ros" if name in ros_libraries or name.startswith(("ros", "segmentation")) else name
 

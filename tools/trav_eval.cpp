@@ -78,6 +78,10 @@ options:
                      Table 2). The trials, seeds and outcome definitions are the same for both.
   --real-time-factor F  move_base: trav_sim_node's simulated seconds per wall second (default: 1.0,
                      what a 2-core machine keeps up with beside move_base and the network)
+  --planner K=V,...   the internal navigator's planner (launch_docs/evaluation.md): cost_factor
+                     (default 15), unknown_traversability (0.5), inflation_cost (0.6),
+                     inscribed_radius (0.6), inflation_radius (1.0); the trials are drawn with the
+                     defaults, so every variant drives the same ones
   --no-footprint-guard  navigation: send the path follower's commands unchecked (for measuring
                      what the footprint check does; launch_docs/evaluation.md)
   --pool LIST        comma-separated results folders (or results.json files) of earlier runs:
@@ -138,6 +142,7 @@ EvalSettings parseSettings(const cli::Options& opt) {
   s.jobs = int(opt.getInt("jobs", 2));
   s.navigation = !opt.has("no-navigation") && s.trials > 0;
   s.footprint_guard = !opt.has("no-footprint-guard");
+  if (opt.has("planner")) s.planner = parsePlannerSettings(opt.get("planner", ""));
   s.costmap = !opt.has("no-costmap");
   s.navigators = parseNavigators(opt.get("navigator", "internal"));
   s.real_time_factor = opt.getDouble("real-time-factor", 1.0);
@@ -246,6 +251,7 @@ int main(int argc, char** argv) {
   try {
     cli::Options opt(argc, argv, 1, kUsage,
                      {"out", "scenes", "seeds", "methods", "trials", "routes", "route-seconds", "weights-dir", "threads", "config",
+                      "planner",
                       "jobs", "calibration", "navigator", "real-time-factor", "pool", "compare"},
                      {"quick", "no-navigation", "no-costmap", "no-footprint-guard", "replace"});
     if (opt.helpRequested()) return 0;

@@ -4,7 +4,6 @@ trav_add_part(core
   local_grid.cpp
   grid_features.cpp
   vertical_structure.cpp
-  grid_features_reference.cpp
   global_map.cpp
   synthetic_scene.cpp
   grid_image.cpp
@@ -21,3 +20,10 @@ find_package(octomap REQUIRED)
 target_include_directories(trav_costmap_core SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(trav_costmap_core PUBLIC Eigen3::Eigen ${PCL_LIBRARIES} ${OpenCV_LIBS}
   PRIVATE yaml-cpp ${OCTOMAP_LIBRARIES})
+
+# The PCL reference of the grid features (testing/grid_features_reference.hpp), for the tests and
+# trav_bench's geometry benchmark: not part of the core library, not installed.
+add_library(trav_costmap_core_testing STATIC testing/grid_features_reference.cpp)
+target_include_directories(trav_costmap_core_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(trav_costmap_core_testing PRIVATE ${TRAV_WARNINGS})
+target_link_libraries(trav_costmap_core_testing PUBLIC trav_costmap_core)

@@ -29,14 +29,14 @@ std::uint64_t GlobalMap::key3(std::int64_t i, std::int64_t j, std::int64_t k) {
 
 std::uint64_t GlobalMap::key2(std::int64_t i, std::int64_t j) { return key3(i, j, 0) >> 21; }
 
-std::size_t GlobalMap::insert(const SemanticCloud& cloud, const Eigen::Isometry3d& map_T_robot) {
+std::size_t GlobalMap::insert(const SemanticCloud& cloud, const Eigen::Isometry3d& map_from_robot) {
   const double inv = 1.0 / config_.voxel_size;
   const double limit = kBias - 1;
   std::size_t inserted = 0;
   for (const auto& p : cloud) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
     if (p.z > config_.max_height) continue;
-    const Eigen::Vector3d q = map_T_robot * Eigen::Vector3d(p.x, p.y, p.z);
+    const Eigen::Vector3d q = map_from_robot * Eigen::Vector3d(p.x, p.y, p.z);
     const double fi = std::floor(q.x() * inv), fj = std::floor(q.y() * inv), fk = std::floor(q.z() * inv);
     if (std::abs(fi) > limit || std::abs(fj) > limit || std::abs(fk) > limit) continue;
     const auto i = static_cast<std::int64_t>(fi), j = static_cast<std::int64_t>(fj),

@@ -3,7 +3,7 @@
 # experiments (evaluation.cpp) and its results folder (report.cpp).
 trav_add_part(eval
   metrics.cpp
-  world_costmap.cpp
+  fused_costmap.cpp
   obstacle_causes.cpp
   footprint_guard.cpp
   clearance.cpp

@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
-#include "trav_costmap/eval/world_costmap.hpp"
+#include "trav_costmap/eval/fused_costmap.hpp"
 #include "trav_costmap/sim/world.hpp"
 
 namespace trav_costmap::eval {

@@ -150,6 +150,7 @@ TrialSelection trialSelectionOf(const EvalSettings& settings, const sim::SimConf
 
 NavigationConfig navigationConfigOf(const EvalSettings& settings) {
   NavigationConfig nav;
+  nav.planner = settings.planner;
   if (settings.quick) nav.timeout_min = 40.0;
   nav.footprint_guard = settings.footprint_guard;
   return nav;
@@ -169,7 +170,8 @@ SeedWorld drawSeed(const std::string& scene, std::uint64_t seed, const EvalSetti
   sim::World world = sim::World::generate(cfg);
   sim::GroundTruthGrid gt = sim::groundTruthGrid(world);
   const NavigationConfig nav = navigationConfigOf(settings);
-  TrialDraw draw = drawTrials(world, gt, seed, trialSelectionOf(settings, cfg), nav.planner);
+  // The default planner draws the trials, whatever --planner says: every variant drives the same ones.
+  TrialDraw draw = drawTrials(world, gt, seed, trialSelectionOf(settings, cfg), PlannerConfig{});
   const bool known = std::any_of(report.draws.begin(), report.draws.end(),
                                  [&](const DrawRecord& d) { return d.scene == scene && d.seed == seed; });
   if (!known) report.draws.push_back({scene, seed, draw.trials.size(), draw.counts});
@@ -528,6 +530,7 @@ EvalReport runEvaluation(const EvalSettings& settings, const std::vector<EvalMet
   EvalReport report;
   report.quick = settings.quick;
   report.footprint_guard = settings.footprint_guard;
+  report.planner = settings.planner;
   report.jobs = settings.jobs;
   report.threads_per_job = settings.threads;
   report.trials_per_seed = settings.trials;
@@ -551,6 +554,41 @@ EvalReport runEvaluation(const EvalSettings& settings, const std::vector<EvalMet
   setSuccessVsOracle(report.navigation);
   report.minutes = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count() / 60.0;
   return report;
+}
+
+PlannerConfig parsePlannerSettings(const std::string& text, PlannerConfig p) {
+  std::size_t start = 0;
+  while (start < text.size()) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    const std::string item = text.substr(start, comma - start);
+    start = comma + 1;
+    const std::size_t eq = item.find('=');
+    const std::string key = item.substr(0, eq);
+    double value = 0.0;
+    std::size_t used = 0;
+    try {
+      if (eq == std::string::npos) throw std::invalid_argument("no =");
+      value = std::stod(item.substr(eq + 1), &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (eq == std::string::npos || used == 0 || used != item.size() - eq - 1 || !std::isfinite(value))
+      throw std::invalid_argument("--planner: '" + item + "' is not KEY=NUMBER");
+    if (key == "inscribed_radius") p.inscribed_radius = value;
+    else if (key == "inflation_radius") p.inflation_radius = value;
+    else if (key == "inflation_cost") p.inflation_cost = value;
+    else if (key == "cost_factor") p.cost_factor = value;
+    else if (key == "unknown_traversability") p.unknown_traversability = value;
+    else
+      throw std::invalid_argument("--planner: unknown key '" + key + "' (inscribed_radius, inflation_radius, "
+                                  "inflation_cost, cost_factor, unknown_traversability)");
+  }
+  if (!(p.inscribed_radius >= 0.0 && p.inflation_radius >= p.inscribed_radius && p.inflation_cost >= 0.0 &&
+        p.cost_factor >= 0.0 && p.unknown_traversability >= 0.0 && p.unknown_traversability <= 1.0)) {
+    throw std::invalid_argument("--planner: needs radii >= 0 with inflation_radius >= inscribed_radius, "
+                                "inflation_cost >= 0, cost_factor >= 0 and unknown_traversability in [0, 1]");
+  }
+  return p;
 }
 
 }  // namespace trav_costmap::eval

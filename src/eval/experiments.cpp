@@ -45,7 +45,7 @@ class Recorder : public sim::SensorSink {
 
 // The cloud of a frame in the robot's levelled frame (the grid's frame), and the robot's velocity.
 SemanticCloud levelledCloud(const sim::CameraFrame& f) {
-  const Eigen::Matrix3f level = (levelledPose(f.world_T_base).inverse() * f.world_T_base).linear().cast<float>();
+  const Eigen::Matrix3f level = (levelledPose(f.world_from_base).inverse() * f.world_from_base).linear().cast<float>();
   SemanticCloud cloud = f.cloud;
   for (auto& p : cloud) p.getVector3fMap() = level * p.getVector3fMap();
   return cloud;
@@ -59,10 +59,10 @@ SemanticCloud segmentedCloud(seg::Segmenter& segmenter, const sim::CameraFrame& 
   cv::Mat depth(f.height, f.width, CV_32FC1, const_cast<float*>(f.depth.data()));
   const seg::PinholeIntrinsics k{f.fx, f.fy, f.cx - 0.5, f.cy - 0.5};
   SemanticCloud cloud = seg::segmentToCloud(segmenter, rgb, depth, k);
-  const Eigen::Matrix3d level = (levelledPose(f.world_T_base).inverse() * f.world_T_base).linear();
-  Eigen::Isometry3d base_T_optical = f.base_T_camera;
-  base_T_optical.linear() = f.base_T_camera.linear() * sim::opticalToLink();
-  const Eigen::Isometry3f T = (Eigen::Isometry3d(level) * base_T_optical).cast<float>();
+  const Eigen::Matrix3d level = (levelledPose(f.world_from_base).inverse() * f.world_from_base).linear();
+  Eigen::Isometry3d base_from_optical = f.base_from_camera;
+  base_from_optical.linear() = f.base_from_camera.linear() * sim::opticalToLink();
+  const Eigen::Isometry3f T = (Eigen::Isometry3d(level) * base_from_optical).cast<float>();
   for (auto& p : cloud) p.getVector3fMap() = T * p.getVector3fMap();
   return cloud;
 }
@@ -78,8 +78,8 @@ struct MethodInput {
   /// previous output).
   bool predict(const sim::CameraFrame& f, const SemanticCloud& truth, const Velocity& velocity) {
     CloudPoses poses;
-    poses.odom_from_levelled = levelledPose(f.world_T_base);
-    poses.sensor_origin = (poses.odom_from_levelled.inverse() * f.world_T_base * f.base_T_camera).translation();
+    poses.odom_from_levelled = levelledPose(f.world_from_base);
+    poses.sensor_origin = (poses.odom_from_levelled.inverse() * f.world_from_base * f.base_from_camera).translation();
     std::string error;
     return front_end->process(segmenter ? segmentedCloud(*segmenter, f) : truth, CloudFields{}, poses, velocity,
                               "the camera", error) == CloudOutcome::kPredicted;
@@ -158,7 +158,7 @@ std::vector<DriveMethod> driveMethods(const std::vector<EvalMethod>& methods, co
 void predictFrame(const sim::CameraFrame& frame, const Velocity& vel, std::vector<DriveMethod>& methods, bool snap,
                   CostmapDriveResult& out) {
   const SemanticCloud cloud = levelledCloud(frame);
-  const Eigen::Isometry3d level = levelledPose(frame.world_T_base);
+  const Eigen::Isometry3d level = levelledPose(frame.world_from_base);
   for (std::size_t k = 0; k < methods.size(); ++k) {
     DriveMethod& m = methods[k];
     const auto t0 = Clock::now();
@@ -504,7 +504,7 @@ TrialResult runTrial(const sim::SimConfig& config, const sim::World& world, cons
       const auto t0 = Clock::now();
       const bool predicted = input.predict(rec.frame, levelledCloud(rec.frame), velocityOf(s));
       update_ms += msSince(t0);
-      if (predicted) fused.add(input.pipeline().result(), levelledPose(rec.frame.world_T_base), simulator.time());
+      if (predicted) fused.add(input.pipeline().result(), levelledPose(rec.frame.world_from_base), simulator.time());
       lethal = fused.latestLethal();  // once per frame, for the guard and the next re-plan
       if (nav.footprint_guard) guard.setLethal(lethal);
       ++r.frames;

@@ -52,12 +52,12 @@ ObstacleCauseMap::ObstacleCauseMap(const WorldGrid& grid)
 
 void ObstacleCauseMap::add(const LocalGrid& features, const TraversabilityGrid& before_net,
                            const TraversabilityGrid& after_net, const SafetyNetConfig& net,
-                           const Eigen::Isometry3d& world_T_level) {
+                           const Eigen::Isometry3d& world_from_level) {
   if (!features.geometry().sameCells(before_net.geometry()) || !features.geometry().sameCells(after_net.geometry()))
     throw std::invalid_argument("ObstacleCauseMap::add: the local grid and the two traversability grids differ in geometry");
   const float* count = features.layer(GridLayer::kCount);
   const float* semantic = features.layer(GridLayer::kSemantic);
-  forEachPlacedCell(after_net, grid_, world_T_level, [&](std::size_t i, std::size_t k) {
+  forEachPlacedCell(after_net, grid_, world_from_level, [&](std::size_t i, std::size_t k) {
     const auto cause = std::size_t(obstacleCauseOf(before_net.state(i), after_net.state(i), count[i], semantic[i], net));
     ++count_[k][cause];
     t_[k][cause] += after_net.value(i);

@@ -525,6 +525,11 @@ std::vector<std::size_t> worstFailures(const std::vector<FailureShot>& shots, st
 std::string resultsJson(const EvalReport& r) {
   json j = {{"quick", r.quick},
             {"footprint_guard", r.footprint_guard},
+            {"planner", {{"inscribed_radius", r.planner.inscribed_radius},
+                         {"inflation_radius", r.planner.inflation_radius},
+                         {"inflation_cost", r.planner.inflation_cost},
+                         {"cost_factor", r.planner.cost_factor},
+                         {"unknown_traversability", r.planner.unknown_traversability}}},
             {"jobs", r.jobs},
             {"threads_per_job", r.threads_per_job},
             {"seeds", r.seeds},

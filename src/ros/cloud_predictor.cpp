@@ -26,7 +26,8 @@ CloudOutcome CloudPredictor::predict(const sensor_msgs::PointCloud2& msg, const 
     try {
       const PredictionFrames frames = lookupPredictionFrames(tf, msg.header.frame_id, c.robot_frame, c.odom_frame,
                                                              msg.header.stamp, ros::Duration(c.transform_tolerance));
-      poses = CloudPoses{frames.levelled_from_cloud, frames.odom_from_levelled};
+      poses.levelled_from_cloud = frames.levelled_from_cloud;
+      poses.odom_from_levelled = frames.odom_from_levelled;
       return true;
     } catch (const tf2::TransformException& e) {
       why = "no transform for the cloud on " + source + " at t = " + std::to_string(msg.header.stamp.toSec()) + ": " +

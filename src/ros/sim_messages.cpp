@@ -82,8 +82,8 @@ std::vector<geometry_msgs::TransformStamped> staticTransforms(const sim::Vehicle
   };
   Eigen::Isometry3d optical = Eigen::Isometry3d::Identity();
   optical.linear() = sim::opticalToLink();
-  return {make(kBaseFrame, kCameraFrame, vehicle.base_T_camera), make(kCameraFrame, kOpticalFrame, optical),
-          make(kBaseFrame, kImuFrame, vehicle.base_T_imu)};
+  return {make(kBaseFrame, kCameraFrame, vehicle.base_from_camera), make(kCameraFrame, kOpticalFrame, optical),
+          make(kBaseFrame, kImuFrame, vehicle.base_from_imu)};
 }
 
 namespace {

@@ -17,8 +17,8 @@ Eigen::Matrix3d opticalToLink() {
   return r;
 }
 
-RgbdCamera::RgbdCamera(const CameraConfig& config, const Eigen::Isometry3d& base_T_camera, std::uint64_t seed)
-    : config_(config), base_T_camera_(base_T_camera), seed_(seed) {
+RgbdCamera::RgbdCamera(const CameraConfig& config, const Eigen::Isometry3d& base_from_camera, std::uint64_t seed)
+    : config_(config), base_from_camera_(base_from_camera), seed_(seed) {
   if (config.width < 1 || config.height < 1)
     throw std::invalid_argument("camera: width and height must be >= 1 px (a camera needs rays)");
   if (!(config.hfov_deg > 1 && config.hfov_deg < 170 && config.vfov_deg > 1 && config.vfov_deg < 170))
@@ -128,7 +128,7 @@ struct RgbdCamera::FrameView {
   float zmin = 0, zmax = 0;                 ///< depth range [m]
 };
 
-void RgbdCamera::startFrame(const Eigen::Isometry3d& world_T_base, std::int64_t stamp_ns, std::uint64_t index,
+void RgbdCamera::startFrame(const Eigen::Isometry3d& world_from_base, std::int64_t stamp_ns, std::uint64_t index,
                             CameraFrame& f) const {
   const std::size_t N = std::size_t(config_.width) * config_.height;
   f.stamp_ns = stamp_ns;
@@ -144,8 +144,8 @@ void RgbdCamera::startFrame(const Eigen::Isometry3d& world_T_base, std::int64_t 
   f.semantic.assign(N, semantic::kUnknown);
   f.cloud.clear();
   f.cloud.reserve(N);
-  f.world_T_base = world_T_base;
-  f.base_T_camera = base_T_camera_;
+  f.world_from_base = world_from_base;
+  f.base_from_camera = base_from_camera_;
 }
 
 namespace {
@@ -218,15 +218,15 @@ void RgbdCamera::renderAllPixels(const RayCaster& caster, const FrameView& view,
   for (const auto& p : parts) f.cloud.points.insert(f.cloud.points.end(), p.begin(), p.end());
 }
 
-void RgbdCamera::render(const RayCaster& caster, const World& world, const Eigen::Isometry3d& world_T_base,
+void RgbdCamera::render(const RayCaster& caster, const World& world, const Eigen::Isometry3d& world_from_base,
                         std::int64_t stamp_ns, std::uint64_t index, CameraFrame& f) const {
-  startFrame(world_T_base, stamp_ns, index, f);
-  const Eigen::Isometry3d world_T_cam = world_T_base * base_T_camera_;
+  startFrame(world_from_base, stamp_ns, index, f);
+  const Eigen::Isometry3d world_from_cam = world_from_base * base_from_camera_;
   FrameView view;
-  view.R_world_opt = (world_T_cam.linear() * opticalToLink()).cast<float>();
-  view.R_base_opt = (base_T_camera_.linear() * opticalToLink()).cast<float>();
-  view.t_base_cam = base_T_camera_.translation().cast<float>();
-  view.origin = world_T_cam.translation().cast<float>();
+  view.R_world_opt = (world_from_cam.linear() * opticalToLink()).cast<float>();
+  view.R_base_opt = (base_from_camera_.linear() * opticalToLink()).cast<float>();
+  view.t_base_cam = base_from_camera_.translation().cast<float>();
+  view.origin = world_from_cam.translation().cast<float>();
   // Exposure varies a little from frame to frame (auto-exposure of a real camera).
   view.exposure = float(0.9 + 0.2 * detail::toUnit(detail::hash3(seed_, index, 0x657870u)));
   view.sigma_k = config_.noise_subpixel / (fx_ * config_.baseline);  // σ_z = k·z²

@@ -113,7 +113,7 @@ struct Simulator::Impl {
         world(std::move(w)),
         model(loadVehicleModel(c.vehicle.urdf)),
         caster(world),
-        camera(c.camera, model.base_T_camera, detail::hash3(c.seed, 0xca, 0)) {
+        camera(c.camera, model.base_from_camera, detail::hash3(c.seed, 0xca, 0)) {
     config.validate();
     step_ns = std::int64_t(std::llround(1e9 / config.physics_rate));
     dt = double(step_ns) * 1e-9;
@@ -477,9 +477,9 @@ struct Simulator::Impl {
       const double T = dt * imu_every;
       const Eigen::Vector3d alpha = (w - w_prev_imu) / T;
       // Acceleration at the IMU's mount point (imu_joint), not at base_link: a + α×r + ω×(ω×r).
-      const Eigen::Vector3d r = R * model.base_T_imu.translation();
+      const Eigen::Vector3d r = R * model.base_from_imu.translation();
       const Eigen::Vector3d a = (v - v_prev_imu) / T + alpha.cross(r) + w.cross(w.cross(r));
-      const Eigen::Matrix3d R_imu = R * model.base_T_imu.linear();
+      const Eigen::Matrix3d R_imu = R * model.base_from_imu.linear();
       v_prev_imu = v;
       w_prev_imu = w;
       ImuSample s;

@@ -94,7 +94,7 @@ void readSensorMounts(const urdf::ModelInterface& model, const std::string& sour
     const auto j = model.getJoint(name);
     if (!j) continue;
     if (j->parent_link_name != "base_link") fail(source, std::string("joint '") + name + "' must have parent base_link");
-    (std::string(name) == "camera_joint" ? m.base_T_camera : m.base_T_imu) = toIso(j->parent_to_joint_origin_transform);
+    (std::string(name) == "camera_joint" ? m.base_from_camera : m.base_from_imu) = toIso(j->parent_to_joint_origin_transform);
   }
   if (!model.getJoint("camera_joint")) fail(source, "missing joint 'camera_joint' (base_link → camera_link)");
 }

@@ -9,6 +9,7 @@
 
 #include "../common/clouds.hpp"
 #include "trav_costmap/core/grid_features.hpp"
+#include "testing/grid_features_reference.hpp"
 #include "trav_costmap/core/semantic_classes.hpp"
 #include "trav_costmap/core/synthetic_scene.hpp"
 

@@ -139,7 +139,9 @@ TEST(InputHealth, StaleWithoutAUsableFrameForLongerThanTheRate) {
   bool has_rejection = false;
   for (const auto& [key, value] : h.values(11.5)) {
     if (key == "last_rejection") has_rejection = value == "no tf";
-    if (key == "age_of_last_frame_s") EXPECT_NEAR(std::stod(value), 1.5, 1e-6);
+    if (key == "age_of_last_frame_s") {
+      EXPECT_NEAR(std::stod(value), 1.5, 1e-6);
+    }
   }
   EXPECT_TRUE(has_rejection);
   EXPECT_FALSE(InputHealth(0.0).stale(100.0));  // 0: never stale

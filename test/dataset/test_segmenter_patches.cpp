@@ -50,7 +50,7 @@ sim::CameraFrame hillFrame() {
 
 // The optical-frame cloud moved into base_link, where the recording's own cloud is.
 SemanticCloud inBase(SemanticCloud cloud, const sim::CameraFrame& f) {
-  const Eigen::Isometry3f T = (f.base_T_camera * Eigen::Isometry3d(sim::opticalToLink())).cast<float>();
+  const Eigen::Isometry3f T = (f.base_from_camera * Eigen::Isometry3d(sim::opticalToLink())).cast<float>();
   for (auto& p : cloud) p.getVector3fMap() = T * p.getVector3fMap();
   return cloud;
 }

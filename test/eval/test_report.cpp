@@ -346,3 +346,24 @@ TEST(Report, RunToRunCountsTheSameTrialsThatEndedDifferently) {
   EXPECT_THROW(compareRuns(a, run({moved})), std::runtime_error);
   EXPECT_THROW(compareRuns(a, run({record(502, 1, result("ours", "goal"))})), std::runtime_error);
 }
+
+// trav_eval --planner: the internal navigator's planner for a study on development seeds.
+TEST(Report, PlannerSettingsAreReadByNameAndChecked) {
+  const PlannerConfig p = parsePlannerSettings("cost_factor=30,unknown_traversability=0.8");
+  EXPECT_DOUBLE_EQ(p.cost_factor, 30.0);
+  EXPECT_DOUBLE_EQ(p.unknown_traversability, 0.8);
+  EXPECT_DOUBLE_EQ(p.inflation_cost, PlannerConfig{}.inflation_cost);  // the rest: the defaults
+  auto refusal = [](const std::string& text) {
+    try {
+      parsePlannerSettings(text);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(refusal("cost_factr=3").find("unknown key 'cost_factr'"), std::string::npos);
+  EXPECT_NE(refusal("cost_factor=3x").find("'cost_factor=3x' is not KEY=NUMBER"), std::string::npos);
+  EXPECT_NE(refusal("cost_factor").find("is not KEY=NUMBER"), std::string::npos);
+  EXPECT_NE(refusal("unknown_traversability=1.5").find("in [0, 1]"), std::string::npos);
+  EXPECT_NE(refusal("inflation_radius=0.3").find("inflation_radius >= inscribed_radius"), std::string::npos);
+}

@@ -157,10 +157,10 @@ TEST(SemanticCloud, ReproducesTheSimulatorsCloudFromItsImages) {
   const SemanticCloud ours = semanticCloudFromImages(rgb, depth, labels, {f.fx, f.fy, f.cx - 0.5, f.cy - 0.5}, o);
   ASSERT_GT(f.cloud.size(), 1000u);
   ASSERT_EQ(ours.size(), f.cloud.size());
-  const Eigen::Isometry3f base_T_opt = (f.base_T_camera * Eigen::Isometry3d(sim::opticalToLink())).cast<float>();
+  const Eigen::Isometry3f base_from_opt = (f.base_from_camera * Eigen::Isometry3d(sim::opticalToLink())).cast<float>();
   double worst = 0;
   for (std::size_t i = 0; i < ours.size(); ++i) {
-    const Eigen::Vector3f p = base_T_opt * Eigen::Vector3f(ours[i].x, ours[i].y, ours[i].z);
+    const Eigen::Vector3f p = base_from_opt * Eigen::Vector3f(ours[i].x, ours[i].y, ours[i].z);
     worst = std::max(worst, static_cast<double>((p - f.cloud[i].getVector3fMap()).norm()));
     ASSERT_EQ(ours[i].label, f.cloud[i].label) << i;
     ASSERT_EQ(ours[i].rgba, f.cloud[i].rgba) << i;

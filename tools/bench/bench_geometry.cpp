@@ -5,6 +5,7 @@
 #include "bench_registry.hpp"
 #include "bench_util.hpp"
 #include "trav_costmap/core/grid_features.hpp"
+#include "testing/grid_features_reference.hpp"
 #include "trav_costmap/core/synthetic_scene.hpp"
 
 namespace trav_costmap::bench {

@@ -40,9 +40,9 @@ class GlobalMap {
   /// @throw std::invalid_argument for an invalid config.
   explicit GlobalMap(const GlobalMapConfig& config = {});
 
-  /// Inserts a cloud given in the robot frame, with map_T_robot the robot's pose in the map frame.
+  /// Inserts a cloud given in the robot frame, with map_from_robot the robot's pose in the map frame.
   /// Non-finite points and points above max_height are skipped. Returns the number inserted.
-  std::size_t insert(const SemanticCloud& cloud_in_robot, const Eigen::Isometry3d& map_T_robot);
+  std::size_t insert(const SemanticCloud& cloud_in_robot, const Eigen::Isometry3d& map_from_robot);
 
   /// One point per voxel whose centroid lies in the axis-aligned box [lo, hi] (map frame): the
   /// centroid, the mean colour, and the majority label.

@@ -8,7 +8,8 @@
 //    the points. Buffers are kept between calls, so a steady stream of frames does not allocate.
 //  - computeGridFeaturesReference: retrieves each window's and each cell's points with a PCL octree
 //    and runs PCL/Eigen PCA on them, point by point, as the paper describes. Slow; for tests and
-//    benchmarks.
+//    benchmarks, so it lives in the test-only library trav_costmap_core_testing
+//    (src/core/testing/grid_features_reference.hpp).
 //
 // Conventions shared by both:
 //  - Points are dropped, and counted, when not finite, when z > max_height (no contact possible),
@@ -196,11 +197,5 @@ class GridFeatureExtractor {
   std::vector<double> normals_;                 // 3 per cell, the window normal in double
   detail::VerticalStructure vertical_;          // ground, stacks, overhangs
 };
-
-/// The reference implementation (PCL octree retrieval + PCA per cell). Same conventions and output
-/// as GridFeatureExtractor::compute, within floating-point rounding.
-/// @throw std::invalid_argument for an invalid geometry or config.
-GridStats computeGridFeaturesReference(const SemanticCloud& cloud, const GridGeometry& geometry,
-                                       const GridFeatureConfig& config, LocalGrid& grid);
 
 }  // namespace trav_costmap

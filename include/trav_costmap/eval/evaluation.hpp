@@ -35,7 +35,17 @@ struct EvalSettings {
   bool footprint_guard = true;
   std::vector<std::string> navigators{"internal"};  ///< "internal", "move_base" or both
   double real_time_factor = 1.0;          ///< move_base: trav_sim_node's simulated seconds per wall second
+  /// The internal navigator's planner (--planner KEY=VALUE,...; parsePlannerSettings); the trial
+  /// draw keeps the default planner, so every variant drives the same trials.
+  PlannerConfig planner;
 };
+
+/// "cost_factor=30,unknown_traversability=0.8" over `base`. Keys: inscribed_radius,
+/// inflation_radius, inflation_cost, cost_factor, unknown_traversability.
+/// @throw std::invalid_argument naming an unknown key, a value that is not a number, or one out of
+///        range (radii and inflation_cost ≥ 0, inflation_radius ≥ inscribed_radius, cost_factor ≥ 0,
+///        unknown_traversability in [0, 1]).
+PlannerConfig parsePlannerSettings(const std::string& text, PlannerConfig base = {});
 
 /// The default --methods: ours, tns, hdif, ours_seg and the oracle, the upper bound every
 /// navigation table shows (both navigators).

@@ -19,7 +19,7 @@
 #include "trav_costmap/eval/footprint_guard.hpp"
 #include "trav_costmap/eval/metrics.hpp"
 #include "trav_costmap/eval/obstacle_causes.hpp"
-#include "trav_costmap/eval/world_costmap.hpp"
+#include "trav_costmap/eval/fused_costmap.hpp"
 #include "trav_costmap/sim/sim_config.hpp"
 #include "trav_costmap/sim/simulator.hpp"
 #include "trav_costmap/sim/world.hpp"

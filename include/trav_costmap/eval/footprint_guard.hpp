@@ -16,7 +16,7 @@
 
 #include <Eigen/Core>
 
-#include "trav_costmap/eval/world_costmap.hpp"
+#include "trav_costmap/eval/fused_costmap.hpp"
 
 namespace trav_costmap::eval {
 

@@ -22,7 +22,7 @@
 #include "trav_costmap/core/local_grid.hpp"
 #include "trav_costmap/costmap/safety_net.hpp"
 #include "trav_costmap/costmap/traversability_grid.hpp"
-#include "trav_costmap/eval/world_costmap.hpp"
+#include "trav_costmap/eval/fused_costmap.hpp"
 
 namespace trav_costmap::eval {
 
@@ -55,7 +55,7 @@ class ObstacleCauseMap {
   explicit ObstacleCauseMap(const WorldGrid& grid);
   /// @throw std::invalid_argument when the three grids' geometries differ.
   void add(const LocalGrid& features, const TraversabilityGrid& before_net, const TraversabilityGrid& after_net,
-           const SafetyNetConfig& net, const Eigen::Isometry3d& world_T_level);
+           const SafetyNetConfig& net, const Eigen::Isometry3d& world_from_level);
   /// Over the observed cells whose `truth` (0/1 per world cell, as groundTruthGrid's) is 0.
   /// @throw std::invalid_argument when truth's size is not the grid's.
   ObstacleCauseShares summarise(const std::vector<std::uint8_t>& truth) const;

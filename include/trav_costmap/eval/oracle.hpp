@@ -17,7 +17,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "trav_costmap/eval/world_costmap.hpp"
+#include "trav_costmap/eval/fused_costmap.hpp"
 #include "trav_costmap/sim/climb.hpp"
 #include "trav_costmap/sim/sim_config.hpp"
 #include "trav_costmap/sim/vehicle_model.hpp"

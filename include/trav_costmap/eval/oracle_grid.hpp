@@ -6,7 +6,7 @@
 
 #include "trav_costmap/costmap/traversability_grid.hpp"
 #include "trav_costmap/eval/oracle.hpp"
-#include "trav_costmap/eval/world_costmap.hpp"
+#include "trav_costmap/eval/fused_costmap.hpp"
 #include "trav_costmap/sim/sim_config.hpp"
 #include "trav_costmap/sim/vehicle_model.hpp"
 #include "trav_costmap/sim/world.hpp"

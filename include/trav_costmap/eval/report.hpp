@@ -125,6 +125,7 @@ std::string orderingsSection(const std::vector<CostmapRow>& costmap, const std::
 /// Everything one trav_eval run writes.
 struct EvalReport {
   bool quick = false, footprint_guard = true;
+  PlannerConfig planner;  ///< the internal navigator's planner (--planner)
   int jobs = 1, threads_per_job = 1, trials_per_seed = 0;
   std::vector<std::string> scenes, methods;
   std::vector<std::uint64_t> seeds;

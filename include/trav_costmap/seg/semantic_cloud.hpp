@@ -59,7 +59,7 @@ class Segmenter;
 /// obstacle labels spread by the depth image (spreadObstacleLabels, `spread`; on by default), then
 /// semanticCloudFromImages(). For the evaluation with predicted instead of simulated semantics:
 /// a simulator CameraFrame gives rgb, depth and intrinsics (principal point cx - 0.5, cy - 0.5, see
-/// launch_docs/segmentation.md); transform the result by base_T_camera * opticalToLink().
+/// launch_docs/segmentation.md); transform the result by base_from_camera * opticalToLink().
 /// @param labels  optional: receives the label image (after the spreading)
 /// @throw std::invalid_argument as Segmenter::segment(), spreadObstacleLabels() and semanticCloudFromImages()
 SemanticCloud segmentToCloud(Segmenter& segmenter, const cv::Mat& rgb, const cv::Mat& depth,

@@ -25,8 +25,8 @@ struct CameraFrame {
   std::vector<float> depth;            ///< width·height, z [m]; 0 where nothing returned in range
   std::vector<std::uint8_t> semantic;  ///< width·height class ids; 0 (unknown) where no return
   SemanticCloud cloud;                 ///< valid returns in base_link; rgb = class display colour, label = class
-  Eigen::Isometry3d world_T_base = Eigen::Isometry3d::Identity();    ///< robot pose at capture
-  Eigen::Isometry3d base_T_camera = Eigen::Isometry3d::Identity();   ///< camera_link in base_link (x forward)
+  Eigen::Isometry3d world_from_base = Eigen::Isometry3d::Identity();    ///< robot pose at capture
+  Eigen::Isometry3d base_from_camera = Eigen::Isometry3d::Identity();   ///< camera_link in base_link (x forward)
 };
 
 /// Rotation from the optical frame (z forward, x right, y down) to camera_link (x forward, z up).
@@ -35,19 +35,19 @@ Eigen::Matrix3d opticalToLink();
 class RgbdCamera {
  public:
   /// @throw std::invalid_argument for an invalid config (zero rays, bad field of view or range).
-  RgbdCamera(const CameraConfig& config, const Eigen::Isometry3d& base_T_camera, std::uint64_t seed);
+  RgbdCamera(const CameraConfig& config, const Eigen::Isometry3d& base_from_camera, std::uint64_t seed);
 
   const CameraConfig& config() const { return config_; }
-  const Eigen::Isometry3d& mount() const { return base_T_camera_; }
+  const Eigen::Isometry3d& mount() const { return base_from_camera_; }
 
-  /// Renders one frame of `world` seen from the robot pose `world_T_base`. Deterministic in
+  /// Renders one frame of `world` seen from the robot pose `world_from_base`. Deterministic in
   /// (seed, frame.index, pose). Reuses `frame`'s buffers.
-  void render(const RayCaster& caster, const World& world, const Eigen::Isometry3d& world_T_base,
+  void render(const RayCaster& caster, const World& world, const Eigen::Isometry3d& world_from_base,
               std::int64_t stamp_ns, std::uint64_t index, CameraFrame& frame) const;
 
  private:
   CameraConfig config_;
-  Eigen::Isometry3d base_T_camera_;
+  Eigen::Isometry3d base_from_camera_;
   std::uint64_t seed_;
   double fx_, fy_, cx_, cy_;
   /// What every pixel of one frame shares (camera pose, exposure, noise keys); camera.cpp.
@@ -56,7 +56,7 @@ class RgbdCamera {
   void shade(const RayCaster& caster, const Eigen::Vector3f& p, const RayHit& hit, std::uint64_t key, float exposure,
              std::uint8_t* px) const;
   /// Sets `f`'s stamp, intrinsics and poses and clears its images and cloud to this camera's size.
-  void startFrame(const Eigen::Isometry3d& world_T_base, std::int64_t stamp_ns, std::uint64_t index,
+  void startFrame(const Eigen::Isometry3d& world_from_base, std::int64_t stamp_ns, std::uint64_t index,
                   CameraFrame& f) const;
   /// Renders pixels [i0, i1) into `f`'s images and their points, in pixel order, into `points`.
   void renderPixels(const RayCaster& caster, const FrameView& view, std::size_t i0, std::size_t i1, CameraFrame& f,

@@ -29,8 +29,8 @@ struct VehicleModel {
   double track = 0.571;      ///< [m]
   double chassis_com_z = 0.062;  ///< the chassis's centre of mass (URDF <inertial> origin) above base_link [m]
   double base_height = 0.132;  ///< base_link above the ground at rest [m] (= wheel_radius - wheel z)
-  Eigen::Isometry3d base_T_camera = Eigen::Isometry3d::Identity();  ///< camera_link in base_link
-  Eigen::Isometry3d base_T_imu = Eigen::Isometry3d::Identity();     ///< imu_link in base_link
+  Eigen::Isometry3d base_from_camera = Eigen::Isometry3d::Identity();  ///< camera_link in base_link
+  Eigen::Isometry3d base_from_imu = Eigen::Isometry3d::Identity();     ///< imu_link in base_link
 
   double totalMass() const { return chassis_mass + 4 * wheel_mass; }
   /// Centre of mass of chassis and wheels above the ground at rest [m] (from the URDF's masses and

@@ -1,4 +1,4 @@
-#include "trav_costmap/eval/world_costmap.hpp"
+#include "trav_costmap/eval/fused_costmap.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -25,12 +25,12 @@ FusedCostmap::FusedCostmap(const WorldGrid& grid)
   if (grid.cols <= 0 || grid.rows <= 0 || !(grid.resolution > 0)) throw std::invalid_argument("FusedCostmap: empty grid");
 }
 
-void FusedCostmap::add(const TraversabilityGrid& local, const Eigen::Isometry3d& world_T_level, double stamp) {
-  forEachPlacedCell(local, grid_, world_T_level, [&](std::size_t i, std::size_t k) {
+void FusedCostmap::add(const TraversabilityGrid& local, const Eigen::Isometry3d& world_from_level, double stamp) {
+  forEachPlacedCell(local, grid_, world_from_level, [&](std::size_t i, std::size_t k) {
     sum_[k] += local.value(i);
     count_[k]++;
   });
-  latest_.place(local, world_T_level, stamp);
+  latest_.place(local, world_from_level, stamp);
 }
 
 std::vector<float> FusedCostmap::mean() const {

@@ -9,8 +9,8 @@
 #include <pcl/common/centroid.h>
 #include <pcl/octree/octree_search.h>
 
-#include "grid_features_common.hpp"
-#include "trav_costmap/core/grid_features.hpp"
+#include "../grid_features_common.hpp"
+#include "grid_features_reference.hpp"
 
 namespace trav_costmap {
 

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "trav_costmap/eval/footprint_guard.hpp"
-#include "trav_costmap/eval/world_costmap.hpp"
+#include "trav_costmap/eval/fused_costmap.hpp"
 
 using namespace trav_costmap;
 using namespace trav_costmap::eval;

@@ -25,9 +25,9 @@ struct WorldGrid {
 };
 
 /// Calls f(local index, world index) for each cell of `local` with a value (not NaN) whose centre,
-/// placed by `world_T_level` (the robot's levelled pose), falls inside `world`.
+/// placed by `world_from_level` (the robot's levelled pose), falls inside `world`.
 template <typename F>
-void forEachPlacedCell(const TraversabilityGrid& local, const WorldGrid& world, const Eigen::Isometry3d& world_T_level,
+void forEachPlacedCell(const TraversabilityGrid& local, const WorldGrid& world, const Eigen::Isometry3d& world_from_level,
                        F&& f) {
   const GridGeometry& g = local.geometry();
   for (int iy = 0; iy < local.rows(); ++iy) {
@@ -35,7 +35,7 @@ void forEachPlacedCell(const TraversabilityGrid& local, const WorldGrid& world, 
       const std::size_t i = local.index(ix, iy);
       if (std::isnan(local.value(i))) continue;
       const Eigen::Vector3d p =
-          world_T_level * Eigen::Vector3d(g.origin_x + (ix + 0.5) * g.resolution, g.origin_y + (iy + 0.5) * g.resolution, 0.0);
+          world_from_level * Eigen::Vector3d(g.origin_x + (ix + 0.5) * g.resolution, g.origin_y + (iy + 0.5) * g.resolution, 0.0);
       int c, r;
       if (world.cellOf(p.x(), p.y(), c, r)) f(i, std::size_t(r) * world.cols + c);
     }
@@ -50,8 +50,8 @@ void forEachPlacedCell(const TraversabilityGrid& local, const WorldGrid& world, 
 class FusedCostmap {
  public:
   explicit FusedCostmap(const WorldGrid& grid);
-  /// Adds a local grid whose frame sits at `world_T_level` (the robot's levelled pose), seen at `stamp`.
-  void add(const TraversabilityGrid& local, const Eigen::Isometry3d& world_T_level, double stamp = 0.0);
+  /// Adds a local grid whose frame sits at `world_from_level` (the robot's levelled pose), seen at `stamp`.
+  void add(const TraversabilityGrid& local, const Eigen::Isometry3d& world_from_level, double stamp = 0.0);
   const WorldGrid& grid() const { return grid_; }
   /// Mean traversability per cell; NaN where never observed.
   std::vector<float> mean() const;
