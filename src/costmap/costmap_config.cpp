@@ -89,23 +89,31 @@ std::optional<bool> readBool(const YAML::Node& root, const std::string& key, con
   return boolValue(n.Scalar());
 }
 
-std::optional<double> readDouble(const YAML::Node& root, const std::string& key, const ConfigOrigin& origin) {
+namespace {
+
+// The number under `key` (an integer or a real number), or empty; `expected` names the type in
+// the refusal.
+std::optional<double> number(const YAML::Node& root, const std::string& key, const ConfigOrigin& origin,
+                             const char* expected) {
   const YAML::Node n = find(root, key);
   if (!n.IsDefined()) return std::nullopt;
   const Kind k = kindOf(n);
-  if (k != Kind::kInt && k != Kind::kFloat) wrongType(n, key, origin, "a number");
+  if (k != Kind::kInt && k != Kind::kFloat) wrongType(n, key, origin, expected);
   return floatValue(n.Scalar());
+}
+
+}  // namespace
+
+std::optional<double> readDouble(const YAML::Node& root, const std::string& key, const ConfigOrigin& origin) {
+  return number(root, key, origin, "a number");
 }
 
 // An integer, or a real number only when it is whole (roscpp would round 1.5 to 2 silently).
 std::optional<int> readInt(const YAML::Node& root, const std::string& key, const ConfigOrigin& origin) {
-  const YAML::Node n = find(root, key);
-  if (!n.IsDefined()) return std::nullopt;
-  const Kind k = kindOf(n);
-  if (k != Kind::kInt && k != Kind::kFloat) wrongType(n, key, origin, "an integer");
-  const double d = floatValue(n.Scalar());
-  if (!(std::floor(d) == d && std::abs(d) < 2e9)) wrongType(n, key, origin, "an integer");
-  return static_cast<int>(d);
+  const std::optional<double> d = number(root, key, origin, "an integer");
+  if (!d) return std::nullopt;
+  if (!(std::floor(*d) == *d && std::abs(*d) < 2e9)) wrongType(find(root, key), key, origin, "an integer");
+  return static_cast<int>(*d);
 }
 
 std::optional<std::string> readString(const YAML::Node& root, const std::string& key, const ConfigOrigin& origin) {

@@ -4,6 +4,8 @@
 // differ in the last bits between CPUs.
 #include <gtest/gtest.h>
 
+#include "../common/sim_config.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -20,12 +22,7 @@ namespace {
 
 constexpr double kDeg = 180.0 / M_PI;
 
-SimConfig testConfig() {
-  SimConfig c;
-  c.vehicle.urdf = defaultDataDir() + "/urdf/husky_like.urdf";
-  c.camera.enabled = false;
-  return c;
-}
+SimConfig testConfig() { return trav_costmap::test::simTestConfig(); }
 
 /// The steepest slope [deg] on which the four wheels' grip, with the load moved to the rear
 /// wheels, holds gravity's pull: per wheel min(μ·load, F_motor), the load on each axle shifted by

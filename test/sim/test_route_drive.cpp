@@ -3,6 +3,8 @@
 // to its end, its duration or off the map, and the benchmark's timed drive.
 #include <gtest/gtest.h>
 
+#include "../common/sim_config.hpp"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -15,12 +17,7 @@ using namespace trav_costmap::sim;
 
 namespace {
 
-SimConfig testConfig() {
-  SimConfig c;
-  c.vehicle.urdf = defaultDataDir() + "/urdf/husky_like.urdf";
-  c.camera.enabled = false;
-  return c;
-}
+SimConfig testConfig() { return trav_costmap::test::simTestConfig(); }
 
 RouteConfig straightRoute(double x0, double y0, double x1, double y1) {
   RouteConfig r;

@@ -2,6 +2,8 @@
 // stones; the camera against a known box; determinism; presets; bad input.
 #include <gtest/gtest.h>
 
+#include "../common/sim_config.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -24,12 +26,7 @@ using namespace trav_costmap::sim;
 
 namespace {
 
-SimConfig testConfig() {
-  SimConfig c;
-  c.vehicle.urdf = defaultDataDir() + "/urdf/husky_like.urdf";
-  c.camera.enabled = false;
-  return c;
-}
+SimConfig testConfig() { return trav_costmap::test::simTestConfig(); }
 
 struct Recorder : SensorSink {
   std::vector<ImuSample> imu;
