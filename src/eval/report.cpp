@@ -555,6 +555,13 @@ ResultsFile readResultsFile(const fs::path& path) {
     ResultsFile out;
     out.quick = j.value("quick", false);
     out.footprint_guard = j.value("footprint_guard", true);
+    // A file from before --planner ran the defaults: read it as such.
+    const json defaults = {{"inscribed_radius", PlannerConfig{}.inscribed_radius},
+                           {"inflation_radius", PlannerConfig{}.inflation_radius},
+                           {"inflation_cost", PlannerConfig{}.inflation_cost},
+                           {"cost_factor", PlannerConfig{}.cost_factor},
+                           {"unknown_traversability", PlannerConfig{}.unknown_traversability}};
+    out.planner = j.value("planner", defaults).dump();
     for (const json& t : j.value("trials", json::array())) out.trials.push_back(trialFromJson(t));
     return out;
   } catch (const json::exception& e) {
@@ -594,9 +601,10 @@ std::vector<TrialRecord> poolTrials(const std::vector<ResultsFile>& runs, bool r
   std::size_t n_replaced = 0;
   for (std::size_t f = 0; f < runs.size(); ++f) {
     const ResultsFile& run = runs[f];
-    if (run.quick != runs.front().quick || run.footprint_guard != runs.front().footprint_guard)
-      throw std::runtime_error("run " + std::to_string(f + 1) + " has another footprint_guard or quick than run 1: "
-                               "not the same experiment");
+    if (run.quick != runs.front().quick || run.footprint_guard != runs.front().footprint_guard ||
+        run.planner != runs.front().planner)
+      throw std::runtime_error("run " + std::to_string(f + 1) + " has another footprint_guard, quick or planner than "
+                               "run 1: not the same experiment");
     for (const TrialRecord& t : run.trials) {
       const auto [it, first] = index.emplace(keyOf(t), trials.size());
       if (first) {

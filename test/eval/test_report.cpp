@@ -302,6 +302,11 @@ TEST(Report, PoolingRefusesRepeatsOtherDrawsAndOtherSettings) {
   moved.trials[0].pose.goal = {10.0, 3.0};
   EXPECT_THROW(poolTrials({a, moved}, false), std::runtime_error);
   EXPECT_THROW(poolTrials({a, run({record(501, 1, result("ours", "goal"))}, false)}, false), std::runtime_error);
+  ResultsFile other_planner = run({record(501, 1, result("ours", "goal"))});
+  other_planner.planner = "{\"cost_factor\":5.0}";
+  EXPECT_THROW(poolTrials({a, other_planner}, false), std::runtime_error);
+  other_planner.planner = a.planner;
+  EXPECT_NO_THROW(poolTrials({a, other_planner}, false));
 }
 
 TEST(Evaluation, OracleInTheDefaultMethodsForBothNavigators) {
