@@ -51,12 +51,13 @@ void expectArrivedAroundTheField(const TrialResult& r) {
   for (const auto& p : r.trajectory) max_abs_y = std::max(max_abs_y, std::abs(p.y()));
   EXPECT_GT(max_abs_y, 4.1) << r.method;
   // The way around one end of the field is about 17 m. The calibrated costmap makes the field's
-  // rims (patches holding rock) several times dearer per metre than open ground (t 0.47 against
-  // 0.98: cost per metre 9 against 1.3 in the planner), so ours keeps about 3 m off the field and
-  // meets the goal from its far side: 29.7 m with the shipped weights, under 25 m with their output
-  // uncalibrated. 35 m still fails a robot that wanders or circles the field.
+  // rims (patches holding rock) dearer per metre than open ground (t 0.47 against 0.98: cost per
+  // metre 3.7 against 1.1 with the planner's cost_factor of 5), so ours keeps off the field: 21.2 m
+  // with the shipped weights (29.7 m with the cost_factor of 15 the planner had before the
+  // calibration). 26 m still fails a robot that wanders, circles the field or keeps 3 m off it.
+  ::testing::Test::RecordProperty("length_m_" + r.method, std::to_string(r.length));
   EXPECT_GT(r.length, 14.0);
-  EXPECT_LT(r.length, 35.0);
+  EXPECT_LT(r.length, 26.0);
   EXPECT_GT(r.frames, 10u);
   EXPECT_GT(r.stability, 0.0);
   EXPECT_LE(r.stability, 1.0);

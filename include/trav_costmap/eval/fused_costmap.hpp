@@ -72,8 +72,14 @@ struct PlannerConfig {
   double inscribed_radius = 0.6;    ///< [m] cells this close to a lethal cell are blocked (the Husky's circumscribed radius is 0.57 m)
   double inflation_radius = 1.0;    ///< [m] beyond inscribed, cost decays to 0 here
   double inflation_cost = 0.6;      ///< extra (1 − t) added next to the inscribed ring, decaying
-  double cost_factor = 15.0;        ///< cost per metre = 1 + cost_factor · (1 − t), like navfn's 50 + 3·cost
-  double unknown_traversability = 0.5;  ///< t assumed for never-observed cells (navfn's allow_unknown)
+  /// Cost per metre = 1 + cost_factor · (1 − t), like navfn's 50 + 3·cost. 5 for the calibrated t
+  /// (its 5–7 times wider contrast than before made 15 detour far; the development study of
+  /// results/experiments/2026-12-25_planner_for_the_calibrated_scale.md).
+  double cost_factor = 5.0;
+  /// t assumed for never-observed cells (navfn's allow_unknown): 0.8, between the calibrated t of
+  /// easy ground (0.9–0.99) and of rough ground, so unseen ground is neither free nor a wall (the
+  /// same study).
+  double unknown_traversability = 0.8;
 };
 
 /// A* (8-connected, Euclidean heuristic, admissible) over a world costmap.
