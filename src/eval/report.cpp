@@ -555,13 +555,10 @@ ResultsFile readResultsFile(const fs::path& path) {
     ResultsFile out;
     out.quick = j.value("quick", false);
     out.footprint_guard = j.value("footprint_guard", true);
-    // A file from before --planner ran the defaults: read it as such.
-    const json defaults = {{"inscribed_radius", PlannerConfig{}.inscribed_radius},
-                           {"inflation_radius", PlannerConfig{}.inflation_radius},
-                           {"inflation_cost", PlannerConfig{}.inflation_cost},
-                           {"cost_factor", PlannerConfig{}.cost_factor},
-                           {"unknown_traversability", PlannerConfig{}.unknown_traversability}};
-    out.planner = j.value("planner", defaults).dump();
+    // A file from before the planner was recorded ran the planner of that time.
+    const json before = {{"inscribed_radius", 0.6}, {"inflation_radius", 1.0}, {"inflation_cost", 0.6},
+                         {"cost_factor", 15.0}, {"unknown_traversability", 0.5}};
+    out.planner = j.value("planner", before).dump();
     for (const json& t : j.value("trials", json::array())) out.trials.push_back(trialFromJson(t));
     return out;
   } catch (const json::exception& e) {
@@ -595,16 +592,28 @@ ReportTexts writeReport(const EvalReport& report, const fs::path& out, const fs:
 
 // --- Pooling runs ----------------------------------------------------------------------------------------------
 
+namespace {
+bool usesInternalPlanner(const ResultsFile& run) {
+  return std::any_of(run.trials.begin(), run.trials.end(), [](const TrialRecord& t) { return t.navigator == "internal"; });
+}
+}  // namespace
+
 std::vector<TrialRecord> poolTrials(const std::vector<ResultsFile>& runs, bool replace, std::size_t* replaced) {
   std::vector<TrialRecord> trials;
+  const std::string* planner = nullptr;  // the first internal run's
   std::map<TrialKey, std::size_t> index;
   std::size_t n_replaced = 0;
   for (std::size_t f = 0; f < runs.size(); ++f) {
     const ResultsFile& run = runs[f];
-    if (run.quick != runs.front().quick || run.footprint_guard != runs.front().footprint_guard ||
-        run.planner != runs.front().planner)
-      throw std::runtime_error("run " + std::to_string(f + 1) + " has another footprint_guard, quick or planner than "
-                               "run 1: not the same experiment");
+    if (run.quick != runs.front().quick || run.footprint_guard != runs.front().footprint_guard)
+      throw std::runtime_error("run " + std::to_string(f + 1) + " has another footprint_guard or quick than run 1: "
+                               "not the same experiment");
+    if (usesInternalPlanner(run)) {
+      if (!planner) planner = &run.planner;
+      else if (run.planner != *planner)
+        throw std::runtime_error("run " + std::to_string(f + 1) + "'s internal navigator ran other planner settings "
+                                 "than an earlier run's: not the same experiment");
+    }
     for (const TrialRecord& t : run.trials) {
       const auto [it, first] = index.emplace(keyOf(t), trials.size());
       if (first) {

@@ -302,11 +302,16 @@ TEST(Report, PoolingRefusesRepeatsOtherDrawsAndOtherSettings) {
   moved.trials[0].pose.goal = {10.0, 3.0};
   EXPECT_THROW(poolTrials({a, moved}, false), std::runtime_error);
   EXPECT_THROW(poolTrials({a, run({record(501, 1, result("ours", "goal"))}, false)}, false), std::runtime_error);
-  ResultsFile other_planner = run({record(501, 1, result("ours", "goal"))});
+  // The internal navigator's planner must agree; a move_base run never used it.
+  const ResultsFile internal = run({record(500, 1, result("ours", "goal"), "internal")});
+  ResultsFile other_planner = run({record(501, 1, result("ours", "goal"), "internal")});
   other_planner.planner = "{\"cost_factor\":5.0}";
-  EXPECT_THROW(poolTrials({a, other_planner}, false), std::runtime_error);
-  other_planner.planner = a.planner;
-  EXPECT_NO_THROW(poolTrials({a, other_planner}, false));
+  EXPECT_THROW(poolTrials({internal, other_planner}, false), std::runtime_error);
+  other_planner.planner = internal.planner;
+  EXPECT_NO_THROW(poolTrials({internal, other_planner}, false));
+  ResultsFile move_base = run({record(502, 1, result("ours", "goal"))});
+  move_base.planner = "{\"cost_factor\":5.0}";
+  EXPECT_NO_THROW(poolTrials({internal, move_base}, false));
 }
 
 TEST(Evaluation, OracleInTheDefaultMethodsForBothNavigators) {

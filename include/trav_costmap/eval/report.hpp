@@ -146,8 +146,9 @@ std::string resultsJson(const EvalReport& report);
 /// The trials of a results.json file and its settings that make runs comparable.
 struct ResultsFile {
   bool quick = false, footprint_guard = true;
-  /// The planner's settings as results.json records them (JSON text); a file written before
-  /// --planner reads as the defaults it ran.
+  /// The internal navigator's planner settings as results.json records them (JSON text); a file
+  /// written before they were recorded reads as the planner it ran (cost factor 15, unseen cells
+  /// t = 0.5).
   std::string planner;
   std::vector<TrialRecord> trials;
 };
@@ -173,7 +174,8 @@ ReportTexts writeReport(const EvalReport& report, const std::filesystem::path& o
 /// navigator, method) found again in a later file replaces the earlier one when `replace`
 /// (counted in `replaced`), else it is refused. @throw std::runtime_error for a repeated trial
 /// without `replace`, for one trial number with another start or goal (another trial draw) and for
-/// runs whose footprint_guard, quick or planner differ.
+/// runs whose footprint_guard or quick differ, or whose internal-navigator trials ran other planner
+/// settings (a run without internal trials never used the planner).
 std::vector<TrialRecord> poolTrials(const std::vector<ResultsFile>& runs, bool replace, std::size_t* replaced = nullptr);
 
 /// A pooled row: Table 2's row over every seed of the pool, plus the seeds, the median closest
