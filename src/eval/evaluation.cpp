@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <map>
 #include <optional>
@@ -557,22 +558,13 @@ EvalReport runEvaluation(const EvalSettings& settings, const std::vector<EvalMet
 }
 
 PlannerConfig parsePlannerSettings(const std::string& text, PlannerConfig p) {
-  std::size_t start = 0;
-  while (start < text.size()) {
-    const std::size_t comma = std::min(text.find(',', start), text.size());
-    const std::string item = text.substr(start, comma - start);
-    start = comma + 1;
+  std::stringstream items(text);
+  for (std::string item; std::getline(items, item, ',');) {
     const std::size_t eq = item.find('=');
-    const std::string key = item.substr(0, eq);
-    double value = 0.0;
-    std::size_t used = 0;
-    try {
-      if (eq == std::string::npos) throw std::invalid_argument("no =");
-      value = std::stod(item.substr(eq + 1), &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (eq == std::string::npos || used == 0 || used != item.size() - eq - 1 || !std::isfinite(value))
+    const std::string key = item.substr(0, eq), number = eq == std::string::npos ? "" : item.substr(eq + 1);
+    char* end = nullptr;
+    const double value = std::strtod(number.c_str(), &end);
+    if (number.empty() || *end != '\0' || !std::isfinite(value))
       throw std::invalid_argument("--planner: '" + item + "' is not KEY=NUMBER");
     if (key == "inscribed_radius") p.inscribed_radius = value;
     else if (key == "inflation_radius") p.inflation_radius = value;

@@ -522,14 +522,21 @@ std::vector<std::size_t> worstFailures(const std::vector<FailureShot>& shots, st
 
 // --- results.json and the README -----------------------------------------------------------------------------
 
+namespace {
+// The internal planner's settings as results.json records them.
+json plannerJson(const PlannerConfig& p) {
+  return {{"inscribed_radius", p.inscribed_radius},
+          {"inflation_radius", p.inflation_radius},
+          {"inflation_cost", p.inflation_cost},
+          {"cost_factor", p.cost_factor},
+          {"unknown_traversability", p.unknown_traversability}};
+}
+}  // namespace
+
 std::string resultsJson(const EvalReport& r) {
   json j = {{"quick", r.quick},
             {"footprint_guard", r.footprint_guard},
-            {"planner", {{"inscribed_radius", r.planner.inscribed_radius},
-                         {"inflation_radius", r.planner.inflation_radius},
-                         {"inflation_cost", r.planner.inflation_cost},
-                         {"cost_factor", r.planner.cost_factor},
-                         {"unknown_traversability", r.planner.unknown_traversability}}},
+            {"planner", plannerJson(r.planner)},
             {"jobs", r.jobs},
             {"threads_per_job", r.threads_per_job},
             {"seeds", r.seeds},
@@ -556,9 +563,10 @@ ResultsFile readResultsFile(const fs::path& path) {
     out.quick = j.value("quick", false);
     out.footprint_guard = j.value("footprint_guard", true);
     // A file from before the planner was recorded ran the planner of that time.
-    const json before = {{"inscribed_radius", 0.6}, {"inflation_radius", 1.0}, {"inflation_cost", 0.6},
-                         {"cost_factor", 15.0}, {"unknown_traversability", 0.5}};
-    out.planner = j.value("planner", before).dump();
+    PlannerConfig before;
+    before.cost_factor = 15.0;
+    before.unknown_traversability = 0.5;
+    out.planner = j.value("planner", plannerJson(before)).dump();
     for (const json& t : j.value("trials", json::array())) out.trials.push_back(trialFromJson(t));
     return out;
   } catch (const json::exception& e) {
