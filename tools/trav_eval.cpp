@@ -78,8 +78,12 @@ options:
                      Table 2). The trials, seeds and outcome definitions are the same for both.
   --real-time-factor F  move_base: trav_sim_node's simulated seconds per wall second (default: 1.0,
                      what a 2-core machine keeps up with beside move_base and the network)
+  --move-base-params FILE  move_base: a YAML of move_base parameters loaded over the shipped
+                     launch_docs/config ones, in move_base's namespace (e.g. "DWAPlannerROS:
+                     {sim_time: 3.0}"; for variants of the navigation setup); results.json keeps
+                     its text, and --pool refuses runs whose move_base parameters differ
   --planner K=V,...   the internal navigator's planner (launch_docs/evaluation.md): cost_factor
-                     (default 15), unknown_traversability (0.5), inflation_cost (0.6),
+                     (default 5), unknown_traversability (0.8), inflation_cost (0.6),
                      inscribed_radius (0.6), inflation_radius (1.0); the trials are drawn with the
                      defaults, so every variant drives the same ones
   --no-footprint-guard  navigation: send the path follower's commands unchecked (for measuring
@@ -146,6 +150,7 @@ EvalSettings parseSettings(const cli::Options& opt) {
   s.costmap = !opt.has("no-costmap");
   s.navigators = parseNavigators(opt.get("navigator", "internal"));
   s.real_time_factor = opt.getDouble("real-time-factor", 1.0);
+  if (opt.has("move-base-params")) s.move_base_params = fs::absolute(opt.get("move-base-params", ""));
   return s;
 }
 
@@ -207,7 +212,8 @@ MoveBaseNavigator moveBaseNavigator(const EvalSettings& settings) {
   return [settings](const MoveBaseJob& job, const std::function<void(const MoveBaseTrial&)>& on_trial,
                     const std::function<void(const std::string&)>& on_wait) {
     const std::string name = job.scene + "_" + std::to_string(job.seed) + "_" + job.method.name;
-    const MoveBaseRun run{TRAV_SOURCE_DIR, settings.out / "move_base" / name, settings.real_time_factor, settings.threads};
+    const MoveBaseRun run{TRAV_SOURCE_DIR, settings.out / "move_base" / name, settings.real_time_factor, settings.threads,
+                          settings.move_base_params.string()};
     return runMoveBaseTrials(job.scene, job.seed, job.trials, job.method, job.nav, job.gt, job.calibration, run,
                              on_trial, on_wait);
   };
@@ -252,7 +258,7 @@ int main(int argc, char** argv) {
     cli::Options opt(argc, argv, 1, kUsage,
                      {"out", "scenes", "seeds", "methods", "trials", "routes", "route-seconds", "weights-dir", "threads", "config",
                       "planner",
-                      "jobs", "calibration", "navigator", "real-time-factor", "pool", "compare"},
+                      "jobs", "calibration", "navigator", "real-time-factor", "move-base-params", "pool", "compare"},
                      {"quick", "no-navigation", "no-costmap", "no-footprint-guard", "replace"});
     if (opt.helpRequested()) return 0;
     return run(opt);

@@ -20,6 +20,7 @@
   <arg name="impassable_classes" default="" doc="YAML list of lethal classes, [] for none (empty: the default)"/>
   <arg name="safety_net" default="true"/>
   <arg name="sparse_patch_traversability" default="" doc="-1: the network's own prediction (empty: the default)"/>
+  <arg name="move_base_params" default="" doc="move_base parameters over the shipped ones (trav_eval --move-base-params)"/>
   <arg name="real_time_factor" default="1.0"/>
   <arg name="camera_rate" default="5.0" doc="[Hz] the internal navigator's costmap rate"/>
   <arg name="prediction_threads" default="1"/>
@@ -55,6 +56,7 @@
     <arg name="safety_net" value="$(arg safety_net)"/>
     <arg name="sparse_patch_traversability" value="$(arg sparse_patch_traversability)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+    <arg name="move_base_params" value="$(arg move_base_params)"/>
     <arg name="camera_rate" value="$(arg camera_rate)"/>
     <arg name="prediction_threads" value="$(arg prediction_threads)"/>
   </include>

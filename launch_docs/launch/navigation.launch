@@ -36,6 +36,8 @@
   <arg name="prediction_threads" default="2" doc="inference threads of traversability_node (or of each layer with per_layer_prediction)"/>
   <arg name="start_traversability_node" default="true"
        doc="false: another node publishes /traversability_node/grid (trav_eval's oracle_grid_node); no effect with per_layer_prediction"/>
+  <arg name="move_base_params" default=""
+       doc="a YAML of move_base parameters loaded last into move_base's namespace, over launch_docs/config's (e.g. DWAPlannerROS: {sim_time: 3.0}); empty: none"/>
   <arg name="move_base_prefix" default="nice -n 5"
        doc="launch-prefix of move_base: by default a lower CPU priority than the simulator, so the simulated world keeps real time and the layers take the CPU that is left (empty: same priority)"/>
 
@@ -106,5 +108,7 @@
            name="local_costmap/traversability/sparse_patch_traversability" value="$(arg sparse_patch_traversability)"/>
     <param if="$(eval per_layer_prediction and sparse_patch_traversability != '')"
            name="global_costmap/traversability/sparse_patch_traversability" value="$(arg sparse_patch_traversability)"/>
+    <!-- Last, so that it overrides everything above (the move_base_params argument, which trav_eval sets). -->
+    <rosparam if="$(eval move_base_params != '')" file="$(arg move_base_params)" command="load"/>
   </node>
 </launch>

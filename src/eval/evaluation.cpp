@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <fstream>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -390,6 +391,12 @@ bool usesNavigator(const EvalSettings& s, const std::string& navigator) {
 void checkEvalSettings(const EvalSettings& s, const std::vector<std::string>& methods) {
   if (!(s.real_time_factor > 0 && s.real_time_factor <= 20))
     throw std::invalid_argument("--real-time-factor must be in (0, 20]");
+  if (!s.move_base_params.empty()) {
+    if (!usesNavigator(s, "move_base"))
+      throw std::invalid_argument("--move-base-params is for the move_base navigator (--navigator move_base)");
+    if (!std::filesystem::is_regular_file(s.move_base_params) || !std::ifstream(s.move_base_params))
+      throw std::invalid_argument("--move-base-params: cannot read " + s.move_base_params.string());
+  }
   if (s.scenes.empty() || methods.empty() || s.seeds.empty())
     throw std::invalid_argument("empty --scenes, --methods or --seeds");
   // The move_base graph runs the node with its per-cloud default; an accumulating method would
@@ -525,6 +532,18 @@ std::vector<NavRow> navigateScene(const std::string& scene, const EvalSettings& 
   return rows;
 }
 
+namespace {
+// The text of --move-base-params' file, as results.json records it ("" for none).
+std::string readMoveBaseParams(const std::filesystem::path& path) {
+  if (path.empty()) return "";
+  std::ifstream f(path);
+  if (!f) throw std::invalid_argument("--move-base-params: cannot read " + path.string());
+  std::ostringstream text;
+  text << f.rdbuf();
+  return text.str();
+}
+}  // namespace
+
 EvalReport runEvaluation(const EvalSettings& settings, const std::vector<EvalMethod>& methods,
                          const RiskCalibration& calibration, const MoveBaseNavigator& move_base) {
   const auto t_start = std::chrono::steady_clock::now();
@@ -540,7 +559,10 @@ EvalReport runEvaluation(const EvalSettings& settings, const std::vector<EvalMet
   for (const EvalMethod& m : methods) report.methods.push_back(m.name);
   if (settings.navigation) report.navigators = settings.navigators;
   report.calibration = calibration;
-  if (usesNavigator(settings, "move_base")) report.move_base_real_time_factor = settings.real_time_factor;
+  if (usesNavigator(settings, "move_base")) {
+    report.move_base_real_time_factor = settings.real_time_factor;
+    report.move_base_params = readMoveBaseParams(settings.move_base_params);
+  }
   ProgressReport progress(progressUnits(settings, methods.size()));
   for (const std::string& scene : settings.scenes) {
     if (settings.costmap) {

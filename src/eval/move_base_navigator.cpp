@@ -272,6 +272,7 @@ std::vector<std::string> roslaunchCommand(const std::string& scene, std::uint64_
                                      "real_time_factor:=" + std::to_string(run.real_time_factor),
                                      "prediction_threads:=" + std::to_string(run.prediction_threads)};
   for (const auto& a : moveBaseLaunchArgs(method)) launch.push_back(a);
+  if (!run.move_base_params.empty()) launch.push_back("move_base_params:=" + run.move_base_params);
   return launch;
 }
 

@@ -546,7 +546,10 @@ std::string resultsJson(const EvalReport& r) {
             {"trials", json::array()},
             {"trial_draw", json::array()},
             {"minutes", r.minutes}};
-  if (r.move_base_real_time_factor) j["move_base_real_time_factor"] = *r.move_base_real_time_factor;
+  if (r.move_base_real_time_factor) {
+    j["move_base_real_time_factor"] = *r.move_base_real_time_factor;
+    j["move_base_params"] = r.move_base_params;
+  }
   for (const CostmapRow& row : r.costmap) j["costmap"].push_back(costmapJson(row));
   for (const NavRow& row : r.navigation) j["navigation"].push_back(navigationJson(row));
   for (const TrialRecord& t : r.trials) j["trials"].push_back(trialJson(t));
@@ -567,6 +570,7 @@ ResultsFile readResultsFile(const fs::path& path) {
     before.cost_factor = 15.0;
     before.unknown_traversability = 0.5;
     out.planner = j.value("planner", plannerJson(before)).dump();
+    out.move_base_params = j.value("move_base_params", std::string());
     for (const json& t : j.value("trials", json::array())) out.trials.push_back(trialFromJson(t));
     return out;
   } catch (const json::exception& e) {
@@ -601,14 +605,15 @@ ReportTexts writeReport(const EvalReport& report, const fs::path& out, const fs:
 // --- Pooling runs ----------------------------------------------------------------------------------------------
 
 namespace {
-bool usesInternalPlanner(const ResultsFile& run) {
-  return std::any_of(run.trials.begin(), run.trials.end(), [](const TrialRecord& t) { return t.navigator == "internal"; });
+bool usesNavigator(const ResultsFile& run, const std::string& navigator) {
+  return std::any_of(run.trials.begin(), run.trials.end(), [&](const TrialRecord& t) { return t.navigator == navigator; });
 }
 }  // namespace
 
 std::vector<TrialRecord> poolTrials(const std::vector<ResultsFile>& runs, bool replace, std::size_t* replaced) {
   std::vector<TrialRecord> trials;
-  const std::string* planner = nullptr;  // the first internal run's
+  const std::string* planner = nullptr;           // the first internal run's
+  const std::string* move_base_params = nullptr;  // the first move_base run's
   std::map<TrialKey, std::size_t> index;
   std::size_t n_replaced = 0;
   for (std::size_t f = 0; f < runs.size(); ++f) {
@@ -616,10 +621,16 @@ std::vector<TrialRecord> poolTrials(const std::vector<ResultsFile>& runs, bool r
     if (run.quick != runs.front().quick || run.footprint_guard != runs.front().footprint_guard)
       throw std::runtime_error("run " + std::to_string(f + 1) + " has another footprint_guard or quick than run 1: "
                                "not the same experiment");
-    if (usesInternalPlanner(run)) {
+    if (usesNavigator(run, "internal")) {
       if (!planner) planner = &run.planner;
       else if (run.planner != *planner)
         throw std::runtime_error("run " + std::to_string(f + 1) + "'s internal navigator ran other planner settings "
+                                 "than an earlier run's: not the same experiment");
+    }
+    if (usesNavigator(run, "move_base")) {
+      if (!move_base_params) move_base_params = &run.move_base_params;
+      else if (run.move_base_params != *move_base_params)
+        throw std::runtime_error("run " + std::to_string(f + 1) + "'s move_base ran other parameters (--move-base-params) "
                                  "than an earlier run's: not the same experiment");
     }
     for (const TrialRecord& t : run.trials) {

@@ -224,11 +224,14 @@ TEST(Report, ResultsJsonTrialsReadBack) {
   report.trials = {record(500, 2, hit, "move_base")};
   report.trials[0].wall_s = 9.0;
   report.trials[0].move_base_state = 4;
+  report.move_base_real_time_factor = 1.0;
+  report.move_base_params = "DWAPlannerROS:\n  sim_time: 3.0\n";
   const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "report_read_back";
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "results.json") << resultsJson(report);
   const ResultsFile f = readResultsFile(dir / "results.json");
   EXPECT_FALSE(f.footprint_guard);
+  EXPECT_EQ(f.move_base_params, report.move_base_params);
   ASSERT_EQ(f.trials.size(), 1u);
   const TrialRecord& t = f.trials[0];
   EXPECT_EQ(std::make_tuple(t.scene, t.navigator, t.seed, t.trial, t.result.method, t.result.outcome, t.result.success),
@@ -312,6 +315,13 @@ TEST(Report, PoolingRefusesRepeatsOtherDrawsAndOtherSettings) {
   ResultsFile move_base = run({record(502, 1, result("ours", "goal"))});
   move_base.planner = "{\"cost_factor\":5.0}";
   EXPECT_NO_THROW(poolTrials({internal, move_base}, false));
+  // move_base's parameters must agree; an internal run never used them.
+  ResultsFile other_params = run({record(501, 1, result("ours", "goal"))});
+  other_params.move_base_params = "DWAPlannerROS: {sim_time: 3.0}\n";
+  EXPECT_THROW(poolTrials({move_base, other_params}, false), std::runtime_error);
+  EXPECT_NO_THROW(poolTrials({internal, other_params}, false));
+  other_params.move_base_params = move_base.move_base_params;
+  EXPECT_NO_THROW(poolTrials({move_base, other_params}, false));
 }
 
 TEST(Evaluation, OracleInTheDefaultMethodsForBothNavigators) {
@@ -329,6 +339,23 @@ TEST(Evaluation, OracleInTheDefaultMethodsForBothNavigators) {
   s.navigation = false;  // without trials move_base runs nothing
   s.navigators = {"move_base"};
   EXPECT_NO_THROW(checkEvalSettings(s, {"ours", "ours_octomap"}));
+}
+
+TEST(Evaluation, MoveBaseParamsNeedMoveBaseAndAReadableFile) {
+  EvalSettings s;
+  s.scenes = {"hill"};
+  s.seeds = {120};
+  s.navigators = {"internal"};
+  const std::filesystem::path file = std::filesystem::path(::testing::TempDir()) / "move_base_params.yaml";
+  std::ofstream(file) << "DWAPlannerROS:\n  sim_time: 3.0\n";
+  s.move_base_params = file;
+  EXPECT_THROW(checkEvalSettings(s, {"ours"}), std::invalid_argument);  // the internal navigator has no move_base
+  s.navigators = {"internal", "move_base"};
+  EXPECT_NO_THROW(checkEvalSettings(s, {"ours"}));
+  s.move_base_params = file.string() + ".missing";
+  EXPECT_THROW(checkEvalSettings(s, {"ours"}), std::invalid_argument);
+  s.move_base_params = std::filesystem::path(::testing::TempDir());  // a folder
+  EXPECT_THROW(checkEvalSettings(s, {"ours"}), std::invalid_argument);
 }
 
 TEST(Report, RunToRunCountsTheSameTrialsThatEndedDifferently) {

@@ -16,6 +16,7 @@ import yaml
 
 LAUNCH = Path(__file__).resolve().parents[2] / "launch_docs" / "launch"
 ABSENT = object()
+OVERRIDE = Path(__file__).resolve().parent / "move_base_params_override.yaml"
 
 # The keys traversability_node.yaml gives and the overrides navigation.launch applies on top.
 NODE_YAML_KEYS = {"safety_net/top_reach": 1.0, "safety_net/max_step": 0.13, "patch_size": 1.0,
@@ -84,6 +85,13 @@ def other_cases() -> list[tuple[str, list[str], dict]]:
         ("eval_move_base.launch", ["scene:=hill", "seed:=500", "safety_net:=false"],
          {"/trav_sim_node/scene": "hill", "/trav_sim_node/seed": 500,
           "/traversability_node/safety_net/enabled": False}),
+        # move_base's parameters from launch_docs/config, and a file given over them wins.
+        ("eval_move_base.launch", ["scene:=hill"],
+         {"/move_base/DWAPlannerROS/sim_time": 2.0, "/move_base/GlobalPlanner/cost_factor": 0.55,
+          "/move_base/local_costmap/width": 10.0}),
+        ("eval_move_base.launch", ["scene:=hill", f"move_base_params:={OVERRIDE}"],
+         {"/move_base/DWAPlannerROS/sim_time": 3.5, "/move_base/GlobalPlanner/cost_factor": 0.8,
+          "/move_base/local_costmap/width": 12.0, "/move_base/DWAPlannerROS/max_vel_x": 0.8}),
         # The oracle: oracle_grid_node on the same world instead of traversability_node.
         ("eval_move_base.launch", ["scene:=hill", "seed:=501", "method:=oracle"],
          {"/oracle_grid/scene": "hill", "/oracle_grid/seed": 501, "/trav_sim_node/seed": 501,

@@ -38,6 +38,9 @@ struct EvalSettings {
   /// The internal navigator's planner (--planner KEY=VALUE,...; parsePlannerSettings); the trial
   /// draw keeps the default planner, so every variant drives the same trials.
   PlannerConfig planner;
+  /// move_base: a YAML of move_base parameters loaded over the shipped launch_docs/config ones
+  /// (--move-base-params; navigation.launch's move_base_params); empty: the shipped ones.
+  std::filesystem::path move_base_params;
 };
 
 /// "cost_factor=30,unknown_traversability=0.8" over `base`. Keys: inscribed_radius,
@@ -56,8 +59,9 @@ std::vector<std::string> defaultEvalMethods();
 std::vector<std::string> parseNavigators(const std::string& text);
 
 /// @throw std::invalid_argument for settings no run can have (no scene or seed, trials < 0,
-/// route_seconds ≤ 0, threads or jobs < 1, a real-time factor outside (0, 20]) and for methods the
-/// move_base navigator does not run (the OctoMap-accumulating ones).
+/// route_seconds ≤ 0, threads or jobs < 1, a real-time factor outside (0, 20]), for methods the
+/// move_base navigator does not run (the OctoMap-accumulating ones), and for move_base parameters
+/// without the move_base navigator or whose file cannot be read.
 void checkEvalSettings(const EvalSettings& settings, const std::vector<std::string>& methods);
 
 /// Whether the run's navigation trials use `navigator`.

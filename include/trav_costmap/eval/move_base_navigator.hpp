@@ -27,6 +27,7 @@ struct MoveBaseRun {
   std::filesystem::path work_dir;    ///< per graph: the trial list, the records, the ROS logs
   double real_time_factor = 1.0;     ///< trav_sim_node's target
   int prediction_threads = 1;
+  std::string move_base_params;      ///< a YAML over the shipped move_base parameters; empty: none
 };
 
 /// One graph: `trials` of `method` in (scene, seed). `on_trial(index, record)` is called as each

@@ -132,6 +132,9 @@ struct EvalReport {
   std::vector<std::string> navigators;  ///< empty without navigation
   RiskCalibration calibration;
   std::optional<double> move_base_real_time_factor;
+  /// With the move_base navigator: the text of the parameters given over the shipped ones
+  /// (--move-base-params), "" for none.
+  std::string move_base_params;
   double minutes = 0.0;
   std::vector<CostmapRow> costmap;
   std::vector<NavRow> navigation;
@@ -150,6 +153,9 @@ struct ResultsFile {
   /// written before they were recorded reads as the planner it ran (cost factor 15, unseen cells
   /// t = 0.5).
   std::string planner;
+  /// The move_base parameters given over the shipped ones (their text; "" for none, and in a file
+  /// from before they were recorded).
+  std::string move_base_params;
   std::vector<TrialRecord> trials;
 };
 /// Reads `path` (results.json of a run). @throw std::runtime_error naming the file and what is wrong.
