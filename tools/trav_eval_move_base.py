@@ -14,7 +14,9 @@ watches odom and sim/events until the trial ends:
 The record also holds the trajectory (every 0.1 s simulated), the IMU samples ([a_z, up], for the
 stability metric), the wall time and move_base's last warnings and errors during the trial (its
 planners' and recovery behaviours' messages on /rosout: "messages", [time from the goal, level,
-text], the last MAX_MESSAGES, a message repeated at once counted rather than kept twice).
+text], the last MAX_MESSAGES, a message repeated at once counted rather than kept twice) and, at
+each trajectory sample, the latest command on /cmd_vel ("commands", [forward speed, yaw rate]),
+which tells a robot that stalled under a command from one the controller stopped.
 trav_eval turns the records into its trial results and the failures' causes.
 """
 from __future__ import annotations
@@ -43,6 +45,8 @@ class TrialWatch:
         self.end: str | None = None
         self.event = ""
         self.trajectory: list[list[float]] = []
+        self.commands: list[list[float]] = []  # the latest /cmd_vel at each trajectory sample
+        self.command = [0.0, 0.0]
         self.imu: list[list[float]] = []
         self.next_sample = 0.0
         self.end_stamp = 0.0
@@ -54,7 +58,8 @@ class TrialWatch:
         with self.lock:
             self.active, self.goal, self.tolerance = True, goal, tolerance
             self.end, self.event = None, ""
-            self.trajectory, self.imu, self.messages = [], [], []
+            self.trajectory, self.commands, self.imu, self.messages = [], [], [], []
+            self.command = [0.0, 0.0]
             self.next_sample = 0.0
             self.start_stamp = stamp
 
@@ -73,10 +78,16 @@ class TrialWatch:
                 return
             if t >= self.next_sample:
                 self.trajectory.append([round(p.x, 4), round(p.y, 4)])
+                self.commands.append(list(self.command))
                 self.next_sample = t + 0.1
             reached = math.hypot(p.x - self.goal[0], p.y - self.goal[1]) < self.tolerance
         if reached:
             self.finish("goal", t)
+
+    def on_cmd_vel(self, msg) -> None:
+        """geometry_msgs/Twist from /cmd_vel: what the controller commands."""
+        with self.lock:
+            self.command = [round(msg.linear.x, 3), round(msg.angular.z, 3)]
 
     def on_imu(self, msg) -> None:
         q = msg.orientation
@@ -128,6 +139,7 @@ class Graph:
         import rospy
         from actionlib_msgs.msg import GoalStatus
         from move_base_msgs.msg import MoveBaseAction
+        from geometry_msgs.msg import Twist
         from nav_msgs.msg import Odometry
         from rosgraph_msgs.msg import Clock
         from sensor_msgs.msg import Imu
@@ -147,6 +159,7 @@ class Graph:
         wall_wait(lambda: rospy.wait_for_message("/clock", Clock, timeout=5.0), deadline, "/clock (trav_sim_node)")
         rospy.Subscriber("/odom", Odometry, watch.on_odom, queue_size=50)
         rospy.Subscriber("/imu/data", Imu, watch.on_imu, queue_size=400)
+        rospy.Subscriber("/cmd_vel", Twist, watch.on_cmd_vel, queue_size=20)
         rospy.Subscriber("/sim/events", String, watch.on_event, queue_size=20)
         rospy.Subscriber("/rosout_agg", Log, watch.on_rosout, queue_size=100)
         for name in ("/sim/reset", "/move_base/clear_costmaps"):
@@ -226,7 +239,8 @@ def run_trial(graph: Graph, watch: TrialWatch, trial: dict) -> dict:
         rec = {"index": trial["index"], "end": watch.end or "aborted", "time": round(max(0.0, watch.end_stamp - t0), 3),
                "wall_s": round(time.time() - wall0, 2), "move_base_state": state,
                "trajectory": watch.trajectory or [[float(trial["start"][0]), float(trial["start"][1])]],
-               "imu": watch.imu, "messages": [list(m) for m in watch.messages]}
+               "imu": watch.imu, "messages": [list(m) for m in watch.messages],
+               "commands": [list(c) for c in watch.commands]}
         if watch.end == "event":
             rec["event"] = watch.event
     return rec

@@ -202,6 +202,32 @@ std::string failureCaption(const std::string& scene, std::uint64_t seed, std::si
   return line;
 }
 
+/// The oracle's costmap of a seed's world as one t per cell (lethal cells: 0).
+std::vector<float> oracleTraversability(const SeedWorld& w) {
+  const WorldOracle o = worldOracle(w.config, w.world, sim::loadVehicleModel(w.config.vehicle.urdf));
+  std::vector<float> t = o.costmap.traversability;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (o.costmap.lethal[i]) t[i] = 0.0f;
+  return t;
+}
+
+/// What only move_base's record tells: its last messages, and how the robot moved at the end.
+void addMoveBaseCause(const MoveBaseTrial& t, FailureCause& c) {
+  c.messages = t.messages;
+  const EndMotion m = endMotion(t.result.trajectory, t.commands);
+  c.commanded_speed = m.commanded_speed;
+  c.commanded_yaw_rate = m.commanded_yaw_rate;
+  c.ground_speed = m.ground_speed;
+  c.motion = motionOf(m);
+  if (!c.motion.empty()) {
+    char text[160];
+    std::snprintf(text, sizeof text, "; last 5 s: %s (commanded %.2f m/s and %.2f rad/s, moved %.2f m/s)",
+                  c.motion.c_str(), m.commanded_speed, m.commanded_yaw_rate, m.ground_speed);
+    c.summary += text;
+  }
+  if (!t.messages.empty()) c.summary += "; move_base last said: " + t.messages.back();
+}
+
 /// A picture of the failed trials of one seed that the report may show (worstFailures).
 void addFailureShots(const std::string& scene, const std::vector<EvalMethod>& methods, const SeedWorld& w,
                      const SeedResults& sr, std::vector<FailureShot>& shots) {
@@ -332,6 +358,7 @@ ByMethod runMoveBaseNavigation(const std::string& scene, const EvalSettings& set
     const SeedWorld w = drawSeed(scene, seed, settings, report);
     const WorldGrid wg = worldGridOf(w.gt);
     const std::vector<float> unobserved(wg.size(), std::nanf(""));
+    std::vector<float> oracle_t;  // the oracle's own t (lethal: 0), for its failures' causes
     const std::size_t n = w.trials.size();
     SeedResults sr{"move_base", seed, std::vector<TrialResult>(methods.size() * n),
                    std::vector<std::optional<MoveBaseTrial>>(methods.size() * n)};
@@ -347,10 +374,10 @@ ByMethod runMoveBaseNavigation(const std::string& scene, const EvalSettings& set
       const MoveBaseJob job{scene, seed, w.trials, methods[k], w.nav, w.gt, calibration};
       for (MoveBaseTrial& t : move_base(job, on_trial, on_wait)) {
         if (!t.result.success && !t.result.cause && !t.result.trajectory.empty()) {
+          if (methods[k].oracle && oracle_t.empty()) oracle_t = oracleTraversability(w);
           t.result.cause = failureCause(t.result.outcome, t.result.trajectory.back(), w.world.terrain(), w.gt, wg,
-                                        unobserved, moveBaseStateName(t.move_base_state));
-          t.result.cause->messages = t.messages;
-          if (!t.messages.empty()) t.result.cause->summary += "; move_base last said: " + t.messages.back();
+                                        methods[k].oracle ? oracle_t : unobserved, moveBaseStateName(t.move_base_state));
+          addMoveBaseCause(t, *t.result.cause);
         }
         sr.results[k * n + t.index] = std::move(t.result);
         sr.move_base[k * n + t.index] = std::move(t);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -83,6 +84,38 @@ std::vector<std::string> messagesOf(const json& j) {
 
 }  // namespace
 
+EndMotion endMotion(const std::vector<Eigen::Vector2d>& trajectory, const std::vector<Eigen::Vector2d>& commands,
+                    double window_s, double sample_s) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EndMotion m{nan, nan, nan};
+  if (!(window_s > 0) || !(sample_s > 0)) throw std::invalid_argument("endMotion: window_s and sample_s must be > 0");
+  const std::size_t n = std::size_t(std::llround(window_s / sample_s)) + 1;  // samples spanning the window
+  if (trajectory.size() >= 2) {
+    const std::size_t first = trajectory.size() > n ? trajectory.size() - n : 0;
+    double length = 0.0;
+    for (std::size_t i = first + 1; i < trajectory.size(); ++i) length += (trajectory[i] - trajectory[i - 1]).norm();
+    m.ground_speed = length / (double(trajectory.size() - 1 - first) * sample_s);
+  }
+  if (!commands.empty()) {
+    const std::size_t first = commands.size() > n ? commands.size() - n : 0;
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    for (std::size_t i = first; i < commands.size(); ++i) sum += commands[i];
+    sum /= double(commands.size() - first);
+    m.commanded_speed = sum.x();
+    m.commanded_yaw_rate = sum.y();
+  }
+  return m;
+}
+
+std::string motionOf(const EndMotion& m) {
+  if (!std::isfinite(m.commanded_speed) || !std::isfinite(m.commanded_yaw_rate) || !std::isfinite(m.ground_speed))
+    return "";
+  if (m.ground_speed >= 0.05) return "moving";
+  if (std::abs(m.commanded_speed) >= 0.1) return "stalled";
+  if (std::abs(m.commanded_yaw_rate) >= 0.2) return "turning";
+  return "stopped";
+}
+
 std::string outcomeOfEventText(const std::string& line) {
   // "t=<seconds> s <what>"
   const std::size_t at = line.find(" s ");
@@ -138,6 +171,7 @@ MoveBaseTrial parseMoveBaseRecord(const std::string& line, const std::vector<Tri
   out.wall_seconds = rec.contains("wall_s") ? finiteNumber(rec["wall_s"], "'wall_s'") : 0.0;
   out.move_base_state = rec.contains("move_base_state") ? int(finiteNumber(rec["move_base_state"], "'move_base_state'")) : -1;
   if (rec.contains("messages")) out.messages = messagesOf(rec["messages"]);
+  if (rec.contains("commands")) out.commands = pairsOf(rec["commands"], "commands");
   return out;
 }
 

@@ -145,7 +145,8 @@ json causeJson(const TrialResult& r) {
   return {{"where", {c.where.x(), c.where.y()}}, {"slope_deg", c.slope_deg}, {"ground_class", c.ground_class},
           {"truth_traversable", c.truth_traversable}, {"method_t", jsonNumber(c.method_t)},
           {"obstacle_t", jsonNumber(c.obstacle_t)}, {"navigator", c.navigator}, {"messages", c.messages},
-          {"summary", c.summary}};
+          {"commanded_speed", jsonNumber(c.commanded_speed)}, {"commanded_yaw_rate", jsonNumber(c.commanded_yaw_rate)},
+          {"ground_speed", jsonNumber(c.ground_speed)}, {"motion", c.motion}, {"summary", c.summary}};
 }
 
 json trialJson(const TrialRecord& t) {
@@ -209,6 +210,7 @@ TrialRecord trialFromJson(const json& t) {
     c.navigator = t["cause"].value("navigator", std::string());
     c.summary = t["cause"].value("summary", std::string());
     c.messages = t["cause"].value("messages", std::vector<std::string>());
+    c.motion = t["cause"].value("motion", std::string());
     r.cause = c;
   }
   return rec;
@@ -432,14 +434,16 @@ std::string failureTable(const std::vector<TrialRecord>& trials) {
     const TrialResult& r = t.result;
     if (r.success) continue;
     const std::string row = t.scene + " | " + t.navigator + " | " + r.method;
-    const std::string kind = r.outcome + " / " + (r.cause ? r.cause->navigator : std::string("no cause"));
+    std::string kind = r.outcome + " / " + (r.cause ? r.cause->navigator : std::string("no cause"));
+    if (r.cause && !r.cause->motion.empty()) kind += ", " + r.cause->motion;
     ++counts[row][kind];
     lines << "- " << row << ", seed " << t.seed << " trial " << t.trial << ": "
           << (r.cause ? r.cause->summary : r.outcome) << "\n";
   }
   if (counts.empty()) return "";
   std::ostringstream out;
-  out << "| scene | navigator | method | failures | outcome / navigator |\n|---|---|---|---|---|\n";
+  out << "| scene | navigator | method | failures | outcome / navigator (move_base: and the motion of the last 5 s) |\n"
+         "|---|---|---|---|---|\n";
   for (const auto& [row, kinds] : counts) {
     int n = 0;
     std::string text;

@@ -97,6 +97,39 @@ TEST(MoveBaseTrials, MoveBasesLastMessagesComeWithTheRecord) {
   EXPECT_THROW(parse(record("goal", R"( "messages": "none",)")), std::invalid_argument);
 }
 
+TEST(MoveBaseTrials, TheLastSecondsTellAStallFromAStop) {
+  const MoveBaseTrial t = parse(record("event", R"( "event": "t=20.0 s stuck", "commands": [[0.8, 0.0], [0.6, 0.1], [0.6, -0.1]],)"));
+  ASSERT_EQ(t.commands.size(), 3u);
+  EXPECT_EQ(t.commands[1], Eigen::Vector2d(0.6, 0.1));
+  // The record's trajectory moved 1.0 m then 0.51 m in 0.2 s; over the last 0.1 s only the last step counts.
+  const EndMotion all = endMotion(t.result.trajectory, t.commands);
+  EXPECT_NEAR(all.ground_speed, (1.0 + std::hypot(0.5, 0.1)) / 0.2, 1e-9);
+  EXPECT_NEAR(all.commanded_speed, 2.0 / 3.0, 1e-9);
+  EXPECT_NEAR(all.commanded_yaw_rate, 0.0, 1e-12);
+  const EndMotion last = endMotion(t.result.trajectory, t.commands, 0.1);
+  EXPECT_NEAR(last.ground_speed, std::hypot(0.5, 0.1) / 0.1, 1e-9);
+  EXPECT_NEAR(last.commanded_speed, 0.6, 1e-12);
+  // 6 s at 0.1 s: the first second (driving at 1 m/s) falls outside the 5 s window.
+  std::vector<Eigen::Vector2d> path, driven, idle, spun;
+  for (int i = 0; i <= 60; ++i) {
+    path.emplace_back(i <= 10 ? 0.1 * i : 1.0 + 0.001 * (i - 10), 0.0);
+    driven.emplace_back(0.7, 0.0);
+    idle.emplace_back(0.0, 0.0);
+    spun.emplace_back(0.02, 0.8);
+  }
+  const EndMotion stalled = endMotion(path, driven);
+  EXPECT_NEAR(stalled.ground_speed, 0.01, 1e-9);
+  EXPECT_EQ(motionOf(stalled), "stalled");
+  EXPECT_EQ(motionOf(endMotion(path, idle)), "stopped");
+  EXPECT_EQ(motionOf(endMotion(path, spun)), "turning");
+  EXPECT_EQ(motionOf(endMotion(path, driven, 6.0)), "moving");  // the whole drive: 1.05 m in 6 s
+  EXPECT_EQ(motionOf(endMotion(path, {})), "");                 // no commands: unknown
+  EXPECT_TRUE(std::isnan(endMotion(path, {}).commanded_speed));
+  EXPECT_TRUE(std::isnan(endMotion({{0.0, 0.0}}, idle).ground_speed));
+  EXPECT_THROW(endMotion(path, idle, 0.0), std::invalid_argument);
+  EXPECT_THROW(parse(record("goal", R"( "commands": [[0.8]],)")), std::invalid_argument);
+}
+
 TEST(MoveBaseTrials, EndsMapToOutcomes) {
   const MoveBaseTrial c = parse(record("event", R"x( "event": "t=3.2 s collision with rock (object 4)",)x"));
   EXPECT_EQ(c.result.outcome, "collision");

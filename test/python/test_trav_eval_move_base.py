@@ -63,6 +63,23 @@ class TrialWatchTest(unittest.TestCase):
         self.assertAlmostEqual(w.imu[0][1], 0.5, places=5)
         self.assertEqual(w.imu[0][0], 4.905)
 
+    def test_the_latest_command_at_each_trajectory_sample(self):
+        def twist(v, w):
+            return NS(linear=NS(x=v), angular=NS(z=w))
+        w = client.TrialWatch()
+        w.on_cmd_vel(twist(0.9, 0.0))  # before the trial: not carried into it
+        w.begin((50.0, 0.0), 0.5)
+        w.on_odom(odom(1.0, 0.0, 0.0))
+        w.on_cmd_vel(twist(0.5, -0.25))
+        w.on_odom(odom(1.05, 0.0, 0.0))  # between samples: no entry
+        w.on_odom(odom(1.1, 0.01, 0.0))
+        w.on_cmd_vel(twist(0.0, 1.0))
+        w.on_odom(odom(1.25, 0.02, 0.0))
+        self.assertEqual(w.commands, [[0.0, 0.0], [0.5, -0.25], [0.0, 1.0]])
+        self.assertEqual(len(w.commands), len(w.trajectory))
+        w.begin((1.0, 1.0), 0.5)
+        self.assertEqual(w.commands, [])
+
     def test_move_base_warnings_and_errors_during_a_trial_are_kept(self):
         def log(t, level, text, name="/move_base"):
             return NS(header=NS(stamp=NS(to_sec=lambda: t)), level=level, name=name, msg=text)

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -215,6 +216,16 @@ struct FailureCause {
   std::string navigator;
   /// move_base's last warnings and errors (MoveBaseTrial::messages); empty for the internal navigator.
   std::vector<std::string> messages;
+  /// move_base: over the trial's last 5 s, the mean commanded forward speed [m/s] and yaw rate
+  /// [rad/s] (/cmd_vel) and the mean ground speed [m/s] (odometry); NaN for the internal navigator
+  /// and for records without commands.
+  double commanded_speed = std::numeric_limits<double>::quiet_NaN();
+  double commanded_yaw_rate = std::numeric_limits<double>::quiet_NaN();
+  double ground_speed = std::numeric_limits<double>::quiet_NaN();
+  /// What those speeds say (motionOf): "stalled" (driven but not moving: the vehicle's limit),
+  /// "stopped" (the controller commanded nothing), "turning" (in place, not moving), "moving", or
+  /// "" without commands.
+  std::string motion;
   /// The internal navigator's costmap at the end (the latest t per cell, lethal cells), within 2 m
   /// of the start, the goal and the path; none through move_base (the layer's costmap stays inside it).
   std::optional<CostmapWindow> costmap;

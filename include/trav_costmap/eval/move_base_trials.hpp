@@ -34,13 +34,32 @@ struct MoveBaseTrial {
   /// move_base's last warnings and errors during the trial, oldest first, each as
   /// "t=12.3 s warn: DWA planner failed to produce path. (x4)" (time from the goal; x n: n times in a row).
   std::vector<std::string> messages;
+  /// The latest /cmd_vel [forward speed m/s, yaw rate rad/s] at each trajectory sample (empty: the
+  /// record has none).
+  std::vector<Eigen::Vector2d> commands;
 };
+
+/// Mean commanded forward speed and yaw rate, and mean ground speed, over the last `window_s` [s,
+/// simulated] of `trajectory` and `commands` (both sampled every `sample_s`); NaN where there are
+/// fewer than two samples (ground) or no commands.
+struct EndMotion {
+  double commanded_speed, commanded_yaw_rate, ground_speed;
+};
+EndMotion endMotion(const std::vector<Eigen::Vector2d>& trajectory, const std::vector<Eigen::Vector2d>& commands,
+                    double window_s = 5.0, double sample_s = 0.1);
+
+/// "stalled": |commanded speed| ≥ 0.1 m/s and ground speed < 0.05 m/s (the controller drives, the
+/// vehicle does not move: slope, grass or a wheel caught); "turning": commanded speed < 0.1 m/s,
+/// |yaw rate| ≥ 0.2 rad/s, not moving; "stopped": neither commanded, not moving; "moving": ground
+/// speed ≥ 0.05 m/s; "" where any of them is NaN.
+std::string motionOf(const EndMotion& m);
 
 /// One record of the client: a JSON object with `index`, `end` (goal: within the goal tolerance;
 /// event: the simulator's `event` line ended it; timeout; aborted: move_base gave up), `time` [s,
 /// simulated, from the goal], `wall_s`, `move_base_state`, `trajectory` ([x, y] every 0.1 s
 /// simulated), `imu` ([a_z, up] per IMU sample, up = R(2, 2) of its orientation) and, optionally,
-/// `messages` ([time, level, text, repeats] per warning or error of move_base). Computes the
+/// `messages` ([time, level, text, repeats] per warning or error of move_base) and `commands`
+/// ([v, ω] of the latest /cmd_vel at each trajectory sample). Computes the
 /// outcome, driven length, closest approach to a solid obstacle of `gt` and the mean stability
 /// with `calibration`, as runTrial does. @throw std::invalid_argument naming what is wrong.
 MoveBaseTrial parseMoveBaseRecord(const std::string& line, const std::vector<Trial>& trials,
