@@ -692,9 +692,10 @@ std::vector<BalanceRule> parseBalanceRules(const std::string& text) {
     const std::size_t eq = item.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == item.size())
       throw std::invalid_argument("--balance: '" + item + "' is not PATTERN=RATIO");
-    std::size_t used = 0;
-    const double ratio = std::stod(item.substr(eq + 1), &used);
-    if (used != item.size() - eq - 1) throw std::invalid_argument("--balance: '" + item + "' has a bad ratio");
+    const std::string number = item.substr(eq + 1);
+    char* used = nullptr;
+    const double ratio = std::strtod(number.c_str(), &used);
+    if (*used != '\0') throw std::invalid_argument("--balance: '" + item + "': the ratio '" + number + "' is not a number");
     rules.push_back({item.substr(0, eq), ratio});
     start = end + 1;
   }

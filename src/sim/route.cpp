@@ -101,13 +101,17 @@ void DriveVariationConfig::validate() const {
 DriveVariationConfig parseSpeedRange(const std::string& text, double max_speed) {
   const auto colon = text.find(':');
   DriveVariationConfig v;
-  try {
-    if (colon == std::string::npos) throw std::invalid_argument("no colon");
-    v.min_speed = std::stod(text.substr(0, colon));
-    v.max_speed = std::stod(text.substr(colon + 1));
-  } catch (const std::exception&) {
-    throw std::invalid_argument("--vary-speed needs LO:HI in m/s (e.g. 0.2:1.0), got '" + text + "'");
-  }
+  const std::invalid_argument bad("--vary-speed needs LO:HI in m/s (e.g. 0.2:1.0), got '" + text + "'");
+  if (colon == std::string::npos) throw bad;
+  // Each side whole: "1.0abc" is refused, not read as 1.0.
+  auto number = [&](const std::string& s) {
+    char* end = nullptr;
+    const double x = std::strtod(s.c_str(), &end);
+    if (s.empty() || *end != '\0') throw bad;
+    return x;
+  };
+  v.min_speed = number(text.substr(0, colon));
+  v.max_speed = number(text.substr(colon + 1));
   if (!(v.min_speed > 0) || !(v.max_speed >= v.min_speed) || v.max_speed > max_speed)
     throw std::invalid_argument("--vary-speed " + text + ": needs 0 < LO <= HI <= vehicle.max_speed (" +
                                 std::to_string(max_speed) + " m/s)");

@@ -126,5 +126,7 @@ TEST(DatasetBalanceRules, PatternEqualsRatioCommaSeparated) {
     const std::string item = bad == "hill=2,forest" ? "forest" : bad;
     EXPECT_EQ(balanceError(bad), "--balance: '" + item + "' is not PATTERN=RATIO") << bad;
   }
-  EXPECT_EQ(balanceError("hill=2x"), "--balance: 'hill=2x' has a bad ratio");
+  EXPECT_EQ(balanceError("hill=2x"), "--balance: 'hill=2x': the ratio '2x' is not a number");
+  // Not std::stod's bare "stod" for a ratio that does not start with a number.
+  EXPECT_EQ(balanceError("hill=x"), "--balance: 'hill=x': the ratio 'x' is not a number");
 }

@@ -44,7 +44,7 @@ TEST(SimDriveVariation, SpeedRangeIsLoHiWithinTheVehiclesLimit) {
   EXPECT_EQ(v.max_speed, 1.0);
   EXPECT_EQ(v.turns_per_minute, DriveVariationConfig{}.turns_per_minute);  // the other fields keep their defaults
   EXPECT_EQ(parseSpeedRange("0.5:0.5", 1.0).max_speed, 0.5);
-  for (const std::string bad : {"fast", "0.2", "0.2-1.0", "x:1", ":1", "0.2:"})
+  for (const std::string bad : {"fast", "0.2", "0.2-1.0", "x:1", ":1", "0.2:", "0.2:1.0abc", "0.2x:1.0"})
     EXPECT_EQ(rangeError(bad, 1.0), "--vary-speed needs LO:HI in m/s (e.g. 0.2:1.0), got '" + bad + "'") << bad;
   for (const std::string bad : {"0:1", "-0.1:0.5", "0.8:0.5", "0.2:1.5", "nan:1"})
     EXPECT_EQ(rangeError(bad, 1.0),
