@@ -37,7 +37,8 @@ trav_add_gtest(test_core
   core/test_label_map.cpp
   core/test_rollover_risk.cpp
   core/test_semantic_octomap.cpp
-  core/test_cloud_file_check.cpp)
+  core/test_cloud_file_check.cpp
+  core/test_kitti_scan.cpp)
 target_compile_definitions(test_core PRIVATE TRAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(test_core PRIVATE trav_costmap_core_testing)
 
@@ -261,7 +262,8 @@ add_test(NAME install_consumer
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "consumer: ok.*example: ok")
 
 trav_add_gtest(test_costmap costmap/test_costmap.cpp costmap/test_network_method.cpp costmap/test_world_costmap.cpp
-               costmap/test_vertical_structure.cpp costmap/test_costmap_config.cpp costmap/test_cloud_front_end.cpp)
+               costmap/test_vertical_structure.cpp costmap/test_costmap_config.cpp costmap/test_cloud_front_end.cpp
+               costmap/test_label_report.cpp)
 find_package(yaml-cpp REQUIRED)
 target_link_libraries(test_costmap PRIVATE trav_costmap_costmap yaml-cpp)
 target_include_directories(test_costmap PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -12,6 +12,7 @@
 #include <pcl/io/ply_io.h>
 
 #include "trav_costmap/core/cloud_file_check.hpp"
+#include "trav_costmap/core/kitti_scan.hpp"
 
 namespace trav_costmap::tools {
 namespace {
@@ -65,6 +66,10 @@ bool hasExtension(const std::string& path, const char* ext) {
 }  // namespace
 
 LoadedCloud loadCloudFile(const std::string& path) {
+  if (hasExtension(path, ".bin")) {  // a KITTI-layout scan, with its labels file where there is one
+    KittiScan scan = readKittiScan(path, kittiLabelPathFor(path));
+    return {std::move(scan.cloud), scan.has_label, false};
+  }
   checkCloudFileHeader(path);  // its extension, and what crashes PCL's readers: empty, foreign or truncated files
   pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
   pcl::PCLPointCloud2 blob;
@@ -104,6 +109,9 @@ LoadedCloud loadLabelledCloud(const std::string& path, const LabelMap* label_map
   LoadedCloud loaded = loadCloudFile(path);
   std::printf("%s: %s: %zu points, fields: x y z%s%s\n", program.c_str(), path.c_str(), loaded.cloud.size(),
               loaded.has_label ? " label" : "", loaded.has_rgb ? " rgb" : "");
+  if (hasExtension(path, ".bin"))
+    std::printf("  KITTI-layout scan; labels: %s\n",
+                loaded.has_label ? kittiLabelPathFor(path).c_str() : "none (no NAME.label beside it or in ../labels)");
   if (label_map) {
     if (!loaded.has_label) throw std::invalid_argument(path + " has no 'label' field for --label-map to map");
     const LabelMapStats s = label_map->apply(loaded.cloud);

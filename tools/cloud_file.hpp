@@ -17,8 +17,10 @@ struct LoadedCloud {
   bool has_rgb = false;
 };
 
-/// Reads `path` by its extension (.pcd or .ply). @throw std::invalid_argument naming the file and
-/// the problem: unreadable, unknown extension, no x/y/z field, a field that does not fit the point.
+/// Reads `path` by its extension: .pcd, .ply, or .bin (a KITTI-layout scan, core/kitti_scan.hpp,
+/// with the labels file kittiLabelPathFor finds as its label field). @throw std::invalid_argument
+/// naming the file and the problem: unreadable, unknown extension, no x/y/z field, a field that
+/// does not fit the point, a scan or labels file of the wrong size.
 LoadedCloud loadCloudFile(const std::string& path);
 
 /// The file's cloud with its classes: the label field mapped by `label_map` (null: the ids are the

@@ -13,6 +13,7 @@
 #include "offline_runner.hpp"
 #include "trav_costmap/core/semantic_octomap.hpp"
 #include "trav_costmap/costmap/cloud_front_end.hpp"
+#include "trav_costmap/costmap/label_report.hpp"
 #ifdef TRAV_COSTMAP_HAVE_BAG
 #include "costmap_bag.hpp"
 #endif
@@ -23,7 +24,7 @@ namespace {
 
 const char* kShippedWeights = TRAV_SOURCE_DIR "/weights/costnet.safetensors";
 
-const char* kUsage = R"(usage: trav_costmap file CLOUD.pcd|CLOUD.ply [options]
+const char* kUsage = R"(usage: trav_costmap file CLOUD.pcd|CLOUD.ply|SCAN.bin [options]
        trav_costmap file MAP.ot|MAP.bt --pose X,Y,YAW [options]
        trav_costmap bag IN.bag [options]
 
@@ -32,7 +33,9 @@ Computes traversability costmaps offline, with the pipeline of the layer and tra
 file: one cloud in the robot's gravity-aligned frame (x forward, y left, z up, origin at base_link):
   x, y, z and a `label` field (class ids of the table, or another label set's with --label-map);
   without a label field the classes come from exact display colours where rgb has them, else the
-  cloud is geometry only. Writes OUT/costmap.png and OUT/costmap.safetensors: "traversability"
+  cloud is geometry only. SCAN.bin: a lidar scan in the KITTI layout (SemanticKITTI, RELLIS-3D:
+  float32 x, y, z, intensity), its labels from SCAN.label beside it or in ../labels/ (uint32, the
+  semantic id in the lower 16 bits). Writes OUT/costmap.png and OUT/costmap.safetensors: "traversability"
   [rows, cols] float32 (NaN unknown, 0 lethal), "state" [rows, cols] int32 (0 unknown,
   1 traversable, 2 lethal); metadata resolution, origin_x, origin_y, method, v, omega.
   A map file instead of a cloud: an OctoMap (.ot written by SemanticOctoMap, with classes; or any
@@ -71,6 +74,9 @@ options (both):
 options (file with a map):
   --pose X,Y,YAW         the robot in the map's frame [m, m, rad]; X,Y,Z,YAW to give its height
 options (file with a cloud):
+  --by-label             also print the costmap per label id of the file (before --label-map, named
+                         by the map's `labels`): the cells where that label has most of the points,
+                         their share made lethal and their mean t (launch_docs/real_robot.md)
   --save-map MAP.ot      also insert the cloud into a SemanticOctoMap (0.1 m leaves, rays from a
                          sensor 1 m above the cloud frame's origin) and write it: a map that
                          `trav_costmap file MAP.ot --pose 0,0,0` reads back
@@ -178,6 +184,20 @@ tools::LoadedCloud loadInput(const std::string& path, const cli::Options& opt, c
   return loaded;
 }
 
+/// --by-label: the costmap per label id of the file, before any label map (named by its labels).
+void printByLabel(const std::string& path, const TraversabilityGrid& costmap, const CostmapConfig& config) {
+  if (isMapFile(path)) throw std::invalid_argument("--by-label needs a cloud file with a label field, not a map");
+  const tools::LoadedCloud raw = tools::loadCloudFile(path);
+  if (!raw.has_label) throw std::invalid_argument("--by-label: " + path + " has no label field");
+  std::printf("  by the file's labels (cells where a label has most of the points below --max-height):\n"
+              "  %6s  %-14s %7s %7s %9s %7s\n", "label", "name", "cells", "known", "lethal %", "mean t");
+  for (const LabelCells& c : costmapByLabel(raw.cloud, costmap, 1, config.pipeline.features.max_height)) {
+    const std::string name = config.label_map ? config.label_map->labelName(c.label) : (c.label < kNumSemanticClasses ? std::string(kSemanticClasses[c.label].name) : std::string());
+    std::printf("  %6u  %-14s %7zu %7zu %9.1f %7.3f\n", c.label, name.empty() ? "-" : name.c_str(), c.cells, c.known,
+                100.0 * c.lethalShare(), c.mean_t);
+  }
+}
+
 int runFile(const std::string& path, const cli::Options& opt) {
   CostmapConfig config = tools::offlineConfig(opt, kShippedWeights);
   // One point per leaf stands for every hit of the leaf: the net judges cells from one point on.
@@ -209,6 +229,7 @@ int runFile(const std::string& path, const cli::Options& opt) {
   std::printf("  cells: %zu known, %zu lethal of %zu; points: %zu used\n", costmap.numKnown(), costmap.numLethal(),
               costmap.numCells(), front_end.gridStats().used_points);
   std::printf("  picture: %s\n  grid: %s\n", (out / "costmap.png").c_str(), (out / "costmap.safetensors").c_str());
+  if (opt.has("by-label")) printByLabel(path, costmap, config);
   return 0;
 }
 
@@ -243,7 +264,7 @@ int main(int argc, char** argv) {
     if (command != "file" && command != "bag")
       throw std::invalid_argument("unknown subcommand '" + command + "' (file or bag; see --help)");
     const bool has_input = argc > 2 && std::string(argv[2]).rfind("--", 0) != 0;
-    const cli::Options opt(argc, argv, has_input ? 3 : 2, kUsage, optionNames(), {"no-pictures", "no-safety-net"});
+    const cli::Options opt(argc, argv, has_input ? 3 : 2, kUsage, optionNames(), {"no-pictures", "no-safety-net", "by-label"});
     if (opt.helpRequested()) return 0;
     if (!has_input)
       throw std::invalid_argument(command + " needs its input: trav_costmap " + command +

@@ -11,7 +11,8 @@ trav_add_part(core
   label_map.cpp
   rollover_risk.cpp
   semantic_octomap.cpp
-  cloud_file_check.cpp)
+  cloud_file_check.cpp
+  kitti_scan.cpp)
 # PCL's include directories are added as system headers (they are not warning-clean).
 target_include_directories(trav_costmap_core SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
 find_package(yaml-cpp REQUIRED)

@@ -87,6 +87,7 @@ LabelMap LabelMap::fromYamlText(const std::string& text, const std::string& sour
   const auto ids = readLabels(root["labels"], source);
   LabelMap out;
   out.name_ = root["name"] && root["name"].IsScalar() ? root["name"].Scalar() : source;
+  for (const auto& [name, id] : ids) out.label_names_[id] = name;
   for (auto it = map.begin(); it != map.end(); ++it) {
     const std::string key = scalarOf(it->first, source, "a key");
     std::uint32_t id;

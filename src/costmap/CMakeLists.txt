@@ -12,7 +12,8 @@ trav_add_part(costmap
   world_costmap.cpp
   costmap_config.cpp
   input_health.cpp
-  cloud_front_end.cpp)
+  cloud_front_end.cpp
+  label_report.cpp)
 target_link_libraries(trav_costmap_costmap PUBLIC trav_costmap_core trav_costmap_nn)
 # costmap_config_yaml.hpp (the reader on a YAML tree) is for the ROS adapter, which links yaml-cpp
 # itself; the part's other headers name no yaml-cpp type.

@@ -19,6 +19,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -58,9 +59,15 @@ class LabelMap {
   std::size_t size() const { return mapped_; }
   /// The `name` of the file (or its path when it has none).
   const std::string& name() const { return name_; }
+  /// The name the `labels` section gives an external id ("" when it lists none).
+  std::string labelName(std::uint32_t external_id) const {
+    const auto it = label_names_.find(external_id);
+    return it == label_names_.end() ? std::string() : it->second;
+  }
 
  private:
   std::string name_;
+  std::map<std::uint32_t, std::string> label_names_;  // the `labels` section, id -> name
   std::vector<std::int16_t> table_;  // class id per external id, -1 unmapped
   std::size_t mapped_ = 0;
 };
