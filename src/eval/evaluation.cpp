@@ -202,9 +202,14 @@ std::string failureCaption(const std::string& scene, std::uint64_t seed, std::si
   return line;
 }
 
-/// The oracle's costmap of a seed's world as one t per cell (lethal cells: 0).
-std::vector<float> oracleTraversability(const SeedWorld& w) {
-  const WorldOracle o = worldOracle(w.config, w.world, sim::loadVehicleModel(w.config.vehicle.urdf));
+/// The oracle's costmap of a seed's world, computed once per seed for the causes and the pictures.
+const WorldOracle& truthOf(const SeedWorld& w, std::optional<WorldOracle>& truth) {
+  if (!truth) truth = worldOracle(w.config, w.world, sim::loadVehicleModel(w.config.vehicle.urdf));
+  return *truth;
+}
+
+/// The oracle's costmap as one t per cell (lethal cells: 0).
+std::vector<float> oracleTraversability(const WorldOracle& o) {
   std::vector<float> t = o.costmap.traversability;
   for (std::size_t i = 0; i < t.size(); ++i)
     if (o.costmap.lethal[i]) t[i] = 0.0f;
@@ -230,12 +235,11 @@ void addMoveBaseCause(const MoveBaseTrial& t, FailureCause& c) {
 
 /// A picture of the failed trials of one seed that the report may show (worstFailures).
 void addFailureShots(const std::string& scene, const std::vector<EvalMethod>& methods, const SeedWorld& w,
-                     const SeedResults& sr, std::vector<FailureShot>& shots) {
+                     const SeedResults& sr, std::vector<FailureShot>& shots, std::optional<WorldOracle>& truth) {
   const std::size_t n = w.trials.size();
   std::optional<std::size_t> oracle;
   for (std::size_t k = 0; k < methods.size(); ++k)
     if (methods[k].oracle) oracle = k;
-  std::optional<WorldOracle> truth;  // move_base keeps the layer's costmap: the oracle's is shown instead
   for (std::size_t k = 0; k < methods.size(); ++k) {
     for (std::size_t i = 0; i < n; ++i) {
       const TrialResult& r = sr.results[k * n + i];
@@ -251,11 +255,12 @@ void addFailureShots(const std::string& scene, const std::vector<EvalMethod>& me
       if (r.cause->costmap) {
         s.costmap = *r.cause->costmap;
       } else {
-        if (!truth) truth = worldOracle(w.config, w.world, sim::loadVehicleModel(w.config.vehicle.urdf));
+        // move_base keeps the layer's costmap: the oracle's is shown instead
+        const WorldOracle& o = truthOf(w, truth);
         std::vector<Eigen::Vector2d> around = r.trajectory;
         around.push_back(s.pose.start);
         around.push_back(s.pose.goal);
-        s.costmap = costmapWindow(truth->grid, truth->costmap.traversability, truth->costmap.lethal, around, 2.0);
+        s.costmap = costmapWindow(o.grid, o.costmap.traversability, o.costmap.lethal, around, 2.0);
       }
       s.caption = failureCaption(scene, sr.seed, s.trial, s.method, r, !r.cause->costmap.has_value());
       shots.push_back(std::move(s));
@@ -336,7 +341,8 @@ ByMethod runInternalNavigation(const std::string& scene, const EvalSettings& set
       progress.finish(tag + ": " + r.outcome + fmt(" after %.1f s", r.time) + fmt(", %.1f m", r.length) +
                       fmt(" (straight %.1f m)", r.straight));
     });
-    addFailureShots(scene, methods, w, sr, shots);
+    std::optional<WorldOracle> truth;  // only a trial without its own costmap needs it
+    addFailureShots(scene, methods, w, sr, shots, truth);
     gts[seed] = w.gt;
     collectSeed(scene, settings, methods, w, sr, by_method, report);
   }
@@ -358,7 +364,8 @@ ByMethod runMoveBaseNavigation(const std::string& scene, const EvalSettings& set
     const SeedWorld w = drawSeed(scene, seed, settings, report);
     const WorldGrid wg = worldGridOf(w.gt);
     const std::vector<float> unobserved(wg.size(), std::nanf(""));
-    std::vector<float> oracle_t;  // the oracle's own t (lethal: 0), for its failures' causes
+    std::optional<WorldOracle> truth;  // the oracle's costmap of this seed, once
+    std::vector<float> oracle_t;       // its t (lethal: 0), for the oracle's failures' causes
     const std::size_t n = w.trials.size();
     SeedResults sr{"move_base", seed, std::vector<TrialResult>(methods.size() * n),
                    std::vector<std::optional<MoveBaseTrial>>(methods.size() * n)};
@@ -374,7 +381,7 @@ ByMethod runMoveBaseNavigation(const std::string& scene, const EvalSettings& set
       const MoveBaseJob job{scene, seed, w.trials, methods[k], w.nav, w.gt, calibration};
       for (MoveBaseTrial& t : move_base(job, on_trial, on_wait)) {
         if (!t.result.success && !t.result.cause && !t.result.trajectory.empty()) {
-          if (methods[k].oracle && oracle_t.empty()) oracle_t = oracleTraversability(w);
+          if (methods[k].oracle && oracle_t.empty()) oracle_t = oracleTraversability(truthOf(w, truth));
           t.result.cause = failureCause(t.result.outcome, t.result.trajectory.back(), w.world.terrain(), w.gt, wg,
                                         methods[k].oracle ? oracle_t : unobserved, moveBaseStateName(t.move_base_state));
           addMoveBaseCause(t, *t.result.cause);
@@ -383,7 +390,7 @@ ByMethod runMoveBaseNavigation(const std::string& scene, const EvalSettings& set
         sr.move_base[k * n + t.index] = std::move(t);
       }
     }
-    addFailureShots(scene, methods, w, sr, shots);
+    addFailureShots(scene, methods, w, sr, shots, truth);
     gts[seed] = w.gt;
     collectSeed(scene, settings, methods, w, sr, by_method, report);
   }
