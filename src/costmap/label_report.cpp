@@ -17,8 +17,7 @@ std::vector<LabelCells> costmapByLabel(const SemanticCloud& cloud, const Travers
     if (fx < 0 || fy < 0 || fx >= costmap.cols() || fy >= costmap.rows()) continue;
     ++counts[costmap.index(int(fx), int(fy))][p.label];
   }
-  std::map<std::uint32_t, LabelCells> by_label;
-  std::map<std::uint32_t, double> sum_t;
+  std::map<std::uint32_t, LabelCells> by_label;  // mean_t holds the sum of t until the end
   for (std::size_t i = 0; i < counts.size(); ++i) {
     std::size_t total = 0, best = 0;
     std::uint32_t label = 0;
@@ -34,11 +33,11 @@ std::vector<LabelCells> costmapByLabel(const SemanticCloud& cloud, const Travers
     if (state == cost::CellState::kUnknown) continue;
     ++c.known;
     if (state == cost::CellState::kLethal) ++c.lethal;
-    sum_t[label] += state == cost::CellState::kLethal ? 0.0 : double(costmap.value(i));
+    if (state != cost::CellState::kLethal) c.mean_t += double(costmap.value(i));
   }
   std::vector<LabelCells> out;
-  for (auto& [label, c] : by_label) {
-    c.mean_t = c.known ? sum_t[label] / double(c.known) : std::numeric_limits<double>::quiet_NaN();
+  for (auto& [label, c] : by_label) {  // ascending ids
+    c.mean_t = c.known ? c.mean_t / double(c.known) : std::numeric_limits<double>::quiet_NaN();
     out.push_back(c);
   }
   return out;
